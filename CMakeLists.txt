@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.25)
+project(beckon VERSION 0.1.0 LANGUAGES C CXX ASM)
+
+# beckon: an allocation-free gesture-learning core (core/), a thin port layer (port/),
+# and a host harness (host/). Bare-metal builds (CMAKE_SYSTEM_NAME Generic) build only the
+# core, the board port, the target test images and the size-check image.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  set(BECKON_BARE_METAL ON)
+else()
+  set(BECKON_BARE_METAL OFF)
+endif()
+
+# The port backend is picked by the toolchain file (BECKON_PORT), host by default.
+set(BECKON_PORT "host" CACHE STRING "port backend: host | mps2_an386 | ...")
+option(BECKON_WERROR "treat warnings as errors" OFF)
+option(BECKON_SANITIZE "build with ASan + UBSan (host only)" OFF)
+option(BECKON_BUILD_HOST "build the host harness and CLI" ON)
+option(BECKON_BUILD_TESTS "build the tests" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# --- shared flag sets (Pigweed-style INTERFACE targets) -----------------------------------
+add_library(beckon_warnings INTERFACE)
+target_compile_options(beckon_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wdouble-promotion -Wundef
+  -Wnon-virtual-dtor -Wimplicit-fallthrough
+  $<$<BOOL:${BECKON_WERROR}>:-Werror>)
+
+add_library(beckon_sanitizers INTERFACE)
+if(BECKON_SANITIZE AND NOT BECKON_BARE_METAL)
+  target_compile_options(beckon_sanitizers INTERFACE
+    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(beckon_sanitizers INTERFACE -fsanitize=address,undefined)
+endif()
+
+add_subdirectory(core)
+add_subdirectory(port)
+
+if(BECKON_BARE_METAL)
+  add_subdirectory(tools/size)
+else()
+  if(BECKON_BUILD_HOST)
+    add_subdirectory(host)
+  endif()
+endif()
+
+if(BECKON_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,35 @@
+# beckon::core — the allocation-free engine. No heap, exceptions, RTTI or I/O.
+# It sees Eigen and port/include only; nothing from host/ or a port backend.
+add_library(beckon_core STATIC
+  src/descriptor.cc
+  src/gng.cc
+  src/actions.cc
+  src/models.cc
+  src/teacher.cc
+  src/engine.cc
+  src/math.cc
+  src/status.cc
+)
+add_library(beckon::core ALIAS beckon_core)
+
+target_include_directories(beckon_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(beckon_core
+  PUBLIC Eigen3::Eigen beckon_port_interface
+  PRIVATE beckon_warnings beckon_sanitizers)
+target_compile_features(beckon_core PUBLIC cxx_std_17)
+
+# These settings are part of the core's ABI and numerics, so they travel with the target:
+# - no SIMD alignment or vectorisation: the M4 has none, and host and target must sum floats
+#   in the same order;
+# - no unrolling of the 20-element reductions (code size on the target, same order on both);
+# - no fused multiply-add contraction: arm-none-eabi-gcc contracts by default, x86-64 does not.
+target_compile_definitions(beckon_core PUBLIC
+  EIGEN_DONT_VECTORIZE
+  EIGEN_MAX_STATIC_ALIGN_BYTES=0
+  EIGEN_UNROLLING_LIMIT=0
+  EIGEN_NO_MALLOC)
+target_compile_options(beckon_core
+  PUBLIC -ffp-contract=off -fno-math-errno
+  PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti>)

@@ -1,0 +1,105 @@
+#pragma once
+// Spec §1: a 150-frame window of one joint -> five dynamic instants (DIs) -> 20 floats.
+//
+//   smooth ([1,4,6,4,1]/16, clamped ends) -> evolve (7 more passes, or Perona-Malik)
+//   -> acceleration a[t] = p[t+1] - 2p[t] + p[t-1] -> A[t] = |a[t]|
+//   -> the five largest strict local maxima in [2, 147] (fill rule if fewer)
+//   -> chronological (x, y, z, frame) per DI -> [0, 1] scaling per type.
+//
+// Extraction yields the raw (unscaled) descriptor; the scaling ranges are input (the harness
+// computes them from a dataset with ScalingAccumulator, firmware fixes them in its config).
+
+#include <cstddef>
+#include <cstdint>
+
+#include "beckon/config.h"
+#include "beckon/status.h"
+#include "beckon/types.h"
+#include "beckon/window.h"
+
+namespace beckon {
+
+/// How the "evolution time of seven time steps" is read (spec §1 step 2, INTERPRETED).
+enum class Evolution : std::uint8_t {
+  kLinear,       ///< default: the Gaussian pass repeated evolution_steps more times
+  kPeronaMalik,  ///< option: evolution_steps Perona-Malik iterations after the first pass
+};
+
+/// How coordinate scaling ranges are computed from a dataset (spec §1 step 8, INTERPRETED).
+enum class Scaling : std::uint8_t {
+  kPooled,   ///< default: one min/max over x, y and z (keeps the 3-D geometry)
+  kPerAxis,  ///< option: one min/max per axis
+};
+
+/// [0, 1] scaling ranges: v' = (v - min) / (max - min). Pooled ranges have three equal
+/// coordinate ranges. Every max must exceed its min.
+struct ScalingRanges {
+  float coord_min[3] = {0.0F, 0.0F, 0.0F};  ///< metres, per axis x, y, z
+  float coord_max[3] = {1.0F, 1.0F, 1.0F};  ///< metres
+  float frame_min = 0.0F;                   ///< frame index
+  float frame_max = static_cast<float>(kWindowFrames - 1);
+};
+
+struct DescriptorConfig {
+  Evolution evolution = Evolution::kLinear;
+  /// Evolution steps after the first smoothing pass, 0..64 (the paper: 7).
+  std::uint8_t evolution_steps = 7;
+  /// Perona-Malik step size, (0, 0.25] (stable for <= 0.25).
+  float pm_lambda = 0.25F;
+  /// Fixed by firmware; computed from a dataset by the harness (ScalingAccumulator).
+  ScalingRanges ranges;
+
+  Status Validate() const;
+};
+
+/// Working memory of one extraction. It lives in the engine (static RAM), not on the stack:
+/// the stack budget of an engine call is 2 KiB.
+struct DescriptorScratch {
+  float position[kWindowFrames][3];  ///< smoothed positions, chronological
+  float accel[kWindowFrames];        ///< A[t] = |a[t]|
+};
+
+/// Frames of the five chosen DIs, chronological.
+struct InstantFrames {
+  std::uint16_t frame[kInstants];
+};
+
+/// One [1,4,6,4,1]/16 pass over count values spaced stride floats apart, in place, with
+/// replicate (clamp) padding of two samples at each end. count <= kWindowFrames.
+void GaussianSmoothInPlace(float* values, std::size_t count, std::size_t stride);
+
+/// One Perona-Malik iteration in place (spec §1 option), conductance exp(-(g/K)^2),
+/// replicate ends. K <= 0 means no diffusion.
+void PeronaMalikInPlace(float* values, std::size_t count, std::size_t stride, float lambda, float k);
+
+/// Picks the five DIs from A[0..count) (spec §1 steps 5-6): strict local maxima
+/// A[t] > A[t-1] and A[t] >= A[t+1] for t in [2, count-3], the five largest (ties: earlier
+/// frame); if fewer than five, the largest remaining frames not adjacent to a chosen one;
+/// if still short, the last chosen repeated. Output is chronological.
+InstantFrames SelectInstants(const float* accel, std::size_t count);
+
+/// Raw descriptor of a full window: smoothed (x, y, z) and frame index of each DI.
+/// Returns kWindowNotFull if the window is not full. Uses scratch; writes raw (and frames
+/// when not null) only on success.
+Status ExtractInstants(const Window& window, const DescriptorConfig& config, DescriptorScratch& scratch,
+                       Descriptor* raw, InstantFrames* frames = nullptr);
+
+/// Scales a raw descriptor to [0, 1] with the config's ranges. Values outside the ranges
+/// scale outside [0, 1]; they are not clamped.
+Descriptor ScaleDescriptor(const Descriptor& raw, const DescriptorConfig& config);
+
+/// Accumulates scaling ranges over raw descriptors (a dataset, or a firmware calibration).
+class ScalingAccumulator {
+ public:
+  void Add(const Descriptor& raw);
+  std::size_t count() const { return count_; }
+  /// Ranges for the given mode; kInvalidConfig if nothing was added or a range is empty.
+  Status Ranges(Scaling mode, ScalingRanges* out) const;
+
+ private:
+  float min_[4] = {0.0F, 0.0F, 0.0F, 0.0F};  // x, y, z, frame
+  float max_[4] = {0.0F, 0.0F, 0.0F, 0.0F};
+  std::size_t count_ = 0;
+};
+
+}  // namespace beckon

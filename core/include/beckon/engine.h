@@ -1,0 +1,131 @@
+#pragma once
+// The engine: one object that owns the window, the descriptor config and scratch, a model
+// (GNG-Q or kNN) and the PRNG, all by value. Firmware places one in a `static`.
+//
+//   PushFrame(p)  x 150 -> Decide(&d) -> perform d.action -> Reward(r)
+//
+// Every call that returns an error has changed nothing. Decide while a decision is pending
+// replaces it (the robot performed something else; the old one is never rewarded).
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+#include "beckon/actions.h"
+#include "beckon/descriptor.h"
+#include "beckon/gng.h"
+#include "beckon/models.h"
+#include "beckon/rng.h"
+#include "beckon/status.h"
+#include "beckon/types.h"
+#include "beckon/window.h"
+
+namespace beckon {
+
+struct EngineConfig {
+  DescriptorConfig descriptor;
+  GngConfig gng;
+  LearnerConfig learner;
+  /// Frames with a coordinate beyond +-this many metres are rejected (kInputOutOfRange).
+  /// A Kinect sees at most about 8 m. (0, 1e6].
+  float max_abs_coordinate_m = 20.0F;
+  /// Scaled descriptors with a component beyond +-this are rejected. (0, 1e6].
+  float max_abs_descriptor = 1000.0F;
+
+  Status Validate() const;
+};
+
+template <class Model>
+class Engine {
+ public:
+  /// Validates config, seeds the PRNG and empties window and model. On error nothing changes.
+  Status Init(const EngineConfig& config, std::uint64_t seed) {
+    BECKON_TRY(config.Validate());
+    config_ = config;
+    rng_.Seed(seed);
+    window_.Clear();
+    has_pending_ = false;
+    return model_.Init(config_.gng, config_.learner, rng_);
+  }
+
+  /// Appends one joint position (metres). kNonFiniteInput / kInputOutOfRange change nothing.
+  Status PushFrame(const Vec3& position) {
+    BECKON_TRY(CheckVector(position, config_.max_abs_coordinate_m));
+    window_.Push(position);
+    return Status::kOk;
+  }
+
+  /// Decides on the current window: descriptor, nearest entry, neighbourhood, action.
+  /// kWindowNotFull changes nothing.
+  Status Decide(Decision* out) {
+    if (!window_.full()) return Status::kWindowNotFull;
+    Descriptor raw;
+    BECKON_TRY(ExtractInstants(window_, config_.descriptor, scratch_, &raw));
+    return DecideOn(ScaleDescriptor(raw, config_.descriptor), out);
+  }
+
+  /// Decides on an already scaled descriptor (the harness path: datasets are descriptors).
+  Status DecideOn(const Descriptor& xi, Decision* out) {
+    BECKON_TRY(CheckVector(xi, config_.max_abs_descriptor));
+    Decision d;
+    BECKON_TRY(model_.Propose(xi, config_.learner, rng_, &d));
+    pending_xi_ = xi;
+    pending_ = d;
+    has_pending_ = true;
+    if (out != nullptr) *out = d;
+    return Status::kOk;
+  }
+
+  /// Rewards the pending decision: -1 bad, 0 done, +1 good. Then the model adapts.
+  Status Reward(int r) {
+    if (!has_pending_) return Status::kNoPendingDecision;
+    if (r < -1 || r > 1) return Status::kRewardOutOfRange;
+    has_pending_ = false;
+    model_.Commit(pending_xi_, pending_, static_cast<beckon::Reward>(r), config_.learner, rng_);
+    return Status::kOk;
+  }
+
+  /// Unsupervised training without action learning (GNG pretraining; kNN memory fill).
+  /// Drops a pending decision.
+  Status Pretrain(const Descriptor& xi) {
+    BECKON_TRY(CheckVector(xi, config_.max_abs_descriptor));
+    BECKON_TRY(model_.Pretrain(xi, config_.learner, rng_));
+    has_pending_ = false;
+    return Status::kOk;
+  }
+
+  const EngineConfig& config() const { return config_; }
+  const Window& window() const { return window_; }
+  const Model& model() const { return model_; }
+  const Rng& rng() const { return rng_; }
+  bool has_pending() const { return has_pending_; }
+  const Decision& pending() const { return pending_; }
+  const Descriptor& pending_descriptor() const { return pending_xi_; }
+
+ private:
+  template <int kRows>
+  static Status CheckVector(const Eigen::Matrix<float, kRows, 1>& v, float bound) {
+    for (int i = 0; i < kRows; ++i) {
+      if (!std::isfinite(v[i])) return Status::kNonFiniteInput;
+    }
+    for (int i = 0; i < kRows; ++i) {
+      if (std::fabs(v[i]) > bound) return Status::kInputOutOfRange;
+    }
+    return Status::kOk;
+  }
+
+  EngineConfig config_{};
+  Window window_;
+  DescriptorScratch scratch_{};
+  Model model_;
+  Rng rng_;
+  Descriptor pending_xi_ = Descriptor::Zero();
+  Decision pending_{};
+  bool has_pending_ = false;
+};
+
+/// The production engines.
+using GngEngine = Engine<GngModel<kMaxNodes>>;
+using KnnEngine = Engine<KnnModel<kKnnCapacity>>;
+
+}  // namespace beckon

@@ -1,0 +1,148 @@
+#pragma once
+// Spec §2: Growing Neural Gas (Fritzke 1995, DemoGNG step order) over a static pool.
+//
+// Gng<kCapacity> holds everything by value: node weights and errors, an alive flag per
+// slot, and the edge ages as a strict upper-triangular byte matrix (capacity*(capacity-1)/2
+// bytes; 0xFF = no edge). Edges are therefore symmetric by construction and edge storage can
+// never overflow. Node slots are stable: a removed node frees its slot, an inserted node takes
+// the lowest free slot. The logic is compiled once (gng.cc) over a capacity-erased view.
+
+#include <cstddef>
+#include <cstdint>
+
+#include "beckon/config.h"
+#include "beckon/status.h"
+#include "beckon/types.h"
+
+namespace beckon {
+
+/// Error decay (spec §2 step 8; residual risk 4).
+enum class ErrorDecay : std::uint8_t {
+  kEveryStep,       ///< default: Fritzke step 10, DemoGNG forgetFactor
+  kInsertionSteps,  ///< option: the paper's listing (decay inside the insertion `if`)
+};
+
+/// Which nodes left without edges are removed (spec §2 step 6).
+enum class IsolatedRemoval : std::uint8_t {
+  kAll,         ///< default: Fritzke / paper Algorithm 1 line 12, all of them
+  kOnePerStep,  ///< option: DemoGNG, at most one per step and only while more than 2 nodes
+};
+
+struct GngConfig {
+  float eps_b = 0.05F;     ///< winner learning rate, (0, 1]
+  float eps_n = 0.0006F;   ///< neighbour learning rate, [0, 1]
+  std::uint32_t lambda = 100;  ///< insert a node every lambda inputs, >= 1
+  float alpha = 0.5F;      ///< error decrease of q and f on insertion, [0, 1]
+  float beta = 0.0005F;    ///< error decay per step, [0, 1)
+  std::uint8_t max_age = 88;   ///< edges older than this are removed, 1..253
+  ErrorDecay decay = ErrorDecay::kEveryStep;
+  IsolatedRemoval removal = IsolatedRemoval::kAll;
+
+  Status Validate() const;
+};
+
+/// The nearest and second-nearest alive nodes of an input (kNoNode when absent).
+struct Nearest {
+  NodeIndex s1 = kNoNode;
+  NodeIndex s2 = kNoNode;
+  float d1_sq = 0.0F;
+  float d2_sq = 0.0F;
+};
+
+/// What one step changed in the node set.
+struct GngStepResult {
+  NodeIndex inserted = kNoNode;   ///< slot of the node inserted this step
+  std::uint16_t removed = 0;      ///< number of isolated nodes removed this step
+};
+
+inline constexpr std::uint8_t kNoEdge = 0xFF;
+
+/// Number of bytes of the triangular age matrix of a capacity.
+constexpr std::size_t EdgeSlots(std::size_t capacity) { return capacity * (capacity - 1U) / 2U; }
+
+/// Capacity-erased view of a Gng's storage, built per call; never stored.
+struct GngView {
+  Descriptor* weight;
+  float* error;
+  std::uint8_t* alive;
+  std::uint8_t* age;
+  std::size_t capacity;
+  std::uint16_t* count;
+  std::uint32_t* num_inputs;
+  const GngConfig* config;
+};
+
+namespace gng {
+void Clear(const GngView& v);
+NodeIndex Seed(const GngView& v, const Descriptor& w);
+Nearest FindNearest(const GngView& v, const Descriptor& xi);
+GngStepResult Step(const GngView& v, const Descriptor& xi, const Nearest& nearest);
+std::size_t EdgeIndex(std::size_t a, std::size_t b);
+}  // namespace gng
+
+template <std::size_t kCapacity>
+class Gng {
+  static_assert(kCapacity >= 2, "a GNG needs at least two nodes");
+
+ public:
+  static constexpr std::size_t capacity() { return kCapacity; }
+
+  /// Validates config and empties the network. On error nothing changes.
+  Status Init(const GngConfig& config) {
+    BECKON_TRY(config.Validate());
+    config_ = config;
+    gng::Clear(view());
+    return Status::kOk;
+  }
+
+  /// While fewer than two nodes exist, adds w as a node unless it equals an existing one
+  /// (Fritzke: the two initial nodes are drawn from P(xi)). Returns the new slot or kNoNode.
+  /// Seeding is not an input: num_inputs() does not change.
+  NodeIndex Seed(const Descriptor& w) { return gng::Seed(view(), w); }
+
+  /// s1 and s2 of xi. O(capacity * dim).
+  Nearest FindNearest(const Descriptor& xi) const { return gng::FindNearest(view(), xi); }
+
+  /// One adaptation step (spec §2 steps 2-8) with s1 and s2 from FindNearest(xi) on the
+  /// unchanged network. Precondition: size() >= 2 and nearest.s2 != kNoNode.
+  GngStepResult Step(const Descriptor& xi, const Nearest& nearest) { return gng::Step(view(), xi, nearest); }
+
+  std::size_t size() const { return count_; }
+  std::uint32_t num_inputs() const { return num_inputs_; }
+  const GngConfig& config() const { return config_; }
+  bool alive(std::size_t i) const { return i < kCapacity && alive_[i] != 0U; }
+  const Descriptor& weight(std::size_t i) const { return weight_[i]; }
+  float error(std::size_t i) const { return error_[i]; }
+  /// Age of edge (a, b), or kNoEdge. a != b.
+  std::uint8_t age(std::size_t a, std::size_t b) const { return age_[gng::EdgeIndex(a, b)]; }
+  bool connected(std::size_t a, std::size_t b) const { return a != b && age(a, b) != kNoEdge; }
+
+  /// Calls f(j) for every neighbour j of node i, in ascending slot order.
+  template <class F>
+  void ForEachNeighbour(std::size_t i, F&& f) const {
+    for (std::size_t j = 0; j < kCapacity; ++j) {
+      if (j != i && alive_[j] != 0U && age_[gng::EdgeIndex(i, j)] != kNoEdge) f(static_cast<NodeIndex>(j));
+    }
+  }
+
+  /// The capacity-erased view the core algorithms work on (gng.cc, models.h).
+  GngView view() { return {weight_, error_, alive_, age_, kCapacity, &count_, &num_inputs_, &config_}; }
+  GngView view() const { return const_cast<Gng*>(this)->view(); }
+
+  std::size_t edge_count() const {
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < EdgeSlots(kCapacity); ++k) n += (age_[k] != kNoEdge) ? 1U : 0U;
+    return n;
+  }
+
+ private:
+  GngConfig config_{};
+  Descriptor weight_[kCapacity] = {};
+  float error_[kCapacity] = {};
+  std::uint8_t alive_[kCapacity] = {};
+  std::uint8_t age_[EdgeSlots(kCapacity)] = {};
+  std::uint32_t num_inputs_ = 0;
+  std::uint16_t count_ = 0;
+};
+
+}  // namespace beckon

@@ -1,0 +1,22 @@
+#pragma once
+// Portable float math for the learner. The C libraries of the host (glibc) and of the
+// target (newlib) round sinf / cosf differently in the last bit; these polynomials give the
+// same bits on every IEEE-754 platform built with -ffp-contract=off, so host and target
+// make identical decisions.
+
+namespace beckon {
+
+inline constexpr float kPi = 3.14159265358979323846F;
+inline constexpr float kTwoPi = 6.28318530717958647692F;
+
+/// Wraps an angle to (-pi, pi].
+float WrapAngle(float radians);
+
+/// sin and cos of an angle in radians, |x| <= 1e4 (larger inputs lose precision, never
+/// become non-finite). Max error about 2 ulp over (-pi, pi].
+void SinCos(float radians, float* sine, float* cosine);
+
+/// sqrt(x*x + y*y) without intermediate overflow concerns for the ranges used here.
+float Hypot(float x, float y);
+
+}  // namespace beckon

@@ -1,0 +1,149 @@
+#pragma once
+// The two learners an engine can carry. Both expose the same small interface:
+//
+//   Status Init(const GngConfig&, const LearnerConfig&, Rng&);
+//   Status Pretrain(const Descriptor& xi, const LearnerConfig&, Rng&);   // no action learning
+//   Status Propose(const Descriptor& xi, const LearnerConfig&, Rng&, Decision* out);
+//   void   Commit(const Descriptor& xi, const Decision&, Reward, const LearnerConfig&, Rng&);
+//
+// GngModel: the paper's GNG-Q. The GNG keeps adapting during action learning: after the
+// reward, one full GNG step runs with the s1 and s2 of the decision (spec §2, INTERPRETED
+// per-sample order). Nodes the GNG creates start with a fresh action; removed nodes lose
+// theirs.
+// KnnModel: the kNN baseline (spec §5, memory A): a fixed memory of pretraining vectors,
+// the k nearest as the neighbourhood, no adaptation.
+
+#include <cstddef>
+#include <cstdint>
+
+#include "beckon/actions.h"
+#include "beckon/gng.h"
+#include "beckon/rng.h"
+#include "beckon/status.h"
+#include "beckon/types.h"
+
+namespace beckon {
+
+namespace models {
+/// Medium / large / small neighbourhood of s in a GNG (spec §4). Writes s first.
+std::size_t GngNeighbourhood(const GngView& g, NodeIndex s, Radius radius, NodeIndex* out);
+/// The k nearest of xi among memory[0..count), nearest first (ties: lower index).
+std::size_t KNearest(const Descriptor* memory, std::size_t count, const Descriptor& xi, std::size_t k,
+                     NodeIndex* out);
+}  // namespace models
+
+template <std::size_t kCapacity = kMaxNodes>
+class GngModel {
+ public:
+  static constexpr std::size_t capacity() { return kCapacity; }
+
+  Status Init(const GngConfig& gng, const LearnerConfig& learner, Rng& rng) {
+    BECKON_TRY(gng_.Init(gng));
+    for (std::size_t i = 0; i < kCapacity; ++i) actions::ResetEntry(actions_.view(), i, learner, rng);
+    nearest_ = Nearest{};
+    return Status::kOk;
+  }
+
+  Status Pretrain(const Descriptor& xi, const LearnerConfig& learner, Rng& rng) {
+    if (SeedIfNeeded(xi, learner, rng)) return Status::kOk;
+    const Nearest n = gng_.FindNearest(xi);
+    if (n.s2 != kNoNode) Adapt(xi, n, learner, rng);
+    return Status::kOk;
+  }
+
+  Status Propose(const Descriptor& xi, const LearnerConfig& learner, Rng& rng, Decision* out) {
+    (void)SeedIfNeeded(xi, learner, rng);
+    nearest_ = gng_.FindNearest(xi);
+    Neighbourhood<kCapacity> nb;
+    nb.count = models::GngNeighbourhood(gng_.view(), nearest_.s1, learner.radius, nb.member);
+    *out = actions::Propose(actions_.view(), nearest_.s1, nb.member, nb.count, learner, rng);
+    return Status::kOk;
+  }
+
+  void Commit(const Descriptor& xi, const Decision& d, Reward r, const LearnerConfig& learner, Rng& rng) {
+    actions::Commit(actions_.view(), d, r, learner);
+    if (nearest_.s2 != kNoNode) Adapt(xi, nearest_, learner, rng);
+    nearest_ = Nearest{};
+  }
+
+  const Gng<kCapacity>& gng() const { return gng_; }
+  const ActionTable<kCapacity>& actions() const { return actions_; }
+  std::size_t size() const { return gng_.size(); }
+  bool alive(std::size_t i) const { return gng_.alive(i); }
+
+  /// The neighbourhood the learner would use for reference node s (for reports and UIs).
+  std::size_t NeighbourhoodOf(NodeIndex s, Radius radius, NodeIndex* out) const {
+    return models::GngNeighbourhood(gng_.view(), s, radius, out);
+  }
+
+ private:
+  bool SeedIfNeeded(const Descriptor& xi, const LearnerConfig& learner, Rng& rng) {
+    if (gng_.size() >= 2) return false;
+    const NodeIndex seeded = gng_.Seed(xi);
+    if (seeded != kNoNode) actions::ResetEntry(actions_.view(), seeded, learner, rng);
+    return seeded != kNoNode;
+  }
+
+  void Adapt(const Descriptor& xi, const Nearest& n, const LearnerConfig& learner, Rng& rng) {
+    const GngStepResult result = gng_.Step(xi, n);
+    if (result.removed != 0U) {
+      for (std::size_t i = 0; i < kCapacity; ++i) {
+        if (!gng_.alive(i)) actions::ResetEntry(actions_.view(), i, learner, rng);
+      }
+    }
+    if (result.inserted != kNoNode) actions::ResetEntry(actions_.view(), result.inserted, learner, rng);
+  }
+
+  Gng<kCapacity> gng_;
+  ActionTable<kCapacity> actions_;
+  Nearest nearest_;
+};
+
+template <std::size_t kCapacity = kKnnCapacity>
+class KnnModel {
+ public:
+  static constexpr std::size_t capacity() { return kCapacity; }
+
+  Status Init(const GngConfig& /*unused*/, const LearnerConfig& learner, Rng& rng) {
+    count_ = 0;
+    for (std::size_t i = 0; i < kCapacity; ++i) {
+      memory_[i].setZero();
+      actions::ResetEntry(actions_.view(), i, learner, rng);
+    }
+    return Status::kOk;
+  }
+
+  /// Stores xi in the memory. kCapacityExhausted when full (nothing changes).
+  Status Pretrain(const Descriptor& xi, const LearnerConfig& learner, Rng& rng) {
+    if (count_ >= kCapacity) return Status::kCapacityExhausted;
+    memory_[count_] = xi;
+    actions::ResetEntry(actions_.view(), count_, learner, rng);
+    ++count_;
+    return Status::kOk;
+  }
+
+  Status Propose(const Descriptor& xi, const LearnerConfig& learner, Rng& rng, Decision* out) {
+    if (count_ == 0) return Status::kEmptyModel;
+    NodeIndex nb[kMaxK];
+    const std::size_t k = learner.knn_k[static_cast<std::size_t>(learner.radius)];
+    const std::size_t n = models::KNearest(memory_, count_, xi, k, nb);
+    *out = actions::Propose(actions_.view(), nb[0], nb, n, learner, rng);
+    return Status::kOk;
+  }
+
+  void Commit(const Descriptor& /*xi*/, const Decision& d, Reward r, const LearnerConfig& learner, Rng& /*rng*/) {
+    actions::Commit(actions_.view(), d, r, learner);
+  }
+
+  const ActionTable<kCapacity>& actions() const { return actions_; }
+  std::size_t size() const { return count_; }
+  bool alive(std::size_t i) const { return i < count_; }
+  const Descriptor& entry(std::size_t i) const { return memory_[i]; }
+
+ private:
+  Descriptor memory_[kCapacity] = {};
+  ActionTable<kCapacity> actions_;
+  std::size_t count_ = 0;
+};
+
+}  // namespace beckon

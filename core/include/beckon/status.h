@@ -1,0 +1,39 @@
+#pragma once
+// Status codes returned by every fallible core call. A call that returns anything but kOk
+// has changed nothing.
+
+#include <cstdint>
+
+namespace beckon {
+
+enum class [[nodiscard]] Status : std::uint8_t {
+  kOk = 0,
+  kInvalidConfig,       ///< a config field is outside its documented range
+  kNonFiniteInput,      ///< NaN or ±Inf in a frame or descriptor
+  kInputOutOfRange,     ///< a finite coordinate beyond the configured bound
+  kWindowNotFull,       ///< decide before kWindowFrames frames were pushed
+  kNoPendingDecision,   ///< reward without a decision to reward
+  kRewardOutOfRange,    ///< reward not in {-1, 0, +1}
+  kEmptyModel,          ///< the kNN memory holds nothing to decide with
+  kCapacityExhausted,   ///< a fixed-capacity store is full (kNN memory)
+  kBufferTooSmall,      ///< a caller buffer cannot hold the result
+  kBadMagic,            ///< model image: not a beckon image
+  kBadVersion,          ///< model image: unsupported format version
+  kBadChecksum,         ///< model image: CRC-32 mismatch
+  kConfigMismatch,      ///< model image: learned with a different config
+  kCorruptImage,        ///< model image: a field fails validation (size, range, symmetry)
+};
+
+/// A short, stable name for a status ("ok", "window-not-full", ...). Never null.
+const char* StatusName(Status status);
+
+inline constexpr bool Ok(Status s) { return s == Status::kOk; }
+
+}  // namespace beckon
+
+/// Propagate a non-ok status to the caller.
+#define BECKON_TRY(expr)                                        \
+  do {                                                          \
+    const ::beckon::Status beckon_try_status_ = (expr);         \
+    if (beckon_try_status_ != ::beckon::Status::kOk) return beckon_try_status_; \
+  } while (0)

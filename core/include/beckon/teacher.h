@@ -1,0 +1,37 @@
+#pragma once
+// Spec §3 and §6: the goal-based automatic teacher and the Table I goals.
+
+#include <cstddef>
+#include <cstdint>
+
+#include "beckon/actions.h"
+#include "beckon/types.h"
+
+namespace beckon {
+
+enum class Gesture : std::uint8_t { kComeCloser = 0, kGoAway = 1, kStop = 2 };
+inline constexpr std::size_t kGestureCount = 3;
+
+/// A goal configuration relative to the start pose (turtlesim units, radians).
+struct Goal {
+  float x;
+  float y;
+  float theta;
+};
+
+/// Table I of the paper.
+inline constexpr Goal kTableIGoals[kGestureCount] = {
+    {3.95F, 3.95F, 0.78539816F},    // come closer, 45 deg
+    {3.95F, -3.95F, -0.78539816F},  // go away, 315 deg
+    {-3.95F, -3.95F, -2.3561945F},  // stop, 225 deg
+};
+
+/// Distance in (x, y) from a pose to a goal (spec §6 per-sample error).
+float GoalError(const Pose& p, const Goal& goal);
+
+/// The automatic reward (spec §3): 0 if the action is within tolerance of the goal, +1 if it
+/// is closer to the goal than its base, else -1. A trained decision (no move) that misses
+/// is therefore -1.
+Reward GoalReward(const Decision& d, const Goal& goal, float tolerance);
+
+}  // namespace beckon

@@ -1,0 +1,232 @@
+#include "beckon/descriptor.h"
+
+#include <cmath>
+
+namespace beckon {
+namespace {
+
+constexpr std::size_t kMargin = 2;  // frames touched by the kernel's padding at each end
+
+bool FiniteRange(float lo, float hi) { return std::isfinite(lo) && std::isfinite(hi) && hi > lo; }
+
+// Median of |x[t+1] - x[t]| over one axis, using buf (>= count - 1 floats) as work space.
+float MedianAbsGradient(const float* values, std::size_t count, std::size_t stride, float* buf) {
+  if (count < 2) return 0.0F;
+  const std::size_t n = count - 1;
+  for (std::size_t t = 0; t < n; ++t) {
+    const float g = std::fabs(values[(t + 1) * stride] - values[t * stride]);
+    // Insertion sort: n <= kWindowFrames - 1, so at most ~11k comparisons, option path only.
+    std::size_t j = t;
+    while (j > 0 && buf[j - 1] > g) {
+      buf[j] = buf[j - 1];
+      --j;
+    }
+    buf[j] = g;
+  }
+  return buf[n / 2];
+}
+
+// True if candidate (a, ta) ranks above (b, tb): larger A first, then the earlier frame.
+bool RanksAbove(float a, std::size_t ta, float b, std::size_t tb) { return a > b || (a == b && ta < tb); }
+
+}  // namespace
+
+Status DescriptorConfig::Validate() const {
+  if (evolution != Evolution::kLinear && evolution != Evolution::kPeronaMalik) return Status::kInvalidConfig;
+  if (evolution_steps > 64) return Status::kInvalidConfig;
+  if (!(pm_lambda > 0.0F && pm_lambda <= 0.25F)) return Status::kInvalidConfig;
+  for (std::size_t a = 0; a < 3; ++a) {
+    if (!FiniteRange(ranges.coord_min[a], ranges.coord_max[a])) return Status::kInvalidConfig;
+  }
+  if (!FiniteRange(ranges.frame_min, ranges.frame_max)) return Status::kInvalidConfig;
+  return Status::kOk;
+}
+
+void GaussianSmoothInPlace(float* values, std::size_t count, std::size_t stride) {
+  if (count == 0) return;
+  const std::size_t last = count - 1;
+  auto at = [&](std::size_t t) -> float& { return values[t * stride]; };
+  // Originals of t-2 and t-1 (clamped); t+1 and t+2 are not yet overwritten.
+  float prev2 = at(0);
+  float prev1 = at(0);
+  for (std::size_t t = 0; t < count; ++t) {
+    const float cur = at(t);
+    const float next1 = at(t + 1 <= last ? t + 1 : last);
+    const float next2 = at(t + 2 <= last ? t + 2 : last);
+    at(t) = (prev2 + 4.0F * prev1 + 6.0F * cur + 4.0F * next1 + next2) * 0.0625F;
+    prev2 = prev1;
+    prev1 = cur;
+  }
+}
+
+void PeronaMalikInPlace(float* values, std::size_t count, std::size_t stride, float lambda, float k) {
+  if (count < 2 || !(k > 0.0F)) return;
+  auto at = [&](std::size_t t) -> float& { return values[t * stride]; };
+  auto conductance = [k](float g) {
+    const float r = g / k;
+    return std::exp(-(r * r));
+  };
+  float prev = at(0);  // original x[t-1]; replicate end: the gradient beyond an end is 0
+  for (std::size_t t = 0; t < count; ++t) {
+    const float cur = at(t);
+    const float north = (t == 0 ? cur : prev) - cur;
+    const float south = (t + 1 < count ? at(t + 1) : cur) - cur;
+    at(t) = cur + lambda * (conductance(north) * north + conductance(south) * south);
+    prev = cur;
+  }
+}
+
+InstantFrames SelectInstants(const float* accel, std::size_t count) {
+  std::size_t chosen[kInstants] = {};
+  std::size_t n = 0;
+  const std::size_t first = kMargin;
+  const std::size_t last = count > 2 * kMargin ? count - 1 - kMargin : 0;  // inclusive
+
+  // Step 5: the five largest strict local maxima, kept sorted by rank.
+  for (std::size_t t = first; t <= last && count > 2 * kMargin; ++t) {
+    if (!(accel[t] > accel[t - 1] && accel[t] >= accel[t + 1])) continue;
+    if (n == kInstants && !RanksAbove(accel[t], t, accel[chosen[n - 1]], chosen[n - 1])) continue;
+    std::size_t j = (n < kInstants) ? n++ : n - 1;
+    while (j > 0 && RanksAbove(accel[t], t, accel[chosen[j - 1]], chosen[j - 1])) {
+      chosen[j] = chosen[j - 1];
+      --j;
+    }
+    chosen[j] = t;
+  }
+
+  // Step 6: fill with the largest frames that are neither chosen nor adjacent to a chosen one.
+  while (n < kInstants) {
+    bool found = false;
+    std::size_t best = 0;
+    for (std::size_t t = first; t <= last && count > 2 * kMargin; ++t) {
+      bool blocked = false;
+      for (std::size_t c = 0; c < n; ++c) {
+        const std::size_t d = t > chosen[c] ? t - chosen[c] : chosen[c] - t;
+        blocked = blocked || d <= 1;
+      }
+      if (blocked) continue;
+      if (!found || RanksAbove(accel[t], t, accel[best], best)) {
+        best = t;
+        found = true;
+      }
+    }
+    if (!found) break;
+    chosen[n++] = best;
+  }
+  // Still short (tiny windows only): repeat the last chosen DI, or frame 0 if none.
+  for (; n < kInstants; ++n) chosen[n] = n > 0 ? chosen[n - 1] : 0;
+
+  // Step 7: chronological order.
+  for (std::size_t i = 1; i < kInstants; ++i) {
+    const std::size_t v = chosen[i];
+    std::size_t j = i;
+    while (j > 0 && chosen[j - 1] > v) {
+      chosen[j] = chosen[j - 1];
+      --j;
+    }
+    chosen[j] = v;
+  }
+  InstantFrames out{};
+  for (std::size_t i = 0; i < kInstants; ++i) out.frame[i] = static_cast<std::uint16_t>(chosen[i]);
+  return out;
+}
+
+Status ExtractInstants(const Window& window, const DescriptorConfig& config, DescriptorScratch& scratch,
+                       Descriptor* raw, InstantFrames* frames) {
+  if (!window.full()) return Status::kWindowNotFull;
+  constexpr std::size_t n = kWindowFrames;
+  for (std::size_t t = 0; t < n; ++t) {
+    const Vec3& p = window.at(t);
+    for (std::size_t a = 0; a < 3; ++a) scratch.position[t][a] = p[static_cast<Eigen::Index>(a)];
+  }
+  for (std::size_t a = 0; a < 3; ++a) {
+    float* axis = &scratch.position[0][a];
+    GaussianSmoothInPlace(axis, n, 3);
+    if (config.evolution == Evolution::kLinear) {
+      for (std::size_t k = 0; k < config.evolution_steps; ++k) GaussianSmoothInPlace(axis, n, 3);
+    } else {
+      // INTERPRETED: K is the median |gradient| of this axis after the first pass.
+      const float k_edge = MedianAbsGradient(axis, n, 3, scratch.accel);
+      for (std::size_t k = 0; k < config.evolution_steps; ++k) PeronaMalikInPlace(axis, n, 3, config.pm_lambda, k_edge);
+    }
+  }
+  scratch.accel[0] = 0.0F;
+  scratch.accel[n - 1] = 0.0F;
+  for (std::size_t t = 1; t + 1 < n; ++t) {
+    float sum = 0.0F;
+    for (std::size_t a = 0; a < 3; ++a) {
+      const float acc = scratch.position[t + 1][a] - 2.0F * scratch.position[t][a] + scratch.position[t - 1][a];
+      sum += acc * acc;
+    }
+    scratch.accel[t] = std::sqrt(sum);
+  }
+  const InstantFrames chosen = SelectInstants(scratch.accel, n);
+  for (std::size_t i = 0; i < kInstants; ++i) {
+    const std::size_t f = chosen.frame[i];
+    for (std::size_t a = 0; a < 3; ++a) (*raw)[static_cast<Eigen::Index>(4 * i + a)] = scratch.position[f][a];
+    (*raw)[static_cast<Eigen::Index>(4 * i + 3)] = static_cast<float>(f);
+  }
+  if (frames != nullptr) *frames = chosen;
+  return Status::kOk;
+}
+
+Descriptor ScaleDescriptor(const Descriptor& raw, const DescriptorConfig& config) {
+  const ScalingRanges& r = config.ranges;
+  Descriptor out;
+  for (std::size_t i = 0; i < kInstants; ++i) {
+    for (std::size_t a = 0; a < 3; ++a) {
+      const auto k = static_cast<Eigen::Index>(4 * i + a);
+      out[k] = (raw[k] - r.coord_min[a]) / (r.coord_max[a] - r.coord_min[a]);
+    }
+    const auto k = static_cast<Eigen::Index>(4 * i + 3);
+    out[k] = (raw[k] - r.frame_min) / (r.frame_max - r.frame_min);
+  }
+  return out;
+}
+
+void ScalingAccumulator::Add(const Descriptor& raw) {
+  for (std::size_t i = 0; i < kInstants; ++i) {
+    for (std::size_t c = 0; c < 4; ++c) {
+      const float v = raw[static_cast<Eigen::Index>(4 * i + c)];
+      if (count_ == 0 && i == 0) {
+        min_[c] = v;
+        max_[c] = v;
+      }
+      min_[c] = v < min_[c] ? v : min_[c];
+      max_[c] = v > max_[c] ? v : max_[c];
+    }
+  }
+  ++count_;
+}
+
+Status ScalingAccumulator::Ranges(Scaling mode, ScalingRanges* out) const {
+  if (count_ == 0) return Status::kInvalidConfig;
+  ScalingRanges r;
+  if (mode == Scaling::kPooled) {
+    float lo = min_[0];
+    float hi = max_[0];
+    for (std::size_t a = 1; a < 3; ++a) {
+      lo = min_[a] < lo ? min_[a] : lo;
+      hi = max_[a] > hi ? max_[a] : hi;
+    }
+    for (std::size_t a = 0; a < 3; ++a) {
+      r.coord_min[a] = lo;
+      r.coord_max[a] = hi;
+    }
+  } else {
+    for (std::size_t a = 0; a < 3; ++a) {
+      r.coord_min[a] = min_[a];
+      r.coord_max[a] = max_[a];
+    }
+  }
+  r.frame_min = min_[3];
+  r.frame_max = max_[3];
+  for (std::size_t a = 0; a < 3; ++a) {
+    if (!FiniteRange(r.coord_min[a], r.coord_max[a])) return Status::kInvalidConfig;
+  }
+  if (!FiniteRange(r.frame_min, r.frame_max)) return Status::kInvalidConfig;
+  *out = r;
+  return Status::kOk;
+}
+
+}  // namespace beckon

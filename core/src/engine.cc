@@ -1,0 +1,14 @@
+#include "beckon/engine.h"
+
+namespace beckon {
+
+Status EngineConfig::Validate() const {
+  BECKON_TRY(descriptor.Validate());
+  BECKON_TRY(gng.Validate());
+  BECKON_TRY(learner.Validate());
+  if (!(max_abs_coordinate_m > 0.0F && max_abs_coordinate_m <= 1e6F)) return Status::kInvalidConfig;
+  if (!(max_abs_descriptor > 0.0F && max_abs_descriptor <= 1e6F)) return Status::kInvalidConfig;
+  return Status::kOk;
+}
+
+}  // namespace beckon

@@ -1,0 +1,26 @@
+#include "beckon/status.h"
+
+namespace beckon {
+
+const char* StatusName(Status status) {
+  switch (status) {
+    case Status::kOk: return "ok";
+    case Status::kInvalidConfig: return "invalid-config";
+    case Status::kNonFiniteInput: return "non-finite-input";
+    case Status::kInputOutOfRange: return "input-out-of-range";
+    case Status::kWindowNotFull: return "window-not-full";
+    case Status::kNoPendingDecision: return "no-pending-decision";
+    case Status::kRewardOutOfRange: return "reward-out-of-range";
+    case Status::kEmptyModel: return "empty-model";
+    case Status::kCapacityExhausted: return "capacity-exhausted";
+    case Status::kBufferTooSmall: return "buffer-too-small";
+    case Status::kBadMagic: return "bad-magic";
+    case Status::kBadVersion: return "bad-version";
+    case Status::kBadChecksum: return "bad-checksum";
+    case Status::kConfigMismatch: return "config-mismatch";
+    case Status::kCorruptImage: return "corrupt-image";
+  }
+  return "unknown-status";
+}
+
+}  // namespace beckon

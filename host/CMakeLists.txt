@@ -1,0 +1,19 @@
+# The host harness (STL and exceptions allowed) and the `beckon` CLI.
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+find_package(Threads REQUIRED)
+
+file(GLOB BECKON_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
+add_library(beckon_host STATIC ${BECKON_HOST_SOURCES})
+add_library(beckon::host ALIAS beckon_host)
+target_include_directories(beckon_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(beckon_host
+  PUBLIC beckon::core beckon::port nlohmann_json::nlohmann_json PkgConfig::CAIRO Threads::Threads
+  PRIVATE beckon_warnings beckon_sanitizers)
+
+file(GLOB BECKON_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
+add_executable(beckon ${BECKON_CLI_SOURCES})
+target_link_libraries(beckon PRIVATE beckon_host CLI11::CLI11 beckon_warnings beckon_sanitizers)
+set_target_properties(beckon PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -1,0 +1,12 @@
+# Core suites (tests/core) build for the host and for the target; host suites (tests/host)
+# only for the host; target-only checks live in tests/target.
+if(BECKON_BARE_METAL)
+  add_subdirectory(target)
+else()
+  find_package(doctest REQUIRED)
+  include(doctest)
+  add_subdirectory(core)
+  if(BECKON_BUILD_HOST)
+    add_subdirectory(host)
+  endif()
+endif()

@@ -1,0 +1,7 @@
+# Core doctest suites on the host. The same sources are built for the target by
+# tests/target (run under QEMU).
+file(GLOB BECKON_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+add_executable(core_tests ${BECKON_CORE_TEST_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/host_main.cc)
+target_link_libraries(core_tests PRIVATE beckon::core beckon::port doctest::doctest beckon_warnings beckon_sanitizers)
+target_compile_definitions(core_tests PRIVATE BECKON_TEST_HOST=1)
+doctest_discover_tests(core_tests)

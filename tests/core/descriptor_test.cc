@@ -1,0 +1,192 @@
+// Spec §1: smoothing, acceleration peaks, fill rule, scaling.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "beckon/descriptor.h"
+#include "beckon/math.h"
+
+namespace beckon {
+namespace {
+
+// A trajectory that rests, moves at constant speed with sharp turns, and rests again.
+// Returns the positions; the speed changes (start, turns, stop) are at the given frames.
+struct Leg {
+  int frame;        // frame at which the velocity changes
+  float turn_deg;   // heading change at that frame (start: 0 from rest)
+};
+
+void BuildTrajectory(Window& w, const Leg* legs, int leg_count, int stop_frame, float speed) {
+  w.Clear();
+  Vec3 p(0.1F, 0.2F, 2.0F);
+  float heading = 0.0F;
+  bool moving = false;
+  int next = 0;
+  for (int t = 0; t < static_cast<int>(kWindowFrames); ++t) {
+    w.Push(p);
+    if (next < leg_count && t == legs[next].frame) {
+      if (moving) heading += legs[next].turn_deg * kPi / 180.0F;
+      moving = true;
+      ++next;
+    }
+    if (t == stop_frame) moving = false;
+    if (moving) {
+      p.x() += speed * std::cos(heading);
+      p.y() += speed * std::sin(heading);
+    }
+  }
+}
+
+TEST_CASE("smoothing: impulse response is [1,4,6,4,1]/16") {
+  float x[21] = {};
+  x[10] = 1.0F;
+  GaussianSmoothInPlace(x, 21, 1);
+  CHECK(x[8] == 1.0F / 16.0F);
+  CHECK(x[9] == 4.0F / 16.0F);
+  CHECK(x[10] == 6.0F / 16.0F);
+  CHECK(x[11] == 4.0F / 16.0F);
+  CHECK(x[12] == 1.0F / 16.0F);
+  float rest = 0.0F;
+  for (int t = 0; t < 21; ++t) rest += (t >= 8 && t <= 12) ? 0.0F : std::fabs(x[t]);
+  CHECK(rest == 0.0F);
+}
+
+TEST_CASE("smoothing: clamped ends replicate the edge samples") {
+  // A step at the start: padding repeats x[0] = 1 twice.
+  float x[10] = {1.0F, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  GaussianSmoothInPlace(x, 10, 1);
+  CHECK(x[0] == 11.0F / 16.0F);  // (1 + 4*1 + 6*1 + 4*0 + 0) / 16
+  CHECK(x[1] == 5.0F / 16.0F);   // (1 + 4*1 + 6*0 + ...) / 16
+  CHECK(x[2] == 1.0F / 16.0F);
+  CHECK(x[3] == 0.0F);
+  // A constant signal is unchanged everywhere, ends included (zero padding would not be).
+  float c[7] = {2, 2, 2, 2, 2, 2, 2};
+  GaussianSmoothInPlace(c, 7, 1);
+  for (float v : c) CHECK(v == 2.0F);
+  // Stride: only every third value is touched.
+  float s[9] = {0, 9, 9, 1, 9, 9, 0, 9, 9};
+  GaussianSmoothInPlace(s, 3, 3);
+  CHECK(s[1] == 9.0F);
+  CHECK(s[4] == 9.0F);
+  CHECK(s[3] == 6.0F / 16.0F);
+}
+
+TEST_CASE("perona-malik: large K diffuses like the heat equation, small K keeps an edge") {
+  float x[9] = {0, 0, 0, 0, 1, 0, 0, 0, 0};
+  PeronaMalikInPlace(x, 9, 1, 0.25F, 1e6F);
+  CHECK(x[4] == doctest::Approx(0.5F));
+  CHECK(x[3] == doctest::Approx(0.25F));
+  CHECK(x[5] == doctest::Approx(0.25F));
+  float edge[6] = {0, 0, 0, 1, 1, 1};
+  PeronaMalikInPlace(edge, 6, 1, 0.25F, 0.01F);  // conductance exp(-(1/0.01)^2) = 0
+  CHECK(edge[2] == 0.0F);
+  CHECK(edge[3] == 1.0F);
+}
+
+TEST_CASE("peaks: the five largest speed changes of a path with known corners, chronological") {
+  // start 15 (|dv| = v), turns 35 (120 deg: 1.73 v), 55 (10 deg: 0.17 v), 75 (90: 1.41 v),
+  // 95 (150: 1.93 v), 115 (45: 0.77 v), stop 135 (v). The top five: 15 35 75 95 135.
+  const Leg legs[] = {{15, 0}, {35, 120}, {55, 10}, {75, 90}, {95, 150}, {115, 45}};
+  Window w;
+  BuildTrajectory(w, legs, 6, 135, 0.01F);
+  REQUIRE(w.full());
+  DescriptorConfig config;
+  DescriptorScratch scratch{};
+  Descriptor raw;
+  InstantFrames frames{};
+  REQUIRE(ExtractInstants(w, config, scratch, &raw, &frames) == Status::kOk);
+  const int expected[kInstants] = {15, 35, 75, 95, 135};
+  for (std::size_t i = 0; i < kInstants; ++i) {
+    // The step after frame f has the new velocity, so a[f] = v_new - v_old peaks at f.
+    CHECK(frames.frame[i] == expected[i]);
+    CHECK(raw[static_cast<Eigen::Index>(4 * i + 3)] == static_cast<float>(frames.frame[i]));
+    // (x, y, z) are the smoothed positions at that frame.
+    CHECK(raw[static_cast<Eigen::Index>(4 * i)] == scratch.position[frames.frame[i]][0]);
+    CHECK(raw[static_cast<Eigen::Index>(4 * i + 2)] == doctest::Approx(2.0F));
+  }
+}
+
+TEST_CASE("peaks: fill rule when fewer than five strict maxima exist") {
+  float a[kWindowFrames] = {};
+  a[50] = 5.0F;                 // strict maximum
+  a[100] = 3.0F;                // plateau: 100 qualifies (A[t] >= A[t+1]), 101 does not
+  a[101] = 3.0F;
+  a[30] = 1.0F;                 // 31 is a strict maximum, 30 is adjacent to it
+  a[31] = 2.0F;
+  // Three maxima (31, 50, 100); the fill takes the largest remaining frames that are neither
+  // chosen nor adjacent to a chosen one: 101 and 30 are blocked, then all are 0 and the
+  // earlier frame wins: 2, then 4 (3 is adjacent to 2).
+  const InstantFrames f = SelectInstants(a, kWindowFrames);
+  const int expected[kInstants] = {2, 4, 31, 50, 100};
+  for (std::size_t i = 0; i < kInstants; ++i) CHECK(f.frame[i] == expected[i]);
+
+  float flat[kWindowFrames] = {};
+  const InstantFrames g = SelectInstants(flat, kWindowFrames);
+  const int expected_flat[kInstants] = {2, 4, 6, 8, 10};
+  for (std::size_t i = 0; i < kInstants; ++i) CHECK(g.frame[i] == expected_flat[i]);
+}
+
+TEST_CASE("peaks: frames touched by padding are never chosen; ties go to the earlier frame") {
+  float a[kWindowFrames] = {};
+  a[1] = 100.0F;    // excluded: t < 2
+  a[148] = 100.0F;  // excluded: t > 147
+  for (int t : {20, 40, 60, 80, 100, 120}) a[t] = 7.0F;  // six equal maxima: the first five win
+  const InstantFrames f = SelectInstants(a, kWindowFrames);
+  const int expected[kInstants] = {20, 40, 60, 80, 100};
+  for (std::size_t i = 0; i < kInstants; ++i) CHECK(f.frame[i] == expected[i]);
+}
+
+TEST_CASE("descriptor: a window that is not full is refused") {
+  Window w;
+  for (int t = 0; t < 149; ++t) w.Push(Vec3(0.0F, 0.0F, static_cast<float>(t)));
+  DescriptorConfig config;
+  DescriptorScratch scratch{};
+  Descriptor raw = Descriptor::Constant(-7.0F);
+  CHECK(ExtractInstants(w, config, scratch, &raw) == Status::kWindowNotFull);
+  CHECK(raw == Descriptor::Constant(-7.0F));
+}
+
+TEST_CASE("scaling: pooled and per-axis ranges from an accumulator, then [0, 1]") {
+  Descriptor a = Descriptor::Zero();
+  Descriptor b = Descriptor::Zero();
+  for (int i = 0; i < 5; ++i) {
+    a.segment<4>(4 * i) << -1.0F, 0.0F, 2.0F, 10.0F;
+    b.segment<4>(4 * i) << 1.0F, 0.5F, 3.0F, 110.0F;
+  }
+  ScalingAccumulator acc;
+  acc.Add(a);
+  acc.Add(b);
+  ScalingRanges pooled;
+  REQUIRE(acc.Ranges(Scaling::kPooled, &pooled) == Status::kOk);
+  for (int ax = 0; ax < 3; ++ax) {
+    CHECK(pooled.coord_min[ax] == -1.0F);
+    CHECK(pooled.coord_max[ax] == 3.0F);
+  }
+  CHECK(pooled.frame_min == 10.0F);
+  CHECK(pooled.frame_max == 110.0F);
+  DescriptorConfig config;
+  config.ranges = pooled;
+  const Descriptor s = ScaleDescriptor(b, config);
+  CHECK(s[0] == 0.5F);    // (1 - -1) / 4
+  CHECK(s[1] == 0.375F);  // (0.5 - -1) / 4
+  CHECK(s[2] == 1.0F);
+  CHECK(s[3] == 1.0F);    // (110 - 10) / 100
+
+  ScalingRanges per_axis;
+  REQUIRE(acc.Ranges(Scaling::kPerAxis, &per_axis) == Status::kOk);
+  CHECK(per_axis.coord_min[1] == 0.0F);
+  CHECK(per_axis.coord_max[1] == 0.5F);
+  config.ranges = per_axis;
+  const Descriptor t = ScaleDescriptor(a, config);
+  for (int k = 0; k < 20; ++k) CHECK(t[k] == 0.0F);
+
+  ScalingAccumulator empty;
+  ScalingRanges untouched;
+  CHECK(empty.Ranges(Scaling::kPooled, &untouched) == Status::kInvalidConfig);
+  DescriptorConfig bad;
+  bad.ranges.coord_max[2] = bad.ranges.coord_min[2];
+  CHECK(bad.Validate() == Status::kInvalidConfig);
+}
+
+}  // namespace
+}  // namespace beckon

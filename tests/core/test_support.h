@@ -1,0 +1,91 @@
+#pragma once
+// Helpers shared by the core suites (host and target): data generators and invariant checks.
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstddef>
+
+#include "beckon/engine.h"
+#include "beckon/gng.h"
+#include "beckon/rng.h"
+#include "beckon/teacher.h"
+
+namespace beckon::test {
+
+inline Descriptor UniformDescriptor(Rng& rng) {
+  Descriptor d;
+  for (Eigen::Index k = 0; k < d.size(); ++k) d[k] = rng.Uniform01();
+  return d;
+}
+
+/// A sample of cluster c of three well separated 20-D clusters (+-5 % multiplicative noise).
+inline Descriptor ClusteredDescriptor(Rng& rng, const Descriptor* exemplars, std::size_t c) {
+  Descriptor d = exemplars[c];
+  for (Eigen::Index k = 0; k < d.size(); ++k) d[k] *= 1.0F + rng.Uniform(-0.05F, 0.05F);
+  return d;
+}
+
+/// Every GNG invariant of spec §2; returns the number of violations found (0 = all hold).
+template <std::size_t kCap>
+int GngViolations(const Gng<kCap>& g) {
+  int bad = 0;
+  std::size_t alive = 0;
+  for (std::size_t i = 0; i < kCap; ++i) {
+    if (!g.alive(i)) continue;
+    ++alive;
+    if (!(g.error(i) >= 0.0F) || !std::isfinite(g.error(i))) ++bad;
+    for (Eigen::Index k = 0; k < g.weight(i).size(); ++k) {
+      if (!std::isfinite(g.weight(i)[k])) ++bad;
+    }
+    for (std::size_t j = 0; j < kCap; ++j) {
+      if (j == i) continue;
+      if (g.age(i, j) != g.age(j, i)) ++bad;  // symmetric
+      if (g.age(i, j) == kNoEdge) continue;
+      if (!g.alive(j)) ++bad;                      // no edge to a dead slot
+      if (g.age(i, j) > g.config().max_age) ++bad;  // ages bounded
+    }
+  }
+  if (alive != g.size()) ++bad;
+  if (g.size() > kCap) ++bad;
+  return bad;
+}
+
+/// Neighbour lists agree both ways (b in N(a) iff a in N(b)).
+template <std::size_t kCap>
+int NeighbourAsymmetries(const Gng<kCap>& g) {
+  int bad = 0;
+  for (std::size_t a = 0; a < kCap; ++a) {
+    if (!g.alive(a)) continue;
+    g.ForEachNeighbour(a, [&](NodeIndex b) {
+      bool back = false;
+      g.ForEachNeighbour(b, [&](NodeIndex c) { back = back || c == a; });
+      if (!back) ++bad;
+    });
+  }
+  return bad;
+}
+
+/// An engine config whose scaling is the identity on [0, 1] descriptors.
+inline EngineConfig UnitEngineConfig() {
+  EngineConfig c;
+  for (int a = 0; a < 3; ++a) {
+    c.descriptor.ranges.coord_min[a] = 0.0F;
+    c.descriptor.ranges.coord_max[a] = 1.0F;
+  }
+  c.descriptor.ranges.frame_min = 0.0F;
+  c.descriptor.ranges.frame_max = 149.0F;
+  return c;
+}
+
+/// One automatically taught sample (spec §6): decide, goal reward, commit; returns e.
+template <class E>
+float TeachOnce(E& engine, const Descriptor& xi, const Goal& goal) {
+  Decision d;
+  CHECK(engine.DecideOn(xi, &d) == Status::kOk);
+  const Reward r = GoalReward(d, goal, engine.config().learner.step_len);
+  CHECK(engine.Reward(static_cast<int>(r)) == Status::kOk);
+  return GoalError(d.action, goal);
+}
+
+}  // namespace beckon::test
