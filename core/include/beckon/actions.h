@@ -45,9 +45,11 @@ struct LearnerConfig {
   InitHeading init_heading = InitHeading::kZero;
   /// k of the kNN learner for small, medium and large; each 1..kMaxK.
   std::uint8_t knn_k[kRadiusCount] = {1, 3, 5};
+  std::uint8_t reserved = 0;  ///< explicit padding
 
   Status Validate() const;
 };
+static_assert(sizeof(LearnerConfig) == 16, "LearnerConfig has no implicit padding");
 
 inline constexpr std::size_t kMaxK = 16;
 
@@ -60,12 +62,14 @@ enum class Branch : std::uint8_t {
 
 /// The outcome of a decision: what to perform, and where it was derived from.
 struct Decision {
-  NodeIndex node = kNoNode;  ///< reference entry s
-  NodeIndex source = kNoNode;  ///< entry whose pose was extended (kExtend), else s
-  Branch branch = Branch::kTrained;
   Pose action;  ///< the configuration to perform, relative to the start pose
   Pose base;    ///< the configuration it was derived from (for the reward rule)
+  NodeIndex node = kNoNode;    ///< reference entry s
+  NodeIndex source = kNoNode;  ///< entry whose pose was extended (kExtend), else s
+  Branch branch = Branch::kTrained;
+  std::uint8_t reserved[3] = {};  ///< explicit padding: copies never carry stray bytes
 };
+static_assert(sizeof(Decision) == 32, "Decision has no implicit padding");
 
 /// Capacity-erased view of an action table.
 struct ActionView {

@@ -44,6 +44,7 @@ struct DescriptorConfig {
   Evolution evolution = Evolution::kLinear;
   /// Evolution steps after the first smoothing pass, 0..64 (the paper: 7).
   std::uint8_t evolution_steps = 7;
+  std::uint8_t reserved[2] = {};  ///< explicit padding
   /// Perona-Malik step size, (0, 0.25] (stable for <= 0.25).
   float pm_lambda = 0.25F;
   /// Fixed by firmware; computed from a dataset by the harness (ScalingAccumulator).
@@ -51,6 +52,7 @@ struct DescriptorConfig {
 
   Status Validate() const;
 };
+static_assert(sizeof(DescriptorConfig) == 40, "DescriptorConfig has no implicit padding");
 
 /// Working memory of one extraction. It lives in the engine (static RAM), not on the stack:
 /// the stack budget of an engine call is 2 KiB.

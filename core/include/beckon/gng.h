@@ -37,9 +37,11 @@ struct GngConfig {
   std::uint8_t max_age = 88;   ///< edges older than this are removed, 1..253
   ErrorDecay decay = ErrorDecay::kEveryStep;
   IsolatedRemoval removal = IsolatedRemoval::kAll;
+  std::uint8_t reserved = 0;  ///< explicit padding
 
   Status Validate() const;
 };
+static_assert(sizeof(GngConfig) == 24, "GngConfig has no implicit padding");
 
 /// The nearest and second-nearest alive nodes of an input (kNoNode when absent).
 struct Nearest {

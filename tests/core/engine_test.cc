@@ -1,0 +1,200 @@
+// The engine: push / decide / reward with both learners, determinism, and bad input that
+// changes nothing.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "beckon/engine.h"
+#include "beckon/teacher.h"
+#include "test_support.h"
+
+namespace beckon {
+namespace {
+
+// A synthetic arm gesture of type g: a loop, a push, or a zigzag in front of the sensor.
+Vec3 GestureFrame(std::size_t g, int t, Rng& rng) {
+  const float u = static_cast<float>(t) / 149.0F;
+  const float noise = 0.003F;
+  Vec3 p;
+  switch (g) {
+    case 0: p = Vec3(0.2F * std::cos(6.0F * u), 0.2F * std::sin(6.0F * u), 2.0F); break;
+    case 1: p = Vec3(0.1F, 0.3F * u, 2.0F - 0.4F * u * (1.0F - u)); break;
+    default: p = Vec3(0.3F * u, 0.1F * std::fabs(std::sin(15.0F * u)), 1.8F); break;
+  }
+  for (int a = 0; a < 3; ++a) p[a] += rng.Uniform(-noise, noise);
+  return p;
+}
+
+EngineConfig GestureConfig() {
+  EngineConfig c;
+  for (int a = 0; a < 3; ++a) {
+    c.descriptor.ranges.coord_min[a] = -0.5F;
+    c.descriptor.ranges.coord_max[a] = 2.5F;
+  }
+  c.descriptor.ranges.frame_min = 0.0F;
+  c.descriptor.ranges.frame_max = 149.0F;
+  return c;
+}
+
+// Performs one gesture and rewards it with the goal teacher; returns the decision.
+template <class E>
+Decision PerformAndTeach(E& engine, std::size_t g, Rng& data_rng) {
+  for (int t = 0; t < 150; ++t) CHECK(engine.PushFrame(GestureFrame(g, t, data_rng)) == Status::kOk);
+  Decision d;
+  CHECK(engine.Decide(&d) == Status::kOk);
+  const Reward r = GoalReward(d, kTableIGoals[g], engine.config().learner.step_len);
+  CHECK(engine.Reward(static_cast<int>(r)) == Status::kOk);
+  return d;
+}
+
+template <class E>
+bool SameBytes(const E& a, const E& b) {
+  return std::memcmp(&a, &b, sizeof(E)) == 0;
+}
+
+static GngEngine g_engine_a;
+static GngEngine g_engine_b;
+static unsigned char g_snapshot[sizeof(GngEngine)];
+
+TEST_CASE("engine: the same seed and input give byte-identical state; another seed does not") {
+  REQUIRE(g_engine_a.Init(GestureConfig(), 1234) == Status::kOk);
+  REQUIRE(g_engine_b.Init(GestureConfig(), 1234) == Status::kOk);
+  Rng data_a(99);
+  Rng data_b(99);
+  for (int i = 0; i < 300; ++i) {
+    (void)PerformAndTeach(g_engine_a, static_cast<std::size_t>(i % 3), data_a);
+    (void)PerformAndTeach(g_engine_b, static_cast<std::size_t>(i % 3), data_b);
+  }
+  CHECK(g_engine_a.model().size() >= 2);
+  CHECK(SameBytes(g_engine_a, g_engine_b));
+
+  REQUIRE(g_engine_b.Init(GestureConfig(), 4321) == Status::kOk);
+  Rng data_c(99);
+  for (int i = 0; i < 300; ++i) (void)PerformAndTeach(g_engine_b, static_cast<std::size_t>(i % 3), data_c);
+  CHECK_FALSE(SameBytes(g_engine_a, g_engine_b));
+}
+
+TEST_CASE("engine: every bad input returns its own error and leaves every byte as it was") {
+  GngEngine& e = g_engine_a;
+  REQUIRE(e.Init(GestureConfig(), 5) == Status::kOk);
+  auto snapshot = [&] { std::memcpy(g_snapshot, &e, sizeof(GngEngine)); };
+  auto unchanged = [&] { return std::memcmp(g_snapshot, &e, sizeof(GngEngine)) == 0; };
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  Decision d;
+
+  // An empty engine: no window, no decision.
+  snapshot();
+  CHECK(e.Decide(&d) == Status::kWindowNotFull);
+  CHECK(unchanged());
+  CHECK(e.Reward(1) == Status::kNoPendingDecision);
+  CHECK(unchanged());
+
+  // A partly filled window, then a learned model with a pending decision.
+  Rng data(3);
+  for (int i = 0; i < 30; ++i) (void)PerformAndTeach(e, static_cast<std::size_t>(i % 3), data);
+  for (int t = 0; t < 149; ++t) REQUIRE(e.PushFrame(GestureFrame(0, t, data)) == Status::kOk);
+  REQUIRE(e.PushFrame(GestureFrame(0, 149, data)) == Status::kOk);
+  REQUIRE(e.Decide(&d) == Status::kOk);
+  snapshot();
+  CHECK(e.PushFrame(Vec3(nan, 0.0F, 2.0F)) == Status::kNonFiniteInput);
+  CHECK(e.PushFrame(Vec3(0.0F, inf, 2.0F)) == Status::kNonFiniteInput);
+  CHECK(e.PushFrame(Vec3(0.0F, 0.0F, -inf)) == Status::kNonFiniteInput);
+  CHECK(e.PushFrame(Vec3(1e9F, 0.0F, 2.0F)) == Status::kInputOutOfRange);
+  CHECK(e.PushFrame(Vec3(0.0F, -21.0F, 2.0F)) == Status::kInputOutOfRange);
+  CHECK(e.Reward(2) == Status::kRewardOutOfRange);
+  CHECK(e.Reward(-2) == Status::kRewardOutOfRange);
+  CHECK(e.Reward(100) == Status::kRewardOutOfRange);
+  Descriptor bad = Descriptor::Constant(0.5F);
+  bad[7] = nan;
+  CHECK(e.DecideOn(bad, &d) == Status::kNonFiniteInput);
+  CHECK(e.Pretrain(bad) == Status::kNonFiniteInput);
+  bad[7] = 1e7F;
+  CHECK(e.DecideOn(bad, &d) == Status::kInputOutOfRange);
+  EngineConfig bad_config = GestureConfig();
+  bad_config.gng.lambda = 0;
+  CHECK(e.Init(bad_config, 1) == Status::kInvalidConfig);
+  bad_config = GestureConfig();
+  bad_config.learner.delta_max_rad = -1.0F;
+  CHECK(e.Init(bad_config, 1) == Status::kInvalidConfig);
+  bad_config = GestureConfig();
+  bad_config.descriptor.ranges.frame_max = nan;
+  CHECK(e.Init(bad_config, 1) == Status::kInvalidConfig);
+  CHECK(unchanged());
+  CHECK(e.has_pending());
+
+  // The pending decision is still there to reward; afterwards a second reward is refused.
+  CHECK(e.Reward(0) == Status::kOk);
+  snapshot();
+  CHECK(e.Reward(1) == Status::kNoPendingDecision);
+  CHECK(unchanged());
+}
+
+TEST_CASE("engine: decide returns the reference node and an action one step from its base") {
+  GngEngine& e = g_engine_a;
+  REQUIRE(e.Init(GestureConfig(), 77) == Status::kOk);
+  Rng data(8);
+  for (int i = 0; i < 60; ++i) {
+    const Decision d = PerformAndTeach(e, static_cast<std::size_t>(i % 3), data);
+    CHECK(e.model().alive(d.node));
+    if (d.branch != Branch::kTrained) {
+      CHECK(std::hypot(d.action.x - d.base.x, d.action.y - d.base.y) == doctest::Approx(0.1F));
+    }
+    // After the reward the node holds the performed action (unless trained before).
+    CHECK(e.model().actions().pose(d.node).x == d.action.x);
+  }
+}
+
+TEST_CASE("engine: the kNN learner behind the same engine API") {
+  static KnnEngine knn;
+  REQUIRE(knn.Init(test::UnitEngineConfig(), 3) == Status::kOk);
+  Decision d;
+  CHECK(knn.DecideOn(Descriptor::Constant(0.5F), &d) == Status::kEmptyModel);
+  Rng rng(6);
+  Descriptor exemplars[3];
+  for (auto& x : exemplars) x = test::UniformDescriptor(rng);
+  for (int i = 0; i < 300; ++i) {
+    REQUIRE(knn.Pretrain(test::ClusteredDescriptor(rng, exemplars, static_cast<std::size_t>(i % 3))) == Status::kOk);
+  }
+  CHECK(knn.model().size() == 300);
+  float first = 0.0F;
+  float last = 0.0F;
+  for (int epoch = 0; epoch < 60; ++epoch) {
+    float sum = 0.0F;
+    for (int i = 0; i < 90; ++i) {
+      const auto g = static_cast<std::size_t>(i % 3);
+      sum += test::TeachOnce(knn, test::ClusteredDescriptor(rng, exemplars, g), kTableIGoals[g]);
+    }
+    if (epoch == 0) first = sum / 90.0F;
+    last = sum / 90.0F;
+  }
+  CHECK(first > 5.0F);        // starts about |(3.95, 3.95)| = 5.59 from every goal
+  CHECK(last < first - 0.5F);  // and learns
+  // Full memory: Pretrain is refused and nothing changes.
+  static KnnModel<2> tiny;
+  LearnerConfig lc;
+  REQUIRE(tiny.Init(GngConfig{}, lc, rng) == Status::kOk);
+  REQUIRE(tiny.Pretrain(Descriptor::Zero(), lc, rng) == Status::kOk);
+  REQUIRE(tiny.Pretrain(Descriptor::Ones(), lc, rng) == Status::kOk);
+  CHECK(tiny.Pretrain(Descriptor::Ones(), lc, rng) == Status::kCapacityExhausted);
+  CHECK(tiny.size() == 2);
+}
+
+TEST_CASE("engine: a pending decision is replaced by the next decide and dropped by pretrain") {
+  GngEngine& e = g_engine_a;
+  REQUIRE(e.Init(test::UnitEngineConfig(), 1) == Status::kOk);
+  Decision d;
+  REQUIRE(e.DecideOn(Descriptor::Constant(0.2F), &d) == Status::kOk);  // seeds node 0
+  CHECK(e.model().size() == 1);
+  REQUIRE(e.DecideOn(Descriptor::Constant(0.8F), &d) == Status::kOk);  // seeds node 1
+  CHECK(e.model().size() == 2);
+  CHECK(d.node == 1);
+  REQUIRE(e.Pretrain(Descriptor::Constant(0.5F)) == Status::kOk);
+  CHECK_FALSE(e.has_pending());
+  CHECK(e.Reward(1) == Status::kNoPendingDecision);
+}
+
+}  // namespace
+}  // namespace beckon

@@ -1,0 +1,226 @@
+// Spec §3-§5: the turtle-step action learner (Fig. 6), trained nodes, neighbourhoods, kNN.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "beckon/actions.h"
+#include "beckon/math.h"
+#include "beckon/models.h"
+#include "beckon/teacher.h"
+#include "test_support.h"
+
+namespace beckon {
+namespace {
+
+float Dist(const Pose& a, const Pose& b) { return Hypot(a.x - b.x, a.y - b.y); }
+
+TEST_CASE("learner: the Fig. 6 scenario - five good steps straight, a bad one retaken at a corrected angle") {
+  ActionTable<2> table;
+  LearnerConfig config;
+  Rng rng(42);
+  actions::ResetEntry(table.view(), 0, config, rng);
+  const Goal goal{0.5F, 0.25F, 0.0F};
+  const NodeIndex members[] = {0};
+
+  // Steps 1-5: positive reward, each extends the same heading (0) by step_len.
+  for (int k = 1; k <= 5; ++k) {
+    const Decision d = actions::Propose(table.view(), 0, members, 1, config, rng);
+    CHECK(d.branch == Branch::kExtend);
+    CHECK(d.action.x == doctest::Approx(0.1F * static_cast<float>(k)));
+    CHECK(d.action.y == 0.0F);
+    CHECK(d.action.theta == 0.0F);
+    CHECK(GoalReward(d, goal, config.step_len) == Reward::kGood);
+    actions::Commit(table.view(), d, Reward::kGood, config);
+  }
+  const Pose point5 = table.pose(0);
+  // Step 6 continues straight but moves away from the goal: negative reward.
+  const Decision d6 = actions::Propose(table.view(), 0, members, 1, config, rng);
+  CHECK(d6.branch == Branch::kExtend);
+  CHECK(d6.action.x == doctest::Approx(0.6F));
+  CHECK(GoalReward(d6, goal, config.step_len) == Reward::kBad);
+  actions::Commit(table.view(), d6, Reward::kBad, config);
+  CHECK(table.reward(0) == Reward::kBad);
+
+  // Step 6': retaken from point 5 at a random corrected angle, until it is rewarded.
+  float heading = 0.0F;
+  bool improved = false;
+  for (int attempt = 0; attempt < 200 && !improved; ++attempt) {
+    const Decision d = actions::Propose(table.view(), 0, members, 1, config, rng);
+    CHECK(d.branch == Branch::kCorrect);
+    CHECK(Dist(d.base, point5) == doctest::Approx(0.0F).epsilon(1e-5));
+    CHECK(Dist(d.action, point5) == doctest::Approx(0.1F));
+    // The correction accumulates on the last attempt's heading, at most delta_max per try.
+    CHECK(std::fabs(WrapAngle(d.action.theta - heading)) <= config.delta_max_rad + 1e-6F);
+    heading = d.action.theta;
+    const Reward r = GoalReward(d, goal, config.step_len);
+    actions::Commit(table.view(), d, r, config);
+    improved = r == Reward::kGood || r == Reward::kDone;
+  }
+  CHECK(improved);
+  CHECK(heading != 0.0F);
+  const Pose g{goal.x, goal.y, 0.0F};
+  CHECK(Dist(table.pose(0), g) < Dist(point5, g));  // 6' is closer to the goal than point 5
+}
+
+TEST_CASE("learner: reward 0 freezes a node and removes it from its neighbours' candidates") {
+  ActionTable<3> table;
+  LearnerConfig config;
+  Rng rng(1);
+  for (std::size_t i = 0; i < 3; ++i) actions::ResetEntry(table.view(), i, config, rng);
+  const NodeIndex only0[] = {0};
+  // Node 0 walks 3 good steps, then is declared done.
+  for (int k = 0; k < 3; ++k) {
+    const Decision d = actions::Propose(table.view(), 0, only0, 1, config, rng);
+    actions::Commit(table.view(), d, Reward::kGood, config);
+  }
+  const Decision last = actions::Propose(table.view(), 0, only0, 1, config, rng);
+  actions::Commit(table.view(), last, Reward::kDone, config);
+  CHECK(table.trained(0));
+  const Pose frozen = table.pose(0);
+
+  // Frozen: the same action, whatever the reward (retrain-on-miss off).
+  const Decision t = actions::Propose(table.view(), 0, only0, 1, config, rng);
+  CHECK(t.branch == Branch::kTrained);
+  CHECK(t.action.x == frozen.x);
+  actions::Commit(table.view(), t, Reward::kBad, config);
+  CHECK(table.trained(0));
+  CHECK(table.pose(0).x == frozen.x);
+
+  // Node 1 (fresh) with the trained node 0 in its neighbourhood extends itself, not node 0.
+  const NodeIndex nb1[] = {1, 0};
+  const Decision d1 = actions::Propose(table.view(), 1, nb1, 2, config, rng);
+  CHECK(d1.branch == Branch::kExtend);
+  CHECK(d1.source == 1);
+  CHECK(d1.action.x == doctest::Approx(0.1F));
+
+  // Node 2 with a positively rewarded neighbour of higher Q extends the neighbour (eq. 3).
+  actions::Commit(table.view(), d1, Reward::kGood, config);  // node 1 at (0.1, 0), good
+  const NodeIndex nb2[] = {2, 1};
+  const Decision d2 = actions::Propose(table.view(), 2, nb2, 2, config, rng);
+  CHECK(d2.branch == Branch::kExtend);
+  CHECK(d2.source == 1);
+  CHECK(d2.action.x == doctest::Approx(0.2F));
+}
+
+TEST_CASE("learner: options - strict Q, retrain on miss, random initial heading") {
+  LearnerConfig config;
+  Rng rng(9);
+  ActionTable<2> table;
+  for (std::size_t i = 0; i < 2; ++i) actions::ResetEntry(table.view(), i, config, rng);
+  const NodeIndex self0[] = {0};
+  // Node 0: three good steps then a bad one (Q = 0.4, r = -1). Node 1: one good step (Q 0.1).
+  for (int k = 0; k < 4; ++k) {
+    const Decision d = actions::Propose(table.view(), 0, self0, 1, config, rng);
+    actions::Commit(table.view(), d, k < 3 ? Reward::kGood : Reward::kBad, config);
+  }
+  const NodeIndex self1[] = {1};
+  actions::Commit(table.view(), actions::Propose(table.view(), 1, self1, 1, config, rng), Reward::kGood, config);
+  const NodeIndex nb[] = {0, 1};
+  CHECK(actions::Propose(table.view(), 0, nb, 2, config, rng).branch == Branch::kExtend);
+  LearnerConfig strict = config;
+  strict.strict_q = true;
+  CHECK(actions::Propose(table.view(), 0, nb, 2, strict, rng).branch == Branch::kCorrect);
+
+  // Retrain on miss: a trained node that misses resumes learning.
+  Decision done = actions::Propose(table.view(), 1, self1, 1, config, rng);
+  actions::Commit(table.view(), done, Reward::kDone, config);
+  LearnerConfig retrain = config;
+  retrain.retrain_on_miss = true;
+  const Decision t = actions::Propose(table.view(), 1, self1, 1, retrain, rng);
+  CHECK(t.branch == Branch::kTrained);
+  actions::Commit(table.view(), t, Reward::kBad, retrain);
+  CHECK(table.reward(1) == Reward::kBad);
+
+  LearnerConfig random_heading = config;
+  random_heading.init_heading = InitHeading::kRandom;
+  ActionTable<8> many;
+  int distinct = 0;
+  for (std::size_t i = 0; i < 8; ++i) {
+    actions::ResetEntry(many.view(), i, random_heading, rng);
+    CHECK(many.pose(i).theta > -kPi);
+    CHECK(many.pose(i).theta <= kPi);
+    distinct += (i > 0 && many.pose(i).theta != many.pose(i - 1).theta) ? 1 : 0;
+  }
+  CHECK(distinct == 7);
+}
+
+TEST_CASE("neighbourhoods: small is {s}, large is s and its links, small <= medium <= large") {
+  static Gng<100> g;
+  REQUIRE(g.Init(GngConfig{}) == Status::kOk);
+  Rng rng(21);
+  Descriptor exemplars[3];
+  for (auto& e : exemplars) e = test::UniformDescriptor(rng);
+  for (int i = 0; i < 10000; ++i) {
+    const Descriptor xi = test::ClusteredDescriptor(rng, exemplars, rng.Below(3));
+    if (g.Seed(xi) == kNoNode) (void)g.Step(xi, g.FindNearest(xi));
+  }
+  int checked = 0;
+  int strict_medium = 0;
+  for (std::size_t s = 0; s < 100; ++s) {
+    if (!g.alive(s)) continue;
+    NodeIndex small[100];
+    NodeIndex medium[100];
+    NodeIndex large[100];
+    const std::size_t sn = models::GngNeighbourhood(g.view(), static_cast<NodeIndex>(s), Radius::kSmall, small);
+    const std::size_t mn = models::GngNeighbourhood(g.view(), static_cast<NodeIndex>(s), Radius::kMedium, medium);
+    const std::size_t ln = models::GngNeighbourhood(g.view(), static_cast<NodeIndex>(s), Radius::kLarge, large);
+    CHECK(sn == 1);
+    CHECK(small[0] == s);
+    CHECK(medium[0] == s);
+    CHECK(large[0] == s);
+    std::size_t links = 0;
+    g.ForEachNeighbour(s, [&](NodeIndex) { ++links; });
+    CHECK(ln == links + 1);
+    for (std::size_t m = 1; m < mn; ++m) {  // medium members are linked, so in large
+      bool in_large = false;
+      for (std::size_t l = 1; l < ln; ++l) in_large = in_large || large[l] == medium[m];
+      CHECK(in_large);
+    }
+    CHECK(mn >= (ln > 1 ? 2U : 1U));  // at least the nearest link is within the mean
+    CHECK(mn <= ln);
+    strict_medium += (mn < ln) ? 1 : 0;
+    ++checked;
+  }
+  CHECK(checked == 100);
+  CHECK(strict_medium > 0);  // medium is a real restriction somewhere
+}
+
+TEST_CASE("knn: the k nearest, nearest first, for k = 1, 3, 5") {
+  Descriptor memory[8];
+  for (int i = 0; i < 8; ++i) memory[i] = Descriptor::Constant(0.1F * static_cast<float>(i));
+  const Descriptor xi = Descriptor::Constant(0.32F);  // order: 3, 4, 2, 5, 1, 6, ...
+  const NodeIndex expected[5] = {3, 4, 2, 5, 1};
+  for (std::size_t k : {1U, 3U, 5U}) {
+    NodeIndex out[kMaxK];
+    const std::size_t n = models::KNearest(memory, 8, xi, k, out);
+    CHECK(n == k);
+    for (std::size_t i = 0; i < n; ++i) CHECK(out[i] == expected[i]);
+  }
+  NodeIndex out[kMaxK];
+  CHECK(models::KNearest(memory, 2, xi, 5, out) == 2);  // fewer entries than k
+  // Ties keep the lower index.
+  Descriptor twins[3] = {Descriptor::Ones(), Descriptor::Zero(), Descriptor::Zero()};
+  CHECK(models::KNearest(twins, 3, Descriptor::Zero(), 1, out) == 1);
+  CHECK(out[0] == 1);
+
+  // The kNN model runs the same learner on the k nearest memory entries.
+  static KnnModel<16> knn;
+  LearnerConfig config;
+  config.radius = Radius::kMedium;  // k = 3
+  Rng rng(4);
+  REQUIRE(knn.Init(GngConfig{}, config, rng) == Status::kOk);
+  Decision d;
+  CHECK(knn.Propose(xi, config, rng, &d) == Status::kEmptyModel);
+  for (const auto& m : memory) REQUIRE(knn.Pretrain(m, config, rng) == Status::kOk);
+  REQUIRE(knn.Propose(xi, config, rng, &d) == Status::kOk);
+  CHECK(d.node == 3);
+  knn.Commit(xi, d, Reward::kGood, config, rng);  // entry 3 at (0.1, 0), good
+  const Descriptor near4 = Descriptor::Constant(0.41F);  // nearest 4, then 3 and 5
+  REQUIRE(knn.Propose(near4, config, rng, &d) == Status::kOk);
+  CHECK(d.node == 4);
+  CHECK(d.source == 3);  // extends its neighbour's positively rewarded action
+  CHECK(d.action.x == doctest::Approx(0.2F));
+}
+
+}  // namespace
+}  // namespace beckon
