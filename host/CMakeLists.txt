@@ -17,3 +17,4 @@ file(GLOB BECKON_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*
 add_executable(beckon ${BECKON_CLI_SOURCES})
 target_link_libraries(beckon PRIVATE beckon_host CLI11::CLI11 beckon_warnings beckon_sanitizers)
 set_target_properties(beckon PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_compile_definitions(beckon_host PRIVATE BECKON_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

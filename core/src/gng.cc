@@ -1,5 +1,7 @@
 #include "beckon/gng.h"
 
+#include "beckon/distance.h"
+
 #include <cmath>
 #include <limits>
 
@@ -22,10 +24,9 @@ std::uint8_t& Age(const GngView& v, std::size_t a, std::size_t b) { return v.age
 bool HasEdge(const GngView& v, std::size_t a, std::size_t b) { return Age(v, a, b) != kNoEdge; }
 
 bool Isolated(const GngView& v, std::size_t i) {
-  for (std::size_t j = 0; j < v.capacity; ++j) {
-    if (j != i && v.alive[j] != 0U && HasEdge(v, i, j)) return false;
-  }
-  return true;
+  bool isolated = true;
+  ForEachSlot(v.age, v.capacity, i, [&](std::size_t, std::uint8_t age) { isolated = isolated && age == kNoEdge; });
+  return isolated;
 }
 
 std::size_t FreeSlot(const GngView& v) {
@@ -36,25 +37,11 @@ std::size_t FreeSlot(const GngView& v) {
 }
 
 void Remove(const GngView& v, std::size_t i) {
-  for (std::size_t j = 0; j < v.capacity; ++j) {
-    if (j != i) Age(v, i, j) = kNoEdge;
-  }
+  ForEachSlot(v.age, v.capacity, i, [](std::size_t, std::uint8_t& age) { age = kNoEdge; });
   v.alive[i] = 0U;
   v.weight[i].setZero();
   v.error[i] = 0.0F;
   --*v.count;
-}
-
-// Partial squared distance; stops early once it exceeds `bound` (the sum is monotone, so
-// the result equals the full sum whenever it is <= bound).
-float SquaredDistance(const Descriptor& a, const Descriptor& b, float bound) {
-  float sum = 0.0F;
-  for (Eigen::Index k = 0; k < a.size(); ++k) {
-    const float d = a[k] - b[k];
-    sum += d * d;
-    if (sum > bound) return sum;
-  }
-  return sum;
 }
 
 // Fritzke step 7: insert r halfway between q (max error) and f (q's neighbour of max error).
@@ -152,22 +139,19 @@ GngStepResult Step(const GngView& v, const Descriptor& xi, const Nearest& neares
   v.error[s1] += nearest.d1_sq;
 
   // 4. Move the winner and its topological neighbours toward xi.
-  v.weight[s1] += c.eps_b * (xi - v.weight[s1]);
-  for (std::size_t j = 0; j < v.capacity; ++j) {
-    if (j != s1 && v.alive[j] != 0U && HasEdge(v, s1, j)) v.weight[j] += c.eps_n * (xi - v.weight[j]);
-  }
-
   // 5. Age every edge at s1 (the refreshed one becomes 1). 6. Drop edges older than max_age.
+  // (Edges only ever join alive nodes: removal clears a node's row.)
+  v.weight[s1] += c.eps_b * (xi - v.weight[s1]);
   bool dropped = false;
-  for (std::size_t j = 0; j < v.capacity; ++j) {
-    if (j == s1 || v.alive[j] == 0U || !HasEdge(v, s1, j)) continue;
-    std::uint8_t& age = Age(v, s1, j);
+  ForEachSlot(v.age, v.capacity, s1, [&](std::size_t j, std::uint8_t& age) {
+    if (age == kNoEdge) return;
+    v.weight[j] += c.eps_n * (xi - v.weight[j]);
     age = static_cast<std::uint8_t>(age + 1U);
     if (age > c.max_age) {
       age = kNoEdge;
       dropped = true;
     }
-  }
+  });
   // 6. Remove nodes left without edges. Only s1's former neighbours can become isolated
   // under kAll (there are never isolated nodes otherwise); kOnePerStep scans every node,
   // as DemoGNG does, because isolated nodes may outlive a step there.

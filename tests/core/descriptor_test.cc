@@ -37,7 +37,7 @@ void BuildTrajectory(Window& w, const Leg* legs, int leg_count, int stop_frame, 
   }
 }
 
-TEST_CASE("smoothing: impulse response is [1,4,6,4,1]/16") {
+TEST_CASE("smoothing: impulse response is 1 4 6 4 1 over 16") {
   float x[21] = {};
   x[10] = 1.0F;
   GaussianSmoothInPlace(x, 21, 1);
@@ -126,7 +126,7 @@ TEST_CASE("peaks: fill rule when fewer than five strict maxima exist") {
   for (std::size_t i = 0; i < kInstants; ++i) CHECK(g.frame[i] == expected_flat[i]);
 }
 
-TEST_CASE("peaks: frames touched by padding are never chosen; ties go to the earlier frame") {
+TEST_CASE("peaks: frames touched by padding are never chosen, and ties go to the earlier frame") {
   float a[kWindowFrames] = {};
   a[1] = 100.0F;    // excluded: t < 2
   a[148] = 100.0F;  // excluded: t > 147
@@ -146,7 +146,7 @@ TEST_CASE("descriptor: a window that is not full is refused") {
   CHECK(raw == Descriptor::Constant(-7.0F));
 }
 
-TEST_CASE("scaling: pooled and per-axis ranges from an accumulator, then [0, 1]") {
+TEST_CASE("scaling: pooled and per-axis ranges from an accumulator, then 0..1") {
   Descriptor a = Descriptor::Zero();
   Descriptor b = Descriptor::Zero();
   for (int i = 0; i < 5; ++i) {

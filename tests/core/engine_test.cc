@@ -58,7 +58,7 @@ static GngEngine g_engine_a;
 static GngEngine g_engine_b;
 static unsigned char g_snapshot[sizeof(GngEngine)];
 
-TEST_CASE("engine: the same seed and input give byte-identical state; another seed does not") {
+TEST_CASE("engine: the same seed and input give byte-identical state, another seed does not") {
   REQUIRE(g_engine_a.Init(GestureConfig(), 1234) == Status::kOk);
   REQUIRE(g_engine_b.Init(GestureConfig(), 1234) == Status::kOk);
   Rng data_a(99);

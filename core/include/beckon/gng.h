@@ -75,6 +75,19 @@ struct GngView {
 };
 
 namespace gng {
+/// Calls f(j, age) for every slot j != i of row i of the triangular age matrix, ascending j,
+/// with `age` a reference into the matrix. O(capacity), no index arithmetic per element.
+template <class F>
+void ForEachSlot(std::uint8_t* age, std::size_t capacity, std::size_t i, F&& f) {
+  const std::size_t base = i > 0 ? i * (i - 1U) / 2U : 0U;  // EdgeIndex(i, j) for j < i
+  for (std::size_t j = 0; j < i; ++j) f(j, age[base + j]);
+  std::size_t idx = (i + 1U) * i / 2U + i;  // EdgeIndex(i, i + 1); then += j per step
+  for (std::size_t j = i + 1U; j < capacity; ++j) {
+    f(j, age[idx]);
+    idx += j;
+  }
+}
+
 void Clear(const GngView& v);
 NodeIndex Seed(const GngView& v, const Descriptor& w);
 Nearest FindNearest(const GngView& v, const Descriptor& xi);
@@ -122,9 +135,9 @@ class Gng {
   /// Calls f(j) for every neighbour j of node i, in ascending slot order.
   template <class F>
   void ForEachNeighbour(std::size_t i, F&& f) const {
-    for (std::size_t j = 0; j < kCapacity; ++j) {
-      if (j != i && alive_[j] != 0U && age_[gng::EdgeIndex(i, j)] != kNoEdge) f(static_cast<NodeIndex>(j));
-    }
+    gng::ForEachSlot(const_cast<std::uint8_t*>(age_), kCapacity, i, [&](std::size_t j, std::uint8_t age) {
+      if (age != kNoEdge) f(static_cast<NodeIndex>(j));
+    });
   }
 
   /// The capacity-erased view the core algorithms work on (gng.cc, models.h).

@@ -66,6 +66,9 @@ class GngModel {
     nearest_ = Nearest{};
   }
 
+  /// The reference node of xi (read-only: what a decision would start from).
+  NodeIndex Reference(const Descriptor& xi) const { return gng_.FindNearest(xi).s1; }
+
   const Gng<kCapacity>& gng() const { return gng_; }
   const ActionTable<kCapacity>& actions() const { return actions_; }
   std::size_t size() const { return gng_.size(); }
@@ -133,6 +136,12 @@ class KnnModel {
 
   void Commit(const Descriptor& /*xi*/, const Decision& d, Reward r, const LearnerConfig& learner, Rng& /*rng*/) {
     actions::Commit(actions_.view(), d, r, learner);
+  }
+
+  /// The nearest memory entry of xi, kNoNode when empty (read-only).
+  NodeIndex Reference(const Descriptor& xi) const {
+    NodeIndex nearest = kNoNode;
+    return models::KNearest(memory_, count_, xi, 1, &nearest) == 1 ? nearest : kNoNode;
   }
 
   const ActionTable<kCapacity>& actions() const { return actions_; }

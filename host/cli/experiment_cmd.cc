@@ -1,0 +1,132 @@
+// beckon demo and beckon experiment: the paper's protocol (spec §6) with plots.
+#include <cstdio>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "options.h"
+
+namespace beckon::cli {
+namespace {
+
+std::vector<host::LearnerSpec> SelectLearners(const std::vector<std::string>& names) {
+  std::vector<host::LearnerSpec> out;
+  for (const host::LearnerSpec& s : host::AllLearners()) {
+    for (const std::string& n : names) {
+      if (n == host::LearnerName(s.kind)) out.push_back(s);
+    }
+  }
+  return out;
+}
+
+void RunAndReport(const host::Dataset& data, host::ExperimentOptions opt, const std::string& out_dir) {
+  std::printf("dataset %s: %zu samples (come closer %zu, go away %zu, stop %zu)\n", data.name.c_str(),
+              data.samples.size(), data.CountOf(Gesture::kComeCloser), data.CountOf(Gesture::kGoAway),
+              data.CountOf(Gesture::kStop));
+  std::fflush(stdout);
+  auto bar = std::make_shared<host::ProgressBar>("learning");
+  opt.progress = [bar](std::size_t done, std::size_t total) { bar->Update(done, total); };
+  const host::ExperimentResult r = host::RunExperiment(data, opt);
+  bar->Finish();
+  std::printf("\n%s", host::FormatTable(r).c_str());
+  const std::vector<std::string> files = host::WriteExperiment(r, out_dir);
+  std::printf("\n%zu runs x %zu learners in %.1f s; wrote %zu files to %s/ (summary.json, curves.csv, "
+              "learning_curves.png, trajectories_*.png, ...)\n",
+              static_cast<std::size_t>(opt.runs), r.results.size(), r.wall_s, files.size(), out_dir.c_str());
+}
+
+}  // namespace
+
+void AddDemo(CLI::App& app) {
+  struct Args {
+    int runs = 100;
+    int epochs = 250;
+    std::uint64_t seed = 1;
+    std::string out = "beckon-out";
+    int threads = 0;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "demo",
+      "The main job: build the paper's ideal dataset from the three Kinect v2 takes bundled with\n"
+      "beckon (come closer, go away, stop; MIT, host/data/kinect2-laban), learn the three gesture ->\n"
+      "goal mappings with the automatic teacher (GNG small / medium / large, kNN k = 1 / 3 / 5), print a\n"
+      "Table II-style table and write plots and turtle trajectories.\n\n"
+      "Example:  beckon demo                 # 100 runs, writes ./beckon-out/\n"
+      "          beckon demo --runs 10 --out /tmp/demo");
+  cmd->add_option("--runs", args->runs, "independent runs per learner")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--epochs", args->epochs, "action-learning epochs per run")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--seed", args->seed, "seed; the same seed reproduces every figure")->capture_default_str();
+  cmd->add_option("--out", args->out, "output folder")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "worker threads (0: all cores)")->capture_default_str();
+  cmd->callback([args] {
+    host::DatasetOptions dopt;
+    const host::Dataset data = LoadDataset("ideal", dopt, args->seed);
+    ReportSkipped(data, false);
+    host::ExperimentOptions opt;
+    opt.runs = args->runs;
+    opt.epochs = args->epochs;
+    opt.seed = args->seed;
+    opt.threads = args->threads;
+    RunAndReport(data, opt, args->out);
+  });
+}
+
+void AddExperiment(CLI::App& app) {
+  struct Args {
+    std::string data = "ideal";
+    int runs = 100;
+    int epochs = 250;
+    int pretrain_epochs = 50;
+    std::uint64_t seed = 1;
+    std::vector<std::string> learners{"gng", "knn"};
+    std::string out = "beckon-out/experiment";
+    int threads = 0;
+    bool verbose = false;
+    EngineOptions engine;
+    DataOptions data_options;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "experiment",
+      "The paper's protocol (algorithm spec §6) on a dataset: per run a stratified 40/60 split,\n"
+      "GNG pretraining epochs, then action-learning epochs with the goal teacher, for GNG with the\n"
+      "small, medium and large neighbourhoods and kNN with k = 1, 3, 5. Writes summary.json,\n"
+      "curves.csv (per epoch, per gesture type), learning_curves.png/.svg (Fig. 9) and\n"
+      "trajectories_<learner>.png/.svg (Fig. 10).\n\n"
+      "Examples:\n"
+      "  beckon experiment --data ideal --runs 100 --seed 1\n"
+      "  beckon experiment --data ../shared/data/msrc12 --runs 100 --out results/msrc12\n"
+      "  beckon experiment --data ideal:../shared/data/msrc12 --learners gng --delta-max-deg 30");
+  cmd->add_option("--data", args->data, "ideal | ideal:DIR | DIR (a folder of recordings) | FILE")->capture_default_str();
+  cmd->add_option("--runs", args->runs, "independent runs per learner")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--epochs", args->epochs, "action-learning epochs per run")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--pretrain-epochs", args->pretrain_epochs, "GNG pretraining epochs (INTERPRETED default 50)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("--seed", args->seed, "seed; the same seed reproduces every figure")->capture_default_str();
+  cmd->add_option("--learners", args->learners, "learners to compare: gng, knn")
+      ->delimiter(',')->check(CLI::IsMember({"gng", "knn"}))->capture_default_str();
+  cmd->add_option("--out", args->out, "output folder")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "worker threads (0: all cores)")->capture_default_str();
+  cmd->add_flag("--verbose", args->verbose, "list every skipped window");
+  AddEngineOptions(*cmd, args->engine);
+  AddDataOptions(*cmd, args->data_options);
+  cmd->callback([args] {
+    const host::DatasetOptions dopt = MakeDatasetOptions(args->data_options);
+    const host::Dataset data = LoadDataset(args->data, dopt, args->seed);
+    ReportSkipped(data, args->verbose);
+    host::ExperimentOptions opt;
+    opt.runs = args->runs;
+    opt.epochs = args->epochs;
+    opt.pretrain_epochs = args->pretrain_epochs;
+    opt.seed = args->seed;
+    opt.threads = args->threads;
+    opt.learners = SelectLearners(args->learners);
+    opt.engine = MakeEngineConfig(args->engine);
+    RunAndReport(data, opt, args->out);
+  });
+}
+
+}  // namespace beckon::cli

@@ -1,0 +1,30 @@
+// beckon: teach a robot what a gesture means (Yanik et al. 2014, reimplemented).
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+
+#include "commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "beckon - a gesture learning engine: recorded joint streams -> dynamic-instant descriptors ->\n"
+      "Growing Neural Gas -> Q-Kohon action learning -> a turtlesim-compatible robot.\n\n"
+      "Start with:   beckon demo\n"
+      "Then try:     beckon experiment --data ../shared/data/msrc12 --runs 10\n"};
+  app.require_subcommand(1);
+  app.fallthrough();
+  beckon::cli::AddDemo(app);
+  beckon::cli::AddExperiment(app);
+  beckon::cli::AddReplay(app);
+  beckon::cli::AddBench(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "beckon: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

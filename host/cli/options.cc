@@ -1,0 +1,104 @@
+#include "options.h"
+
+#include <cstdio>
+#include <stdexcept>
+
+namespace beckon::cli {
+
+void AddEngineOptions(CLI::App& app, EngineOptions& o) {
+  const char* g = "Learner (spec §3-§4)";
+  app.add_option("--delta-max-deg", o.delta_max_deg, "half-width of the random angular correction, degrees (INTERPRETED)")
+      ->check(CLI::Range(0.0, 180.0))->capture_default_str()->group(g);
+  app.add_option("--step-len", o.step_len, "step length and goal tolerance, turtlesim units (paper: 0.1)")
+      ->check(CLI::Range(0.001, 10.0))->capture_default_str()->group(g);
+  app.add_flag("--strict-q", o.strict_q, "a positive candidate must also have Q >= the reference's Q")->group(g);
+  app.add_flag("--retrain-on-miss", o.retrain_on_miss, "a trained node that misses resumes learning")->group(g);
+  app.add_option("--init-heading", o.init_heading, "heading of a fresh node's first step")
+      ->check(CLI::IsMember({"zero", "random"}))->capture_default_str()->group(g);
+  const char* n = "GNG (spec §2; defaults are the paper's)";
+  app.add_option("--eps-b", o.eps_b, "winner learning rate")->capture_default_str()->group(n);
+  app.add_option("--eps-n", o.eps_n, "neighbour learning rate")->capture_default_str()->group(n);
+  app.add_option("--lambda", o.lambda, "insert a node every lambda inputs")->check(CLI::PositiveNumber)->capture_default_str()->group(n);
+  app.add_option("--alpha", o.alpha, "error decrease of q and f on insertion")->capture_default_str()->group(n);
+  app.add_option("--beta", o.beta, "error decay per step")->capture_default_str()->group(n);
+  app.add_option("--max-age", o.max_age, "edges older than this are removed")->check(CLI::Range(1, 253))->capture_default_str()->group(n);
+  app.add_option("--error-decay", o.error_decay, "every-step (Fritzke, DemoGNG) or insertion (the paper's listing)")
+      ->check(CLI::IsMember({"every-step", "insertion"}))->capture_default_str()->group(n);
+  app.add_option("--removal", o.removal, "isolated nodes: all (Fritzke) or one-per-step (DemoGNG)")
+      ->check(CLI::IsMember({"all", "one-per-step"}))->capture_default_str()->group(n);
+}
+
+void AddDataOptions(CLI::App& app, DataOptions& o) {
+  const char* g = "Data (spec §1, §9)";
+  app.add_option("--joint", o.joint, "joint to follow: a name such as HAND_LEFT, or active-hand (default: HAND_RIGHT for MSRC-12, active-hand otherwise)")->group(g);
+  app.add_option("--format", o.format, "stream format, detected from the content by default")
+      ->check(CLI::IsMember({"auto", "msrc12", "kinect2", "beckon-csv"}))->capture_default_str()->group(g);
+  app.add_option("--scaling", o.scaling, "coordinate scaling ranges: one pooled range or one per axis")
+      ->check(CLI::IsMember({"pooled", "per-axis"}))->capture_default_str()->group(g);
+  app.add_option("--evolution", o.evolution, "the 'evolution time': repeated Gaussian passes or Perona-Malik")
+      ->check(CLI::IsMember({"linear", "pm"}))->capture_default_str()->group(g);
+  app.add_option("--evolution-steps", o.evolution_steps, "evolution steps after the first smoothing pass")
+      ->check(CLI::Range(0, 64))->capture_default_str()->group(g);
+  app.add_option("--gestures", o.gestures_json, "JSON file mapping recorded labels to gestures: {\"gestures\": {\"G3\": \"go_away\"}}")
+      ->check(CLI::ExistingFile)->group(g);
+}
+
+EngineConfig MakeEngineConfig(const EngineOptions& o) {
+  EngineConfig c;
+  c.learner.delta_max_rad = static_cast<float>(o.delta_max_deg * 3.14159265358979323846 / 180.0);
+  c.learner.step_len = static_cast<float>(o.step_len);
+  c.learner.strict_q = o.strict_q;
+  c.learner.retrain_on_miss = o.retrain_on_miss;
+  c.learner.init_heading = o.init_heading == "random" ? InitHeading::kRandom : InitHeading::kZero;
+  c.gng.eps_b = static_cast<float>(o.eps_b);
+  c.gng.eps_n = static_cast<float>(o.eps_n);
+  c.gng.lambda = static_cast<std::uint32_t>(o.lambda);
+  c.gng.alpha = static_cast<float>(o.alpha);
+  c.gng.beta = static_cast<float>(o.beta);
+  c.gng.max_age = static_cast<std::uint8_t>(o.max_age);
+  c.gng.decay = o.error_decay == "insertion" ? ErrorDecay::kInsertionSteps : ErrorDecay::kEveryStep;
+  c.gng.removal = o.removal == "one-per-step" ? IsolatedRemoval::kOnePerStep : IsolatedRemoval::kAll;
+  if (c.gng.Validate() != Status::kOk || c.learner.Validate() != Status::kOk) {
+    throw std::invalid_argument("the GNG or learner settings are out of range (see --help)");
+  }
+  return c;
+}
+
+host::DatasetOptions MakeDatasetOptions(const DataOptions& o) {
+  host::DatasetOptions d;
+  if (!o.joint.empty()) d.joint = host::JointChoice::Parse(o.joint);
+  d.format = *host::ParseStreamFormat(o.format);
+  d.scaling = o.scaling == "per-axis" ? Scaling::kPerAxis : Scaling::kPooled;
+  d.descriptor.evolution = o.evolution == "pm" ? Evolution::kPeronaMalik : Evolution::kLinear;
+  d.descriptor.evolution_steps = static_cast<std::uint8_t>(o.evolution_steps);
+  if (!o.gestures_json.empty()) d.gestures = host::GestureMap::FromJsonFile(o.gestures_json);
+  return d;
+}
+
+host::Dataset LoadDataset(const std::string& spec, const host::DatasetOptions& options, std::uint64_t seed) {
+  if (spec == "ideal") {
+    host::Dataset takes = host::LoadRecorded(host::BundledLabanDir(), options);
+    host::Dataset d = host::MakeIdeal(takes, options, seed);
+    d.name = "ideal";
+    d.skipped = takes.skipped;
+    return d;
+  }
+  if (spec.rfind("ideal:", 0) == 0) {
+    host::Dataset real = host::LoadRecorded(spec.substr(6), options);
+    host::Dataset d = host::MakeIdeal(real, options, seed);
+    d.name = spec;
+    d.skipped = real.skipped;
+    return d;
+  }
+  return host::LoadRecorded(spec, options);
+}
+
+void ReportSkipped(const host::Dataset& d, bool verbose) {
+  if (d.skipped.empty()) return;
+  std::fprintf(stderr, "%zu window(s) or file(s) skipped while building %s:\n", d.skipped.size(), d.name.c_str());
+  const std::size_t shown = verbose ? d.skipped.size() : std::min<std::size_t>(d.skipped.size(), 5);
+  for (std::size_t i = 0; i < shown; ++i) std::fprintf(stderr, "  %s\n", d.skipped[i].c_str());
+  if (shown < d.skipped.size()) std::fprintf(stderr, "  ... and %zu more (--verbose lists all)\n", d.skipped.size() - shown);
+}
+
+}  // namespace beckon::cli

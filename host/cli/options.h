@@ -1,0 +1,51 @@
+#pragma once
+// Options shared by the subcommands: the engine's tunables and the dataset settings, each
+// with the paper's (or the spec's INTERPRETED) default.
+#include <CLI/CLI.hpp>
+
+#include <string>
+
+#include "beckon/engine.h"
+#include "beckon/host/dataset.h"
+#include "beckon/host/experiment.h"
+
+namespace beckon::cli {
+
+struct EngineOptions {
+  double delta_max_deg = 40.0;
+  double step_len = 0.1;
+  bool strict_q = false;
+  bool retrain_on_miss = false;
+  std::string init_heading = "zero";
+  std::string error_decay = "every-step";
+  std::string removal = "all";
+  double eps_b = 0.05;
+  double eps_n = 0.0006;
+  int lambda = 100;
+  double alpha = 0.5;
+  double beta = 0.0005;
+  int max_age = 88;
+};
+
+struct DataOptions {
+  std::string joint;  // empty: HAND_RIGHT for MSRC-12, active hand otherwise
+  std::string format = "auto";
+  std::string scaling = "pooled";
+  std::string evolution = "linear";
+  int evolution_steps = 7;
+  std::string gestures_json;
+};
+
+void AddEngineOptions(CLI::App& app, EngineOptions& o);
+void AddDataOptions(CLI::App& app, DataOptions& o);
+EngineConfig MakeEngineConfig(const EngineOptions& o);
+host::DatasetOptions MakeDatasetOptions(const DataOptions& o);
+
+/// `ideal` (the bundled Laban takes), `ideal:DIR` (medoids of a recorded folder) or a
+/// recorded folder / file.
+host::Dataset LoadDataset(const std::string& spec, const host::DatasetOptions& options, std::uint64_t seed);
+
+/// Prints the dataset's skipped windows (how many, and the first few reasons) to stderr.
+void ReportSkipped(const host::Dataset& d, bool verbose);
+
+}  // namespace beckon::cli

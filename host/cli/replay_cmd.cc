@@ -1,0 +1,115 @@
+// beckon replay: stream recordings through one engine, one decision per window.
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "beckon/engine.h"
+#include "beckon/host/streams.h"
+#include "commands.h"
+#include "options.h"
+
+namespace beckon::cli {
+
+void AddReplay(CLI::App& app) {
+  struct Args {
+    std::vector<std::string> files;
+    std::uint64_t seed = 1;
+    int hop = 30;
+    std::string radius = "large";
+    EngineOptions engine;
+    DataOptions data_options;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "replay",
+      "Stream recorded files through one GNG engine, frame by frame at 30 Hz, and print one line per\n"
+      "window: time, reference node, action (x, y, theta) and, when the recording is labelled (MSRC-12\n"
+      "tags, a beckon-CSV gesture column), the gesture and the goal teacher's reward, which the engine\n"
+      "learns from. Unlabelled recordings are decided every --hop frames. Scaling ranges come from the\n"
+      "windows of the given files.\n\n"
+      "Example:  beckon replay ../shared/data/msrc12/P1_1_3_p06.csv ../shared/data/msrc12/P1_1_6_p06.csv");
+  cmd->add_option("files", args->files, "recordings (MSRC-12 .csv, Kinect v2 CSV, beckon CSV)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--seed", args->seed, "engine seed")->capture_default_str();
+  cmd->add_option("--hop", args->hop, "frames between decisions on unlabelled recordings")->check(CLI::Range(1, 1000))->capture_default_str();
+  cmd->add_option("--radius", args->radius, "neighbourhood")->check(CLI::IsMember({"small", "medium", "large"}))->capture_default_str();
+  AddEngineOptions(*cmd, args->engine);
+  AddDataOptions(*cmd, args->data_options);
+  cmd->callback([args] {
+    const host::DatasetOptions dopt = MakeDatasetOptions(args->data_options);
+    // Scaling ranges over every accepted window of the files.
+    std::vector<host::Recording> recordings;
+    ScalingAccumulator acc;
+    DescriptorScratch scratch{};
+    for (const std::string& f : args->files) {
+      recordings.push_back(host::ReadRecording(f, dopt.format));
+      const host::Recording& rec = recordings.back();
+      for (const host::Diagnostic& w : rec.warnings) std::fprintf(stderr, "warning: %s\n", w.ToString().c_str());
+      const host::JointChoice joint = dopt.joint ? *dopt.joint
+                                      : rec.format == host::StreamFormat::kMsrc12 ? host::JointChoice::Named(host::Joint::kHandRight)
+                                                                                  : host::JointChoice::ActiveHand();
+      for (const host::Window& w : host::CutWindows(rec, joint)) {
+        if (!w.accepted()) continue;
+        beckon::Window win;
+        for (const auto& p : w.frames) win.Push(Vec3(p[0], p[1], p[2]));
+        Descriptor raw;
+        if (ExtractInstants(win, dopt.descriptor, scratch, &raw) == Status::kOk) acc.Add(raw);
+      }
+    }
+    EngineConfig config = MakeEngineConfig(args->engine);
+    config.descriptor = dopt.descriptor;
+    if (acc.Ranges(dopt.scaling, &config.descriptor.ranges) != Status::kOk) {
+      throw std::runtime_error("no accepted window in the given files to compute scaling ranges from");
+    }
+    config.learner.radius = args->radius == "small" ? Radius::kSmall : args->radius == "medium" ? Radius::kMedium : Radius::kLarge;
+    auto engine = std::make_unique<GngEngine>();
+    if (engine->Init(config, args->seed) != Status::kOk) throw std::runtime_error("invalid engine configuration");
+
+    std::printf("%-28s %9s %5s %8s %8s %8s  %-12s %s\n", "file", "time_s", "node", "x", "y", "theta", "gesture", "reward");
+    for (const host::Recording& rec : recordings) {
+      const host::JointChoice joint = dopt.joint ? *dopt.joint
+                                      : rec.format == host::StreamFormat::kMsrc12 ? host::JointChoice::Named(host::Joint::kHandRight)
+                                                                                  : host::JointChoice::ActiveHand();
+      const std::string name = rec.path.substr(rec.path.find_last_of('/') + 1);
+      const bool labelled = !rec.tags.empty();
+      std::vector<host::Window> windows = host::CutWindows(rec, joint);
+      if (!labelled && !windows.empty() && windows.front().accepted()) {
+        // Unlabelled: slide over the take, a decision every hop frames once the window is full.
+        const host::Track track = host::Resample(rec, windows.front().joint);
+        for (std::size_t k = 0; k < track.size(); ++k) {
+          if (!track.valid[k]) continue;
+          const auto& p = track.positions[k];
+          if (engine->PushFrame(Vec3(p[0], p[1], p[2])) != Status::kOk) continue;
+          if (!engine->window().full() || (k + 1) % static_cast<std::size_t>(args->hop) != 0) continue;
+          Decision d;
+          if (engine->Decide(&d) != Status::kOk) continue;
+          std::printf("%-28s %9.3f %5u %8.3f %8.3f %8.3f  %-12s %s\n", name.c_str(),
+                      static_cast<double>(track.TimeOfFrame(k) - track.t0_us) / 1e6, d.node,
+                      static_cast<double>(d.action.x), static_cast<double>(d.action.y), static_cast<double>(d.action.theta), "-", "-");
+        }
+        continue;
+      }
+      for (const host::Window& w : windows) {
+        if (!w.accepted()) {
+          std::fprintf(stderr, "skipped: %s\n", w.Describe().c_str());
+          continue;
+        }
+        for (const auto& p : w.frames) (void)engine->PushFrame(Vec3(p[0], p[1], p[2]));
+        Decision d;
+        if (engine->Decide(&d) != Status::kOk) continue;
+        const std::optional<Gesture> g = dopt.gestures.Classify(w);
+        std::string reward = "-";
+        if (g) {
+          const Reward r = GoalReward(d, kTableIGoals[static_cast<std::size_t>(*g)], config.learner.step_len);
+          if (engine->Reward(static_cast<int>(r)) != Status::kOk) throw std::runtime_error("reward refused");
+          reward = r == Reward::kGood ? "+1" : r == Reward::kBad ? "-1" : "0";
+        }
+        std::printf("%-28s %9.3f %5u %8.3f %8.3f %8.3f  %-12s %s\n", name.c_str(), w.centre_s, d.node,
+                    static_cast<double>(d.action.x), static_cast<double>(d.action.y), static_cast<double>(d.action.theta),
+                    g ? host::GestureKey(*g) : "-", reward.c_str());
+      }
+    }
+  });
+}
+
+}  // namespace beckon::cli

@@ -1,0 +1,104 @@
+#pragma once
+// Datasets of descriptors (spec §9): recorded folders cut into windows, the ideal dataset
+// synthesised from one exemplar per gesture type, the gesture -> goal mapping, and the
+// per-run stratified split.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "beckon/descriptor.h"
+#include "beckon/host/streams.h"
+#include "beckon/rng.h"
+#include "beckon/teacher.h"
+#include "beckon/types.h"
+
+namespace beckon::host {
+
+/// "come_closer", "go_away", "stop".
+const char* GestureKey(Gesture g);
+/// "come closer", "go away", "stop".
+const char* GestureTitle(Gesture g);
+std::optional<Gesture> ParseGesture(const std::string& key);
+
+/// Which recorded label means which gesture (and so which goal). Keys are matched
+/// case-insensitively with runs of spaces and underscores folded: an MSRC-12 id ("G3"), a
+/// label ("Push right"), a take's file stem ("Ges04_comehere") or a gesture key itself.
+class GestureMap {
+ public:
+  /// The §9 defaults: G11 "Beat both" -> come closer, G3 "Push right" -> go away,
+  /// G6 "Shoot" -> stop; Ges04_comehere -> come closer, Ges01_wavehand -> go away,
+  /// Ges05_demopoint -> stop; and the gesture keys themselves.
+  static GestureMap Defaults();
+  /// Defaults overridden by a JSON file {"gestures": {"<label>": "<gesture key>", ...}}.
+  /// Throws std::runtime_error naming the file and the bad entry.
+  static GestureMap FromJsonFile(const std::string& path);
+  void Set(const std::string& label, Gesture g);
+  std::optional<Gesture> Lookup(const std::string& label) const;
+  /// The gesture of a window: its tag (id first, then label), else the file stem.
+  std::optional<Gesture> Classify(const Window& window) const;
+
+ private:
+  std::map<std::string, Gesture> map_;
+};
+
+struct Sample {
+  Descriptor raw;      ///< unscaled DIs (metres, frames)
+  Descriptor scaled;   ///< [0, 1] with the dataset's ranges
+  Gesture type = Gesture::kComeCloser;
+  std::string origin;  ///< where it came from (file:line, "ideal #n")
+};
+
+struct Dataset {
+  std::string name;
+  std::vector<Sample> samples;
+  DescriptorConfig descriptor;     ///< its ranges scale the samples
+  std::vector<std::string> skipped;  ///< every rejected window or file, with the reason
+  std::size_t CountOf(Gesture g) const;
+};
+
+struct DatasetOptions {
+  /// The joint followed. Unset: HAND_RIGHT for MSRC-12 (spec §9), active hand otherwise.
+  std::optional<JointChoice> joint;
+  StreamFormat format = StreamFormat::kAuto;
+  Scaling scaling = Scaling::kPooled;
+  DescriptorConfig descriptor;  ///< evolution settings; its ranges are computed here
+  GestureMap gestures = GestureMap::Defaults();
+  std::size_t ideal_per_type = 250;  ///< spec §1: 250 copies per type
+  float ideal_noise = 0.05F;         ///< spec §1: u ~ U[-0.05, +0.05]
+};
+
+/// Reads every recording under `path` (a folder, or one file), cuts windows, computes the
+/// raw descriptors, the scaling ranges over all of them, and the scaled descriptors.
+/// Windows without a known gesture, rejected windows and unreadable files are listed in
+/// `skipped`. Throws std::runtime_error if nothing usable remains.
+Dataset LoadRecorded(const std::string& path, const DatasetOptions& options);
+
+/// Medoid (in raw descriptor space) of the samples of type g; throws if there are none.
+Descriptor Medoid(const Dataset& d, Gesture g);
+
+/// The ideal dataset (spec §1, §9): per type, ideal_per_type copies of the exemplar with each
+/// raw field multiplied by (1 + u), u ~ U[-noise, +noise], then scaled with ranges covering
+/// both the source dataset and the copies (INTERPRETED: the source's ranges when, as for
+/// recorded folders, they already cover the copies). Exemplar = the medoid of each type.
+Dataset MakeIdeal(const Dataset& source, const DatasetOptions& options, std::uint64_t seed);
+
+/// The project's bundled Laban takes (host/data/kinect2-laban).
+std::string BundledLabanDir();
+
+/// Indices of a per-run stratified split: `fraction` of every type (rounded) for
+/// pretraining, the rest for action learning, drawn with rng.
+struct Split {
+  std::vector<std::size_t> pretrain;
+  std::vector<std::size_t> learn;
+};
+Split StratifiedSplit(const Dataset& d, double fraction, Rng& rng);
+
+/// Fisher-Yates with the core PRNG (deterministic on every platform).
+void Shuffle(std::vector<std::size_t>& v, Rng& rng);
+
+}  // namespace beckon::host

@@ -1,0 +1,103 @@
+#pragma once
+// The paper's protocol (spec §6): for every learner (GNG with the small, medium and large
+// neighbourhoods; kNN with k = 1, 3, 5), N independent runs of
+//   stratified 40 / 60 split -> pretraining (GNG: epochs of the 300; kNN: memory fill)
+//   -> E action-learning epochs with the goal teacher,
+// recording the per-epoch, per-type mean error (Fig. 9) and the cumulative error (Table II).
+// Runs are spread over threads; results do not depend on the thread count.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "beckon/engine.h"
+#include "beckon/host/dataset.h"
+
+namespace beckon::host {
+
+enum class LearnerKind : std::uint8_t { kGng, kKnn };
+const char* LearnerName(LearnerKind k);  // "gng", "knn"
+const char* RadiusName(Radius r);        // "small", "medium", "large"
+
+struct LearnerSpec {
+  LearnerKind kind = LearnerKind::kGng;
+  Radius radius = Radius::kLarge;
+  std::string Label() const;  // "GNG large", "kNN k=5"
+  std::string Slug() const;   // "gng_large", "knn_large"
+};
+
+struct ExperimentOptions {
+  int runs = 100;
+  int pretrain_epochs = 50;  ///< GNG pretraining epochs (spec §2, INTERPRETED default)
+  int epochs = 250;          ///< action-learning epochs
+  std::uint64_t seed = 1;
+  std::vector<LearnerSpec> learners;  ///< empty: all six
+  double pretrain_fraction = 0.4;     ///< 300 of 750 in the paper
+  EngineConfig engine;                ///< GNG and learner settings (ranges come from the data)
+  int threads = 0;                    ///< 0: every hardware thread
+  std::vector<int> snapshot_epochs{5, 25, 100};  ///< Fig. 10 trails (run 0)
+  /// Called from worker threads as runs finish: (finished, total).
+  std::function<void(std::size_t, std::size_t)> progress;
+};
+
+/// Every learner the protocol compares, in Table II order.
+std::vector<LearnerSpec> AllLearners();
+
+/// The learned action of each gesture type's exemplar after a given epoch of run 0.
+struct Snapshot {
+  int epoch = 0;
+  std::array<beckon::Pose, kGestureCount> action{};
+};
+
+struct LearnerResult {
+  LearnerSpec spec;
+  int k = 0;  ///< kNN k, 0 for GNG
+  std::vector<double> cumulative;  ///< CE per run
+  double ce_mean = 0.0;
+  double ce_std = 0.0;
+  /// Per epoch, per type: mean over runs of E_g(t), and its standard deviation.
+  std::vector<std::array<double, kGestureCount>> curve_mean;
+  std::vector<std::array<double, kGestureCount>> curve_std;
+  std::array<double, kGestureCount> final_epoch{};  ///< curve_mean of the last epoch
+  std::vector<Snapshot> snapshots;                  ///< run 0
+  std::size_t final_nodes = 0;                      ///< run 0: GNG nodes / kNN entries
+};
+
+struct ExperimentResult {
+  std::string dataset;
+  std::size_t samples = 0;
+  std::array<std::size_t, kGestureCount> per_type{};
+  ExperimentOptions options;
+  std::vector<LearnerResult> results;
+  double wall_s = 0.0;
+};
+
+/// Runs the protocol. Throws std::invalid_argument for unusable options or data.
+ExperimentResult RunExperiment(const Dataset& data, const ExperimentOptions& options);
+
+/// The files of an experiment folder: summary.json, curves.csv, learning_curves.{png,svg},
+/// trajectories_<learner>.{png,svg}. Returns the paths written.
+std::vector<std::string> WriteExperiment(const ExperimentResult& r, const std::string& out_dir);
+
+/// A Table II-style text table (learner, radius, CE mean +- std, final-epoch errors), with
+/// the paper's values beside where they exist.
+std::string FormatTable(const ExperimentResult& r);
+
+/// A progress bar with an ETA on stderr when it is a terminal; silent otherwise.
+class ProgressBar {
+ public:
+  explicit ProgressBar(std::string label);
+  void Update(std::size_t done, std::size_t total);
+  void Finish();
+
+ private:
+  std::string label_;
+  bool tty_;
+  double start_s_;
+  int last_permille_ = -1;
+};
+
+}  // namespace beckon::host

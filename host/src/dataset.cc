@@ -1,0 +1,274 @@
+#include "beckon/host/dataset.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "beckon/window.h"
+
+namespace beckon::host {
+namespace fs = std::filesystem;
+
+const char* GestureKey(Gesture g) {
+  switch (g) {
+    case Gesture::kComeCloser: return "come_closer";
+    case Gesture::kGoAway: return "go_away";
+    case Gesture::kStop: return "stop";
+  }
+  return "?";
+}
+
+const char* GestureTitle(Gesture g) {
+  switch (g) {
+    case Gesture::kComeCloser: return "come closer";
+    case Gesture::kGoAway: return "go away";
+    case Gesture::kStop: return "stop";
+  }
+  return "?";
+}
+
+std::optional<Gesture> ParseGesture(const std::string& key) {
+  for (std::size_t g = 0; g < kGestureCount; ++g) {
+    const auto gesture = static_cast<Gesture>(g);
+    if (key == GestureKey(gesture)) return gesture;
+  }
+  return std::nullopt;
+}
+
+namespace {
+
+// Lower case, runs of spaces / underscores / hyphens folded into one underscore.
+std::string NormaliseLabel(const std::string& s) {
+  std::string out;
+  bool pending_sep = false;
+  for (char c : s) {
+    if (c == ' ' || c == '_' || c == '-' || c == '\t') {
+      pending_sep = !out.empty();
+      continue;
+    }
+    if (pending_sep) out.push_back('_');
+    pending_sep = false;
+    out.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
+  }
+  return out;
+}
+
+}  // namespace
+
+GestureMap GestureMap::Defaults() {
+  GestureMap m;
+  m.Set("G11", Gesture::kComeCloser);
+  m.Set("Beat both", Gesture::kComeCloser);
+  m.Set("G3", Gesture::kGoAway);
+  m.Set("Push right", Gesture::kGoAway);
+  m.Set("G6", Gesture::kStop);
+  m.Set("Shoot", Gesture::kStop);
+  m.Set("Ges04_comehere", Gesture::kComeCloser);
+  m.Set("Ges01_wavehand", Gesture::kGoAway);
+  m.Set("Ges05_demopoint", Gesture::kStop);
+  for (std::size_t g = 0; g < kGestureCount; ++g) m.Set(GestureKey(static_cast<Gesture>(g)), static_cast<Gesture>(g));
+  return m;
+}
+
+GestureMap GestureMap::FromJsonFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open the gesture map");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::runtime_error(path + ": not valid JSON: " + e.what());
+  }
+  if (!j.is_object() || !j.contains("gestures") || !j["gestures"].is_object()) {
+    throw std::runtime_error(path + ": expected {\"gestures\": {\"<label>\": \"come_closer|go_away|stop\"}}");
+  }
+  GestureMap m = Defaults();
+  for (const auto& [label, value] : j["gestures"].items()) {
+    const std::optional<Gesture> g = value.is_string() ? ParseGesture(value.get<std::string>()) : std::nullopt;
+    if (!g) throw std::runtime_error(path + ": gesture for \"" + label + "\" must be come_closer, go_away or stop");
+    m.Set(label, *g);
+  }
+  return m;
+}
+
+void GestureMap::Set(const std::string& label, Gesture g) { map_[NormaliseLabel(label)] = g; }
+
+std::optional<Gesture> GestureMap::Lookup(const std::string& label) const {
+  const auto it = map_.find(NormaliseLabel(label));
+  if (it == map_.end()) return std::nullopt;
+  return it->second;
+}
+
+std::optional<Gesture> GestureMap::Classify(const Window& window) const {
+  if (window.tag) {
+    if (window.tag->msrc_gesture_id) {
+      if (auto g = Lookup("G" + std::to_string(*window.tag->msrc_gesture_id))) return g;
+    }
+    return Lookup(window.tag->gesture);
+  }
+  return Lookup(fs::path(window.file).stem().string());
+}
+
+std::size_t Dataset::CountOf(Gesture g) const {
+  return static_cast<std::size_t>(
+      std::count_if(samples.begin(), samples.end(), [g](const Sample& s) { return s.type == g; }));
+}
+
+namespace {
+
+Descriptor RawDescriptor(const std::vector<Point3>& frames, const DescriptorConfig& config) {
+  beckon::Window w;
+  for (const Point3& p : frames) w.Push(Vec3(p[0], p[1], p[2]));
+  static thread_local DescriptorScratch scratch;
+  Descriptor raw;
+  if (ExtractInstants(w, config, scratch, &raw) != Status::kOk) {
+    throw std::logic_error("descriptor of a window that is not full");
+  }
+  return raw;
+}
+
+void ScaleAll(Dataset& d, Scaling mode, const std::vector<Descriptor>& extra_raw = {}) {
+  ScalingAccumulator acc;
+  for (const Sample& s : d.samples) acc.Add(s.raw);
+  for (const Descriptor& r : extra_raw) acc.Add(r);
+  if (acc.Ranges(mode, &d.descriptor.ranges) != Status::kOk) {
+    throw std::runtime_error(d.name + ": the descriptors span no range to scale by");
+  }
+  for (Sample& s : d.samples) s.scaled = ScaleDescriptor(s.raw, d.descriptor);
+}
+
+std::vector<std::string> RecordingFiles(const std::string& path) {
+  std::vector<std::string> files;
+  if (fs::is_directory(path)) {
+    for (const auto& entry : fs::directory_iterator(path)) {
+      if (!entry.is_regular_file()) continue;
+      const std::string ext = entry.path().extension().string();
+      if (ext == ".csv" || ext == ".CSV") files.push_back(entry.path().string());
+    }
+    std::sort(files.begin(), files.end());
+  } else if (fs::is_regular_file(path)) {
+    files.push_back(path);
+  } else {
+    throw std::runtime_error(path + ": no such file or folder");
+  }
+  return files;
+}
+
+}  // namespace
+
+Dataset LoadRecorded(const std::string& path, const DatasetOptions& options) {
+  Dataset d;
+  d.name = path;
+  d.descriptor = options.descriptor;
+  for (const std::string& file : RecordingFiles(path)) {
+    Recording rec;
+    try {
+      rec = ReadRecording(file, options.format);
+    } catch (const ReadError& e) {
+      d.skipped.push_back(std::string(e.what()) + " (file skipped)");
+      continue;
+    }
+    for (const Diagnostic& w : rec.warnings) d.skipped.push_back(w.ToString());
+    const JointChoice joint = options.joint ? *options.joint
+                              : rec.format == StreamFormat::kMsrc12 ? JointChoice::Named(Joint::kHandRight)
+                                                                    : JointChoice::ActiveHand();
+    for (const Window& w : CutWindows(rec, joint)) {
+      if (!w.accepted()) {
+        d.skipped.push_back(w.Describe());
+        continue;
+      }
+      const std::optional<Gesture> g = options.gestures.Classify(w);
+      if (!g) {
+        d.skipped.push_back(w.Describe() + " (no gesture mapping for it; see --gestures)");
+        continue;
+      }
+      Sample s;
+      s.raw = RawDescriptor(w.frames, options.descriptor);
+      s.type = *g;
+      s.origin = w.tag ? w.tags_path + ":" + std::to_string(w.tag->line) : w.file;
+      d.samples.push_back(std::move(s));
+    }
+  }
+  if (d.samples.empty()) throw std::runtime_error(path + ": no usable gesture windows");
+  ScaleAll(d, options.scaling);
+  return d;
+}
+
+Descriptor Medoid(const Dataset& d, Gesture g) {
+  std::vector<const Sample*> of;
+  for (const Sample& s : d.samples) {
+    if (s.type == g) of.push_back(&s);
+  }
+  if (of.empty()) throw std::runtime_error(d.name + ": no samples of " + GestureTitle(g) + " for an exemplar");
+  double best = std::numeric_limits<double>::infinity();
+  const Sample* medoid = of.front();
+  for (const Sample* a : of) {
+    double sum = 0.0;
+    for (const Sample* b : of) sum += static_cast<double>((a->raw - b->raw).norm());
+    if (sum < best) {
+      best = sum;
+      medoid = a;
+    }
+  }
+  return medoid->raw;
+}
+
+Dataset MakeIdeal(const Dataset& source, const DatasetOptions& options, std::uint64_t seed) {
+  Dataset d;
+  d.name = "ideal:" + source.name;
+  d.descriptor = options.descriptor;
+  Rng rng(seed, 0x1DEA1);
+  for (std::size_t g = 0; g < kGestureCount; ++g) {
+    const auto gesture = static_cast<Gesture>(g);
+    const Descriptor exemplar = Medoid(source, gesture);
+    for (std::size_t i = 0; i < options.ideal_per_type; ++i) {
+      Sample s;
+      s.raw = exemplar;
+      for (Eigen::Index k = 0; k < s.raw.size(); ++k) {
+        s.raw[k] *= 1.0F + rng.Uniform(-options.ideal_noise, options.ideal_noise);
+      }
+      s.type = gesture;
+      s.origin = "ideal #" + std::to_string(i) + " of " + GestureTitle(gesture);
+      d.samples.push_back(std::move(s));
+    }
+  }
+  std::vector<Descriptor> source_raw;
+  for (const Sample& s : source.samples) source_raw.push_back(s.raw);
+  ScaleAll(d, options.scaling, source_raw);
+  return d;
+}
+
+std::string BundledLabanDir() {
+  if (const char* env = std::getenv("BECKON_DATA_DIR")) return std::string(env) + "/kinect2-laban";
+  return std::string(BECKON_DATA_DIR) + "/kinect2-laban";
+}
+
+void Shuffle(std::vector<std::size_t>& v, Rng& rng) {
+  for (std::size_t i = v.size(); i > 1; --i) {
+    const std::size_t j = rng.Below(static_cast<std::uint32_t>(i));
+    std::swap(v[i - 1], v[j]);
+  }
+}
+
+Split StratifiedSplit(const Dataset& d, double fraction, Rng& rng) {
+  Split split;
+  for (std::size_t g = 0; g < kGestureCount; ++g) {
+    std::vector<std::size_t> of;
+    for (std::size_t i = 0; i < d.samples.size(); ++i) {
+      if (d.samples[i].type == static_cast<Gesture>(g)) of.push_back(i);
+    }
+    Shuffle(of, rng);
+    const auto n_pre = static_cast<std::size_t>(std::lround(fraction * static_cast<double>(of.size())));
+    split.pretrain.insert(split.pretrain.end(), of.begin(), of.begin() + static_cast<std::ptrdiff_t>(n_pre));
+    split.learn.insert(split.learn.end(), of.begin() + static_cast<std::ptrdiff_t>(n_pre), of.end());
+  }
+  return split;
+}
+
+}  // namespace beckon::host

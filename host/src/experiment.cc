@@ -1,0 +1,410 @@
+#include "beckon/host/experiment.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "beckon/host/plot.h"
+#include "beckon/host/turtlesim.h"
+
+namespace beckon::host {
+namespace fs = std::filesystem;
+
+const char* LearnerName(LearnerKind k) { return k == LearnerKind::kGng ? "gng" : "knn"; }
+
+const char* RadiusName(Radius r) {
+  switch (r) {
+    case Radius::kSmall: return "small";
+    case Radius::kMedium: return "medium";
+    case Radius::kLarge: return "large";
+  }
+  return "?";
+}
+
+std::string LearnerSpec::Label() const {
+  if (kind == LearnerKind::kGng) return std::string("GNG ") + RadiusName(radius);
+  static const char* const kK[] = {"1", "3", "5"};
+  return std::string("kNN k=") + kK[static_cast<std::size_t>(radius)];
+}
+
+std::string LearnerSpec::Slug() const { return std::string(LearnerName(kind)) + "_" + RadiusName(radius); }
+
+std::vector<LearnerSpec> AllLearners() {
+  std::vector<LearnerSpec> all;
+  for (LearnerKind k : {LearnerKind::kGng, LearnerKind::kKnn}) {
+    for (Radius r : {Radius::kSmall, Radius::kMedium, Radius::kLarge}) all.push_back({k, r});
+  }
+  return all;
+}
+
+namespace {
+
+double NowSeconds() {
+  using clock = std::chrono::steady_clock;
+  return std::chrono::duration<double>(clock::now().time_since_epoch()).count();
+}
+
+// SplitMix64 finaliser: independent seeds per (run, learner) from one --seed.
+std::uint64_t Mix(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ULL;
+  x = (x ^ (x >> 30U)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27U)) * 0x94D049BB133111EBULL;
+  return x ^ (x >> 31U);
+}
+
+struct RunOutput {
+  std::vector<std::array<double, kGestureCount>> curve;  // E_g(t)
+  double cumulative = 0.0;
+  std::vector<Snapshot> snapshots;
+  std::size_t nodes = 0;
+};
+
+template <class EngineT>
+RunOutput RunOne(const Dataset& data, const ExperimentOptions& opt, const LearnerSpec& spec, int run,
+                 const std::array<Descriptor, kGestureCount>& exemplars, bool want_snapshots) {
+  // The split and the sample orders depend on (seed, run) only, so every learner of a run
+  // sees the same data in the same order; the learner's own randomness is separate.
+  Rng data_rng(Mix(opt.seed ^ Mix(static_cast<std::uint64_t>(run))), 0xDA7A);
+  const Split split = StratifiedSplit(data, opt.pretrain_fraction, data_rng);
+  auto engine = std::make_unique<EngineT>();
+  EngineConfig config = opt.engine;
+  config.descriptor = data.descriptor;
+  config.learner.radius = spec.radius;
+  const std::uint64_t engine_seed =
+      Mix(opt.seed + 0x1000ULL * static_cast<std::uint64_t>(run) + static_cast<std::uint64_t>(spec.kind));
+  if (engine->Init(config, engine_seed) != Status::kOk) throw std::invalid_argument("invalid engine configuration");
+
+  std::vector<std::size_t> order = split.pretrain;
+  const int pretrain_epochs = spec.kind == LearnerKind::kGng ? opt.pretrain_epochs : 1;
+  for (int e = 0; e < pretrain_epochs; ++e) {
+    if (spec.kind == LearnerKind::kGng) Shuffle(order, data_rng);
+    for (std::size_t i : order) {
+      if (engine->Pretrain(data.samples[i].scaled) != Status::kOk) throw std::runtime_error("pretraining failed");
+    }
+  }
+
+  RunOutput out;
+  out.curve.resize(static_cast<std::size_t>(opt.epochs));
+  std::array<std::size_t, kGestureCount> count{};
+  for (std::size_t i : split.learn) ++count[static_cast<std::size_t>(data.samples[i].type)];
+  order = split.learn;
+  const float tolerance = config.learner.step_len;
+  for (int epoch = 1; epoch <= opt.epochs; ++epoch) {
+    Shuffle(order, data_rng);
+    std::array<double, kGestureCount> sum{};
+    for (std::size_t i : order) {
+      const Sample& s = data.samples[i];
+      const Goal& goal = kTableIGoals[static_cast<std::size_t>(s.type)];
+      Decision d;
+      if (engine->DecideOn(s.scaled, &d) != Status::kOk) throw std::runtime_error("decide failed");
+      const Reward r = GoalReward(d, goal, tolerance);
+      if (engine->Reward(static_cast<int>(r)) != Status::kOk) throw std::runtime_error("reward failed");
+      sum[static_cast<std::size_t>(s.type)] += static_cast<double>(GoalError(d.action, goal));
+    }
+    auto& row = out.curve[static_cast<std::size_t>(epoch - 1)];
+    for (std::size_t g = 0; g < kGestureCount; ++g) {
+      row[g] = count[g] > 0 ? sum[g] / static_cast<double>(count[g]) : 0.0;
+      out.cumulative += row[g];
+    }
+    if (want_snapshots &&
+        std::find(opt.snapshot_epochs.begin(), opt.snapshot_epochs.end(), epoch) != opt.snapshot_epochs.end()) {
+      Snapshot snap;
+      snap.epoch = epoch;
+      for (std::size_t g = 0; g < kGestureCount; ++g) {
+        const NodeIndex n = engine->model().Reference(exemplars[g]);
+        if (n != kNoNode) snap.action[g] = engine->model().actions().pose(n);
+      }
+      out.snapshots.push_back(snap);
+    }
+  }
+  out.nodes = engine->model().size();
+  return out;
+}
+
+}  // namespace
+
+ExperimentResult RunExperiment(const Dataset& data, const ExperimentOptions& options) {
+  if (options.runs < 1 || options.epochs < 1 || options.pretrain_epochs < 0) {
+    throw std::invalid_argument("runs and epochs must be at least 1, pretraining epochs at least 0");
+  }
+  if (!(options.pretrain_fraction > 0.0 && options.pretrain_fraction < 1.0)) {
+    throw std::invalid_argument("the pretraining fraction must lie strictly between 0 and 1");
+  }
+  for (std::size_t g = 0; g < kGestureCount; ++g) {
+    if (data.CountOf(static_cast<Gesture>(g)) < 2) {
+      throw std::invalid_argument(data.name + ": needs at least two samples of " + GestureTitle(static_cast<Gesture>(g)));
+    }
+  }
+  ExperimentResult result;
+  result.dataset = data.name;
+  result.samples = data.samples.size();
+  for (std::size_t g = 0; g < kGestureCount; ++g) result.per_type[g] = data.CountOf(static_cast<Gesture>(g));
+  result.options = options;
+  result.options.progress = nullptr;
+  const std::vector<LearnerSpec> learners = options.learners.empty() ? AllLearners() : options.learners;
+
+  std::array<Descriptor, kGestureCount> exemplars;
+  for (std::size_t g = 0; g < kGestureCount; ++g) {
+    exemplars[g] = ScaleDescriptor(Medoid(data, static_cast<Gesture>(g)), data.descriptor);
+  }
+
+  const std::size_t runs = static_cast<std::size_t>(options.runs);
+  const std::size_t total = learners.size() * runs;
+  std::vector<RunOutput> outputs(total);
+  std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> done{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  const double start = NowSeconds();
+  auto worker = [&] {
+    for (std::size_t item = next++; item < total; item = next++) {
+      const LearnerSpec& spec = learners[item / runs];
+      const int run = static_cast<int>(item % runs);
+      try {
+        outputs[item] = spec.kind == LearnerKind::kGng
+                            ? RunOne<GngEngine>(data, options, spec, run, exemplars, run == 0)
+                            : RunOne<KnnEngine>(data, options, spec, run, exemplars, run == 0);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+      const std::size_t finished = ++done;
+      if (options.progress) options.progress(finished, total);
+    }
+  };
+  unsigned threads = options.threads > 0 ? static_cast<unsigned>(options.threads) : std::thread::hardware_concurrency();
+  threads = std::max(1U, std::min<unsigned>(threads, static_cast<unsigned>(total)));
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  result.wall_s = NowSeconds() - start;
+
+  for (std::size_t l = 0; l < learners.size(); ++l) {
+    LearnerResult lr;
+    lr.spec = learners[l];
+    lr.k = lr.spec.kind == LearnerKind::kKnn ? options.engine.learner.knn_k[static_cast<std::size_t>(lr.spec.radius)] : 0;
+    const auto epochs = static_cast<std::size_t>(options.epochs);
+    lr.curve_mean.assign(epochs, {});
+    lr.curve_std.assign(epochs, {});
+    for (std::size_t r = 0; r < runs; ++r) {
+      const RunOutput& o = outputs[l * runs + r];
+      lr.cumulative.push_back(o.cumulative);
+      for (std::size_t e = 0; e < epochs; ++e) {
+        for (std::size_t g = 0; g < kGestureCount; ++g) lr.curve_mean[e][g] += o.curve[e][g] / static_cast<double>(runs);
+      }
+    }
+    for (std::size_t r = 0; r < runs; ++r) {
+      const RunOutput& o = outputs[l * runs + r];
+      for (std::size_t e = 0; e < epochs; ++e) {
+        for (std::size_t g = 0; g < kGestureCount; ++g) {
+          const double d = o.curve[e][g] - lr.curve_mean[e][g];
+          lr.curve_std[e][g] += d * d / static_cast<double>(runs);
+        }
+      }
+    }
+    for (auto& row : lr.curve_std) {
+      for (double& v : row) v = std::sqrt(v);
+    }
+    double sum = 0.0;
+    for (double c : lr.cumulative) sum += c;
+    lr.ce_mean = sum / static_cast<double>(runs);
+    double var = 0.0;
+    for (double c : lr.cumulative) var += (c - lr.ce_mean) * (c - lr.ce_mean);
+    lr.ce_std = runs > 1 ? std::sqrt(var / static_cast<double>(runs - 1)) : 0.0;
+    lr.final_epoch = lr.curve_mean.back();
+    lr.snapshots = outputs[l * runs].snapshots;
+    lr.final_nodes = outputs[l * runs].nodes;
+    result.results.push_back(std::move(lr));
+  }
+  return result;
+}
+
+namespace {
+
+nlohmann::json SummaryJson(const ExperimentResult& r) {
+  nlohmann::json j;
+  j["dataset"] = r.dataset;
+  j["samples"] = r.samples;
+  j["samples_per_type"] = {{"come_closer", r.per_type[0]}, {"go_away", r.per_type[1]}, {"stop", r.per_type[2]}};
+  j["runs"] = r.options.runs;
+  j["epochs"] = r.options.epochs;
+  j["pretrain_epochs"] = r.options.pretrain_epochs;
+  j["seed"] = r.options.seed;
+  j["wall_s"] = r.wall_s;
+  const LearnerConfig& lc = r.options.engine.learner;
+  j["learner_config"] = {{"step_len", lc.step_len},
+                         {"delta_max_deg", lc.delta_max_rad * 180.0F / 3.14159265F},
+                         {"strict_q", lc.strict_q},
+                         {"retrain_on_miss", lc.retrain_on_miss},
+                         {"init_heading", lc.init_heading == InitHeading::kZero ? "zero" : "random"}};
+  nlohmann::json results = nlohmann::json::array();
+  for (const LearnerResult& lr : r.results) {
+    nlohmann::json e;
+    e["learner"] = LearnerName(lr.spec.kind);
+    e["radius"] = RadiusName(lr.spec.radius);
+    if (lr.spec.kind == LearnerKind::kKnn) e["k"] = lr.k;
+    e["cumulative_error"] = {{"mean", lr.ce_mean}, {"std", lr.ce_std}};
+    e["final_epoch_error"] = {{"come_closer", lr.final_epoch[0]}, {"go_away", lr.final_epoch[1]}, {"stop", lr.final_epoch[2]}};
+    e["final_size"] = lr.final_nodes;
+    results.push_back(e);
+  }
+  j["results"] = results;
+  return j;
+}
+
+Rgb TypeColor(std::size_t g) { return SeriesColor(g); }
+
+}  // namespace
+
+std::vector<std::string> WriteExperiment(const ExperimentResult& r, const std::string& out_dir) {
+  fs::create_directories(out_dir);
+  std::vector<std::string> written;
+  {
+    const std::string path = out_dir + "/summary.json";
+    std::ofstream f(path);
+    f << SummaryJson(r).dump(2) << "\n";
+    if (!f) throw std::runtime_error(path + ": cannot write");
+    written.push_back(path);
+  }
+  {
+    const std::string path = out_dir + "/curves.csv";
+    std::ofstream f(path);
+    f << "learner,radius,k,epoch,gesture,mean_error,std_error\n";
+    for (const LearnerResult& lr : r.results) {
+      for (std::size_t e = 0; e < lr.curve_mean.size(); ++e) {
+        for (std::size_t g = 0; g < kGestureCount; ++g) {
+          f << LearnerName(lr.spec.kind) << ',' << RadiusName(lr.spec.radius) << ',' << lr.k << ',' << e + 1 << ','
+            << GestureKey(static_cast<Gesture>(g)) << ',' << lr.curve_mean[e][g] << ',' << lr.curve_std[e][g] << '\n';
+        }
+      }
+    }
+    if (!f) throw std::runtime_error(path + ": cannot write");
+    written.push_back(path);
+  }
+  // Fig. 9: one panel per learner, one curve per gesture type with a +-1 std band.
+  std::vector<Panel> panels;
+  for (const LearnerResult& lr : r.results) {
+    Panel p;
+    p.title = lr.spec.Label();
+    for (std::size_t g = 0; g < kGestureCount; ++g) {
+      Series s;
+      s.label = GestureTitle(static_cast<Gesture>(g));
+      s.color = TypeColor(g);
+      for (std::size_t e = 0; e < lr.curve_mean.size(); ++e) {
+        s.y.push_back(lr.curve_mean[e][g]);
+        s.band_low.push_back(std::max(0.0, lr.curve_mean[e][g] - lr.curve_std[e][g]));
+        s.band_high.push_back(lr.curve_mean[e][g] + lr.curve_std[e][g]);
+      }
+      p.series.push_back(std::move(s));
+    }
+    panels.push_back(std::move(p));
+  }
+  PanelGridOptions grid;
+  grid.title = "Average error per gesture type - " + r.dataset + " (" + std::to_string(r.options.runs) + " runs, mean +- 1 std)";
+  grid.columns = 3;
+  for (const std::string& f : PlotPanels(out_dir + "/learning_curves", panels, grid)) written.push_back(f);
+
+  // Fig. 10: the learned action of each type's exemplar after the snapshot epochs (run 0),
+  // driven by the turtlesim-compatible robot: rotate, drive, rotate, pen down.
+  for (const LearnerResult& lr : r.results) {
+    if (lr.snapshots.empty()) continue;
+    std::vector<TrajectoryScene> scenes;
+    for (std::size_t g = 0; g < kGestureCount; ++g) {
+      TrajectoryScene scene;
+      scene.title = std::string(GestureTitle(static_cast<Gesture>(g))) + " - " + lr.spec.Label();
+      const Goal& goal = kTableIGoals[g];
+      scene.goals.push_back({kSpawnX + static_cast<double>(goal.x), kSpawnY + static_cast<double>(goal.y),
+                             static_cast<double>(goal.theta), GestureTitle(static_cast<Gesture>(g))});
+      for (std::size_t s = 0; s < lr.snapshots.size(); ++s) {
+        TurtleSim sim;
+        const beckon::Pose& a = lr.snapshots[s].action[g];
+        const MoveResult move = MoveFromSpawn(sim, "turtle1", RelativePose{static_cast<double>(a.x), static_cast<double>(a.y), static_cast<double>(a.theta)});
+        TrajectoryTrace trace;
+        trace.label = "after " + std::to_string(lr.snapshots[s].epoch) + " epochs";
+        const auto shade = static_cast<std::uint8_t>(255 - 60 * (lr.snapshots.size() - 1 - s));
+        trace.color = Rgb{shade, shade, 255};
+        trace.poses = move.path;
+        trace.draw_turtle = s + 1 == lr.snapshots.size();
+        scene.traces.push_back(std::move(trace));
+      }
+      scenes.push_back(std::move(scene));
+    }
+    for (const std::string& f : DrawTrajectoryPanels(out_dir + "/trajectories_" + lr.spec.Slug(), scenes)) {
+      written.push_back(f);
+    }
+  }
+  return written;
+}
+
+std::string FormatTable(const ExperimentResult& r) {
+  // Table II of the paper (average cumulative error, 100 runs), GNG only.
+  const bool ideal = r.dataset.rfind("ideal", 0) == 0;
+  auto paper = [&](const LearnerResult& lr) -> std::string {
+    if (lr.spec.kind != LearnerKind::kGng) return "-";
+    static const double kReal[] = {825.25, 977.49, 2124.34};
+    static const double kIdeal[] = {743.67, 615.66, 584.14};
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.2f", (ideal ? kIdeal : kReal)[static_cast<std::size_t>(lr.spec.radius)]);
+    return buf;
+  };
+  std::ostringstream out;
+  char line[256];
+  std::snprintf(line, sizeof line, "Average cumulative error, %d runs x %d epochs, seed %llu - %s (%zu samples)\n",
+                r.options.runs, r.options.epochs, static_cast<unsigned long long>(r.options.seed), r.dataset.c_str(),
+                r.samples);
+  out << line;
+  std::snprintf(line, sizeof line, "%-12s %-7s %20s %14s   %-26s\n", "learner", "radius", "cumulative error",
+                ideal ? "paper (ideal)" : "paper (real)", "final epoch: closer/away/stop");
+  out << line;
+  for (const LearnerResult& lr : r.results) {
+    char ce[48];
+    std::snprintf(ce, sizeof ce, "%.1f +- %.1f", lr.ce_mean, lr.ce_std);
+    std::snprintf(line, sizeof line, "%-12s %-7s %20s %14s   %.3f / %.3f / %.3f\n", lr.spec.Label().c_str(),
+                  RadiusName(lr.spec.radius), ce, paper(lr).c_str(), lr.final_epoch[0], lr.final_epoch[1],
+                  lr.final_epoch[2]);
+    out << line;
+  }
+  return out.str();
+}
+
+ProgressBar::ProgressBar(std::string label)
+    : label_(std::move(label)), tty_(isatty(STDERR_FILENO) != 0), start_s_(NowSeconds()) {}
+
+void ProgressBar::Update(std::size_t done, std::size_t total) {
+  if (!tty_ || total == 0) return;
+  static std::mutex mutex;  // workers report from several threads
+  std::lock_guard<std::mutex> lock(mutex);
+  const int permille = static_cast<int>(1000 * done / total);
+  if (permille == last_permille_) return;
+  last_permille_ = permille;
+  const double elapsed = NowSeconds() - start_s_;
+  const double eta = done > 0 ? elapsed * static_cast<double>(total - done) / static_cast<double>(done) : 0.0;
+  constexpr int kWidth = 30;
+  const int filled = kWidth * permille / 1000;
+  std::fprintf(stderr, "\r%s [%.*s%*s] %5.1f%%  %zu/%zu  %4.0fs elapsed, ETA %4.0fs ", label_.c_str(), filled,
+               "##############################", kWidth - filled, "", permille / 10.0, done, total, elapsed, eta);
+  std::fflush(stderr);
+}
+
+void ProgressBar::Finish() {
+  if (!tty_) return;
+  std::fprintf(stderr, "\r%*s\r", 100, "");
+  std::fflush(stderr);
+}
+
+}  // namespace beckon::host
