@@ -25,11 +25,11 @@ target_compile_features(beckon_core PUBLIC cxx_std_17)
 #   in the same order;
 # - no unrolling of the 20-element reductions (code size on the target, same order on both);
 # - no fused multiply-add contraction: arm-none-eabi-gcc contracts by default, x86-64 does not.
-target_compile_definitions(beckon_core PUBLIC
-  EIGEN_DONT_VECTORIZE
-  EIGEN_MAX_STATIC_ALIGN_BYTES=0
-  EIGEN_UNROLLING_LIMIT=0
-  EIGEN_NO_MALLOC)
+target_compile_definitions(beckon_core
+  PUBLIC EIGEN_DONT_VECTORIZE EIGEN_MAX_STATIC_ALIGN_BYTES=0 EIGEN_UNROLLING_LIMIT=0
+  # Any heap request from Eigen inside the core asserts (fixed sizes never ask). Host code
+  # may use dynamic Eigen types, so this stays private to the core's own sources.
+  PRIVATE EIGEN_NO_MALLOC)
 target_compile_options(beckon_core
   PUBLIC -ffp-contract=off -fno-math-errno
   PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti>)
