@@ -20,8 +20,9 @@ endif()
 set(BECKON_PORT "host" CACHE STRING "port backend: host | mps2_an386 | ...")
 option(BECKON_WERROR "treat warnings as errors" OFF)
 option(BECKON_SANITIZE "build with ASan + UBSan (host only)" OFF)
-option(BECKON_BUILD_HOST "build the host harness and CLI" ON)
-option(BECKON_BUILD_TESTS "build the tests" ON)
+# Used through add_subdirectory() by a firmware project, beckon builds only its libraries.
+option(BECKON_BUILD_HOST "build the host harness and CLI" ${PROJECT_IS_TOP_LEVEL})
+option(BECKON_BUILD_TESTS "build the tests" ${PROJECT_IS_TOP_LEVEL})
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
@@ -29,7 +30,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 add_library(beckon_warnings INTERFACE)
 target_compile_options(beckon_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wdouble-promotion -Wundef
-  -Wnon-virtual-dtor -Wimplicit-fallthrough
+  -Wimplicit-fallthrough $<$<COMPILE_LANGUAGE:CXX>:-Wnon-virtual-dtor>
   $<$<BOOL:${BECKON_WERROR}>:-Werror>)
 
 add_library(beckon_sanitizers INTERFACE)
@@ -37,6 +38,17 @@ if(BECKON_SANITIZE AND NOT BECKON_BARE_METAL)
   target_compile_options(beckon_sanitizers INTERFACE
     -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(beckon_sanitizers INTERFACE -fsanitize=address,undefined)
+endif()
+
+if(BECKON_BARE_METAL)
+  # Per-function stack use (.su) and call graphs (.ci) beside every object: tools/size_report
+  # sums them along the deepest path from the engine entry points.
+  add_compile_options($<$<COMPILE_LANGUAGE:C,CXX>:-fstack-usage> $<$<COMPILE_LANGUAGE:C,CXX>:-fcallgraph-info=su>)
+endif()
+
+# Before any subdirectory: port/<board>/example registers its QEMU tests too.
+if(BECKON_BUILD_TESTS)
+  enable_testing()
 endif()
 
 add_subdirectory(core)
@@ -51,6 +63,8 @@ else()
 endif()
 
 if(BECKON_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
+
+# install() rules and the exported package (find_package(beckon)).
+include(${PROJECT_SOURCE_DIR}/core/cmake/BeckonInstall.cmake)

@@ -18,6 +18,8 @@ set(CMAKE_EXE_LINKER_FLAGS_INIT "${BECKON_CPU_FLAGS} -Wl,--gc-sections --specs=n
 
 set(BECKON_PORT "mps2_an386" CACHE STRING "" FORCE)
 set(BECKON_BOARD_QEMU_MACHINE "mps2-an386" CACHE STRING "")
+# Goal for one decide + reward cycle, checked by the bench under QEMU -icount (instructions).
+set(BECKON_CYCLE_GOAL_INSTRUCTIONS 100000 CACHE STRING "")
 set(CMAKE_CROSSCOMPILING_EMULATOR
   qemu-system-arm;-M;mps2-an386;-nographic;-monitor;none;-serial;none;-semihosting-config;enable=on,target=native;-kernel
   CACHE STRING "run a cross-built image under QEMU")

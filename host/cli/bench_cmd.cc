@@ -38,7 +38,7 @@ void AddBench(CLI::App& app) {
       "Example:  beckon bench --json\n"
       "          beckon bench --json --data ideal,../shared/data/msrc12");
   cmd->add_flag("--json", args->json, "print one JSON object instead of text");
-  cmd->add_option("--runs", args->runs, "protocol runs per learner")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--runs", args->runs, "protocol runs per learner")->check(CLI::Range(1, 100000))->capture_default_str();
   cmd->add_option("--data", args->data, "datasets for protocol_s (comma separated)")->delimiter(',')->capture_default_str();
   cmd->add_option("--seed", args->seed, "seed")->capture_default_str();
   cmd->callback([args] {

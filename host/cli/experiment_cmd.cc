@@ -56,8 +56,8 @@ void AddDemo(CLI::App& app) {
       "Table II-style table and write plots and turtle trajectories.\n\n"
       "Example:  beckon demo                 # 100 runs, writes ./beckon-out/\n"
       "          beckon demo --runs 10 --out /tmp/demo");
-  cmd->add_option("--runs", args->runs, "independent runs per learner")->check(CLI::PositiveNumber)->capture_default_str();
-  cmd->add_option("--epochs", args->epochs, "action-learning epochs per run")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--runs", args->runs, "independent runs per learner")->check(CLI::Range(1, 100000))->capture_default_str();
+  cmd->add_option("--epochs", args->epochs, "action-learning epochs per run")->check(CLI::Range(1, 100000))->capture_default_str();
   cmd->add_option("--seed", args->seed, "seed; the same seed reproduces every figure")->capture_default_str();
   cmd->add_option("--out", args->out, "output folder")->capture_default_str();
   cmd->add_option("--threads", args->threads, "worker threads (0: all cores)")->capture_default_str();
@@ -101,10 +101,10 @@ void AddExperiment(CLI::App& app) {
       "  beckon experiment --data ../shared/data/msrc12 --runs 100 --out results/msrc12\n"
       "  beckon experiment --data ideal:../shared/data/msrc12 --learners gng --delta-max-deg 30");
   cmd->add_option("--data", args->data, "ideal | ideal:DIR | DIR (a folder of recordings) | FILE")->capture_default_str();
-  cmd->add_option("--runs", args->runs, "independent runs per learner")->check(CLI::PositiveNumber)->capture_default_str();
-  cmd->add_option("--epochs", args->epochs, "action-learning epochs per run")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--runs", args->runs, "independent runs per learner")->check(CLI::Range(1, 100000))->capture_default_str();
+  cmd->add_option("--epochs", args->epochs, "action-learning epochs per run")->check(CLI::Range(1, 100000))->capture_default_str();
   cmd->add_option("--pretrain-epochs", args->pretrain_epochs, "GNG pretraining epochs (INTERPRETED default 50)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(CLI::Range(0, 100000))->capture_default_str();
   cmd->add_option("--seed", args->seed, "seed; the same seed reproduces every figure")->capture_default_str();
   cmd->add_option("--learners", args->learners, "learners to compare: gng, knn")
       ->delimiter(',')->check(CLI::IsMember({"gng", "knn"}))->capture_default_str();

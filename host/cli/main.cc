@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "commands.h"
 
@@ -13,11 +14,20 @@ int main(int argc, char** argv) {
       "Start with:   beckon demo\n"
       "Then try:     beckon experiment --data ../shared/data/msrc12 --runs 10\n"};
   app.require_subcommand(1);
-  app.fallthrough();
   beckon::cli::AddDemo(app);
   beckon::cli::AddExperiment(app);
   beckon::cli::AddReplay(app);
   beckon::cli::AddBench(app);
+  std::string known;
+  bool found = false;
+  for (const CLI::App* sub : app.get_subcommands({})) {
+    known += (known.empty() ? "" : ", ") + sub->get_name();
+    found = found || (argc > 1 && sub->get_name() == argv[1]);
+  }
+  if (argc > 1 && argv[1][0] != '-' && !found) {
+    std::fprintf(stderr, "beckon: error: unknown command '%s' (commands: %s; see beckon --help)\n", argv[1], known.c_str());
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -18,7 +18,7 @@ void AddEngineOptions(CLI::App& app, EngineOptions& o) {
   const char* n = "GNG (spec §2; defaults are the paper's)";
   app.add_option("--eps-b", o.eps_b, "winner learning rate")->capture_default_str()->group(n);
   app.add_option("--eps-n", o.eps_n, "neighbour learning rate")->capture_default_str()->group(n);
-  app.add_option("--lambda", o.lambda, "insert a node every lambda inputs")->check(CLI::PositiveNumber)->capture_default_str()->group(n);
+  app.add_option("--lambda", o.lambda, "insert a node every lambda inputs")->check(CLI::Range(1, 1000000))->capture_default_str()->group(n);
   app.add_option("--alpha", o.alpha, "error decrease of q and f on insertion")->capture_default_str()->group(n);
   app.add_option("--beta", o.beta, "error decay per step")->capture_default_str()->group(n);
   app.add_option("--max-age", o.max_age, "edges older than this are removed")->check(CLI::Range(1, 253))->capture_default_str()->group(n);

@@ -5,6 +5,7 @@
 
 #include "beckon/descriptor.h"
 #include "beckon/math.h"
+#include "beckon/rng.h"
 
 namespace beckon {
 namespace {
@@ -69,6 +70,26 @@ TEST_CASE("smoothing: clamped ends replicate the edge samples") {
   CHECK(s[1] == 9.0F);
   CHECK(s[4] == 9.0F);
   CHECK(s[3] == 6.0F / 16.0F);
+}
+
+TEST_CASE("smoothing: equals a direct clamped convolution at every length") {
+  static float x[kWindowFrames * 3];
+  static float expected[kWindowFrames * 3];
+  Rng rng(17);
+  for (std::size_t n : {1U, 2U, 3U, 4U, 5U, 6U, 7U, 8U, 9U, 10U, 11U, 12U, 13U, 37U, 149U, 150U}) {
+    CAPTURE(n);
+    for (std::size_t i = 0; i < 3 * n; ++i) x[i] = rng.Uniform(-1.0F, 1.0F);
+    auto at = [&](long t) { return x[3 * static_cast<std::size_t>(t < 0 ? 0 : t > static_cast<long>(n) - 1 ? static_cast<long>(n) - 1 : t) + 1]; };
+    for (long t = 0; t < static_cast<long>(n); ++t) {
+      expected[t] = (at(t - 2) + 4.0F * at(t - 1) + 6.0F * at(t) + 4.0F * at(t + 1) + at(t + 2)) * 0.0625F;
+    }
+    const float untouched = x[0];
+    GaussianSmoothInPlace(x + 1, n, 3);  // the middle of three interleaved axes
+    int mismatches = 0;
+    for (std::size_t t = 0; t < n; ++t) mismatches += x[3 * t + 1] == expected[t] ? 0 : 1;
+    CHECK(mismatches == 0);
+    CHECK(x[0] == untouched);  // other axes are left alone
+  }
 }
 
 TEST_CASE("perona-malik: large K diffuses like the heat equation, small K keeps an edge") {

@@ -7,3 +7,6 @@ target_compile_definitions(host_tests PRIVATE
   BECKON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   BECKON_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 doctest_discover_tests(host_tests)
+# CLI tests run the real binary.
+add_dependencies(host_tests beckon)
+target_compile_definitions(host_tests PRIVATE BECKON_CLI="$<TARGET_FILE:beckon>")

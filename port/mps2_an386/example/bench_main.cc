@@ -1,0 +1,134 @@
+// Per-gesture cost on the target: instructions of one full decide + reward cycle and of the
+// descriptor alone, on a 100-node GNG (pretrained as in the example), Large neighbourhood.
+//
+// Run under QEMU with -icount shift=0: its virtual clock then advances 1 ns per instruction,
+// and SysTick (the processor clock, BECKON_BOARD_CPU_HZ) turns that into ticks. The bench
+// calibrates ticks per instruction with a loop of known length, so it does not rely on the
+// clock rate. Without -icount the numbers are host-time noise (the ctest always sets it).
+//
+// Exit 0; 1 if the mean cycle exceeds BECKON_BENCH_MAX_CYCLE_INSTRUCTIONS (when > 0); 2 on an
+// engine error.
+#include <cstddef>
+#include <cstdint>
+
+#include "beckon/board/board.h"
+#include "learning_loop.h"
+#include "text_line.h"
+
+#ifndef BECKON_BENCH_MAX_CYCLE_INSTRUCTIONS
+#define BECKON_BENCH_MAX_CYCLE_INSTRUCTIONS 0
+#endif
+
+namespace {
+
+using beckon::example::TextLine;
+
+beckon::GngEngine engine;
+beckon::DescriptorScratch scratch;
+volatile float sink;  // keeps the separately measured descriptor live
+
+constexpr std::uint32_t kCycles = 300;  // 100 per gesture
+constexpr std::uint32_t kCalibrationIterations = 1000000;  // 2 instructions each
+
+void Print(TextLine& line) {
+  std::size_t length = 0;
+  const char* text = line.Finish(&length);
+  beckon_board_write(1, text, length);
+}
+
+struct Stat {
+  std::uint64_t sum = 0;
+  std::uint64_t max = 0;
+  void Add(std::uint64_t v) {
+    sum += v;
+    if (v > max) max = v;
+  }
+};
+
+// Instructions per 1000 ticks, measured (QEMU: 40000 at 25 MHz).
+std::uint64_t InstructionsPerKiloTick() {
+  std::uint32_t n = kCalibrationIterations;
+  const std::uint64_t t0 = beckon_board_ticks();
+  __asm__ volatile(
+      ".syntax unified\n"  // Thumb-1 inline asm defaults to divided syntax
+      "1: subs %0, %0, #1\n"
+      "   bne 1b\n"
+      : "+l"(n)
+      :
+      : "cc");
+  const std::uint64_t ticks = beckon_board_ticks() - t0;
+  return ticks == 0U ? 0U : 2000ULL * kCalibrationIterations / ticks;
+}
+
+void PrintStat(const char* name, const Stat& s, std::uint64_t per_kilo_tick) {
+  TextLine line;
+  line.Text("bench: ").Text(name).Text(" mean ").Unsigned(s.sum * per_kilo_tick / kCycles / 1000U);
+  line.Text(" max ").Unsigned(s.max * per_kilo_tick / 1000U).Text(" instructions");
+  Print(line);
+}
+
+}  // namespace
+
+int main() {
+  using namespace beckon;
+  const std::uint64_t per_kilo_tick = InstructionsPerKiloTick();
+  // The cost of reading the clock itself, taken off every interval.
+  const std::uint64_t r0 = beckon_board_ticks();
+  const std::uint64_t overhead = beckon_board_ticks() - r0;
+
+  Rng rng(example::kTraceConfig.stream_seed);
+  Descriptor raw[example::kTakeCount];
+  if (!Ok(engine.Init(example::ExampleEngineConfig(), example::kTraceConfig.engine_seed))) return 2;
+  if (!Ok(example::TakeDescriptors(engine.config(), raw))) return 2;
+  if (!Ok(example::PretrainIdeal(engine, raw, example::kTraceConfig.pretrain_inputs, rng))) return 2;
+
+  Stat push, decide, reward, cycle, descriptor;
+  for (std::uint32_t i = 0; i < kCycles; ++i) {
+    const std::size_t t = i % example::kTakeCount;
+    const std::uint64_t a = beckon_board_ticks();
+    if (!Ok(example::FeedTake(engine, t, example::kTraceConfig.frame_noise_m, rng))) return 2;
+    const std::uint64_t b = beckon_board_ticks();
+    Descriptor scratch_raw;
+    if (!Ok(ExtractInstants(engine.window(), engine.config().descriptor, scratch, &scratch_raw))) return 2;
+    const Descriptor scaled = ScaleDescriptor(scratch_raw, engine.config().descriptor);
+    const std::uint64_t c = beckon_board_ticks();
+    Decision d;
+    if (!Ok(engine.Decide(&d))) return 2;
+    const std::uint64_t e = beckon_board_ticks();
+    const Reward r = GoalReward(d, kTableIGoals[static_cast<std::size_t>(example::kTakes[t].gesture)],
+                                engine.config().learner.step_len);
+    if (!Ok(engine.Reward(static_cast<int>(r)))) return 2;
+    const std::uint64_t f = beckon_board_ticks();
+    sink = scaled[0];
+    push.Add(b - a - overhead);
+    descriptor.Add(c - b - overhead);
+    decide.Add(e - c - overhead);
+    reward.Add(f - e - overhead);
+    cycle.Add(f - c - 2U * overhead);
+  }
+
+  TextLine head;
+  head.Text("bench: ").Unsigned(kCycles).Text(" cycles, ").Unsigned(engine.model().size());
+  head.Text(" GNG nodes, ").Unsigned(per_kilo_tick).Text(" instructions per 1000 ticks");
+  Print(head);
+  PrintStat("push 150 frames      ", push, per_kilo_tick);
+  PrintStat("descriptor           ", descriptor, per_kilo_tick);
+  PrintStat("decide               ", decide, per_kilo_tick);
+  PrintStat("reward               ", reward, per_kilo_tick);
+  PrintStat("decide+reward cycle  ", cycle, per_kilo_tick);
+
+  const std::uint64_t mean_cycle = cycle.sum * per_kilo_tick / kCycles / 1000U;
+  TextLine json;
+  json.Text("{\"bench\":\"cycle\",\"instructions_mean\":").Unsigned(mean_cycle);
+  json.Text(",\"instructions_max\":").Unsigned(cycle.max * per_kilo_tick / 1000U);
+  json.Text(",\"descriptor_mean\":").Unsigned(descriptor.sum * per_kilo_tick / kCycles / 1000U);
+  json.Text(",\"push150_mean\":").Unsigned(push.sum * per_kilo_tick / kCycles / 1000U).Text("}");
+  Print(json);
+  if (BECKON_BENCH_MAX_CYCLE_INSTRUCTIONS > 0 && mean_cycle > BECKON_BENCH_MAX_CYCLE_INSTRUCTIONS) {
+    TextLine over;
+    over.Text("bench: OVER the goal of ").Unsigned(BECKON_BENCH_MAX_CYCLE_INSTRUCTIONS).Text(" instructions per cycle");
+    Print(over);
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,33 @@
+// Prints the decision trace of the example learning loop with kTraceConfig (10,000 decisions
+// on noisy streams of the three takes). Built twice from this file and learning_loop.cc:
+// for the host (beckon_trace_host) and for the board (beckon_trace_target, under QEMU).
+// tests/trace/compare_traces.cmake checks that both print exactly the same text.
+#include <cstddef>
+
+#include "learning_loop.h"
+
+#if BECKON_TRACE_ON_BOARD
+#include "beckon/board/board.h"
+#else
+#include <cstdio>
+#endif
+
+namespace {
+
+beckon::GngEngine engine;
+
+void WriteStdout(void* /*context*/, const char* text, std::size_t length) {
+#if BECKON_TRACE_ON_BOARD
+  beckon_board_write(1, text, length);
+#else
+  std::fwrite(text, 1, length, stdout);
+#endif
+}
+
+}  // namespace
+
+int main() {
+  const beckon::example::LoopResult result =
+      beckon::example::RunLearningLoop(engine, beckon::example::kTraceConfig, {nullptr, WriteStdout});
+  return beckon::Ok(result.status) ? 0 : 1;
+}

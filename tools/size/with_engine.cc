@@ -1,0 +1,84 @@
+// Size-check image: one production engine (GNG, 100 nodes, 150-frame window) in a static,
+// driven through every public entry point with volatile input so that nothing can be
+// optimised away, plus the goal teacher. tools/size_report measures it against base.cc.
+//
+// Each engine call sits in its own out-of-line extern "C" function beckon_entry_*: the
+// stack report roots its call-graph walk there (worst case over the entries; the small
+// wrapper frame is included).
+#include <cstdint>
+
+#include "beckon/engine.h"
+#include "beckon/teacher.h"
+
+namespace {
+
+beckon::GngEngine engine;
+beckon::Decision decision;
+
+// The optimiser must treat inputs as unknown and outputs as observed.
+volatile float input[3] = {0.1F, 0.2F, 2.5F};
+volatile std::uint32_t input_seed = 42U;
+volatile int input_reward = 1;
+volatile std::uint8_t input_gesture = 0U;
+volatile std::uint32_t sink = 0U;
+
+beckon::Vec3 VolatileFrame() {
+  const float x = input[0];
+  const float y = input[1];
+  const float z = input[2];
+  return beckon::Vec3(x, y, z);
+}
+
+beckon::Descriptor VolatileDescriptor() {
+  beckon::Descriptor d;
+  for (int k = 0; k < d.size(); ++k) d[k] = input[k % 3];
+  return d;
+}
+
+}  // namespace
+
+extern "C" {
+
+__attribute__((noinline)) int beckon_entry_init() {
+  beckon::EngineConfig config;
+  for (int a = 0; a < 3; ++a) {
+    config.descriptor.ranges.coord_min[a] = input[0];
+    config.descriptor.ranges.coord_max[a] = input[2];
+  }
+  return static_cast<int>(engine.Init(config, input_seed));
+}
+
+__attribute__((noinline)) int beckon_entry_push_frame() { return static_cast<int>(engine.PushFrame(VolatileFrame())); }
+
+__attribute__((noinline)) int beckon_entry_decide() { return static_cast<int>(engine.Decide(&decision)); }
+
+__attribute__((noinline)) int beckon_entry_decide_on() {
+  return static_cast<int>(engine.DecideOn(VolatileDescriptor(), &decision));
+}
+
+__attribute__((noinline)) int beckon_entry_reward() { return static_cast<int>(engine.Reward(input_reward)); }
+
+__attribute__((noinline)) int beckon_entry_teacher() {
+  const auto g = static_cast<std::size_t>(input_gesture % beckon::kGestureCount);
+  const beckon::Reward r = beckon::GoalReward(decision, beckon::kTableIGoals[g], engine.config().learner.step_len);
+  return static_cast<int>(r);
+}
+
+__attribute__((noinline)) int beckon_entry_pretrain() {
+  return static_cast<int>(engine.Pretrain(VolatileDescriptor()));
+}
+
+}  // extern "C"
+
+int main() {
+  std::uint32_t status = static_cast<std::uint32_t>(beckon_entry_init());
+  for (std::size_t i = 0; i < beckon::kWindowFrames; ++i) status |= static_cast<std::uint32_t>(beckon_entry_push_frame());
+  status |= static_cast<std::uint32_t>(beckon_entry_pretrain());
+  status |= static_cast<std::uint32_t>(beckon_entry_decide());
+  input_reward = beckon_entry_teacher();
+  status |= static_cast<std::uint32_t>(beckon_entry_reward());
+  status |= static_cast<std::uint32_t>(beckon_entry_decide_on());
+  status |= static_cast<std::uint32_t>(beckon_entry_reward());
+  sink = status + decision.node + static_cast<std::uint32_t>(decision.action.x * 1000.0F);
+  return static_cast<int>(status);
+}
