@@ -70,27 +70,29 @@ void GaussianSmoothInPlace(float* values, std::size_t count, std::size_t stride)
   float e = 0.0F;            // x[t+2], read in each step
   float* out = values;
   const float* in = values + 2 * stride;
-  auto step = [&](float p2, float p1, float c0, float n1, float& n2) {
-    n2 = *in;
-    in += stride;
-    *out = (p2 + 4.0F * p1 + 6.0F * c0 + 4.0F * n1 + n2) * 0.0625F;
-    out += stride;
-  };
+  // One output; the register names rotate instead of the values (a macro, because at -Os
+  // the compilers keep a lambda's captured pointers in memory).
+#define BECKON_SMOOTH_STEP(p2, p1, c0, n1, n2)                        \
+  n2 = *in;                                                           \
+  in += stride;                                                       \
+  *out = (p2 + 4.0F * p1 + 6.0F * c0 + 4.0F * n1 + n2) * 0.0625F;     \
+  out += stride
   std::size_t interior = count - 2;  // outputs whose x[t+2] exists
   for (; interior >= 5; interior -= 5) {
-    step(a, b, c, d, e);
-    step(b, c, d, e, a);
-    step(c, d, e, a, b);
-    step(d, e, a, b, c);
-    step(e, a, b, c, d);
+    BECKON_SMOOTH_STEP(a, b, c, d, e);
+    BECKON_SMOOTH_STEP(b, c, d, e, a);
+    BECKON_SMOOTH_STEP(c, d, e, a, b);
+    BECKON_SMOOTH_STEP(d, e, a, b, c);
+    BECKON_SMOOTH_STEP(e, a, b, c, d);
   }
   for (; interior > 0; --interior) {
-    step(a, b, c, d, e);
+    BECKON_SMOOTH_STEP(a, b, c, d, e);
     a = b;
     b = c;
     c = d;
     d = e;
   }
+#undef BECKON_SMOOTH_STEP
   *out = (a + 4.0F * b + 6.0F * c + 4.0F * d + d) * 0.0625F;  // t = last - 1: x[t+2] clamps
   out += stride;
   *out = (b + 4.0F * c + 6.0F * d + 4.0F * d + d) * 0.0625F;  // t = last: x[t+1], x[t+2] clamp
