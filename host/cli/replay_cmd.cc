@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "beckon/engine.h"
+#include "beckon/host/dataset.h"
 #include "beckon/host/streams.h"
 #include "commands.h"
 #include "options.h"
@@ -45,10 +46,7 @@ void AddReplay(CLI::App& app) {
       recordings.push_back(host::ReadRecording(f, dopt.format));
       const host::Recording& rec = recordings.back();
       for (const host::Diagnostic& w : rec.warnings) std::fprintf(stderr, "warning: %s\n", w.ToString().c_str());
-      const host::JointChoice joint = dopt.joint ? *dopt.joint
-                                      : rec.format == host::StreamFormat::kMsrc12 ? host::JointChoice::Named(host::Joint::kHandRight)
-                                                                                  : host::JointChoice::ActiveHand();
-      for (const host::Window& w : host::CutWindows(rec, joint)) {
+      for (const host::Window& w : host::CutWindows(rec, host::JointFor(rec, dopt.joint))) {
         if (!w.accepted()) continue;
         beckon::Window win;
         for (const auto& p : w.frames) win.Push(Vec3(p[0], p[1], p[2]));
@@ -66,10 +64,13 @@ void AddReplay(CLI::App& app) {
     if (engine->Init(config, args->seed) != Status::kOk) throw std::runtime_error("invalid engine configuration");
 
     std::printf("%-28s %9s %5s %8s %8s %8s  %-12s %s\n", "file", "time_s", "node", "x", "y", "theta", "gesture", "reward");
+    auto print = [](const std::string& file, double time_s, const Decision& d, const char* gesture, const char* reward) {
+      std::printf("%-28s %9.3f %5u %8.3f %8.3f %8.3f  %-12s %s\n", file.c_str(), time_s, d.node,
+                  static_cast<double>(d.action.x), static_cast<double>(d.action.y), static_cast<double>(d.action.theta),
+                  gesture, reward);
+    };
     for (const host::Recording& rec : recordings) {
-      const host::JointChoice joint = dopt.joint ? *dopt.joint
-                                      : rec.format == host::StreamFormat::kMsrc12 ? host::JointChoice::Named(host::Joint::kHandRight)
-                                                                                  : host::JointChoice::ActiveHand();
+      const host::JointChoice joint = host::JointFor(rec, dopt.joint);
       const std::string name = rec.path.substr(rec.path.find_last_of('/') + 1);
       const bool labelled = !rec.tags.empty();
       std::vector<host::Window> windows = host::CutWindows(rec, joint);
@@ -83,9 +84,7 @@ void AddReplay(CLI::App& app) {
           if (!engine->window().full() || (k + 1) % static_cast<std::size_t>(args->hop) != 0) continue;
           Decision d;
           if (engine->Decide(&d) != Status::kOk) continue;
-          std::printf("%-28s %9.3f %5u %8.3f %8.3f %8.3f  %-12s %s\n", name.c_str(),
-                      static_cast<double>(track.TimeOfFrame(k) - track.t0_us) / 1e6, d.node,
-                      static_cast<double>(d.action.x), static_cast<double>(d.action.y), static_cast<double>(d.action.theta), "-", "-");
+          print(name, static_cast<double>(track.TimeOfFrame(k) - track.t0_us) / 1e6, d, "-", "-");
         }
         continue;
       }
@@ -104,9 +103,7 @@ void AddReplay(CLI::App& app) {
           if (engine->Reward(static_cast<int>(r)) != Status::kOk) throw std::runtime_error("reward refused");
           reward = r == Reward::kGood ? "+1" : r == Reward::kBad ? "-1" : "0";
         }
-        std::printf("%-28s %9.3f %5u %8.3f %8.3f %8.3f  %-12s %s\n", name.c_str(), w.centre_s, d.node,
-                    static_cast<double>(d.action.x), static_cast<double>(d.action.y), static_cast<double>(d.action.theta),
-                    g ? host::GestureKey(*g) : "-", reward.c_str());
+        print(name, w.centre_s, d, g ? host::GestureKey(*g) : "-", reward.c_str());
       }
     }
   });

@@ -162,6 +162,11 @@ std::vector<std::string> RecordingFiles(const std::string& path) {
 
 }  // namespace
 
+JointChoice JointFor(const Recording& recording, const std::optional<JointChoice>& chosen) {
+  if (chosen) return *chosen;
+  return recording.format == StreamFormat::kMsrc12 ? JointChoice::Named(Joint::kHandRight) : JointChoice::ActiveHand();
+}
+
 Dataset LoadRecorded(const std::string& path, const DatasetOptions& options) {
   Dataset d;
   d.name = path;
@@ -175,10 +180,7 @@ Dataset LoadRecorded(const std::string& path, const DatasetOptions& options) {
       continue;
     }
     for (const Diagnostic& w : rec.warnings) d.skipped.push_back(w.ToString());
-    const JointChoice joint = options.joint ? *options.joint
-                              : rec.format == StreamFormat::kMsrc12 ? JointChoice::Named(Joint::kHandRight)
-                                                                    : JointChoice::ActiveHand();
-    for (const Window& w : CutWindows(rec, joint)) {
+    for (const Window& w : CutWindows(rec, JointFor(rec, options.joint))) {
       if (!w.accepted()) {
         d.skipped.push_back(w.Describe());
         continue;

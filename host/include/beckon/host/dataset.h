@@ -72,6 +72,10 @@ struct DatasetOptions {
   float ideal_noise = 0.05F;         ///< spec §1: u ~ U[-0.05, +0.05]
 };
 
+/// The joint to follow in `recording`: `chosen` if set, else spec §9's default for its format
+/// (HAND_RIGHT for MSRC-12, the active hand for everything else).
+JointChoice JointFor(const Recording& recording, const std::optional<JointChoice>& chosen);
+
 /// Reads every recording under `path` (a folder, or one file), cuts windows, computes the
 /// raw descriptors, the scaling ranges over all of them, and the scaled descriptors.
 /// Windows without a known gesture, rejected windows and unreadable files are listed in
