@@ -224,3 +224,60 @@ TEST_CASE("knn: the k nearest, nearest first, for k = 1, 3, 5") {
 
 }  // namespace
 }  // namespace beckon
+
+namespace beckon {
+namespace {
+
+template <std::size_t kCap>
+struct GngOf {
+  using type = Engine<GngModel<kCap>>;
+};
+template <std::size_t kCap>
+struct KnnOf {
+  using type = Engine<KnnModel<kCap>>;
+};
+using Gng4 = GngOf<4>;
+using Gng100 = GngOf<100>;
+using Knn4 = KnnOf<4>;
+using Knn100 = KnnOf<100>;
+
+TEST_CASE_TEMPLATE("models: the GNG and kNN learners at capacity 4 and 100 from the same templates", T, Gng4, Gng100,
+                   Knn4, Knn100) {
+  using E = typename T::type;
+  static E engine;
+  // Small radius: with only 4 entries for 3 gestures a larger neighbourhood mixes gestures,
+  // which is the overlapping-data failure of the faithful rule, not what this test is about.
+  EngineConfig config = test::UnitEngineConfig();
+  config.learner.radius = Radius::kSmall;
+  REQUIRE(engine.Init(config, 12) == Status::kOk);
+  Rng rng(13);
+  Descriptor exemplars[3];
+  for (auto& x : exemplars) x = test::UniformDescriptor(rng);
+  for (int i = 0; i < 600; ++i) {
+    const Status s = engine.Pretrain(test::ClusteredDescriptor(rng, exemplars, static_cast<std::size_t>(i % 3)));
+    CHECK((s == Status::kOk || s == Status::kCapacityExhausted));  // a full kNN memory refuses more
+  }
+  CHECK(engine.model().size() <= E::model_type::capacity());
+  CHECK(engine.model().size() >= 2);
+  float first = 0.0F;
+  float last = 0.0F;
+  for (int epoch = 0; epoch < 80; ++epoch) {
+    float sum = 0.0F;
+    for (int i = 0; i < 30; ++i) {
+      const auto g = static_cast<std::size_t>(i % 3);
+      sum += test::TeachOnce(engine, test::ClusteredDescriptor(rng, exemplars, g), kTableIGoals[g]);
+    }
+    if (epoch == 0) first = sum / 30.0F;
+    last = sum / 30.0F;
+  }
+  CHECK(last < first);  // both learners learn at both capacities
+  for (std::size_t i = 0; i < E::model_type::capacity(); ++i) {
+    if (!engine.model().alive(i)) continue;
+    CHECK(std::isfinite(engine.model().actions().pose(i).x));
+    CHECK(engine.model().actions().pose(i).theta > -kPi - 1e-6F);
+    CHECK(engine.model().actions().pose(i).theta <= kPi + 1e-6F);
+  }
+}
+
+}  // namespace
+}  // namespace beckon
