@@ -26,7 +26,8 @@ void AddReplay(CLI::App& app) {
       "replay",
       "Stream recorded files through one GNG engine, frame by frame at 30 Hz, and print one line per\n"
       "window: time, reference node, action (x, y, theta) and, when the recording is labelled (MSRC-12\n"
-      "tags, a beckon-CSV gesture column), the gesture and the goal teacher's reward, which the engine\n"
+      "tags, a beckon-CSV gesture column, a take named in the gesture map such as Ges04_comehere), the\n"
+      "gesture and the goal teacher's reward, which the engine\n"
       "learns from. Unlabelled recordings are decided every --hop frames. Scaling ranges come from the\n"
       "windows of the given files.\n\n"
       "Example:  beckon replay ../shared/data/msrc12/P1_1_3_p06.csv ../shared/data/msrc12/P1_1_6_p06.csv");
@@ -72,8 +73,9 @@ void AddReplay(CLI::App& app) {
     for (const host::Recording& rec : recordings) {
       const host::JointChoice joint = host::JointFor(rec, dopt.joint);
       const std::string name = rec.path.substr(rec.path.find_last_of('/') + 1);
-      const bool labelled = !rec.tags.empty();
       std::vector<host::Window> windows = host::CutWindows(rec, joint);
+      // Labelled: tags, or a take whose file name the gesture map knows (Ges04_comehere).
+      const bool labelled = !rec.tags.empty() || (!windows.empty() && dopt.gestures.Classify(windows.front()));
       if (!labelled && !windows.empty() && windows.front().accepted()) {
         // Unlabelled: slide over the take, a decision every hop frames once the window is full.
         const host::Track track = host::Resample(rec, windows.front().joint);
