@@ -231,10 +231,12 @@ namespace {
 template <std::size_t kCap>
 struct GngOf {
   using type = Engine<GngModel<kCap>>;
+  static constexpr std::size_t kCapacity = kCap;
 };
 template <std::size_t kCap>
 struct KnnOf {
   using type = Engine<KnnModel<kCap>>;
+  static constexpr std::size_t kCapacity = kCap;
 };
 using Gng4 = GngOf<4>;
 using Gng100 = GngOf<100>;
@@ -257,7 +259,7 @@ TEST_CASE_TEMPLATE("models: the GNG and kNN learners at capacity 4 and 100 from 
     const Status s = engine.Pretrain(test::ClusteredDescriptor(rng, exemplars, static_cast<std::size_t>(i % 3)));
     CHECK((s == Status::kOk || s == Status::kCapacityExhausted));  // a full kNN memory refuses more
   }
-  CHECK(engine.model().size() <= E::model_type::capacity());
+  CHECK(engine.model().size() <= T::kCapacity);
   CHECK(engine.model().size() >= 2);
   float first = 0.0F;
   float last = 0.0F;
@@ -271,7 +273,7 @@ TEST_CASE_TEMPLATE("models: the GNG and kNN learners at capacity 4 and 100 from 
     last = sum / 30.0F;
   }
   CHECK(last < first);  // both learners learn at both capacities
-  for (std::size_t i = 0; i < E::model_type::capacity(); ++i) {
+  for (std::size_t i = 0; i < T::kCapacity; ++i) {
     if (!engine.model().alive(i)) continue;
     CHECK(std::isfinite(engine.model().actions().pose(i).x));
     CHECK(engine.model().actions().pose(i).theta > -kPi - 1e-6F);
