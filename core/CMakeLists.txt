@@ -8,6 +8,8 @@ add_library(beckon_core STATIC
   src/teacher.cc
   src/engine.cc
   src/math.cc
+  src/model_image.cc
+  src/model_store.cc
   src/status.cc
 )
 add_library(beckon::core ALIAS beckon_core)

@@ -4,14 +4,33 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(Threads REQUIRED)
+# Debian's cpp-httplib is a compiled library; its pkg-config file carries the defines (TLS,
+# zlib, brotli) the library was built with, which the header's declarations must match.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 file(GLOB BECKON_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
 add_library(beckon_host STATIC ${BECKON_HOST_SOURCES})
 add_library(beckon::host ALIAS beckon_host)
 target_include_directories(beckon_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(beckon_host
-  PUBLIC beckon::core beckon::port nlohmann_json::nlohmann_json PkgConfig::CAIRO Threads::Threads
+  PUBLIC beckon::core beckon::port nlohmann_json::nlohmann_json PkgConfig::CAIRO PkgConfig::HTTPLIB Threads::Threads
   PRIVATE beckon_warnings beckon_sanitizers)
+
+# The teaching page (host/web/*) compiled into beckon_host as byte arrays: beckon teach
+# serves it itself, with no files beside the binary and no network.
+set(BECKON_WEB_FILES
+  ${CMAKE_CURRENT_SOURCE_DIR}/web/index.html
+  ${CMAKE_CURRENT_SOURCE_DIR}/web/teach.css
+  ${CMAKE_CURRENT_SOURCE_DIR}/web/teach.js)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc "-DFILES=${BECKON_WEB_FILES}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/web/embed.cmake
+  DEPENDS ${BECKON_WEB_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/web/embed.cmake
+  COMMENT "Embedding the teaching page"
+  VERBATIM)
+target_sources(beckon_host PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc)
+target_include_directories(beckon_host PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 file(GLOB BECKON_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
 add_executable(beckon ${BECKON_CLI_SOURCES})

@@ -19,6 +19,16 @@ const char* StatusName(Status status) {
     case Status::kBadChecksum: return "bad-checksum";
     case Status::kConfigMismatch: return "config-mismatch";
     case Status::kCorruptImage: return "corrupt-image";
+    case Status::kUntrackedFrame: return "untracked-frame";
+    case Status::kTruncatedImage: return "truncated-image";
+    case Status::kWrongModelKind: return "wrong-model-kind";
+    case Status::kCapacityMismatch: return "capacity-mismatch";
+    case Status::kImageNonFinite: return "image-non-finite";
+    case Status::kImageBadReward: return "image-bad-reward";
+    case Status::kImageBadCount: return "image-bad-count";
+    case Status::kImageBadEdge: return "image-bad-edge";
+    case Status::kStorageError: return "storage-error";
+    case Status::kNoStoredModel: return "no-stored-model";
   }
   return "unknown-status";
 }

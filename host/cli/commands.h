@@ -8,4 +8,5 @@ void AddDemo(CLI::App& app);
 void AddExperiment(CLI::App& app);
 void AddReplay(CLI::App& app);
 void AddBench(CLI::App& app);
+void AddTeach(CLI::App& app);
 }  // namespace beckon::cli

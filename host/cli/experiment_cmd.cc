@@ -1,10 +1,13 @@
 // beckon demo and beckon experiment: the paper's protocol (spec §6) with plots.
+#include <algorithm>
 #include <cstdio>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "beckon/port/host/file_model_store.h"
 #include "commands.h"
 #include "options.h"
 
@@ -86,6 +89,7 @@ void AddExperiment(CLI::App& app) {
     std::string out = "beckon-out/experiment";
     int threads = 0;
     bool verbose = false;
+    std::string model;
     EngineOptions engine;
     DataOptions data_options;
   };
@@ -112,6 +116,9 @@ void AddExperiment(CLI::App& app) {
   cmd->add_option("--out", args->out, "output folder")->capture_default_str();
   cmd->add_option("--threads", args->threads, "worker threads (0: all cores)")->capture_default_str();
   cmd->add_flag("--verbose", args->verbose, "list every skipped window");
+  cmd->add_option("--model", args->model,
+                  "also save the learned model of run 0 of GNG large (kNN k=5 when only knn runs) to this model image "
+                  "file, for beckon replay --model and beckon teach (every run starts from scratch: nothing is loaded)");
   AddEngineOptions(*cmd, args->engine);
   AddDataOptions(*cmd, args->data_options);
   cmd->callback([args] {
@@ -126,7 +133,31 @@ void AddExperiment(CLI::App& app) {
     opt.threads = args->threads;
     opt.learners = SelectLearners(args->learners);
     opt.engine = MakeEngineConfig(args->engine);
+    // --model: run 0 of GNG large (or kNN k=5), handed over by a worker thread.
+    struct Saved {
+      std::mutex mutex;
+      std::vector<std::uint8_t> image;
+    };
+    auto saved = std::make_shared<Saved>();
+    host::LearnerSpec keep;
+    keep.kind = std::find(args->learners.begin(), args->learners.end(), "gng") != args->learners.end()
+                    ? host::LearnerKind::kGng
+                    : host::LearnerKind::kKnn;
+    keep.radius = Radius::kLarge;
+    if (!args->model.empty()) {
+      opt.run0_model = [saved, keep](const host::LearnerSpec& spec, const std::vector<std::uint8_t>& image) {
+        if (spec.kind != keep.kind || spec.radius != keep.radius) return;
+        const std::lock_guard<std::mutex> lock(saved->mutex);
+        saved->image = image;
+      };
+    }
     RunAndReport(data, opt, args->out);
+    if (!args->model.empty()) {
+      if (saved->image.empty()) throw std::runtime_error("no model of " + keep.Label() + " to save");
+      port::host::WriteFileAtomically(args->model, saved->image.data(), saved->image.size());
+      std::printf("wrote the model of %s, run 0 (%zu bytes) to %s\n", keep.Label().c_str(), saved->image.size(),
+                  args->model.c_str());
+    }
   });
 }
 

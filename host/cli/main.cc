@@ -14,10 +14,15 @@ int main(int argc, char** argv) {
       "Start with:   beckon demo\n"
       "Then try:     beckon experiment --data ../shared/data/msrc12 --runs 10\n"};
   app.require_subcommand(1);
+  // Usage errors read like every other error: one line (--help still prints the full help).
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return "beckon: error: " + std::string(e.what()) + " (see --help)\n";
+  });
   beckon::cli::AddDemo(app);
   beckon::cli::AddExperiment(app);
   beckon::cli::AddReplay(app);
   beckon::cli::AddBench(app);
+  beckon::cli::AddTeach(app);
   std::string known;
   bool found = false;
   for (const CLI::App* sub : app.get_subcommands({})) {

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <stdexcept>
+#include <type_traits>
 
 namespace beckon::cli {
 
@@ -99,6 +100,56 @@ void ReportSkipped(const host::Dataset& d, bool verbose) {
   const std::size_t shown = verbose ? d.skipped.size() : std::min<std::size_t>(d.skipped.size(), 5);
   for (std::size_t i = 0; i < shown; ++i) std::fprintf(stderr, "  %s\n", d.skipped[i].c_str());
   if (shown < d.skipped.size()) std::fprintf(stderr, "  ... and %zu more (--verbose lists all)\n", d.skipped.size() - shown);
+}
+
+namespace {
+template <class T>
+double AsNumber(T value) {
+  if constexpr (std::is_enum_v<T>) {
+    return static_cast<double>(static_cast<std::underlying_type_t<T>>(value));
+  } else {
+    return static_cast<double>(value);
+  }
+}
+}  // namespace
+
+std::string ConfigDifference(const EngineConfig& model, const EngineConfig& options) {
+  std::string out;
+  auto field = [&out](const char* name, double a, double b) {
+    if (a == b) return;
+    char text[160];
+    std::snprintf(text, sizeof text, "%s%s %.9g (model) vs %.9g (options)", out.empty() ? "" : "; ", name, a, b);
+    out += text;
+  };
+#define BECKON_FIELD(path) field(#path, AsNumber(model.path), AsNumber(options.path))
+  BECKON_FIELD(descriptor.evolution);
+  BECKON_FIELD(descriptor.evolution_steps);
+  BECKON_FIELD(descriptor.pm_lambda);
+  for (int a = 0; a < 3; ++a) {
+    BECKON_FIELD(descriptor.ranges.coord_min[a]);
+    BECKON_FIELD(descriptor.ranges.coord_max[a]);
+  }
+  BECKON_FIELD(descriptor.ranges.frame_min);
+  BECKON_FIELD(descriptor.ranges.frame_max);
+  BECKON_FIELD(gng.eps_b);
+  BECKON_FIELD(gng.eps_n);
+  BECKON_FIELD(gng.lambda);
+  BECKON_FIELD(gng.alpha);
+  BECKON_FIELD(gng.beta);
+  BECKON_FIELD(gng.max_age);
+  BECKON_FIELD(gng.decay);
+  BECKON_FIELD(gng.removal);
+  BECKON_FIELD(learner.step_len);
+  BECKON_FIELD(learner.delta_max_rad);
+  BECKON_FIELD(learner.radius);
+  BECKON_FIELD(learner.strict_q);
+  BECKON_FIELD(learner.retrain_on_miss);
+  BECKON_FIELD(learner.init_heading);
+  for (int k = 0; k < 3; ++k) BECKON_FIELD(learner.knn_k[k]);
+  BECKON_FIELD(max_abs_coordinate_m);
+  BECKON_FIELD(max_abs_descriptor);
+#undef BECKON_FIELD
+  return out;
 }
 
 }  // namespace beckon::cli

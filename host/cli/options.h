@@ -48,4 +48,8 @@ host::Dataset LoadDataset(const std::string& spec, const host::DatasetOptions& o
 /// Prints the dataset's skipped windows (how many, and the first few reasons) to stderr.
 void ReportSkipped(const host::Dataset& d, bool verbose);
 
+/// The config fields in which a model file's config (ReadModelImageConfig) differs from the
+/// one the options give, as "gng.eps_b 0.05 (model) vs 0.06 (options); ...", or "" if none.
+std::string ConfigDifference(const EngineConfig& model, const EngineConfig& options);
+
 }  // namespace beckon::cli

@@ -1,12 +1,15 @@
 // beckon replay: stream recordings through one engine, one decision per window.
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "beckon/engine.h"
 #include "beckon/host/dataset.h"
 #include "beckon/host/streams.h"
+#include "beckon/model_image.h"
+#include "beckon/port/host/file_model_store.h"
 #include "commands.h"
 #include "options.h"
 
@@ -18,6 +21,7 @@ void AddReplay(CLI::App& app) {
     std::uint64_t seed = 1;
     int hop = 30;
     std::string radius = "large";
+    std::string model;
     EngineOptions engine;
     DataOptions data_options;
   };
@@ -29,12 +33,17 @@ void AddReplay(CLI::App& app) {
       "tags, a beckon-CSV gesture column, a take named in the gesture map such as Ges04_comehere), the\n"
       "gesture and the goal teacher's reward, which the engine\n"
       "learns from. Unlabelled recordings are decided every --hop frames. Scaling ranges come from the\n"
-      "windows of the given files.\n\n"
-      "Example:  beckon replay ../shared/data/msrc12/P1_1_3_p06.csv ../shared/data/msrc12/P1_1_6_p06.csv");
+      "windows of the given files, or from the model with --model.\n\n"
+      "Example:  beckon replay ../shared/data/msrc12/P1_1_3_p06.csv ../shared/data/msrc12/P1_1_6_p06.csv\n"
+      "          beckon replay --model robot.bkm take.csv   # continue learning from robot.bkm, save it back");
   cmd->add_option("files", args->files, "recordings (MSRC-12 .csv, Kinect v2 CSV, beckon CSV)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--seed", args->seed, "engine seed")->capture_default_str();
   cmd->add_option("--hop", args->hop, "frames between decisions on unlabelled recordings")->check(CLI::Range(1, 1000))->capture_default_str();
   cmd->add_option("--radius", args->radius, "neighbourhood")->check(CLI::IsMember({"small", "medium", "large"}))->capture_default_str();
+  cmd->add_option("--model", args->model,
+                  "model image file: if it exists, load it before replaying (its scaling ranges replace the ones of "
+                  "the files; the engine options must match the ones it was learned with), and save the model to it "
+                  "afterwards (atomic replace)");
   AddEngineOptions(*cmd, args->engine);
   AddDataOptions(*cmd, args->data_options);
   cmd->callback([args] {
@@ -57,12 +66,31 @@ void AddReplay(CLI::App& app) {
     }
     EngineConfig config = MakeEngineConfig(args->engine);
     config.descriptor = dopt.descriptor;
-    if (acc.Ranges(dopt.scaling, &config.descriptor.ranges) != Status::kOk) {
+    config.learner.radius = args->radius == "small" ? Radius::kSmall : args->radius == "medium" ? Radius::kMedium : Radius::kLarge;
+    // A model to continue from: its scaling ranges are part of what it learned.
+    std::optional<std::vector<std::uint8_t>> model;
+    if (!args->model.empty()) model = port::host::ReadFileBytes(args->model, port::host::kMaxModelFileBytes);
+    if (model) {
+      EngineConfig stored;
+      const Status s = ReadModelImageConfig(model->data(), model->size(), &stored);
+      if (s != Status::kOk) throw port::host::ModelFileError(args->model, s);
+      config.descriptor.ranges = stored.descriptor.ranges;
+    } else if (acc.Ranges(dopt.scaling, &config.descriptor.ranges) != Status::kOk) {
       throw std::runtime_error("no accepted window in the given files to compute scaling ranges from");
     }
-    config.learner.radius = args->radius == "small" ? Radius::kSmall : args->radius == "medium" ? Radius::kMedium : Radius::kLarge;
     auto engine = std::make_unique<GngEngine>();
     if (engine->Init(config, args->seed) != Status::kOk) throw std::runtime_error("invalid engine configuration");
+    if (model) {
+      const Status s = LoadModelImage(*engine, model->data(), model->size());
+      if (s == Status::kConfigMismatch) {
+        EngineConfig stored;
+        (void)ReadModelImageConfig(model->data(), model->size(), &stored);
+        throw std::runtime_error(args->model + ": the model was learned with other settings: " +
+                                 ConfigDifference(stored, config) + "; pass the options it was learned with");
+      }
+      if (s != Status::kOk) throw port::host::ModelFileError(args->model, s);
+      std::fprintf(stderr, "loaded model %s (%zu nodes)\n", args->model.c_str(), engine->model().size());
+    }
 
     std::printf("%-28s %9s %5s %8s %8s %8s  %-12s %s\n", "file", "time_s", "node", "x", "y", "theta", "gesture", "reward");
     auto print = [](const std::string& file, double time_s, const Decision& d, const char* gesture, const char* reward) {
@@ -107,6 +135,10 @@ void AddReplay(CLI::App& app) {
         }
         print(name, w.centre_s, d, g ? host::GestureKey(*g) : "-", reward.c_str());
       }
+    }
+    if (!args->model.empty()) {
+      port::host::FileModelStore(args->model).Save(*engine);
+      std::fprintf(stderr, "saved model %s (%zu nodes)\n", args->model.c_str(), engine->model().size());
     }
   });
 }

@@ -14,11 +14,14 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <type_traits>
+#include <type_traits>
 
 #include <nlohmann/json.hpp>
 
 #include "beckon/host/plot.h"
 #include "beckon/host/turtlesim.h"
+#include "beckon/model_image.h"
 
 namespace beckon::host {
 namespace fs = std::filesystem;
@@ -102,6 +105,12 @@ RunOutput RunOne(const Dataset& data, const ExperimentOptions& opt, const Learne
   for (std::size_t i : split.learn) ++count[static_cast<std::size_t>(data.samples[i].type)];
   order = split.learn;
   const float tolerance = config.learner.step_len;
+  // kNN: the memory is fixed from here on, so each sample's k nearest never change within the
+  // run. They are computed once per sample instead of 250 times (identical decisions; the
+  // engine checks the list).
+  constexpr bool kKnn = std::is_same_v<EngineT, KnnEngine>;
+  std::vector<std::array<NodeIndex, kMaxK>> neighbours(kKnn ? data.samples.size() : 0);
+  std::vector<std::uint8_t> neighbour_count(neighbours.size(), 0);
   for (int epoch = 1; epoch <= opt.epochs; ++epoch) {
     Shuffle(order, data_rng);
     std::array<double, kGestureCount> sum{};
@@ -109,7 +118,17 @@ RunOutput RunOne(const Dataset& data, const ExperimentOptions& opt, const Learne
       const Sample& s = data.samples[i];
       const Goal& goal = kTableIGoals[static_cast<std::size_t>(s.type)];
       Decision d;
-      if (engine->DecideOn(s.scaled, &d) != Status::kOk) throw std::runtime_error("decide failed");
+      Status decided = Status::kOk;
+      if constexpr (kKnn) {
+        if (neighbour_count[i] == 0) {
+          neighbour_count[i] = static_cast<std::uint8_t>(
+              engine->model().Neighbours(s.scaled, config.learner, neighbours[i].data()));
+        }
+        decided = engine->DecideOnNeighbourhood(s.scaled, neighbours[i].data(), neighbour_count[i], &d);
+      } else {
+        decided = engine->DecideOn(s.scaled, &d);
+      }
+      if (decided != Status::kOk) throw std::runtime_error("decide failed");
       const Reward r = GoalReward(d, goal, tolerance);
       if (engine->Reward(static_cast<int>(r)) != Status::kOk) throw std::runtime_error("reward failed");
       sum[static_cast<std::size_t>(s.type)] += static_cast<double>(GoalError(d.action, goal));
@@ -131,6 +150,15 @@ RunOutput RunOne(const Dataset& data, const ExperimentOptions& opt, const Learne
     }
   }
   out.nodes = engine->model().size();
+  if (run == 0 && opt.run0_model) {
+    std::vector<std::uint8_t> image(ModelImageCapacity<std::decay_t<decltype(engine->model())>>());
+    std::size_t size = 0;
+    if (SaveModelImage(*engine, image.data(), image.size(), &size) != Status::kOk) {
+      throw std::runtime_error("saving the model image failed");
+    }
+    image.resize(size);
+    opt.run0_model(spec, image);
+  }
   return out;
 }
 
@@ -154,6 +182,7 @@ ExperimentResult RunExperiment(const Dataset& data, const ExperimentOptions& opt
   for (std::size_t g = 0; g < kGestureCount; ++g) result.per_type[g] = data.CountOf(static_cast<Gesture>(g));
   result.options = options;
   result.options.progress = nullptr;
+  result.options.run0_model = nullptr;
   const std::vector<LearnerSpec> learners = options.learners.empty() ? AllLearners() : options.learners;
 
   std::array<Descriptor, kGestureCount> exemplars;

@@ -72,15 +72,43 @@ std::string_view Trim(std::string_view s) {
   return s;
 }
 
+// Limits that keep a wrong or hostile file from exhausting memory or time. A 30 Hz Kinect v2
+// recording is about 108 MB an hour; its longest line (101 fields) about 1.5 KB.
+constexpr std::uintmax_t kMaxFileBytes = std::uintmax_t{1} << 30;  // 1 GiB
+constexpr std::size_t kMaxLineBytes = std::size_t{1} << 20;        // 1 MiB
+
 std::string ReadWholeFile(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw ReadError(path, 0, "cannot open: is a directory");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ReadError(path, 0, std::string("cannot open: ") + std::strerror(errno));
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
+  // One read into a string of the file's size (no second copy), then chunks for whatever is
+  // left (a file that grew, a pipe). Either way at most kMaxFileBytes.
+  std::uintmax_t size = 0;
+  if (std::filesystem::is_regular_file(path, ec)) {
+    size = std::filesystem::file_size(path, ec);
+    if (ec) size = 0;  // unknown: read in chunks
+  }
+  if (size > kMaxFileBytes) {
+    throw ReadError(path, 0,
+                    "file is " + std::to_string(size) + " bytes; a recording may have at most " +
+                        std::to_string(kMaxFileBytes) + " (1 GiB): split it");
+  }
+  std::string content(static_cast<std::size_t>(size), '\0');
+  if (size > 0) {
+    in.read(content.data(), static_cast<std::streamsize>(size));
+    content.resize(static_cast<std::size_t>(in.gcount()));
+  }
+  char chunk[65536];
+  while (in) {  // what is left: the file grew meanwhile, or it is not a regular file
+    in.read(chunk, sizeof chunk);
+    content.append(chunk, static_cast<std::size_t>(in.gcount()));
+    if (content.size() > kMaxFileBytes) {
+      throw ReadError(path, 0, "more than " + std::to_string(kMaxFileBytes) + " bytes (1 GiB); split it");
+    }
+  }
   if (in.bad()) throw ReadError(path, 0, std::string("cannot read: ") + std::strerror(errno));
-  return buffer.str();
+  return content;
 }
 
 // Splits on CRLF, LF and lone CR (each is one line end). Rejects control bytes (binary data).
@@ -99,6 +127,11 @@ std::vector<Line> SplitLines(const std::string& path, std::string_view content, 
     const bool at_end = i == content.size();
     const char c = at_end ? '\n' : content[i];
     if (c != '\n' && c != '\r') {
+      if (i - start >= kMaxLineBytes) {
+        throw ReadError(path, number,
+                        "line is longer than " + std::to_string(kMaxLineBytes) +
+                            " bytes (1 MiB); this is not a joint stream (its rows are about 1 KB)");
+      }
       const auto byte = static_cast<unsigned char>(c);
       if ((byte < 0x20 && c != '\t') || byte == 0x7F) {
         char hex[8];
@@ -694,7 +727,12 @@ void WriteBeckonCsv(const Recording& recording, const std::string& path) {
     }
     const auto upper = std::lower_bound(ts.begin(), ts.end(), tag.timestamp_us);
     std::size_t frame = static_cast<std::size_t>(upper - ts.begin());
-    if (frame == ts.size() || (frame > 0 && tag.timestamp_us - ts[frame - 1] <= ts[frame] - tag.timestamp_us)) {
+    // Distances in unsigned arithmetic: two int64 timestamps may lie more than INT64_MAX apart.
+    const auto distance = [](std::int64_t from, std::int64_t to) {
+      return static_cast<std::uint64_t>(to) - static_cast<std::uint64_t>(from);  // from <= to
+    };
+    if (frame == ts.size() ||
+        (frame > 0 && distance(ts[frame - 1], tag.timestamp_us) <= distance(tag.timestamp_us, ts[frame]))) {
       --frame;
     }
     if (!row_label[frame].empty()) {

@@ -18,6 +18,10 @@ constexpr std::int64_t kMaxSpanUs = 24LL * 3600 * 1000000;
 
 constexpr std::size_t kHalfWindow = kWindowFrames / 2;
 
+// (a - b) in seconds, without int64 overflow: timestamps are read as any int64, so two of
+// one recording can be more than INT64_MAX apart. Exact below 2^53 us (285 years).
+double SecondsBetween(std::int64_t a, std::int64_t b) { return (static_cast<double>(a) - static_cast<double>(b)) * 1e-6; }
+
 std::string Seconds(double seconds) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.3f s", seconds);
@@ -86,8 +90,8 @@ Window Cut(const Recording& recording, const ChoiceTracks& tracks, const JointCh
 
   const Track& base = tracks.tracks.front();
   const std::size_t n = base.size();
-  const double base_offset_s = static_cast<double>(base.t0_us - file_t0) * 1e-6;
-  window.centre_s = tag ? static_cast<double>(tag->timestamp_us - file_t0) * 1e-6
+  const double base_offset_s = SecondsBetween(base.t0_us, file_t0);
+  window.centre_s = tag ? SecondsBetween(tag->timestamp_us, file_t0)
                         : base_offset_s + static_cast<double>(n > 0 ? n - 1 : 0) * 0.5 / base.rate_hz;
   if (n < kWindowFrames) {
     return Reject(window, WindowStatus::kTrackTooShort,
@@ -102,7 +106,7 @@ Window Cut(const Recording& recording, const ChoiceTracks& tracks, const JointCh
     if (!centre) {
       return Reject(window, WindowStatus::kTagOutsideTrack,
                     "the tag lies outside the span in which the skeleton is tracked (" + Seconds(base_offset_s) +
-                        " to " + Seconds(static_cast<double>(base.end_us - file_t0) * 1e-6) + ")");
+                        " to " + Seconds(SecondsBetween(base.end_us, file_t0)) + ")");
     }
     const std::size_t lowest = *centre >= kHalfWindow ? *centre - kHalfWindow : 0;
     first = std::min(lowest, n - kWindowFrames);
@@ -121,7 +125,7 @@ Window Cut(const Recording& recording, const ChoiceTracks& tracks, const JointCh
     }
     if (!lo) continue;
     const auto offset_s = [&](std::size_t i) {
-      return static_cast<double>(track.TimeOfFrame(first + i) - file_t0) * 1e-6;
+      return SecondsBetween(track.TimeOfFrame(first + i), file_t0);
     };
     std::string reason = std::string(JointName(track.joint)) + " is untracked for longer than " +
                          std::to_string(kMaxGapFrames) + " frames inside the window (window frames " +
@@ -193,11 +197,13 @@ Track Resample(const Recording& recording, Joint joint) {
 
   track.t0_us = ts[first];
   track.end_us = ts[last];
-  const std::int64_t span_us = ts[last] - ts[first];
-  if (span_us > kMaxSpanUs) {
-    throw std::invalid_argument(recording.path + ": the tracked span is " + std::to_string(span_us / 1000000) +
+  // In unsigned arithmetic: the difference of two int64 timestamps may not fit an int64.
+  const std::uint64_t span_unsigned = static_cast<std::uint64_t>(ts[last]) - static_cast<std::uint64_t>(ts[first]);
+  if (span_unsigned > static_cast<std::uint64_t>(kMaxSpanUs)) {
+    throw std::invalid_argument(recording.path + ": the tracked span is " + std::to_string(span_unsigned / 1000000) +
                                 " s long; resampling is limited to 24 h (corrupt timestamps?)");
   }
+  const auto span_us = static_cast<std::int64_t>(span_unsigned);
   // Frames k with round(k * 1e6 / rate) <= span, i.e. k * 2e6 < (2 * span + 1) * rate.
   const auto n = static_cast<std::size_t>(((2 * span_us + 1) * track.rate_hz - 1) / 2000000 + 1);
   track.positions.assign(n, Point3{});

@@ -27,6 +27,7 @@ add_library(beckon_mps2_an386_runtime OBJECT
   src/startup.c
   src/board.c
   src/port_mps2_an386.cc)
+target_sources(beckon_mps2_an386_runtime PRIVATE flash_storage.cc)  # DefaultStorage(): model-image region
 target_include_directories(beckon_mps2_an386_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(beckon_mps2_an386_runtime

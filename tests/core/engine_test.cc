@@ -182,6 +182,49 @@ TEST_CASE("engine: the kNN learner behind the same engine API") {
   CHECK(tiny.size() == 2);
 }
 
+TEST_CASE("engine: kNN decisions with a kept neighbourhood are identical to full searches") {
+  static KnnEngine searched;
+  static KnnEngine kept;
+  REQUIRE(searched.Init(test::UnitEngineConfig(), 8) == Status::kOk);
+  REQUIRE(kept.Init(test::UnitEngineConfig(), 8) == Status::kOk);
+  Rng rng(10);
+  Descriptor exemplars[3];
+  for (auto& x : exemplars) x = test::UniformDescriptor(rng);
+  static Descriptor samples[60];
+  for (int i = 0; i < 60; ++i) samples[i] = test::ClusteredDescriptor(rng, exemplars, static_cast<std::size_t>(i % 3));
+  for (int i = 0; i < 40; ++i) {
+    REQUIRE(searched.Pretrain(samples[i]) == Status::kOk);
+    REQUIRE(kept.Pretrain(samples[i]) == Status::kOk);
+  }
+  static NodeIndex nb[60][kMaxK];
+  static std::size_t nb_count[60];
+  for (int i = 0; i < 60; ++i) nb_count[i] = kept.model().Neighbours(samples[i], kept.config().learner, nb[i]);
+  int mismatches = 0;
+  for (int epoch = 0; epoch < 30; ++epoch) {
+    for (int i = 0; i < 60; ++i) {
+      const Goal& goal = kTableIGoals[i % 3];
+      Decision a;
+      Decision b;
+      REQUIRE(searched.DecideOn(samples[i], &a) == Status::kOk);
+      REQUIRE(kept.DecideOnNeighbourhood(samples[i], nb[i], nb_count[i], &b) == Status::kOk);
+      mismatches += std::memcmp(&a, &b, sizeof a) == 0 ? 0 : 1;
+      REQUIRE(searched.Reward(static_cast<int>(GoalReward(a, goal, 0.1F))) == Status::kOk);
+      REQUIRE(kept.Reward(static_cast<int>(GoalReward(b, goal, 0.1F))) == Status::kOk);
+    }
+  }
+  CHECK(mismatches == 0);
+  CHECK(SameBytes(searched, kept));
+  // A bad list is refused and changes nothing.
+  static unsigned char before[sizeof(KnnEngine)];
+  std::memcpy(before, &kept, sizeof kept);
+  Decision d;
+  const NodeIndex stranger[] = {41};  // only 40 entries are stored
+  CHECK(kept.DecideOnNeighbourhood(samples[0], stranger, 1, &d) == Status::kInputOutOfRange);
+  CHECK(kept.DecideOnNeighbourhood(samples[0], nb[0], 0, &d) == Status::kEmptyModel);
+  CHECK(kept.DecideOnNeighbourhood(samples[0], nb[0], kMaxK + 1, &d) == Status::kInputOutOfRange);
+  CHECK(std::memcmp(before, &kept, sizeof kept) == 0);
+}
+
 TEST_CASE("engine: a pending decision is replaced by the next decide and dropped by pretrain") {
   GngEngine& e = g_engine_a;
   REQUIRE(e.Init(test::UnitEngineConfig(), 1) == Status::kOk);

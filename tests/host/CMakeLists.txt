@@ -1,6 +1,7 @@
 # Host harness suites: readers, dataset, robot, experiment, CLI.
 file(GLOB BECKON_HOST_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
-list(APPEND BECKON_HOST_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
+list(APPEND BECKON_HOST_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cc
+  ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_entries.cc)  # fuzz_regression_test.cc replays through these
 add_executable(host_tests ${BECKON_HOST_TEST_SOURCES})
 target_link_libraries(host_tests PRIVATE beckon_host doctest::doctest beckon_warnings beckon_sanitizers)
 target_compile_definitions(host_tests PRIVATE
@@ -10,3 +11,14 @@ doctest_discover_tests(host_tests)
 # CLI tests run the real binary.
 add_dependencies(host_tests beckon)
 target_compile_definitions(host_tests PRIVATE BECKON_CLI="$<TARGET_FILE:beckon>")
+# The teaching UIs in a real browser and a terminal (tests/web; registered if node, chromium, tmux exist).
+add_subdirectory(${PROJECT_SOURCE_DIR}/tests/web ${PROJECT_BINARY_DIR}/tests/web)
+# Memcheck over an experiment smoke run (about 5 s in Release). Valgrind cannot run ASan
+# binaries, so only in builds without BECKON_SANITIZE; label valgrind (ctest -LE valgrind skips it).
+find_program(BECKON_VALGRIND valgrind)
+if(BECKON_VALGRIND AND NOT BECKON_SANITIZE)
+  add_test(NAME valgrind_experiment_smoke
+    COMMAND ${BECKON_VALGRIND} --error-exitcode=1 --quiet
+            $<TARGET_FILE:beckon> experiment --runs 1 --epochs 3 --out ${CMAKE_CURRENT_BINARY_DIR}/valgrind_experiment)
+  set_tests_properties(valgrind_experiment_smoke PROPERTIES LABELS valgrind TIMEOUT 120)
+endif()

@@ -50,14 +50,21 @@ class Engine {
   }
 
   /// Appends one joint position (metres). kNonFiniteInput / kInputOutOfRange change nothing.
+  /// An all-zero frame (0, 0, 0) is how the sensors report a joint they lost (spec §9:
+  /// untracked frames are gaps): kUntrackedFrame, nothing changes. The engine does not bridge
+  /// gaps (it has no clock); the caller decides: the harness resamples and interpolates gaps
+  /// of up to 5 frames before pushing, firmware may repeat the last frame or clear the window.
   Status PushFrame(const Vec3& position) {
     BECKON_TRY(CheckVector(position, config_.max_abs_coordinate_m));
+    if (position[0] == 0.0F && position[1] == 0.0F && position[2] == 0.0F) return Status::kUntrackedFrame;
     window_.Push(position);
     return Status::kOk;
   }
 
   /// Decides on the current window: descriptor, nearest entry, neighbourhood, action.
-  /// kWindowNotFull changes nothing.
+  /// kWindowNotFull changes nothing; a descriptor refused by DecideOn (non-finite or out of
+  /// range after scaling) changes nothing either, except the descriptor scratch (working
+  /// memory that holds nothing between calls).
   Status Decide(Decision* out) {
     if (!window_.full()) return Status::kWindowNotFull;
     Descriptor raw;
@@ -70,11 +77,17 @@ class Engine {
     BECKON_TRY(CheckVector(xi, config_.max_abs_descriptor));
     Decision d;
     BECKON_TRY(model_.Propose(xi, config_.learner, rng_, &d));
-    pending_xi_ = xi;
-    pending_ = d;
-    has_pending_ = true;
-    if (out != nullptr) *out = d;
-    return Status::kOk;
+    return Pend(xi, d, out);
+  }
+
+  /// kNN models only: DecideOn(xi) with the neighbourhood model().Neighbours(xi, ...) gave
+  /// earlier (valid until the next Pretrain). Identical decisions, without the O(memory)
+  /// search; the members are checked, and a bad list changes nothing.
+  Status DecideOnNeighbourhood(const Descriptor& xi, const NodeIndex* members, std::size_t count, Decision* out) {
+    BECKON_TRY(CheckVector(xi, config_.max_abs_descriptor));
+    Decision d;
+    BECKON_TRY(model_.ProposeWith(members, count, config_.learner, rng_, &d));
+    return Pend(xi, d, out);
   }
 
   /// Rewards the pending decision: -1 bad, 0 done, +1 good. Then the model adapts.
@@ -104,6 +117,16 @@ class Engine {
   const Descriptor& pending_descriptor() const { return pending_xi_; }
 
  private:
+  friend struct image::Access;  // the model image (model_image.h) saves and restores state
+
+  Status Pend(const Descriptor& xi, const Decision& d, Decision* out) {
+    pending_xi_ = xi;
+    pending_ = d;
+    has_pending_ = true;
+    if (out != nullptr) *out = d;
+    return Status::kOk;
+  }
+
   template <int kRows>
   static Status CheckVector(const Eigen::Matrix<float, kRows, 1>& v, float bound) {
     for (int i = 0; i < kRows; ++i) {

@@ -24,6 +24,10 @@
 
 namespace beckon {
 
+namespace image {
+struct Access;  // model_image.h: saves and restores the private state below
+}  // namespace image
+
 namespace models {
 /// Medium / large / small neighbourhood of s in a GNG (spec §4). Writes s first.
 std::size_t GngNeighbourhood(const GngView& g, NodeIndex s, Radius radius, NodeIndex* out);
@@ -97,6 +101,8 @@ class GngModel {
     if (result.inserted != kNoNode) actions::ResetEntry(actions_.view(), result.inserted, learner, rng);
   }
 
+  friend struct image::Access;  // the model image reads and restores every member
+
   Gng<kCapacity> gng_;
   ActionTable<kCapacity> actions_;
   Nearest nearest_;
@@ -126,11 +132,29 @@ class KnnModel {
   }
 
   Status Propose(const Descriptor& xi, const LearnerConfig& learner, Rng& rng, Decision* out) {
-    if (count_ == 0) return Status::kEmptyModel;
     NodeIndex nb[kMaxK];
+    return ProposeWith(nb, Neighbours(xi, learner, nb), learner, rng, out);
+  }
+
+  /// The neighbourhood of xi for the configured radius: the k nearest entries, nearest first,
+  /// into out[kMaxK]; 0 when the memory is empty. Read-only. The memory changes only in
+  /// Pretrain, so a caller that repeats inputs (the experiment protocol repeats every sample
+  /// 250 times) may keep the result and decide with ProposeWith. O(size * dim).
+  std::size_t Neighbours(const Descriptor& xi, const LearnerConfig& learner, NodeIndex* out) const {
     const std::size_t k = learner.knn_k[static_cast<std::size_t>(learner.radius)];
-    const std::size_t n = models::KNearest(memory_, count_, xi, k, nb);
-    *out = actions::Propose(actions_.view(), nb[0], nb, n, learner, rng);
+    return models::KNearest(memory_, count_, xi, k, out);
+  }
+
+  /// Propose with a neighbourhood from Neighbours (members[0] is the reference entry).
+  /// kEmptyModel without members; kInputOutOfRange if count > kMaxK or a member is not stored.
+  Status ProposeWith(const NodeIndex* members, std::size_t count, const LearnerConfig& learner, Rng& rng,
+                     Decision* out) {
+    if (count_ == 0 || count == 0) return Status::kEmptyModel;
+    if (count > kMaxK) return Status::kInputOutOfRange;
+    for (std::size_t i = 0; i < count; ++i) {
+      if (members[i] >= count_) return Status::kInputOutOfRange;
+    }
+    *out = actions::Propose(actions_.view(), members[0], members, count, learner, rng);
     return Status::kOk;
   }
 
@@ -150,6 +174,8 @@ class KnnModel {
   const Descriptor& entry(std::size_t i) const { return memory_[i]; }
 
  private:
+  friend struct image::Access;  // the model image reads and restores every member
+
   Descriptor memory_[kCapacity] = {};
   ActionTable<kCapacity> actions_;
   std::size_t count_ = 0;

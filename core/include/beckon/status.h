@@ -21,7 +21,17 @@ enum class [[nodiscard]] Status : std::uint8_t {
   kBadVersion,          ///< model image: unsupported format version
   kBadChecksum,         ///< model image: CRC-32 mismatch
   kConfigMismatch,      ///< model image: learned with a different config
-  kCorruptImage,        ///< model image: a field fails validation (size, range, symmetry)
+  kCorruptImage,        ///< model image: a field fails validation (flags, reserved, bounds)
+  kUntrackedFrame,      ///< an all-zero frame: the sensor lost the joint (a gap, spec §9)
+  kTruncatedImage,      ///< model image: shorter than its header says
+  kWrongModelKind,      ///< model image: a GNG image for a kNN engine or the reverse
+  kCapacityMismatch,    ///< model image: saved by a model of another capacity
+  kImageNonFinite,      ///< model image: NaN or Inf in a weight, error, pose or entry
+  kImageBadReward,      ///< model image: a reward not in {-1, 0, +1, unset}
+  kImageBadCount,       ///< model image: node / entry count disagrees with the slots
+  kImageBadEdge,        ///< model image: an edge age beyond max_age, or to a dead slot
+  kStorageError,        ///< model store: the storage device reported an error
+  kNoStoredModel,       ///< model store: no slot holds a valid image
 };
 
 /// A short, stable name for a status ("ok", "window-not-full", ...). Never null.

@@ -41,6 +41,9 @@ struct ExperimentOptions {
   std::vector<int> snapshot_epochs{5, 25, 100};  ///< Fig. 10 trails (run 0)
   /// Called from worker threads as runs finish: (finished, total).
   std::function<void(std::size_t, std::size_t)> progress;
+  /// If set, called from a worker thread with the model image (model_image.h) of each
+  /// learner's run 0 after its last epoch (for `beckon experiment --model`).
+  std::function<void(const LearnerSpec&, const std::vector<std::uint8_t>&)> run0_model;
 };
 
 /// Every learner the protocol compares, in Table II order.

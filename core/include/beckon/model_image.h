@@ -1,0 +1,213 @@
+#pragma once
+// The model image: everything an engine has learned, as a versioned, checksummed byte image,
+// so that a robot keeps what it learned across power cycles (issue 5).
+//
+//   Engine --SaveModelImage--> bytes --(flash, file, wire)--> bytes --LoadModelImage--> Engine
+//
+// What is in it: the engine config (field by field) and its ConfigHash, the PRNG state, and
+// the model. GNG: the input counter, the node count, and for every slot (alive or not) the
+// alive flag, last reward, weight, accumulated error and action pose, then the triangular
+// edge-age matrix. kNN: the entry count and, per stored entry, its last reward, descriptor
+// and action pose.
+//
+// What is not in it: the frame window (it holds the last seconds of input, not something
+// learned; Load leaves it as it is), the descriptor scratch, and a pending decision (Load
+// drops it: a decision taken before the load is never rewarded into the loaded model).
+//
+// Byte layout, format version 1. Every field is little endian, written byte by byte, so the
+// host and a Cortex-M produce identical images; floats are their IEEE-754 bit patterns.
+//
+//   offset  size  field
+//   0       4     magic "BKMI" (42 4B 4D 49)
+//   4       2     format version (kModelImageVersion)
+//   6       1     model kind: 1 = GNG (GngModel), 2 = kNN (KnnModel)
+//   7       1     descriptor dimension (kDescriptorDim = 20)
+//   8       4     model capacity (GNG slots / kNN entries)
+//   12      4     image size in bytes, CRC included
+//   16      4     ConfigHash of the config below
+//   20      84    EngineConfig, field by field (kModelImageConfigBytes; model_image.cc)
+//   104     16    PRNG state (u64), PRNG increment (u64)
+//   120     ...   model section
+//     GNG:  u32 inputs, u16 count, then per slot: u8 alive, u8 reward, 20 x f32 weight,
+//           f32 error, 3 x f32 pose (x, y, theta); then EdgeSlots(capacity) age bytes in
+//           EdgeIndex order (0xFF = no edge)
+//     kNN:  u16 count, then per entry i < count: u8 reward, 20 x f32 descriptor,
+//           3 x f32 pose
+//   end-4   4     CRC-32 (IEEE 802.3) of every byte before it
+//
+// Rewards are stored as the int8 value of beckon::Reward (FF = -1, 00, 01, 02 = unset).
+//
+// Loading validates everything before it writes anything (two passes over the buffer: validate,
+// then apply), so on any error the engine is byte for byte what it was. Cost of either call:
+// O(image size); stack: a few hundred bytes; no heap.
+
+#include <cstddef>
+#include <cstdint>
+
+#include "beckon/config.h"
+#include "beckon/engine.h"
+#include "beckon/gng.h"
+#include "beckon/models.h"
+#include "beckon/status.h"
+
+namespace beckon {
+
+inline constexpr std::uint32_t kModelImageMagic = 0x494D4B42U;  // "BKMI" as bytes
+inline constexpr std::uint16_t kModelImageVersion = 1;
+inline constexpr std::size_t kModelImageHeaderBytes = 20;
+inline constexpr std::size_t kModelImageConfigBytes = 84;
+inline constexpr std::size_t kModelImageRngBytes = 16;
+inline constexpr std::size_t kModelImageCrcBytes = 4;
+/// Header, config and PRNG: the bytes before the model section.
+inline constexpr std::size_t kModelImagePreambleBytes =
+    kModelImageHeaderBytes + kModelImageConfigBytes + kModelImageRngBytes;
+
+enum class ModelKind : std::uint8_t { kGng = 1, kKnn = 2 };
+
+namespace image {
+inline constexpr std::size_t kGngSlotBytes = 1 + 1 + kDescriptorDim * 4 + 4 + 12;
+inline constexpr std::size_t kKnnEntryBytes = 1 + kDescriptorDim * 4 + 12;
+
+/// Exact size of a GNG image of a capacity.
+constexpr std::size_t GngImageBytes(std::size_t capacity) {
+  return kModelImagePreambleBytes + 4 + 2 + capacity * kGngSlotBytes + EdgeSlots(capacity) + kModelImageCrcBytes;
+}
+/// Exact size of a kNN image holding count entries.
+constexpr std::size_t KnnImageBytes(std::size_t count) {
+  return kModelImagePreambleBytes + 2 + count * kKnnEntryBytes + kModelImageCrcBytes;
+}
+
+/// Capacity-erased view of everything an image reads or writes; built per call, never stored.
+struct ModelView {
+  ModelKind kind;
+  std::size_t capacity;
+  const EngineConfig* config;
+  Rng* rng;
+  Pose* pose;
+  Reward* reward;
+  // GNG (null for kNN)
+  Descriptor* weight;
+  float* error;
+  std::uint8_t* alive;
+  std::uint8_t* age;
+  std::uint16_t* count;
+  std::uint32_t* num_inputs;
+  Nearest* nearest;
+  // kNN (null for GNG)
+  Descriptor* memory;
+  std::size_t* knn_count;
+  // engine
+  bool* has_pending;
+};
+
+Status Save(const ModelView& v, std::uint8_t* buffer, std::size_t capacity, std::size_t* size);
+Status Load(const ModelView& v, const std::uint8_t* buffer, std::size_t size);
+
+/// Reaches the private state of Engine, GngModel and KnnModel (they befriend it). Internal.
+struct Access {
+  template <std::size_t kCap>
+  static ModelView View(Engine<GngModel<kCap>>& e) {
+    GngModel<kCap>& m = e.model_;
+    GngView g = m.gng_.view();
+    ModelView v{};
+    v.kind = ModelKind::kGng;
+    v.capacity = kCap;
+    v.config = &e.config_;
+    v.rng = &e.rng_;
+    v.pose = m.actions_.view().pose;
+    v.reward = m.actions_.view().reward;
+    v.weight = g.weight;
+    v.error = g.error;
+    v.alive = g.alive;
+    v.age = g.age;
+    v.count = g.count;
+    v.num_inputs = g.num_inputs;
+    v.nearest = &m.nearest_;
+    v.has_pending = &e.has_pending_;
+    return v;
+  }
+  template <std::size_t kCap>
+  static ModelView View(Engine<KnnModel<kCap>>& e) {
+    KnnModel<kCap>& m = e.model_;
+    ModelView v{};
+    v.kind = ModelKind::kKnn;
+    v.capacity = kCap;
+    v.config = &e.config_;
+    v.rng = &e.rng_;
+    v.pose = m.actions_.view().pose;
+    v.reward = m.actions_.view().reward;
+    v.memory = m.memory_;
+    v.knn_count = &m.count_;
+    v.has_pending = &e.has_pending_;
+    return v;
+  }
+};
+
+template <class Model>
+struct Traits;
+template <std::size_t kCap>
+struct Traits<GngModel<kCap>> {
+  static constexpr std::size_t kMaxBytes = GngImageBytes(kCap);
+};
+template <std::size_t kCap>
+struct Traits<KnnModel<kCap>> {
+  static_assert(kCap <= 65535, "kNN images store the entry count as u16");
+  static constexpr std::size_t kMaxBytes = KnnImageBytes(kCap);
+};
+}  // namespace image
+
+/// Worst-case image size in bytes for Engine<Model> (a GNG image always has this size; a
+/// kNN image is smaller until its memory is full). Use it to size a static buffer.
+template <class Model>
+constexpr std::size_t ModelImageCapacity() {
+  return image::Traits<Model>::kMaxBytes;
+}
+
+/// Writes the engine's learned state to buffer[0, *size). kBufferTooSmall if capacity is
+/// less than the image (nothing is written, *size unchanged). The engine is not changed.
+/// Precondition: the engine was Init()ed. O(image size).
+template <class Model>
+Status SaveModelImage(const Engine<Model>& e, std::uint8_t* buffer, std::size_t capacity, std::size_t* size) {
+  return image::Save(image::Access::View(const_cast<Engine<Model>&>(e)), buffer, capacity, size);
+}
+
+/// Replaces the engine's learned state with the image in buffer[0, size). Init the engine
+/// with the config the image was saved with first: the image's config must equal the
+/// engine's (kConfigMismatch otherwise). Validates the whole image first; on any error the
+/// engine is unchanged, on success the pending decision is dropped and the window kept.
+/// Errors, in the order checked: kTruncatedImage (shorter than 4 bytes, than the header, or
+/// than its size field), kBadMagic, kBadVersion, kCorruptImage (size field too small, or
+/// trailing bytes), kBadChecksum, kCorruptImage (kind or dimension byte), kWrongModelKind,
+/// kCapacityMismatch, kImageBadCount (kNN count beyond capacity), kCorruptImage (size field
+/// wrong for the kind), kConfigMismatch, kCorruptImage (PRNG increment even), then the model
+/// section: kImageNonFinite (NaN / Inf anywhere), kImageBadReward, kCorruptImage (an alive
+/// flag not 0 / 1, a dead GNG slot with a non-zero weight or error, a weight or kNN entry
+/// beyond max_abs_descriptor, an error outside [0, 1e30], a pose |x| or |y| above 1e15 or
+/// theta outside [-pi, pi]: bounds no engine reaches, so a loaded model never overflows
+/// later), kImageBadCount
+/// (node count != alive slots), kImageBadEdge (an age above max_age but not 0xFF, or an
+/// edge with a dead end; the triangular matrix makes edges symmetric by construction).
+/// O(image size).
+template <class Model>
+Status LoadModelImage(Engine<Model>& e, const std::uint8_t* buffer, std::size_t size) {
+  return image::Load(image::Access::View(e), buffer, size);
+}
+
+/// The config stored in a model image, validated (header, size, CRC, config fields), so a
+/// tool can Init an engine to load it into. Does not validate the model section.
+Status ReadModelImageConfig(const std::uint8_t* buffer, std::size_t size, EngineConfig* config,
+                            ModelKind* kind = nullptr, std::uint32_t* capacity = nullptr);
+
+/// CRC-32 of IEEE 802.3 / zlib / PNG (reflected polynomial 0xEDB88320, initial and final
+/// XOR 0xFFFFFFFF): Crc32("123456789") == 0xCBF43926. Nibble table (64 bytes). O(n).
+std::uint32_t Crc32(const std::uint8_t* data, std::size_t n);
+/// Continues a CRC: Crc32Update(Crc32Update(0, a), b) == Crc32(a ++ b); Crc32Update(0, ..)
+/// starts one. For streaming over storage.
+std::uint32_t Crc32Update(std::uint32_t crc, const std::uint8_t* data, std::size_t n);
+
+/// A hash over every EngineConfig field that shapes learning (all of them but the padding),
+/// taken field by field over their little-endian encoding, so it is the same on every
+/// platform and independent of struct layout. Equal configs give equal hashes.
+std::uint32_t ConfigHash(const EngineConfig& c);
+
+}  // namespace beckon

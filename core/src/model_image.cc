@@ -1,0 +1,490 @@
+#include "beckon/model_image.h"
+
+#include <array>
+#include <cmath>
+#include <cstring>
+
+#include "beckon/math.h"
+#include "beckon/port/port.h"
+
+namespace beckon {
+namespace {
+
+// --- CRC-32 --------------------------------------------------------------------------------
+
+constexpr std::uint32_t kCrcPolynomial = 0xEDB88320U;  // IEEE 802.3, reflected
+
+constexpr std::array<std::uint32_t, 16> MakeNibbleTable() {
+  std::array<std::uint32_t, 16> table{};
+  for (std::uint32_t i = 0; i < 16U; ++i) {
+    std::uint32_t c = i;
+    for (int k = 0; k < 4; ++k) c = (c >> 1U) ^ ((c & 1U) != 0U ? kCrcPolynomial : 0U);
+    table[i] = c;
+  }
+  return table;
+}
+constexpr std::array<std::uint32_t, 16> kNibbleTable = MakeNibbleTable();
+
+// --- little-endian byte codec --------------------------------------------------------------
+
+class Writer {
+ public:
+  explicit Writer(std::uint8_t* out) : out_(out) {}
+  void U8(std::uint8_t v) { out_[pos_++] = v; }
+  void U16(std::uint16_t v) {
+    U8(static_cast<std::uint8_t>(v));
+    U8(static_cast<std::uint8_t>(v >> 8U));
+  }
+  void U32(std::uint32_t v) {
+    for (unsigned s = 0; s < 32U; s += 8U) U8(static_cast<std::uint8_t>(v >> s));
+  }
+  void U64(std::uint64_t v) {
+    for (unsigned s = 0; s < 64U; s += 8U) U8(static_cast<std::uint8_t>(v >> s));
+  }
+  void F32(float f) {
+    std::uint32_t u = 0;
+    std::memcpy(&u, &f, sizeof u);
+    U32(u);
+  }
+  std::size_t pos() const { return pos_; }
+  std::uint8_t* at(std::size_t offset) const { return out_ + offset; }
+
+ private:
+  std::uint8_t* out_;
+  std::size_t pos_ = 0;
+};
+
+// Reads at a position the caller has checked to lie inside the image.
+class Reader {
+ public:
+  Reader(const std::uint8_t* in, std::size_t pos) : in_(in), pos_(pos) {}
+  std::uint8_t U8() { return in_[pos_++]; }
+  std::uint16_t U16() {
+    const auto lo = static_cast<std::uint16_t>(U8());
+    return static_cast<std::uint16_t>(lo | static_cast<std::uint16_t>(U8() << 8U));
+  }
+  std::uint32_t U32() {
+    std::uint32_t v = 0;
+    for (unsigned s = 0; s < 32U; s += 8U) v |= static_cast<std::uint32_t>(U8()) << s;
+    return v;
+  }
+  std::uint64_t U64() {
+    std::uint64_t v = 0;
+    for (unsigned s = 0; s < 64U; s += 8U) v |= static_cast<std::uint64_t>(U8()) << s;
+    return v;
+  }
+  float F32() {
+    const std::uint32_t u = U32();
+    float f = 0.0F;
+    std::memcpy(&f, &u, sizeof f);
+    return f;
+  }
+  void Skip(std::size_t n) { pos_ += n; }
+  std::size_t pos() const { return pos_; }
+
+ private:
+  const std::uint8_t* in_;
+  std::size_t pos_;
+};
+
+std::uint32_t Load32(const std::uint8_t* p) { return Reader(p, 0).U32(); }
+
+// --- the config, field by field ------------------------------------------------------------
+
+void EncodeConfig(const EngineConfig& c, Writer& w) {
+  const DescriptorConfig& d = c.descriptor;
+  w.U8(static_cast<std::uint8_t>(d.evolution));
+  w.U8(d.evolution_steps);
+  w.F32(d.pm_lambda);
+  for (float v : d.ranges.coord_min) w.F32(v);
+  for (float v : d.ranges.coord_max) w.F32(v);
+  w.F32(d.ranges.frame_min);
+  w.F32(d.ranges.frame_max);
+  const GngConfig& g = c.gng;
+  w.F32(g.eps_b);
+  w.F32(g.eps_n);
+  w.U32(g.lambda);
+  w.F32(g.alpha);
+  w.F32(g.beta);
+  w.U8(g.max_age);
+  w.U8(static_cast<std::uint8_t>(g.decay));
+  w.U8(static_cast<std::uint8_t>(g.removal));
+  const LearnerConfig& l = c.learner;
+  w.F32(l.step_len);
+  w.F32(l.delta_max_rad);
+  w.U8(static_cast<std::uint8_t>(l.radius));
+  w.U8(l.strict_q ? 1U : 0U);
+  w.U8(l.retrain_on_miss ? 1U : 0U);
+  w.U8(static_cast<std::uint8_t>(l.init_heading));
+  for (std::uint8_t k : l.knn_k) w.U8(k);
+  w.F32(c.max_abs_coordinate_m);
+  w.F32(c.max_abs_descriptor);
+}
+
+// Decodes what EncodeConfig wrote. kCorruptImage for a bool or enum byte out of range, or a
+// config that fails Validate().
+Status DecodeConfig(Reader& r, EngineConfig* out) {
+  EngineConfig c;
+  bool ok = true;
+  auto boolean = [&ok](std::uint8_t b) {
+    ok = ok && b <= 1U;
+    return b == 1U;
+  };
+  DescriptorConfig& d = c.descriptor;
+  const std::uint8_t evolution = r.U8();
+  ok = ok && evolution <= static_cast<std::uint8_t>(Evolution::kPeronaMalik);
+  d.evolution = static_cast<Evolution>(evolution);
+  d.evolution_steps = r.U8();
+  d.pm_lambda = r.F32();
+  for (float& v : d.ranges.coord_min) v = r.F32();
+  for (float& v : d.ranges.coord_max) v = r.F32();
+  d.ranges.frame_min = r.F32();
+  d.ranges.frame_max = r.F32();
+  GngConfig& g = c.gng;
+  g.eps_b = r.F32();
+  g.eps_n = r.F32();
+  g.lambda = r.U32();
+  g.alpha = r.F32();
+  g.beta = r.F32();
+  g.max_age = r.U8();
+  const std::uint8_t decay = r.U8();
+  const std::uint8_t removal = r.U8();
+  ok = ok && decay <= static_cast<std::uint8_t>(ErrorDecay::kInsertionSteps) &&
+       removal <= static_cast<std::uint8_t>(IsolatedRemoval::kOnePerStep);
+  g.decay = static_cast<ErrorDecay>(decay);
+  g.removal = static_cast<IsolatedRemoval>(removal);
+  LearnerConfig& l = c.learner;
+  l.step_len = r.F32();
+  l.delta_max_rad = r.F32();
+  const std::uint8_t radius = r.U8();
+  ok = ok && radius <= static_cast<std::uint8_t>(Radius::kLarge);
+  l.radius = static_cast<Radius>(radius);
+  l.strict_q = boolean(r.U8());
+  l.retrain_on_miss = boolean(r.U8());
+  const std::uint8_t heading = r.U8();
+  ok = ok && heading <= static_cast<std::uint8_t>(InitHeading::kRandom);
+  l.init_heading = static_cast<InitHeading>(heading);
+  for (std::uint8_t& k : l.knn_k) k = r.U8();
+  c.max_abs_coordinate_m = r.F32();
+  c.max_abs_descriptor = r.F32();
+  if (!ok || c.Validate() != Status::kOk) return Status::kCorruptImage;
+  *out = c;
+  return Status::kOk;
+}
+
+// --- header --------------------------------------------------------------------------------
+
+constexpr std::size_t kOffsetVersion = 4;
+constexpr std::size_t kOffsetKind = 6;
+constexpr std::size_t kOffsetDim = 7;
+constexpr std::size_t kOffsetCapacity = 8;
+constexpr std::size_t kOffsetSize = 12;
+constexpr std::size_t kOffsetHash = 16;
+constexpr std::size_t kOffsetConfig = kModelImageHeaderBytes;
+constexpr std::size_t kOffsetRng = kOffsetConfig + kModelImageConfigBytes;
+constexpr std::size_t kOffsetModel = kModelImagePreambleBytes;
+// The smallest image of any kind: an empty kNN memory.
+constexpr std::size_t kMinImageBytes = image::KnnImageBytes(0);
+static_assert(image::GngImageBytes(2) > kMinImageBytes, "a GNG image is never the smallest");
+
+struct Header {
+  ModelKind kind;
+  std::uint32_t capacity;
+  std::uint32_t size;  // declared image size
+};
+
+// The checks every image passes before its content is looked at: magic, version, size, CRC,
+// dimension and kind byte.
+Status CheckHeader(const std::uint8_t* b, std::size_t size, Header* h) {
+  if (b == nullptr || size < 4U) return Status::kTruncatedImage;
+  if (Load32(b) != kModelImageMagic) return Status::kBadMagic;
+  if (size < kModelImageHeaderBytes) return Status::kTruncatedImage;
+  Reader r(b, kOffsetVersion);
+  if (r.U16() != kModelImageVersion) return Status::kBadVersion;
+  const std::uint32_t declared = Load32(b + kOffsetSize);
+  if (declared < kMinImageBytes) return Status::kCorruptImage;
+  if (size < declared) return Status::kTruncatedImage;
+  if (size > declared) return Status::kCorruptImage;  // trailing bytes
+  const std::size_t body = declared - kModelImageCrcBytes;
+  if (Crc32(b, body) != Load32(b + body)) return Status::kBadChecksum;
+  const std::uint8_t kind = b[kOffsetKind];
+  if (kind != static_cast<std::uint8_t>(ModelKind::kGng) && kind != static_cast<std::uint8_t>(ModelKind::kKnn)) {
+    return Status::kCorruptImage;
+  }
+  if (b[kOffsetDim] != kDescriptorDim) return Status::kCorruptImage;
+  h->kind = static_cast<ModelKind>(kind);
+  h->capacity = Load32(b + kOffsetCapacity);
+  h->size = declared;
+  return Status::kOk;
+}
+
+// --- content checks ------------------------------------------------------------------------
+
+bool ValidReward(std::uint8_t byte) {
+  const auto r = static_cast<std::int8_t>(byte);
+  return r >= -1 && r <= static_cast<std::int8_t>(Reward::kUnset);
+}
+
+std::uint32_t Bits(float f) {
+  std::uint32_t u = 0;
+  std::memcpy(&u, &f, sizeof u);
+  return u;
+}
+
+// Bounds no engine reaches (so a loaded model can never overflow to Inf later): an error
+// grows by at most 20 * (2 * 1e6)^2 = 8e13 per input, a pose by at most 10 per decision.
+constexpr float kMaxError = 1e30F;
+constexpr float kMaxPoseCoordinate = 1e15F;
+
+// A stored action pose: finite, |x|, |y| <= kMaxPoseCoordinate, theta in [-pi, pi]
+// (WrapAngle's range, both ends allowed).
+Status CheckPose(Reader& r) {
+  const float x = r.F32();
+  const float y = r.F32();
+  const float theta = r.F32();
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(theta)) return Status::kImageNonFinite;
+  if (!(theta >= -kPi && theta <= kPi && std::fabs(x) <= kMaxPoseCoordinate && std::fabs(y) <= kMaxPoseCoordinate)) {
+    return Status::kCorruptImage;
+  }
+  return Status::kOk;
+}
+
+// A stored descriptor: finite (kImageNonFinite); within +-bound when `bounded`, else every
+// bit zero (kCorruptImage). Always reads all kDescriptorDim values.
+Status CheckDescriptor(Reader& r, bool bounded, float bound) {
+  bool finite = true;
+  bool in_range = true;
+  for (std::size_t k = 0; k < kDescriptorDim; ++k) {
+    const float v = r.F32();
+    finite = finite && std::isfinite(v);
+    in_range = in_range && (bounded ? std::fabs(v) <= bound : Bits(v) == 0U);
+  }
+  if (!finite) return Status::kImageNonFinite;
+  return in_range ? Status::kOk : Status::kCorruptImage;
+}
+
+Status ValidateGng(const image::ModelView& v, const std::uint8_t* b) {
+  const GngConfig& g = v.config->gng;
+  const float bound = v.config->max_abs_descriptor;
+  Reader r(b, kOffsetModel);
+  (void)r.U32();  // inputs: any value
+  const std::uint16_t count = r.U16();
+  const std::size_t slots = r.pos();
+  std::size_t alive = 0;
+  Status content = Status::kOk;  // the first content error; non-finite values win
+  auto note = [&content](Status s) {
+    if (content == Status::kOk || s == Status::kImageNonFinite) content = s;
+  };
+  for (std::size_t i = 0; i < v.capacity; ++i) {
+    const std::uint8_t flag = r.U8();
+    if (flag > 1U) note(Status::kCorruptImage);
+    alive += flag == 1U ? 1U : 0U;
+    if (!ValidReward(r.U8())) note(Status::kImageBadReward);
+    const Status w = CheckDescriptor(r, flag == 1U, bound);
+    if (w != Status::kOk) note(w);
+    const float error = r.F32();
+    if (!std::isfinite(error)) {
+      note(Status::kImageNonFinite);
+    } else if (flag == 1U ? !(error >= 0.0F && error <= kMaxError) : Bits(error) != 0U) {
+      note(Status::kCorruptImage);
+    }
+    const Status p = CheckPose(r);
+    if (p != Status::kOk) note(p);
+    if (content == Status::kImageNonFinite) return content;
+  }
+  if (content != Status::kOk) return content;
+  if (count != alive || count > v.capacity) return Status::kImageBadCount;
+  // Edges: ages within max_age, both ends alive. The matrix is triangular, so an edge is
+  // symmetric by construction. Row hi holds (hi, 0) .. (hi, hi - 1) in EdgeIndex order.
+  for (std::size_t hi = 1; hi < v.capacity; ++hi) {
+    const bool hi_alive = b[slots + hi * image::kGngSlotBytes] == 1U;
+    for (std::size_t lo = 0; lo < hi; ++lo) {
+      const std::uint8_t age = r.U8();
+      if (age == kNoEdge) continue;
+      if (age > g.max_age || !hi_alive || b[slots + lo * image::kGngSlotBytes] != 1U) return Status::kImageBadEdge;
+    }
+  }
+  return Status::kOk;
+}
+
+Status ValidateKnn(const image::ModelView& v, const std::uint8_t* b, std::size_t count) {
+  const float bound = v.config->max_abs_descriptor;
+  Reader r(b, kOffsetModel + 2U);
+  for (std::size_t i = 0; i < count; ++i) {
+    if (!ValidReward(r.U8())) return Status::kImageBadReward;
+    BECKON_TRY(CheckDescriptor(r, true, bound));
+    BECKON_TRY(CheckPose(r));
+  }
+  return Status::kOk;
+}
+
+Status Validate(const image::ModelView& v, const std::uint8_t* b, std::size_t size, std::size_t* knn_count) {
+  Header h{};
+  BECKON_TRY(CheckHeader(b, size, &h));
+  if (h.kind != v.kind) return Status::kWrongModelKind;
+  if (h.capacity != v.capacity) return Status::kCapacityMismatch;
+  std::size_t count = 0;
+  if (v.kind == ModelKind::kGng) {
+    if (h.size != image::GngImageBytes(v.capacity)) return Status::kCorruptImage;
+  } else {
+    count = Reader(b, kOffsetModel).U16();  // inside: h.size >= kMinImageBytes
+    if (count > v.capacity) return Status::kImageBadCount;
+    if (h.size != image::KnnImageBytes(count)) return Status::kCorruptImage;
+  }
+  std::uint8_t config[kModelImageConfigBytes];
+  Writer w(config);
+  EncodeConfig(*v.config, w);
+  if (Load32(b + kOffsetHash) != Crc32(config, sizeof config)) return Status::kConfigMismatch;
+  if (std::memcmp(config, b + kOffsetConfig, sizeof config) != 0) return Status::kConfigMismatch;
+  Reader rng(b, kOffsetRng);
+  (void)rng.U64();
+  if ((rng.U64() & 1U) == 0U) return Status::kCorruptImage;  // a PCG increment is odd
+  *knn_count = count;
+  return v.kind == ModelKind::kGng ? ValidateGng(v, b) : ValidateKnn(v, b, count);
+}
+
+// --- apply (after Validate) ----------------------------------------------------------------
+
+void ReadDescriptor(Reader& r, Descriptor& d) {
+  for (std::size_t k = 0; k < kDescriptorDim; ++k) d[static_cast<Eigen::Index>(k)] = r.F32();
+}
+
+void ReadPose(Reader& r, Pose& p) {
+  p.x = r.F32();
+  p.y = r.F32();
+  p.theta = r.F32();
+}
+
+void Apply(const image::ModelView& v, const std::uint8_t* b, std::size_t knn_count) {
+  Reader rng(b, kOffsetRng);
+  const std::uint64_t state = rng.U64();
+  v.rng->Restore(state, rng.U64());
+  Reader r(b, kOffsetModel);
+  if (v.kind == ModelKind::kGng) {
+    *v.num_inputs = r.U32();
+    *v.count = r.U16();
+    for (std::size_t i = 0; i < v.capacity; ++i) {
+      v.alive[i] = r.U8();
+      v.reward[i] = static_cast<Reward>(static_cast<std::int8_t>(r.U8()));
+      ReadDescriptor(r, v.weight[i]);
+      v.error[i] = r.F32();
+      ReadPose(r, v.pose[i]);
+    }
+    for (std::size_t k = 0; k < EdgeSlots(v.capacity); ++k) v.age[k] = r.U8();
+    *v.nearest = Nearest{};
+  } else {
+    r.Skip(2U);
+    *v.knn_count = knn_count;
+    for (std::size_t i = 0; i < v.capacity; ++i) {
+      if (i < knn_count) {
+        v.reward[i] = static_cast<Reward>(static_cast<std::int8_t>(r.U8()));
+        ReadDescriptor(r, v.memory[i]);
+        ReadPose(r, v.pose[i]);
+      } else {  // not part of the model: the state Init leaves behind, theta0 = 0
+        v.reward[i] = Reward::kUnset;
+        v.memory[i].setZero();
+        v.pose[i] = Pose{};
+      }
+    }
+  }
+  *v.has_pending = false;
+}
+
+void WriteDescriptor(Writer& w, const Descriptor& d) {
+  for (std::size_t k = 0; k < kDescriptorDim; ++k) w.F32(d[static_cast<Eigen::Index>(k)]);
+}
+
+void WritePose(Writer& w, const Pose& p) {
+  w.F32(p.x);
+  w.F32(p.y);
+  w.F32(p.theta);
+}
+
+}  // namespace
+
+std::uint32_t Crc32Update(std::uint32_t crc, const std::uint8_t* data, std::size_t n) {
+  std::uint32_t c = ~crc;
+  for (std::size_t i = 0; i < n; ++i) {
+    c ^= data[i];
+    c = (c >> 4U) ^ kNibbleTable[c & 0xFU];
+    c = (c >> 4U) ^ kNibbleTable[c & 0xFU];
+  }
+  return ~c;
+}
+
+std::uint32_t Crc32(const std::uint8_t* data, std::size_t n) { return Crc32Update(0U, data, n); }
+
+std::uint32_t ConfigHash(const EngineConfig& c) {
+  std::uint8_t bytes[kModelImageConfigBytes];
+  Writer w(bytes);
+  EncodeConfig(c, w);
+  return Crc32(bytes, sizeof bytes);
+}
+
+Status ReadModelImageConfig(const std::uint8_t* buffer, std::size_t size, EngineConfig* config, ModelKind* kind,
+                            std::uint32_t* capacity) {
+  Header h{};
+  BECKON_TRY(CheckHeader(buffer, size, &h));
+  Reader r(buffer, kOffsetConfig);
+  EngineConfig c;
+  BECKON_TRY(DecodeConfig(r, &c));
+  if (ConfigHash(c) != Load32(buffer + kOffsetHash)) return Status::kCorruptImage;
+  if (config != nullptr) *config = c;
+  if (kind != nullptr) *kind = h.kind;
+  if (capacity != nullptr) *capacity = h.capacity;
+  return Status::kOk;
+}
+
+namespace image {
+
+Status Save(const ModelView& v, std::uint8_t* buffer, std::size_t capacity, std::size_t* size) {
+  const std::size_t count = v.kind == ModelKind::kGng ? *v.count : *v.knn_count;
+  const std::size_t bytes = v.kind == ModelKind::kGng ? GngImageBytes(v.capacity) : KnnImageBytes(count);
+  if (buffer == nullptr || capacity < bytes) return Status::kBufferTooSmall;
+  Writer w(buffer);
+  w.U32(kModelImageMagic);
+  w.U16(kModelImageVersion);
+  w.U8(static_cast<std::uint8_t>(v.kind));
+  w.U8(static_cast<std::uint8_t>(kDescriptorDim));
+  w.U32(static_cast<std::uint32_t>(v.capacity));
+  w.U32(static_cast<std::uint32_t>(bytes));
+  const std::size_t hash_at = w.pos();
+  w.U32(0U);  // ConfigHash, filled in below from the encoded config
+  EncodeConfig(*v.config, w);
+  Writer(w.at(hash_at)).U32(Crc32(w.at(kOffsetConfig), kModelImageConfigBytes));
+  w.U64(v.rng->state());
+  w.U64(v.rng->increment());
+  if (v.kind == ModelKind::kGng) {
+    w.U32(*v.num_inputs);
+    w.U16(*v.count);
+    for (std::size_t i = 0; i < v.capacity; ++i) {
+      w.U8(v.alive[i]);
+      w.U8(static_cast<std::uint8_t>(static_cast<std::int8_t>(v.reward[i])));
+      WriteDescriptor(w, v.weight[i]);
+      w.F32(v.error[i]);
+      WritePose(w, v.pose[i]);
+    }
+    for (std::size_t k = 0; k < EdgeSlots(v.capacity); ++k) w.U8(v.age[k]);
+  } else {
+    w.U16(static_cast<std::uint16_t>(count));
+    for (std::size_t i = 0; i < count; ++i) {
+      w.U8(static_cast<std::uint8_t>(static_cast<std::int8_t>(v.reward[i])));
+      WriteDescriptor(w, v.memory[i]);
+      WritePose(w, v.pose[i]);
+    }
+  }
+  w.U32(Crc32(buffer, w.pos()));
+  BECKON_DCHECK(w.pos() == bytes);
+  if (size != nullptr) *size = bytes;
+  return Status::kOk;
+}
+
+Status Load(const ModelView& v, const std::uint8_t* buffer, std::size_t size) {
+  std::size_t knn_count = 0;
+  BECKON_TRY(Validate(v, buffer, size, &knn_count));
+  Apply(v, buffer, knn_count);
+  return Status::kOk;
+}
+
+}  // namespace image
+}  // namespace beckon

@@ -1,0 +1,248 @@
+// beckon teach: the human teacher -- a local web page (or, with --tty, the terminal) with the
+// turtle, the three gestures and good / bad / done.
+#include <poll.h>
+#include <sys/ioctl.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "beckon/host/teach.h"
+#include "commands.h"
+#include "options.h"
+
+namespace beckon::cli {
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+
+extern "C" void OnStopSignal(int /*signal*/) { g_stop = 1; }
+
+/// SIGINT / SIGTERM end the serving loop (no SA_RESTART: a blocking poll returns EINTR).
+void InstallStopHandlers() {
+  struct sigaction sa {};
+  sa.sa_handler = OnStopSignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+/// Raw-ish keyboard input for the life of the object: no line buffering, no echo; signals stay.
+class RawTerminal {
+ public:
+  RawTerminal() {
+    if (tcgetattr(STDIN_FILENO, &saved_) != 0) return;
+    termios raw = saved_;
+    raw.c_lflag &= static_cast<tcflag_t>(~(ICANON | ECHO));
+    raw.c_cc[VMIN] = 0;
+    raw.c_cc[VTIME] = 0;
+    active_ = tcsetattr(STDIN_FILENO, TCSANOW, &raw) == 0;
+    std::fputs("\x1b[?1049h\x1b[?25l", stdout);  // alternate screen, hide the cursor
+    std::fflush(stdout);
+  }
+  ~RawTerminal() {
+    std::fputs("\x1b[?25h\x1b[?1049l", stdout);
+    std::fflush(stdout);
+    if (active_) tcsetattr(STDIN_FILENO, TCSANOW, &saved_);
+  }
+  RawTerminal(const RawTerminal&) = delete;
+  RawTerminal& operator=(const RawTerminal&) = delete;
+
+ private:
+  termios saved_{};
+  bool active_ = false;
+};
+
+int TerminalWidth() {
+  winsize ws{};
+  if (ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0) return ws.ws_col;
+  return 80;
+}
+
+std::string Describe(const nlohmann::json& perf) {
+  const nlohmann::json& d = perf["decision"];
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%s -> node %d (%s): action (%.2f, %.2f, %.0f deg). Was it right? g / b / d",
+                perf["title"].get<std::string>().c_str(), d["node"].get<int>(), d["branch"].get<std::string>().c_str(),
+                d["action"]["x"].get<double>(), d["action"]["y"].get<double>(),
+                d["action"]["theta"].get<double>() * 180.0 / 3.14159265358979323846);
+  return buf;
+}
+
+void RunTty(host::TeachSession& session) {
+  if (!isatty(STDIN_FILENO)) throw std::runtime_error("--tty needs a terminal on standard input");
+  RawTerminal terminal;
+  std::string message = session.start_note() + ". Press 1, 2 or 3 to perform a gesture.";
+  std::uint64_t drawn_revision = 0;
+  std::string drawn_message;
+  int drawn_width = 0;
+  bool quit = false;
+  while (!quit && g_stop == 0) {
+    const int width = TerminalWidth();
+    if (session.revision() != drawn_revision || message != drawn_message || width != drawn_width) {
+      drawn_revision = session.revision();
+      drawn_message = message;
+      drawn_width = width;
+      std::string screen = host::RenderTty(session.State(), width, message);
+      std::string out = "\x1b[H";
+      std::size_t start = 0;
+      while (start < screen.size()) {
+        const std::size_t end = screen.find('\n', start);
+        out += screen.substr(start, end - start) + "\x1b[K\n";
+        start = end == std::string::npos ? screen.size() : end + 1;
+      }
+      out += "\x1b[J";
+      std::fputs(out.c_str(), stdout);
+      std::fflush(stdout);
+    }
+    pollfd pfd{STDIN_FILENO, POLLIN, 0};
+    const int ready = poll(&pfd, 1, 100);
+    if (ready <= 0) continue;  // timeout, or EINTR from a signal
+    char key = 0;
+    if (read(STDIN_FILENO, &key, 1) != 1) {
+      quit = true;  // end of input
+      continue;
+    }
+    try {
+      switch (key) {
+        case '1':
+        case '2':
+        case '3':
+          message = Describe(session.Perform(static_cast<Gesture>(key - '1'))["performance"]);
+          break;
+        case 'g':
+        case 'b':
+        case 'd': {
+          const int r = key == 'g' ? 1 : key == 'b' ? -1 : 0;
+          const nlohmann::json out = session.Reward(r);
+          message = std::string(r == 1 ? "good" : r == -1 ? "bad" : "done") + " -> node " +
+                    std::to_string(out["reward"]["node"].get<int>()) +
+                    (out["reward"]["trained"].get<bool>() ? " is trained." : ". Perform it again to see what it learned.");
+          break;
+        }
+        case 'a': {
+          const bool on = !session.State()["auto"]["on"].get<bool>();
+          (void)session.SetAuto(on, std::nullopt);
+          message = on ? "the automatic teacher is on (a turns it off)" : "the automatic teacher is off";
+          break;
+        }
+        case 's': {
+          const nlohmann::json out = session.Save();
+          message = "saved " + std::to_string(out["bytes"].get<std::size_t>()) + " bytes to " + out["saved"].get<std::string>();
+          break;
+        }
+        case 'q':
+          quit = true;
+          break;
+        default:
+          break;  // other keys (and escape sequences) do nothing
+      }
+    } catch (const host::TeachError& e) {
+      message = e.what();
+    }
+  }
+  (void)session.SetAuto(false, std::nullopt);
+}
+
+void RunServer(host::TeachSession& session, const std::string& host, int port) {
+  host::TeachServer server(session);
+  const int bound = server.Bind(host, port);
+  server.Start();
+  std::printf("beckon teach: %s\n", session.start_note().c_str());
+  std::printf("beckon teach: serving http://%s:%d/ - open it in a browser; Ctrl-C stops%s\n",
+              host.find(':') != std::string::npos ? ("[" + host + "]").c_str() : host.c_str(), bound,
+              session.model_path().empty() ? "" : (" and saves to " + session.model_path()).c_str());
+  std::fflush(stdout);
+  while (g_stop == 0) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  server.Stop();
+  (void)session.SetAuto(false, std::nullopt);
+  std::printf("beckon teach: stopped\n");
+}
+
+}  // namespace
+
+void AddTeach(CLI::App& app) {
+  struct Args {
+    std::string data = "ideal";
+    std::string model;
+    int port = 8765;
+    std::string host = "127.0.0.1";
+    std::uint64_t seed = 1;
+    std::string radius = "large";
+    bool tty = false;
+    int pretrain_epochs = 50;
+    double rate = 4.0;
+    bool verbose = false;
+    EngineOptions engine;
+    DataOptions data_options;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "teach",
+      "The human teacher: a local web page with the turtle, one button per gesture (come closer, go\n"
+      "away, stop), good / bad / done, the GNG and an automatic teacher to watch. Each button performs a\n"
+      "recorded window of that gesture from the dataset, where a live sensor would deliver one. The GNG\n"
+      "is pretrained on the dataset first (spec §6: --pretrain-epochs over 40 % of the samples, no\n"
+      "actions), so gestures land on distinct nodes from the first performance. Everything is served by\n"
+      "beckon itself (no network); the JSON API is in docs/teach.md. --tty runs the same loop in the\n"
+      "terminal instead.\n\n"
+      "Examples:\n"
+      "  beckon teach                            # then open http://127.0.0.1:8765/\n"
+      "  beckon teach --model robot.bkmi         # keeps what it learned in robot.bkmi\n"
+      "  beckon teach --tty                      # keys 1 2 3, g b d, a, s, q");
+  cmd->add_option("--data", args->data, "ideal | ideal:DIR | DIR (a folder of recordings) | FILE")->capture_default_str();
+  cmd->add_option("--model", args->model,
+                  "model image file: loaded at start if it exists (the model's own settings are used), saved on "
+                  "Save and at exit");
+  cmd->add_option("--port", args->port, "port to listen on (0: any free port)")->check(CLI::Range(0, 65535))->capture_default_str();
+  cmd->add_option("--host", args->host, "address to listen on; anything but a loopback address lets other machines in")
+      ->capture_default_str();
+  cmd->add_option("--seed", args->seed, "seed of the dataset, pretraining and engine")->capture_default_str();
+  cmd->add_option("--radius", args->radius, "neighbourhood")->check(CLI::IsMember({"small", "medium", "large"}))->capture_default_str();
+  cmd->add_flag("--tty", args->tty, "teach in the terminal instead of a web page");
+  cmd->add_option("--pretrain-epochs", args->pretrain_epochs, "GNG pretraining epochs (0: start with an empty GNG)")
+      ->check(CLI::Range(0, 1000))->capture_default_str();
+  cmd->add_option("--rate", args->rate, "automatic teacher: episodes per second")->check(CLI::Range(0.2, 20.0))->capture_default_str();
+  cmd->add_flag("--verbose", args->verbose, "list every skipped window");
+  AddEngineOptions(*cmd, args->engine);
+  AddDataOptions(*cmd, args->data_options);
+  cmd->callback([args] {
+    if (!args->model.empty()) {
+      const std::filesystem::path parent = std::filesystem::absolute(args->model).parent_path();
+      if (!std::filesystem::is_directory(parent)) {
+        throw std::runtime_error("--model " + args->model + ": the folder " + parent.string() + " does not exist");
+      }
+    }
+    const host::DatasetOptions dopt = MakeDatasetOptions(args->data_options);
+    host::TeachData data = host::LoadTeachData(args->data, dopt, args->seed);
+    ReportSkipped(data.dataset, args->verbose);
+    host::TeachConfig config;
+    config.engine = MakeEngineConfig(args->engine);
+    config.engine.learner.radius = args->radius == "small"    ? Radius::kSmall
+                                   : args->radius == "medium" ? Radius::kMedium
+                                                              : Radius::kLarge;
+    config.seed = args->seed;
+    config.pretrain_epochs = args->pretrain_epochs;
+    config.model_path = args->model;
+    config.auto_rate_hz = args->rate;
+    InstallStopHandlers();
+    host::TeachSession session(std::move(data), config);
+    if (args->tty) {
+      RunTty(session);
+    } else {
+      RunServer(session, args->host, args->port);
+    }
+    const std::string saved = session.SaveOnExit();
+    if (!saved.empty()) std::printf("beckon teach: %s\n", saved.c_str());
+  });
+}
+
+}  // namespace beckon::cli

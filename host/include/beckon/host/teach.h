@@ -1,0 +1,211 @@
+#pragma once
+// The human teacher (issue 6): one teaching session -- an engine, the recorded gesture windows
+// it is shown, the turtle it drives, and what the teacher has said so far -- and the local web
+// server and terminal view that put a person in the loop.
+//
+//   button / key / upload ─▶ recorded window ─▶ PushFrame x 150, Decide ─▶ turtle path
+//                                                        ▲                      │
+//                        Reward(good / bad / done) ──────┘◀──── the person ◀────┘
+//
+// A session is thread-safe: every public call takes its mutex, so the HTTP worker threads, the
+// automatic teacher's thread and a terminal loop can share one. The route table, request and
+// response bodies and every error are documented in docs/teach.md; TeachError carries the HTTP
+// status and the stable error code that document lists.
+
+#include <array>
+#include <atomic>
+#include <condition_variable>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "beckon/engine.h"
+#include "beckon/host/dataset.h"
+#include "beckon/host/streams.h"
+#include "beckon/host/turtlesim.h"
+#include "beckon/teacher.h"
+
+namespace beckon::host {
+
+/// A refused request: the HTTP status (4xx), a stable code ("no-pending-decision", ...) and a
+/// sentence for the person.
+class TeachError : public std::runtime_error {
+ public:
+  TeachError(int http_status, std::string code, const std::string& message)
+      : std::runtime_error(message), http_status_(http_status), code_(std::move(code)) {}
+  int http_status() const { return http_status_; }
+  const std::string& code() const { return code_; }
+
+ private:
+  int http_status_;
+  std::string code_;
+};
+
+/// One recorded window of a known gesture: what a live sensor would deliver for one performance.
+struct GestureWindow {
+  Gesture gesture = Gesture::kComeCloser;
+  std::string origin;             ///< Window::Describe() of where it was cut
+  std::vector<Point3> frames;     ///< kWindowFrames resampled frames, metres
+  Descriptor raw = Descriptor::Zero();  ///< its unscaled descriptor
+};
+
+/// The data a session teaches with: the dataset (pretraining, scaling ranges) and the recorded
+/// windows the gesture buttons perform.
+struct TeachData {
+  Dataset dataset;
+  std::vector<GestureWindow> windows;
+  DatasetOptions options;  ///< also reads uploads (joint, format, gesture labels)
+  std::string recordings;  ///< the folder or file the windows were cut from
+};
+
+/// `ideal` (the ideal dataset of the bundled Laban takes), `ideal:DIR` (the ideal dataset of a
+/// recorded folder) or a recorded folder / file. The windows: for an ideal dataset each
+/// gesture's exemplar (the medoid window the ideal samples are noisy copies of); for recorded
+/// data every accepted window of a known gesture. Throws std::runtime_error when nothing usable
+/// is found.
+TeachData LoadTeachData(const std::string& spec, const DatasetOptions& options, std::uint64_t seed);
+
+struct TeachConfig {
+  EngineConfig engine;  ///< learner and GNG settings; the descriptor ranges come from the data
+  std::uint64_t seed = 1;
+  int pretrain_epochs = 50;         ///< GNG pretraining epochs (spec §2, §6); 0 = start empty
+  double pretrain_fraction = 0.4;   ///< spec §6: 40 % of the samples, stratified
+  std::string model_path;           ///< --model FILE ("" = none)
+  double auto_rate_hz = 4.0;        ///< automatic teacher: episodes per second
+  std::size_t history_limit = 200;  ///< rewarded episodes kept (the state shows the last 30)
+};
+
+/// One teaching session. Construction initialises the engine and either loads config.model_path
+/// (when that file exists; any defect throws std::runtime_error naming the file, and nothing is
+/// half-loaded) or pretrains the GNG (config.pretrain_epochs over config.pretrain_fraction of
+/// the samples; no action learning). Every other call returns a JSON body (docs/teach.md) or
+/// throws TeachError; a call that throws has changed nothing.
+class TeachSession {
+ public:
+  TeachSession(TeachData data, const TeachConfig& config);
+  ~TeachSession();
+  TeachSession(const TeachSession&) = delete;
+  TeachSession& operator=(const TeachSession&) = delete;
+
+  /// Performs a recorded window of gesture g (the sensor's place): 150 frames through PushFrame,
+  /// then Decide; drives the turtle; the decision waits for a reward. {performance, state}.
+  nlohmann::json Perform(Gesture g);
+  /// Performs a recorded stream (the bytes of a file in any format ReadRecording reads): cuts its
+  /// windows and decides on window `window` (0: the first accepted). `name` is the file's name
+  /// (its stem can name the gesture, as the bundled takes do). {performance, windows, state}.
+  nlohmann::json PerformRecording(const std::string& bytes, const std::string& name, std::size_t window);
+  /// Rewards the pending decision: -1 bad, 0 done, +1 good. {reward, state}.
+  nlohmann::json Reward(int r);
+  /// Turns the automatic (goal) teacher on or off; rate_hz in [0.2, 20] and the tolerance
+  /// within which it says "done" in [0.01, 2] turtlesim units, when given (default: the step
+  /// length, the paper's 0.1). {auto, state}.
+  nlohmann::json SetAuto(bool on, std::optional<double> rate_hz, std::optional<double> tolerance = std::nullopt);
+  /// Writes the model image to config.model_path (atomically). {saved, bytes, state}.
+  nlohmann::json Save();
+  /// Replaces the model with the image in config.model_path. {loaded, bytes, state}.
+  nlohmann::json Load();
+  /// Replaces the model with an image given as bytes. {loaded, bytes, state}.
+  nlohmann::json LoadImage(const std::vector<std::uint8_t>& image, const std::string& from);
+  /// The current model image.
+  std::vector<std::uint8_t> Image() const;
+  /// A fresh engine (same config and seed, pretrained again), empty history, auto off.
+  nlohmann::json Reset();
+  /// Everything the page shows (docs/teach.md, "The state").
+  nlohmann::json State() const;
+  /// Increases on every change (decisions, rewards, auto, load, reset).
+  std::uint64_t revision() const { return revision_.load(); }
+
+  /// Saves to config.model_path if one is set; returns a line for the person (empty if no
+  /// path). Throws std::runtime_error if the file cannot be written.
+  std::string SaveOnExit();
+
+  const std::string& model_path() const { return config_.model_path; }
+  /// A one-line description of what happened at start ("pretrained ...", "loaded ...").
+  const std::string& start_note() const { return start_note_; }
+
+ private:
+  struct Episode;
+  nlohmann::json PerformLocked(Gesture g, const std::string& by);
+  nlohmann::json DecideWindowLocked(const std::vector<Point3>& frames, std::optional<Gesture> g,
+                                    const std::string& origin, const std::string& by);
+  nlohmann::json RewardLocked(int r, const std::string& by);
+  nlohmann::json StateLocked() const;
+  nlohmann::json LoadImageLocked(const std::vector<std::uint8_t>& image, const std::string& from);
+  std::vector<std::uint8_t> ImageLocked() const;
+  void InitEngineLocked();
+  void AutoLoop();
+  void Touch() { revision_.fetch_add(1); }
+
+  TeachData data_;
+  TeachConfig config_;
+  std::string start_note_;
+  std::array<Descriptor, kGestureCount> probe_raw_{};  ///< each gesture's medoid window
+  std::array<bool, kGestureCount> has_probe_{};
+
+  mutable std::mutex mutex_;
+  std::unique_ptr<GngEngine> engine_;
+  Rng pick_rng_;  ///< which recorded window a button performs
+  TurtleSim sim_;
+  std::unique_ptr<Episode> last_;
+  nlohmann::json last_json_;  ///< the last performance as served
+  std::vector<nlohmann::json> history_;
+  std::uint64_t episodes_ = 0;
+  std::array<std::array<std::uint32_t, 4>, kGestureCount + 1> counts_{};  ///< performed, good, bad, done
+  mutable std::vector<double> pca_prev_;  ///< last PCA basis (keeps the picture from flipping)
+  std::string model_note_;
+  std::atomic<std::uint64_t> revision_{1};
+
+  // Automatic teacher.
+  std::condition_variable auto_cv_;
+  bool auto_on_ = false;
+  bool auto_finished_ = false;
+  bool quit_ = false;
+  double auto_rate_hz_ = 4.0;
+  double auto_tolerance_ = 0.1;
+  std::size_t auto_next_ = 0;
+  std::uint64_t auto_episodes_ = 0;
+  std::thread auto_thread_;
+};
+
+/// The local HTTP server of one session (cpp-httplib). Every asset is compiled in.
+class TeachServer {
+ public:
+  /// Payload limits: any request body (413 beyond), and the JSON routes' bodies.
+  static constexpr std::size_t kMaxBodyBytes = 8U << 20U;
+  static constexpr std::size_t kMaxJsonBytes = 64U << 10U;
+
+  explicit TeachServer(TeachSession& session);
+  ~TeachServer();
+  TeachServer(const TeachServer&) = delete;
+  TeachServer& operator=(const TeachServer&) = delete;
+
+  /// Binds host:port; port 0 picks a free port. Returns the port bound; throws
+  /// std::runtime_error if it cannot bind.
+  int Bind(const std::string& host, int port);
+  /// Serves on a background thread until Stop(). Precondition: Bind() succeeded.
+  void Start();
+  /// Stops serving and joins the thread (idempotent).
+  void Stop();
+  bool running() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The terminal view of a session's state (the --tty loop): the world as text, the pose and the
+/// status. `width` columns; the world map is left out below 100 columns.
+std::string RenderTty(const nlohmann::json& state, int width, const std::string& message);
+
+/// "unset", "good", "bad", "done".
+const char* RewardName(Reward r);
+
+}  // namespace beckon::host

@@ -1,0 +1,409 @@
+// The local HTTP server of `beckon teach` (cpp-httplib): the compiled-in page and the JSON API
+// of docs/teach.md. Every failure is a 4xx / 5xx with a JSON body {error, message, status};
+// the server keeps serving after any of them.
+#include <algorithm>
+#include <cctype>
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "beckon/host/teach.h"
+#include "web_assets.h"
+
+// After every Eigen header: glibc's <resolv.h>, which httplib.h includes, defines a macro `_res`
+// that Eigen uses as a parameter name.
+#include <httplib.h>
+
+namespace beckon::host {
+
+namespace {
+
+using httplib::Request;
+using httplib::Response;
+using nlohmann::json;
+
+void SendJson(Response& res, int status, const json& body) {
+  res.status = status;
+  res.set_header("Cache-Control", "no-store");
+  res.set_content(body.dump(), "application/json; charset=utf-8");
+}
+
+void SendError(Response& res, int status, const std::string& code, const std::string& message) {
+  SendJson(res, status, {{"error", code}, {"message", message}, {"status", status}});
+}
+
+std::string Lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+/// What a route accepts as its body.
+enum class Body {
+  kNone,          ///< GET: ignored
+  kJson,          ///< a JSON object (Content-Type: application/json), required
+  kOptionalJson,  ///< a JSON object or nothing (Content-Type: application/json)
+  kBinary,        ///< raw bytes (Content-Type: application/octet-stream)
+  kBinaryOrJson,  ///< raw bytes, or an empty / {} JSON body
+};
+
+/// The media type of a request, lower case, without parameters ("" if none).
+std::string MediaType(const Request& req) {
+  std::string type = Lower(req.get_header_value("Content-Type"));
+  const std::size_t semi = type.find(';');
+  if (semi != std::string::npos) type.resize(semi);
+  while (!type.empty() && type.back() == ' ') type.pop_back();
+  return type;
+}
+
+/// Parses the JSON body of a request; TeachError on anything but an object (or an empty body
+/// when it is optional).
+json ParseJsonBody(const Request& req, bool optional) {
+  if (req.body.size() > TeachServer::kMaxJsonBytes) {
+    throw TeachError(413, "payload-too-large", "a JSON body is limited to 64 KiB");
+  }
+  if (req.body.find_first_not_of(" \t\r\n") == std::string::npos) {
+    if (optional) return json::object();
+    throw TeachError(400, "bad-json", "the body is empty: send a JSON object (see docs/teach.md)");
+  }
+  json body = json::parse(req.body, nullptr, /*allow_exceptions=*/false);
+  if (body.is_discarded()) throw TeachError(400, "bad-json", "the body is not valid JSON");
+  if (!body.is_object()) throw TeachError(400, "bad-json", "the body must be a JSON object");
+  return body;
+}
+
+bool IsLoopbackName(const std::string& host) {
+  return host == "localhost" || host == "::1" || host == "[::1]" || host.rfind("127.", 0) == 0;
+}
+
+struct Route {
+  std::string path;
+  std::string method;  ///< the one method it answers
+  Body body;
+  std::function<json(const Request&, Response&)> handler;
+  std::string summary;
+};
+
+}  // namespace
+
+struct TeachServer::Impl {
+  explicit Impl(TeachSession& s) : session(s) {}
+  TeachSession& session;
+  httplib::Server server;
+  std::thread thread;
+  std::string host;
+  bool loopback = true;
+  bool bound = false;
+  std::atomic<bool> finished{false};
+  std::vector<Route> routes;  ///< registered once, never changed (the handlers point into it)
+  json route_list = json::array();
+
+  /// DNS rebinding guard: served on a loopback address, only loopback Host names are answered.
+  void CheckHost(const Request& req) const {
+    if (!loopback || !req.has_header("Host")) return;
+    std::string name = Lower(req.get_header_value("Host"));
+    if (!name.empty() && name.front() == '[') {
+      name = name.substr(0, name.find(']') + 1);
+    } else if (name.find(':') != std::string::npos) {
+      name = name.substr(0, name.find(':'));
+    }
+    if (!IsLoopbackName(name) && name != Lower(host)) {
+      throw TeachError(403, "forbidden-host", "this server answers only requests addressed to " + host);
+    }
+  }
+
+  void CheckBody(const Request& req, Body body) const {
+    if (body == Body::kNone) return;
+    const std::string type = MediaType(req);
+    // A cross-site page can POST only form types (or none) without a preflight this server never
+    // grants: requiring JSON or octet-stream keeps other sites from driving the session.
+    const bool json_type = type == "application/json";
+    const bool binary_type = type == "application/octet-stream";
+    const bool ok = ((body == Body::kJson || body == Body::kOptionalJson) && json_type) ||
+                    (body == Body::kBinary && binary_type) || (body == Body::kBinaryOrJson && (json_type || binary_type));
+    if (!ok) {
+      const char* want = body == Body::kBinary         ? "application/octet-stream"
+                         : body == Body::kBinaryOrJson ? "application/octet-stream or application/json"
+                                                       : "application/json";
+      throw TeachError(415, "unsupported-media-type",
+                       std::string("send the body with Content-Type: ") + want + (type.empty() ? "" : " (got " + type + ")"));
+    }
+  }
+
+  void Register(const std::vector<Route>& table) {
+    // One regex per path; every method on it is answered (405 for the ones it does not take).
+    std::vector<std::string> paths;
+    for (const Route& r : table) {
+      if (std::find(paths.begin(), paths.end(), r.path) == paths.end()) paths.push_back(r.path);
+    }
+    for (const std::string& path : paths) {
+      std::vector<const Route*> of;
+      std::string allow;
+      for (const Route& r : table) {
+        if (r.path != path) continue;
+        of.push_back(&r);
+        allow += (allow.empty() ? "" : ", ") + r.method;
+      }
+      auto dispatch = [this, of, allow](const std::string& method) {
+        return [this, of, allow, method](const Request& req, Response& res) {
+          try {
+            CheckHost(req);
+            const Route* route = nullptr;
+            for (const Route* r : of) {
+              if (r->method == method) route = r;
+            }
+            if (route == nullptr) {
+              res.set_header("Allow", allow);
+              throw TeachError(405, "method-not-allowed", req.path + " takes " + allow + ", not " + method);
+            }
+            CheckBody(req, route->body);
+            json out = route->handler(req, res);
+            if (!out.is_null()) SendJson(res, 200, out);
+          } catch (const TeachError& e) {
+            SendError(res, e.http_status(), e.code(), e.what());
+          } catch (const std::exception& e) {
+            SendError(res, 500, "internal", e.what());
+          }
+        };
+      };
+      std::string pattern;  // httplib patterns are regular expressions: escape the dots
+      for (char c : path) {
+        if (c == '.') pattern += '\\';
+        pattern += c;
+      }
+      server.Get(pattern, dispatch("GET"));
+      server.Post(pattern, dispatch("POST"));
+      server.Put(pattern, dispatch("PUT"));
+      server.Patch(pattern, dispatch("PATCH"));
+      server.Delete(pattern, dispatch("DELETE"));
+    }
+  }
+};
+
+namespace {
+
+std::optional<Gesture> GestureFromJson(const json& v) {
+  if (v.is_string()) return ParseGesture(v.get<std::string>());
+  return std::nullopt;
+}
+
+void ServeAsset(Response& res, const web::Asset& a) {
+  res.status = 200;
+  res.set_header("Cache-Control", "no-cache");
+  res.set_header("X-Content-Type-Options", "nosniff");
+  res.set_header("Referrer-Policy", "no-referrer");
+  res.set_header("Content-Security-Policy",
+                 "default-src 'self'; img-src 'self' data:; style-src 'self'; script-src 'self'; "
+                 "connect-src 'self'; base-uri 'none'; form-action 'none'; frame-ancestors 'none'");
+  res.set_content(reinterpret_cast<const char*>(a.data), a.size, a.content_type);
+}
+
+}  // namespace
+
+TeachServer::TeachServer(TeachSession& session) : impl_(std::make_unique<Impl>(session)) {
+  httplib::Server& svr = impl_->server;
+  TeachSession* sp = &impl_->session;
+  Impl* impl = impl_.get();
+  svr.new_task_queue = [] { return new httplib::ThreadPool(4); };
+  svr.set_payload_max_length(kMaxBodyBytes);
+  svr.set_keep_alive_timeout(1);
+  svr.set_read_timeout(5);
+  svr.set_write_timeout(5);
+
+  std::vector<Route>& routes = impl_->routes;
+  auto add = [&routes](std::string method, std::string path, Body body, std::string summary,
+                       std::function<json(const Request&, Response&)> fn) {
+    routes.push_back(Route{std::move(path), std::move(method), body, std::move(fn), std::move(summary)});
+  };
+
+  // --- the page ---------------------------------------------------------------------------------
+  for (std::size_t i = 0; i < web::kAssetCount; ++i) {
+    const web::Asset* a = &web::kAssets[i];
+    const std::string path = a->path;
+    auto serve = [a](const Request&, Response& res) -> json {
+      ServeAsset(res, *a);
+      return nullptr;
+    };
+    if (path == "/index.html") add("GET", "/", Body::kNone, "the teaching page", serve);
+    add("GET", path, Body::kNone, "page asset", serve);
+  }
+
+  // --- the API ------------------------------------------------------------------------------------
+  add("GET", "/api", Body::kNone, "this list of routes", [impl](const Request&, Response&) -> json {
+    return {{"routes", impl->route_list}, {"docs", "docs/teach.md"}};
+  });
+  add("GET", "/api/state", Body::kNone, "everything the page shows", [sp](const Request&, Response&) -> json {
+    return sp->State();
+  });
+  add("GET", "/api/model", Body::kNone, "the model image (application/octet-stream)",
+      [sp](const Request&, Response& res) -> json {
+        const std::vector<std::uint8_t> image = sp->Image();
+        res.status = 200;
+        res.set_header("Cache-Control", "no-store");
+        res.set_header("Content-Disposition", "attachment; filename=\"beckon-model.bkmi\"");
+        res.set_content(reinterpret_cast<const char*>(image.data()), image.size(), "application/octet-stream");
+        return nullptr;
+      });
+  add("POST", "/api/gesture", Body::kJson, "perform a gesture: {\"gesture\": \"come_closer\" | \"go_away\" | \"stop\"}",
+      [sp](const Request& req, Response&) -> json {
+        const json body = ParseJsonBody(req, false);
+        if (!body.contains("gesture")) throw TeachError(400, "bad-request", "missing \"gesture\": come_closer, go_away or stop");
+        const std::optional<Gesture> g = GestureFromJson(body["gesture"]);
+        if (!g) {
+          throw TeachError(400, "unknown-gesture",
+                           "unknown gesture " + body["gesture"].dump() + ": use come_closer, go_away or stop");
+        }
+        return sp->Perform(*g);
+      });
+  add("POST", "/api/upload", Body::kBinary,
+      "perform a recorded stream: the file's bytes; ?name=FILE.csv&window=N",
+      [sp](const Request& req, Response&) -> json {
+        std::size_t window = 0;
+        if (req.has_param("window")) {
+          const std::string w = req.get_param_value("window");
+          if (w.empty() || w.size() > 6 || w.find_first_not_of("0123456789") != std::string::npos) {
+            throw TeachError(400, "bad-window-index", "window must be a whole number (0 = the first usable window)");
+          }
+          window = static_cast<std::size_t>(std::stoul(w));
+        }
+        return sp->PerformRecording(req.body, req.get_param_value("name"), window);
+      });
+  add("POST", "/api/reward", Body::kJson, "reward the pending decision: {\"reward\": 1 | -1 | 0}",
+      [sp](const Request& req, Response&) -> json {
+        const json body = ParseJsonBody(req, false);
+        if (!body.contains("reward")) throw TeachError(400, "bad-request", "missing \"reward\": 1 (good), -1 (bad) or 0 (done)");
+        const json& v = body["reward"];
+        int r = 2;
+        if (v.is_number_integer()) {
+          const auto i = v.get<long long>();
+          if (i >= -1 && i <= 1) r = static_cast<int>(i);
+        } else if (v.is_string()) {
+          const std::string t = v.get<std::string>();
+          r = t == "good" ? 1 : t == "bad" ? -1 : t == "done" ? 0 : 2;
+        }
+        if (r == 2) throw TeachError(400, "bad-reward", "reward " + v.dump() + " is not 1 (good), -1 (bad) or 0 (done)");
+        return sp->Reward(r);
+      });
+  add("POST", "/api/auto", Body::kJson, "the automatic goal teacher: {\"on\": true, \"rate_hz\": 4, \"tolerance\": 0.1}",
+      [sp](const Request& req, Response&) -> json {
+        const json body = ParseJsonBody(req, false);
+        if (!body.contains("on") || !body["on"].is_boolean()) throw TeachError(400, "bad-request", "\"on\" must be true or false");
+        std::optional<double> rate;
+        if (body.contains("rate_hz")) {
+          if (!body["rate_hz"].is_number()) throw TeachError(400, "bad-rate", "\"rate_hz\" must be a number in [0.2, 20]");
+          rate = body["rate_hz"].get<double>();
+        }
+        std::optional<double> tolerance;
+        if (body.contains("tolerance")) {
+          if (!body["tolerance"].is_number()) throw TeachError(400, "bad-tolerance", "\"tolerance\" must be a number in [0.01, 2]");
+          tolerance = body["tolerance"].get<double>();
+        }
+        return sp->SetAuto(body["on"].get<bool>(), rate, tolerance);
+      });
+  add("POST", "/api/save", Body::kOptionalJson, "save the model to the --model file",
+      [sp](const Request& req, Response&) -> json {
+        (void)ParseJsonBody(req, true);
+        return sp->Save();
+      });
+  add("POST", "/api/load", Body::kBinaryOrJson, "load the model: from the --model file, or the image in the body",
+      [sp](const Request& req, Response&) -> json {
+        if (MediaType(req) == "application/octet-stream") {
+          if (req.body.empty()) throw TeachError(400, "empty-body", "send the bytes of a model image, or a JSON body to load the --model file");
+          const std::vector<std::uint8_t> image(req.body.begin(), req.body.end());
+          return sp->LoadImage(image, "an uploaded image");
+        }
+        (void)ParseJsonBody(req, true);
+        return sp->Load();
+      });
+  add("POST", "/api/reset", Body::kOptionalJson, "start over: a fresh, pretrained engine",
+      [sp](const Request& req, Response&) -> json {
+        (void)ParseJsonBody(req, true);
+        return sp->Reset();
+      });
+
+  for (const Route& r : routes) {
+    if (r.path.rfind("/api", 0) == 0) {
+      impl_->route_list.push_back({{"method", r.method}, {"path", r.path}, {"summary", r.summary}});
+    }
+  }
+  impl_->Register(routes);
+
+  svr.set_error_handler(httplib::Server::HandlerWithResponse([](const Request& req, Response& res) {
+    if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+    switch (res.status) {
+      case 404:
+        SendError(res, 404, "not-found", "no route " + req.method + " " + req.path + " (GET /api lists them)");
+        break;
+      case 413:
+        SendError(res, 413, "payload-too-large", "the request body exceeds the 8 MiB limit");
+        break;
+      case 400:
+        SendError(res, 400, "bad-request", "the request could not be parsed");
+        break;
+      default:
+        SendError(res, res.status, "error", "the request failed");
+        break;
+    }
+    return httplib::Server::HandlerResponse::Handled;
+  }));
+  svr.set_exception_handler([](const Request&, Response& res, std::exception_ptr ep) {
+    std::string what = "unexpected error";
+    try {
+      if (ep) std::rethrow_exception(ep);
+    } catch (const std::exception& e) {
+      what = e.what();
+    } catch (...) {
+    }
+    SendError(res, 500, "internal", what);
+  });
+}
+
+TeachServer::~TeachServer() { Stop(); }
+
+int TeachServer::Bind(const std::string& host, int port) {
+  if (port < 0 || port > 65535) throw std::runtime_error("port " + std::to_string(port) + " is not in 0..65535");
+  impl_->host = host;
+  impl_->loopback = IsLoopbackName(Lower(host));
+  int bound = port;
+  if (port == 0) {
+    bound = impl_->server.bind_to_any_port(host);
+  } else if (!impl_->server.bind_to_port(host, port)) {
+    bound = -1;
+  }
+  if (bound <= 0) {
+    throw std::runtime_error("cannot listen on " + host + ":" + std::to_string(port) +
+                             (port == 0 ? "" : " (in use? try --port 0 for any free port)"));
+  }
+  impl_->bound = true;
+  return bound;
+}
+
+void TeachServer::Start() {
+  if (!impl_->bound) throw std::logic_error("TeachServer::Start before Bind");
+  impl_->finished = false;
+  impl_->thread = std::thread([impl = impl_.get()] {
+    impl->server.listen_after_bind();
+    impl->finished = true;
+  });
+}
+
+void TeachServer::Stop() {
+  if (!impl_ || !impl_->thread.joinable()) return;
+  // httplib's stop() is a no-op until the listening loop runs: wait for it to start (or end).
+  bool stopped = false;
+  while (!impl_->finished) {
+    if (!stopped && impl_->server.is_running()) {
+      impl_->server.stop();
+      stopped = true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  impl_->thread.join();
+}
+
+bool TeachServer::running() const { return impl_->server.is_running(); }
+
+}  // namespace beckon::host

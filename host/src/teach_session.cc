@@ -1,0 +1,896 @@
+// The teaching session (issue 6): the engine, the recorded windows the buttons perform, the
+// turtle, the automatic teacher and the state the page and the terminal show.
+#include <unistd.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <sstream>
+
+#include "beckon/host/experiment.h"
+#include "beckon/host/teach.h"
+#include "beckon/model_image.h"
+
+namespace beckon::host {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr std::size_t kShownHistory = 30;
+constexpr std::size_t kUnlabelled = kGestureCount;  // counts_ row of uploads without a gesture
+constexpr double kMinAutoRate = 0.2;
+constexpr double kMaxAutoRate = 20.0;
+constexpr double kPi = 3.14159265358979323846;
+
+double R4(double v) { return std::round(v * 1e4) / 1e4; }
+double R4(float v) { return R4(static_cast<double>(v)); }
+
+nlohmann::json PoseJson(const beckon::Pose& p) {
+  return {{"x", R4(p.x)}, {"y", R4(p.y)}, {"theta", R4(p.theta)}};
+}
+nlohmann::json PoseJson(const host::Pose& p) {
+  return {{"x", R4(p.x)}, {"y", R4(p.y)}, {"theta", R4(p.theta)}};
+}
+
+const char* BranchName(Branch b) {
+  switch (b) {
+    case Branch::kTrained: return "trained";
+    case Branch::kExtend: return "extend";
+    case Branch::kCorrect: return "correct";
+  }
+  return "?";
+}
+
+int RewardValue(beckon::Reward r) {
+  switch (r) {
+    case beckon::Reward::kBad: return -1;
+    case beckon::Reward::kDone: return 0;
+    case beckon::Reward::kGood: return 1;
+    case beckon::Reward::kUnset: break;
+  }
+  return 2;
+}
+
+std::vector<std::string> RecordingFilesOf(const std::string& path) {
+  std::vector<std::string> files;
+  if (fs::is_directory(path)) {
+    for (const auto& entry : fs::directory_iterator(path)) {
+      if (!entry.is_regular_file()) continue;
+      const std::string ext = entry.path().extension().string();
+      if (ext == ".csv" || ext == ".CSV") files.push_back(entry.path().string());
+    }
+    std::sort(files.begin(), files.end());
+  } else if (fs::is_regular_file(path)) {
+    files.push_back(path);
+  } else {
+    throw std::runtime_error(path + ": no such file or folder");
+  }
+  return files;
+}
+
+JointChoice JointFor(const Recording& rec, const DatasetOptions& options) {
+  if (options.joint) return *options.joint;
+  return rec.format == StreamFormat::kMsrc12 ? JointChoice::Named(Joint::kHandRight) : JointChoice::ActiveHand();
+}
+
+/// The windows a recording yields; a recording whose format cuts windows on tags but that has
+/// none (an MSRC-12 file without its tagstream) gives its centred take instead.
+std::vector<Window> WindowsOf(const Recording& rec, const DatasetOptions& options) {
+  const JointChoice joint = JointFor(rec, options);
+  std::vector<Window> windows = CutWindows(rec, joint);
+  if (windows.empty()) windows.push_back(TakeWindow(rec, joint));
+  return windows;
+}
+
+bool RawDescriptorOf(const std::vector<Point3>& frames, const DescriptorConfig& config, Descriptor* raw) {
+  beckon::Window w;
+  for (const Point3& p : frames) w.Push(Vec3(p[0], p[1], p[2]));
+  DescriptorScratch scratch{};
+  return ExtractInstants(w, config, scratch, raw) == Status::kOk;
+}
+
+std::vector<std::uint8_t> ReadFileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw std::runtime_error(path + ": read error");
+  return bytes;
+}
+
+/// A file name safe to create in a private temp folder: its last path component, with
+/// anything but letters, digits, '.', '-' and '_' replaced.
+std::string SafeFileName(const std::string& name) {
+  std::string base = name.substr(name.find_last_of("/\\") == std::string::npos ? 0 : name.find_last_of("/\\") + 1);
+  std::string out;
+  for (char c : base) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
+                    c == '-' || c == '_';
+    out.push_back(ok ? c : '_');
+  }
+  if (out.size() > 100) out.resize(100);
+  if (out.empty() || out == "." || out == ".." || out.front() == '.') out = "upload" + out;
+  return out;
+}
+
+/// A private temp folder, removed with everything in it when this goes out of scope.
+class TempDir {
+ public:
+  TempDir() {
+    std::string tmpl = (fs::temp_directory_path() / "beckon-teach-XXXXXX").string();
+    if (mkdtemp(tmpl.data()) == nullptr) throw TeachError(500, "internal", "cannot create a temporary folder");
+    path_ = tmpl;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+}  // namespace
+
+const char* RewardName(beckon::Reward r) {
+  switch (r) {
+    case beckon::Reward::kBad: return "bad";
+    case beckon::Reward::kDone: return "done";
+    case beckon::Reward::kGood: return "good";
+    case beckon::Reward::kUnset: break;
+  }
+  return "unset";
+}
+
+// ---------------------------------------------------------------------------------------------
+// Data
+// ---------------------------------------------------------------------------------------------
+
+TeachData LoadTeachData(const std::string& spec, const DatasetOptions& options, std::uint64_t seed) {
+  TeachData t;
+  t.options = options;
+  if (spec == "ideal" || spec.rfind("ideal:", 0) == 0) {
+    t.recordings = spec == "ideal" ? BundledLabanDir() : spec.substr(6);
+    const Dataset source = LoadRecorded(t.recordings, options);
+    t.dataset = MakeIdeal(source, options, seed);
+    t.dataset.name = spec;
+    t.dataset.skipped = source.skipped;
+  } else {
+    t.recordings = spec;
+    t.dataset = LoadRecorded(spec, options);
+  }
+  for (const std::string& file : RecordingFilesOf(t.recordings)) {
+    Recording rec;
+    try {
+      rec = ReadRecording(file, options.format);
+    } catch (const ReadError&) {
+      continue;  // LoadRecorded has listed it in dataset.skipped
+    }
+    for (const Window& w : CutWindows(rec, JointFor(rec, options))) {
+      if (!w.accepted()) continue;
+      const std::optional<Gesture> g = options.gestures.Classify(w);
+      if (!g) continue;
+      GestureWindow gw;
+      gw.gesture = *g;
+      gw.origin = w.Describe();
+      gw.frames = w.frames;
+      if (!RawDescriptorOf(gw.frames, options.descriptor, &gw.raw)) continue;
+      t.windows.push_back(std::move(gw));
+    }
+  }
+  if (t.windows.empty()) throw std::runtime_error(t.recordings + ": no recorded window of a known gesture to perform");
+  if (spec == "ideal" || spec.rfind("ideal:", 0) == 0) {
+    // The ideal dataset is one exemplar per gesture (the medoid of its windows, spec §9) with
+    // noise: its buttons perform that exemplar's window, the performance the GNG was shown.
+    std::vector<GestureWindow> exemplars;
+    for (std::size_t g = 0; g < kGestureCount; ++g) {
+      const GestureWindow* best = nullptr;
+      double best_sum = std::numeric_limits<double>::infinity();
+      for (const GestureWindow& a : t.windows) {
+        if (static_cast<std::size_t>(a.gesture) != g) continue;
+        double sum = 0.0;
+        for (const GestureWindow& b : t.windows) {
+          if (b.gesture == a.gesture) sum += static_cast<double>((a.raw - b.raw).norm());
+        }
+        if (sum < best_sum) {
+          best_sum = sum;
+          best = &a;
+        }
+      }
+      if (best != nullptr) exemplars.push_back(*best);
+    }
+    t.windows = std::move(exemplars);
+  }
+  return t;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Session
+// ---------------------------------------------------------------------------------------------
+
+struct TeachSession::Episode {
+  std::optional<Gesture> gesture;
+  Decision decision;
+  std::string by;
+  std::uint64_t seq = 0;
+  bool rewarded = false;
+};
+
+TeachSession::TeachSession(TeachData data, const TeachConfig& config)
+    : data_(std::move(data)),
+      config_(config),
+      pick_rng_(config.seed, 0x7EAC4),
+      auto_rate_hz_(config.auto_rate_hz),
+      auto_tolerance_(static_cast<double>(config.engine.learner.step_len)) {
+  config_.engine.descriptor = data_.dataset.descriptor;
+  if (config_.engine.Validate() != Status::kOk) throw std::invalid_argument("invalid engine configuration");
+  if (!(config_.auto_rate_hz >= kMinAutoRate && config_.auto_rate_hz <= kMaxAutoRate)) {
+    throw std::invalid_argument("the automatic teacher's rate must lie in [0.2, 20] per second");
+  }
+  // Each gesture's probe: the medoid (raw descriptor space) of its recorded windows. The page
+  // shows what the engine would do with it now ("the next performance of that gesture").
+  for (std::size_t g = 0; g < kGestureCount; ++g) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const GestureWindow& a : data_.windows) {
+      if (static_cast<std::size_t>(a.gesture) != g) continue;
+      double sum = 0.0;
+      for (const GestureWindow& b : data_.windows) {
+        if (b.gesture == a.gesture) sum += static_cast<double>((a.raw - b.raw).norm());
+      }
+      if (sum < best) {
+        best = sum;
+        probe_raw_[g] = a.raw;
+        has_probe_[g] = true;
+      }
+    }
+  }
+
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (!config_.model_path.empty() && fs::exists(config_.model_path)) {
+    std::vector<std::uint8_t> bytes;
+    try {
+      bytes = ReadFileBytes(config_.model_path);
+      (void)LoadImageLocked(bytes, config_.model_path);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(config_.model_path + ": cannot load the model: " + e.what());
+    }
+    start_note_ = "loaded the model from " + config_.model_path + " (" + std::to_string(bytes.size()) + " bytes, " +
+                  std::to_string(engine_->model().size()) + " nodes, its own settings: radius " +
+                  RadiusName(engine_->config().learner.radius) + ")";
+  } else {
+    InitEngineLocked();
+    start_note_ = config_.pretrain_epochs > 0
+                      ? "pretrained the GNG: " + std::to_string(config_.pretrain_epochs) + " epochs, " +
+                            std::to_string(engine_->model().size()) + " nodes"
+                      : "started with an empty GNG";
+  }
+  model_note_ = start_note_;
+}
+
+TeachSession::~TeachSession() {
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    quit_ = true;
+    auto_on_ = false;
+  }
+  auto_cv_.notify_all();
+  if (auto_thread_.joinable()) auto_thread_.join();
+}
+
+void TeachSession::InitEngineLocked() {
+  auto engine = std::make_unique<GngEngine>();
+  if (engine->Init(config_.engine, config_.seed) != Status::kOk) throw std::invalid_argument("invalid engine configuration");
+  if (config_.pretrain_epochs > 0) {
+    // Spec §6: a stratified share of the samples, in a fresh order every epoch; no actions.
+    Rng data_rng(config_.seed, 0x7EAC);
+    const Split split = StratifiedSplit(data_.dataset, config_.pretrain_fraction, data_rng);
+    std::vector<std::size_t> order = split.pretrain;
+    for (int e = 0; e < config_.pretrain_epochs; ++e) {
+      Shuffle(order, data_rng);
+      for (std::size_t i : order) {
+        if (engine->Pretrain(data_.dataset.samples[i].scaled) != Status::kOk) {
+          throw std::runtime_error("pretraining refused a sample of " + data_.dataset.name);
+        }
+      }
+    }
+  }
+  engine_ = std::move(engine);
+}
+
+nlohmann::json TeachSession::Perform(Gesture g) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (auto_on_) throw TeachError(409, "auto-on", "the automatic teacher is performing: turn it off first");
+  return {{"performance", PerformLocked(g, "teacher")}, {"state", StateLocked()}};
+}
+
+nlohmann::json TeachSession::PerformLocked(Gesture g, const std::string& by) {
+  std::vector<const GestureWindow*> of;
+  for (const GestureWindow& w : data_.windows) {
+    if (w.gesture == g) of.push_back(&w);
+  }
+  if (of.empty()) {
+    throw TeachError(422, "no-recording", std::string("the dataset has no recorded window of ") + GestureTitle(g));
+  }
+  const GestureWindow& w = *of[of.size() == 1 ? 0 : pick_rng_.Below(static_cast<std::uint32_t>(of.size()))];
+  return DecideWindowLocked(w.frames, g, w.origin, by);
+}
+
+nlohmann::json TeachSession::DecideWindowLocked(const std::vector<Point3>& frames, std::optional<Gesture> g,
+                                                const std::string& origin, const std::string& by) {
+  if (frames.size() != kWindowFrames) throw TeachError(422, "bad-window", "a window needs 150 frames");
+  // The sensor's place: validate every frame first, so a refused window changes nothing.
+  for (const Point3& p : frames) {
+    for (float c : p) {
+      if (!std::isfinite(c) || std::fabs(c) > engine_->config().max_abs_coordinate_m) {
+        throw TeachError(422, "bad-window", "the window holds a non-finite or out-of-range position");
+      }
+    }
+    if (p[0] == 0.0F && p[1] == 0.0F && p[2] == 0.0F) {
+      throw TeachError(422, "bad-window", "the window holds an untracked (all-zero) frame");
+    }
+  }
+  for (const Point3& p : frames) {
+    if (engine_->PushFrame(Vec3(p[0], p[1], p[2])) != Status::kOk) {
+      throw TeachError(500, "internal", "the engine refused a validated frame");
+    }
+  }
+  Decision d;
+  const Status st = engine_->Decide(&d);
+  if (st != Status::kOk) throw TeachError(422, "no-decision", std::string("the engine cannot decide: ") + StatusName(st));
+
+  auto ep = std::make_unique<Episode>();
+  ep->gesture = g;
+  ep->decision = d;
+  ep->by = by;
+  ep->seq = ++episodes_;
+  ++counts_[g ? static_cast<std::size_t>(*g) : kUnlabelled][0];
+
+  // The robot: back to the spawn pose, then rotate, drive, rotate to the action.
+  sim_.Clear();
+  const RelativePose action{d.action.x, d.action.y, d.action.theta};
+  const MoveResult move = MoveFromSpawn(sim_, kDefaultTurtle, action);
+  nlohmann::json path = nlohmann::json::array();
+  for (const host::Pose& p : move.path) path.push_back({R4(p.x), R4(p.y), R4(p.theta)});
+  nlohmann::json phases = nlohmann::json::object();
+  for (std::size_t i = 0; i < move.phases.size(); ++i) {
+    const char* name = ToString(move.phases[i]);
+    if (!phases.contains(name)) phases[name] = i;
+  }
+  const host::Pose end = move.path.empty() ? host::Pose{kSpawnX, kSpawnY, 0.0, 0.0, 0.0} : move.path.back();
+
+  const auto& model = engine_->model();
+  NodeIndex members[kMaxNodes];
+  const std::size_t count = model.NeighbourhoodOf(d.node, engine_->config().learner.radius, members);
+  nlohmann::json nb = nlohmann::json::array();
+  for (std::size_t i = 0; i < count; ++i) nb.push_back(members[i]);
+
+  nlohmann::json perf = {
+      {"seq", ep->seq},
+      {"gesture", g ? nlohmann::json(GestureKey(*g)) : nlohmann::json(nullptr)},
+      {"title", g ? GestureTitle(*g) : "unlabelled recording"},
+      {"origin", origin},
+      {"by", by},
+      {"decision",
+       {{"action", PoseJson(d.action)},
+        {"base", PoseJson(d.base)},
+        {"node", d.node},
+        {"source", d.source},
+        {"branch", BranchName(d.branch)},
+        {"q", R4(QValue(d.action))}}},
+      {"neighbourhood", nb},
+      {"robot",
+       {{"start", PoseJson(move.path.empty() ? end : move.path.front())},
+        {"end", PoseJson(end)},
+        {"goal", {{"x", R4(move.goal_x)}, {"y", R4(move.goal_y)}, {"theta", R4(move.goal_theta)}}},
+        {"goal_clamped", move.goal_clamped},
+        {"hit_wall", move.hit_wall},
+        {"status", ToString(move.status)},
+        {"dt_s", kTickDt_s},
+        {"phases", phases},
+        {"path", path}}},
+  };
+  if (g) {
+    const Goal& goal = kTableIGoals[static_cast<std::size_t>(*g)];
+    perf["goal_teacher"] = {{"reward", RewardValue(GoalReward(d, goal, engine_->config().learner.step_len))},
+                            {"error", R4(GoalError(d.action, goal))}};
+  }
+  // The hand's path in the sensor's x-y plane, for the page's little gesture trace.
+  nlohmann::json hand = nlohmann::json::array();
+  for (std::size_t i = 0; i < frames.size(); i += 2) hand.push_back({R4(frames[i][0]), R4(frames[i][1])});
+  perf["hand"] = hand;
+
+  last_ = std::move(ep);
+  last_json_ = perf;
+  Touch();
+  return perf;
+}
+
+nlohmann::json TeachSession::PerformRecording(const std::string& bytes, const std::string& name, std::size_t window) {
+  if (bytes.empty()) throw TeachError(400, "empty-body", "the upload is empty: send the bytes of a recorded stream file");
+  // Read outside the lock: parsing a large recording must not stall the other requests.
+  TempDir dir;
+  const std::string path = dir.path() + "/" + SafeFileName(name.empty() ? "upload.csv" : name);
+  {
+    std::ofstream out(path, std::ios::binary);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    if (!out) throw TeachError(500, "internal", "cannot write the upload to a temporary file");
+  }
+  Recording rec;
+  try {
+    rec = ReadRecording(path, data_.options.format);
+  } catch (const ReadError& e) {
+    std::string why = e.reason();
+    if (e.line() > 0) why = "line " + std::to_string(e.line()) + ": " + why;
+    throw TeachError(422, "unreadable-recording", "cannot read the recording: " + why);
+  } catch (const std::exception& e) {
+    throw TeachError(422, "unreadable-recording", std::string("cannot read the recording: ") + e.what());
+  }
+  std::vector<Window> windows;
+  try {
+    windows = WindowsOf(rec, data_.options);
+  } catch (const std::exception& e) {
+    throw TeachError(422, "no-usable-window", std::string("cannot cut windows: ") + e.what());
+  }
+  nlohmann::json listed = nlohmann::json::array();
+  std::vector<const Window*> accepted;
+  const std::string shown_name = SafeFileName(name.empty() ? "upload.csv" : name);
+  for (const Window& w : windows) {
+    std::string d = w.Describe();
+    if (d.rfind(path, 0) == 0) d = shown_name + d.substr(path.size());  // hide the temp folder
+    const std::optional<Gesture> g = data_.options.gestures.Classify(w);
+    if (listed.size() < 50) {
+      listed.push_back({{"accepted", w.accepted()},
+                        {"gesture", g ? nlohmann::json(GestureKey(*g)) : nlohmann::json(nullptr)},
+                        {"centre_s", R4(w.centre_s)},
+                        {"describe", d}});
+    }
+    if (w.accepted()) accepted.push_back(&w);
+  }
+  if (accepted.empty()) {
+    const std::string why = listed.empty() ? std::string("no windows") : listed.front()["describe"].get<std::string>();
+    throw TeachError(422, "no-usable-window", "the recording has no usable 150-frame window: " + why);
+  }
+  if (window >= accepted.size()) {
+    throw TeachError(400, "bad-window-index", "window " + std::to_string(window) + " does not exist: the recording has " +
+                                                  std::to_string(accepted.size()) + " usable window(s)");
+  }
+  const Window& w = *accepted[window];
+  std::string origin = w.Describe();
+  if (origin.rfind(path, 0) == 0) origin = shown_name + origin.substr(path.size());
+
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (auto_on_) throw TeachError(409, "auto-on", "the automatic teacher is performing: turn it off first");
+  nlohmann::json perf = DecideWindowLocked(w.frames, data_.options.gestures.Classify(w), origin, "upload");
+  return {{"performance", perf}, {"windows", listed}, {"usable_windows", accepted.size()}, {"state", StateLocked()}};
+}
+
+nlohmann::json TeachSession::Reward(int r) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (auto_on_) throw TeachError(409, "auto-on", "the automatic teacher is rewarding: turn it off first");
+  nlohmann::json given = RewardLocked(r, "teacher");
+  return {{"reward", given}, {"state", StateLocked()}};
+}
+
+nlohmann::json TeachSession::RewardLocked(int r, const std::string& by) {
+  if (r < -1 || r > 1) throw TeachError(400, "bad-reward", "a reward is -1 (bad), 0 (done) or 1 (good)");
+  if (!engine_->has_pending() || !last_ || last_->rewarded) {
+    throw TeachError(409, "no-pending-decision", "there is nothing to reward: perform a gesture first");
+  }
+  const Status st = engine_->Reward(r);
+  if (st != Status::kOk) throw TeachError(409, "no-pending-decision", std::string("the engine refused the reward: ") + StatusName(st));
+  last_->rewarded = true;
+  const std::size_t row = last_->gesture ? static_cast<std::size_t>(*last_->gesture) : kUnlabelled;
+  ++counts_[row][r == 1 ? 1U : r == -1 ? 2U : 3U];
+  const NodeIndex n = last_->decision.node;
+  const auto& actions = engine_->model().actions();
+  const bool alive = engine_->model().alive(n);
+  nlohmann::json entry = {
+      {"seq", last_->seq},
+      {"gesture", last_->gesture ? nlohmann::json(GestureKey(*last_->gesture)) : nlohmann::json(nullptr)},
+      {"node", n},
+      {"reward", r},
+      {"by", by},
+      {"branch", BranchName(last_->decision.branch)},
+      {"action", PoseJson(last_->decision.action)},
+      {"q", R4(QValue(last_->decision.action))},
+      {"trained", alive && actions.trained(n)},
+  };
+  history_.push_back(entry);
+  if (history_.size() > config_.history_limit) history_.erase(history_.begin());
+  last_json_["reward"] = r;
+  Touch();
+  return entry;
+}
+
+nlohmann::json TeachSession::SetAuto(bool on, std::optional<double> rate_hz, std::optional<double> tolerance) {
+  if (rate_hz && !(*rate_hz >= kMinAutoRate && *rate_hz <= kMaxAutoRate)) {
+    throw TeachError(400, "bad-rate", "rate_hz must lie in [0.2, 20] episodes per second");
+  }
+  if (tolerance && !(*tolerance >= 0.01 && *tolerance <= 2.0)) {
+    throw TeachError(400, "bad-tolerance", "tolerance must lie in [0.01, 2] turtlesim units");
+  }
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (rate_hz) auto_rate_hz_ = *rate_hz;
+    if (tolerance) auto_tolerance_ = *tolerance;
+    if (on && !auto_on_) auto_finished_ = false;
+    auto_on_ = on;
+    if (on && !auto_thread_.joinable()) auto_thread_ = std::thread([this] { AutoLoop(); });
+    Touch();
+  }
+  auto_cv_.notify_all();
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return {{"auto", {{"on", auto_on_}, {"rate_hz", auto_rate_hz_}, {"tolerance", R4(auto_tolerance_)}}}, {"state", StateLocked()}};
+}
+
+void TeachSession::AutoLoop() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (!quit_) {
+    auto_cv_.wait(lock, [this] { return quit_ || auto_on_; });
+    if (quit_) break;
+    // One episode: the next gesture (round robin) whose reference node is not yet trained,
+    // performed and rewarded by the goal teacher (Table I goals, tolerance = step length).
+    std::optional<Gesture> next;
+    for (std::size_t k = 0; k < kGestureCount && !next; ++k) {
+      const std::size_t g = (auto_next_ + k) % kGestureCount;
+      if (!has_probe_[g]) continue;
+      const Descriptor xi = ScaleDescriptor(probe_raw_[g], engine_->config().descriptor);
+      const NodeIndex n = engine_->model().Reference(xi);
+      if (n != kNoNode && engine_->model().actions().trained(n)) continue;
+      next = static_cast<Gesture>(g);
+      auto_next_ = g + 1;
+    }
+    if (!next) {
+      auto_on_ = false;
+      auto_finished_ = true;
+      Touch();
+      continue;
+    }
+    try {
+      (void)PerformLocked(*next, "auto");
+      const Goal& goal = kTableIGoals[static_cast<std::size_t>(*next)];
+      const beckon::Reward r = GoalReward(last_->decision, goal, static_cast<float>(auto_tolerance_));
+      (void)RewardLocked(RewardValue(r), "auto");
+      ++auto_episodes_;
+    } catch (const std::exception&) {
+      auto_on_ = false;
+      Touch();
+      continue;
+    }
+    const auto period = std::chrono::duration<double>(1.0 / auto_rate_hz_);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
+    auto_cv_.wait_until(lock, until, [this] { return quit_ || !auto_on_; });
+  }
+}
+
+std::vector<std::uint8_t> TeachSession::ImageLocked() const {
+  std::vector<std::uint8_t> image(ModelImageCapacity<GngModel<kMaxNodes>>());
+  std::size_t size = 0;
+  const Status st = SaveModelImage(*engine_, image.data(), image.size(), &size);
+  if (st != Status::kOk) throw TeachError(500, "internal", std::string("cannot write the model image: ") + StatusName(st));
+  image.resize(size);
+  return image;
+}
+
+std::vector<std::uint8_t> TeachSession::Image() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return ImageLocked();
+}
+
+nlohmann::json TeachSession::Save() {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (config_.model_path.empty()) {
+    throw TeachError(409, "no-model-file", "no model file: start beckon teach with --model FILE to save");
+  }
+  const std::vector<std::uint8_t> image = ImageLocked();
+  const std::string tmp = config_.model_path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(image.data()), static_cast<std::streamsize>(image.size()));
+    out.close();
+    if (!out) throw TeachError(500, "write-failed", "cannot write " + tmp);
+  }
+  std::error_code ec;
+  fs::rename(tmp, config_.model_path, ec);
+  if (ec) throw TeachError(500, "write-failed", "cannot replace " + config_.model_path + ": " + ec.message());
+  model_note_ = "saved the model to " + config_.model_path;
+  Touch();
+  return {{"saved", config_.model_path}, {"bytes", image.size()}, {"state", StateLocked()}};
+}
+
+nlohmann::json TeachSession::Load() {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (config_.model_path.empty()) {
+    throw TeachError(409, "no-model-file", "no model file: start beckon teach with --model FILE, or send an image");
+  }
+  if (!fs::exists(config_.model_path)) {
+    throw TeachError(409, "no-saved-model", config_.model_path + " does not exist yet: save first");
+  }
+  std::vector<std::uint8_t> bytes;
+  try {
+    bytes = ReadFileBytes(config_.model_path);
+  } catch (const std::exception& e) {
+    throw TeachError(500, "read-failed", e.what());
+  }
+  nlohmann::json out = LoadImageLocked(bytes, config_.model_path);
+  out["state"] = StateLocked();
+  return out;
+}
+
+nlohmann::json TeachSession::LoadImage(const std::vector<std::uint8_t>& image, const std::string& from) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  nlohmann::json out = LoadImageLocked(image, from);
+  out["state"] = StateLocked();
+  return out;
+}
+
+nlohmann::json TeachSession::LoadImageLocked(const std::vector<std::uint8_t>& image, const std::string& from) {
+  if (auto_on_) throw TeachError(409, "auto-on", "the automatic teacher is running: turn it off first");
+  // The image carries the config it was learned with (the descriptor ranges included): a fresh
+  // engine is built with that config and loaded, and only a complete load replaces the model.
+  EngineConfig config;
+  ModelKind kind = ModelKind::kGng;
+  std::uint32_t capacity = 0;
+  Status st = ReadModelImageConfig(image.data(), image.size(), &config, &kind, &capacity);
+  if (st != Status::kOk) throw TeachError(422, "bad-image", std::string("not a usable model image: ") + StatusName(st));
+  if (kind != ModelKind::kGng) throw TeachError(422, "bad-image", "the image holds a kNN model; beckon teach teaches a GNG");
+  if (capacity != kMaxNodes) {
+    throw TeachError(422, "bad-image", "the image holds " + std::to_string(capacity) + " GNG slots; this build has " +
+                                           std::to_string(kMaxNodes));
+  }
+  auto engine = std::make_unique<GngEngine>();
+  st = engine->Init(config, config_.seed);
+  if (st != Status::kOk) throw TeachError(422, "bad-image", std::string("the image's config is unusable: ") + StatusName(st));
+  st = LoadModelImage(*engine, image.data(), image.size());
+  if (st != Status::kOk) throw TeachError(422, "bad-image", std::string("not a usable model image: ") + StatusName(st));
+  engine_ = std::move(engine);
+  if (last_) last_->rewarded = true;  // the old decision is never rewarded into the loaded model
+  model_note_ = "loaded the model from " + from;
+  Touch();
+  return {{"loaded", from}, {"bytes", image.size()}};
+}
+
+nlohmann::json TeachSession::Reset() {
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    auto_on_ = false;
+    auto_finished_ = false;
+  }
+  auto_cv_.notify_all();
+  const std::lock_guard<std::mutex> lock(mutex_);
+  InitEngineLocked();
+  pick_rng_.Seed(config_.seed, 0x7EAC4);
+  sim_ = TurtleSim();
+  last_.reset();
+  last_json_ = nullptr;
+  history_.clear();
+  counts_ = {};
+  episodes_ = 0;
+  auto_episodes_ = 0;
+  auto_next_ = 0;
+  pca_prev_.clear();
+  model_note_ = "reset: " + std::string(config_.pretrain_epochs > 0 ? "pretrained again" : "empty GNG");
+  Touch();
+  return {{"reset", true}, {"state", StateLocked()}};
+}
+
+std::string TeachSession::SaveOnExit() {
+  if (config_.model_path.empty()) return "";
+  try {
+    const nlohmann::json r = Save();
+    return "saved the model to " + config_.model_path + " (" + std::to_string(r["bytes"].get<std::size_t>()) + " bytes)";
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("could not save the model: ") + e.what());
+  }
+}
+
+nlohmann::json TeachSession::State() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return StateLocked();
+}
+
+nlohmann::json TeachSession::StateLocked() const {
+  const auto& model = engine_->model();
+  const auto& gng = model.gng();
+  const auto& actions = model.actions();
+  const EngineConfig& cfg = engine_->config();
+
+  nlohmann::json state;
+  state["revision"] = revision_.load();
+
+  std::array<std::size_t, kGestureCount> windows{};
+  for (const GestureWindow& w : data_.windows) ++windows[static_cast<std::size_t>(w.gesture)];
+  nlohmann::json wcount = nlohmann::json::object();
+  for (std::size_t g = 0; g < kGestureCount; ++g) wcount[GestureKey(static_cast<Gesture>(g))] = windows[g];
+  state["session"] = {
+      {"dataset", data_.dataset.name},
+      {"samples", data_.dataset.samples.size()},
+      {"recordings", data_.recordings},
+      {"windows", wcount},
+      {"seed", config_.seed},
+      {"radius", RadiusName(cfg.learner.radius)},
+      {"step_len", R4(cfg.learner.step_len)},
+      {"delta_max_deg", R4(static_cast<double>(cfg.learner.delta_max_rad) * 180.0 / kPi)},
+      {"pretrain_epochs", config_.pretrain_epochs},
+      {"model_file", config_.model_path.empty() ? nlohmann::json(nullptr) : nlohmann::json(config_.model_path)},
+      {"note", model_note_},
+  };
+
+  nlohmann::json goals = nlohmann::json::object();
+  for (std::size_t g = 0; g < kGestureCount; ++g) {
+    const Goal& goal = kTableIGoals[g];
+    goals[GestureKey(static_cast<Gesture>(g))] = {
+        {"x", R4(goal.x)}, {"y", R4(goal.y)}, {"theta", R4(goal.theta)}, {"abs_x", R4(kSpawnX + static_cast<double>(goal.x))},
+        {"abs_y", R4(kSpawnY + static_cast<double>(goal.y))}};
+  }
+  state["world"] = {{"size", R4(kWorldSize)},
+                    {"pixels", kWorldPixels},
+                    {"pixels_per_unit", kPixelsPerUnit},
+                    {"spawn", {{"x", kSpawnX}, {"y", kSpawnY}, {"theta", 0.0}}},
+                    {"background", {kBackground.r, kBackground.g, kBackground.b}},
+                    {"pen", {kDefaultPenColor.r, kDefaultPenColor.g, kDefaultPenColor.b}},
+                    {"pen_width", kDefaultPenWidth_px},
+                    {"tolerance", R4(cfg.learner.step_len)},
+                    {"goals", goals}};
+
+  const std::optional<host::Pose> pose = sim_.GetPose(kDefaultTurtle);
+  state["robot"] = {{"pose", pose ? PoseJson(*pose) : PoseJson(host::Pose{kSpawnX, kSpawnY, 0.0, 0.0, 0.0})}};
+
+  state["pending"] = engine_->has_pending() && last_ && !last_->rewarded;
+  state["last"] = last_json_;
+
+  // The reference node of the last performance, as it is now.
+  if (last_ && last_->decision.node != kNoNode && model.alive(last_->decision.node)) {
+    const NodeIndex n = last_->decision.node;
+    NodeIndex members[kMaxNodes];
+    const std::size_t count = model.NeighbourhoodOf(n, cfg.learner.radius, members);
+    nlohmann::json nb = nlohmann::json::array();
+    for (std::size_t i = 0; i < count; ++i) {
+      const NodeIndex m = members[i];
+      nb.push_back({{"node", m}, {"q", R4(actions.q(m))}, {"reward", RewardName(actions.reward(m))},
+                    {"trained", actions.trained(m)}, {"action", PoseJson(actions.pose(m))}});
+    }
+    state["reference"] = {{"node", n},
+                          {"q", R4(actions.q(n))},
+                          {"reward", RewardName(actions.reward(n))},
+                          {"trained", actions.trained(n)},
+                          {"action", PoseJson(actions.pose(n))},
+                          {"neighbourhood", nb}};
+  } else {
+    state["reference"] = nullptr;
+  }
+
+  nlohmann::json gestures = nlohmann::json::array();
+  for (std::size_t g = 0; g <= kGestureCount; ++g) {
+    const auto& c = counts_[g];
+    if (g == kUnlabelled) {
+      if (c[0] == 0) break;
+      gestures.push_back({{"key", nullptr}, {"title", "unlabelled recordings"}, {"performed", c[0]}, {"good", c[1]},
+                          {"bad", c[2]}, {"done", c[3]}});
+      break;
+    }
+    const auto gesture = static_cast<Gesture>(g);
+    nlohmann::json row = {{"key", GestureKey(gesture)}, {"title", GestureTitle(gesture)}, {"shortcut", std::to_string(g + 1)},
+                          {"windows", windows[g]}, {"performed", c[0]}, {"good", c[1]}, {"bad", c[2]}, {"done", c[3]},
+                          {"goal", goals[GestureKey(gesture)]}};
+    if (has_probe_[g]) {
+      const NodeIndex n = model.Reference(ScaleDescriptor(probe_raw_[g], cfg.descriptor));
+      if (n != kNoNode) {
+        row["node"] = n;
+        row["action"] = PoseJson(actions.pose(n));
+        row["q"] = R4(actions.q(n));
+        row["reward"] = RewardName(actions.reward(n));
+        row["trained"] = actions.trained(n);
+        row["error"] = R4(GoalError(actions.pose(n), kTableIGoals[g]));
+      }
+    }
+    gestures.push_back(row);
+  }
+  state["gestures"] = gestures;
+
+  nlohmann::json history = nlohmann::json::array();
+  const std::size_t first = history_.size() > kShownHistory ? history_.size() - kShownHistory : 0;
+  for (std::size_t i = first; i < history_.size(); ++i) history.push_back(history_[i]);
+  state["history"] = history;
+  std::uint32_t good = 0;
+  std::uint32_t bad = 0;
+  std::uint32_t done = 0;
+  for (const auto& c : counts_) {
+    good += c[1];
+    bad += c[2];
+    done += c[3];
+  }
+  state["rewards"] = {{"good", good}, {"bad", bad}, {"done", done}, {"episodes", episodes_}};
+  state["auto"] = {{"on", auto_on_},
+                   {"rate_hz", auto_rate_hz_},
+                   {"tolerance", R4(auto_tolerance_)},
+                   {"episodes", auto_episodes_},
+                   {"finished", auto_finished_}};
+
+  // The GNG: a 2-D PCA projection of the alive nodes' weights, with edges.
+  std::vector<NodeIndex> ids;
+  for (std::size_t i = 0; i < gng.capacity(); ++i) {
+    if (gng.alive(i)) ids.push_back(static_cast<NodeIndex>(i));
+  }
+  const auto n = static_cast<Eigen::Index>(ids.size());
+  const Eigen::Index dim = static_cast<Eigen::Index>(kDescriptorDim);
+  Eigen::MatrixXd x(n, dim);
+  for (Eigen::Index r = 0; r < n; ++r) x.row(r) = gng.weight(ids[static_cast<std::size_t>(r)]).cast<double>().transpose();
+  Eigen::MatrixXd proj = Eigen::MatrixXd::Zero(n, 2);
+  double explained[2] = {0.0, 0.0};
+  if (n >= 2) {
+    const Eigen::RowVectorXd mean = x.colwise().mean();
+    const Eigen::MatrixXd centred = x.rowwise() - mean;
+    const Eigen::MatrixXd cov = centred.transpose() * centred / static_cast<double>(n - 1);
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(cov);
+    Eigen::MatrixXd basis(dim, 2);
+    basis.col(0) = es.eigenvectors().col(dim - 1);
+    basis.col(1) = es.eigenvectors().col(dim - 2);
+    // Eigenvectors have no sign: keep the one closest to the previous picture (or, the first
+    // time, the one whose largest component is positive), so the plot does not flip.
+    for (Eigen::Index k = 0; k < 2; ++k) {
+      double sign = 1.0;
+      if (pca_prev_.size() == static_cast<std::size_t>(2 * dim)) {
+        double dot = 0.0;
+        for (Eigen::Index i = 0; i < dim; ++i) dot += pca_prev_[static_cast<std::size_t>(k * dim + i)] * basis(i, k);
+        sign = dot < 0.0 ? -1.0 : 1.0;
+      } else {
+        Eigen::Index arg = 0;
+        basis.col(k).cwiseAbs().maxCoeff(&arg);
+        sign = basis(arg, k) < 0.0 ? -1.0 : 1.0;
+      }
+      basis.col(k) *= sign;
+    }
+    pca_prev_.assign(static_cast<std::size_t>(2 * dim), 0.0);
+    for (Eigen::Index k = 0; k < 2; ++k) {
+      for (Eigen::Index i = 0; i < dim; ++i) pca_prev_[static_cast<std::size_t>(k * dim + i)] = basis(i, k);
+    }
+    proj = centred * basis;
+    const double total = es.eigenvalues().sum();
+    if (total > 0.0) {
+      explained[0] = es.eigenvalues()(dim - 1) / total;
+      explained[1] = es.eigenvalues()(dim - 2) / total;
+    }
+  }
+  nlohmann::json nodes = nlohmann::json::array();
+  std::size_t trained = 0;
+  for (Eigen::Index r = 0; r < n; ++r) {
+    const NodeIndex id = ids[static_cast<std::size_t>(r)];
+    const beckon::Pose& p = actions.pose(id);
+    const beckon::Reward rw = actions.reward(id);
+    const bool has_direction = rw != beckon::Reward::kUnset && (p.x != 0.0F || p.y != 0.0F);
+    if (actions.trained(id)) ++trained;
+    nodes.push_back({{"id", id},
+                     {"p", {R4(proj(r, 0)), R4(proj(r, 1))}},
+                     {"q", R4(actions.q(id))},
+                     {"reward", RewardName(rw)},
+                     {"trained", actions.trained(id)},
+                     {"dir", has_direction ? nlohmann::json(R4(std::atan2(static_cast<double>(p.y), static_cast<double>(p.x)) * 180.0 / kPi))
+                                           : nlohmann::json(nullptr)},
+                     {"action", PoseJson(p)}});
+  }
+  nlohmann::json edges = nlohmann::json::array();
+  for (NodeIndex a : ids) {
+    gng.ForEachNeighbour(a, [&](NodeIndex b) {
+      if (b < a) edges.push_back({b, a});
+    });
+  }
+  state["gng"] = {{"nodes", nodes},
+                  {"edges", edges},
+                  {"explained", {R4(explained[0]), R4(explained[1])}},
+                  {"inputs", gng.num_inputs()},
+                  {"capacity", gng.capacity()},
+                  {"trained", trained}};
+  return state;
+}
+
+}  // namespace beckon::host

@@ -1,0 +1,409 @@
+// The model image (model_image.h): bit-exact round trips, identical continuation, and every
+// corruption rejected with the engine untouched. Runs on the host and on the target: CHECK
+// only, all state in statics, no heap, no files.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <type_traits>
+
+#include "beckon/engine.h"
+#include "beckon/model_image.h"
+#include "beckon/teacher.h"
+#include "test_support.h"
+
+namespace beckon {
+namespace {
+
+// Offsets of the version 1 layout (model_image.h), spelled out independently of the code.
+constexpr std::size_t kModelAt = 120;
+constexpr std::size_t kSlotBytes = 98;
+std::size_t SlotAt(std::size_t i) { return kModelAt + 6 + i * kSlotBytes; }
+template <std::size_t kCap>
+std::size_t AgesAt() {
+  return kModelAt + 6 + kCap * kSlotBytes;
+}
+std::size_t KnnEntryAt(std::size_t i) { return kModelAt + 2 + i * 93; }
+
+template <class M>
+struct IsKnn : std::false_type {};
+template <std::size_t kCap>
+struct IsKnn<KnnModel<kCap>> : std::true_type {};
+
+EngineConfig ImageConfig() {
+  EngineConfig c = test::UnitEngineConfig();
+  c.gng.lambda = 10;  // grow quickly: capacity 100 ends with live and dead slots
+  c.gng.max_age = 20;
+  c.learner.init_heading = InitHeading::kRandom;  // fresh nodes draw from the PRNG
+  return c;
+}
+
+template <class Model>
+struct Fixture {
+  Engine<Model> a;
+  Engine<Model> b;
+  std::uint8_t image[ModelImageCapacity<Model>()];
+  std::uint8_t again[ModelImageCapacity<Model>()];
+  std::uint8_t work[ModelImageCapacity<Model>() + 8];
+  unsigned char snapshot[sizeof(Engine<Model>)];
+  std::size_t size = 0;
+
+  void Snapshot() { std::memcpy(snapshot, &b, sizeof b); }
+  bool Unchanged() const { return std::memcmp(snapshot, &b, sizeof b) == 0; }
+};
+
+template <class Model>
+Fixture<Model>& GetFixture() {
+  static Fixture<Model> f;
+  return f;
+}
+
+// Pretraining and goal teaching on three clusters (data from its own PRNG).
+template <class E>
+void Train(E& e, std::uint64_t data_seed, int pretrain, int teach) {
+  Rng rng(data_seed);
+  Descriptor exemplars[3];
+  for (auto& x : exemplars) x = test::UniformDescriptor(rng);
+  for (int i = 0; i < pretrain; ++i) {
+    const Status s = e.Pretrain(test::ClusteredDescriptor(rng, exemplars, static_cast<std::size_t>(i % 3)));
+    CHECK((s == Status::kOk || s == Status::kCapacityExhausted));
+  }
+  for (int i = 0; i < teach; ++i) {
+    const auto g = static_cast<std::size_t>(i % 3);
+    (void)test::TeachOnce(e, test::ClusteredDescriptor(rng, exemplars, g), kTableIGoals[g]);
+  }
+}
+
+// The same calls on two engines; every decision must match bit for bit.
+template <class E>
+int DivergentSteps(E& x, E& y, std::uint64_t data_seed, int steps) {
+  Rng rng(data_seed);
+  Descriptor exemplars[3];
+  for (auto& d : exemplars) d = test::UniformDescriptor(rng);
+  int bad = 0;
+  for (int i = 0; i < steps; ++i) {
+    const auto g = static_cast<std::size_t>(i % 3);
+    const Descriptor xi = test::ClusteredDescriptor(rng, exemplars, g);
+    if (i % 7 == 3) {
+      const Status sx = x.Pretrain(xi);
+      bad += sx == y.Pretrain(xi) ? 0 : 1;
+      continue;
+    }
+    Decision dx;
+    Decision dy;
+    const Status sx = x.DecideOn(xi, &dx);
+    const Status sy = y.DecideOn(xi, &dy);
+    bad += sx == sy ? 0 : 1;
+    if (sx != Status::kOk) continue;
+    bad += std::memcmp(&dx, &dy, sizeof dx) == 0 ? 0 : 1;
+    const Reward r = GoalReward(dx, kTableIGoals[g], x.config().learner.step_len);
+    bad += x.Reward(static_cast<int>(r)) == y.Reward(static_cast<int>(r)) ? 0 : 1;
+  }
+  return bad;
+}
+
+void FixCrc(std::uint8_t* image, std::size_t size) {
+  const std::uint32_t crc = Crc32(image, size - 4);
+  for (int k = 0; k < 4; ++k) image[size - 4 + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(crc >> (8 * k));
+}
+
+void PutF32(std::uint8_t* p, float f) {
+  std::uint32_t u = 0;
+  std::memcpy(&u, &f, sizeof u);
+  for (int k = 0; k < 4; ++k) p[k] = static_cast<std::uint8_t>(u >> (8 * k));
+}
+
+template <class Model>
+void PrepareTrained(Fixture<Model>& f, bool knn) {
+  REQUIRE(f.a.Init(ImageConfig(), 11) == Status::kOk);
+  Train(f.a, 5, knn ? 150 : 300, 120);
+  REQUIRE(SaveModelImage(f.a, f.image, sizeof f.image, &f.size) == Status::kOk);
+}
+
+TEST_CASE("model image: CRC-32 and the config hash") {
+  const std::uint8_t check[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
+  CHECK(Crc32(check, sizeof check) == 0xCBF43926U);
+  CHECK(Crc32(nullptr, 0) == 0U);
+  CHECK(Crc32Update(Crc32Update(0U, check, 4), check + 4, 5) == 0xCBF43926U);
+
+  const EngineConfig base = ImageConfig();
+  CHECK(ConfigHash(base) == ConfigHash(ImageConfig()));
+  EngineConfig c = base;
+  c.descriptor.reserved[0] = 7;  // padding is not hashed
+  c.gng.reserved = 9;
+  c.learner.reserved = 3;
+  CHECK(ConfigHash(c) == ConfigHash(base));
+  // Every field that shapes learning changes the hash.
+  int unchanged = 0;
+  auto differs = [&](const EngineConfig& x) { unchanged += ConfigHash(x) == ConfigHash(base) ? 1 : 0; };
+  c = base; c.descriptor.evolution = Evolution::kPeronaMalik; differs(c);
+  c = base; c.descriptor.evolution_steps = 3; differs(c);
+  c = base; c.descriptor.pm_lambda = 0.2F; differs(c);
+  c = base; c.descriptor.ranges.coord_min[1] = -0.5F; differs(c);
+  c = base; c.descriptor.ranges.coord_max[2] = 2.0F; differs(c);
+  c = base; c.descriptor.ranges.frame_max = 140.0F; differs(c);
+  c = base; c.gng.eps_b = 0.06F; differs(c);
+  c = base; c.gng.eps_n = 0.001F; differs(c);
+  c = base; c.gng.lambda = 11; differs(c);
+  c = base; c.gng.alpha = 0.4F; differs(c);
+  c = base; c.gng.beta = 0.001F; differs(c);
+  c = base; c.gng.max_age = 21; differs(c);
+  c = base; c.gng.decay = ErrorDecay::kInsertionSteps; differs(c);
+  c = base; c.gng.removal = IsolatedRemoval::kOnePerStep; differs(c);
+  c = base; c.learner.step_len = 0.2F; differs(c);
+  c = base; c.learner.delta_max_rad = 0.5F; differs(c);
+  c = base; c.learner.radius = Radius::kMedium; differs(c);
+  c = base; c.learner.strict_q = true; differs(c);
+  c = base; c.learner.retrain_on_miss = true; differs(c);
+  c = base; c.learner.init_heading = InitHeading::kZero; differs(c);
+  c = base; c.learner.knn_k[2] = 7; differs(c);
+  c = base; c.max_abs_coordinate_m = 10.0F; differs(c);
+  c = base; c.max_abs_descriptor = 100.0F; differs(c);
+  CHECK(unchanged == 0);
+}
+
+TEST_CASE("model image: the header is little endian, byte by byte") {
+  auto& f = GetFixture<GngModel<4>>();
+  PrepareTrained(f, false);
+  CHECK(f.size == ModelImageCapacity<GngModel<4>>());
+  CHECK(f.size == 120 + 6 + 4 * 98 + 6 + 4);
+  const std::uint8_t head[] = {'B', 'K', 'M', 'I', 1, 0, 1, 20, 4, 0, 0, 0};
+  CHECK(std::memcmp(f.image, head, sizeof head) == 0);
+  CHECK(f.image[12] == (f.size & 0xFFU));
+  CHECK(f.image[13] == (f.size >> 8U));
+  const std::uint32_t hash = ConfigHash(f.a.config());
+  CHECK(f.image[16] == (hash & 0xFFU));
+  CHECK(f.image[19] == (hash >> 24U));
+  // The PRNG state, low byte first.
+  CHECK(f.image[104] == (f.a.rng().state() & 0xFFU));
+  CHECK(f.image[111] == (f.a.rng().state() >> 56U));
+  EngineConfig read;
+  ModelKind kind = ModelKind::kKnn;
+  std::uint32_t capacity = 0;
+  REQUIRE(ReadModelImageConfig(f.image, f.size, &read, &kind, &capacity) == Status::kOk);
+  CHECK(ConfigHash(read) == hash);
+  CHECK(kind == ModelKind::kGng);
+  CHECK(capacity == 4);
+}
+
+TEST_CASE_TEMPLATE("model image: round trip is bit-exact and decisions continue identically", Model, GngModel<4>,
+                   GngModel<100>, KnnModel<4>, KnnModel<100>) {
+  auto& f = GetFixture<Model>();
+  const bool knn = IsKnn<Model>::value;
+  PrepareTrained(f, knn);
+  CHECK(f.a.model().size() >= 2);
+  // A fresh engine with the same config and another seed, a pending decision and a window.
+  REQUIRE(f.b.Init(ImageConfig(), 999) == Status::kOk);
+  for (int t = 0; t < 20; ++t) REQUIRE(f.b.PushFrame(Vec3(0.1F, 0.2F, 0.3F + 0.01F * static_cast<float>(t))) == Status::kOk);
+  if (!knn) {
+    Decision d;
+    REQUIRE(f.b.DecideOn(Descriptor::Constant(0.5F), &d) == Status::kOk);
+    CHECK(f.b.has_pending());
+  }
+  REQUIRE(LoadModelImage(f.b, f.image, f.size) == Status::kOk);
+  CHECK_FALSE(f.b.has_pending());
+  CHECK(f.b.Reward(1) == Status::kNoPendingDecision);
+  CHECK(f.b.window().size() == 20);  // the window is not part of the model
+  CHECK(f.b.rng().state() == f.a.rng().state());
+  CHECK(f.b.model().size() == f.a.model().size());
+  std::size_t size2 = 0;
+  REQUIRE(SaveModelImage(f.b, f.again, sizeof f.again, &size2) == Status::kOk);
+  CHECK(size2 == f.size);
+  CHECK(std::memcmp(f.image, f.again, f.size) == 0);
+
+  CHECK(DivergentSteps(f.a, f.b, 77, 150) == 0);
+  REQUIRE(SaveModelImage(f.a, f.image, sizeof f.image, &f.size) == Status::kOk);
+  REQUIRE(SaveModelImage(f.b, f.again, sizeof f.again, &size2) == Status::kOk);
+  CHECK(size2 == f.size);
+  CHECK(std::memcmp(f.image, f.again, f.size) == 0);
+}
+
+TEST_CASE_TEMPLATE("model image: every flipped byte and every truncation is rejected, the engine untouched", Model,
+                   GngModel<4>, KnnModel<4>, GngModel<100>, KnnModel<100>) {
+  auto& f = GetFixture<Model>();
+  const bool knn = IsKnn<Model>::value;
+  const bool exhaustive = Model::capacity() == 4;
+  PrepareTrained(f, knn);
+  // The target engine: trained differently, with a pending decision.
+  REQUIRE(f.b.Init(ImageConfig(), 3) == Status::kOk);
+  Train(f.b, 6, 40, 10);
+  Decision d;
+  REQUIRE(f.b.DecideOn(Descriptor::Constant(0.4F), &d) == Status::kOk);
+  f.Snapshot();
+
+  int accepted = 0;
+  int changed = 0;
+  int tried = 0;
+  const std::uint8_t masks[] = {0x01, 0x80, 0xFF};
+  for (std::size_t at = 0; at < f.size; ++at) {
+    if (!exhaustive && at >= 128 && at % 53 != 0 && at + 8 < f.size) continue;
+    for (std::uint8_t mask : masks) {
+      std::memcpy(f.work, f.image, f.size);
+      f.work[at] ^= mask;
+      ++tried;
+      accepted += LoadModelImage(f.b, f.work, f.size) == Status::kOk ? 1 : 0;
+      changed += f.Unchanged() ? 0 : 1;
+    }
+  }
+  for (std::size_t n = 0; n < f.size; ++n) {
+    if (!exhaustive && n >= 128 && n % 61 != 0 && n + 8 < f.size) continue;
+    ++tried;
+    accepted += LoadModelImage(f.b, f.image, n) == Status::kOk ? 1 : 0;
+    changed += f.Unchanged() ? 0 : 1;
+  }
+  // One byte too many is refused too.
+  std::memcpy(f.work, f.image, f.size);
+  f.work[f.size] = 0;
+  CHECK(LoadModelImage(f.b, f.work, f.size + 1) == Status::kCorruptImage);
+  CHECK(tried > 300);
+  CHECK(accepted == 0);
+  CHECK(changed == 0);
+  CHECK(f.b.has_pending());
+  // The image itself still loads.
+  CHECK(LoadModelImage(f.b, f.image, f.size) == Status::kOk);
+}
+
+TEST_CASE("model image: header errors name their check") {
+  auto& f = GetFixture<GngModel<4>>();
+  PrepareTrained(f, false);
+  REQUIRE(f.b.Init(ImageConfig(), 3) == Status::kOk);
+  f.Snapshot();
+  CHECK(LoadModelImage(f.b, nullptr, 0) == Status::kTruncatedImage);
+  CHECK(LoadModelImage(f.b, f.image, 3) == Status::kTruncatedImage);
+  CHECK(LoadModelImage(f.b, f.image, 19) == Status::kTruncatedImage);
+  CHECK(LoadModelImage(f.b, f.image, f.size - 1) == Status::kTruncatedImage);
+  std::memcpy(f.work, f.image, f.size);
+  f.work[0] = 'X';
+  CHECK(LoadModelImage(f.b, f.work, f.size) == Status::kBadMagic);
+  std::memcpy(f.work, f.image, f.size);
+  f.work[4] = 2;
+  CHECK(LoadModelImage(f.b, f.work, f.size) == Status::kBadVersion);
+  std::memcpy(f.work, f.image, f.size);
+  f.work[300] ^= 0x10;
+  CHECK(LoadModelImage(f.b, f.work, f.size) == Status::kBadChecksum);
+  std::memcpy(f.work, f.image, f.size);
+  f.work[6] = 2;  // says kNN
+  FixCrc(f.work, f.size);
+  CHECK(LoadModelImage(f.b, f.work, f.size) == Status::kWrongModelKind);
+  f.work[6] = 7;
+  FixCrc(f.work, f.size);
+  CHECK(LoadModelImage(f.b, f.work, f.size) == Status::kCorruptImage);
+  std::memcpy(f.work, f.image, f.size);
+  f.work[8] = 5;
+  FixCrc(f.work, f.size);
+  CHECK(LoadModelImage(f.b, f.work, f.size) == Status::kCapacityMismatch);
+  CHECK(f.Unchanged());
+
+  // Another model kind or capacity behind the engine.
+  static Engine<KnnModel<4>> knn;
+  REQUIRE(knn.Init(ImageConfig(), 1) == Status::kOk);
+  CHECK(LoadModelImage(knn, f.image, f.size) == Status::kWrongModelKind);
+  static Engine<GngModel<100>> big;
+  REQUIRE(big.Init(ImageConfig(), 1) == Status::kOk);
+  CHECK(LoadModelImage(big, f.image, f.size) == Status::kCapacityMismatch);
+}
+
+TEST_CASE("model image: a config mismatch is refused; a too small buffer fails cleanly") {
+  auto& f = GetFixture<GngModel<4>>();
+  PrepareTrained(f, false);
+  EngineConfig other = ImageConfig();
+  other.gng.eps_b = 0.051F;
+  REQUIRE(f.b.Init(other, 3) == Status::kOk);
+  f.Snapshot();
+  CHECK(LoadModelImage(f.b, f.image, f.size) == Status::kConfigMismatch);
+  other = ImageConfig();
+  other.descriptor.ranges.coord_max[0] = 1.5F;  // the scaling ranges are part of the config
+  REQUIRE(f.b.Init(other, 3) == Status::kOk);
+  f.Snapshot();
+  CHECK(LoadModelImage(f.b, f.image, f.size) == Status::kConfigMismatch);
+  CHECK(f.Unchanged());
+
+  std::memset(f.work, 0xA5, sizeof f.work);
+  std::size_t size = 12345;
+  CHECK(SaveModelImage(f.a, f.work, f.size - 1, &size) == Status::kBufferTooSmall);
+  CHECK(SaveModelImage(f.a, nullptr, 0, &size) == Status::kBufferTooSmall);
+  CHECK(size == 12345);
+  int touched = 0;
+  for (std::uint8_t byte : f.work) touched += byte == 0xA5 ? 0 : 1;
+  CHECK(touched == 0);
+  CHECK(SaveModelImage(f.a, f.work, f.size, &size) == Status::kOk);
+  CHECK(size == f.size);
+}
+
+TEST_CASE("model image: hand-made images with a valid CRC and bad content are refused by name") {
+  auto& f = GetFixture<GngModel<100>>();
+  PrepareTrained(f, false);
+  const std::size_t n = f.size;
+  REQUIRE(f.a.model().size() >= 3);
+  REQUIRE(f.a.model().size() < 100);
+  std::size_t alive = 100;
+  std::size_t dead = 100;
+  for (std::size_t i = 0; i < 100; ++i) {
+    if (f.a.model().alive(i) && alive == 100) alive = i;
+    if (!f.a.model().alive(i) && dead == 100) dead = i;
+  }
+  REQUIRE(alive < 100);
+  REQUIRE(dead < 100);
+  std::size_t other = alive + 1;
+  while (!f.a.model().alive(other)) ++other;
+  const std::size_t edge = AgesAt<100>() + gng::EdgeIndex(alive, other);
+  REQUIRE(f.b.Init(ImageConfig(), 3) == Status::kOk);
+  f.Snapshot();
+  auto load_patched = [&](auto patch) {
+    std::memcpy(f.work, f.image, n);
+    patch(f.work);
+    FixCrc(f.work, n);
+    return LoadModelImage(f.b, f.work, n);
+  };
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  CHECK(load_patched([&](std::uint8_t* w) { PutF32(w + SlotAt(alive) + 2 + 4 * 7, nan); }) == Status::kImageNonFinite);
+  CHECK(load_patched([&](std::uint8_t* w) { PutF32(w + SlotAt(dead) + 2, inf); }) == Status::kImageNonFinite);
+  CHECK(load_patched([&](std::uint8_t* w) { PutF32(w + SlotAt(alive) + 82, -inf); }) == Status::kImageNonFinite);
+  CHECK(load_patched([&](std::uint8_t* w) { PutF32(w + SlotAt(alive) + 90, nan); }) == Status::kImageNonFinite);
+  CHECK(load_patched([&](std::uint8_t* w) { w[SlotAt(alive) + 1] = 5; }) == Status::kImageBadReward);
+  CHECK(load_patched([&](std::uint8_t* w) { w[SlotAt(dead) + 1] = 0xFE; }) == Status::kImageBadReward);
+  CHECK(load_patched([&](std::uint8_t* w) { w[kModelAt + 4] = static_cast<std::uint8_t>(w[kModelAt + 4] + 1); }) ==
+        Status::kImageBadCount);
+  CHECK(load_patched([&](std::uint8_t* w) { w[SlotAt(dead)] = 1; }) == Status::kImageBadCount);  // alive, uncounted
+  CHECK(load_patched([&](std::uint8_t* w) { w[edge] = 21; }) == Status::kImageBadEdge);  // > max_age 20
+  CHECK(load_patched([&](std::uint8_t* w) { w[edge] = 0xFE; }) == Status::kImageBadEdge);
+  CHECK(load_patched([&](std::uint8_t* w) { w[AgesAt<100>() + gng::EdgeIndex(alive, dead)] = 3; }) ==
+        Status::kImageBadEdge);  // to a dead slot
+  CHECK(load_patched([&](std::uint8_t* w) { w[edge] = 20; }) == Status::kOk);  // max_age itself is fine
+  REQUIRE(f.b.Init(ImageConfig(), 3) == Status::kOk);
+  f.Snapshot();
+  CHECK(load_patched([&](std::uint8_t* w) { w[SlotAt(alive)] = 2; }) == Status::kCorruptImage);
+  CHECK(load_patched([&](std::uint8_t* w) { PutF32(w + SlotAt(dead) + 2 + 4, 0.25F); }) == Status::kCorruptImage);
+  CHECK(load_patched([&](std::uint8_t* w) { PutF32(w + SlotAt(alive) + 2, 1e4F); }) == Status::kCorruptImage);
+  CHECK(load_patched([&](std::uint8_t* w) { PutF32(w + SlotAt(alive) + 82, -1.0F); }) == Status::kCorruptImage);
+  CHECK(load_patched([&](std::uint8_t* w) { PutF32(w + SlotAt(alive) + 94, 4.0F); }) == Status::kCorruptImage);
+  CHECK(load_patched([&](std::uint8_t* w) { w[112] = static_cast<std::uint8_t>(w[112] & 0xFEU); }) ==
+        Status::kCorruptImage);  // even PRNG increment
+  CHECK(load_patched([&](std::uint8_t* w) { w[16] ^= 1U; }) == Status::kConfigMismatch);  // hash
+  CHECK(load_patched([&](std::uint8_t* w) { w[40] ^= 1U; }) == Status::kConfigMismatch);  // a range
+  CHECK(f.Unchanged());
+
+  // kNN: a count beyond the capacity, a bad reward, a NaN entry.
+  auto& k = GetFixture<KnnModel<4>>();
+  PrepareTrained(k, true);
+  REQUIRE(k.b.Init(ImageConfig(), 3) == Status::kOk);
+  k.Snapshot();
+  auto knn_patched = [&](auto patch) {
+    std::memcpy(k.work, k.image, k.size);
+    patch(k.work);
+    FixCrc(k.work, k.size);
+    return LoadModelImage(k.b, k.work, k.size);
+  };
+  CHECK(knn_patched([&](std::uint8_t* w) { w[kModelAt] = 5; }) == Status::kImageBadCount);
+  CHECK(knn_patched([&](std::uint8_t* w) { w[kModelAt] = 3; }) == Status::kCorruptImage);  // size disagrees
+  CHECK(knn_patched([&](std::uint8_t* w) { w[KnnEntryAt(2)] = 9; }) == Status::kImageBadReward);
+  CHECK(knn_patched([&](std::uint8_t* w) { PutF32(w + KnnEntryAt(1) + 1, nan); }) == Status::kImageNonFinite);
+  CHECK(knn_patched([&](std::uint8_t* w) { PutF32(w + KnnEntryAt(3) + 81, inf); }) == Status::kImageNonFinite);
+  CHECK(knn_patched([&](std::uint8_t* w) { PutF32(w + KnnEntryAt(0) + 1, -2000.0F); }) == Status::kCorruptImage);
+  CHECK(k.Unchanged());
+}
+
+}  // namespace
+}  // namespace beckon

@@ -1,0 +1,28 @@
+# Tests of the teaching UIs (issue 6), registered only where their tools exist:
+#   teach_web  the page in Debian's chromium, headless, driven by playwright-core (node);
+#              needs `chromium`, `nodejs` + `npm`, and `npm ci` in tests/web;
+#              writes ${CMAKE_BINARY_DIR}/artifacts/teach.png
+#   teach_tty  `beckon teach --tty` in a detached tmux session; needs `tmux`.
+# The API's error paths are doctest cases in tests/host/teach_test.cc (host_tests).
+find_program(BECKON_NODE node)
+find_program(BECKON_CHROMIUM chromium)
+find_program(BECKON_TMUX tmux)
+find_program(BECKON_BASH bash)
+
+if(BECKON_NODE AND BECKON_CHROMIUM)
+  add_test(NAME teach_web
+    COMMAND ${BECKON_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/teach.test.mjs
+            --beckon $<TARGET_FILE:beckon> --artifacts ${CMAKE_BINARY_DIR}/artifacts
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(teach_web PROPERTIES TIMEOUT 600 LABELS "teach;browser"
+    ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}")
+else()
+  message(STATUS "teach_web not registered: needs node and chromium")
+endif()
+
+if(BECKON_TMUX AND BECKON_BASH)
+  add_test(NAME teach_tty COMMAND ${BECKON_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tty_test.sh $<TARGET_FILE:beckon>)
+  set_tests_properties(teach_tty PROPERTIES TIMEOUT 600 LABELS "teach;tty")
+else()
+  message(STATUS "teach_tty not registered: needs tmux")
+endif()

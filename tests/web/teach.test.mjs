@@ -1,0 +1,244 @@
+// The teaching page in a real browser: starts `beckon teach --data ideal` on a free port, drives
+// Debian's chromium headless with playwright-core, and checks what a person would see.
+//
+//   node teach.test.mjs --beckon build/host/bin/beckon [--artifacts build/host/artifacts]
+//
+// Needs: chromium (/usr/bin/chromium, or $CHROMIUM), node >= 20 and `npm ci` in this folder.
+// Writes <artifacts>/teach.png (the page after teaching) and teach-initial.png.
+import { spawn } from 'node:child_process';
+import fs from 'node:fs';
+import net from 'node:net';
+import os from 'node:os';
+import path from 'node:path';
+import process from 'node:process';
+import { fileURLToPath } from 'node:url';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const args = process.argv.slice(2);
+const arg = (name, fallback) => {
+  const i = args.indexOf(name);
+  return i >= 0 && i + 1 < args.length ? args[i + 1] : fallback;
+};
+const beckon = path.resolve(arg('--beckon', process.env.BECKON_BIN || path.join(here, '../../build/host/bin/beckon')));
+const artifacts = path.resolve(arg('--artifacts', process.env.BECKON_ARTIFACTS || path.join(path.dirname(beckon), '../artifacts')));
+const chromiumPath = process.env.CHROMIUM || '/usr/bin/chromium';
+
+let chromium;
+try {
+  ({ chromium } = await import('playwright-core'));
+} catch (e) {
+  console.error(`teach.test: playwright-core is not installed: run \`npm ci\` in ${here}`);
+  process.exit(1);
+}
+for (const [what, file] of [['beckon', beckon], ['chromium', chromiumPath]]) {
+  if (!fs.existsSync(file)) {
+    console.error(`teach.test: ${what} not found at ${file}`);
+    process.exit(1);
+  }
+}
+
+let failures = 0;
+function check(ok, what) {
+  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
+  if (!ok) failures += 1;
+}
+
+function freePort() {
+  return new Promise((resolve, reject) => {
+    const srv = net.createServer();
+    srv.unref();
+    srv.on('error', reject);
+    srv.listen(0, '127.0.0.1', () => {
+      const { port } = srv.address();
+      srv.close(() => resolve(port));
+    });
+  });
+}
+
+function startBeckon(port, modelPath) {
+  const child = spawn(beckon, ['teach', '--port', String(port), '--data', 'ideal', '--seed', '1', '--model', modelPath],
+    { stdio: ['ignore', 'pipe', 'pipe'] });
+  let out = '';
+  let err = '';
+  child.stdout.on('data', (d) => { out += d; });
+  child.stderr.on('data', (d) => { err += d; });
+  const ready = new Promise((resolve, reject) => {
+    const timer = setTimeout(() => reject(new Error(`beckon teach did not start within 180 s\n${out}\n${err}`)), 180000);
+    child.stdout.on('data', () => {
+      if (out.includes('serving http://')) {
+        clearTimeout(timer);
+        resolve();
+      }
+    });
+    child.on('exit', (code) => {
+      clearTimeout(timer);
+      reject(new Error(`beckon teach exited with ${code} before serving\n${out}\n${err}`));
+    });
+  });
+  const exited = new Promise((resolve) => child.on('exit', (code, signal) => resolve({ code, signal })));
+  return { child, ready, exited, output: () => out, errors: () => err };
+}
+
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+
+async function poseOf(page) {
+  return page.$eval('#pose', (p) => ({
+    x: Number(p.dataset.x), y: Number(p.dataset.y), theta: Number(p.dataset.theta),
+    seq: Number(p.dataset.seq), animating: p.dataset.animating === 'true',
+  }));
+}
+
+/// Waits until the page shows performance `seq` at rest.
+async function settled(page, seq) {
+  await page.waitForFunction((s) => {
+    const p = document.getElementById('pose');
+    return Number(p.dataset.seq) === s && p.dataset.animating === 'false';
+  }, seq, { timeout: 20000 });
+  return poseOf(page);
+}
+
+async function stateOf(page) {
+  return page.evaluate(async () => (await fetch('/api/state')).json());
+}
+
+const work = fs.mkdtempSync(path.join(os.tmpdir(), 'beckon-teach-web-'));
+const modelPath = path.join(work, 'model.bkmi');
+const port = await freePort();
+const server = startBeckon(port, modelPath);
+let context = null;
+try {
+  await server.ready;
+  const url = `http://127.0.0.1:${port}/`;
+  console.log(`beckon teach is serving ${url}`);
+  fs.mkdirSync(artifacts, { recursive: true });
+
+  context = await chromium.launchPersistentContext(path.join(work, 'profile'), {
+    executablePath: chromiumPath,
+    headless: true,
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+    viewport: { width: 1480, height: 1000 },
+  });
+  const page = context.pages()[0] || await context.newPage();
+  const problems = [];
+  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
+  page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
+  const foreign = [];
+  page.on('request', (r) => { if (!r.url().startsWith(url) && !r.url().startsWith('data:')) foreign.push(r.url()); });
+
+  await page.goto(url);
+  await page.waitForFunction(() => document.getElementById('s-dataset').textContent.startsWith('ideal'));
+  check(true, 'the page loads and shows the session');
+  const start = await poseOf(page);
+  check(Math.abs(start.x - 5.5444) < 1e-3 && Math.abs(start.y - 5.5444) < 1e-3, `the turtle starts at the spawn pose (${start.x}, ${start.y})`);
+  check(await page.isDisabled('#r-good'), 'Good is disabled before any gesture');
+  const background = await page.$eval('#world', (c) => Array.from(c.getContext('2d').getImageData(3, 3, 1, 1).data).slice(0, 3));
+  check(background.join(',') === '69,86,255', `the world's background is turtlesim blue (${background})`);
+  await page.screenshot({ path: path.join(artifacts, 'teach-initial.png'), fullPage: true });
+
+  // Perform "come closer" with its key; the turtle moves.
+  await page.keyboard.press('1');
+  const p1 = await settled(page, 1);
+  check(Math.hypot(p1.x - start.x, p1.y - start.y) > 0.05, `performing "come closer" moves the turtle (to ${p1.x.toFixed(3)}, ${p1.y.toFixed(3)})`);
+  let state = await stateOf(page);
+  check(Math.abs(state.robot.pose.x - p1.x) < 1e-3 && Math.abs(state.robot.pose.y - p1.y) < 1e-3, 'the page shows the server\'s pose');
+  check(state.pending === true && !(await page.isDisabled('#r-good')), 'the decision waits for a reward');
+  // Good (click), then the same gesture again: the action is extended by one step.
+  await page.click('#r-good');
+  await page.waitForFunction(() => document.querySelectorAll('#history li.r1').length === 1);
+  check(true, 'Good is recorded in the reward history');
+  await page.keyboard.press('1');
+  const p2 = await settled(page, 2);
+  const q1 = Math.hypot(p1.x - 5.544445, p1.y - 5.544445);
+  const q2 = Math.hypot(p2.x - 5.544445, p2.y - 5.544445);
+  check(q2 > q1 + 0.05, `the next "come closer" shows what was learned: it goes further (${q1.toFixed(3)} -> ${q2.toFixed(3)})`);
+
+  // Done (key): the node is trained; the table says so.
+  await page.keyboard.press('d');
+  await page.waitForFunction(() => {
+    const badge = document.querySelector('#learned tr:first-child .badge');
+    return badge && badge.textContent === 'trained';
+  });
+  state = await stateOf(page);
+  check(state.gestures[0].trained === true && state.reference.trained === true, 'Done trains the reference node of "come closer"');
+  await page.keyboard.press('1');
+  const p3 = await settled(page, 3);
+  check(Math.abs(p3.x - p2.x) < 2e-3 && Math.abs(p3.y - p2.y) < 2e-3, 'a trained gesture repeats its action');
+  check((await page.textContent('#d-branch')).startsWith('trained'), 'the decision card says the node is trained');
+  await page.keyboard.press('b');  // a bad reward for a trained node changes nothing learned
+  await page.waitForFunction(() => document.querySelectorAll('#history li').length === 3);
+
+  // Other gestures, and the GNG picture highlights the reference node.
+  await page.click('#g-go_away');
+  await settled(page, 4);
+  await page.keyboard.press('g');
+  await page.waitForFunction(() => document.querySelectorAll('#history li').length === 4);
+
+  // Reload: the session lives in the server.
+  const before = await stateOf(page);
+  await page.reload();
+  await page.waitForFunction(() => document.getElementById('s-dataset').textContent.startsWith('ideal'));
+  await page.waitForFunction(() => document.querySelectorAll('#history li').length === 4);
+  const after = await stateOf(page);
+  const reloaded = await poseOf(page);
+  check(after.history.length === before.history.length && after.gestures[0].trained === true,
+    'after a reload the history and the trained node are still there');
+  check(Math.abs(reloaded.x - before.robot.pose.x) < 1e-3 && Math.abs(reloaded.y - before.robot.pose.y) < 1e-3,
+    'after a reload the turtle is where it was');
+  check((await page.textContent('#learned tr:first-child .badge')) === 'trained', 'after a reload the table shows "trained"');
+
+  // The automatic teacher: watch it learn for a few seconds.
+  await page.selectOption('#tolerance', '0.25');
+  await page.$eval('#rate', (r) => { r.value = '12'; r.dispatchEvent(new Event('input')); r.dispatchEvent(new Event('change')); });
+  await page.evaluate(() => document.activeElement && document.activeElement.blur());
+  await page.keyboard.press('a');
+  await page.waitForFunction(() => document.getElementById('auto').checked);
+  check(await page.isDisabled('#g-stop'), 'gestures are disabled while the automatic teacher runs');
+  await sleep(6000);
+  await page.keyboard.press('a');
+  await page.waitForFunction(() => !document.getElementById('auto').checked);
+  state = await stateOf(page);
+  check(state.auto.on === false && state.auto.episodes >= 10, `the automatic teacher ran (${state.auto.episodes} episodes)`);
+  await settled(page, state.last.seq);
+  // The pen: a point of the last trial's path, well away from the turtle, is pen coloured.
+  // The pen: the middle of the last trial's straight drive is pen coloured.
+  const robot = state.last.robot;
+  const mid = robot.path[Math.floor(((robot.phases.drive ?? 0) + (robot.phases.turn ?? robot.path.length - 1)) / 2)];
+  const end = robot.path[robot.path.length - 1];
+  const pen = await page.$eval('#world', (c, p) => {
+    const k = c.width / 500;
+    const px = Math.round(p[0] * 45 * k);
+    const py = Math.round((11.0889 - p[1]) * 45 * k);
+    return Array.from(c.getContext('2d').getImageData(px, py, 1, 1).data).slice(0, 3);
+  }, mid);
+  check(Math.hypot(mid[0] - end[0], mid[1] - end[1]) < 0.6 || pen.join(',') === '179,184,255',
+    `the pen trail is drawn in turtlesim's pen colour (${pen} at ${mid[0]}, ${mid[1]}; the turtle at ${end[0]}, ${end[1]})`);
+
+  // Save writes the --model file.
+  await page.click('#save');
+  await page.waitForFunction(() => document.getElementById('status').textContent.startsWith('Saved'));
+  check(fs.existsSync(modelPath) && fs.statSync(modelPath).size > 1000, `Save writes the model file (${modelPath})`);
+
+  await sleep(300);
+  await page.screenshot({ path: path.join(artifacts, 'teach.png'), fullPage: true });
+  console.log(`screenshots: ${path.join(artifacts, 'teach.png')}, teach-initial.png`);
+
+  check(problems.length === 0, `no console or page errors${problems.length ? `: ${problems.join('; ')}` : ''}`);
+  check(foreign.length === 0, `no request leaves the server${foreign.length ? `: ${foreign.join(', ')}` : ''}`);
+} catch (e) {
+  console.error(e);
+  failures += 1;
+} finally {
+  if (context) await context.close().catch(() => {});
+  // Ctrl-C: the server stops cleanly and saves.
+  if (server.child.exitCode === null) server.child.kill('SIGINT');
+  const timeout = setTimeout(() => server.child.kill('SIGKILL'), 30000);
+  const { code, signal } = await server.exited;
+  clearTimeout(timeout);
+  check(code === 0, `beckon teach exits 0 on SIGINT (code ${code}, signal ${signal})`);
+  check(/saved the model to /.test(server.output()), 'beckon teach saves the model at exit');
+  if (code !== 0) console.error(server.errors());
+  fs.rmSync(work, { recursive: true, force: true });
+}
+console.log(failures === 0 ? 'teach.test: all passed' : `teach.test: ${failures} failed`);
+process.exit(failures === 0 ? 0 : 1);

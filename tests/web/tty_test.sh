@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# `beckon teach --tty` in a detached tmux session: send keys, read the pane, check that the
+# pose and the status change.   tty_test.sh <path to beckon>
+set -u
+beckon="${1:?usage: tty_test.sh <path to beckon>}"
+socket="beckon-tty-test-$$"          # a private tmux server: never touches anyone else's sessions
+session="teach"
+work="$(mktemp -d "${TMPDIR:-/tmp}/beckon-tty-test.XXXXXX")"
+model="$work/model.bkmi"
+tm() { tmux -L "$socket" "$@"; }
+cleanup() {
+  tm kill-server 2>/dev/null
+  rm -rf "$work"
+}
+trap cleanup EXIT
+
+fail() {
+  echo "FAIL: $*"
+  echo "---- pane ----"
+  tm capture-pane -p -t "$session" 2>/dev/null
+  echo "--------------"
+  exit 1
+}
+pane() { tm capture-pane -p -t "$session"; }
+# wait_for REGEX [seconds]: until the pane matches.
+wait_for() {
+  local pattern="$1" limit="${2:-30}" i
+  for ((i = 0; i < limit * 10; i++)); do
+    if pane | grep -Eq -- "$pattern"; then return 0; fi
+    sleep 0.1
+  done
+  fail "the pane never showed /$pattern/ within ${limit}s"
+}
+turtle_line() { pane | grep -Eo 'turtle   x +[-0-9.]+   y +[-0-9.]+   theta +[-0-9.]+ deg' | head -1; }
+
+tm -f /dev/null new-session -d -s "$session" -x 150 -y 45 \
+  "'$beckon' teach --tty --data ideal --seed 1 --model '$model'; echo \"exit status \$?\"; sleep 30" ||
+  fail "cannot start tmux"
+
+wait_for 'keys     1 2 3 perform' 180
+wait_for 'turtle   x   5\.544   y   5\.544   theta    0\.0 deg'
+start="$(turtle_line)"
+echo "ok   the terminal view starts at the spawn pose: $start"
+
+tm send-keys -t "$session" 1
+wait_for 'last     #1 come closer \(teacher\)'
+wait_for 'pending  yes'
+moved="$(turtle_line)"
+[[ "$moved" != "$start" ]] || fail "the pose did not change after performing come closer"
+echo "ok   key 1 performs come closer and the turtle moves: $moved"
+
+tm send-keys -t "$session" g
+wait_for 'rewards  good 1  bad 0  done 0'
+wait_for 'history  \+1 \(newest last\)'
+echo "ok   key g rewards good"
+
+tm send-keys -t "$session" 1
+wait_for 'last     #2 come closer'
+further="$(turtle_line)"
+[[ "$further" != "$moved" ]] || fail "the second performance did not go further"
+echo "ok   the next performance shows what was learned: $further"
+
+tm send-keys -t "$session" d
+wait_for 'rewards  good 1  bad 0  done 1'
+wait_for '^.*1 come closer .* yes *$'
+echo "ok   key d trains the node (the table says yes)"
+
+tm send-keys -t "$session" 2
+wait_for 'last     #3 go away'
+tm send-keys -t "$session" b
+wait_for 'rewards  good 1  bad 1  done 1'
+echo "ok   key 2 performs go away, b rewards bad"
+
+tm send-keys -t "$session" a
+wait_for 'auto     ON'
+wait_for 'auto     ON .*, [1-9][0-9]* episodes'
+tm send-keys -t "$session" a
+wait_for 'auto     off'
+echo "ok   key a toggles the automatic teacher, which performs by itself"
+
+tm send-keys -t "$session" s
+wait_for '> saved [0-9]+ bytes to '
+[[ -s "$model" ]] || fail "s did not write $model"
+echo "ok   key s saves the model"
+
+tm send-keys -t "$session" q
+wait_for 'exit status 0' 30
+pane | grep -q 'beckon teach: saved the model to' || fail "quitting did not save the model"
+echo "ok   key q quits cleanly and saves"
+echo "tty_test: all passed"
