@@ -167,7 +167,7 @@ TEST_CASE("cli: experiment smoke run, and every error is one readable line with 
     CHECK(out.find("terminate called") == std::string::npos);
   }
   // --help teaches with an example on every subcommand.
-  for (const char* sub : {"demo", "experiment", "replay", "bench"}) {
+  for (const char* sub : {"demo", "experiment", "replay", "bench", "teach"}) {
     CAPTURE(sub);
     CHECK(Run(cli + " " + sub + " --help", &out) == 0);
     CHECK(out.find("Example") != std::string::npos);
