@@ -143,6 +143,8 @@ void ScaleAll(Dataset& d, Scaling mode, const std::vector<Descriptor>& extra_raw
   for (Sample& s : d.samples) s.scaled = ScaleDescriptor(s.raw, d.descriptor);
 }
 
+}  // namespace
+
 std::vector<std::string> RecordingFiles(const std::string& path) {
   std::vector<std::string> files;
   if (fs::is_directory(path)) {
@@ -159,8 +161,6 @@ std::vector<std::string> RecordingFiles(const std::string& path) {
   }
   return files;
 }
-
-}  // namespace
 
 JointChoice JointFor(const Recording& recording, const std::optional<JointChoice>& chosen) {
   if (chosen) return *chosen;

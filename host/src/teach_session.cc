@@ -58,32 +58,10 @@ int RewardValue(beckon::Reward r) {
   return 2;
 }
 
-std::vector<std::string> RecordingFilesOf(const std::string& path) {
-  std::vector<std::string> files;
-  if (fs::is_directory(path)) {
-    for (const auto& entry : fs::directory_iterator(path)) {
-      if (!entry.is_regular_file()) continue;
-      const std::string ext = entry.path().extension().string();
-      if (ext == ".csv" || ext == ".CSV") files.push_back(entry.path().string());
-    }
-    std::sort(files.begin(), files.end());
-  } else if (fs::is_regular_file(path)) {
-    files.push_back(path);
-  } else {
-    throw std::runtime_error(path + ": no such file or folder");
-  }
-  return files;
-}
-
-JointChoice JointFor(const Recording& rec, const DatasetOptions& options) {
-  if (options.joint) return *options.joint;
-  return rec.format == StreamFormat::kMsrc12 ? JointChoice::Named(Joint::kHandRight) : JointChoice::ActiveHand();
-}
-
 /// The windows a recording yields; a recording whose format cuts windows on tags but that has
 /// none (an MSRC-12 file without its tagstream) gives its centred take instead.
 std::vector<Window> WindowsOf(const Recording& rec, const DatasetOptions& options) {
-  const JointChoice joint = JointFor(rec, options);
+  const JointChoice joint = JointFor(rec, options.joint);
   std::vector<Window> windows = CutWindows(rec, joint);
   if (windows.empty()) windows.push_back(TakeWindow(rec, joint));
   return windows;
@@ -168,14 +146,14 @@ TeachData LoadTeachData(const std::string& spec, const DatasetOptions& options, 
     t.recordings = spec;
     t.dataset = LoadRecorded(spec, options);
   }
-  for (const std::string& file : RecordingFilesOf(t.recordings)) {
+  for (const std::string& file : RecordingFiles(t.recordings)) {
     Recording rec;
     try {
       rec = ReadRecording(file, options.format);
     } catch (const ReadError&) {
       continue;  // LoadRecorded has listed it in dataset.skipped
     }
-    for (const Window& w : CutWindows(rec, JointFor(rec, options))) {
+    for (const Window& w : CutWindows(rec, JointFor(rec, options.joint))) {
       if (!w.accepted()) continue;
       const std::optional<Gesture> g = options.gestures.Classify(w);
       if (!g) continue;

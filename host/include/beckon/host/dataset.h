@@ -72,6 +72,10 @@ struct DatasetOptions {
   float ideal_noise = 0.05F;         ///< spec §1: u ~ U[-0.05, +0.05]
 };
 
+/// The recordings of a dataset path: a file, or every .csv in a folder (sorted). Throws
+/// std::runtime_error if the path does not exist.
+std::vector<std::string> RecordingFiles(const std::string& path);
+
 /// The joint to follow in `recording`: `chosen` if set, else spec §9's default for its format
 /// (HAND_RIGHT for MSRC-12, the active hand for everything else).
 JointChoice JointFor(const Recording& recording, const std::optional<JointChoice>& chosen);
