@@ -44,7 +44,7 @@ void RunAndReport(const host::Dataset& data, host::ExperimentOptions opt, const 
 
 void AddDemo(CLI::App& app) {
   struct Args {
-    int runs = 30;  // about 20 s on two cores; the paper's Table II used 100 (--runs 100)
+    int runs = 100;  // the paper's Table II; about 25 s on two idle cores
     int epochs = 250;
     std::uint64_t seed = 1;
     std::string out = "beckon-out";
@@ -57,8 +57,7 @@ void AddDemo(CLI::App& app) {
       "beckon (come closer, go away, stop; MIT, host/data/kinect2-laban), learn the three gesture ->\n"
       "goal mappings with the automatic teacher (GNG small / medium / large, kNN k = 1 / 3 / 5), print a\n"
       "Table II-style table and write plots and turtle trajectories.\n\n"
-      "Example:  beckon demo                 # 30 runs (about 20 s), writes ./beckon-out/\n"
-      "          beckon demo --runs 100      # the paper's 100 runs per learner\n"
+      "Example:  beckon demo                 # 100 runs per learner (about 25 s), writes ./beckon-out/\n"
       "          beckon demo --runs 10 --out /tmp/demo");
   cmd->add_option("--runs", args->runs, "independent runs per learner")->check(CLI::Range(1, 100000))->capture_default_str();
   cmd->add_option("--epochs", args->epochs, "action-learning epochs per run")->check(CLI::Range(1, 100000))->capture_default_str();
