@@ -718,12 +718,14 @@ void WriteBeckonCsv(const Recording& recording, const std::string& path) {
   const std::vector<std::int64_t>& ts = recording.timestamps_us;
   for (const Tag& tag : recording.tags) {
     const std::string label = TagLabel(tag);
+    // A tab inside a label is what the readers accept too (tab is the one control byte a
+    // text stream may hold); at either end it is trimmed, so it counts as a surrounding space.
     if (label.empty() || Trim(label) != label || std::any_of(label.begin(), label.end(), [](char c) {
-          return c == ',' || static_cast<unsigned char>(c) < 0x20 || c == 0x7F;
+          return c == ',' || (static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == 0x7F;
         })) {
       throw std::invalid_argument(path + ": gesture " + Quoted(label) +
-                                  " cannot be written (empty, or holds a comma, a control character or"
-                                  " surrounding spaces)");
+                                  " cannot be written (empty, or holds a comma, a control character other"
+                                  " than tab, or surrounding spaces)");
     }
     const auto upper = std::lower_bound(ts.begin(), ts.end(), tag.timestamp_us);
     std::size_t frame = static_cast<std::size_t>(upper - ts.begin());

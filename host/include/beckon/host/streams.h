@@ -193,7 +193,7 @@ Recording ReadRecording(const std::string& path, StreamFormat format = StreamFor
 /// nearest frame, written "G<id> <name>" when it has an MSRC-12 id). Throws
 /// std::invalid_argument for what the format cannot hold (no frames or joints, a joint twice,
 /// an inconsistent recording, a non-finite position, two tags on one frame, a gesture with a
-/// comma, a control character or surrounding spaces) and std::runtime_error if the file
+/// comma, a control character other than tab, or surrounding spaces) and std::runtime_error if the file
 /// cannot be written.
 void WriteBeckonCsv(const Recording& recording, const std::string& path);
 
