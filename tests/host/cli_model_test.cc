@@ -2,6 +2,8 @@
 // every bad model file, recording or option is one "beckon: error: ..." line and a non-zero
 // exit, never a crash.
 #include <doctest/doctest.h>
+
+#include "temp_dir.h"
 #include <stdlib.h>
 #include <sys/wait.h>
 
@@ -15,24 +17,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "beckon-cli-XXXXXX").string();
-    REQUIRE(mkdtemp(pattern.data()) != nullptr);
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  std::string Path(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
+using beckon::test::TempDir;
 
 struct Result {
   int status = -1;

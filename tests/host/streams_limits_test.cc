@@ -3,6 +3,8 @@
 // a long valid recording. Each ends in a ReadError naming file, line and reason, or a
 // recording, quickly; nothing crashes.
 #include <doctest/doctest.h>
+
+#include "temp_dir.h"
 #include <stdlib.h>
 #include <unistd.h>
 
@@ -23,29 +25,7 @@ using beckon::host::StreamFormat;
 
 namespace {
 
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "beckon-limits-XXXXXX").string();
-    REQUIRE(mkdtemp(pattern.data()) != nullptr);
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  std::string Write(const std::string& name, const std::string& bytes) const {
-    const std::string path = (path_ / name).string();
-    std::ofstream(path, std::ios::binary) << bytes;
-    return path;
-  }
-  std::string Path(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
+using beckon::test::TempDir;
 
 // The ReadError of reading path (fails the test if there is none).
 ReadError ErrorOf(const std::string& path, StreamFormat format = StreamFormat::kAuto) {

@@ -3,6 +3,8 @@
 #include "beckon/host/streams.h"
 
 #include <doctest/doctest.h>
+
+#include "temp_dir.h"
 #include <stdlib.h>
 
 #include <algorithm>
@@ -38,33 +40,7 @@ namespace {
 const std::string kFixtures = std::string(BECKON_SOURCE_DIR) + "/tests/data/streams";
 const std::string kShared = BECKON_SHARED_DATA_DIR;
 
-// A fresh directory under the system temp dir, removed with everything in it at scope end.
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "beckon-streams-XXXXXX").string();
-    REQUIRE(mkdtemp(pattern.data()) != nullptr);
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-
-  // Writes `bytes` exactly (no newline translation) and returns the path.
-  std::string Write(const std::string& name, const std::string& bytes) const {
-    const std::string path = (path_ / name).string();
-    std::ofstream out(path, std::ios::binary);
-    out << bytes;
-    return path;
-  }
-  std::string Path(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
+using beckon::test::TempDir;
 
 // Reading `path` must throw a ReadError at `line` whose reason contains `reason`.
 void ExpectReadError(const std::string& path, std::size_t line, const std::string& reason,
