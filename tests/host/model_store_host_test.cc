@@ -2,6 +2,8 @@
 // (port/host/emulated_flash.h) under the two-slot store, and the atomic model file
 // (port/host/file_model_store.h).
 #include <doctest/doctest.h>
+
+#include "temp_dir.h"
 #include <stdlib.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -248,26 +250,7 @@ TEST_CASE("model store: the host's DefaultStorage is an emulated flash of the do
 
 // --- the model file --------------------------------------------------------------------------
 
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "beckon-store-XXXXXX").string();
-    REQUIRE(mkdtemp(pattern.data()) != nullptr);
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::permissions(path_, fs::perms::owner_all, ec);
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  std::string Path(const std::string& name) const { return (path_ / name).string(); }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using beckon::test::TempDir;
 
 void WriteBytes(const std::string& path, const std::vector<std::uint8_t>& bytes, std::size_t n) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);

@@ -19,6 +19,8 @@ class TempDir {
   }
   ~TempDir() {
     std::error_code ec;
+    // A test may have made the folder read-only (a save that must fail); undo that first.
+    std::filesystem::permissions(path_, std::filesystem::perms::owner_all, ec);
     std::filesystem::remove_all(path_, ec);
   }
   TempDir(const TempDir&) = delete;
@@ -31,6 +33,7 @@ class TempDir {
     return path;
   }
   std::string Path(const std::string& name) const { return (path_ / name).string(); }
+  const std::filesystem::path& path() const { return path_; }
 
  private:
   std::filesystem::path path_;
