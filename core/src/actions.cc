@@ -14,21 +14,90 @@ Status LearnerConfig::Validate() const {
   for (std::uint8_t k : knn_k) {
     if (k < 1U || k > kMaxK) return Status::kInvalidConfig;
   }
+  if (rule != UpdateRule::kPaper && rule != UpdateRule::kMonotone) return Status::kInvalidConfig;
+  if (spread != Spread::kNone && spread != Spread::kNeighbours && spread != Spread::kComponent) {
+    return Status::kInvalidConfig;
+  }
+  if (search != HeadingSearch::kRandom && search != HeadingSearch::kAlternate) return Status::kInvalidConfig;
+  if (!(step_growth >= 1.0F && step_growth <= 4.0F)) return Status::kInvalidConfig;
+  if (!(step_shrink >= 0.05F && step_shrink <= 1.0F)) return Status::kInvalidConfig;
+  if (!(step_min > 0.0F && step_min <= step_len && step_len <= step_max && step_max <= 10.0F)) {
+    return Status::kInvalidConfig;
+  }
+  if (!(world_half_extent >= 0.0F && world_half_extent <= 1000.0F)) return Status::kInvalidConfig;
   return Status::kOk;
 }
 
 float QValue(const Pose& p) { return Hypot(p.x, p.y); }
 
+const char* BranchName(Branch b) {
+  switch (b) {
+    case Branch::kTrained: return "trained";
+    case Branch::kExtend: return "extend";
+    case Branch::kCorrect: return "correct";
+    case Branch::kAdopt: return "adopt";
+  }
+  return "?";
+}
+
 namespace actions {
+namespace {
+
+float Clamp(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
+
+// The headings one kAlternate sweep tries besides the last accepted one: h + j d for
+// j = 1, -1, 2, -2, ... while |j d| <= pi, pi itself once (d = 40 deg: 8, 90 deg: 3).
+unsigned SweepLength(const LearnerConfig& config) {
+  if (!(config.delta_max_rad > 0.0F)) return 1U;
+  const float per_turn = 2.0F * kPi / config.delta_max_rad;
+  const auto headings = static_cast<unsigned>(std::ceil(per_turn - 1e-4F));
+  return headings > 1U ? headings - 1U : 1U;
+}
+
+// The length of s's next step: its last one, grown after a +1 and shrunk after a -1. With
+// both factors 1 (the paper) this is step_len exactly, so the default path is unchanged.
+// kAlternate shrinks only on the first rejection of a run (an overshoot: the heading was
+// good, the step too long) and after each full sweep of headings (every heading was worse:
+// the goal is within about half a step), so a heading search keeps its step.
+float NextStep(const ActionView& v, NodeIndex s, const LearnerConfig& config) {
+  float step = v.step[s];
+  if (v.reward[s] == Reward::kGood) step *= config.step_growth;
+  if (v.reward[s] == Reward::kBad) {
+    const unsigned rejections = v.search[s] & kRejectionMask;
+    const bool sweep_start = rejections <= 1U || (rejections - 1U) % SweepLength(config) == 0U;
+    if (config.search == HeadingSearch::kRandom || sweep_start) step *= config.step_shrink;
+  }
+  return Clamp(step, config.step_min, config.step_max);
+}
+
+// The heading correction of the negative branch.
+float Correction(const ActionView& v, NodeIndex s, const LearnerConfig& config, Rng& rng) {
+  if (config.search == HeadingSearch::kRandom) return rng.Uniform(-config.delta_max_rad, config.delta_max_rad);
+  // The k-th rejection in a row turns by (-1)^(k+1) k delta: net +d, -d, +2d, -2d, ... from
+  // the last heading that was not rejected, around the circle in one sweep.
+  const unsigned rejections = v.search[s] & kRejectionMask;
+  const unsigned k = (rejections > 0U ? rejections - 1U : 0U) % SweepLength(config) + 1U;
+  const float turn = static_cast<float>(k) * config.delta_max_rad;
+  return (k % 2U == 1U) ? turn : -turn;
+}
+
+}  // namespace
 
 void ResetEntry(const ActionView& v, std::size_t i, const LearnerConfig& config, Rng& rng) {
   float theta0 = 0.0F;
   if (config.init_heading == InitHeading::kRandom) theta0 = WrapAngle(rng.Uniform(-kPi, kPi));
   v.pose[i] = Pose{0.0F, 0.0F, theta0};
   v.reward[i] = Reward::kUnset;
+  v.step[i] = config.step_len;
+  v.search[i] = 0U;
 }
 
-Decision Propose(const ActionView& v, NodeIndex s, const NodeIndex* members, std::size_t count,
+bool WantsAdoption(const ActionView& v, NodeIndex s, const LearnerConfig& config) {
+  return config.spread != Spread::kNone && (v.search[s] & kAdoptionRefused) == 0U &&
+         (v.reward[s] == Reward::kUnset || v.reward[s] == Reward::kGood);
+}
+
+Decision Propose(const ActionView& v, NodeIndex s, const NodeIndex* members, std::size_t count, NodeIndex adopt,
                  const LearnerConfig& config, Rng& rng) {
   Decision d;
   d.node = s;
@@ -37,6 +106,13 @@ Decision Propose(const ActionView& v, NodeIndex s, const NodeIndex* members, std
   if (v.reward[s] == Reward::kDone) {  // trained: frozen (Algorithm 2 lines 7-8)
     d.branch = Branch::kTrained;
     d.action = own;
+    d.base = own;
+    return d;
+  }
+  if (adopt != kNoNode && adopt != s && v.reward[adopt] == Reward::kDone && WantsAdoption(v, s, config)) {
+    d.branch = Branch::kAdopt;  // what the cluster learned, tried as it is
+    d.source = adopt;
+    d.action = v.pose[adopt];
     d.base = own;
     return d;
   }
@@ -60,6 +136,8 @@ Decision Propose(const ActionView& v, NodeIndex s, const NodeIndex* members, std
   }
   if (best == kNoNode && v.reward[s] == Reward::kUnset) best = s;  // first try extends (0, 0, theta0)
 
+  const bool monotone = config.rule == UpdateRule::kMonotone;
+  const float step = NextStep(v, s, config);
   float base_x = 0.0F;
   float base_y = 0.0F;
   float heading = 0.0F;
@@ -72,28 +150,67 @@ Decision Propose(const ActionView& v, NodeIndex s, const NodeIndex* members, std
     base_x = b.x;
     base_y = b.y;
     heading = b.theta;
-    d.base = b;
+    d.base = monotone ? own : b;  // monotone: "did the robot do better than this node did?"
+  } else if (monotone) {  // negative branch from the node's own (never rejected) pose
+    d.branch = Branch::kCorrect;
+    base_x = own.x;
+    base_y = own.y;
+    heading = WrapAngle(own.theta + Correction(v, s, config, rng));
+    d.base = own;
   } else {  // negative branch: undo the rejected step, retake it at a corrected angle
     d.branch = Branch::kCorrect;
     SinCos(own.theta, &sine, &cosine);
-    base_x = own.x - config.step_len * cosine;
-    base_y = own.y - config.step_len * sine;
-    const float delta = rng.Uniform(-config.delta_max_rad, config.delta_max_rad);
-    heading = WrapAngle(own.theta + delta);
+    base_x = own.x - v.step[s] * cosine;
+    base_y = own.y - v.step[s] * sine;
+    heading = WrapAngle(own.theta + Correction(v, s, config, rng));
     d.base = Pose{base_x, base_y, own.theta};
   }
   SinCos(heading, &sine, &cosine);
-  d.action = Pose{base_x + config.step_len * cosine, base_y + config.step_len * sine, heading};
+  float x = base_x + step * cosine;
+  float y = base_y + step * sine;
+  if (config.world_half_extent > 0.0F) {  // the robot stops at the wall: so does the action
+    x = Clamp(x, -config.world_half_extent, config.world_half_extent);
+    y = Clamp(y, -config.world_half_extent, config.world_half_extent);
+  }
+  d.action = Pose{x, y, heading};
+  d.step = step;
   return d;
 }
 
 void Commit(const ActionView& v, const Decision& d, Reward r, const LearnerConfig& config) {
+  const NodeIndex s = d.node;
+  std::uint8_t rejections = v.search[s] & kRejectionMask;
+  const std::uint8_t refused = v.search[s] & kAdoptionRefused;
+  if (r == Reward::kBad) {
+    rejections = rejections < kRejectionMask ? static_cast<std::uint8_t>(rejections + 1U) : rejections;
+  } else {
+    rejections = 0U;
+  }
   if (d.branch == Branch::kTrained) {
-    if (config.retrain_on_miss && r != Reward::kDone) v.reward[d.node] = Reward::kBad;
+    if (config.retrain_on_miss && r != Reward::kDone) {
+      v.reward[s] = Reward::kBad;
+      v.search[s] = static_cast<std::uint8_t>(refused | rejections);
+    }
     return;
   }
-  v.pose[d.node] = d.action;
-  v.reward[d.node] = r;
+  if (d.branch == Branch::kAdopt) {
+    if (r == Reward::kBad) {  // not this node's action: keep the pose, never offer it again
+      v.search[s] = static_cast<std::uint8_t>(kAdoptionRefused | (v.search[s] & kRejectionMask));
+      return;
+    }
+    v.pose[s] = d.action;  // its step length stays: it walks on from the adopted pose
+    v.reward[s] = r;
+    v.search[s] = refused;
+    return;
+  }
+  v.search[s] = static_cast<std::uint8_t>(refused | rejections);
+  v.step[s] = d.step;
+  v.reward[s] = r;
+  if (r == Reward::kBad && config.rule == UpdateRule::kMonotone) {
+    v.pose[s].theta = d.action.theta;  // the rejected heading only: the pose stays
+    return;
+  }
+  v.pose[s] = d.action;
 }
 
 }  // namespace actions

@@ -91,7 +91,23 @@ std::uint32_t Load32(const std::uint8_t* p) { return Reader(p, 0).U32(); }
 
 // --- the config, field by field ------------------------------------------------------------
 
-void EncodeConfig(const EngineConfig& c, Writer& w) {
+// The learner fields version 1 did not have, as a version 1 image decodes them: the paper's
+// rule, no spread, random search, fixed steps, no world bound.
+LearnerConfig WithVersion1Defaults(LearnerConfig l) {
+  const LearnerConfig defaults;
+  l.rule = defaults.rule;
+  l.spread = defaults.spread;
+  l.search = defaults.search;
+  l.step_growth = defaults.step_growth;
+  l.step_shrink = defaults.step_shrink;
+  l.step_min = l.step_len < defaults.step_min ? l.step_len : defaults.step_min;
+  l.step_max = l.step_len > defaults.step_max ? l.step_len : defaults.step_max;
+  l.world_half_extent = defaults.world_half_extent;
+  return l;
+}
+
+// The fields of a layout, in order. Version 1 stops after max_abs_descriptor.
+void EncodeConfig(const EngineConfig& c, Writer& w, const image::Layout& layout = image::kLayout) {
   const DescriptorConfig& d = c.descriptor;
   w.U8(static_cast<std::uint8_t>(d.evolution));
   w.U8(d.evolution_steps);
@@ -119,11 +135,20 @@ void EncodeConfig(const EngineConfig& c, Writer& w) {
   for (std::uint8_t k : l.knn_k) w.U8(k);
   w.F32(c.max_abs_coordinate_m);
   w.F32(c.max_abs_descriptor);
+  if (!layout.has_step) return;
+  w.U8(static_cast<std::uint8_t>(l.rule));
+  w.U8(static_cast<std::uint8_t>(l.spread));
+  w.U8(static_cast<std::uint8_t>(l.search));
+  w.F32(l.step_growth);
+  w.F32(l.step_shrink);
+  w.F32(l.step_min);
+  w.F32(l.step_max);
+  w.F32(l.world_half_extent);
 }
 
 // Decodes what EncodeConfig wrote. kCorruptImage for a bool or enum byte out of range, or a
 // config that fails Validate().
-Status DecodeConfig(Reader& r, EngineConfig* out) {
+Status DecodeConfig(Reader& r, EngineConfig* out, const image::Layout& layout) {
   EngineConfig c;
   bool ok = true;
   auto boolean = [&ok](std::uint8_t b) {
@@ -167,6 +192,24 @@ Status DecodeConfig(Reader& r, EngineConfig* out) {
   for (std::uint8_t& k : l.knn_k) k = r.U8();
   c.max_abs_coordinate_m = r.F32();
   c.max_abs_descriptor = r.F32();
+  if (layout.has_step) {
+    const std::uint8_t rule = r.U8();
+    const std::uint8_t spread = r.U8();
+    const std::uint8_t search = r.U8();
+    ok = ok && rule <= static_cast<std::uint8_t>(UpdateRule::kMonotone) &&
+         spread <= static_cast<std::uint8_t>(Spread::kComponent) &&
+         search <= static_cast<std::uint8_t>(HeadingSearch::kAlternate);
+    l.rule = static_cast<UpdateRule>(rule);
+    l.spread = static_cast<Spread>(spread);
+    l.search = static_cast<HeadingSearch>(search);
+    l.step_growth = r.F32();
+    l.step_shrink = r.F32();
+    l.step_min = r.F32();
+    l.step_max = r.F32();
+    l.world_half_extent = r.F32();
+  } else {
+    l = WithVersion1Defaults(l);
+  }
   if (!ok || c.Validate() != Status::kOk) return Status::kCorruptImage;
   *out = c;
   return Status::kOk;
@@ -181,16 +224,18 @@ constexpr std::size_t kOffsetCapacity = 8;
 constexpr std::size_t kOffsetSize = 12;
 constexpr std::size_t kOffsetHash = 16;
 constexpr std::size_t kOffsetConfig = kModelImageHeaderBytes;
-constexpr std::size_t kOffsetRng = kOffsetConfig + kModelImageConfigBytes;
-constexpr std::size_t kOffsetModel = kModelImagePreambleBytes;
-// The smallest image of any kind: an empty kNN memory.
-constexpr std::size_t kMinImageBytes = image::KnnImageBytes(0);
+// The smallest image of any kind and version: an empty version 1 kNN memory.
+constexpr std::size_t kMinImageBytes = image::kLayoutV1.knn_bytes(0);
+static_assert(image::kLayoutV1.knn_bytes(0) < image::kLayout.knn_bytes(0), "version 1 images are smaller");
 static_assert(image::GngImageBytes(2) > kMinImageBytes, "a GNG image is never the smallest");
 
 struct Header {
   ModelKind kind;
   std::uint32_t capacity;
   std::uint32_t size;  // declared image size
+  const image::Layout* layout;
+  std::size_t rng_at() const { return kOffsetConfig + layout->config_bytes; }
+  std::size_t model_at() const { return layout->preamble(); }
 };
 
 // The checks every image passes before its content is looked at: magic, version, size, CRC,
@@ -200,9 +245,11 @@ Status CheckHeader(const std::uint8_t* b, std::size_t size, Header* h) {
   if (Load32(b) != kModelImageMagic) return Status::kBadMagic;
   if (size < kModelImageHeaderBytes) return Status::kTruncatedImage;
   Reader r(b, kOffsetVersion);
-  if (r.U16() != kModelImageVersion) return Status::kBadVersion;
+  const std::uint16_t version = r.U16();
+  if (version < kModelImageOldestVersion || version > kModelImageVersion) return Status::kBadVersion;
+  const image::Layout& layout = version == 1U ? image::kLayoutV1 : image::kLayout;
   const std::uint32_t declared = Load32(b + kOffsetSize);
-  if (declared < kMinImageBytes) return Status::kCorruptImage;
+  if (declared < layout.knn_bytes(0)) return Status::kCorruptImage;
   if (size < declared) return Status::kTruncatedImage;
   if (size > declared) return Status::kCorruptImage;  // trailing bytes
   const std::size_t body = declared - kModelImageCrcBytes;
@@ -215,6 +262,7 @@ Status CheckHeader(const std::uint8_t* b, std::size_t size, Header* h) {
   h->kind = static_cast<ModelKind>(kind);
   h->capacity = Load32(b + kOffsetCapacity);
   h->size = declared;
+  h->layout = &layout;
   return Status::kOk;
 }
 
@@ -263,10 +311,20 @@ Status CheckDescriptor(Reader& r, bool bounded, float bound) {
   return in_range ? Status::kOk : Status::kCorruptImage;
 }
 
-Status ValidateGng(const image::ModelView& v, const std::uint8_t* b) {
+// A stored step length: finite (kImageNonFinite) and in (0, 10] (kCorruptImage). The search
+// byte that follows it takes any value (7-bit count, adoption flag).
+Status CheckStep(Reader& r) {
+  const float step = r.F32();
+  (void)r.U8();
+  if (!std::isfinite(step)) return Status::kImageNonFinite;
+  return step > 0.0F && step <= 10.0F ? Status::kOk : Status::kCorruptImage;
+}
+
+Status ValidateGng(const image::ModelView& v, const std::uint8_t* b, const Header& h) {
   const GngConfig& g = v.config->gng;
   const float bound = v.config->max_abs_descriptor;
-  Reader r(b, kOffsetModel);
+  const std::size_t slot_bytes = h.layout->gng_slot_bytes;
+  Reader r(b, h.model_at());
   (void)r.U32();  // inputs: any value
   const std::uint16_t count = r.U16();
   const std::size_t slots = r.pos();
@@ -290,6 +348,10 @@ Status ValidateGng(const image::ModelView& v, const std::uint8_t* b) {
     }
     const Status p = CheckPose(r);
     if (p != Status::kOk) note(p);
+    if (h.layout->has_step) {
+      const Status st = CheckStep(r);
+      if (st != Status::kOk) note(st);
+    }
     if (content == Status::kImageNonFinite) return content;
   }
   if (content != Status::kOk) return content;
@@ -297,50 +359,65 @@ Status ValidateGng(const image::ModelView& v, const std::uint8_t* b) {
   // Edges: ages within max_age, both ends alive. The matrix is triangular, so an edge is
   // symmetric by construction. Row hi holds (hi, 0) .. (hi, hi - 1) in EdgeIndex order.
   for (std::size_t hi = 1; hi < v.capacity; ++hi) {
-    const bool hi_alive = b[slots + hi * image::kGngSlotBytes] == 1U;
+    const bool hi_alive = b[slots + hi * slot_bytes] == 1U;
     for (std::size_t lo = 0; lo < hi; ++lo) {
       const std::uint8_t age = r.U8();
       if (age == kNoEdge) continue;
-      if (age > g.max_age || !hi_alive || b[slots + lo * image::kGngSlotBytes] != 1U) return Status::kImageBadEdge;
+      if (age > g.max_age || !hi_alive || b[slots + lo * slot_bytes] != 1U) return Status::kImageBadEdge;
     }
   }
   return Status::kOk;
 }
 
-Status ValidateKnn(const image::ModelView& v, const std::uint8_t* b, std::size_t count) {
+Status ValidateKnn(const image::ModelView& v, const std::uint8_t* b, const Header& h, std::size_t count) {
   const float bound = v.config->max_abs_descriptor;
-  Reader r(b, kOffsetModel + 2U);
+  Reader r(b, h.model_at() + 2U);
   for (std::size_t i = 0; i < count; ++i) {
     if (!ValidReward(r.U8())) return Status::kImageBadReward;
     BECKON_TRY(CheckDescriptor(r, true, bound));
     BECKON_TRY(CheckPose(r));
+    if (h.layout->has_step) BECKON_TRY(CheckStep(r));
   }
   return Status::kOk;
 }
 
-Status Validate(const image::ModelView& v, const std::uint8_t* b, std::size_t size, std::size_t* knn_count) {
-  Header h{};
+// The engine's config must be the image's: the same bytes in the image's layout, and for a
+// version 1 image the new learner fields as version 1 decodes them.
+Status CheckConfig(const EngineConfig& engine, const std::uint8_t* b, const Header& h) {
+  std::uint8_t config[kModelImageConfigBytes];
+  Writer w(config);
+  EncodeConfig(engine, w, *h.layout);
+  const std::size_t n = h.layout->config_bytes;
+  if (Load32(b + kOffsetHash) != Crc32(config, n)) return Status::kConfigMismatch;
+  if (std::memcmp(config, b + kOffsetConfig, n) != 0) return Status::kConfigMismatch;
+  if (!h.layout->has_step) {
+    EngineConfig as_v1 = engine;
+    as_v1.learner = WithVersion1Defaults(engine.learner);
+    if (ConfigHash(as_v1) != ConfigHash(engine)) return Status::kConfigMismatch;
+  }
+  return Status::kOk;
+}
+
+Status Validate(const image::ModelView& v, const std::uint8_t* b, std::size_t size, Header* header,
+                std::size_t* knn_count) {
+  Header& h = *header;
   BECKON_TRY(CheckHeader(b, size, &h));
   if (h.kind != v.kind) return Status::kWrongModelKind;
   if (h.capacity != v.capacity) return Status::kCapacityMismatch;
   std::size_t count = 0;
   if (v.kind == ModelKind::kGng) {
-    if (h.size != image::GngImageBytes(v.capacity)) return Status::kCorruptImage;
+    if (h.size != h.layout->gng_bytes(v.capacity)) return Status::kCorruptImage;
   } else {
-    count = Reader(b, kOffsetModel).U16();  // inside: h.size >= kMinImageBytes
+    count = Reader(b, h.model_at()).U16();  // inside: h.size >= the layout's smallest image
     if (count > v.capacity) return Status::kImageBadCount;
-    if (h.size != image::KnnImageBytes(count)) return Status::kCorruptImage;
+    if (h.size != h.layout->knn_bytes(count)) return Status::kCorruptImage;
   }
-  std::uint8_t config[kModelImageConfigBytes];
-  Writer w(config);
-  EncodeConfig(*v.config, w);
-  if (Load32(b + kOffsetHash) != Crc32(config, sizeof config)) return Status::kConfigMismatch;
-  if (std::memcmp(config, b + kOffsetConfig, sizeof config) != 0) return Status::kConfigMismatch;
-  Reader rng(b, kOffsetRng);
+  BECKON_TRY(CheckConfig(*v.config, b, h));
+  Reader rng(b, h.rng_at());
   (void)rng.U64();
   if ((rng.U64() & 1U) == 0U) return Status::kCorruptImage;  // a PCG increment is odd
   *knn_count = count;
-  return v.kind == ModelKind::kGng ? ValidateGng(v, b) : ValidateKnn(v, b, count);
+  return v.kind == ModelKind::kGng ? ValidateGng(v, b, h) : ValidateKnn(v, b, h, count);
 }
 
 // --- apply (after Validate) ----------------------------------------------------------------
@@ -355,11 +432,23 @@ void ReadPose(Reader& r, Pose& p) {
   p.theta = r.F32();
 }
 
-void Apply(const image::ModelView& v, const std::uint8_t* b, std::size_t knn_count) {
-  Reader rng(b, kOffsetRng);
+// Step and search of entry i: stored (version 2), or what version 1 implies: every step was
+// step_len, and a node whose last reward was -1 has been rejected once.
+void ReadStep(Reader& r, const image::ModelView& v, const Header& h, std::size_t i) {
+  if (h.layout->has_step) {
+    v.step[i] = r.F32();
+    v.search[i] = r.U8();
+  } else {
+    v.step[i] = v.config->learner.step_len;
+    v.search[i] = v.reward[i] == Reward::kBad ? 1U : 0U;
+  }
+}
+
+void Apply(const image::ModelView& v, const std::uint8_t* b, const Header& h, std::size_t knn_count) {
+  Reader rng(b, h.rng_at());
   const std::uint64_t state = rng.U64();
   v.rng->Restore(state, rng.U64());
-  Reader r(b, kOffsetModel);
+  Reader r(b, h.model_at());
   if (v.kind == ModelKind::kGng) {
     *v.num_inputs = r.U32();
     *v.count = r.U16();
@@ -369,6 +458,7 @@ void Apply(const image::ModelView& v, const std::uint8_t* b, std::size_t knn_cou
       ReadDescriptor(r, v.weight[i]);
       v.error[i] = r.F32();
       ReadPose(r, v.pose[i]);
+      ReadStep(r, v, h, i);
     }
     for (std::size_t k = 0; k < EdgeSlots(v.capacity); ++k) v.age[k] = r.U8();
     *v.nearest = Nearest{};
@@ -380,10 +470,13 @@ void Apply(const image::ModelView& v, const std::uint8_t* b, std::size_t knn_cou
         v.reward[i] = static_cast<Reward>(static_cast<std::int8_t>(r.U8()));
         ReadDescriptor(r, v.memory[i]);
         ReadPose(r, v.pose[i]);
+        ReadStep(r, v, h, i);
       } else {  // not part of the model: the state Init leaves behind, theta0 = 0
         v.reward[i] = Reward::kUnset;
         v.memory[i].setZero();
         v.pose[i] = Pose{};
+        v.step[i] = v.config->learner.step_len;
+        v.search[i] = 0U;
       }
     }
   }
@@ -398,6 +491,11 @@ void WritePose(Writer& w, const Pose& p) {
   w.F32(p.x);
   w.F32(p.y);
   w.F32(p.theta);
+}
+
+void WriteStep(Writer& w, const image::ModelView& v, std::size_t i) {
+  w.F32(v.step[i]);
+  w.U8(v.search[i]);
 }
 
 }  // namespace
@@ -425,10 +523,12 @@ Status ReadModelImageConfig(const std::uint8_t* buffer, std::size_t size, Engine
                             std::uint32_t* capacity) {
   Header h{};
   BECKON_TRY(CheckHeader(buffer, size, &h));
+  if (Crc32(buffer + kOffsetConfig, h.layout->config_bytes) != Load32(buffer + kOffsetHash)) {
+    return Status::kCorruptImage;
+  }
   Reader r(buffer, kOffsetConfig);
   EngineConfig c;
-  BECKON_TRY(DecodeConfig(r, &c));
-  if (ConfigHash(c) != Load32(buffer + kOffsetHash)) return Status::kCorruptImage;
+  BECKON_TRY(DecodeConfig(r, &c, *h.layout));
   if (config != nullptr) *config = c;
   if (kind != nullptr) *kind = h.kind;
   if (capacity != nullptr) *capacity = h.capacity;
@@ -463,6 +563,7 @@ Status Save(const ModelView& v, std::uint8_t* buffer, std::size_t capacity, std:
       WriteDescriptor(w, v.weight[i]);
       w.F32(v.error[i]);
       WritePose(w, v.pose[i]);
+      WriteStep(w, v, i);
     }
     for (std::size_t k = 0; k < EdgeSlots(v.capacity); ++k) w.U8(v.age[k]);
   } else {
@@ -471,6 +572,7 @@ Status Save(const ModelView& v, std::uint8_t* buffer, std::size_t capacity, std:
       w.U8(static_cast<std::uint8_t>(static_cast<std::int8_t>(v.reward[i])));
       WriteDescriptor(w, v.memory[i]);
       WritePose(w, v.pose[i]);
+      WriteStep(w, v, i);
     }
   }
   w.U32(Crc32(buffer, w.pos()));
@@ -480,9 +582,10 @@ Status Save(const ModelView& v, std::uint8_t* buffer, std::size_t capacity, std:
 }
 
 Status Load(const ModelView& v, const std::uint8_t* buffer, std::size_t size) {
+  Header h{};
   std::size_t knn_count = 0;
-  BECKON_TRY(Validate(v, buffer, size, &knn_count));
-  Apply(v, buffer, knn_count);
+  BECKON_TRY(Validate(v, buffer, size, &h, &knn_count));
+  Apply(v, buffer, h, knn_count);
   return Status::kOk;
 }
 

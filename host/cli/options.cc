@@ -6,14 +6,55 @@
 
 namespace beckon::cli {
 
-void AddEngineOptions(CLI::App& app, EngineOptions& o) {
-  const char* g = "Learner (spec §3-§4)";
-  app.add_option("--delta-max-deg", o.delta_max_deg, "half-width of the random angular correction, degrees (INTERPRETED)")
+LearnerConfig PresetLearner(const std::string& preset) {
+  LearnerConfig l;
+  if (preset == kPresetPaper) return l;
+  if (preset != kPresetFewRewards) throw std::invalid_argument("unknown preset " + preset + " (paper, few-rewards)");
+  l.rule = UpdateRule::kMonotone;
+  l.spread = Spread::kComponent;
+  l.search = HeadingSearch::kAlternate;
+  l.step_len = 1.0F;
+  l.step_growth = 2.0F;
+  l.step_shrink = 0.5F;
+  l.step_min = 0.05F;
+  l.step_max = 4.0F;
+  l.world_half_extent = kTurtlesimHalfExtent;
+  l.retrain_on_miss = true;
+  return l;
+}
+
+const char* RuleName(UpdateRule r) { return r == UpdateRule::kMonotone ? "monotone" : "paper"; }
+const char* SpreadName(Spread s) {
+  return s == Spread::kComponent ? "component" : s == Spread::kNeighbours ? "neighbours" : "none";
+}
+const char* SearchName(HeadingSearch s) { return s == HeadingSearch::kAlternate ? "alternate" : "random"; }
+
+void AddEngineOptions(CLI::App& app, EngineOptions& o, const std::string& preset) {
+  o.preset = preset;
+  const char* g = "Learner (spec §3-§4; beyond the paper: docs/algorithm.md)";
+  app.add_option("--preset", o.preset,
+                 "learner preset: paper (the spec) or few-rewards (monotone rule, spread over the cluster, "
+                 "adaptive steps, alternating heading search, actions inside the world, retrain on a miss); "
+                 "the options below override it")
+      ->check(CLI::IsMember({kPresetPaper, kPresetFewRewards}))->capture_default_str()->group(g);
+  o.delta_option = app.add_option("--delta-max-deg", o.delta_max_deg, "half-width of the angular correction, degrees (INTERPRETED)")
       ->check(CLI::Range(0.0, 180.0))->capture_default_str()->group(g);
-  app.add_option("--step-len", o.step_len, "step length and goal tolerance, turtlesim units (paper: 0.1)")
+  o.step_len_option = app.add_option("--step-len", o.step_len, "a fresh node's step length, turtlesim units (paper: 0.1; few-rewards: 1)")
       ->check(CLI::Range(0.001, 10.0))->capture_default_str()->group(g);
-  app.add_flag("--strict-q", o.strict_q, "a positive candidate must also have Q >= the reference's Q")->group(g);
-  app.add_flag("--retrain-on-miss", o.retrain_on_miss, "a trained node that misses resumes learning")->group(g);
+  o.strict_option = app.add_flag("--strict-q", o.strict_q, "a positive candidate must also have Q >= the reference's Q")->group(g);
+  o.retrain_option = app.add_flag("--retrain-on-miss,!--no-retrain-on-miss", o.retrain_on_miss, "a trained node that misses resumes learning")->group(g);
+  app.add_option("--rule", o.rule, "reward rule: paper (spec §3) or monotone (judged against the node's own pose; a rejected attempt is never stored)")
+      ->check(CLI::IsMember({"paper", "monotone"}))->group(g);
+  app.add_option("--spread", o.spread, "a fresh node first tries the action of a trained node of its cluster: none, neighbours or component")
+      ->check(CLI::IsMember({"none", "neighbours", "component"}))->group(g);
+  app.add_option("--search", o.search, "heading after a bad answer: random (theta + U(-d, d)) or alternate (+d, -d, +2d, -2d, ...)")
+      ->check(CLI::IsMember({"random", "alternate"}))->group(g);
+  app.add_option("--step-growth", o.step_growth, "step factor after a good answer (1: fixed steps)")->check(CLI::Range(1.0, 4.0))->group(g);
+  app.add_option("--step-shrink", o.step_shrink, "step factor after a bad answer (1: fixed steps)")->check(CLI::Range(0.05, 1.0))->group(g);
+  app.add_option("--step-min", o.step_min, "smallest adapted step, turtlesim units")->check(CLI::Range(0.001, 10.0))->group(g);
+  app.add_option("--step-max", o.step_max, "largest adapted step, turtlesim units")->check(CLI::Range(0.001, 10.0))->group(g);
+  app.add_option("--world", o.world, "clamp actions to the world: none, or turtlesim (11.09 x 11.09, spawn at the centre)")
+      ->check(CLI::IsMember({"none", "turtlesim"}))->group(g);
   app.add_option("--init-heading", o.init_heading, "heading of a fresh node's first step")
       ->check(CLI::IsMember({"zero", "random"}))->capture_default_str()->group(g);
   const char* n = "GNG (spec §2; defaults are the paper's)";
@@ -46,10 +87,25 @@ void AddDataOptions(CLI::App& app, DataOptions& o) {
 
 EngineConfig MakeEngineConfig(const EngineOptions& o) {
   EngineConfig c;
-  c.learner.delta_max_rad = static_cast<float>(o.delta_max_deg * 3.14159265358979323846 / 180.0);
-  c.learner.step_len = static_cast<float>(o.step_len);
-  c.learner.strict_q = o.strict_q;
-  c.learner.retrain_on_miss = o.retrain_on_miss;
+  c.learner = PresetLearner(o.preset);
+  auto given = [](const CLI::Option* opt) { return opt == nullptr || opt->count() > 0; };
+  if (given(o.delta_option)) c.learner.delta_max_rad = static_cast<float>(o.delta_max_deg * 3.14159265358979323846 / 180.0);
+  if (given(o.step_len_option)) c.learner.step_len = static_cast<float>(o.step_len);
+  if (given(o.strict_option)) c.learner.strict_q = o.strict_q;
+  if (given(o.retrain_option)) c.learner.retrain_on_miss = o.retrain_on_miss;
+  if (!o.rule.empty()) c.learner.rule = o.rule == "monotone" ? UpdateRule::kMonotone : UpdateRule::kPaper;
+  if (!o.spread.empty()) {
+    c.learner.spread = o.spread == "component" ? Spread::kComponent : o.spread == "neighbours" ? Spread::kNeighbours : Spread::kNone;
+  }
+  if (!o.search.empty()) c.learner.search = o.search == "alternate" ? HeadingSearch::kAlternate : HeadingSearch::kRandom;
+  if (o.step_growth > 0.0) c.learner.step_growth = static_cast<float>(o.step_growth);
+  if (o.step_shrink > 0.0) c.learner.step_shrink = static_cast<float>(o.step_shrink);
+  if (o.step_min > 0.0) c.learner.step_min = static_cast<float>(o.step_min);
+  if (o.step_max > 0.0) c.learner.step_max = static_cast<float>(o.step_max);
+  if (!o.world.empty()) c.learner.world_half_extent = o.world == "turtlesim" ? kTurtlesimHalfExtent : 0.0F;
+  // A step length given alone stays valid: the bounds follow it unless given too.
+  if (o.step_min <= 0.0 && c.learner.step_min > c.learner.step_len) c.learner.step_min = c.learner.step_len;
+  if (o.step_max <= 0.0 && c.learner.step_max < c.learner.step_len) c.learner.step_max = c.learner.step_len;
   c.learner.init_heading = o.init_heading == "random" ? InitHeading::kRandom : InitHeading::kZero;
   c.gng.eps_b = static_cast<float>(o.eps_b);
   c.gng.eps_n = static_cast<float>(o.eps_n);
@@ -59,8 +115,9 @@ EngineConfig MakeEngineConfig(const EngineOptions& o) {
   c.gng.max_age = static_cast<std::uint8_t>(o.max_age);
   c.gng.decay = o.error_decay == "insertion" ? ErrorDecay::kInsertionSteps : ErrorDecay::kEveryStep;
   c.gng.removal = o.removal == "one-per-step" ? IsolatedRemoval::kOnePerStep : IsolatedRemoval::kAll;
-  if (c.gng.Validate() != Status::kOk || c.learner.Validate() != Status::kOk) {
-    throw std::invalid_argument("the GNG or learner settings are out of range (see --help)");
+  if (c.gng.Validate() != Status::kOk) throw std::invalid_argument("the GNG settings are out of range (see --help)");
+  if (c.learner.Validate() != Status::kOk) {
+    throw std::invalid_argument("the learner settings are out of range: --step-min <= --step-len <= --step-max (see --help)");
   }
   return c;
 }
@@ -146,6 +203,14 @@ std::string ConfigDifference(const EngineConfig& model, const EngineConfig& opti
   BECKON_FIELD(learner.retrain_on_miss);
   BECKON_FIELD(learner.init_heading);
   for (int k = 0; k < 3; ++k) BECKON_FIELD(learner.knn_k[k]);
+  BECKON_FIELD(learner.rule);
+  BECKON_FIELD(learner.spread);
+  BECKON_FIELD(learner.search);
+  BECKON_FIELD(learner.step_growth);
+  BECKON_FIELD(learner.step_shrink);
+  BECKON_FIELD(learner.step_min);
+  BECKON_FIELD(learner.step_max);
+  BECKON_FIELD(learner.world_half_extent);
   BECKON_FIELD(max_abs_coordinate_m);
   BECKON_FIELD(max_abs_descriptor);
 #undef BECKON_FIELD

@@ -11,7 +11,17 @@
 
 namespace beckon::cli {
 
+/// The learner presets (beyond-the-paper.md §2): `paper` is the spec's learner; `few-rewards`
+/// combines the options that teach with the fewest presses (docs/results.md). Options given on
+/// the command line override the preset's values.
+inline constexpr const char* kPresetPaper = "paper";
+inline constexpr const char* kPresetFewRewards = "few-rewards";
+
+/// The learner settings of a preset (radius and knn_k are left as LearnerConfig's defaults).
+LearnerConfig PresetLearner(const std::string& preset);
+
 struct EngineOptions {
+  std::string preset = kPresetPaper;  ///< teach: few-rewards
   double delta_max_deg = 40.0;
   double step_len = 0.1;
   bool strict_q = false;
@@ -25,6 +35,20 @@ struct EngineOptions {
   double alpha = 0.5;
   double beta = 0.0005;
   int max_age = 88;
+  // Beyond the paper: unset ("" / NaN) means the preset's value.
+  std::string rule;
+  std::string spread;
+  std::string search;
+  std::string world;
+  double step_growth = 0.0;
+  double step_shrink = 0.0;
+  double step_min = 0.0;
+  double step_max = 0.0;
+  /// The options AddEngineOptions registered, to tell given ones from the preset's.
+  CLI::Option* step_len_option = nullptr;
+  CLI::Option* delta_option = nullptr;
+  CLI::Option* retrain_option = nullptr;
+  CLI::Option* strict_option = nullptr;
 };
 
 struct DataOptions {
@@ -36,9 +60,15 @@ struct DataOptions {
   std::string gestures_json;
 };
 
-void AddEngineOptions(CLI::App& app, EngineOptions& o);
+/// Adds the engine options; `preset` is the command's default preset.
+void AddEngineOptions(CLI::App& app, EngineOptions& o, const std::string& preset = kPresetPaper);
 void AddDataOptions(CLI::App& app, DataOptions& o);
+/// The preset's config with every option given on the command line applied on top.
 EngineConfig MakeEngineConfig(const EngineOptions& o);
+/// "paper" / "monotone", and the other learner names as the options spell them.
+const char* RuleName(UpdateRule r);
+const char* SpreadName(Spread s);
+const char* SearchName(HeadingSearch s);
 host::DatasetOptions MakeDatasetOptions(const DataOptions& o);
 
 /// `ideal` (the bundled Laban takes), `ideal:DIR` (medoids of a recorded folder) or a

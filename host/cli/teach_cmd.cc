@@ -14,6 +14,11 @@
 #include <string>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
+#include "beckon/host/experiment.h"
+#include "beckon/host/plot.h"
+#include "beckon/host/simulated_teacher.h"
 #include "beckon/host/teach.h"
 #include "commands.h"
 #include "options.h"
@@ -167,6 +172,84 @@ void RunServer(host::TeachSession& session, const std::string& host, int port) {
   std::printf("beckon teach: stopped\n");
 }
 
+struct SimulateArgs {
+  std::string teacher;  ///< "" = the page; perfect | visible | noisy
+  int runs = 100;
+  int threads = 0;  ///< 0: one per core
+  std::string out = "beckon-out";
+  bool json = false;
+  int max_presses = 2000;
+  double tolerance = 0.0;  ///< 0: the teacher's default
+  double silence = 0.3;
+  double flip = 0.1;
+  double lean = 0.1;
+};
+
+/// beckon teach --simulate: sessions with a simulated person; a table or one JSON object on
+/// stdout, the distribution of presses as a plot in --out.
+void RunSimulation(const host::TeachData& data, const host::SessionConfig& config, const SimulateArgs& sim,
+                   const std::string& data_name, const std::string& preset, std::uint64_t seed) {
+  const int threads = sim.threads > 0 ? sim.threads : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  host::ProgressBar bar(std::string("teaching (") + host::TeacherName(config.teacher.kind) + ")");
+  const auto summary = host::RunTeachingSessions(data, config, sim.runs, seed, threads,
+                                                 [&](int done) { bar.Update(static_cast<std::size_t>(done), static_cast<std::size_t>(sim.runs)); });
+  bar.Finish();
+
+  // The distribution: per gesture, the share of sessions taught within x presses.
+  std::vector<host::Series> series;
+  for (std::size_t g = 0; g < kGestureCount; ++g) {
+    host::Series s;
+    s.label = host::GestureTitle(static_cast<Gesture>(g));
+    s.color = host::SeriesColor(g);
+    const std::vector<int>& p = summary[g].presses;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p[i] >= config.max_presses) break;  // not taught: the curve stays below 1
+      s.x.push_back(p[i]);
+      s.y.push_back(static_cast<double>(i + 1) / static_cast<double>(p.size()));
+    }
+    if (!s.x.empty()) series.push_back(std::move(s));
+  }
+  std::filesystem::create_directories(sim.out);
+  host::LinePlotOptions plot;
+  plot.title = std::string("Presses until taught: ") + host::TeacherName(config.teacher.kind) + " teacher, " + preset +
+               ", " + data_name + " (" + std::to_string(sim.runs) + " sessions)";
+  plot.x_label = "presses (good + bad + done)";
+  plot.y_label = "share of sessions taught";
+  plot.y_range = host::AxisRange{0.0, 1.0};
+  const std::string stem = sim.out + "/teaching_" + host::TeacherName(config.teacher.kind);
+  const std::vector<std::string> written = host::PlotLines(stem, series, plot);
+
+  const LearnerConfig& l = config.engine.learner;
+  if (sim.json) {
+    nlohmann::json j = {{"teacher", host::TeacherName(config.teacher.kind)},
+                        {"data", data_name},
+                        {"runs", sim.runs},
+                        {"seed", seed},
+                        {"rule", RuleName(l.rule)},
+                        {"preset", preset},
+                        {"tolerance", config.teacher.Tolerance()},
+                        {"max_presses", config.max_presses},
+                        {"plots", written}};
+    for (std::size_t g = 0; g < kGestureCount; ++g) {
+      j["gestures"][host::GestureKey(static_cast<Gesture>(g))] = {
+          {"median", summary[g].median}, {"p90", summary[g].p90}, {"taught", summary[g].taught}};
+    }
+    std::printf("%s\n", j.dump().c_str());
+    return;
+  }
+  std::printf("teaching with the %s teacher on %s: %d sessions, rule %s, preset %s, done within %.2f units\n",
+              host::TeacherName(config.teacher.kind), data_name.c_str(), sim.runs, RuleName(l.rule), preset.c_str(),
+              config.teacher.Tolerance());
+  std::printf("  %-12s %8s %8s %8s\n", "gesture", "median", "p90", "taught");
+  for (std::size_t g = 0; g < kGestureCount; ++g) {
+    std::printf("  %-12s %8.1f %8.1f %8.2f\n", host::GestureKey(static_cast<Gesture>(g)), summary[g].median, summary[g].p90,
+                summary[g].taught);
+  }
+  std::printf("presses until taught (good + bad + done; a gesture not taught within %d presses counts as %d)\n",
+              config.max_presses, config.max_presses);
+  for (const std::string& f : written) std::printf("wrote %s\n", f.c_str());
+}
+
 }  // namespace
 
 void AddTeach(CLI::App& app) {
@@ -183,6 +266,7 @@ void AddTeach(CLI::App& app) {
     bool verbose = false;
     EngineOptions engine;
     DataOptions data_options;
+    SimulateArgs sim;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
@@ -197,7 +281,9 @@ void AddTeach(CLI::App& app) {
       "Examples:\n"
       "  beckon teach                            # then open http://127.0.0.1:8765/\n"
       "  beckon teach --model robot.bkmi         # keeps what it learned in robot.bkmi\n"
-      "  beckon teach --tty                      # keys 1 2 3, g b d, a, s, q");
+      "  beckon teach --tty                      # keys 1 2 3, g b d, a, s, q\n"
+      "  beckon teach --simulate noisy --data ../shared/data/msrc12   # 100 sessions with a simulated person\n\n"
+      "The learner defaults to the few-rewards preset (--preset paper: the spec's learner).");
   cmd->add_option("--data", args->data, "ideal | ideal:DIR | DIR (a folder of recordings) | FILE")->capture_default_str();
   cmd->add_option("--model", args->model,
                   "model image file: loaded at start if it exists (the model's own settings are used), saved on "
@@ -212,7 +298,24 @@ void AddTeach(CLI::App& app) {
       ->check(CLI::Range(0, 1000))->capture_default_str();
   cmd->add_option("--rate", args->rate, "automatic teacher: episodes per second")->check(CLI::Range(0.2, 20.0))->capture_default_str();
   cmd->add_flag("--verbose", args->verbose, "list every skipped window");
-  AddEngineOptions(*cmd, args->engine);
+  const char* sg = "Simulated teaching (--simulate)";
+  cmd->add_option("--simulate", args->sim.teacher,
+                  "no page: teaching sessions with a simulated person, perfect (the goal teacher), visible (judges "
+                  "where the turtle visibly ends, done within 0.5) or noisy (visible, silent 30 %, 10 % flipped, "
+                  "leaning positive); prints presses until each gesture is taught")
+      ->check(CLI::IsMember({"perfect", "visible", "noisy"}))->group(sg);
+  cmd->add_option("--runs", args->sim.runs, "sessions, seeds --seed, --seed + 1, ...")->check(CLI::Range(1, 100000))->capture_default_str()->group(sg);
+  cmd->add_option("--threads", args->sim.threads, "sessions in parallel (0: one per core)")->check(CLI::Range(0, 256))->capture_default_str()->group(sg);
+  cmd->add_option("--out", args->sim.out, "folder for the plot")->capture_default_str()->group(sg);
+  cmd->add_flag("--json", args->sim.json, "print one JSON object instead of the table")->group(sg);
+  cmd->add_option("--max-presses", args->sim.max_presses, "per gesture: not taught after this many presses")
+      ->check(CLI::Range(1, 1000000))->capture_default_str()->group(sg);
+  cmd->add_option("--tolerance", args->sim.tolerance, "done within this distance (default: perfect 0.1, visible and noisy 0.5)")
+      ->check(CLI::Range(0.001, 5.0))->group(sg);
+  cmd->add_option("--silence", args->sim.silence, "noisy: share of performances without a reward")->check(CLI::Range(0.0, 1.0))->capture_default_str()->group(sg);
+  cmd->add_option("--flip", args->sim.flip, "noisy: share of rewards given the wrong way round")->check(CLI::Range(0.0, 1.0))->capture_default_str()->group(sg);
+  cmd->add_option("--lean", args->sim.lean, "noisy: extra share of bad outcomes called good")->check(CLI::Range(0.0, 1.0))->capture_default_str()->group(sg);
+  AddEngineOptions(*cmd, args->engine, kPresetFewRewards);
   AddDataOptions(*cmd, args->data_options);
   cmd->callback([args] {
     if (!args->model.empty()) {
@@ -231,6 +334,20 @@ void AddTeach(CLI::App& app) {
                                                               : Radius::kLarge;
     config.seed = args->seed;
     config.pretrain_epochs = args->pretrain_epochs;
+    if (!args->sim.teacher.empty()) {
+      host::SessionConfig sc;
+      sc.engine = config.engine;
+      sc.teacher.kind = *host::ParseTeacherKind(args->sim.teacher);
+      if (args->sim.tolerance > 0.0) sc.teacher.tolerance = args->sim.tolerance;
+      sc.teacher.silence = args->sim.silence;
+      sc.teacher.flip = args->sim.flip;
+      sc.teacher.lean = args->sim.lean;
+      sc.teacher.Validate();
+      sc.pretrain_epochs = args->pretrain_epochs;
+      sc.max_presses = args->sim.max_presses;
+      RunSimulation(data, sc, args->sim, args->data, args->engine.preset, args->seed);
+      return;
+    }
     config.model_path = args->model;
     config.auto_rate_hz = args->rate;
     InstallStopHandlers();

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "beckon/host/experiment.h"
+#include "beckon/host/simulated_teacher.h"
 #include "beckon/host/teach.h"
 #include "beckon/model_image.h"
 
@@ -37,15 +38,6 @@ nlohmann::json PoseJson(const beckon::Pose& p) {
 }
 nlohmann::json PoseJson(const host::Pose& p) {
   return {{"x", R4(p.x)}, {"y", R4(p.y)}, {"theta", R4(p.theta)}};
-}
-
-const char* BranchName(Branch b) {
-  switch (b) {
-    case Branch::kTrained: return "trained";
-    case Branch::kExtend: return "extend";
-    case Branch::kCorrect: return "correct";
-  }
-  return "?";
 }
 
 int RewardValue(beckon::Reward r) {
@@ -267,20 +259,7 @@ TeachSession::~TeachSession() {
 void TeachSession::InitEngineLocked() {
   auto engine = std::make_unique<GngEngine>();
   if (engine->Init(config_.engine, config_.seed) != Status::kOk) throw std::invalid_argument("invalid engine configuration");
-  if (config_.pretrain_epochs > 0) {
-    // Spec §6: a stratified share of the samples, in a fresh order every epoch; no actions.
-    Rng data_rng(config_.seed, 0x7EAC);
-    const Split split = StratifiedSplit(data_.dataset, config_.pretrain_fraction, data_rng);
-    std::vector<std::size_t> order = split.pretrain;
-    for (int e = 0; e < config_.pretrain_epochs; ++e) {
-      Shuffle(order, data_rng);
-      for (std::size_t i : order) {
-        if (engine->Pretrain(data_.dataset.samples[i].scaled) != Status::kOk) {
-          throw std::runtime_error("pretraining refused a sample of " + data_.dataset.name);
-        }
-      }
-    }
-  }
+  PretrainForTeaching(*engine, data_.dataset, config_.pretrain_epochs, config_.pretrain_fraction, config_.seed);
   engine_ = std::move(engine);
 }
 

@@ -2,11 +2,23 @@
 // Spec §3-§4: the action learner (Algorithm 2, eq. 3, the "turtle-step" reading).
 //
 // Every entry (a GNG node or a kNN memory entry) carries an action pose (x, y, theta)
-// relative to the start pose, and its last reward. Q = |(x, y)| is derived, never stored.
-// A performed action is always a base pose advanced by one step_len along a heading:
+// relative to the start pose, its last reward, the length of its last step and a count of
+// its consecutive rejections. Q = |(x, y)| is derived, never stored.
+// A performed action is always a base pose advanced by one step along a heading:
 //   positive branch: base = the best positively rewarded candidate, heading = its theta;
 //   negative branch: base = own pose minus the rejected step, heading = theta + U(-dmax, dmax).
 // A node rewarded 0 is trained: frozen, and no longer a candidate for its neighbours.
+//
+// Beyond the paper (each an option; the defaults are the spec's, beyond-the-paper.md §1-§2):
+//   rule kMonotone   the reward compares with the node's own pose, and a rejected attempt
+//                    is never stored as the pose (only r = -1 and the rejected heading);
+//   spread           a fresh node first tries the action of the nearest trained node of
+//                    its cluster (branch kAdopt);
+//   step_growth /    the step grows after a +1 and shrinks after a -1 (Rprop-style), within
+//   step_shrink      [step_min, step_max];
+//   search kAlternate after a -1 the heading turns +d, -2d, +3d, ... (net +d, -d, +2d, ...)
+//                    instead of a random draw;
+//   world_half_extent actions are clamped to the square the robot can reach.
 
 #include <cstddef>
 #include <cstdint>
@@ -32,8 +44,28 @@ enum class InitHeading : std::uint8_t {
   kRandom,  ///< option: theta0 ~ U(-pi, pi] per entry, drawn when the entry is created
 };
 
+/// How a reward is judged and recorded (beyond-the-paper.md §1).
+enum class UpdateRule : std::uint8_t {
+  kPaper,     ///< default: spec §3, a borrowed step is judged against the borrowed base
+  kMonotone,  ///< option: judged against the node's own pose; a -1 never moves the pose
+};
+
+/// Where a fresh node looks for a trained action to adopt (beyond-the-paper.md §2).
+enum class Spread : std::uint8_t {
+  kNone,        ///< default: the paper (a trained node is no candidate for anyone)
+  kNeighbours,  ///< its GNG neighbours (kNN: its k nearest)
+  kComponent,   ///< its connected GNG component, nearest in hops first (kNN: its k nearest)
+};
+
+/// The heading of the negative branch.
+enum class HeadingSearch : std::uint8_t {
+  kRandom,     ///< default: theta + U(-delta_max, delta_max) (the paper)
+  kAlternate,  ///< option: the k-th rejection in a row turns by (-1)^(k+1) k delta_max
+};
+
 struct LearnerConfig {
-  /// Length of one step in turtlesim units; also the goal tolerance (paper: 0.1). (0, 10].
+  /// Length of a fresh entry's first step in turtlesim units; with step_growth and
+  /// step_shrink 1 the length of every step (paper: 0.1). (0, 10].
   float step_len = 0.1F;
   /// Half-width of the angular correction in radians (INTERPRETED: 40 deg). [0, pi].
   float delta_max_rad = 0.6981317F;
@@ -45,11 +77,27 @@ struct LearnerConfig {
   InitHeading init_heading = InitHeading::kZero;
   /// k of the kNN learner for small, medium and large; each 1..kMaxK.
   std::uint8_t knn_k[kRadiusCount] = {1, 3, 5};
-  std::uint8_t reserved = 0;  ///< explicit padding
+  UpdateRule rule = UpdateRule::kPaper;
+  Spread spread = Spread::kNone;
+  HeadingSearch search = HeadingSearch::kRandom;
+  std::uint8_t reserved[2] = {};  ///< explicit padding
+  /// Step factor after a +1, [1, 4] (1: fixed steps, the paper).
+  float step_growth = 1.0F;
+  /// Step factor after a -1, [0.05, 1] (1: fixed steps, the paper).
+  float step_shrink = 1.0F;
+  /// Bounds of an adapted step, turtlesim units: 0 < step_min <= step_len <= step_max <= 10.
+  float step_min = 0.001F;
+  float step_max = 10.0F;
+  /// Actions are clamped to |x|, |y| <= this (turtlesim units; turtlesim's world seen from
+  /// the spawn is 5.544445). 0: unbounded (the paper). [0, 1000].
+  float world_half_extent = 0.0F;
 
   Status Validate() const;
 };
-static_assert(sizeof(LearnerConfig) == 16, "LearnerConfig has no implicit padding");
+static_assert(sizeof(LearnerConfig) == 40, "LearnerConfig has no implicit padding");
+
+/// turtlesim's world seen from the spawn pose: (11.0889 - 5.544445) units to every wall.
+inline constexpr float kTurtlesimHalfExtent = 5.544445F;
 
 inline constexpr std::size_t kMaxK = 16;
 
@@ -58,23 +106,35 @@ enum class Branch : std::uint8_t {
   kTrained,  ///< the reference entry is trained: its action, unchanged
   kExtend,   ///< positive branch, eq. (3): best candidate extended by one step
   kCorrect,  ///< negative branch: the rejected step retaken at a corrected angle
+  kAdopt,    ///< spread: a trained node's action, as it is
 };
 
 /// The outcome of a decision: what to perform, and where it was derived from.
 struct Decision {
   Pose action;  ///< the configuration to perform, relative to the start pose
-  Pose base;    ///< the configuration it was derived from (for the reward rule)
+  Pose base;    ///< what the reward compares with: the extended pose (paper), own pose (monotone)
+  float step = 0.0F;  ///< length of the step taken (0 for kTrained and kAdopt)
   NodeIndex node = kNoNode;    ///< reference entry s
-  NodeIndex source = kNoNode;  ///< entry whose pose was extended (kExtend), else s
+  NodeIndex source = kNoNode;  ///< entry whose pose was extended or adopted, else s
   Branch branch = Branch::kTrained;
   std::uint8_t reserved[3] = {};  ///< explicit padding: copies never carry stray bytes
 };
-static_assert(sizeof(Decision) == 32, "Decision has no implicit padding");
+static_assert(sizeof(Decision) == 36, "Decision has no implicit padding");
+
+/// "trained", "extend", "correct", "adopt".
+const char* BranchName(Branch b);
+
+/// Per-entry search state beside the pose: bits 0-6 count the consecutive rejections
+/// (saturating), bit 7 says an adoption was rejected (spread offers no second one).
+inline constexpr std::uint8_t kRejectionMask = 0x7FU;
+inline constexpr std::uint8_t kAdoptionRefused = 0x80U;
 
 /// Capacity-erased view of an action table.
 struct ActionView {
   Pose* pose;
   Reward* reward;
+  float* step;          ///< length of the entry's last step (step_len when fresh)
+  std::uint8_t* search;  ///< kRejectionMask | kAdoptionRefused
   std::size_t capacity;
 };
 
@@ -82,10 +142,15 @@ namespace actions {
 /// Resets entry i to the Algorithm 2 start: (0, 0, theta0), reward unset.
 void ResetEntry(const ActionView& v, std::size_t i, const LearnerConfig& config, Rng& rng);
 
+/// Whether entry s would adopt a trained action now (spread on, s fresh or last rewarded +1,
+/// no adoption refused): the model then looks for one in s's cluster.
+bool WantsAdoption(const ActionView& v, NodeIndex s, const LearnerConfig& config);
+
 /// The decision for reference s over the neighbourhood members[0..count) (s included).
-/// Draws from rng only on the negative branch.
+/// adopt: a trained entry whose action s should try as it is (kNoNode: none; only honoured
+/// when WantsAdoption). Draws from rng only on the negative branch with kRandom search.
 Decision Propose(const ActionView& v, NodeIndex s, const NodeIndex* members, std::size_t count,
-                 const LearnerConfig& config, Rng& rng);
+                 NodeIndex adopt, const LearnerConfig& config, Rng& rng);
 
 /// Records reward r for decision d ("observe and record the reward").
 void Commit(const ActionView& v, const Decision& d, Reward r, const LearnerConfig& config);
@@ -99,15 +164,20 @@ template <std::size_t kCapacity>
 class ActionTable {
  public:
   static constexpr std::size_t capacity() { return kCapacity; }
-  ActionView view() { return {pose_, reward_, kCapacity}; }
+  ActionView view() { return {pose_, reward_, step_, search_, kCapacity}; }
   const Pose& pose(std::size_t i) const { return pose_[i]; }
   Reward reward(std::size_t i) const { return reward_[i]; }
+  float step(std::size_t i) const { return step_[i]; }
+  std::uint8_t rejections(std::size_t i) const { return search_[i] & kRejectionMask; }
+  bool adoption_refused(std::size_t i) const { return (search_[i] & kAdoptionRefused) != 0U; }
   float q(std::size_t i) const { return QValue(pose_[i]); }
   bool trained(std::size_t i) const { return reward_[i] == Reward::kDone; }
 
  private:
   Pose pose_[kCapacity] = {};
   Reward reward_[kCapacity] = {};
+  float step_[kCapacity] = {};
+  std::uint8_t search_[kCapacity] = {};
 };
 
 /// A neighbourhood: the reference entry first, then the other members in ascending order.

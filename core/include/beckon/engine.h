@@ -34,7 +34,7 @@ struct EngineConfig {
 
   Status Validate() const;
 };
-static_assert(sizeof(EngineConfig) == 88, "EngineConfig has no implicit padding");
+static_assert(sizeof(EngineConfig) == 112, "EngineConfig has no implicit padding");
 
 template <class Model>
 class Engine {

@@ -6,15 +6,15 @@
 //
 // What is in it: the engine config (field by field) and its ConfigHash, the PRNG state, and
 // the model. GNG: the input counter, the node count, and for every slot (alive or not) the
-// alive flag, last reward, weight, accumulated error and action pose, then the triangular
-// edge-age matrix. kNN: the entry count and, per stored entry, its last reward, descriptor
-// and action pose.
+// alive flag, last reward, weight, accumulated error, action pose, step length and search
+// state, then the triangular edge-age matrix. kNN: the entry count and, per stored entry,
+// its last reward, descriptor, action pose, step length and search state.
 //
 // What is not in it: the frame window (it holds the last seconds of input, not something
 // learned; Load leaves it as it is), the descriptor scratch, and a pending decision (Load
 // drops it: a decision taken before the load is never rewarded into the loaded model).
 //
-// Byte layout, format version 1. Every field is little endian, written byte by byte, so the
+// Byte layout, format version 2. Every field is little endian, written byte by byte, so the
 // host and a Cortex-M produce identical images; floats are their IEEE-754 bit patterns.
 //
 //   offset  size  field
@@ -25,15 +25,21 @@
 //   8       4     model capacity (GNG slots / kNN entries)
 //   12      4     image size in bytes, CRC included
 //   16      4     ConfigHash of the config below
-//   20      84    EngineConfig, field by field (kModelImageConfigBytes; model_image.cc)
-//   104     16    PRNG state (u64), PRNG increment (u64)
-//   120     ...   model section
+//   20      107   EngineConfig, field by field (kModelImageConfigBytes; model_image.cc)
+//   127     16    PRNG state (u64), PRNG increment (u64)
+//   143     ...   model section
 //     GNG:  u32 inputs, u16 count, then per slot: u8 alive, u8 reward, 20 x f32 weight,
-//           f32 error, 3 x f32 pose (x, y, theta); then EdgeSlots(capacity) age bytes in
-//           EdgeIndex order (0xFF = no edge)
+//           f32 error, 3 x f32 pose (x, y, theta), f32 step, u8 search; then
+//           EdgeSlots(capacity) age bytes in EdgeIndex order (0xFF = no edge)
 //     kNN:  u16 count, then per entry i < count: u8 reward, 20 x f32 descriptor,
-//           3 x f32 pose
+//           3 x f32 pose, f32 step, u8 search
 //   end-4   4     CRC-32 (IEEE 802.3) of every byte before it
+//
+// Version 1 (before the learner options of beyond-the-paper.md) still loads: its config is
+// 84 bytes (no rule, spread, search, step factors, bounds or world), its slots have no step
+// and search; it loads into an engine whose new learner fields are the defaults (the paper's
+// rule), with every step = step_len and the search state derived from the last reward.
+// Save always writes the current version.
 //
 // Rewards are stored as the int8 value of beckon::Reward (FF = -1, 00, 01, 02 = unset).
 //
@@ -53,9 +59,10 @@
 namespace beckon {
 
 inline constexpr std::uint32_t kModelImageMagic = 0x494D4B42U;  // "BKMI" as bytes
-inline constexpr std::uint16_t kModelImageVersion = 1;
+inline constexpr std::uint16_t kModelImageVersion = 2;
+inline constexpr std::uint16_t kModelImageOldestVersion = 1;  ///< the oldest version Load reads
 inline constexpr std::size_t kModelImageHeaderBytes = 20;
-inline constexpr std::size_t kModelImageConfigBytes = 84;
+inline constexpr std::size_t kModelImageConfigBytes = 107;
 inline constexpr std::size_t kModelImageRngBytes = 16;
 inline constexpr std::size_t kModelImageCrcBytes = 4;
 /// Header, config and PRNG: the bytes before the model section.
@@ -65,8 +72,26 @@ inline constexpr std::size_t kModelImagePreambleBytes =
 enum class ModelKind : std::uint8_t { kGng = 1, kKnn = 2 };
 
 namespace image {
-inline constexpr std::size_t kGngSlotBytes = 1 + 1 + kDescriptorDim * 4 + 4 + 12;
-inline constexpr std::size_t kKnnEntryBytes = 1 + kDescriptorDim * 4 + 12;
+inline constexpr std::size_t kGngSlotBytes = 1 + 1 + kDescriptorDim * 4 + 4 + 12 + 5;
+inline constexpr std::size_t kKnnEntryBytes = 1 + kDescriptorDim * 4 + 12 + 5;
+
+/// The sizes that differ between format versions (kModelImageOldestVersion..kModelImageVersion).
+struct Layout {
+  std::size_t config_bytes;
+  std::size_t gng_slot_bytes;
+  std::size_t knn_entry_bytes;
+  bool has_step;  ///< slots carry f32 step and u8 search
+  constexpr std::size_t preamble() const { return kModelImageHeaderBytes + config_bytes + kModelImageRngBytes; }
+  constexpr std::size_t gng_bytes(std::size_t capacity) const {
+    return preamble() + 4 + 2 + capacity * gng_slot_bytes + EdgeSlots(capacity) + kModelImageCrcBytes;
+  }
+  constexpr std::size_t knn_bytes(std::size_t count) const {
+    return preamble() + 2 + count * knn_entry_bytes + kModelImageCrcBytes;
+  }
+};
+inline constexpr Layout kLayoutV1{84, 1 + 1 + kDescriptorDim * 4 + 4 + 12, 1 + kDescriptorDim * 4 + 12, false};
+inline constexpr Layout kLayout{kModelImageConfigBytes, kGngSlotBytes, kKnnEntryBytes, true};
+static_assert(kLayout.preamble() == kModelImagePreambleBytes, "one preamble");
 
 /// Exact size of a GNG image of a capacity.
 constexpr std::size_t GngImageBytes(std::size_t capacity) {
@@ -85,6 +110,8 @@ struct ModelView {
   Rng* rng;
   Pose* pose;
   Reward* reward;
+  float* step;
+  std::uint8_t* search;
   // GNG (null for kNN)
   Descriptor* weight;
   float* error;
@@ -114,8 +141,11 @@ struct Access {
     v.capacity = kCap;
     v.config = &e.config_;
     v.rng = &e.rng_;
-    v.pose = m.actions_.view().pose;
-    v.reward = m.actions_.view().reward;
+    const ActionView a = m.actions_.view();
+    v.pose = a.pose;
+    v.reward = a.reward;
+    v.step = a.step;
+    v.search = a.search;
     v.weight = g.weight;
     v.error = g.error;
     v.alive = g.alive;
@@ -134,8 +164,11 @@ struct Access {
     v.capacity = kCap;
     v.config = &e.config_;
     v.rng = &e.rng_;
-    v.pose = m.actions_.view().pose;
-    v.reward = m.actions_.view().reward;
+    const ActionView a = m.actions_.view();
+    v.pose = a.pose;
+    v.reward = a.reward;
+    v.step = a.step;
+    v.search = a.search;
     v.memory = m.memory_;
     v.knn_count = &m.count_;
     v.has_pending = &e.has_pending_;

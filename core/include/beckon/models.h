@@ -60,8 +60,43 @@ class GngModel {
     nearest_ = gng_.FindNearest(xi);
     Neighbourhood<kCapacity> nb;
     nb.count = models::GngNeighbourhood(gng_.view(), nearest_.s1, learner.radius, nb.member);
-    *out = actions::Propose(actions_.view(), nearest_.s1, nb.member, nb.count, learner, rng);
+    *out = actions::Propose(actions_.view(), nearest_.s1, nb.member, nb.count, Adoptable(nearest_.s1, learner), learner,
+                            rng);
     return Status::kOk;
+  }
+
+  /// The trained node s would adopt under learner.spread (kNoNode: none, or s does not want
+  /// one): breadth first over the GNG edges (kNeighbours: one hop), the nearest in hops, then
+  /// in weight space, then the lowest slot. O(capacity^2) at worst, only when s wants one.
+  NodeIndex Adoptable(NodeIndex s, const LearnerConfig& learner) {
+    if (s == kNoNode || !actions::WantsAdoption(actions_.view(), s, learner)) return kNoNode;
+    NodeIndex queue[kCapacity];
+    bool seen[kCapacity] = {};
+    std::size_t head = 0;
+    std::size_t tail = 0;
+    queue[tail++] = s;
+    seen[s] = true;
+    const std::size_t max_hops = learner.spread == Spread::kNeighbours ? 1U : kCapacity;
+    for (std::size_t hop = 1; hop <= max_hops && head < tail; ++hop) {
+      const std::size_t level_end = tail;
+      NodeIndex found = kNoNode;
+      float found_d = 0.0F;
+      for (; head < level_end; ++head) {
+        gng_.ForEachNeighbour(queue[head], [&](NodeIndex j) {
+          if (seen[j]) return;
+          seen[j] = true;
+          queue[tail++] = j;
+          if (!actions_.trained(j)) return;
+          const float d = (gng_.weight(j) - gng_.weight(s)).squaredNorm();
+          if (found == kNoNode || d < found_d || (d == found_d && j < found)) {
+            found = j;
+            found_d = d;
+          }
+        });
+      }
+      if (found != kNoNode) return found;
+    }
+    return kNoNode;
   }
 
   void Commit(const Descriptor& xi, const Decision& d, Reward r, const LearnerConfig& learner, Rng& rng) {
@@ -154,7 +189,14 @@ class KnnModel {
     for (std::size_t i = 0; i < count; ++i) {
       if (members[i] >= count_) return Status::kInputOutOfRange;
     }
-    *out = actions::Propose(actions_.view(), members[0], members, count, learner, rng);
+    // Spread (kNN): the nearest trained entry among the k nearest.
+    NodeIndex adopt = kNoNode;
+    if (learner.spread != Spread::kNone) {
+      for (std::size_t i = 1; i < count && adopt == kNoNode; ++i) {
+        if (actions_.trained(members[i])) adopt = members[i];
+      }
+    }
+    *out = actions::Propose(actions_.view(), members[0], members, count, adopt, learner, rng);
     return Status::kOk;
   }
 

@@ -26,18 +26,6 @@ const char* GestureName(Gesture g) {
   return "?";
 }
 
-const char* BranchName(Branch b) {
-  switch (b) {
-    case Branch::kTrained:
-      return "trained";
-    case Branch::kExtend:
-      return "extend";
-    case Branch::kCorrect:
-      return "correct";
-  }
-  return "?";
-}
-
 class Fnv1a {
  public:
   void Add(std::uint32_t word) {

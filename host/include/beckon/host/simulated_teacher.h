@@ -1,0 +1,120 @@
+#pragma once
+// Simulated people (issue 9, beyond-the-paper.md §2): what a teacher says about one
+// performance, and whole teaching sessions with such a teacher instead of the page.
+//
+//   perfect  the goal teacher of spec §3: the action against its base (GoalReward), done
+//            within the tolerance;
+//   visible  judges only what a person sees: the pose the robot really reached (walls clamp
+//            it) against the pose it reached the previous time the same gesture was performed
+//            (the spawn before the first), done within 0.5 units (a person cannot see 0.1);
+//   noisy    visible, then silent on 30 % of the performances, and of the rewards given a
+//            bad outcome is called good with probability flip + lean (20 %), a good one bad
+//            with probability flip (10 %): people lean positive. "done" is never flipped.
+//
+// A session (RunTeachingSession) starts from a fresh engine pretrained as `beckon teach`
+// starts, then performs a random recorded window of a random gesture not yet taught, step by
+// step, and counts the presses (good + bad + done; silence costs a step, no press) until every
+// gesture is taught: three performances of it in a row end within the done tolerance.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "beckon/engine.h"
+#include "beckon/host/teach.h"
+#include "beckon/rng.h"
+#include "beckon/teacher.h"
+
+namespace beckon::host {
+
+enum class TeacherKind { kPerfect, kVisible, kNoisy };
+
+/// "perfect", "visible", "noisy"; nullopt for anything else.
+std::optional<TeacherKind> ParseTeacherKind(const std::string& name);
+const char* TeacherName(TeacherKind kind);
+
+struct TeacherConfig {
+  TeacherKind kind = TeacherKind::kPerfect;
+  /// "done" within this distance of the goal, turtlesim units; unset: 0.1 for perfect (the
+  /// paper's step length), 0.5 for visible and noisy.
+  std::optional<double> tolerance;
+  double silence = 0.3;  ///< noisy: share of performances that get no reward
+  double flip = 0.1;     ///< noisy: share of good / bad rewards given the wrong way round
+  double lean = 0.1;     ///< noisy: extra share of bad outcomes called good
+  double Tolerance() const { return tolerance ? *tolerance : (kind == TeacherKind::kPerfect ? 0.1 : 0.5); }
+  /// Throws std::invalid_argument for a tolerance outside (0, 5] or a share outside [0, 1].
+  void Validate() const;
+};
+
+/// Where the robot ended, relative to its start pose (turtlesim units).
+struct Reached {
+  double x = 0.0;
+  double y = 0.0;
+};
+
+/// |reached - goal| in (x, y).
+double GoalDistance(const Reached& r, const Goal& goal);
+
+/// One simulated person. Judge() is called once per performance, in order.
+class SimulatedTeacher {
+ public:
+  SimulatedTeacher(const TeacherConfig& config, std::uint64_t seed);
+  /// The reward for decision d of gesture g whose robot ended at `reached`: -1, 0 or +1, or
+  /// nullopt when the teacher stays silent.
+  std::optional<int> Judge(Gesture g, const Decision& d, const Reached& reached);
+  const TeacherConfig& config() const { return config_; }
+
+ private:
+  TeacherConfig config_;
+  Rng rng_;
+  std::array<Reached, kGestureCount> previous_{};  ///< the spawn before the first performance
+};
+
+/// Pretrains a fresh engine as `beckon teach` starts (spec §6: `fraction` of the samples,
+/// stratified, `epochs` epochs in a fresh order each; no action learning).
+void PretrainForTeaching(GngEngine& engine, const Dataset& dataset, int epochs, double fraction, std::uint64_t seed);
+
+/// Where an action takes the turtle in turtlesim: the real simulator's end pose relative to
+/// the spawn (a wall stops the turtle short of an action outside the world).
+Reached ReachedPose(const beckon::Pose& action);
+
+struct SessionConfig {
+  EngineConfig engine;  ///< learner and GNG; the descriptor ranges come from the data
+  TeacherConfig teacher;
+  int pretrain_epochs = 50;
+  double pretrain_fraction = 0.4;
+  int max_presses = 2000;  ///< per gesture: a gesture not taught by then counts as not taught
+  int taught_streak = 3;   ///< performances in a row within the tolerance
+};
+
+struct GestureOutcome {
+  int presses = 0;          ///< good + bad + done until taught (max_presses if not taught)
+  int performances = 0;     ///< performances of it, silent ones included
+  bool taught = false;
+};
+
+struct SessionResult {
+  std::array<GestureOutcome, kGestureCount> gestures{};
+};
+
+/// One seeded session over data.windows (the recorded windows of each gesture).
+SessionResult RunTeachingSession(const TeachData& data, const SessionConfig& config, std::uint64_t seed);
+
+struct GestureSummary {
+  double median = 0.0;  ///< presses; a session that did not teach counts at max_presses
+  double p90 = 0.0;
+  double taught = 0.0;  ///< fraction of sessions in which it was taught
+  std::vector<int> presses;  ///< per session, sorted
+};
+
+/// `runs` sessions with seeds seed, seed + 1, ... on `threads` threads (>= 1); progress(done)
+/// is called after each finished session, from the calling thread.
+std::array<GestureSummary, kGestureCount> RunTeachingSessions(const TeachData& data, const SessionConfig& config,
+                                                              int runs, std::uint64_t seed, int threads,
+                                                              const std::function<void(int)>& progress = {});
+
+}  // namespace beckon::host

@@ -1,0 +1,211 @@
+// Simulated teachers and teaching sessions (issue 9): see simulated_teacher.h.
+#include "beckon/host/simulated_teacher.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include "beckon/host/experiment.h"
+#include "beckon/host/turtlesim.h"
+
+namespace beckon::host {
+
+std::optional<TeacherKind> ParseTeacherKind(const std::string& name) {
+  if (name == "perfect") return TeacherKind::kPerfect;
+  if (name == "visible") return TeacherKind::kVisible;
+  if (name == "noisy") return TeacherKind::kNoisy;
+  return std::nullopt;
+}
+
+const char* TeacherName(TeacherKind kind) {
+  switch (kind) {
+    case TeacherKind::kPerfect: return "perfect";
+    case TeacherKind::kVisible: return "visible";
+    case TeacherKind::kNoisy: return "noisy";
+  }
+  return "?";
+}
+
+void TeacherConfig::Validate() const {
+  const double t = Tolerance();
+  if (!(t > 0.0 && t <= 5.0)) throw std::invalid_argument("the teacher's tolerance must lie in (0, 5] turtlesim units");
+  for (double share : {silence, flip, lean}) {
+    if (!(share >= 0.0 && share <= 1.0)) throw std::invalid_argument("the teacher's silence, flip and lean are shares in [0, 1]");
+  }
+  if (flip + lean > 1.0) throw std::invalid_argument("the teacher's flip + lean must not exceed 1");
+}
+
+SimulatedTeacher::SimulatedTeacher(const TeacherConfig& config, std::uint64_t seed) : config_(config), rng_(seed, 0x7EAC5) {
+  config_.Validate();
+}
+
+double GoalDistance(const Reached& r, const Goal& goal) {
+  return std::hypot(r.x - static_cast<double>(goal.x), r.y - static_cast<double>(goal.y));
+}
+
+std::optional<int> SimulatedTeacher::Judge(Gesture g, const Decision& d, const Reached& reached) {
+  const Goal& goal = kTableIGoals[static_cast<std::size_t>(g)];
+  const double tolerance = config_.Tolerance();
+  if (config_.kind == TeacherKind::kPerfect) {
+    return static_cast<int>(GoalReward(d, goal, static_cast<float>(tolerance)));
+  }
+  Reached& before = previous_[static_cast<std::size_t>(g)];
+  const double now_error = GoalDistance(reached, goal);
+  const double before_error = GoalDistance(before, goal);
+  before = reached;
+  int r = now_error <= tolerance ? 0 : (now_error < before_error ? 1 : -1);
+  if (config_.kind == TeacherKind::kVisible) return r;
+  // Noisy: draw every number in the same order whatever the outcome, so a session's random
+  // stream does not depend on earlier outcomes' branches.
+  const bool silent = rng_.Uniform01() < static_cast<float>(config_.silence);
+  const float u = rng_.Uniform01();
+  if (silent) return std::nullopt;
+  if (r == 1 && u < static_cast<float>(config_.flip)) r = -1;
+  else if (r == -1 && u < static_cast<float>(config_.flip + config_.lean)) r = 1;
+  return r;
+}
+
+void PretrainForTeaching(GngEngine& engine, const Dataset& dataset, int epochs, double fraction, std::uint64_t seed) {
+  if (epochs <= 0) return;
+  Rng data_rng(seed, 0x7EAC);
+  const Split split = StratifiedSplit(dataset, fraction, data_rng);
+  std::vector<std::size_t> order = split.pretrain;
+  for (int e = 0; e < epochs; ++e) {
+    Shuffle(order, data_rng);
+    for (std::size_t i : order) {
+      if (engine.Pretrain(dataset.samples[i].scaled) != Status::kOk) {
+        throw std::runtime_error("pretraining refused a sample of " + dataset.name);
+      }
+    }
+  }
+}
+
+Reached ReachedPose(const beckon::Pose& action) {
+  TurtleSim sim;
+  const MoveResult move = MoveFromSpawn(sim, kDefaultTurtle, RelativePose{action.x, action.y, action.theta});
+  if (move.path.empty()) return {};
+  return {move.path.back().x - kSpawnX, move.path.back().y - kSpawnY};
+}
+
+SessionResult RunTeachingSession(const TeachData& data, const SessionConfig& config, std::uint64_t seed) {
+  std::array<std::vector<const GestureWindow*>, kGestureCount> windows;
+  for (const GestureWindow& w : data.windows) windows[static_cast<std::size_t>(w.gesture)].push_back(&w);
+
+  EngineConfig engine_config = config.engine;
+  engine_config.descriptor = data.dataset.descriptor;
+  auto engine = std::make_unique<GngEngine>();
+  if (engine->Init(engine_config, seed) != Status::kOk) throw std::invalid_argument("invalid engine configuration");
+  PretrainForTeaching(*engine, data.dataset, config.pretrain_epochs, config.pretrain_fraction, seed);
+
+  SimulatedTeacher teacher(config.teacher, seed);
+  Rng pick(seed, 0x7EAC4);  // which gesture, which window: as the page's buttons pick
+  const double tolerance = config.teacher.Tolerance();
+  SessionResult result;
+  std::array<int, kGestureCount> streak{};
+  std::array<bool, kGestureCount> open{};
+  for (std::size_t g = 0; g < kGestureCount; ++g) open[g] = !windows[g].empty();
+  // Silence costs steps but no press: bound the steps too, far above any useful session.
+  const long max_steps = 8L * config.max_presses * static_cast<long>(kGestureCount);
+  for (long step = 0; step < max_steps; ++step) {
+    std::size_t candidates[kGestureCount];
+    std::size_t n = 0;
+    for (std::size_t g = 0; g < kGestureCount; ++g) {
+      if (open[g]) candidates[n++] = g;
+    }
+    if (n == 0) break;
+    const std::size_t g = candidates[pick.Below(static_cast<std::uint32_t>(n))];
+    const auto& of = windows[g];
+    const GestureWindow& w = *of[of.size() == 1 ? 0 : pick.Below(static_cast<std::uint32_t>(of.size()))];
+    for (const Point3& p : w.frames) {
+      if (engine->PushFrame(Vec3(p[0], p[1], p[2])) != Status::kOk) throw std::runtime_error(w.origin + ": a frame was refused");
+    }
+    Decision d;
+    if (engine->Decide(&d) != Status::kOk) throw std::runtime_error(w.origin + ": the engine cannot decide");
+    const Reached reached = ReachedPose(d.action);
+    const Goal& goal = kTableIGoals[g];
+    GestureOutcome& out = result.gestures[g];
+    ++out.performances;
+    const std::optional<int> r = teacher.Judge(static_cast<Gesture>(g), d, reached);
+    if (r) {
+      if (engine->Reward(*r) != Status::kOk) throw std::runtime_error("the engine refused a reward");
+      ++out.presses;
+    }
+    streak[g] = GoalDistance(reached, goal) <= tolerance ? streak[g] + 1 : 0;
+    if (std::getenv("BECKON_SIM_TRACE")) std::fprintf(stderr, "TRACE g=%zu node=%u src=%u br=%s act=(%.2f,%.2f) err=%.2f r=%d nodes=%zu streak=%d\n", g, d.node, d.source, BranchName(d.branch), double(d.action.x), double(d.action.y), GoalDistance(reached, goal), r ? *r : 9, engine->model().size(), streak[g]);
+    if (streak[g] >= config.taught_streak) {
+      out.taught = true;
+      open[g] = false;
+    } else if (out.presses >= config.max_presses) {
+      open[g] = false;
+    }
+  }
+  for (GestureOutcome& out : result.gestures) {
+    if (!out.taught) out.presses = config.max_presses;
+  }
+  return result;
+}
+
+namespace {
+double Quantile(const std::vector<int>& sorted, double q) {
+  if (sorted.empty()) return 0.0;
+  // Linear interpolation between closest ranks (numpy's default).
+  const double pos = q * static_cast<double>(sorted.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, sorted.size() - 1);
+  return sorted[lo] + (pos - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
+}
+}  // namespace
+
+std::array<GestureSummary, kGestureCount> RunTeachingSessions(const TeachData& data, const SessionConfig& config,
+                                                              int runs, std::uint64_t seed, int threads,
+                                                              const std::function<void(int)>& progress) {
+  if (runs < 1) throw std::invalid_argument("runs must be at least 1");
+  std::vector<SessionResult> results(static_cast<std::size_t>(runs));
+  std::atomic<int> next{0};
+  std::atomic<int> finished{0};
+  std::mutex error_mutex;
+  std::string error;
+  int reported = 0;
+  // Every thread takes the next session; the calling thread also reports progress.
+  auto worker = [&](bool reporter) {
+    for (int i = next++; i < runs; i = next++) {
+      try {
+        results[static_cast<std::size_t>(i)] = RunTeachingSession(data, config, seed + static_cast<std::uint64_t>(i));
+      } catch (const std::exception& e) {
+        const std::lock_guard<std::mutex> lock(error_mutex);
+        if (error.empty()) error = e.what();
+      }
+      ++finished;
+      if (reporter && progress && finished.load() > reported) progress(reported = finished.load());
+    }
+  };
+  const int n = std::max(1, std::min(threads, runs));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < n; ++t) pool.emplace_back(worker, false);
+  worker(true);
+  for (std::thread& t : pool) t.join();
+  if (progress && finished.load() > reported) progress(finished.load());
+  if (!error.empty()) throw std::runtime_error(error);
+
+  std::array<GestureSummary, kGestureCount> summary;
+  for (std::size_t g = 0; g < kGestureCount; ++g) {
+    GestureSummary& s = summary[g];
+    int taught = 0;
+    for (const SessionResult& r : results) {
+      s.presses.push_back(r.gestures[g].presses);
+      taught += r.gestures[g].taught ? 1 : 0;
+    }
+    std::sort(s.presses.begin(), s.presses.end());
+    s.median = Quantile(s.presses, 0.5);
+    s.p90 = Quantile(s.presses, 0.9);
+    s.taught = static_cast<double>(taught) / static_cast<double>(runs);
+  }
+  return summary;
+}
+
+}  // namespace beckon::host
