@@ -90,6 +90,7 @@ void ResetEntry(const ActionView& v, std::size_t i, const LearnerConfig& config,
   v.reward[i] = Reward::kUnset;
   v.step[i] = config.step_len;
   v.search[i] = 0U;
+  v.stamp[i] = 0U;
 }
 
 bool WantsAdoption(const ActionView& v, NodeIndex s, const LearnerConfig& config) {
@@ -97,8 +98,8 @@ bool WantsAdoption(const ActionView& v, NodeIndex s, const LearnerConfig& config
          (v.reward[s] == Reward::kUnset || v.reward[s] == Reward::kGood);
 }
 
-Decision Propose(const ActionView& v, NodeIndex s, const NodeIndex* members, std::size_t count, NodeIndex adopt,
-                 const LearnerConfig& config, Rng& rng) {
+Decision Propose(const ActionView& v, NodeIndex s, const NodeIndex* members, std::size_t count,
+                 const ClusterHint& hint, const LearnerConfig& config, Rng& rng) {
   Decision d;
   d.node = s;
   d.source = s;
@@ -109,11 +110,23 @@ Decision Propose(const ActionView& v, NodeIndex s, const NodeIndex* members, std
     d.base = own;
     return d;
   }
+  const NodeIndex adopt = hint.adopt;
   if (adopt != kNoNode && adopt != s && v.reward[adopt] == Reward::kDone && WantsAdoption(v, s, config)) {
     d.branch = Branch::kAdopt;  // what the cluster learned, tried as it is
     d.source = adopt;
     d.action = v.pose[adopt];
     d.base = own;
+    return d;
+  }
+  const NodeIndex follow = hint.follow;
+  if (config.spread != Spread::kNone && follow != kNoNode && follow != s && v.reward[follow] != Reward::kDone &&
+      v.reward[follow] != Reward::kUnset && v.stamp[follow] != 0U && v.stamp[follow] > v.stamp[s]) {
+    // The cluster's newest walk goes on from its newest node, with that node's state.
+    const NodeIndex self[1] = {follow};
+    d = Propose(v, follow, self, 1, ClusterHint{}, config, rng);
+    d.node = s;
+    d.source = follow;
+    d.follows = true;
     return d;
   }
 
@@ -178,6 +191,14 @@ Decision Propose(const ActionView& v, NodeIndex s, const NodeIndex* members, std
 }
 
 void Commit(const ActionView& v, const Decision& d, Reward r, const LearnerConfig& config) {
+  if (d.follows && r == Reward::kBad) {  // the walk's rejection: the followed node searches on
+    Decision own = d;
+    own.node = d.source;
+    own.follows = false;
+    Commit(v, own, r, config);
+    return;
+  }
+  if (r != Reward::kBad && d.branch != Branch::kTrained) v.stamp[d.node] = ++*v.clock;
   const NodeIndex s = d.node;
   std::uint8_t rejections = v.search[s] & kRejectionMask;
   const std::uint8_t refused = v.search[s] & kAdoptionRefused;

@@ -312,12 +312,14 @@ Status CheckDescriptor(Reader& r, bool bounded, float bound) {
 }
 
 // A stored step length: finite (kImageNonFinite) and in (0, 10] (kCorruptImage). The search
-// byte that follows it takes any value (7-bit count, adoption flag).
-Status CheckStep(Reader& r) {
+// byte that follows it takes any value (7-bit count, adoption flag); the stamp must not be
+// beyond the clock (kCorruptImage).
+Status CheckStep(Reader& r, std::uint32_t clock) {
   const float step = r.F32();
   (void)r.U8();
+  const std::uint32_t stamp = r.U32();
   if (!std::isfinite(step)) return Status::kImageNonFinite;
-  return step > 0.0F && step <= 10.0F ? Status::kOk : Status::kCorruptImage;
+  return step > 0.0F && step <= 10.0F && stamp <= clock ? Status::kOk : Status::kCorruptImage;
 }
 
 Status ValidateGng(const image::ModelView& v, const std::uint8_t* b, const Header& h) {
@@ -327,6 +329,7 @@ Status ValidateGng(const image::ModelView& v, const std::uint8_t* b, const Heade
   Reader r(b, h.model_at());
   (void)r.U32();  // inputs: any value
   const std::uint16_t count = r.U16();
+  const std::uint32_t clock = h.layout->has_step ? r.U32() : 0U;
   const std::size_t slots = r.pos();
   std::size_t alive = 0;
   Status content = Status::kOk;  // the first content error; non-finite values win
@@ -349,7 +352,7 @@ Status ValidateGng(const image::ModelView& v, const std::uint8_t* b, const Heade
     const Status p = CheckPose(r);
     if (p != Status::kOk) note(p);
     if (h.layout->has_step) {
-      const Status st = CheckStep(r);
+      const Status st = CheckStep(r, clock);
       if (st != Status::kOk) note(st);
     }
     if (content == Status::kImageNonFinite) return content;
@@ -372,11 +375,12 @@ Status ValidateGng(const image::ModelView& v, const std::uint8_t* b, const Heade
 Status ValidateKnn(const image::ModelView& v, const std::uint8_t* b, const Header& h, std::size_t count) {
   const float bound = v.config->max_abs_descriptor;
   Reader r(b, h.model_at() + 2U);
+  const std::uint32_t clock = h.layout->has_step ? r.U32() : 0U;
   for (std::size_t i = 0; i < count; ++i) {
     if (!ValidReward(r.U8())) return Status::kImageBadReward;
     BECKON_TRY(CheckDescriptor(r, true, bound));
     BECKON_TRY(CheckPose(r));
-    if (h.layout->has_step) BECKON_TRY(CheckStep(r));
+    if (h.layout->has_step) BECKON_TRY(CheckStep(r, clock));
   }
   return Status::kOk;
 }
@@ -432,17 +436,21 @@ void ReadPose(Reader& r, Pose& p) {
   p.theta = r.F32();
 }
 
-// Step and search of entry i: stored (version 2), or what version 1 implies: every step was
-// step_len, and a node whose last reward was -1 has been rejected once.
+// Step, search and stamp of entry i: stored (version 2), or what version 1 implies: every
+// step was step_len, a node whose last reward was -1 has been rejected once, no stamps.
 void ReadStep(Reader& r, const image::ModelView& v, const Header& h, std::size_t i) {
   if (h.layout->has_step) {
     v.step[i] = r.F32();
     v.search[i] = r.U8();
+    v.stamp[i] = r.U32();
   } else {
     v.step[i] = v.config->learner.step_len;
     v.search[i] = v.reward[i] == Reward::kBad ? 1U : 0U;
+    v.stamp[i] = 0U;
   }
 }
+
+std::uint32_t ReadClock(Reader& r, const Header& h) { return h.layout->has_step ? r.U32() : 0U; }
 
 void Apply(const image::ModelView& v, const std::uint8_t* b, const Header& h, std::size_t knn_count) {
   Reader rng(b, h.rng_at());
@@ -452,6 +460,7 @@ void Apply(const image::ModelView& v, const std::uint8_t* b, const Header& h, st
   if (v.kind == ModelKind::kGng) {
     *v.num_inputs = r.U32();
     *v.count = r.U16();
+    *v.clock = ReadClock(r, h);
     for (std::size_t i = 0; i < v.capacity; ++i) {
       v.alive[i] = r.U8();
       v.reward[i] = static_cast<Reward>(static_cast<std::int8_t>(r.U8()));
@@ -464,6 +473,7 @@ void Apply(const image::ModelView& v, const std::uint8_t* b, const Header& h, st
     *v.nearest = Nearest{};
   } else {
     r.Skip(2U);
+    *v.clock = ReadClock(r, h);
     *v.knn_count = knn_count;
     for (std::size_t i = 0; i < v.capacity; ++i) {
       if (i < knn_count) {
@@ -477,6 +487,7 @@ void Apply(const image::ModelView& v, const std::uint8_t* b, const Header& h, st
         v.pose[i] = Pose{};
         v.step[i] = v.config->learner.step_len;
         v.search[i] = 0U;
+        v.stamp[i] = 0U;
       }
     }
   }
@@ -496,6 +507,7 @@ void WritePose(Writer& w, const Pose& p) {
 void WriteStep(Writer& w, const image::ModelView& v, std::size_t i) {
   w.F32(v.step[i]);
   w.U8(v.search[i]);
+  w.U32(v.stamp[i]);
 }
 
 }  // namespace
@@ -557,6 +569,7 @@ Status Save(const ModelView& v, std::uint8_t* buffer, std::size_t capacity, std:
   if (v.kind == ModelKind::kGng) {
     w.U32(*v.num_inputs);
     w.U16(*v.count);
+    w.U32(*v.clock);
     for (std::size_t i = 0; i < v.capacity; ++i) {
       w.U8(v.alive[i]);
       w.U8(static_cast<std::uint8_t>(static_cast<std::int8_t>(v.reward[i])));
@@ -568,6 +581,7 @@ Status Save(const ModelView& v, std::uint8_t* buffer, std::size_t capacity, std:
     for (std::size_t k = 0; k < EdgeSlots(v.capacity); ++k) w.U8(v.age[k]);
   } else {
     w.U16(static_cast<std::uint16_t>(count));
+    w.U32(*v.clock);
     for (std::size_t i = 0; i < count; ++i) {
       w.U8(static_cast<std::uint8_t>(static_cast<std::int8_t>(v.reward[i])));
       WriteDescriptor(w, v.memory[i]);

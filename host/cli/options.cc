@@ -11,10 +11,11 @@ LearnerConfig PresetLearner(const std::string& preset) {
   if (preset == kPresetPaper) return l;
   if (preset != kPresetFewRewards) throw std::invalid_argument("unknown preset " + preset + " (paper, few-rewards)");
   l.rule = UpdateRule::kMonotone;
-  l.spread = Spread::kComponent;
+  l.spread = Spread::kNeighbours;
   l.search = HeadingSearch::kAlternate;
+  l.delta_max_rad = 1.5707964F;  // 90 deg: a sweep is the three other axis directions
   l.step_len = 1.0F;
-  l.step_growth = 2.0F;
+  l.step_growth = 1.5F;
   l.step_shrink = 0.5F;
   l.step_min = 0.05F;
   l.step_max = 4.0F;
@@ -33,8 +34,9 @@ void AddEngineOptions(CLI::App& app, EngineOptions& o, const std::string& preset
   o.preset = preset;
   const char* g = "Learner (spec §3-§4; beyond the paper: docs/algorithm.md)";
   app.add_option("--preset", o.preset,
-                 "learner preset: paper (the spec) or few-rewards (monotone rule, spread over the cluster, "
-                 "adaptive steps, alternating heading search, actions inside the world, retrain on a miss); "
+                 "learner preset: paper (the spec) or few-rewards (monotone rule, spread over GNG neighbours, "
+                 "steps from 1 unit x1.5 / x0.5, alternating 90 deg heading search, actions inside the world, "
+                 "retrain on a miss); "
                  "the options below override it")
       ->check(CLI::IsMember({kPresetPaper, kPresetFewRewards}))->capture_default_str()->group(g);
   o.delta_option = app.add_option("--delta-max-deg", o.delta_max_deg, "half-width of the angular correction, degrees (INTERPRETED)")

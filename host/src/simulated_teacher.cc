@@ -4,8 +4,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -136,7 +134,6 @@ SessionResult RunTeachingSession(const TeachData& data, const SessionConfig& con
       ++out.presses;
     }
     streak[g] = GoalDistance(reached, goal) <= tolerance ? streak[g] + 1 : 0;
-    if (std::getenv("BECKON_SIM_TRACE")) std::fprintf(stderr, "TRACE g=%zu node=%u src=%u br=%s act=(%.2f,%.2f) err=%.2f r=%d nodes=%zu streak=%d\n", g, d.node, d.source, BranchName(d.branch), double(d.action.x), double(d.action.y), GoalDistance(reached, goal), r ? *r : 9, engine->model().size(), streak[g]);
     if (streak[g] >= config.taught_streak) {
       out.taught = true;
       open[g] = false;

@@ -24,7 +24,7 @@ TEST_CASE("learner: the Fig. 6 scenario - five good steps straight, a bad one re
 
   // Steps 1-5: positive reward, each extends the same heading (0) by step_len.
   for (int k = 1; k <= 5; ++k) {
-    const Decision d = actions::Propose(table.view(), 0, members, 1, kNoNode, config, rng);
+    const Decision d = actions::Propose(table.view(), 0, members, 1, actions::ClusterHint{}, config, rng);
     CHECK(d.branch == Branch::kExtend);
     CHECK(d.action.x == doctest::Approx(0.1F * static_cast<float>(k)));
     CHECK(d.action.y == 0.0F);
@@ -34,7 +34,7 @@ TEST_CASE("learner: the Fig. 6 scenario - five good steps straight, a bad one re
   }
   const Pose point5 = table.pose(0);
   // Step 6 continues straight but moves away from the goal: negative reward.
-  const Decision d6 = actions::Propose(table.view(), 0, members, 1, kNoNode, config, rng);
+  const Decision d6 = actions::Propose(table.view(), 0, members, 1, actions::ClusterHint{}, config, rng);
   CHECK(d6.branch == Branch::kExtend);
   CHECK(d6.action.x == doctest::Approx(0.6F));
   CHECK(GoalReward(d6, goal, config.step_len) == Reward::kBad);
@@ -45,7 +45,7 @@ TEST_CASE("learner: the Fig. 6 scenario - five good steps straight, a bad one re
   float heading = 0.0F;
   bool improved = false;
   for (int attempt = 0; attempt < 200 && !improved; ++attempt) {
-    const Decision d = actions::Propose(table.view(), 0, members, 1, kNoNode, config, rng);
+    const Decision d = actions::Propose(table.view(), 0, members, 1, actions::ClusterHint{}, config, rng);
     CHECK(d.branch == Branch::kCorrect);
     CHECK(Dist(d.base, point5) == doctest::Approx(0.0F).epsilon(1e-5));
     CHECK(Dist(d.action, point5) == doctest::Approx(0.1F));
@@ -70,16 +70,16 @@ TEST_CASE("learner: reward 0 freezes a node and removes it from its neighbours' 
   const NodeIndex only0[] = {0};
   // Node 0 walks 3 good steps, then is declared done.
   for (int k = 0; k < 3; ++k) {
-    const Decision d = actions::Propose(table.view(), 0, only0, 1, kNoNode, config, rng);
+    const Decision d = actions::Propose(table.view(), 0, only0, 1, actions::ClusterHint{}, config, rng);
     actions::Commit(table.view(), d, Reward::kGood, config);
   }
-  const Decision last = actions::Propose(table.view(), 0, only0, 1, kNoNode, config, rng);
+  const Decision last = actions::Propose(table.view(), 0, only0, 1, actions::ClusterHint{}, config, rng);
   actions::Commit(table.view(), last, Reward::kDone, config);
   CHECK(table.trained(0));
   const Pose frozen = table.pose(0);
 
   // Frozen: the same action, whatever the reward (retrain-on-miss off).
-  const Decision t = actions::Propose(table.view(), 0, only0, 1, kNoNode, config, rng);
+  const Decision t = actions::Propose(table.view(), 0, only0, 1, actions::ClusterHint{}, config, rng);
   CHECK(t.branch == Branch::kTrained);
   CHECK(t.action.x == frozen.x);
   actions::Commit(table.view(), t, Reward::kBad, config);
@@ -88,7 +88,7 @@ TEST_CASE("learner: reward 0 freezes a node and removes it from its neighbours' 
 
   // Node 1 (fresh) with the trained node 0 in its neighbourhood extends itself, not node 0.
   const NodeIndex nb1[] = {1, 0};
-  const Decision d1 = actions::Propose(table.view(), 1, nb1, 2, kNoNode, config, rng);
+  const Decision d1 = actions::Propose(table.view(), 1, nb1, 2, actions::ClusterHint{}, config, rng);
   CHECK(d1.branch == Branch::kExtend);
   CHECK(d1.source == 1);
   CHECK(d1.action.x == doctest::Approx(0.1F));
@@ -96,7 +96,7 @@ TEST_CASE("learner: reward 0 freezes a node and removes it from its neighbours' 
   // Node 2 with a positively rewarded neighbour of higher Q extends the neighbour (eq. 3).
   actions::Commit(table.view(), d1, Reward::kGood, config);  // node 1 at (0.1, 0), good
   const NodeIndex nb2[] = {2, 1};
-  const Decision d2 = actions::Propose(table.view(), 2, nb2, 2, kNoNode, config, rng);
+  const Decision d2 = actions::Propose(table.view(), 2, nb2, 2, actions::ClusterHint{}, config, rng);
   CHECK(d2.branch == Branch::kExtend);
   CHECK(d2.source == 1);
   CHECK(d2.action.x == doctest::Approx(0.2F));
@@ -110,23 +110,23 @@ TEST_CASE("learner: options - strict Q, retrain on miss, random initial heading"
   const NodeIndex self0[] = {0};
   // Node 0: three good steps then a bad one (Q = 0.4, r = -1). Node 1: one good step (Q 0.1).
   for (int k = 0; k < 4; ++k) {
-    const Decision d = actions::Propose(table.view(), 0, self0, 1, kNoNode, config, rng);
+    const Decision d = actions::Propose(table.view(), 0, self0, 1, actions::ClusterHint{}, config, rng);
     actions::Commit(table.view(), d, k < 3 ? Reward::kGood : Reward::kBad, config);
   }
   const NodeIndex self1[] = {1};
-  actions::Commit(table.view(), actions::Propose(table.view(), 1, self1, 1, kNoNode, config, rng), Reward::kGood, config);
+  actions::Commit(table.view(), actions::Propose(table.view(), 1, self1, 1, actions::ClusterHint{}, config, rng), Reward::kGood, config);
   const NodeIndex nb[] = {0, 1};
-  CHECK(actions::Propose(table.view(), 0, nb, 2, kNoNode, config, rng).branch == Branch::kExtend);
+  CHECK(actions::Propose(table.view(), 0, nb, 2, actions::ClusterHint{}, config, rng).branch == Branch::kExtend);
   LearnerConfig strict = config;
   strict.strict_q = true;
-  CHECK(actions::Propose(table.view(), 0, nb, 2, kNoNode, strict, rng).branch == Branch::kCorrect);
+  CHECK(actions::Propose(table.view(), 0, nb, 2, actions::ClusterHint{}, strict, rng).branch == Branch::kCorrect);
 
   // Retrain on miss: a trained node that misses resumes learning.
-  Decision done = actions::Propose(table.view(), 1, self1, 1, kNoNode, config, rng);
+  Decision done = actions::Propose(table.view(), 1, self1, 1, actions::ClusterHint{}, config, rng);
   actions::Commit(table.view(), done, Reward::kDone, config);
   LearnerConfig retrain = config;
   retrain.retrain_on_miss = true;
-  const Decision t = actions::Propose(table.view(), 1, self1, 1, kNoNode, retrain, rng);
+  const Decision t = actions::Propose(table.view(), 1, self1, 1, actions::ClusterHint{}, retrain, rng);
   CHECK(t.branch == Branch::kTrained);
   actions::Commit(table.view(), t, Reward::kBad, retrain);
   CHECK(table.reward(1) == Reward::kBad);

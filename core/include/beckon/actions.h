@@ -13,7 +13,9 @@
 //   rule kMonotone   the reward compares with the node's own pose, and a rejected attempt
 //                    is never stored as the pose (only r = -1 and the rejected heading);
 //   spread           a fresh node first tries the action of the nearest trained node of
-//                    its cluster (branch kAdopt);
+//                    its cluster (branch kAdopt); an untrained node continues the walk of
+//                    its cluster's most recently improved node (Decision::follows), so a
+//                    cluster learns as one walk instead of one walk per node;
 //   step_growth /    the step grows after a +1 and shrinks after a -1 (Rprop-style), within
 //   step_shrink      [step_min, step_max];
 //   search kAlternate after a -1 the heading turns +d, -2d, +3d, ... (net +d, -d, +2d, ...)
@@ -117,7 +119,10 @@ struct Decision {
   NodeIndex node = kNoNode;    ///< reference entry s
   NodeIndex source = kNoNode;  ///< entry whose pose was extended or adopted, else s
   Branch branch = Branch::kTrained;
-  std::uint8_t reserved[3] = {};  ///< explicit padding: copies never carry stray bytes
+  /// Spread: the decision continues the walk of `source`, the cluster's most recently
+  /// improved entry; a -1 is that entry's rejection (its search goes on), a +1 moves s there.
+  bool follows = false;
+  std::uint8_t reserved[2] = {};  ///< explicit padding: copies never carry stray bytes
 };
 static_assert(sizeof(Decision) == 36, "Decision has no implicit padding");
 
@@ -135,6 +140,8 @@ struct ActionView {
   Reward* reward;
   float* step;          ///< length of the entry's last step (step_len when fresh)
   std::uint8_t* search;  ///< kRejectionMask | kAdoptionRefused
+  std::uint32_t* stamp;  ///< clock value of the entry's last +1 or 0 (0: never)
+  std::uint32_t* clock;  ///< the table's count of +1 and 0 rewards
   std::size_t capacity;
 };
 
@@ -146,11 +153,16 @@ void ResetEntry(const ActionView& v, std::size_t i, const LearnerConfig& config,
 /// no adoption refused): the model then looks for one in s's cluster.
 bool WantsAdoption(const ActionView& v, NodeIndex s, const LearnerConfig& config);
 
+/// What the model found in s's cluster for spread (kNoNode: nothing).
+struct ClusterHint {
+  NodeIndex adopt = kNoNode;   ///< the trained entry s should try as it is (if WantsAdoption)
+  NodeIndex follow = kNoNode;  ///< the untrained entry with the newest stamp, if newer than s's
+};
+
 /// The decision for reference s over the neighbourhood members[0..count) (s included).
-/// adopt: a trained entry whose action s should try as it is (kNoNode: none; only honoured
-/// when WantsAdoption). Draws from rng only on the negative branch with kRandom search.
+/// Draws from rng only on the negative branch with kRandom search.
 Decision Propose(const ActionView& v, NodeIndex s, const NodeIndex* members, std::size_t count,
-                 NodeIndex adopt, const LearnerConfig& config, Rng& rng);
+                 const ClusterHint& hint, const LearnerConfig& config, Rng& rng);
 
 /// Records reward r for decision d ("observe and record the reward").
 void Commit(const ActionView& v, const Decision& d, Reward r, const LearnerConfig& config);
@@ -164,12 +176,14 @@ template <std::size_t kCapacity>
 class ActionTable {
  public:
   static constexpr std::size_t capacity() { return kCapacity; }
-  ActionView view() { return {pose_, reward_, step_, search_, kCapacity}; }
+  ActionView view() { return {pose_, reward_, step_, search_, stamp_, &clock_, kCapacity}; }
   const Pose& pose(std::size_t i) const { return pose_[i]; }
   Reward reward(std::size_t i) const { return reward_[i]; }
   float step(std::size_t i) const { return step_[i]; }
   std::uint8_t rejections(std::size_t i) const { return search_[i] & kRejectionMask; }
   bool adoption_refused(std::size_t i) const { return (search_[i] & kAdoptionRefused) != 0U; }
+  std::uint32_t stamp(std::size_t i) const { return stamp_[i]; }
+  std::uint32_t clock() const { return clock_; }
   float q(std::size_t i) const { return QValue(pose_[i]); }
   bool trained(std::size_t i) const { return reward_[i] == Reward::kDone; }
 
@@ -178,6 +192,8 @@ class ActionTable {
   Reward reward_[kCapacity] = {};
   float step_[kCapacity] = {};
   std::uint8_t search_[kCapacity] = {};
+  std::uint32_t stamp_[kCapacity] = {};
+  std::uint32_t clock_ = 0;
 };
 
 /// A neighbourhood: the reference entry first, then the other members in ascending order.

@@ -28,17 +28,18 @@
 //   20      107   EngineConfig, field by field (kModelImageConfigBytes; model_image.cc)
 //   127     16    PRNG state (u64), PRNG increment (u64)
 //   143     ...   model section
-//     GNG:  u32 inputs, u16 count, then per slot: u8 alive, u8 reward, 20 x f32 weight,
-//           f32 error, 3 x f32 pose (x, y, theta), f32 step, u8 search; then
-//           EdgeSlots(capacity) age bytes in EdgeIndex order (0xFF = no edge)
-//     kNN:  u16 count, then per entry i < count: u8 reward, 20 x f32 descriptor,
-//           3 x f32 pose, f32 step, u8 search
+//     GNG:  u32 inputs, u16 count, u32 clock, then per slot: u8 alive, u8 reward,
+//           20 x f32 weight, f32 error, 3 x f32 pose (x, y, theta), f32 step, u8 search,
+//           u32 stamp; then EdgeSlots(capacity) age bytes in EdgeIndex order (0xFF = no edge)
+//     kNN:  u16 count, u32 clock, then per entry i < count: u8 reward, 20 x f32 descriptor,
+//           3 x f32 pose, f32 step, u8 search, u32 stamp
 //   end-4   4     CRC-32 (IEEE 802.3) of every byte before it
 //
 // Version 1 (before the learner options of beyond-the-paper.md) still loads: its config is
-// 84 bytes (no rule, spread, search, step factors, bounds or world), its slots have no step
-// and search; it loads into an engine whose new learner fields are the defaults (the paper's
-// rule), with every step = step_len and the search state derived from the last reward.
+// 84 bytes (no rule, spread, search, step factors, bounds or world), it has no clock and its
+// slots have no step, search and stamp; it loads into an engine whose new learner fields are the defaults (the paper's
+// rule), with every step = step_len, the search state derived from the last reward and
+// every stamp and the clock 0.
 // Save always writes the current version.
 //
 // Rewards are stored as the int8 value of beckon::Reward (FF = -1, 00, 01, 02 = unset).
@@ -72,21 +73,22 @@ inline constexpr std::size_t kModelImagePreambleBytes =
 enum class ModelKind : std::uint8_t { kGng = 1, kKnn = 2 };
 
 namespace image {
-inline constexpr std::size_t kGngSlotBytes = 1 + 1 + kDescriptorDim * 4 + 4 + 12 + 5;
-inline constexpr std::size_t kKnnEntryBytes = 1 + kDescriptorDim * 4 + 12 + 5;
+inline constexpr std::size_t kGngSlotBytes = 1 + 1 + kDescriptorDim * 4 + 4 + 12 + 9;
+inline constexpr std::size_t kKnnEntryBytes = 1 + kDescriptorDim * 4 + 12 + 9;
 
 /// The sizes that differ between format versions (kModelImageOldestVersion..kModelImageVersion).
 struct Layout {
   std::size_t config_bytes;
   std::size_t gng_slot_bytes;
   std::size_t knn_entry_bytes;
-  bool has_step;  ///< slots carry f32 step and u8 search
+  bool has_step;  ///< a u32 clock after the counts; slots carry f32 step, u8 search, u32 stamp
   constexpr std::size_t preamble() const { return kModelImageHeaderBytes + config_bytes + kModelImageRngBytes; }
+  constexpr std::size_t clock_bytes() const { return has_step ? 4U : 0U; }
   constexpr std::size_t gng_bytes(std::size_t capacity) const {
-    return preamble() + 4 + 2 + capacity * gng_slot_bytes + EdgeSlots(capacity) + kModelImageCrcBytes;
+    return preamble() + 4 + 2 + clock_bytes() + capacity * gng_slot_bytes + EdgeSlots(capacity) + kModelImageCrcBytes;
   }
   constexpr std::size_t knn_bytes(std::size_t count) const {
-    return preamble() + 2 + count * knn_entry_bytes + kModelImageCrcBytes;
+    return preamble() + 2 + clock_bytes() + count * knn_entry_bytes + kModelImageCrcBytes;
   }
 };
 inline constexpr Layout kLayoutV1{84, 1 + 1 + kDescriptorDim * 4 + 4 + 12, 1 + kDescriptorDim * 4 + 12, false};
@@ -94,13 +96,10 @@ inline constexpr Layout kLayout{kModelImageConfigBytes, kGngSlotBytes, kKnnEntry
 static_assert(kLayout.preamble() == kModelImagePreambleBytes, "one preamble");
 
 /// Exact size of a GNG image of a capacity.
-constexpr std::size_t GngImageBytes(std::size_t capacity) {
-  return kModelImagePreambleBytes + 4 + 2 + capacity * kGngSlotBytes + EdgeSlots(capacity) + kModelImageCrcBytes;
-}
+constexpr std::size_t GngImageBytes(std::size_t capacity) { return kLayout.gng_bytes(capacity); }
 /// Exact size of a kNN image holding count entries.
-constexpr std::size_t KnnImageBytes(std::size_t count) {
-  return kModelImagePreambleBytes + 2 + count * kKnnEntryBytes + kModelImageCrcBytes;
-}
+constexpr std::size_t KnnImageBytes(std::size_t count) { return kLayout.knn_bytes(count); }
+
 
 /// Capacity-erased view of everything an image reads or writes; built per call, never stored.
 struct ModelView {
@@ -112,6 +111,8 @@ struct ModelView {
   Reward* reward;
   float* step;
   std::uint8_t* search;
+  std::uint32_t* stamp;
+  std::uint32_t* clock;
   // GNG (null for kNN)
   Descriptor* weight;
   float* error;
@@ -146,6 +147,8 @@ struct Access {
     v.reward = a.reward;
     v.step = a.step;
     v.search = a.search;
+    v.stamp = a.stamp;
+    v.clock = a.clock;
     v.weight = g.weight;
     v.error = g.error;
     v.alive = g.alive;
@@ -169,6 +172,8 @@ struct Access {
     v.reward = a.reward;
     v.step = a.step;
     v.search = a.search;
+    v.stamp = a.stamp;
+    v.clock = a.clock;
     v.memory = m.memory_;
     v.knn_count = &m.count_;
     v.has_pending = &e.has_pending_;

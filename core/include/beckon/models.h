@@ -60,16 +60,17 @@ class GngModel {
     nearest_ = gng_.FindNearest(xi);
     Neighbourhood<kCapacity> nb;
     nb.count = models::GngNeighbourhood(gng_.view(), nearest_.s1, learner.radius, nb.member);
-    *out = actions::Propose(actions_.view(), nearest_.s1, nb.member, nb.count, Adoptable(nearest_.s1, learner), learner,
-                            rng);
+    *out = actions::Propose(actions_.view(), nearest_.s1, nb.member, nb.count, Hint(nearest_.s1, learner), learner, rng);
     return Status::kOk;
   }
 
-  /// The trained node s would adopt under learner.spread (kNoNode: none, or s does not want
-  /// one): breadth first over the GNG edges (kNeighbours: one hop), the nearest in hops, then
-  /// in weight space, then the lowest slot. O(capacity^2) at worst, only when s wants one.
-  NodeIndex Adoptable(NodeIndex s, const LearnerConfig& learner) {
-    if (s == kNoNode || !actions::WantsAdoption(actions_.view(), s, learner)) return kNoNode;
+  /// What spread offers s (learner.spread; nothing when kNone): breadth first over the GNG
+  /// edges (kNeighbours: one hop), the nearest trained node (in hops, then in weight space,
+  /// then the lowest slot) and the untrained node with the newest stamp. O(capacity^2) at
+  /// worst, only with spread on.
+  actions::ClusterHint Hint(NodeIndex s, const LearnerConfig& learner) const {
+    actions::ClusterHint hint;
+    if (s == kNoNode || learner.spread == Spread::kNone) return hint;
     NodeIndex queue[kCapacity];
     bool seen[kCapacity] = {};
     std::size_t head = 0;
@@ -77,26 +78,30 @@ class GngModel {
     queue[tail++] = s;
     seen[s] = true;
     const std::size_t max_hops = learner.spread == Spread::kNeighbours ? 1U : kCapacity;
+    float adopt_d = 0.0F;
     for (std::size_t hop = 1; hop <= max_hops && head < tail; ++hop) {
       const std::size_t level_end = tail;
-      NodeIndex found = kNoNode;
-      float found_d = 0.0F;
+      const bool have_adopt = hint.adopt != kNoNode;  // only the nearest level offers one
       for (; head < level_end; ++head) {
         gng_.ForEachNeighbour(queue[head], [&](NodeIndex j) {
           if (seen[j]) return;
           seen[j] = true;
           queue[tail++] = j;
-          if (!actions_.trained(j)) return;
-          const float d = (gng_.weight(j) - gng_.weight(s)).squaredNorm();
-          if (found == kNoNode || d < found_d || (d == found_d && j < found)) {
-            found = j;
-            found_d = d;
+          if (actions_.trained(j)) {
+            if (have_adopt) return;
+            const float d = (gng_.weight(j) - gng_.weight(s)).squaredNorm();
+            if (hint.adopt == kNoNode || d < adopt_d || (d == adopt_d && j < hint.adopt)) {
+              hint.adopt = j;
+              adopt_d = d;
+            }
+          } else if (actions_.stamp(j) != 0U &&
+                     (hint.follow == kNoNode || actions_.stamp(j) > actions_.stamp(hint.follow))) {
+            hint.follow = j;
           }
         });
       }
-      if (found != kNoNode) return found;
     }
-    return kNoNode;
+    return hint;
   }
 
   void Commit(const Descriptor& xi, const Decision& d, Reward r, const LearnerConfig& learner, Rng& rng) {
@@ -189,14 +194,19 @@ class KnnModel {
     for (std::size_t i = 0; i < count; ++i) {
       if (members[i] >= count_) return Status::kInputOutOfRange;
     }
-    // Spread (kNN): the nearest trained entry among the k nearest.
-    NodeIndex adopt = kNoNode;
+    // Spread (kNN): the cluster is the k nearest; the nearest trained entry, the newest walk.
+    actions::ClusterHint hint;
     if (learner.spread != Spread::kNone) {
-      for (std::size_t i = 1; i < count && adopt == kNoNode; ++i) {
-        if (actions_.trained(members[i])) adopt = members[i];
+      for (std::size_t i = 1; i < count; ++i) {
+        const NodeIndex m = members[i];
+        if (actions_.trained(m)) {
+          if (hint.adopt == kNoNode) hint.adopt = m;
+        } else if (actions_.stamp(m) != 0U && (hint.follow == kNoNode || actions_.stamp(m) > actions_.stamp(hint.follow))) {
+          hint.follow = m;
+        }
       }
     }
-    *out = actions::Propose(actions_.view(), members[0], members, count, adopt, learner, rng);
+    *out = actions::Propose(actions_.view(), members[0], members, count, hint, learner, rng);
     return Status::kOk;
   }
 
