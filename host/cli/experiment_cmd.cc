@@ -87,6 +87,7 @@ void AddExperiment(CLI::App& app) {
     std::vector<std::string> learners{"gng", "knn"};
     std::string out = "beckon-out/experiment";
     int threads = 0;
+    double tolerance = 0.0;
     bool verbose = false;
     std::string model;
     EngineOptions engine;
@@ -114,6 +115,8 @@ void AddExperiment(CLI::App& app) {
       ->delimiter(',')->check(CLI::IsMember({"gng", "knn"}))->capture_default_str();
   cmd->add_option("--out", args->out, "output folder")->capture_default_str();
   cmd->add_option("--threads", args->threads, "worker threads (0: all cores)")->capture_default_str();
+  cmd->add_option("--tolerance", args->tolerance, "goal teacher: done within this distance (default: the step length, the paper's 0.1)")
+      ->check(CLI::Range(0.001, 5.0));
   cmd->add_flag("--verbose", args->verbose, "list every skipped window");
   cmd->add_option("--model", args->model,
                   "also save the learned model of run 0 of GNG large (kNN k=5 when only knn runs) to this model image "
@@ -132,6 +135,7 @@ void AddExperiment(CLI::App& app) {
     opt.threads = args->threads;
     opt.learners = SelectLearners(args->learners);
     opt.engine = MakeEngineConfig(args->engine);
+    opt.tolerance = args->tolerance;
     // --model: run 0 of GNG large (or kNN k=5), handed over by a worker thread.
     struct Saved {
       std::mutex mutex;

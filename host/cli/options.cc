@@ -7,21 +7,9 @@
 namespace beckon::cli {
 
 LearnerConfig PresetLearner(const std::string& preset) {
-  LearnerConfig l;
-  if (preset == kPresetPaper) return l;
+  if (preset == kPresetPaper) return LearnerConfig{};
   if (preset != kPresetFewRewards) throw std::invalid_argument("unknown preset " + preset + " (paper, few-rewards)");
-  l.rule = UpdateRule::kMonotone;
-  l.spread = Spread::kNeighbours;
-  l.search = HeadingSearch::kAlternate;
-  l.delta_max_rad = 1.5707964F;  // 90 deg: a sweep is the three other axis directions
-  l.step_len = 1.0F;
-  l.step_growth = 1.5F;
-  l.step_shrink = 0.5F;
-  l.step_min = 0.05F;
-  l.step_max = 4.0F;
-  l.world_half_extent = kTurtlesimHalfExtent;
-  l.retrain_on_miss = true;
-  return l;
+  return FewRewardsLearner();
 }
 
 const char* RuleName(UpdateRule r) { return r == UpdateRule::kMonotone ? "monotone" : "paper"; }

@@ -350,6 +350,7 @@ void AddTeach(CLI::App& app) {
     }
     config.model_path = args->model;
     config.auto_rate_hz = args->rate;
+    config.preset = args->engine.preset;
     InstallStopHandlers();
     host::TeachSession session(std::move(data), config);
     if (args->tty) {

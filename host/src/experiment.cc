@@ -104,7 +104,7 @@ RunOutput RunOne(const Dataset& data, const ExperimentOptions& opt, const Learne
   std::array<std::size_t, kGestureCount> count{};
   for (std::size_t i : split.learn) ++count[static_cast<std::size_t>(data.samples[i].type)];
   order = split.learn;
-  const float tolerance = config.learner.step_len;
+  const float tolerance = opt.tolerance > 0.0 ? static_cast<float>(opt.tolerance) : config.learner.step_len;
   // kNN: the memory is fixed from here on, so each sample's k nearest never change within the
   // run. They are computed once per sample instead of 250 times (identical decisions; the
   // engine checks the list).
@@ -280,7 +280,14 @@ nlohmann::json SummaryJson(const ExperimentResult& r) {
                          {"delta_max_deg", lc.delta_max_rad * 180.0F / 3.14159265F},
                          {"strict_q", lc.strict_q},
                          {"retrain_on_miss", lc.retrain_on_miss},
-                         {"init_heading", lc.init_heading == InitHeading::kZero ? "zero" : "random"}};
+                         {"init_heading", lc.init_heading == InitHeading::kZero ? "zero" : "random"},
+                         {"rule", lc.rule == UpdateRule::kMonotone ? "monotone" : "paper"},
+                         {"spread", lc.spread == Spread::kNone ? "none" : lc.spread == Spread::kNeighbours ? "neighbours" : "component"},
+                         {"search", lc.search == HeadingSearch::kAlternate ? "alternate" : "random"},
+                         {"step_growth", lc.step_growth},
+                         {"step_shrink", lc.step_shrink},
+                         {"world_half_extent", lc.world_half_extent},
+                         {"tolerance", r.options.tolerance > 0.0 ? r.options.tolerance : static_cast<double>(lc.step_len)}};
   nlohmann::json results = nlohmann::json::array();
   for (const LearnerResult& lr : r.results) {
     nlohmann::json e;

@@ -287,6 +287,8 @@ TeachServer::TeachServer(TeachSession& session) : impl_(std::make_unique<Impl>(s
         if (r == 2) throw TeachError(400, "bad-reward", "reward " + v.dump() + " is not 1 (good), -1 (bad) or 0 (done)");
         return sp->Reward(r);
       });
+  add("POST", "/api/undo", Body::kOptionalJson, "take back the last reward (a done too): the engine as it was before it",
+      [sp](const Request&, Response&) -> json { return sp->Undo(); });
   add("POST", "/api/auto", Body::kJson, "the automatic goal teacher: {\"on\": true, \"rate_hz\": 4, \"tolerance\": 0.1}",
       [sp](const Request& req, Response&) -> json {
         const json body = ParseJsonBody(req, false);

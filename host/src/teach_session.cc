@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -32,6 +33,13 @@ constexpr double kPi = 3.14159265358979323846;
 
 double R4(double v) { return std::round(v * 1e4) / 1e4; }
 double R4(float v) { return R4(static_cast<double>(v)); }
+
+std::string Fixed2(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f", v);
+  return text;
+}
+std::string Fixed2(float v) { return Fixed2(static_cast<double>(v)); }
 
 nlohmann::json PoseJson(const beckon::Pose& p) {
   return {{"x", R4(p.x)}, {"y", R4(p.y)}, {"theta", R4(p.theta)}};
@@ -193,6 +201,18 @@ struct TeachSession::Episode {
   std::string by;
   std::uint64_t seq = 0;
   bool rewarded = false;
+  Reached reached;  ///< where the turtle really ended, relative to the spawn
+  bool hit_wall = false;
+};
+
+// Everything a reward changes, as it was before it. The engine is kept as its bytes: an
+// engine holds only values (no pointers), so a copy of its bytes restores it exactly.
+struct TeachSession::Snapshot {
+  std::vector<unsigned char> engine;
+  Episode last;
+  nlohmann::json last_json;
+  std::vector<nlohmann::json> history;
+  std::array<std::array<std::uint32_t, 4>, kGestureCount + 1> counts{};
 };
 
 TeachSession::TeachSession(TeachData data, const TeachConfig& config)
@@ -323,6 +343,8 @@ nlohmann::json TeachSession::DecideWindowLocked(const std::vector<Point3>& frame
     if (!phases.contains(name)) phases[name] = i;
   }
   const host::Pose end = move.path.empty() ? host::Pose{kSpawnX, kSpawnY, 0.0, 0.0, 0.0} : move.path.back();
+  ep->reached = Reached{end.x - kSpawnX, end.y - kSpawnY};
+  ep->hit_wall = move.hit_wall;
 
   const auto& model = engine_->model();
   NodeIndex members[kMaxNodes];
@@ -442,6 +464,13 @@ nlohmann::json TeachSession::RewardLocked(int r, const std::string& by) {
   if (!engine_->has_pending() || !last_ || last_->rewarded) {
     throw TeachError(409, "no-pending-decision", "there is nothing to reward: perform a gesture first");
   }
+  Snapshot snap;
+  snap.engine.resize(sizeof(GngEngine));
+  std::memcpy(snap.engine.data(), static_cast<const void*>(engine_.get()), sizeof(GngEngine));
+  snap.last = *last_;
+  snap.last_json = last_json_;
+  snap.history = history_;
+  snap.counts = counts_;
   const Status st = engine_->Reward(r);
   if (st != Status::kOk) throw TeachError(409, "no-pending-decision", std::string("the engine refused the reward: ") + StatusName(st));
   last_->rewarded = true;
@@ -464,8 +493,37 @@ nlohmann::json TeachSession::RewardLocked(int r, const std::string& by) {
   history_.push_back(entry);
   if (history_.size() > config_.history_limit) history_.erase(history_.begin());
   last_json_["reward"] = r;
+  undo_.push_back(std::move(snap));
+  if (undo_.size() > kUndoDepth) undo_.erase(undo_.begin());
   Touch();
   return entry;
+}
+
+std::vector<unsigned char> TeachSession::EngineBytes() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<unsigned char> bytes(sizeof(GngEngine));
+  std::memcpy(bytes.data(), static_cast<const void*>(engine_.get()), sizeof(GngEngine));
+  return bytes;
+}
+
+nlohmann::json TeachSession::Undo() {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (auto_on_) throw TeachError(409, "auto-on", "the automatic teacher is rewarding: turn it off first");
+  if (undo_.empty()) throw TeachError(409, "nothing-to-undo", "there is no reward to take back");
+  Snapshot snap = std::move(undo_.back());
+  undo_.pop_back();
+  const nlohmann::json undone = history_.empty() ? nlohmann::json(nullptr) : history_.back();
+  std::memcpy(static_cast<void*>(engine_.get()), snap.engine.data(), sizeof(GngEngine));
+  last_ = std::make_unique<Episode>(snap.last);
+  last_json_ = snap.last_json;
+  history_ = std::move(snap.history);
+  counts_ = snap.counts;
+  // The turtle shows the decision that is pending again.
+  sim_.Clear();
+  (void)MoveFromSpawn(sim_, kDefaultTurtle, RelativePose{last_->decision.action.x, last_->decision.action.y, last_->decision.action.theta});
+  model_note_ = "took back the last reward";
+  Touch();
+  return {{"undone", undone}, {"state", StateLocked()}};
 }
 
 nlohmann::json TeachSession::SetAuto(bool on, std::optional<double> rate_hz, std::optional<double> tolerance) {
@@ -610,6 +668,7 @@ nlohmann::json TeachSession::LoadImageLocked(const std::vector<std::uint8_t>& im
   st = LoadModelImage(*engine, image.data(), image.size());
   if (st != Status::kOk) throw TeachError(422, "bad-image", std::string("not a usable model image: ") + StatusName(st));
   engine_ = std::move(engine);
+  undo_.clear();  // an undo would bring back the model the load replaced
   if (last_) last_->rewarded = true;  // the old decision is never rewarded into the loaded model
   model_note_ = "loaded the model from " + from;
   Touch();
@@ -627,6 +686,7 @@ nlohmann::json TeachSession::Reset() {
   InitEngineLocked();
   pick_rng_.Seed(config_.seed, 0x7EAC4);
   sim_ = TurtleSim();
+  undo_.clear();
   last_.reset();
   last_json_ = nullptr;
   history_.clear();
@@ -675,6 +735,8 @@ nlohmann::json TeachSession::StateLocked() const {
       {"windows", wcount},
       {"seed", config_.seed},
       {"radius", RadiusName(cfg.learner.radius)},
+      {"rule", cfg.learner.rule == UpdateRule::kMonotone ? "monotone" : "paper"},
+      {"preset", config_.preset},
       {"step_len", R4(cfg.learner.step_len)},
       {"delta_max_deg", R4(static_cast<double>(cfg.learner.delta_max_rad) * 180.0 / kPi)},
       {"pretrain_epochs", config_.pretrain_epochs},
@@ -702,8 +764,27 @@ nlohmann::json TeachSession::StateLocked() const {
   const std::optional<host::Pose> pose = sim_.GetPose(kDefaultTurtle);
   state["robot"] = {{"pose", pose ? PoseJson(*pose) : PoseJson(host::Pose{kSpawnX, kSpawnY, 0.0, 0.0, 0.0})}};
 
-  state["pending"] = engine_->has_pending() && last_ && !last_->rewarded;
+  const bool pending = engine_->has_pending() && last_ && !last_->rewarded;
+  state["pending"] = pending;
   state["last"] = last_json_;
+  state["undo"] = {{"available", undo_.size()}};
+  // What each reward button will do with the pending decision, in words.
+  if (pending) {
+    const Decision& d = last_->decision;
+    const bool retrain = cfg.learner.retrain_on_miss;
+    if (d.branch == Branch::kTrained) {
+      state["buttons"] = {{"good", "keeps the trained action (nothing changes)"},
+                          {"bad", retrain ? "this node learns again from its trained action" : "nothing changes: the node is trained (undo takes back a done)"},
+                          {"done", "keeps the trained action"}};
+    } else {
+      state["buttons"] = {{"good", "keeps this action and goes on from it"},
+                          {"bad", cfg.learner.rule == UpdateRule::kMonotone ? "keeps the node's last good action and tries another direction"
+                                                                             : "records this action as rejected and tries another direction"},
+                          {"done", "this node keeps this action for good"}};
+    }
+  } else {
+    state["buttons"] = nullptr;
+  }
 
   // The reference node of the last performance, as it is now.
   if (last_ && last_->decision.node != kNoNode && model.alive(last_->decision.node)) {
@@ -716,11 +797,23 @@ nlohmann::json TeachSession::StateLocked() const {
       nb.push_back({{"node", m}, {"q", R4(actions.q(m))}, {"reward", RewardName(actions.reward(m))},
                     {"trained", actions.trained(m)}, {"action", PoseJson(actions.pose(m))}});
     }
+    // What was stored against where the robot really ended (a wall stops it short).
+    const beckon::Pose& stored = actions.pose(n);
+    const Reached& reached = last_->reached;
+    const double gap = std::hypot(static_cast<double>(stored.x) - reached.x, static_cast<double>(stored.y) - reached.y);
     state["reference"] = {{"node", n},
                           {"q", R4(actions.q(n))},
                           {"reward", RewardName(actions.reward(n))},
                           {"trained", actions.trained(n)},
                           {"action", PoseJson(actions.pose(n))},
+                          {"stored", {{"x", R4(stored.x)}, {"y", R4(stored.y)}}},
+                          {"reached", {{"x", R4(reached.x)}, {"y", R4(reached.y)}}},
+                          {"stored_differs", gap > 0.05},
+                          {"stored_note", gap > 0.05 ? "the stored action (" + Fixed2(stored.x) + ", " + Fixed2(stored.y) +
+                                                          ") is not where the robot ended (" + Fixed2(reached.x) + ", " +
+                                                          Fixed2(reached.y) + "): " +
+                                                          (last_->hit_wall ? "a wall stopped the robot" : "the node kept its last good action")
+                                                    : std::string()},
                           {"neighbourhood", nb}};
   } else {
     state["reference"] = nullptr;

@@ -306,6 +306,7 @@
     const sess = s.session;
     el('s-dataset').textContent = `${sess.dataset} (${sess.samples})`;
     el('s-radius').textContent = sess.radius;
+    el('s-learner').textContent = `${sess.preset} (${sess.rule} rule)`;
     el('s-seed').textContent = sess.seed;
     el('s-nodes').textContent = `${s.gng.nodes.length}/${s.gng.capacity}`;
 
@@ -340,7 +341,15 @@
       b.title = !n ? 'the dataset has no recording of this gesture' : auto ? 'the automatic teacher is performing' : '';
     });
     const pending = state && state.pending && !auto;
-    document.querySelectorAll('.reward').forEach((b) => { b.disabled = busy || !pending; });
+    document.querySelectorAll('.reward[data-reward]').forEach((b) => { b.disabled = busy || !pending; });
+    el('r-undo').disabled = busy || auto || !state || !state.undo || state.undo.available === 0;
+    // What each button will do now (after "done" good and bad change meaning).
+    const effects = state && state.buttons;
+    el('r-good').title = effects ? `good: ${effects.good}` : '';
+    el('r-bad').title = effects ? `bad: ${effects.bad}` : '';
+    el('r-done').title = effects ? `done: ${effects.done}` : '';
+    el('button-effects').textContent = effects
+      ? `Now: good ${effects.good}; bad ${effects.bad}; done ${effects.done}.` : '';
     el('upload-go').disabled = busy || auto || !state;
     el('reset').disabled = busy || !state;
     el('load').disabled = busy || auto || !state || !state.session.model_file;
@@ -352,6 +361,7 @@
   function branchText(d) {
     if (d.branch === 'extend') return d.source === d.node ? 'extend its own action' : `extend node ${d.source}'s action`;
     if (d.branch === 'correct') return 'retry at a new angle';
+    if (d.branch === 'adopt') return `try what node ${d.source} learned`;
     return 'trained: repeat it';
   }
 
@@ -374,6 +384,10 @@
     el('d-q').textContent = fmt(d.q, 3);
     el('d-trained').textContent = ref ? (ref.trained ? 'yes' : 'no') : '–';
     el('d-reward').textContent = ref ? ref.reward : '–';
+    const end = last.robot.end;
+    el('d-reached').textContent = `(${fmt(end.x - s.world.spawn.x)}, ${fmt(end.y - s.world.spawn.y)})${last.robot.hit_wall ? ' — stopped at a wall' : ''}`;
+    el('d-stored').textContent = ref ? `(${fmt(ref.stored.x)}, ${fmt(ref.stored.y)})${ref.stored_differs ? ` — ${ref.stored_note}` : ''}` : '–';
+    el('d-stored').classList.toggle('warn', !!(ref && ref.stored_differs));
     if (s.pending) {
       el('prompt').textContent = `The robot answered “${last.title}” with node ${d.node}. Was that what you meant?`;
     } else if (last.reward !== undefined) {
@@ -726,6 +740,14 @@
     }
   }
 
+  async function undo() {
+    const out = await act(() => api('POST', '/api/undo', {}));
+    if (out) {
+      const e = out.undone;
+      status(e ? `Took back “${e.reward === 1 ? 'good' : e.reward === -1 ? 'bad' : 'done'}” for node ${e.node}: reward it again.` : 'Took back the last reward.');
+    }
+  }
+
   async function setAuto(on) {
     const rate = Number(el('rate').value);
     const tolerance = Number(el('tolerance').value);
@@ -735,7 +757,8 @@
   }
 
   document.querySelectorAll('.gesture').forEach((b) => b.addEventListener('click', () => perform(b.dataset.gesture)));
-  document.querySelectorAll('.reward').forEach((b) => b.addEventListener('click', () => reward(Number(b.dataset.reward))));
+  document.querySelectorAll('.reward[data-reward]').forEach((b) => b.addEventListener('click', () => reward(Number(b.dataset.reward))));
+  el('r-undo').addEventListener('click', () => undo());
   el('auto').addEventListener('change', (e) => setAuto(e.target.checked));
   el('rate').addEventListener('input', (e) => { el('rate-out').textContent = e.target.value; });
   el('rate').addEventListener('change', () => { if (state && state.auto.on) setAuto(true); });
@@ -786,6 +809,8 @@
     } else if (k === 'g' || k === 'b' || k === 'd') {
       const b = el(k === 'g' ? 'r-good' : k === 'b' ? 'r-bad' : 'r-done');
       if (!b.disabled) reward(Number(b.dataset.reward));
+    } else if (k === 'u') {
+      if (!el('r-undo').disabled) undo();
     } else if (k === 'a') {
       el('auto').checked = !el('auto').checked;
       setAuto(el('auto').checked);

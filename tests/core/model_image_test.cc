@@ -11,20 +11,24 @@
 #include "beckon/engine.h"
 #include "beckon/model_image.h"
 #include "beckon/teacher.h"
+#include "data/model_image_v1.h"
 #include "test_support.h"
 
 namespace beckon {
 namespace {
 
-// Offsets of the version 1 layout (model_image.h), spelled out independently of the code.
-constexpr std::size_t kModelAt = 120;
-constexpr std::size_t kSlotBytes = 98;
-std::size_t SlotAt(std::size_t i) { return kModelAt + 6 + i * kSlotBytes; }
+// Offsets of the version 2 layout (model_image.h), spelled out independently of the code:
+// header 20, config 107, PRNG 16; GNG: inputs 4, count 2, clock 4, slots of 2 + 80 + 4 + 12
+// + 4 (step) + 1 (search) + 4 (stamp); kNN: count 2, clock 4, entries of 1 + 80 + 12 + 9.
+constexpr std::size_t kRngAt = 127;
+constexpr std::size_t kModelAt = 143;
+constexpr std::size_t kSlotBytes = 107;
+std::size_t SlotAt(std::size_t i) { return kModelAt + 10 + i * kSlotBytes; }
 template <std::size_t kCap>
 std::size_t AgesAt() {
-  return kModelAt + 6 + kCap * kSlotBytes;
+  return kModelAt + 10 + kCap * kSlotBytes;
 }
-std::size_t KnnEntryAt(std::size_t i) { return kModelAt + 2 + i * 93; }
+std::size_t KnnEntryAt(std::size_t i) { return kModelAt + 6 + i * 102; }
 
 template <class M>
 struct IsKnn : std::false_type {};
@@ -132,7 +136,7 @@ TEST_CASE("model image: CRC-32 and the config hash") {
   EngineConfig c = base;
   c.descriptor.reserved[0] = 7;  // padding is not hashed
   c.gng.reserved = 9;
-  c.learner.reserved = 3;
+  c.learner.reserved[0] = 3;
   CHECK(ConfigHash(c) == ConfigHash(base));
   // Every field that shapes learning changes the hash.
   int unchanged = 0;
@@ -158,6 +162,14 @@ TEST_CASE("model image: CRC-32 and the config hash") {
   c = base; c.learner.retrain_on_miss = true; differs(c);
   c = base; c.learner.init_heading = InitHeading::kZero; differs(c);
   c = base; c.learner.knn_k[2] = 7; differs(c);
+  c = base; c.learner.rule = UpdateRule::kMonotone; differs(c);
+  c = base; c.learner.spread = Spread::kNeighbours; differs(c);
+  c = base; c.learner.search = HeadingSearch::kAlternate; differs(c);
+  c = base; c.learner.step_growth = 2.0F; differs(c);
+  c = base; c.learner.step_shrink = 0.5F; differs(c);
+  c = base; c.learner.step_min = 0.01F; differs(c);
+  c = base; c.learner.step_max = 5.0F; differs(c);
+  c = base; c.learner.world_half_extent = kTurtlesimHalfExtent; differs(c);
   c = base; c.max_abs_coordinate_m = 10.0F; differs(c);
   c = base; c.max_abs_descriptor = 100.0F; differs(c);
   CHECK(unchanged == 0);
@@ -167,8 +179,8 @@ TEST_CASE("model image: the header is little endian, byte by byte") {
   auto& f = GetFixture<GngModel<4>>();
   PrepareTrained(f, false);
   CHECK(f.size == ModelImageCapacity<GngModel<4>>());
-  CHECK(f.size == 120 + 6 + 4 * 98 + 6 + 4);
-  const std::uint8_t head[] = {'B', 'K', 'M', 'I', 1, 0, 1, 20, 4, 0, 0, 0};
+  CHECK(f.size == kModelAt + 10 + 4 * kSlotBytes + 6 + 4);
+  const std::uint8_t head[] = {'B', 'K', 'M', 'I', 2, 0, 1, 20, 4, 0, 0, 0};
   CHECK(std::memcmp(f.image, head, sizeof head) == 0);
   CHECK(f.image[12] == (f.size & 0xFFU));
   CHECK(f.image[13] == (f.size >> 8U));
@@ -176,8 +188,8 @@ TEST_CASE("model image: the header is little endian, byte by byte") {
   CHECK(f.image[16] == (hash & 0xFFU));
   CHECK(f.image[19] == (hash >> 24U));
   // The PRNG state, low byte first.
-  CHECK(f.image[104] == (f.a.rng().state() & 0xFFU));
-  CHECK(f.image[111] == (f.a.rng().state() >> 56U));
+  CHECK(f.image[kRngAt] == (f.a.rng().state() & 0xFFU));
+  CHECK(f.image[kRngAt + 7] == (f.a.rng().state() >> 56U));
   EngineConfig read;
   ModelKind kind = ModelKind::kKnn;
   std::uint32_t capacity = 0;
@@ -277,7 +289,9 @@ TEST_CASE("model image: header errors name their check") {
   f.work[0] = 'X';
   CHECK(LoadModelImage(f.b, f.work, f.size) == Status::kBadMagic);
   std::memcpy(f.work, f.image, f.size);
-  f.work[4] = 2;
+  f.work[4] = 3;
+  CHECK(LoadModelImage(f.b, f.work, f.size) == Status::kBadVersion);
+  f.work[4] = 0;
   CHECK(LoadModelImage(f.b, f.work, f.size) == Status::kBadVersion);
   std::memcpy(f.work, f.image, f.size);
   f.work[300] ^= 0x10;
@@ -379,8 +393,16 @@ TEST_CASE("model image: hand-made images with a valid CRC and bad content are re
   CHECK(load_patched([&](std::uint8_t* w) { PutF32(w + SlotAt(alive) + 2, 1e4F); }) == Status::kCorruptImage);
   CHECK(load_patched([&](std::uint8_t* w) { PutF32(w + SlotAt(alive) + 82, -1.0F); }) == Status::kCorruptImage);
   CHECK(load_patched([&](std::uint8_t* w) { PutF32(w + SlotAt(alive) + 94, 4.0F); }) == Status::kCorruptImage);
-  CHECK(load_patched([&](std::uint8_t* w) { w[112] = static_cast<std::uint8_t>(w[112] & 0xFEU); }) ==
+  CHECK(load_patched([&](std::uint8_t* w) { w[kRngAt + 8] = static_cast<std::uint8_t>(w[kRngAt + 8] & 0xFEU); }) ==
         Status::kCorruptImage);  // even PRNG increment
+  // The step, search and stamp beside each pose.
+  CHECK(load_patched([&](std::uint8_t* w) { PutF32(w + SlotAt(alive) + 98, nan); }) == Status::kImageNonFinite);
+  CHECK(load_patched([&](std::uint8_t* w) { PutF32(w + SlotAt(alive) + 98, 0.0F); }) == Status::kCorruptImage);
+  CHECK(load_patched([&](std::uint8_t* w) { PutF32(w + SlotAt(dead) + 98, 11.0F); }) == Status::kCorruptImage);
+  CHECK(load_patched([&](std::uint8_t* w) { w[SlotAt(alive) + 102] = 0xFF; }) == Status::kOk);  // any search byte
+  REQUIRE(f.b.Init(ImageConfig(), 3) == Status::kOk);
+  f.Snapshot();
+  CHECK(load_patched([&](std::uint8_t* w) { w[SlotAt(alive) + 106] = 0x40; }) == Status::kCorruptImage);  // stamp > clock
   CHECK(load_patched([&](std::uint8_t* w) { w[16] ^= 1U; }) == Status::kConfigMismatch);  // hash
   CHECK(load_patched([&](std::uint8_t* w) { w[40] ^= 1U; }) == Status::kConfigMismatch);  // a range
   CHECK(f.Unchanged());
@@ -402,7 +424,116 @@ TEST_CASE("model image: hand-made images with a valid CRC and bad content are re
   CHECK(knn_patched([&](std::uint8_t* w) { PutF32(w + KnnEntryAt(1) + 1, nan); }) == Status::kImageNonFinite);
   CHECK(knn_patched([&](std::uint8_t* w) { PutF32(w + KnnEntryAt(3) + 81, inf); }) == Status::kImageNonFinite);
   CHECK(knn_patched([&](std::uint8_t* w) { PutF32(w + KnnEntryAt(0) + 1, -2000.0F); }) == Status::kCorruptImage);
+  CHECK(knn_patched([&](std::uint8_t* w) { PutF32(w + KnnEntryAt(2) + 93, -0.5F); }) == Status::kCorruptImage);
   CHECK(k.Unchanged());
+}
+
+// The learner options beyond the paper, as the few-rewards preset sets them.
+EngineConfig FewRewardsImageConfig() {
+  EngineConfig c = ImageConfig();
+  c.learner.rule = UpdateRule::kMonotone;
+  c.learner.spread = Spread::kComponent;
+  c.learner.search = HeadingSearch::kAlternate;
+  c.learner.delta_max_rad = 1.5707964F;
+  c.learner.step_len = 1.0F;
+  c.learner.step_growth = 1.5F;
+  c.learner.step_shrink = 0.5F;
+  c.learner.step_min = 0.05F;
+  c.learner.step_max = 4.0F;
+  c.learner.world_half_extent = kTurtlesimHalfExtent;
+  return c;
+}
+
+TEST_CASE("model image: the rule, the few-reward options and the walk state round-trip") {
+  auto& f = GetFixture<GngModel<100>>();
+  REQUIRE(f.a.Init(FewRewardsImageConfig(), 11) == Status::kOk);
+  Train(f.a, 5, 300, 200);
+  // The walk state is not trivial: steps adapted, rejections counted, stamps set.
+  int adapted = 0;
+  int stamped = 0;
+  for (std::size_t i = 0; i < 100; ++i) {
+    adapted += f.a.model().actions().step(i) != 1.0F ? 1 : 0;
+    stamped += f.a.model().actions().stamp(i) != 0U ? 1 : 0;
+  }
+  CHECK(adapted > 0);
+  CHECK(stamped > 0);
+  CHECK(f.a.model().actions().clock() > 0U);
+  REQUIRE(SaveModelImage(f.a, f.image, sizeof f.image, &f.size) == Status::kOk);
+  EngineConfig read;
+  REQUIRE(ReadModelImageConfig(f.image, f.size, &read) == Status::kOk);
+  CHECK(ConfigHash(read) == ConfigHash(FewRewardsImageConfig()));
+  CHECK(read.learner.rule == UpdateRule::kMonotone);
+  CHECK(read.learner.world_half_extent == kTurtlesimHalfExtent);
+  // The paper's engine refuses it; the same options load it and continue identically.
+  REQUIRE(f.b.Init(ImageConfig(), 2) == Status::kOk);
+  CHECK(LoadModelImage(f.b, f.image, f.size) == Status::kConfigMismatch);
+  REQUIRE(f.b.Init(FewRewardsImageConfig(), 2) == Status::kOk);
+  REQUIRE(LoadModelImage(f.b, f.image, f.size) == Status::kOk);
+  CHECK(f.b.model().actions().clock() == f.a.model().actions().clock());
+  std::size_t size2 = 0;
+  REQUIRE(SaveModelImage(f.b, f.again, sizeof f.again, &size2) == Status::kOk);
+  CHECK(std::memcmp(f.image, f.again, f.size) == 0);
+  CHECK(DivergentSteps(f.a, f.b, 78, 150) == 0);
+}
+
+// The config and samples the version 1 fixture (data/model_image_v1.h) was written with.
+EngineConfig V1Config() {
+  EngineConfig c = test::UnitEngineConfig();
+  c.gng.lambda = 10;
+  c.gng.max_age = 20;
+  return c;
+}
+Descriptor V1Sample(Rng& data, int g) {
+  Descriptor d;
+  for (Eigen::Index k = 0; k < d.size(); ++k) d[k] = 0.2F * static_cast<float>(g) + 0.1F * data.Uniform01();
+  return d;
+}
+
+TEST_CASE("model image: a version 1 image (before the learner options) loads as the paper's rule") {
+  static Engine<GngModel<8>> e;
+  const std::size_t n = sizeof test::kModelImageV1;
+  EngineConfig read;
+  REQUIRE(ReadModelImageConfig(test::kModelImageV1, n, &read) == Status::kOk);
+  CHECK(read.learner.rule == UpdateRule::kPaper);
+  CHECK(read.learner.spread == Spread::kNone);
+  CHECK(read.learner.step_growth == 1.0F);
+  CHECK(read.learner.world_half_extent == 0.0F);
+  CHECK(ConfigHash(read) == ConfigHash(V1Config()));
+  // A monotone engine is not the one it was learned with.
+  EngineConfig monotone = V1Config();
+  monotone.learner.rule = UpdateRule::kMonotone;
+  REQUIRE(e.Init(monotone, 1) == Status::kOk);
+  CHECK(LoadModelImage(e, test::kModelImageV1, n) == Status::kConfigMismatch);
+  // Every byte still matters.
+  static std::uint8_t work[sizeof test::kModelImageV1];
+  std::memcpy(work, test::kModelImageV1, n);
+  work[n / 2] ^= 0x10U;
+  CHECK(LoadModelImage(e, work, n) == Status::kBadChecksum);
+
+  REQUIRE(e.Init(V1Config(), 1) == Status::kOk);
+  REQUIRE(LoadModelImage(e, test::kModelImageV1, n) == Status::kOk);
+  // The decisions the writing program took next, from the same samples.
+  Rng data(7, 3);
+  for (int i = 0; i < 300 + 60; ++i) (void)V1Sample(data, i < 300 ? i % 3 : (i - 300) % 3);
+  int differ = 0;
+  for (int i = 0; i < 12; ++i) {
+    const int g = i % 3;
+    Decision d;
+    REQUIRE(e.DecideOn(V1Sample(data, g), &d) == Status::kOk);
+    const float* want = test::kExpectedAfterV1[i];
+    differ += (d.action.x == want[0] && d.action.y == want[1] && d.action.theta == want[2] &&
+               static_cast<float>(d.node) == want[3])
+                  ? 0
+                  : 1;
+    REQUIRE(e.Reward(static_cast<int>(GoalReward(d, kTableIGoals[g], 0.1F))) == Status::kOk);
+  }
+  CHECK(differ == 0);
+  // Saved again, it is a version 2 image of the same model.
+  static std::uint8_t again[ModelImageCapacity<GngModel<8>>()];
+  std::size_t size = 0;
+  REQUIRE(SaveModelImage(e, again, sizeof again, &size) == Status::kOk);
+  CHECK(again[4] == 2);
+  CHECK(size == ModelImageCapacity<GngModel<8>>());
 }
 
 }  // namespace

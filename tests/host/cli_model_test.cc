@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "beckon/model_image.h"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -45,6 +47,8 @@ std::vector<char> Bytes(const std::string& path) {
   return std::vector<char>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
+// The size of a GNG model file: the core's own constant, not a number read off the program.
+constexpr std::size_t kGngImageBytes = beckon::ModelImageCapacity<beckon::GngModel<beckon::kMaxNodes>>();
 const std::string kTake = std::string(BECKON_SOURCE_DIR) + "/host/data/kinect2-laban/Ges04_comehere.csv";
 
 }  // namespace
@@ -55,8 +59,8 @@ TEST_CASE("cli: experiment --model saves run 0 of GNG large; replay --model cont
   Result r = Run("experiment --runs 1 --epochs 3 --out " + dir.Path("x") + " --model " + model, dir);
   INFO(r.err);
   REQUIRE(r.status == 0);
-  CHECK(r.out.find("wrote the model of GNG large, run 0 (14880 bytes) to " + model) != std::string::npos);
-  REQUIRE(fs::file_size(model) == 14880);
+  CHECK(r.out.find("wrote the model of GNG large, run 0 (" + std::to_string(kGngImageBytes) + " bytes) to " + model) != std::string::npos);
+  REQUIRE(fs::file_size(model) == kGngImageBytes);
   const std::vector<char> learned = Bytes(model);
   CHECK(std::string(learned.begin(), learned.begin() + 4) == "BKMI");
 
@@ -80,7 +84,7 @@ TEST_CASE("cli: experiment --model saves run 0 of GNG large; replay --model cont
   r = Run("replay --model " + dir.Path("fresh.bkm") + " " + kTake, dir);
   REQUIRE(r.status == 0);
   CHECK(r.err.find("loaded model") == std::string::npos);
-  CHECK(fs::file_size(dir.Path("fresh.bkm")) == 14880);
+  CHECK(fs::file_size(dir.Path("fresh.bkm")) == kGngImageBytes);
 
   // kNN only: the model of kNN k=5.
   r = Run("experiment --runs 1 --epochs 2 --learners knn --out " + dir.Path("z") + " --model " + dir.Path("knn.bkm"), dir);

@@ -115,7 +115,7 @@ TEST_CASE("teach API: the page, its assets and the route list are served") {
     CHECK_FALSE(r->body.empty());
   }
   const json routes = Body(s.Get("/api"));
-  CHECK(routes["routes"].size() == 10);
+  CHECK(routes["routes"].size() == 11);
   const json state = Body(s.Get("/api/state"));
   CHECK(state["session"]["dataset"] == "ideal");
   CHECK(state["gng"]["nodes"].size() >= 3);
@@ -362,4 +362,77 @@ TEST_CASE("teach: the terminal view shows the pose and the status") {
     CHECK(end - start <= 80);
     start = end + 1;
   }
+}
+
+TEST_CASE("teach: undo takes back a reward, a done too, and leaves the engine byte for byte as before") {
+  bh::TeachConfig config = QuickConfig();
+  config.engine.learner.rule = beckon::UpdateRule::kMonotone;
+  config.engine.learner.retrain_on_miss = true;
+  bh::TeachSession s(IdealData(), config);
+  CHECK_THROWS_AS(s.Undo(), bh::TeachError);  // nothing to take back yet
+  json out = s.Perform(beckon::Gesture::kComeCloser);
+  const std::vector<unsigned char> before = s.EngineBytes();
+  const json state_before = out["state"];
+  (void)s.Reward(1);
+  CHECK(s.EngineBytes() != before);
+  out = s.Undo();
+  CHECK(s.EngineBytes() == before);
+  CHECK(out["state"]["pending"] == true);
+  CHECK(out["undone"]["reward"] == 1);
+  CHECK(out["state"]["history"] == state_before["history"]);
+  CHECK(out["state"]["rewards"] == state_before["rewards"]);
+  // Rewarded again, differently: the engine follows the new reward.
+  (void)s.Reward(0);
+  CHECK(s.State()["reference"]["trained"] == true);
+  // The done taken back: trained no more, and the same decision waits for a reward.
+  const json done_state = s.Undo()["state"];
+  CHECK(s.EngineBytes() == before);
+  CHECK(done_state["reference"]["trained"] == false);
+  CHECK(done_state["last"]["decision"] == state_before["last"]["decision"]);
+  // Several in a row, back to the first.
+  (void)s.Reward(1);
+  (void)s.Perform(beckon::Gesture::kComeCloser);
+  (void)s.Reward(-1);
+  (void)s.Undo();
+  (void)s.Undo();
+  CHECK(s.EngineBytes() == before);
+  CHECK_THROWS_AS(s.Undo(), bh::TeachError);
+}
+
+TEST_CASE("teach: after done the buttons say what they will do, and the state shows stored against reached") {
+  bh::TeachConfig config = QuickConfig();
+  config.engine.learner.rule = beckon::UpdateRule::kMonotone;
+  config.engine.learner.retrain_on_miss = true;
+  config.preset = "few-rewards";
+  bh::TeachSession s(IdealData(), config);
+  json st = s.Perform(beckon::Gesture::kStop)["state"];
+  CHECK(st["session"]["rule"] == "monotone");
+  CHECK(st["session"]["preset"] == "few-rewards");
+  CHECK(st["buttons"]["bad"].get<std::string>().find("another direction") != std::string::npos);
+  (void)s.Reward(0);
+  st = s.Perform(beckon::Gesture::kStop)["state"];
+  CHECK(st["last"]["decision"]["branch"] == "trained");
+  CHECK(st["buttons"]["good"].get<std::string>().find("nothing changes") != std::string::npos);
+  CHECK(st["buttons"]["bad"].get<std::string>().find("learns again") != std::string::npos);
+  // The action is stored where the turtle ended: no wall in the way of 0.1 units.
+  CHECK(st["reference"]["stored_differs"] == false);
+  CHECK(std::fabs(st["reference"]["stored"]["x"].get<double>() - st["reference"]["reached"]["x"].get<double>()) < 0.05);
+}
+
+TEST_CASE("teach: the paper's rule stores an action beyond the wall, and the state says so") {
+  bh::TeachConfig config = QuickConfig();
+  config.engine.learner.step_len = 4.0F;  // two good steps leave the world
+  config.engine.learner.step_max = 10.0F;
+  bh::TeachSession s(IdealData(), config);
+  for (int i = 0; i < 2; ++i) {
+    (void)s.Perform(beckon::Gesture::kComeCloser);
+    (void)s.Reward(1);
+  }
+  const json st = s.Perform(beckon::Gesture::kComeCloser)["state"];
+  (void)s.Reward(1);
+  const json after = s.State();
+  CHECK(after["reference"]["stored"]["x"].get<double>() > beckon::kTurtlesimHalfExtent);
+  CHECK(after["reference"]["stored_differs"] == true);
+  CHECK(after["reference"]["stored_note"].get<std::string>().find("wall") != std::string::npos);
+  CHECK(st["last"]["robot"]["hit_wall"] == true);
 }

@@ -1,6 +1,6 @@
 # Same decisions on host and target: the example's learning loop
 # (port/mps2_an386/example/learning_loop.cc) built for both, run with the same streams and
-# seeds for 10,000 decisions; the traces must be identical, bit for bit (floats are
+# seeds for 2 x 10,000 decisions (the paper's learner, then the few-rewards learner); the traces must be identical, bit for bit (floats are
 # printed from their bits). Host builds make beckon_trace_host; bare-metal builds make
 # beckon_trace_target and the comparison test, which runs the host program named by
 # BECKON_HOST_TRACE_PROGRAM (by default the host preset's build; tools/test builds it first).
@@ -21,7 +21,7 @@ if(BECKON_BARE_METAL)
       "-DQEMU=${qemu}"
       -DIMAGE=$<TARGET_FILE:beckon_trace_target>
       -DWORK=${CMAKE_CURRENT_BINARY_DIR}
-      -DMIN_STEPS=10000
+      -DMIN_STEPS=20000
       -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_traces.cmake)
   set_tests_properties(trace_host_equals_target PROPERTIES TIMEOUT 600)
 else()

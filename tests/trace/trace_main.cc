@@ -1,5 +1,5 @@
-// Prints the decision trace of the example learning loop with kTraceConfig (10,000 decisions
-// on noisy streams of the three takes). Built twice from this file and learning_loop.cc:
+// Prints the decision trace of the example learning loop with kTraceConfig and then with
+// kTraceFewRewardsConfig (2 x 10,000 decisions on noisy streams of the three takes). Built twice from this file and learning_loop.cc:
 // for the host (beckon_trace_host) and for the board (beckon_trace_target, under QEMU).
 // tests/trace/compare_traces.cmake checks that both print exactly the same text.
 #include <cstddef>
@@ -27,7 +27,10 @@ void WriteStdout(void* /*context*/, const char* text, std::size_t length) {
 }  // namespace
 
 int main() {
-  const beckon::example::LoopResult result =
+  // The paper's learner, then the few-rewards learner (issue 9): both must decide alike.
+  const beckon::example::LoopResult paper =
       beckon::example::RunLearningLoop(engine, beckon::example::kTraceConfig, {nullptr, WriteStdout});
-  return beckon::Ok(result.status) ? 0 : 1;
+  const beckon::example::LoopResult few =
+      beckon::example::RunLearningLoop(engine, beckon::example::kTraceFewRewardsConfig, {nullptr, WriteStdout});
+  return beckon::Ok(paper.status) && beckon::Ok(few.status) ? 0 : 1;
 }

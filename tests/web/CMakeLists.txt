@@ -16,6 +16,13 @@ if(BECKON_NODE AND BECKON_CHROMIUM)
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(teach_web PROPERTIES TIMEOUT 600 LABELS "teach;browser"
     ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}")
+  # Issue 9: all three gestures taught through the page as the `visible` teacher would.
+  add_test(NAME teach_web_visible
+    COMMAND ${BECKON_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/teach_visible.test.mjs
+            --beckon $<TARGET_FILE:beckon> --artifacts ${CMAKE_BINARY_DIR}/artifacts
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(teach_web_visible PROPERTIES TIMEOUT 600 LABELS "teach;browser"
+    ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}")
 else()
   message(STATUS "teach_web not registered: needs node and chromium")
 endif()

@@ -101,6 +101,26 @@ static_assert(sizeof(LearnerConfig) == 40, "LearnerConfig has no implicit paddin
 /// turtlesim's world seen from the spawn pose: (11.0889 - 5.544445) units to every wall.
 inline constexpr float kTurtlesimHalfExtent = 5.544445F;
 
+/// The few-rewards preset (`beckon teach`'s default; docs/results.md measures it): the monotone
+/// rule, spread over GNG neighbours, steps from 1 unit x1.5 after a +1 / x0.5 after a -1 within
+/// [0.05, 4], the alternating heading search in 90 degree turns, actions inside turtlesim's world,
+/// and a trained node that misses learns again. Radius and knn_k are the defaults.
+constexpr LearnerConfig FewRewardsLearner() {
+  LearnerConfig l;
+  l.rule = UpdateRule::kMonotone;
+  l.spread = Spread::kNeighbours;
+  l.search = HeadingSearch::kAlternate;
+  l.delta_max_rad = 1.5707964F;
+  l.step_len = 1.0F;
+  l.step_growth = 1.5F;
+  l.step_shrink = 0.5F;
+  l.step_min = 0.05F;
+  l.step_max = 4.0F;
+  l.world_half_extent = kTurtlesimHalfExtent;
+  l.retrain_on_miss = true;
+  return l;
+}
+
 inline constexpr std::size_t kMaxK = 16;
 
 /// Which rule produced a decision.

@@ -52,7 +52,7 @@ Status Step(GngEngine& engine, const LoopConfig& config, std::uint32_t step, std
   Decision d;
   BECKON_TRY(engine.Decide(&d));
   const Gesture gesture = kTakes[t].gesture;
-  const Reward r = GoalReward(d, kTableIGoals[static_cast<std::size_t>(gesture)], engine.config().learner.step_len);
+  const Reward r = GoalReward(d, kTableIGoals[static_cast<std::size_t>(gesture)], kGoalTolerance);
   BECKON_TRY(engine.Reward(static_cast<int>(r)));
   *reward = r;
   if (config.print_steps) {
@@ -69,8 +69,9 @@ Status Step(GngEngine& engine, const LoopConfig& config, std::uint32_t step, std
 
 }  // namespace
 
-EngineConfig ExampleEngineConfig() {
+EngineConfig ExampleEngineConfig(bool few_rewards) {
   EngineConfig config;
+  if (few_rewards) config.learner = FewRewardsLearner();
   for (std::size_t a = 0; a < 3; ++a) {
     config.descriptor.ranges.coord_min[a] = kCoordMin;
     config.descriptor.ranges.coord_max[a] = kCoordMax;
@@ -136,7 +137,7 @@ LoopResult RunLearningLoop(GngEngine& engine, const LoopConfig& config, const Li
   LoopResult result;
   Rng rng(config.stream_seed);
   Descriptor raw[kTakeCount];
-  result.status = engine.Init(ExampleEngineConfig(), config.engine_seed);
+  result.status = engine.Init(ExampleEngineConfig(config.few_rewards), config.engine_seed);
   if (Ok(result.status)) result.status = TakeDescriptors(engine.config(), raw);
   if (Ok(result.status)) result.status = PretrainIdeal(engine, raw, config.pretrain_inputs, rng);
   {

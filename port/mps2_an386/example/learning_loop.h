@@ -33,6 +33,7 @@ struct LoopConfig {
   bool stop_when_learned;        ///< stop once each gesture earned reward 0, then verify
   float frame_noise_m;           ///< +- uniform noise added to every coordinate (0 = as recorded)
   bool print_steps;              ///< one line per decision (else only learned / summary lines)
+  bool few_rewards = false;      ///< the few-rewards learner (FewRewardsLearner) instead of the paper's
 };
 
 /// The firmware demo: the takes as recorded, until all three gestures are learned.
@@ -41,6 +42,11 @@ inline constexpr LoopConfig kDemoConfig = {1U, 2U, 15000U, 3000U, true, 0.0F, tr
 /// The host/target trace comparison: 10,000 decisions on noisy streams (+-5 mm per
 /// coordinate, so descriptors, reference nodes and the GNG keep changing), never stopping.
 inline constexpr LoopConfig kTraceConfig = {7U, 8U, 15000U, 10000U, false, 0.005F, true};
+/// The same with the few-rewards learner (monotone rule, spread, adaptive steps, search, clamp).
+inline constexpr LoopConfig kTraceFewRewardsConfig = {7U, 8U, 15000U, 10000U, false, 0.005F, true, true};
+
+/// The goal teacher's done tolerance: the paper's step length, whatever the learner's steps.
+inline constexpr float kGoalTolerance = 0.1F;
 
 struct LoopResult {
   Status status = Status::kOk;  ///< first engine error (the loop stops there)
@@ -52,8 +58,9 @@ struct LoopResult {
   std::uint32_t digest = 0;  ///< FNV-1a of the learned map and PRNG state at the end
 };
 
-/// The engine configuration of the example: defaults, with the generated scaling ranges.
-EngineConfig ExampleEngineConfig();
+/// The engine configuration of the example: defaults (or the few-rewards learner), with the
+/// generated scaling ranges.
+EngineConfig ExampleEngineConfig(bool few_rewards = false);
 
 /// Raw (unscaled) descriptors of the three takes, in kTakes order.
 Status TakeDescriptors(const EngineConfig& config, Descriptor raw[kTakeCount]);

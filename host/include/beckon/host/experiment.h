@@ -37,6 +37,9 @@ struct ExperimentOptions {
   std::vector<LearnerSpec> learners;  ///< empty: all six
   double pretrain_fraction = 0.4;     ///< 300 of 750 in the paper
   EngineConfig engine;                ///< GNG and learner settings (ranges come from the data)
+  /// The goal teacher's done tolerance, turtlesim units; 0: the step length (spec §3, the
+  /// paper's 0.1). Set it when the steps adapt (--preset few-rewards starts at 1 unit).
+  double tolerance = 0.0;
   int threads = 0;                    ///< 0: every hardware thread
   std::vector<int> snapshot_epochs{5, 25, 100};  ///< Fig. 10 trails (run 0)
   /// Called from worker threads as runs finish: (finished, total).

@@ -79,6 +79,7 @@ struct TeachConfig {
   int pretrain_epochs = 50;         ///< GNG pretraining epochs (spec §2, §6); 0 = start empty
   double pretrain_fraction = 0.4;   ///< spec §6: 40 % of the samples, stratified
   std::string model_path;           ///< --model FILE ("" = none)
+  std::string preset = "paper";     ///< the learner preset's name, shown on the page
   double auto_rate_hz = 4.0;        ///< automatic teacher: episodes per second
   std::size_t history_limit = 200;  ///< rewarded episodes kept (the state shows the last 30)
 };
@@ -104,6 +105,10 @@ class TeachSession {
   nlohmann::json PerformRecording(const std::string& bytes, const std::string& name, std::size_t window);
   /// Rewards the pending decision: -1 bad, 0 done, +1 good. {reward, state}.
   nlohmann::json Reward(int r);
+  /// Takes back the last reward (a "done" too): the engine is byte for byte what it was
+  /// before it, the decision pending again. Up to kUndoDepth rewards. {undone, state}.
+  nlohmann::json Undo();
+  static constexpr std::size_t kUndoDepth = 50;
   /// Turns the automatic (goal) teacher on or off; rate_hz in [0.2, 20] and the tolerance
   /// within which it says "done" in [0.01, 2] turtlesim units, when given (default: the step
   /// length, the paper's 0.1). {auto, state}.
@@ -120,6 +125,8 @@ class TeachSession {
   nlohmann::json Reset();
   /// Everything the page shows (docs/teach.md, "The state").
   nlohmann::json State() const;
+  /// The engine's bytes (tests: an undo must restore them exactly).
+  std::vector<unsigned char> EngineBytes() const;
   /// Increases on every change (decisions, rewards, auto, load, reset).
   std::uint64_t revision() const { return revision_.load(); }
 
@@ -133,6 +140,7 @@ class TeachSession {
 
  private:
   struct Episode;
+  struct Snapshot;
   nlohmann::json PerformLocked(Gesture g, const std::string& by);
   nlohmann::json DecideWindowLocked(const std::vector<Point3>& frames, std::optional<Gesture> g,
                                     const std::string& origin, const std::string& by);
@@ -157,6 +165,7 @@ class TeachSession {
   std::unique_ptr<Episode> last_;
   nlohmann::json last_json_;  ///< the last performance as served
   std::vector<nlohmann::json> history_;
+  std::vector<Snapshot> undo_;  ///< before each reward, newest last
   std::uint64_t episodes_ = 0;
   std::array<std::array<std::uint32_t, 4>, kGestureCount + 1> counts_{};  ///< performed, good, bad, done
   mutable std::vector<double> pca_prev_;  ///< last PCA basis (keeps the picture from flipping)

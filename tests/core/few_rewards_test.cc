@@ -1,0 +1,249 @@
+// Beyond the paper (beyond-the-paper.md §1-§2): the monotone rule and the few-reward options,
+// each on a small network, with expected values worked out by hand from the definitions.
+// Runs on the host and on the target.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "beckon/actions.h"
+#include "beckon/engine.h"
+#include "beckon/math.h"
+#include "beckon/teacher.h"
+#include "test_support.h"
+
+namespace beckon {
+namespace {
+
+constexpr float kDeg = 0.017453292F;
+
+LearnerConfig Monotone() {
+  LearnerConfig c;
+  c.rule = UpdateRule::kMonotone;
+  return c;
+}
+
+Decision ProposeAlone(ActionTable<4>& t, NodeIndex s, const LearnerConfig& c, Rng& rng,
+                      const actions::ClusterHint& hint = {}) {
+  const NodeIndex self[] = {s};
+  return actions::Propose(t.view(), s, self, 1, hint, c, rng);
+}
+
+TEST_CASE("monotone: a rejected attempt keeps the pose and records only the rejected heading") {
+  ActionTable<4> t;
+  const LearnerConfig c = Monotone();
+  Rng rng(3);
+  actions::ResetEntry(t.view(), 0, c, rng);
+  Decision d = ProposeAlone(t, 0, c, rng);  // (0.1, 0, 0)
+  actions::Commit(t.view(), d, Reward::kGood, c);
+  d = ProposeAlone(t, 0, c, rng);  // (0.2, 0, 0), base = own pose (0.1, 0)
+  CHECK(d.base.x == doctest::Approx(0.1F));
+  actions::Commit(t.view(), d, Reward::kBad, c);
+  CHECK(t.pose(0).x == doctest::Approx(0.1F));  // the paper would store 0.2
+  CHECK(t.pose(0).y == 0.0F);
+  CHECK(t.reward(0) == Reward::kBad);
+  CHECK(t.rejections(0) == 1);
+  // The correction starts from the kept pose, not from "pose minus the step".
+  d = ProposeAlone(t, 0, c, rng);
+  CHECK(d.branch == Branch::kCorrect);
+  CHECK(d.base.x == doctest::Approx(0.1F));
+  CHECK(Hypot(d.action.x - 0.1F, d.action.y) == doctest::Approx(0.1F));
+  CHECK(std::fabs(d.action.theta) <= c.delta_max_rad + 1e-6F);
+}
+
+TEST_CASE("monotone: with the goal teacher no node's distance to its goal ever grows (the paper's does)") {
+  // Three separated clusters, one goal each; the large neighbourhood borrows across nodes.
+  auto violations = [](UpdateRule rule) {
+    static GngEngine e;
+    EngineConfig config = test::UnitEngineConfig();
+    config.learner.rule = rule;
+    config.learner.radius = Radius::kLarge;
+    REQUIRE(e.Init(config, 5) == Status::kOk);
+    Rng rng(9);
+    Descriptor exemplars[3];
+    for (auto& x : exemplars) x = test::UniformDescriptor(rng);
+    for (int i = 0; i < 3000; ++i) REQUIRE(e.Pretrain(test::ClusteredDescriptor(rng, exemplars, static_cast<std::size_t>(i % 3))) == Status::kOk);
+    int grew = 0;
+    for (int i = 0; i < 6000; ++i) {
+      const auto g = static_cast<std::size_t>(i % 3);
+      Decision d;
+      REQUIRE(e.DecideOn(test::ClusteredDescriptor(rng, exemplars, g), &d) == Status::kOk);
+      const float before = GoalError(e.model().actions().pose(d.node), kTableIGoals[g]);
+      const std::size_t nodes = e.model().size();
+      REQUIRE(e.Reward(static_cast<int>(GoalReward(d, kTableIGoals[g], 0.1F))) == Status::kOk);
+      if (e.model().size() != nodes || !e.model().alive(d.node)) continue;  // the GNG reset slots
+      grew += GoalError(e.model().actions().pose(d.node), kTableIGoals[g]) > before ? 1 : 0;
+    }
+    return grew;
+  };
+  CHECK(violations(UpdateRule::kMonotone) == 0);
+  CHECK(violations(UpdateRule::kPaper) > 0);
+}
+
+TEST_CASE("adaptive steps: x growth after a +1, x shrink after a -1, within [step_min, step_max]") {
+  ActionTable<4> t;
+  LearnerConfig c = Monotone();
+  c.step_len = 1.0F;
+  c.step_growth = 2.0F;
+  c.step_shrink = 0.5F;
+  c.step_min = 0.3F;
+  c.step_max = 3.0F;
+  Rng rng(1);
+  actions::ResetEntry(t.view(), 0, c, rng);
+  const float expected_good[] = {1.0F, 2.0F, 3.0F, 3.0F};  // 4 is clamped to step_max
+  float x = 0.0F;
+  for (float step : expected_good) {
+    const Decision d = ProposeAlone(t, 0, c, rng);
+    CHECK(d.step == step);
+    x += step;
+    CHECK(d.action.x == doctest::Approx(x));
+    actions::Commit(t.view(), d, Reward::kGood, c);
+  }
+  // The +1 before still grows (6, clamped to 3), then x 0.5 per -1 down to step_min.
+  const float expected_bad[] = {3.0F, 1.5F, 0.75F, 0.375F, 0.3F};
+  for (float step : expected_bad) {
+    const Decision d = ProposeAlone(t, 0, c, rng);
+    CHECK(d.step == step);
+    actions::Commit(t.view(), d, Reward::kBad, c);
+  }
+  CHECK(t.pose(0).x == doctest::Approx(9.0F));  // monotone: no rejected attempt was stored
+}
+
+TEST_CASE("alternate search: +d, -d, +2d, -2d, ... from the last accepted heading, then the sweep restarts smaller") {
+  ActionTable<4> t;
+  LearnerConfig c = Monotone();
+  c.search = HeadingSearch::kAlternate;
+  c.delta_max_rad = 60.0F * kDeg;  // headings 60, -60, 120, -120, 180: a sweep of five
+  c.step_len = 1.0F;
+  c.step_shrink = 0.5F;
+  Rng rng(1);
+  actions::ResetEntry(t.view(), 0, c, rng);
+  Decision d = ProposeAlone(t, 0, c, rng);
+  actions::Commit(t.view(), d, Reward::kGood, c);  // pose (1, 0), heading 0
+  d = ProposeAlone(t, 0, c, rng);
+  actions::Commit(t.view(), d, Reward::kBad, c);  // the overshoot: the next step shrinks
+  const float headings[] = {60.0F, -60.0F, 120.0F, -120.0F, 180.0F, -120.0F};
+  const float steps[] = {0.5F, 0.5F, 0.5F, 0.5F, 0.5F, 0.25F};  // one shrink per sweep
+  for (int k = 0; k < 6; ++k) {
+    d = ProposeAlone(t, 0, c, rng);
+    CHECK(d.branch == Branch::kCorrect);
+    CHECK(std::fabs(WrapAngle(d.action.theta - headings[k] * kDeg)) < 1e-4F);
+    CHECK(d.step == steps[k]);
+    CHECK(d.base.x == doctest::Approx(1.0F));  // always from the kept pose
+    actions::Commit(t.view(), d, Reward::kBad, c);
+  }
+  // No random draws: the same sequence whatever the PRNG.
+  CHECK(rng.state() == Rng(1).state());
+}
+
+TEST_CASE("world clamp: an action never leaves the square the robot can reach") {
+  ActionTable<4> t;
+  LearnerConfig c = Monotone();
+  c.world_half_extent = kTurtlesimHalfExtent;
+  c.step_len = 4.0F;
+  c.step_max = 10.0F;
+  c.step_growth = 2.0F;
+  Rng rng(1);
+  actions::ResetEntry(t.view(), 0, c, rng);
+  for (int k = 0; k < 4; ++k) {
+    const Decision d = ProposeAlone(t, 0, c, rng);
+    CHECK(std::fabs(d.action.x) <= kTurtlesimHalfExtent);
+    CHECK(std::fabs(d.action.y) <= kTurtlesimHalfExtent);
+    actions::Commit(t.view(), d, Reward::kGood, c);
+  }
+  CHECK(t.pose(0).x == kTurtlesimHalfExtent);  // 4 + 8 + ... stops at the wall
+}
+
+TEST_CASE("spread: a fresh node tries a trained node's action as it is, once") {
+  ActionTable<4> t;
+  LearnerConfig c = Monotone();
+  c.spread = Spread::kNeighbours;
+  Rng rng(1);
+  for (std::size_t i = 0; i < 4; ++i) actions::ResetEntry(t.view(), i, c, rng);
+  // Node 1 trained at (3, 4).
+  Decision trained;
+  trained.node = 1;
+  trained.branch = Branch::kExtend;
+  trained.action = Pose{3.0F, 4.0F, 0.9F};
+  trained.step = 0.1F;
+  actions::Commit(t.view(), trained, Reward::kDone, c);
+  REQUIRE(t.trained(1));
+  actions::ClusterHint hint;
+  hint.adopt = 1;
+  Decision d = ProposeAlone(t, 0, c, rng, hint);
+  CHECK(d.branch == Branch::kAdopt);
+  CHECK(d.source == 1);
+  CHECK(d.action.x == 3.0F);
+  CHECK(d.action.y == 4.0F);
+  // Refused: node 0 keeps its pose and is never offered it again.
+  actions::Commit(t.view(), d, Reward::kBad, c);
+  CHECK(t.pose(0).x == 0.0F);
+  CHECK(t.adoption_refused(0));
+  d = ProposeAlone(t, 0, c, rng, hint);
+  CHECK(d.branch == Branch::kExtend);
+  // Node 2 accepts it: done at once.
+  d = ProposeAlone(t, 2, c, rng, hint);
+  actions::Commit(t.view(), d, Reward::kDone, c);
+  CHECK(t.trained(2));
+  CHECK(t.pose(2).x == 3.0F);
+  // Without spread the hint is ignored.
+  LearnerConfig off = c;
+  off.spread = Spread::kNone;
+  CHECK(ProposeAlone(t, 3, off, rng, hint).branch == Branch::kExtend);
+}
+
+TEST_CASE("spread: an untrained node continues its cluster's newest walk; a -1 is that walk's") {
+  ActionTable<4> t;
+  LearnerConfig c = Monotone();
+  c.spread = Spread::kNeighbours;
+  c.step_len = 1.0F;
+  c.step_growth = 2.0F;
+  Rng rng(1);
+  for (std::size_t i = 0; i < 4; ++i) actions::ResetEntry(t.view(), i, c, rng);
+  Decision d = ProposeAlone(t, 0, c, rng);  // node 0: (1, 0), accepted
+  actions::Commit(t.view(), d, Reward::kGood, c);
+  CHECK(t.stamp(0) == 1U);
+  actions::ClusterHint hint;
+  hint.follow = 0;
+  d = ProposeAlone(t, 1, c, rng, hint);  // node 1 walks on from node 0: (1 + 2, 0)
+  CHECK(d.follows);
+  CHECK(d.source == 0);
+  CHECK(d.action.x == doctest::Approx(3.0F));
+  CHECK(d.base.x == doctest::Approx(1.0F));  // judged against the walk's pose
+  actions::Commit(t.view(), d, Reward::kGood, c);
+  CHECK(t.pose(1).x == doctest::Approx(3.0F));
+  CHECK(t.stamp(1) == 2U);
+  // Node 0 now follows node 1; its -1 is node 1's rejection, node 0 is untouched.
+  hint.follow = 1;
+  d = ProposeAlone(t, 0, c, rng, hint);
+  CHECK(d.action.x == doctest::Approx(7.0F));
+  actions::Commit(t.view(), d, Reward::kBad, c);
+  CHECK(t.pose(0).x == doctest::Approx(1.0F));
+  CHECK(t.reward(0) == Reward::kGood);
+  CHECK(t.reward(1) == Reward::kBad);
+  CHECK(t.rejections(1) == 1);
+  CHECK(t.pose(1).x == doctest::Approx(3.0F));
+  // An older walk is not followed.
+  hint.follow = 0;
+  CHECK_FALSE(ProposeAlone(t, 1, c, rng, hint).follows);
+}
+
+TEST_CASE("the default learner takes none of the new branches and no new state") {
+  ActionTable<4> t;
+  const LearnerConfig c;  // the paper
+  Rng rng(1);
+  actions::ResetEntry(t.view(), 0, c, rng);
+  actions::ClusterHint hint;
+  hint.adopt = 1;
+  hint.follow = 2;
+  for (int k = 0; k < 20; ++k) {
+    const Decision d = ProposeAlone(t, 0, c, rng, hint);
+    CHECK_FALSE(d.follows);
+    CHECK(d.branch != Branch::kAdopt);
+    CHECK(d.step == c.step_len);
+    actions::Commit(t.view(), d, k % 3 == 2 ? Reward::kBad : Reward::kGood, c);
+    CHECK(t.step(0) == c.step_len);
+  }
+}
+
+}  // namespace
+}  // namespace beckon

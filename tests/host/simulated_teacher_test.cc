@@ -1,0 +1,125 @@
+// Simulated teachers and teaching sessions (issue 9): each teacher does what its definition in
+// beyond-the-paper.md §2 says, and the few-rewards preset teaches with fewer presses.
+#include "beckon/host/simulated_teacher.h"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "beckon/host/turtlesim.h"
+
+namespace bh = beckon::host;
+
+namespace {
+
+beckon::Decision At(float x, float y, float base_x, float base_y) {
+  beckon::Decision d;
+  d.branch = beckon::Branch::kExtend;
+  d.action = beckon::Pose{x, y, 0.0F};
+  d.base = beckon::Pose{base_x, base_y, 0.0F};
+  return d;
+}
+
+const bh::TeachData& IdealData() {
+  static const bh::TeachData data = bh::LoadTeachData("ideal", bh::DatasetOptions{}, 1);
+  return data;
+}
+
+}  // namespace
+
+TEST_CASE("simulated teachers: the learner's world is the simulator's") {
+  CHECK(static_cast<double>(beckon::kTurtlesimHalfExtent) == doctest::Approx(bh::kWorldSize - bh::kSpawnX).epsilon(1e-6));
+  CHECK(static_cast<double>(beckon::kTurtlesimHalfExtent) == doctest::Approx(bh::kSpawnX).epsilon(1e-6));
+  // An action on the world's edge is reached; one beyond it stops at the wall.
+  const bh::Reached edge = bh::ReachedPose(beckon::Pose{beckon::kTurtlesimHalfExtent, 1.0F, 0.0F});
+  CHECK(edge.x == doctest::Approx(beckon::kTurtlesimHalfExtent).epsilon(0.005));
+  const bh::Reached beyond = bh::ReachedPose(beckon::Pose{13.0F, 0.0F, 0.0F});
+  CHECK(beyond.x <= bh::kWorldSize - bh::kSpawnX + 1e-9);
+  CHECK(beyond.x > 5.0);
+}
+
+TEST_CASE("simulated teachers: perfect is the goal teacher, visible judges the pose it sees") {
+  const beckon::Goal& goal = beckon::kTableIGoals[0];  // (3.95, 3.95)
+  bh::SimulatedTeacher perfect(bh::TeacherConfig{bh::TeacherKind::kPerfect}, 1);
+  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(1.0F, 1.0F, 0.0F, 0.0F), {1.0, 1.0}) == 1);
+  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(0.0F, 0.0F, 1.0F, 1.0F), {0.0, 0.0}) == -1);
+  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(goal.x + 0.05F, goal.y, 0.0F, 0.0F), {}) == 0);
+  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(goal.x + 0.3F, goal.y, 0.0F, 0.0F), {}) == 1);  // 0.1 tolerance
+
+  bh::SimulatedTeacher visible(bh::TeacherConfig{bh::TeacherKind::kVisible}, 1);
+  // Against the previous performance of the same gesture (the spawn before the first)...
+  CHECK(visible.Judge(beckon::Gesture::kComeCloser, At(2, 2, 0, 0), {2.0, 2.0}) == 1);
+  CHECK(visible.Judge(beckon::Gesture::kComeCloser, At(1, 1, 0, 0), {1.0, 1.0}) == -1);
+  CHECK(visible.Judge(beckon::Gesture::kComeCloser, At(1.5F, 1.5F, 0, 0), {1.5, 1.5}) == 1);  // closer than (1, 1)
+  // ... what the robot reached, not the action (a wall stopped it short), done within 0.5.
+  CHECK(visible.Judge(beckon::Gesture::kComeCloser, At(40, 3.9F, 0, 0), {3.6, 3.9}) == 0);
+  // Gestures are judged apart.
+  CHECK(visible.Judge(beckon::Gesture::kStop, At(1, 1, 0, 0), {1.0, 1.0}) == -1);  // from the spawn: farther from (-3.95, -3.95)
+}
+
+TEST_CASE("simulated teachers: noisy is silent, flips and leans positive at its rates") {
+  bh::TeacherConfig c{bh::TeacherKind::kNoisy};
+  bh::SimulatedTeacher noisy(c, 7);
+  int silent = 0;
+  int given_bad = 0;
+  int bad_called_good = 0;
+  int given_good = 0;
+  int good_called_bad = 0;
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) {
+    // Alternate a worse and a better outcome: (1, 1), (2, 2), (1, 1), ...
+    const bool better = i % 2 == 1;
+    const float p = better ? 2.0F : 1.0F;
+    const std::optional<int> r = noisy.Judge(beckon::Gesture::kComeCloser, At(p, p, 0, 0), {p, p});
+    if (!r) {
+      ++silent;
+      continue;
+    }
+    if (better) {
+      ++given_good;
+      good_called_bad += *r == -1 ? 1 : 0;
+    } else {
+      ++given_bad;
+      bad_called_good += *r == 1 ? 1 : 0;
+    }
+  }
+  // Binomial: 5 standard deviations either side.
+  auto near = [](int k, int trials, double p) {
+    const double sd = std::sqrt(trials * p * (1 - p));
+    return std::fabs(k - trials * p) <= 5 * sd;
+  };
+  CHECK(near(silent, n, 0.3));
+  CHECK(near(good_called_bad, given_good, 0.1));
+  CHECK(near(bad_called_good, given_bad, 0.2));
+  CHECK_THROWS_AS(bh::SimulatedTeacher(bh::TeacherConfig{bh::TeacherKind::kNoisy, std::nullopt, 1.5}, 1), std::invalid_argument);
+}
+
+TEST_CASE("teaching sessions: seeded, and the few-rewards learner needs fewer presses than the paper's") {
+  bh::SessionConfig paper;
+  paper.max_presses = 3000;
+  bh::SessionConfig few = paper;
+  beckon::LearnerConfig& l = few.engine.learner;
+  l.rule = beckon::UpdateRule::kMonotone;
+  l.spread = beckon::Spread::kNeighbours;
+  l.search = beckon::HeadingSearch::kAlternate;
+  l.delta_max_rad = 1.5707964F;
+  l.step_len = 1.0F;
+  l.step_growth = 1.5F;
+  l.step_shrink = 0.5F;
+  l.step_min = 0.05F;
+  l.step_max = 4.0F;
+  l.world_half_extent = beckon::kTurtlesimHalfExtent;
+  const bh::SessionResult a = bh::RunTeachingSession(IdealData(), few, 3);
+  const bh::SessionResult b = bh::RunTeachingSession(IdealData(), few, 3);
+  const bh::SessionResult p = bh::RunTeachingSession(IdealData(), paper, 3);
+  for (std::size_t g = 0; g < beckon::kGestureCount; ++g) {
+    CAPTURE(g);
+    CHECK(a.gestures[g].presses == b.gestures[g].presses);  // same seed, same session
+    CHECK(a.gestures[g].taught);
+    CHECK(a.gestures[g].presses >= 3);  // at least the three performances in a row, each "done"
+    CHECK(a.gestures[g].presses < p.gestures[g].presses);
+  }
+  const auto summary = bh::RunTeachingSessions(IdealData(), few, 4, 3, 2);
+  CHECK(summary[0].presses.size() == 4);
+  CHECK(summary[0].taught == 1.0);
+}

@@ -1,0 +1,109 @@
+// A person teaches all three gestures through the page, with `beckon teach`'s defaults, the way
+// beckon-the-paper.md's `visible` teacher would: from what the page shows only (where the turtle
+// ends, and the goal markers), good when it ended closer to the goal than the previous time
+// that gesture was performed, bad otherwise, done within 0.5 units; a gesture is taught when
+// three performances in a row end within 0.5. Issue 9 asks for fewer than 100 presses in total.
+//
+//   node teach_visible.test.mjs --beckon build/host/bin/beckon [--artifacts DIR]
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import process from 'node:process';
+
+import { checker, freePort, here, launchBrowser, requireFiles, settled, startBeckon } from './harness.mjs';
+
+const dir = here(import.meta.url);
+const args = process.argv.slice(2);
+const arg = (name, fallback) => {
+  const i = args.indexOf(name);
+  return i >= 0 && i + 1 < args.length ? args[i + 1] : fallback;
+};
+const beckon = path.resolve(arg('--beckon', path.join(dir, '../../build/host/bin/beckon')));
+const artifacts = path.resolve(arg('--artifacts', path.join(path.dirname(beckon), '../artifacts')));
+const chromiumPath = process.env.CHROMIUM || '/usr/bin/chromium';
+let chromium;
+try {
+  ({ chromium } = await import('playwright-core'));
+} catch (e) {
+  console.error(`teach_visible.test: playwright-core is not installed: run \`npm ci\` in ${dir}`);
+  process.exit(1);
+}
+requireFiles([['beckon', beckon], ['chromium', chromiumPath]], 'teach_visible.test');
+
+const { check, ...result } = checker();
+const kTolerance = 0.5;
+const kMaxPresses = 100;
+const work = fs.mkdtempSync(path.join(os.tmpdir(), 'beckon-teach-visible-'));
+const port = await freePort();
+const server = startBeckon(beckon, port, ['--data', 'ideal', '--seed', '1']);  // teach's defaults otherwise
+let context = null;
+try {
+  await server.ready;
+  context = await launchBrowser(chromium, chromiumPath, path.join(work, 'profile'));
+  const page = context.pages()[0] || await context.newPage();
+  await page.goto(`http://127.0.0.1:${port}/`);
+  await page.waitForFunction(() => document.getElementById('s-dataset').textContent.startsWith('ideal'));
+  const learner = await page.textContent('#s-learner');
+  check(learner.includes('few-rewards') && learner.includes('monotone'), `the page shows the preset and its rule (“${learner}”)`);
+  // The goal markers the page draws (world coordinates).
+  const goals = await page.evaluate(async () => (await (await fetch('/api/state')).json()).world.goals);
+  const spawn = { x: 5.544445, y: 5.544445 };
+
+  let presses = 0;
+  let seq = 0;
+  const taught = {};
+  for (const [key, gesture] of [['1', 'come_closer'], ['2', 'go_away'], ['3', 'stop']]) {
+    const goal = { x: goals[gesture].abs_x, y: goals[gesture].abs_y };
+    let previous = spawn;
+    let streak = 0;
+    let own = 0;
+    while (streak < 3 && presses < kMaxPresses) {
+      await page.keyboard.press(key);
+      seq += 1;
+      const p = await settled(page, seq);
+      const now = Math.hypot(p.x - goal.x, p.y - goal.y);
+      const before = Math.hypot(previous.x - goal.x, previous.y - goal.y);
+      const answer = now <= kTolerance ? 'd' : now < before ? 'g' : 'b';
+      previous = { x: p.x, y: p.y };
+      streak = answer === 'd' ? streak + 1 : 0;
+      await page.keyboard.press(answer);
+      presses += 1;
+      own += 1;
+      await page.waitForFunction((n) => document.querySelectorAll('#history li').length >= Math.min(n, 30), presses);
+    }
+    taught[gesture] = own;
+    check(streak === 3, `“${gesture}” is taught: three performances in a row end within ${kTolerance} (${own} presses)`);
+  }
+  check(presses < kMaxPresses, `all three gestures taught through the page in ${presses} presses (< ${kMaxPresses})`);
+  const state = await page.evaluate(async () => (await fetch('/api/state')).json());
+  check(state.gestures.every((g) => g.trained), 'the page\'s table shows every gesture trained');
+  fs.mkdirSync(artifacts, { recursive: true });
+  await page.screenshot({ path: path.join(artifacts, 'teach-visible.png'), fullPage: true });
+
+  // Undo, as a person who pressed the wrong key: take back a "done", the node is untrained
+  // again and the same decision waits for a reward.
+  await page.keyboard.press('1');
+  seq += 1;
+  await settled(page, seq);
+  await page.keyboard.press('d');
+  await page.waitForFunction(() => !document.getElementById('r-undo').disabled);
+  const before = await page.evaluate(async () => (await fetch('/api/state')).json());
+  await page.keyboard.press('u');
+  await page.waitForFunction(() => document.getElementById('status').textContent.startsWith('Took back'));
+  const after = await page.evaluate(async () => (await fetch('/api/state')).json());
+  check(after.pending === true && !(await page.isDisabled('#r-done')), 'after Undo the decision waits for a reward again');
+  check(after.history.length === before.history.length - 1, 'Undo removes the reward from the history');
+  check((await page.textContent('#button-effects')).includes('trained action'), 'the buttons say what they will do with a trained node');
+} catch (e) {
+  console.error(e);
+  result.failures += 1;
+} finally {
+  if (context) await context.close().catch(() => {});
+  if (server.child.exitCode === null) server.child.kill('SIGINT');
+  const timeout = setTimeout(() => server.child.kill('SIGKILL'), 30000);
+  await server.exited;
+  clearTimeout(timeout);
+  fs.rmSync(work, { recursive: true, force: true });
+}
+console.log(result.failures === 0 ? 'teach_visible.test: all passed' : `teach_visible.test: ${result.failures} failed`);
+process.exit(result.failures === 0 ? 0 : 1);
