@@ -10,6 +10,7 @@ add_library(beckon_core STATIC
   src/math.cc
   src/model_image.cc
   src/model_store.cc
+  src/spotter.cc
   src/status.cc
 )
 add_library(beckon::core ALIAS beckon_core)

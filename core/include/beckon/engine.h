@@ -66,10 +66,20 @@ class Engine {
   /// range after scaling) changes nothing either, except the descriptor scratch (working
   /// memory that holds nothing between calls).
   Status Decide(Decision* out) {
+    Descriptor xi;
+    BECKON_TRY(Describe(&xi));
+    return DecideOn(xi, out);
+  }
+
+  /// The scaled descriptor of the current window, without deciding (rejection looks at it
+  /// first: an unknown movement must not consume randomness or touch the model). Same errors
+  /// and the same scratch use as Decide; writes *out only on success.
+  Status Describe(Descriptor* out) {
     if (!window_.full()) return Status::kWindowNotFull;
     Descriptor raw;
     BECKON_TRY(ExtractInstants(window_, config_.descriptor, scratch_, &raw));
-    return DecideOn(ScaleDescriptor(raw, config_.descriptor), out);
+    *out = ScaleDescriptor(raw, config_.descriptor);
+    return Status::kOk;
   }
 
   /// Decides on an already scaled descriptor (the harness path: datasets are descriptors).

@@ -1,0 +1,174 @@
+#include "beckon/spotter.h"
+
+#include <cmath>
+
+namespace beckon {
+
+Status SpotterConfig::Validate() const {
+  if (!(open_ratio > 0.0F && open_ratio <= 10.0F)) return Status::kInvalidConfig;
+  if (!(close_ratio > 0.0F && close_ratio <= open_ratio)) return Status::kInvalidConfig;
+  if (!(max_abs_coordinate_m > 0.0F && max_abs_coordinate_m <= 1e6F)) return Status::kInvalidConfig;
+  if (!(min_torso_m > 0.0F && min_torso_m <= 10.0F)) return Status::kInvalidConfig;
+  if (smooth_frames < 1U || smooth_frames > kSpotMaxSmooth) return Status::kInvalidConfig;
+  if (max_frames > kWindowFrames || min_frames < 8U || min_frames > max_frames) return Status::kInvalidConfig;
+  if (centre != SpotCentre::kPeak && centre != SpotCentre::kMidpoint) return Status::kInvalidConfig;
+  if (reserved != 0U) return Status::kInvalidConfig;
+  return Status::kOk;
+}
+
+Status Spotter::Init(const SpotterConfig& config) {
+  BECKON_TRY(config.Validate());
+  config_ = config;
+  Reset();
+  return Status::kOk;
+}
+
+void Spotter::Reset() {
+  frames_ = first_ = peak_frame_ = overflowed_ = 0;
+  peak_ = mean_ = 0.0F;
+  torso_count_ = torso_head_ = extension_count_ = extension_head_ = pending_head_ = pending_count_ = 0;
+  open_ = false;
+}
+
+namespace {
+Status CheckJoint(const Vec3& p, float bound) {
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(p[i])) return Status::kNonFiniteInput;
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (std::fabs(p[i]) > bound) return Status::kInputOutOfRange;
+  }
+  if (p[0] == 0.0F && p[1] == 0.0F && p[2] == 0.0F) return Status::kUntrackedFrame;
+  return Status::kOk;
+}
+}  // namespace
+
+Status Spotter::Check(const SpotterFrame& frame) const {
+  const float bound = config_.max_abs_coordinate_m;
+  BECKON_TRY(CheckJoint(frame.hand, bound));
+  BECKON_TRY(CheckJoint(frame.hip_centre, bound));
+  BECKON_TRY(CheckJoint(frame.shoulder_centre, bound));
+  if (!((frame.shoulder_centre - frame.hip_centre).norm() >= config_.min_torso_m)) return Status::kInputOutOfRange;
+  return Status::kOk;
+}
+
+// Keeps the last kSpotTorsoFrames torso lengths both in arrival order (to know which leaves)
+// and sorted (the median is the middle one). One removal and one insertion: O(history).
+float Spotter::TorsoMedian(float torso) {
+  std::size_t n = torso_count_;
+  if (n == kSpotTorsoFrames) {
+    const float leaving = torso_ring_[torso_head_];
+    std::size_t i = 0;
+    while (i + 1U < n && torso_sorted_[i] != leaving) ++i;
+    for (; i + 1U < n; ++i) torso_sorted_[i] = torso_sorted_[i + 1U];
+    --n;
+  }
+  std::size_t i = n;
+  while (i > 0U && torso_sorted_[i - 1U] > torso) {
+    torso_sorted_[i] = torso_sorted_[i - 1U];
+    --i;
+  }
+  torso_sorted_[i] = torso;
+  torso_ring_[torso_head_] = torso;
+  torso_head_ = static_cast<std::uint16_t>((torso_head_ + 1U) % kSpotTorsoFrames);
+  torso_count_ = static_cast<std::uint16_t>(n + 1U);
+  return torso_sorted_[torso_count_ / 2U];
+}
+
+// Queues the open segment ending at `last` (closed at frame `now`) unless it is too short.
+void Spotter::Close(std::uint32_t last, std::uint32_t now) {
+  open_ = false;
+  const std::uint32_t length = last - first_ + 1U;
+  if (length < config_.min_frames) return;
+  Spot s;
+  s.first = first_;
+  s.last = last;
+  s.centre = config_.centre == SpotCentre::kPeak ? peak_frame_ : first_ + (last - first_) / 2U;
+  s.peak = peak_;
+  // Due when the window centred there has arrived; never before the first full window
+  // (shifted inward, as a tag window is at the start of a track).
+  constexpr std::uint32_t kAfter = static_cast<std::uint32_t>(kWindowFrames - kWindowFrames / 2U - 1U);
+  s.due = s.centre + kAfter;
+  if (s.due < kWindowFrames - 1U) s.due = static_cast<std::uint32_t>(kWindowFrames - 1U);
+  // A peak early in a long segment: the window can no longer be centred on it; the one that
+  // ends now is the latest that still holds the peak (now - centre < max_frames + smoothing).
+  if (s.due < now) s.due = now;
+  if (pending_count_ == kSpotMaxPending) {  // cannot happen with a valid config; keep the newest
+    pending_head_ = static_cast<std::uint16_t>((pending_head_ + 1U) % kSpotMaxPending);
+    --pending_count_;
+    ++overflowed_;
+  }
+  pending_[(pending_head_ + pending_count_) % kSpotMaxPending] = s;
+  ++pending_count_;
+}
+
+Status Spotter::Push(const SpotterFrame& frame, Spot* due, bool* is_due) {
+  BECKON_TRY(Check(frame));
+  const std::uint32_t now = frames_;
+  ++frames_;
+  const float torso = TorsoMedian((frame.shoulder_centre - frame.hip_centre).norm());
+  extension_[extension_head_] = (frame.hand - frame.hip_centre).norm() / torso;
+  extension_head_ = static_cast<std::uint16_t>((extension_head_ + 1U) % config_.smooth_frames);
+  if (extension_count_ < config_.smooth_frames) ++extension_count_;
+
+  if (extension_count_ == config_.smooth_frames) {
+    float sum = 0.0F;  // summed afresh each frame: no drift, same order on every platform
+    for (std::size_t i = 0; i < config_.smooth_frames; ++i) sum += extension_[i];
+    mean_ = sum / static_cast<float>(config_.smooth_frames);
+    // The mean covers the last smooth_frames frames: it describes their middle one.
+    const std::uint32_t at = now - (config_.smooth_frames - 1U) / 2U;
+    if (!open_ && mean_ > config_.open_ratio) {
+      open_ = true;
+      first_ = peak_frame_ = at;
+      peak_ = mean_;
+    } else if (open_) {
+      if (mean_ > peak_) {
+        peak_ = mean_;
+        peak_frame_ = at;
+      }
+      if (mean_ < config_.close_ratio) {
+        Close(at - 1U, now);
+      } else if (at - first_ + 1U >= config_.max_frames) {
+        Close(at, now);  // split: the movement goes on as a new segment from the next frame
+        open_ = true;
+        first_ = peak_frame_ = at + 1U;
+        peak_ = 0.0F;
+      }
+    }
+  }
+
+  *is_due = false;
+  if (pending_count_ > 0U && pending_[pending_head_].due <= now) {
+    *due = pending_[pending_head_];
+    pending_head_ = static_cast<std::uint16_t>((pending_head_ + 1U) % kSpotMaxPending);
+    --pending_count_;
+    *is_due = true;
+  }
+  return Status::kOk;
+}
+
+Status RejectionThreshold(float* d_sq, std::size_t count, float quantile, float scale, float* out) {
+  if (count == 0U || !(quantile > 0.0F && quantile <= 1.0F) || !(scale > 0.0F && scale <= 100.0F)) {
+    return Status::kInvalidConfig;
+  }
+  for (std::size_t i = 0; i < count; ++i) {
+    if (!std::isfinite(d_sq[i]) || d_sq[i] < 0.0F) return Status::kNonFiniteInput;
+  }
+  for (std::size_t i = 1; i < count; ++i) {  // insertion sort: small counts, no heap
+    const float v = d_sq[i];
+    std::size_t j = i;
+    while (j > 0U && d_sq[j - 1U] > v) {
+      d_sq[j] = d_sq[j - 1U];
+      --j;
+    }
+    d_sq[j] = v;
+  }
+  // Nearest rank: ceil(q * count) values at or below, computed in double so q = 1 is exact.
+  auto rank = static_cast<std::size_t>(std::ceil(static_cast<double>(quantile) * static_cast<double>(count)));
+  if (rank < 1U) rank = 1U;
+  if (rank > count) rank = count;
+  *out = std::sqrt(d_sq[rank - 1U]) * scale;
+  return Status::kOk;
+}
+
+}  // namespace beckon

@@ -1,0 +1,305 @@
+// The spotter (spotter.h): segments, window alignment, bad frames, rejection threshold.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <memory>
+
+#include "beckon/engine.h"
+#include "beckon/spotter.h"
+#include "test_support.h"
+
+namespace beckon {
+namespace {
+
+// A person 2.5 m from the sensor with a 0.5 m torso, the hand at `extension` torso lengths
+// from the hip centre; `size` scales the whole skeleton, `dx` moves it sideways.
+SpotterFrame Person(float extension, float size = 1.0F, float dx = 0.0F) {
+  SpotterFrame f;
+  f.hip_centre = Vec3(dx, 0.0F, 2.5F);
+  f.shoulder_centre = Vec3(dx, 0.5F * size, 2.5F);
+  f.hand = f.hip_centre + Vec3(0.6F, 0.8F, 0.0F) * (0.5F * size * extension);
+  return f;
+}
+
+// Rest at 0.8, one bump to `height` lasting `length` frames starting at frame `start`,
+// shaped as a raised cosine so it has a single peak in its middle.
+float Profile(std::uint32_t k, std::uint32_t start, std::uint32_t length, float height) {
+  if (k < start || k >= start + length) return 0.8F;
+  const float phase = static_cast<float>(k - start) / static_cast<float>(length - 1U);
+  return 0.8F + (height - 0.8F) * 0.5F * (1.0F - std::cos(2.0F * 3.14159265F * phase));
+}
+
+struct Due {
+  Spot spot;
+  std::uint32_t at = 0;  // frame index when it came due
+};
+
+// Feeds frames 0..n-1 of one bump and collects what came due.
+template <class Make>
+int Run(Spotter& s, std::uint32_t n, Make make, Due* out, int max_out) {
+  int count = 0;
+  for (std::uint32_t k = 0; k < n; ++k) {
+    Spot spot;
+    bool is_due = false;
+    REQUIRE(s.Push(make(k), &spot, &is_due) == Status::kOk);
+    if (is_due && count < max_out) out[count++] = {spot, k};
+  }
+  return count;
+}
+
+TEST_CASE("spotter config: every field is checked, a bad config changes nothing") {
+  Spotter s;
+  REQUIRE(s.Init(SpotterConfig{}) == Status::kOk);
+  SpotterConfig good;
+  good.smooth_frames = 5;
+  REQUIRE(s.Init(good) == Status::kOk);
+  auto bad = [&](auto mutate) {
+    SpotterConfig c;
+    mutate(c);
+    CHECK(c.Validate() == Status::kInvalidConfig);
+    CHECK(s.Init(c) == Status::kInvalidConfig);
+    CHECK(s.config().smooth_frames == 5);
+  };
+  bad([](SpotterConfig& c) { c.open_ratio = 0.0F; });
+  bad([](SpotterConfig& c) { c.open_ratio = std::numeric_limits<float>::quiet_NaN(); });
+  bad([](SpotterConfig& c) { c.close_ratio = c.open_ratio + 0.1F; });
+  bad([](SpotterConfig& c) { c.close_ratio = 0.0F; });
+  bad([](SpotterConfig& c) { c.max_abs_coordinate_m = 0.0F; });
+  bad([](SpotterConfig& c) { c.min_torso_m = -1.0F; });
+  bad([](SpotterConfig& c) { c.smooth_frames = 0; });
+  bad([](SpotterConfig& c) { c.smooth_frames = kSpotMaxSmooth + 1U; });
+  bad([](SpotterConfig& c) { c.min_frames = 7; });
+  bad([](SpotterConfig& c) { c.min_frames = 40, c.max_frames = 30; });
+  bad([](SpotterConfig& c) { c.max_frames = kWindowFrames + 1U; });
+  bad([](SpotterConfig& c) { c.centre = static_cast<SpotCentre>(7); });
+  bad([](SpotterConfig& c) { c.reserved = 1; });
+}
+
+TEST_CASE("spotter: one movement, one spot, due when its centred window is complete") {
+  Spotter s;
+  REQUIRE(s.Init(SpotterConfig{}) == Status::kOk);
+  Due due[4];
+  const int n = Run(s, 500, [](std::uint32_t k) { return Person(Profile(k, 200, 60, 1.6F)); }, due, 4);
+  REQUIRE(n == 1);
+  const Spot& spot = due[0].spot;
+  // The bump is symmetric about frame 229.5: the segment and its peak are around it.
+  CHECK(spot.first > 200U);
+  CHECK(spot.last < 260U);
+  CHECK(spot.last - spot.first + 1U >= 12U);
+  CHECK(spot.centre >= 227U);
+  CHECK(spot.centre <= 232U);
+  CHECK(spot.peak > 1.5F);
+  CHECK(spot.peak <= 1.6F);
+  CHECK(spot.due == spot.centre + kWindowFrames / 2U - 1U);
+  CHECK(due[0].at == spot.due);
+  CHECK(s.pending() == 0U);
+  CHECK(!s.in_segment());
+}
+
+TEST_CASE("spotter: the midpoint option centres on the segment's middle") {
+  SpotterConfig c;
+  c.centre = SpotCentre::kMidpoint;
+  Spotter s;
+  REQUIRE(s.Init(c) == Status::kOk);
+  // An asymmetric bump: fast up, held, slow down; the peak is early, the middle later.
+  auto make = [](std::uint32_t k) {
+    float e = 0.8F;
+    if (k >= 200U && k < 210U) e = 0.8F + 0.08F * static_cast<float>(k - 200U);
+    if (k >= 210U && k < 280U) e = 1.6F - 0.005F * static_cast<float>(k - 210U);
+    return Person(e);
+  };
+  Due due[2];
+  REQUIRE(Run(s, 500, make, due, 2) == 1);
+  CHECK(due[0].spot.centre == due[0].spot.first + (due[0].spot.last - due[0].spot.first) / 2U);
+
+  Spotter peak;
+  REQUIRE(peak.Init(SpotterConfig{}) == Status::kOk);
+  Due p[2];
+  REQUIRE(Run(peak, 500, make, p, 2) == 1);
+  CHECK(p[0].spot.centre < due[0].spot.centre);
+  CHECK(p[0].spot.centre >= 206U);
+  CHECK(p[0].spot.centre <= 214U);
+}
+
+TEST_CASE("spotter: fidgeting below min_frames is dropped; a long hold is split") {
+  Spotter s;
+  REQUIRE(s.Init(SpotterConfig{}) == Status::kOk);
+  Due due[8];
+  CHECK(Run(s, 400, [](std::uint32_t k) { return Person(k >= 200U && k < 208U ? 1.8F : 0.8F); }, due, 8) == 0);
+
+  SpotterConfig c;
+  c.max_frames = 100;
+  REQUIRE(s.Init(c) == Status::kOk);
+  const int n = Run(s, 700, [](std::uint32_t k) { return Person(k >= 200U && k < 450U ? 1.5F : 0.8F); }, due, 8);
+  REQUIRE(n == 3);  // 250 frames: 100 + 100 + 50
+  CHECK(due[0].spot.last - due[0].spot.first + 1U == 100U);
+  CHECK(due[1].spot.first == due[0].spot.last + 1U);
+  CHECK(due[1].spot.last - due[1].spot.first + 1U == 100U);
+  CHECK(due[2].spot.first == due[1].spot.last + 1U);
+  for (int i = 0; i < n; ++i) CHECK(due[i].at == due[i].spot.due);
+}
+
+TEST_CASE("spotter: hysteresis, and the threshold is in torso lengths whatever the size or place") {
+  // Hovering between close and open after a movement does not start a second one.
+  auto hover = [](float size, float dx) {
+    return [size, dx](std::uint32_t k) {
+      float e = 0.8F;
+      if (k >= 200U && k < 240U) e = 1.5F;
+      if (k >= 240U && k < 300U) e = (k % 2U) != 0U ? 1.18F : 1.12F;  // inside (1.08, 1.2)
+      return Person(e, size, dx);
+    };
+  };
+  Due a[4];
+  Due b[4];
+  Spotter s;
+  REQUIRE(s.Init(SpotterConfig{}) == Status::kOk);
+  const int na = Run(s, 600, hover(1.0F, 0.0F), a, 4);
+  REQUIRE(s.Init(SpotterConfig{}) == Status::kOk);
+  const int nb = Run(s, 600, hover(1.4F, -0.7F), b, 4);  // a bigger person, elsewhere
+  REQUIRE(na == 1);  // one segment, held open through the hover
+  CHECK(a[0].spot.last >= 295U);
+  REQUIRE(nb == na);
+  CHECK(b[0].spot.first == a[0].spot.first);
+  CHECK(b[0].spot.last == a[0].spot.last);
+  CHECK(b[0].spot.centre == a[0].spot.centre);
+}
+
+TEST_CASE("spotter: a movement early in the stream is due with the first full window") {
+  Spotter s;
+  REQUIRE(s.Init(SpotterConfig{}) == Status::kOk);
+  Due due[2];
+  REQUIRE(Run(s, 300, [](std::uint32_t k) { return Person(Profile(k, 20, 40, 1.6F)); }, due, 2) == 1);
+  CHECK(due[0].spot.centre < kWindowFrames / 2U);
+  CHECK(due[0].at == kWindowFrames - 1U);
+}
+
+TEST_CASE("spotter: refused frames change nothing and are not counted") {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  Spotter clean;
+  Spotter dirty;
+  REQUIRE(clean.Init(SpotterConfig{}) == Status::kOk);
+  REQUIRE(dirty.Init(SpotterConfig{}) == Status::kOk);
+  int refused = 0;
+  int compared = 0;
+  for (std::uint32_t k = 0; k < 600; ++k) {
+    const SpotterFrame f = Person(Profile(k, 150, 50, 1.7F) + Profile(k, 350, 70, 1.4F) - 0.8F);
+    if (k % 7U == 3U) {  // a bad frame before every seventh good one
+      SpotterFrame bad = f;
+      Status expected = Status::kNonFiniteInput;
+      switch ((k / 7U) % 6U) {
+        case 0: bad.hand[1] = nan; break;
+        case 1: bad.hip_centre[2] = inf; break;
+        case 2: bad.shoulder_centre[0] = 1e9F, expected = Status::kInputOutOfRange; break;
+        case 3: bad.hand = Vec3::Zero(), expected = Status::kUntrackedFrame; break;
+        case 4: bad.hip_centre = Vec3::Zero(), expected = Status::kUntrackedFrame; break;
+        default: bad.shoulder_centre = bad.hip_centre, expected = Status::kInputOutOfRange; break;  // no torso
+      }
+      Spot spot;
+      bool is_due = true;
+      CHECK(dirty.Check(bad) == expected);
+      CHECK(dirty.Push(bad, &spot, &is_due) == expected);
+      CHECK(is_due);  // untouched
+      ++refused;
+    }
+    Spot a;
+    Spot b;
+    bool da = false;
+    bool db = false;
+    REQUIRE(clean.Push(f, &a, &da) == Status::kOk);
+    REQUIRE(dirty.Push(f, &b, &db) == Status::kOk);
+    REQUIRE(da == db);
+    CHECK(clean.extension() == dirty.extension());
+    if (da) {
+      ++compared;
+      CHECK(a.first == b.first);
+      CHECK(a.last == b.last);
+      CHECK(a.centre == b.centre);
+      CHECK(a.due == b.due);
+      CHECK(a.peak == b.peak);
+    }
+  }
+  CHECK(refused > 80);
+  CHECK(compared == 2);
+  CHECK(dirty.frames() == clean.frames());
+}
+
+TEST_CASE("PushLive: the engine's window is the spot's centred window") {
+  auto engine = std::make_unique<GngEngine>();
+  REQUIRE(engine->Init(EngineConfig{}, 1) == Status::kOk);
+  Spotter s;
+  REQUIRE(s.Init(SpotterConfig{}) == Status::kOk);
+  Vec3 hand_at[600];
+  int dues = 0;
+  for (std::uint32_t k = 0; k < 600; ++k) {
+    SpotterFrame f = Person(Profile(k, 300, 45, 1.6F));
+    f.hand[2] += 0.001F * static_cast<float>(k);  // every frame distinct
+    hand_at[k] = f.hand;
+    if (k == 100U) {  // refused by the engine's tighter bound: neither takes it
+      SpotterFrame far = f;
+      far.hand[0] = 30.0F;
+      Spot spot;
+      bool is_due = false;
+      CHECK(PushLive(*engine, s, far, &spot, &is_due) == Status::kInputOutOfRange);
+      CHECK(s.frames() == 100U);
+      CHECK(engine->window().at(engine->window().size() - 1U) == hand_at[99]);
+    }
+    Spot spot;
+    bool is_due = false;
+    REQUIRE(PushLive(*engine, s, f, &spot, &is_due) == Status::kOk);
+    if (!is_due) continue;
+    ++dues;
+    REQUIRE(engine->window().full());
+    CHECK(engine->window().at(kWindowFrames / 2U) == hand_at[spot.centre]);
+    CHECK(engine->window().at(kWindowFrames - 1U) == hand_at[k]);
+  }
+  CHECK(dues == 1);
+}
+
+TEST_CASE("RejectionThreshold: the nearest-rank quantile, scaled; bad input writes nothing") {
+  float d_sq[10] = {81, 1, 64, 4, 49, 9, 36, 16, 25, 100};  // distances 1..10, shuffled
+  float t = -1.0F;
+  REQUIRE(RejectionThreshold(d_sq, 10, 0.9F, 1.0F, &t) == Status::kOk);
+  CHECK(t == doctest::Approx(9.0F));
+  REQUIRE(RejectionThreshold(d_sq, 10, 1.0F, 1.5F, &t) == Status::kOk);
+  CHECK(t == doctest::Approx(15.0F));
+  REQUIRE(RejectionThreshold(d_sq, 10, 0.01F, 1.0F, &t) == Status::kOk);
+  CHECK(t == doctest::Approx(1.0F));
+  for (std::size_t i = 1; i < 10; ++i) CHECK(d_sq[i - 1] <= d_sq[i]);
+
+  t = -1.0F;
+  CHECK(RejectionThreshold(d_sq, 0, 0.9F, 1.0F, &t) == Status::kInvalidConfig);
+  CHECK(RejectionThreshold(d_sq, 10, 0.0F, 1.0F, &t) == Status::kInvalidConfig);
+  CHECK(RejectionThreshold(d_sq, 10, 1.1F, 1.0F, &t) == Status::kInvalidConfig);
+  CHECK(RejectionThreshold(d_sq, 10, 0.9F, 0.0F, &t) == Status::kInvalidConfig);
+  d_sq[3] = std::numeric_limits<float>::quiet_NaN();
+  CHECK(RejectionThreshold(d_sq, 10, 0.9F, 1.0F, &t) == Status::kNonFiniteInput);
+  d_sq[3] = -1.0F;
+  CHECK(RejectionThreshold(d_sq, 10, 0.9F, 1.0F, &t) == Status::kNonFiniteInput);
+  CHECK(t == -1.0F);
+}
+
+TEST_CASE("IsUnknown: far from every node is unknown, near a node is not, an empty model knows nothing") {
+  Rng rng;
+  rng.Seed(3);
+  auto model = std::make_unique<GngModel<8>>();
+  const LearnerConfig learner{};
+  REQUIRE(model->Init(GngConfig{}, learner, rng) == Status::kOk);
+  const Descriptor a = Descriptor::Constant(0.2F);
+  CHECK(IsUnknown(*model, a, 1.0F));
+  CHECK(NearestDistanceSq(*model, a) < 0.0F);
+  REQUIRE(model->Pretrain(a, learner, rng) == Status::kOk);
+  REQUIRE(model->Pretrain(Descriptor::Constant(0.8F), learner, rng) == Status::kOk);
+  Descriptor near = a;
+  near[0] += 0.1F;
+  CHECK(NearestDistanceSq(*model, near) == doctest::Approx(0.01F));
+  CHECK(!IsUnknown(*model, near, 0.2F));
+  CHECK(IsUnknown(*model, near, 0.05F));
+  CHECK(IsUnknown(*model, Descriptor::Constant(0.5F), 0.2F));  // 0.3 * sqrt(20) from both
+}
+
+}  // namespace
+}  // namespace beckon
