@@ -9,4 +9,6 @@ void AddExperiment(CLI::App& app);
 void AddReplay(CLI::App& app);
 void AddBench(CLI::App& app);
 void AddTeach(CLI::App& app);
+void AddSpot(CLI::App& app);
+void AddPlay(CLI::App& app);
 }  // namespace beckon::cli

@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
   beckon::cli::AddReplay(app);
   beckon::cli::AddBench(app);
   beckon::cli::AddTeach(app);
+  beckon::cli::AddSpot(app);
+  beckon::cli::AddPlay(app);
   std::string known;
   bool found = false;
   for (const CLI::App* sub : app.get_subcommands({})) {

@@ -106,13 +106,15 @@ std::optional<Gesture> GestureMap::Lookup(const std::string& label) const {
 }
 
 std::optional<Gesture> GestureMap::Classify(const Window& window) const {
-  if (window.tag) {
-    if (window.tag->msrc_gesture_id) {
-      if (auto g = Lookup("G" + std::to_string(*window.tag->msrc_gesture_id))) return g;
-    }
-    return Lookup(window.tag->gesture);
-  }
+  if (window.tag) return ClassifyTag(*window.tag);
   return Lookup(fs::path(window.file).stem().string());
+}
+
+std::optional<Gesture> GestureMap::ClassifyTag(const Tag& tag) const {
+  if (tag.msrc_gesture_id) {
+    if (auto g = Lookup("G" + std::to_string(*tag.msrc_gesture_id))) return g;
+  }
+  return Lookup(tag.gesture);
 }
 
 std::size_t Dataset::CountOf(Gesture g) const {
@@ -168,10 +170,14 @@ JointChoice JointFor(const Recording& recording, const std::optional<JointChoice
 }
 
 Dataset LoadRecorded(const std::string& path, const DatasetOptions& options) {
+  return LoadRecorded(path, RecordingFiles(path), options);
+}
+
+Dataset LoadRecorded(const std::string& path, const std::vector<std::string>& files, const DatasetOptions& options) {
   Dataset d;
   d.name = path;
   d.descriptor = options.descriptor;
-  for (const std::string& file : RecordingFiles(path)) {
+  for (const std::string& file : files) {
     Recording rec;
     try {
       rec = ReadRecording(file, options.format);

@@ -679,9 +679,12 @@ StreamFormat DetectFormat(const std::string& path) {
 }
 
 Recording ReadRecording(const std::string& path, StreamFormat format) {
+  return ParseRecording(path, ReadText(path), format);
+}
+
+Recording ParseRecording(const std::string& path, std::string_view content, StreamFormat format) {
   Recording rec;
   rec.path = path;
-  const std::string content = ReadText(path);
   const std::vector<Line> lines = SplitLines(path, content, rec.warnings);  // views into content
   rec.format = format == StreamFormat::kAuto ? DetectFromLines(path, lines) : format;
   switch (rec.format) {

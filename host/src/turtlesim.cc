@@ -374,6 +374,7 @@ MoveResult MoveToAction(TurtleSim& sim, const std::string& name, const RelativeP
   while (!controller.done() && result.ticks < config.max_ticks) {
     const MotionPhase phase = controller.phase();
     (void)sim.SetVelocity(name, cmd);  // cannot fail: the turtle exists, cmd is finite
+    result.commands.push_back(cmd);
     const TickReport report = sim.Tick();
     ++result.ticks;
     if (std::find(report.wall_hits.begin(), report.wall_hits.end(), name) !=

@@ -41,6 +41,8 @@ class GestureMap {
   std::optional<Gesture> Lookup(const std::string& label) const;
   /// The gesture of a window: its tag (id first, then label), else the file stem.
   std::optional<Gesture> Classify(const Window& window) const;
+  /// The gesture of a tag: its MSRC-12 id first, then its label. nullopt: out of vocabulary.
+  std::optional<Gesture> ClassifyTag(const Tag& tag) const;
 
  private:
   std::map<std::string, Gesture> map_;
@@ -85,6 +87,8 @@ JointChoice JointFor(const Recording& recording, const std::optional<JointChoice
 /// Windows without a known gesture, rejected windows and unreadable files are listed in
 /// `skipped`. Throws std::runtime_error if nothing usable remains.
 Dataset LoadRecorded(const std::string& path, const DatasetOptions& options);
+/// The same over a chosen list of files (a split by subject); `path` names the dataset.
+Dataset LoadRecorded(const std::string& path, const std::vector<std::string>& files, const DatasetOptions& options);
 
 /// Medoid (in raw descriptor space) of the samples of type g; throws if there are none.
 Descriptor Medoid(const Dataset& d, Gesture g);

@@ -188,6 +188,10 @@ StreamFormat DetectFormat(const std::string& path);
 /// is a warning (no tags). Throws ReadError on anything it cannot read. Cost: O(file size).
 Recording ReadRecording(const std::string& path, StreamFormat format = StreamFormat::kAuto);
 
+/// ReadRecording on text already in memory (a live stream's header and rows); `path` names
+/// it in diagnostics. Same checks, same errors.
+Recording ParseRecording(const std::string& path, std::string_view content, StreamFormat format);
+
 /// Writes `recording` as beckon CSV (docs/formats.md): every joint of the recording, untracked
 /// joints as 0,0,0, and a `gesture` column when there are tags (each on the row of its
 /// nearest frame, written "G<id> <name>" when it has an MSRC-12 id). Throws

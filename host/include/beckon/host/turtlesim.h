@@ -274,6 +274,9 @@ struct MoveResult {
   /// tick i belonged to (phases[0] is the phase at the start).
   std::vector<Pose> path;
   std::vector<MotionPhase> phases;
+  /// commands[i] is the velocity command sent for tick i + 1 (what a real turtle's cmd_vel
+  /// would receive, one per kTickDt_s).
+  std::vector<Twist> commands;
 
   [[nodiscard]] bool ok() const { return status == MoveStatus::kReached; }
 };

@@ -1,0 +1,96 @@
+#include "live_options.h"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <stdexcept>
+
+#include "beckon/host/turtlesim.h"
+
+namespace beckon::cli {
+
+void AddLiveOptions(CLI::App& app, LiveOptions& o) {
+  const char* g = "Spotting (beyond-the-paper §3)";
+  app.add_option("--open", o.open, "a movement starts when the hand is this many torso lengths from the hip centre")
+      ->check(CLI::Range(0.01, 10.0))->capture_default_str()->group(g);
+  app.add_option("--close", o.close, "... and ends below this many (hysteresis; <= --open)")
+      ->check(CLI::Range(0.01, 10.0))->capture_default_str()->group(g);
+  app.add_option("--smooth", o.smooth, "frames the extension is averaged over")->check(CLI::Range(1, 32))->capture_default_str()->group(g);
+  app.add_option("--min-frames", o.min_frames, "movements shorter than this are ignored")->check(CLI::Range(8, 150))->capture_default_str()->group(g);
+  app.add_option("--max-frames", o.max_frames, "movements longer than this are split")->check(CLI::Range(8, 150))->capture_default_str()->group(g);
+  app.add_option("--centre", o.centre, "window centre: the movement's peak or its midpoint")
+      ->check(CLI::IsMember({"peak", "midpoint"}))->capture_default_str()->group(g);
+  const char* r = "Rejection";
+  app.add_option("--reject-quantile", o.reject_quantile,
+                 "threshold = this quantile of the training windows' nearest-node distances ...")
+      ->check(CLI::Range(0.01, 1.0))->capture_default_str()->group(r);
+  app.add_option("--reject-scale", o.reject_scale, "... times this")->check(CLI::Range(0.01, 100.0))->capture_default_str()->group(r);
+  app.add_flag("--no-reject", o.no_reject, "accept every spotted movement (the faithful engine has no rejection)")->group(r);
+  const char* s = "Live stream";
+  app.add_option("--stall-ms", o.stall_ms, "report a stream that sends nothing for this long")
+      ->check(CLI::Range(50, 600000))->capture_default_str()->group(s);
+  app.add_flag("!--no-reconnect", o.reconnect, "end when the TCP peer disconnects instead of waiting for the next")->group(s);
+  app.add_flag("--allow-remote", o.allow_remote, "allow a TCP address other than 127.0.0.1")->group(s);
+  AddRobotOutOption(app, o.robot_out);
+}
+
+void AddRobotOutOption(CLI::App& app, std::string& robot_out) {
+  app.add_option("--robot-out", robot_out,
+                 "also send every performed action as turtlesim velocity commands, JSON lines "
+                 "{\"t\",\"linear_x\",\"angular_z\"} at the simulator's 16 ms rate: a FILE, '-' (stdout) or "
+                 "tcp://127.0.0.1:PORT (connects); see docs/formats.md")
+      ->group("Live stream");
+}
+
+SpotterConfig MakeSpotterConfig(const LiveOptions& o) {
+  SpotterConfig c;
+  c.open_ratio = static_cast<float>(o.open);
+  c.close_ratio = static_cast<float>(o.close);
+  c.smooth_frames = static_cast<std::uint16_t>(o.smooth);
+  c.min_frames = static_cast<std::uint16_t>(o.min_frames);
+  c.max_frames = static_cast<std::uint16_t>(o.max_frames);
+  c.centre = o.centre == "midpoint" ? SpotCentre::kMidpoint : SpotCentre::kPeak;
+  if (c.Validate() != Status::kOk) throw std::invalid_argument("spotter settings: need --close <= --open and --min-frames <= --max-frames");
+  return c;
+}
+
+host::RejectOptions MakeRejectOptions(const LiveOptions& o) {
+  host::RejectOptions r;
+  r.enabled = !o.no_reject;
+  r.quantile = o.reject_quantile;
+  r.scale = o.reject_scale;
+  return r;
+}
+
+std::optional<host::Endpoint> RobotOutEndpoint(const std::string& robot_out, bool allow_remote) {
+  if (robot_out.empty()) return std::nullopt;
+  return host::ParseEndpoint(robot_out, true, allow_remote);
+}
+
+host::Joint LiveHand(const host::DatasetOptions& dopt) {
+  if (!dopt.joint) return host::Joint::kHandRight;
+  if (dopt.joint->is_active_hand()) throw std::invalid_argument("--joint active-hand cannot be followed live; name a joint");
+  return dopt.joint->joint();
+}
+
+RobotOut::RobotOut(const std::optional<host::Endpoint>& to) {
+  if (to) sink_ = std::make_unique<host::LineSink>(*to, std::chrono::milliseconds(5000));
+}
+
+void RobotOut::Perform(const Decision& d, double t_s) {
+  if (!sink_) return;
+  host::TurtleSim sim;
+  const host::MoveResult m = host::MoveFromSpawn(sim, host::kDefaultTurtle, {d.action.x, d.action.y, d.action.theta});
+  std::string text;
+  auto line = [&](double t, double v, double w) {
+    text += nlohmann::json{{"t", t}, {"linear_x", v}, {"angular_z", w}}.dump() + "\n";
+    ++lines_;
+  };
+  for (std::size_t i = 0; i < m.commands.size(); ++i) {
+    line(t_s + static_cast<double>(i) * host::kTickDt_s, m.commands[i].linear_x, m.commands[i].angular_z);
+  }
+  line(t_s + static_cast<double>(m.commands.size()) * host::kTickDt_s, 0.0, 0.0);  // stop
+  if (!sink_->Write(text)) throw std::runtime_error("--robot-out: the receiver went away");
+}
+
+}  // namespace beckon::cli

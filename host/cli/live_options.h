@@ -1,0 +1,59 @@
+#pragma once
+// Options shared by the live commands (spot, play, replay/teach --robot-out): the spotter's
+// thresholds, rejection, stream handling, and the robot's velocity commands out.
+#include <CLI/CLI.hpp>
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "beckon/actions.h"
+#include "beckon/host/dataset.h"
+#include "beckon/host/live.h"
+#include "beckon/host/live_io.h"
+#include "beckon/spotter.h"
+
+namespace beckon::cli {
+
+struct LiveOptions {
+  double open = 1.2;
+  double close = 1.08;
+  int smooth = 9;
+  int min_frames = 12;
+  int max_frames = 150;
+  std::string centre = "peak";
+  double reject_quantile = 1.0;
+  double reject_scale = 1.0;
+  bool no_reject = false;
+  int stall_ms = 2000;
+  bool reconnect = true;
+  bool allow_remote = false;
+  std::string robot_out;
+};
+
+void AddLiveOptions(CLI::App& app, LiveOptions& o);
+/// Adds only --robot-out (replay, teach).
+void AddRobotOutOption(CLI::App& app, std::string& robot_out);
+SpotterConfig MakeSpotterConfig(const LiveOptions& o);
+host::RejectOptions MakeRejectOptions(const LiveOptions& o);
+std::optional<host::Endpoint> RobotOutEndpoint(const std::string& robot_out, bool allow_remote);
+inline std::optional<host::Endpoint> RobotOutEndpoint(const LiveOptions& o) { return RobotOutEndpoint(o.robot_out, o.allow_remote); }
+/// The hand a live stream follows: the named joint of --joint, HAND_RIGHT by default (a live
+/// stream cannot pick the active hand of a window it has not seen yet).
+host::Joint LiveHand(const host::DatasetOptions& dopt);
+
+/// Every performed action as turtlesim velocity commands, JSON lines
+/// {"t": s, "linear_x": v, "angular_z": w}, one per simulator tick (16 ms of t) from the
+/// decision time, then a zero command (docs/formats.md).
+class RobotOut {
+ public:
+  explicit RobotOut(const std::optional<host::Endpoint>& to);
+  void Perform(const Decision& d, double t_s);
+  std::size_t lines() const { return lines_; }
+
+ private:
+  std::unique_ptr<host::LineSink> sink_;
+  std::size_t lines_ = 0;
+};
+
+}  // namespace beckon::cli

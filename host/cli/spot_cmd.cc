@@ -1,0 +1,265 @@
+// beckon spot: find gestures in continuous recordings or a live stream, reject unknown ones.
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "beckon/engine.h"
+#include "beckon/host/dataset.h"
+#include "beckon/host/live.h"
+#include "beckon/host/live_io.h"
+#include "beckon/spotter.h"
+#include "commands.h"
+#include "live_options.h"
+#include "options.h"
+
+namespace beckon::cli {
+
+namespace {
+
+// "P1_1_3_p06.csv" -> "p06"; "" when the name carries no subject.
+std::string SubjectOf(const std::string& path) {
+  const std::string stem = std::filesystem::path(path).stem().string();
+  const std::size_t at = stem.rfind("_p");
+  return at == std::string::npos ? std::string() : stem.substr(at + 1);
+}
+
+// Times print in seconds after the stream's first frame (`origin_s`), as replay's do.
+struct Printer {
+  bool json = false;
+  double origin_s = 0.0;
+  void Header() const {
+    if (!json) std::printf("%-24s %9s %9s %5s %8s  %-8s %-12s %s\n", "file", "start_s", "decide_s", "node", "distance", "verdict", "gesture", "reward");
+  }
+  void Spot(const std::string& file, const host::SpotEvent& e, const std::string& gesture, const std::string& reward) const {
+    if (json) {
+      nlohmann::json j = {{"file", file}, {"start_s", e.start_s - origin_s}, {"centre_s", e.centre_s - origin_s},
+                          {"decision_s", e.decision_s - origin_s},
+                          {"distance", e.distance}, {"accepted", e.accepted}};
+      j["node"] = e.accepted ? nlohmann::json(e.node) : nlohmann::json(nullptr);
+      if (e.accepted) j["action"] = {{"x", e.decision.action.x}, {"y", e.decision.action.y}, {"theta", e.decision.action.theta}};
+      if (!gesture.empty()) j["gesture"] = gesture;
+      if (!reward.empty()) j["reward"] = std::stoi(reward);
+      if (e.status != Status::kOk) j["status"] = StatusName(e.status);
+      std::printf("%s\n", j.dump().c_str());
+    } else {
+      std::printf("%-24s %9.3f %9.3f %5s %8.3f  %-8s %-12s %s\n", file.c_str(), e.start_s - origin_s, e.decision_s - origin_s,
+                  e.accepted ? std::to_string(e.node).c_str() : "-", e.distance, e.accepted ? "accepted" : "unknown",
+                  gesture.empty() ? "-" : gesture.c_str(), reward.empty() ? "-" : reward.c_str());
+    }
+    std::fflush(stdout);
+  }
+};
+
+}  // namespace
+
+void AddSpot(CLI::App& app) {
+  struct Args {
+    std::string train;
+    std::vector<std::string> train_subjects;
+    std::vector<std::string> files;
+    std::string stream;
+    bool json = false;
+    bool learn = true;
+    std::uint64_t seed = 1;
+    int pretrain_epochs = 50;
+    std::string radius = "large";
+    LiveOptions live;
+    EngineOptions engine;
+    DataOptions data_options;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "spot",
+      "Find gestures in continuous recordings (each FILE is one stream) or in a live stream of beckon-CSV\n"
+      "lines, and reject movements that are none of the taught gestures. The GNG is pretrained on the\n"
+      "tagged windows of the recordings in --train; the rejection threshold is a quantile of those\n"
+      "windows' nearest-node distances. A spotter follows the hand's extension from the body (in torso\n"
+      "lengths) and centres a 150-frame window on each movement; the decision comes when that window is\n"
+      "complete, about 2.5 s after the movement's peak. One line (--json: one object) per spotted gesture:\n"
+      "file, start and decision time, node, nearest distance, accepted or unknown. Accepted spots of a\n"
+      "tagged stream are rewarded by the goal teacher (learned); unknown ones never move the robot and are\n"
+      "never learned. With tags, a last line {\"summary\": {...}}: precision, recall, F1, latency\n"
+      "(beyond-the-paper §3: a tag is detected when a spot's decision comes within 3 s after it and its\n"
+      "window contains it).\n\n"
+      "Example:  beckon spot --train ../shared/data/msrc12 --train-subjects p01,p02,p03,p04,p05 \\\n"
+      "                      ../shared/data/msrc12/*_p0[6-9].csv ../shared/data/msrc12/*_p10.csv\n"
+      "          beckon play take.csv --to - | beckon spot --train ../shared/data/msrc12 --stream -");
+  cmd->add_option("--train", args->train, "folder (or file) of tagged recordings to pretrain on")->required();
+  cmd->add_option("--train-subjects", args->train_subjects,
+                  "only the training files of these subjects (MSRC-12 names end in _pNN), e.g. p01,p02")
+      ->delimiter(',')
+      ->allow_extra_args(false);
+  cmd->add_option("files", args->files, "recordings to spot in, each one continuous stream")->check(CLI::ExistingFile);
+  cmd->add_option("--stream", args->stream, "spot in a live stream instead: '-' (stdin) or tcp://127.0.0.1:PORT (listens)");
+  cmd->add_flag("--json", args->json, "one JSON object per line");
+  cmd->add_flag("!--no-learn", args->learn, "do not reward accepted spots of tagged streams");
+  cmd->add_option("--seed", args->seed, "engine seed")->capture_default_str();
+  cmd->add_option("--pretrain-epochs", args->pretrain_epochs, "GNG pretraining epochs over the training windows")
+      ->check(CLI::Range(1, 10000))->capture_default_str();
+  cmd->add_option("--radius", args->radius, "neighbourhood")->check(CLI::IsMember({"small", "medium", "large"}))->capture_default_str();
+  AddLiveOptions(*cmd, args->live);
+  AddEngineOptions(*cmd, args->engine);
+  AddDataOptions(*cmd, args->data_options);
+  cmd->callback([args] {
+    if (args->files.empty() == args->stream.empty()) throw std::invalid_argument("give recordings to spot in, or --stream, not both");
+    host::DatasetOptions dopt = MakeDatasetOptions(args->data_options);
+    const host::Joint hand = LiveHand(dopt);
+    dopt.joint = host::JointChoice::Named(hand);
+    const std::optional<host::Endpoint> robot_out = RobotOutEndpoint(args->live);
+    std::vector<std::string> train_files;
+    for (const std::string& f : host::RecordingFiles(args->train)) {
+      if (args->train_subjects.empty() ||
+          std::find(args->train_subjects.begin(), args->train_subjects.end(), SubjectOf(f)) != args->train_subjects.end()) {
+        train_files.push_back(f);
+      }
+    }
+    if (train_files.empty()) throw std::runtime_error(args->train + ": no training recordings of the given subjects");
+    std::fprintf(stderr, "pretraining on %zu recordings of %s ...\n", train_files.size(), args->train.c_str());
+    const host::Dataset data = host::LoadRecorded(args->train, train_files, dopt);
+    EngineConfig config = MakeEngineConfig(args->engine);
+    config.descriptor = data.descriptor;
+    config.learner.radius = args->radius == "small" ? Radius::kSmall : args->radius == "medium" ? Radius::kMedium : Radius::kLarge;
+    auto engine = std::make_unique<GngEngine>();
+    if (engine->Init(config, args->seed) != Status::kOk) throw std::runtime_error("invalid engine configuration");
+    const float threshold =
+        host::PretrainForSpotting(*engine, data, args->pretrain_epochs, args->seed, MakeRejectOptions(args->live));
+    std::fprintf(stderr, "%zu windows, %zu nodes, rejection threshold %.4f%s\n", data.samples.size(), engine->model().size(),
+                 static_cast<double>(threshold), args->live.no_reject ? " (rejection off)" : "");
+
+    const SpotterConfig spotter = MakeSpotterConfig(args->live);
+    host::LiveSpotting live(*engine, spotter, threshold, !args->live.no_reject);
+    RobotOut robot(robot_out);
+    Printer out{args->json};
+    out.Header();
+    std::vector<host::EvalTag> tags;
+    std::vector<host::EvalSpot> spots;
+    std::vector<host::TimedFrame> grid;
+
+    // The gesture a spot's window belongs to: the tag nearest its centre inside the window.
+    std::vector<host::EvalTag> window_tags;  // of the current stream
+    auto handle = [&](const std::string& name, const host::SpotEvent& e) {
+      spots.push_back({name, static_cast<std::int64_t>(e.decision_s * 1e6 + 0.5),
+                       static_cast<std::int64_t>(e.window_first_s * 1e6 + 0.5), static_cast<std::int64_t>(e.decision_s * 1e6 + 0.5),
+                       e.accepted});
+      std::string gesture;
+      std::string reward;
+      const host::EvalTag* nearest = nullptr;
+      for (const host::EvalTag& t : window_tags) {
+        const double ts = static_cast<double>(t.t_us) / 1e6;
+        if (ts < e.window_first_s || ts > e.decision_s) continue;
+        if (!nearest || std::abs(ts - e.centre_s) < std::abs(static_cast<double>(nearest->t_us) / 1e6 - e.centre_s)) nearest = &t;
+      }
+      if (nearest) gesture = nearest->label;
+      if (e.accepted) {
+        const std::optional<Gesture> g = nearest ? dopt.gestures.Lookup(nearest->label) : std::nullopt;
+        if (g && args->learn) {
+          const Reward r = GoalReward(e.decision, kTableIGoals[static_cast<std::size_t>(*g)], config.learner.step_len);
+          if (engine->Reward(static_cast<int>(r)) != Status::kOk) throw std::runtime_error("reward refused");
+          reward = r == Reward::kGood ? "1" : r == Reward::kBad ? "-1" : "0";
+        }
+        robot.Perform(e.decision, e.decision_s - out.origin_s);
+      }
+      out.Spot(name, e, gesture, reward);
+    };
+    auto tag_of = [&](const std::string& name, const host::Tag& t) {
+      host::EvalTag et{name, t.timestamp_us, t.msrc_gesture_id ? "G" + std::to_string(*t.msrc_gesture_id) : t.gesture, false};
+      et.in_vocabulary = dopt.gestures.ClassifyTag(t).has_value();
+      return et;
+    };
+
+    if (args->stream.empty()) {
+      for (std::size_t fi = 0; fi < args->files.size(); ++fi) {
+        const std::string& path = args->files[fi];
+        const host::Recording rec = host::ReadRecording(path, dopt.format);
+        const std::string name = std::filesystem::path(path).filename().string();
+        std::fprintf(stderr, "[%zu/%zu] %s\n", fi + 1, args->files.size(), name.c_str());
+        window_tags.clear();
+        for (const host::Tag& t : rec.tags) window_tags.push_back(tag_of(name, t));
+        tags.insert(tags.end(), window_tags.begin(), window_tags.end());
+        live.Reset(spotter);
+        out.origin_s = rec.frame_count() > 0 ? static_cast<double>(rec.timestamps_us.front()) / 1e6 : 0.0;
+        host::Resampler30 resampler;
+        for (const host::TimedFrame& f : host::LiveFrames(rec, hand)) {
+          if (!resampler.Push(f, &grid)) continue;
+          for (const host::TimedFrame& g : grid) {
+            if (auto e = live.Push(g)) handle(name, *e);
+          }
+        }
+      }
+    } else {
+      const host::Endpoint from = host::ParseEndpoint(args->stream, false, args->live.allow_remote);
+      host::LineSource source(from, host::LineStream::kMaxLineBytes, std::chrono::milliseconds(args->live.stall_ms));
+      if (from.kind == host::Endpoint::Kind::kTcp) std::fprintf(stderr, "listening on tcp://127.0.0.1:%d\n", source.port());
+      const std::string name = from.kind == host::Endpoint::Kind::kTcp ? "tcp" : "stdin";
+      host::LineStream lines(name, hand);
+      host::Resampler30 resampler;
+      std::string line;
+      std::size_t reported = 0;
+      for (bool done = false; !done;) {
+        const host::LineSource::Event ev = source.Next(&line);
+        switch (ev) {
+          case host::LineSource::Event::kLine:
+            if (auto f = lines.Feed(line)) {
+              if (lines.frames() == 1) out.origin_s = static_cast<double>(f->t_us) / 1e6;
+              if (f->tag) {
+                window_tags.push_back(tag_of(name, *f->tag));
+                tags.push_back(window_tags.back());
+              }
+              if (!resampler.Push(*f, &grid)) break;
+              for (const host::TimedFrame& g : grid) {
+                if (auto e = live.Push(g)) handle(name, *e);
+              }
+            }
+            break;
+          case host::LineSource::Event::kTooLong:
+            lines.Report("line longer than " + std::to_string(host::LineStream::kMaxLineBytes) + " bytes refused");
+            break;
+          case host::LineSource::Event::kStall:
+            std::fprintf(stderr, "stream: nothing for %d ms (stalled; still waiting)\n", args->live.stall_ms);
+            break;
+          case host::LineSource::Event::kDisconnected:
+            if (!line.empty()) lines.Report("stream closed mid-line (" + std::to_string(line.size()) + " bytes dropped)");
+            std::fprintf(stderr, "stream: disconnected%s\n", from.kind == host::Endpoint::Kind::kTcp ? "; waiting for a reconnect" : "");
+            if (from.kind != host::Endpoint::Kind::kTcp || !args->live.reconnect) done = true;
+            break;
+          case host::LineSource::Event::kConnected:
+            std::fprintf(stderr, "stream: connected\n");
+            lines = host::LineStream(name, hand);  // a new peer sends a new header
+            resampler = host::Resampler30();
+            live.Reset(spotter);
+            break;
+          case host::LineSource::Event::kEnd:
+            done = true;
+            break;
+        }
+        for (; reported < lines.errors().size() && reported < 20; ++reported) {
+          std::fprintf(stderr, "malformed: %s\n", lines.errors()[reported].c_str());
+        }
+      }
+      const nlohmann::json report = {{"stream", {{"lines", lines.lines()}, {"frames", lines.frames()},
+                                                 {"malformed", lines.malformed()}, {"gaps", resampler.gaps()},
+                                                 {"refused_frames", live.refused()}}}};
+      std::fprintf(stderr, "%s\n", report.dump().c_str());
+    }
+    if (!tags.empty()) {
+      const host::SpotScore s = host::Evaluate(tags, spots);
+      const nlohmann::json j = {{"summary",
+                                 {{"tags", s.tags}, {"in_vocabulary_tags", s.in_vocabulary},
+                                  {"out_of_vocabulary_tags", s.out_of_vocabulary}, {"spotted", s.spotted},
+                                  {"precision", s.precision}, {"recall", s.recall}, {"f1", s.f1},
+                                  {"latency_median_s", s.latency_median_s},
+                                  {"accepted_in_vocabulary", s.accepted_in_vocabulary},
+                                  {"rejected_out_of_vocabulary", s.rejected_out_of_vocabulary}}}};
+      std::printf("%s\n", j.dump().c_str());
+    }
+  });
+}
+
+}  // namespace beckon::cli

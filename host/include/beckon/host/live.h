@@ -1,0 +1,169 @@
+#pragma once
+// Live input for the host: a continuous stream of frames (a recording replayed, or beckon-CSV
+// lines from a pipe or a loopback socket) -> 30 Hz frames -> the core spotter -> rejection
+// -> the engine's decision. The same path serves `beckon spot FILE` and `--stream`, so a file
+// and the same file played into a socket are spotted identically.
+//
+//   LineStream (beckon-CSV text, line by line, malformed lines counted)
+//     -> TimedFrame (timestamp, hand, hip centre, shoulder centre, tag)
+//     -> Resampler30 (onto t0 + round(k * 1e6 / 30), linear across gaps up to kMaxGapFrames)
+//     -> LiveSpotting (PushLive; a due spot is described, rejected or decided)
+//
+// Evaluation (beyond-the-paper §3): a tag is detected when a spotted gesture's decision comes
+// within 3 s after it and its window contains it; each spot matches at most one tag.
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "beckon/engine.h"
+#include "beckon/host/dataset.h"
+#include "beckon/host/streams.h"
+#include "beckon/spotter.h"
+
+namespace beckon::host {
+
+/// One sensor frame as the spotter needs it. An absent or untracked joint is all zero.
+struct TimedFrame {
+  std::int64_t t_us = 0;
+  SpotterFrame joints;
+  std::optional<Tag> tag;  ///< a label on this frame (beckon-CSV gesture column)
+};
+
+/// The frames of a recording, in file order, with the hand `hand` (HIP_CENTER and
+/// SHOULDER_CENTER as the spotter's scale; SPINE_SHOULDER stands in for a missing
+/// SHOULDER_CENTER, as on a Kinect v2). Throws std::invalid_argument if the recording lacks
+/// the hand or the hip centre.
+std::vector<TimedFrame> LiveFrames(const Recording& recording, Joint hand);
+
+/// Online 30 Hz resampling of usable frames (all three joints tracked): every grid time after
+/// the previous usable frame up to this one is interpolated linearly; a gap of more than
+/// kMaxGapFrames missing frames is not bridged (the grid resumes at the next frame).
+class Resampler30 {
+ public:
+  /// Appends the grid frames `in` completes to *out (cleared first). Frames at or before the
+  /// previous one are ignored (returns false); so are unusable ones.
+  bool Push(const TimedFrame& in, std::vector<TimedFrame>* out);
+  std::size_t gaps() const { return gaps_; }
+
+ private:
+  std::optional<TimedFrame> last_;
+  std::optional<Tag> pending_tag_;
+  std::int64_t t0_us_ = 0;
+  std::int64_t next_k_ = 0;
+  std::size_t gaps_ = 0;
+};
+
+/// A beckon-CSV stream read line by line: the first non-blank line is the header; every
+/// other line is one frame or a counted, reported error. Nothing a line holds can throw
+/// out of Feed.
+class LineStream {
+ public:
+  explicit LineStream(std::string name, Joint hand) : name_(std::move(name)), hand_(hand) {}
+  /// One line without its line end. Returns the frame it held, if any.
+  std::optional<TimedFrame> Feed(const std::string& line);
+  /// A line longer than this is refused unread (kMaxLineBytes), and counted.
+  static constexpr std::size_t kMaxLineBytes = 64 * 1024;
+
+  bool has_header() const { return !header_.empty(); }
+  std::size_t lines() const { return line_; }
+  std::size_t frames() const { return frames_; }
+  std::size_t malformed() const { return malformed_; }
+  /// The last few errors, "NAME:LINE: reason".
+  const std::vector<std::string>& errors() const { return errors_; }
+  /// Records an error not tied to a line's content (too long, a stall, a disconnect).
+  void Report(const std::string& reason);
+
+ private:
+  std::string name_;
+  Joint hand_;
+  std::string header_;
+  std::size_t line_ = 0;
+  std::size_t frames_ = 0;
+  std::size_t malformed_ = 0;
+  std::optional<std::int64_t> last_t_us_;
+  std::vector<std::string> errors_;
+};
+
+struct RejectOptions {
+  bool enabled = true;
+  /// Threshold = this quantile of the pretraining windows' nearest-node distances ...
+  double quantile = 1.0;
+  /// ... times this.
+  double scale = 1.0;
+};
+
+/// One spotted gesture and what was done about it.
+struct SpotEvent {
+  Spot spot;
+  double start_s = 0.0;     ///< segment start, seconds on the stream's clock
+  double centre_s = 0.0;    ///< window centre
+  double decision_s = 0.0;  ///< when the window was complete and the decision taken
+  double window_first_s = 0.0;  ///< the window's first frame (its last is at decision_s)
+  double distance = -1.0;   ///< nearest-node distance (scaled descriptor units)
+  bool accepted = false;    ///< false: unknown, the robot does not move
+  NodeIndex node = kNoNode;
+  Decision decision{};      ///< meaningful when accepted
+  Status status = Status::kOk;  ///< the engine's answer (kOk, or why nothing was decided)
+};
+
+/// The engine, the spotter and the rejection threshold over one stream. The caller owns the
+/// engine; LiveSpotting never learns: a decision is pending in the engine until the caller
+/// rewards it (or the next one replaces it).
+class LiveSpotting {
+ public:
+  LiveSpotting(GngEngine& engine, const SpotterConfig& config, float threshold, bool reject);
+  /// A new stream: the spotter forgets (the engine's window fills again).
+  void Reset(const SpotterConfig& config);
+  /// One 30 Hz frame. Returns the spot it completed, if any.
+  std::optional<SpotEvent> Push(const TimedFrame& frame);
+  /// Frames the engine or spotter refused (untracked, out of range), by status name.
+  std::size_t refused() const { return refused_; }
+  float threshold() const { return threshold_; }
+  const Spotter& spotter() const { return spotter_; }
+
+ private:
+  GngEngine& engine_;
+  Spotter spotter_;
+  float threshold_;
+  bool reject_;
+  std::vector<std::int64_t> times_;  // time of every accepted frame, by spotter frame number
+  std::size_t refused_ = 0;
+};
+
+/// Pretrains `engine` (already Init'ed) on the dataset's samples, `epochs` shuffled passes,
+/// and returns the rejection threshold from their nearest-node distances afterwards.
+float PretrainForSpotting(GngEngine& engine, const Dataset& data, int epochs, std::uint64_t seed,
+                          const RejectOptions& reject);
+
+/// One tag of an evaluated stream.
+struct EvalTag {
+  std::string file;
+  std::int64_t t_us = 0;
+  std::string label;
+  bool in_vocabulary = false;
+};
+
+struct EvalSpot {
+  std::string file;
+  std::int64_t decision_us = 0;
+  std::int64_t window_first_us = 0;  ///< the window's first and last frame times
+  std::int64_t window_last_us = 0;
+  bool accepted = false;
+};
+
+struct SpotScore {
+  std::size_t tags = 0, in_vocabulary = 0, out_of_vocabulary = 0, spotted = 0, matched = 0;
+  double precision = 0.0, recall = 0.0, f1 = 0.0, latency_median_s = 0.0;
+  double accepted_in_vocabulary = 0.0;      ///< share of vocabulary tags matched by an accepted spot
+  double rejected_out_of_vocabulary = 0.0;  ///< share of other tags no accepted spot matches
+};
+
+/// Matches spots to tags (per file, each tag in time order takes the earliest free spot that
+/// qualifies) and scores them. Precision and recall count every tag (the spotter does not
+/// know the vocabulary); latency is decision time minus tag time over matched tags.
+SpotScore Evaluate(const std::vector<EvalTag>& tags, const std::vector<EvalSpot>& spots);
+
+}  // namespace beckon::host

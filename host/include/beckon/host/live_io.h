@@ -1,0 +1,78 @@
+#pragma once
+// Byte streams for live input and output: stdin/stdout ("-"), a file, or a loopback TCP
+// socket ("tcp://127.0.0.1:PORT"). The consumer of frames listens (so `beckon spot --stream`
+// and `teach --stream` are reachable only from this machine unless asked), the producer
+// (`beckon play`, a sensor bridge) connects.
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace beckon::host {
+
+struct Endpoint {
+  enum class Kind : std::uint8_t { kStdio, kFile, kTcp } kind = Kind::kStdio;
+  std::string path;           ///< kFile
+  std::string host = "127.0.0.1";  ///< kTcp
+  int port = 0;               ///< kTcp
+  std::string text;           ///< as given
+};
+/// "-", "tcp://HOST:PORT" or (when files are allowed) a path. Throws std::invalid_argument
+/// with what is accepted. A TCP host other than 127.0.0.1 / localhost needs allow_remote.
+Endpoint ParseEndpoint(const std::string& text, bool allow_file, bool allow_remote);
+
+/// Reads lines from stdin or from connections accepted on a listening loopback socket.
+class LineSource {
+ public:
+  enum class Event : std::uint8_t {
+    kLine,          ///< *line holds one line (without its end)
+    kTooLong,       ///< a line exceeded max_line bytes; it was skipped to its end
+    kStall,         ///< nothing arrived for the stall time (the stream is still open)
+    kDisconnected,  ///< the peer closed or reset mid-stream (a partial line is dropped, *line holds it)
+    kConnected,     ///< a (new) peer connected (TCP)
+    kEnd,           ///< stdin ended, or stop() was called
+  };
+  /// Listens on the endpoint (TCP) or wraps stdin. Throws std::runtime_error if it cannot.
+  LineSource(const Endpoint& endpoint, std::size_t max_line, std::chrono::milliseconds stall);
+  ~LineSource();
+  LineSource(const LineSource&) = delete;
+  LineSource& operator=(const LineSource&) = delete;
+  /// Blocks until something happens. After kDisconnected a TCP source accepts the next peer;
+  /// `reconnect` false makes the first disconnect the end.
+  Event Next(std::string* line);
+  /// The port actually listened on (for port 0).
+  int port() const { return port_; }
+  void set_reconnect(bool on) { reconnect_ = on; }
+
+ private:
+  bool Fill();  // reads more bytes into buf_; false on EOF/error
+  int listen_fd_ = -1;
+  int fd_ = -1;
+  int port_ = 0;
+  bool tcp_ = false;
+  bool reconnect_ = true;
+  bool skipping_ = false;
+  bool ended_ = false;
+  std::size_t max_line_;
+  std::chrono::milliseconds stall_;
+  std::string buf_;
+};
+
+/// Writes lines to stdout, a file, or a TCP peer it connects to (retrying for `connect_wait`).
+class LineSink {
+ public:
+  LineSink(const Endpoint& endpoint, std::chrono::milliseconds connect_wait);
+  ~LineSink();
+  LineSink(const LineSink&) = delete;
+  LineSink& operator=(const LineSink&) = delete;
+  /// Writes text (which should end with '\n'); false if the peer went away.
+  bool Write(const std::string& text);
+
+ private:
+  int fd_ = -1;
+  bool owned_ = false;
+};
+
+}  // namespace beckon::host

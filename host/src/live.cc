@@ -1,0 +1,250 @@
+#include "beckon/host/live.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace beckon::host {
+
+namespace {
+constexpr std::int64_t kMatchWindowUs = 3000000;  // beyond-the-paper §3: within 3 s after the tag
+constexpr std::size_t kKeptErrors = 20;
+
+Vec3 JointAt(const Recording& rec, std::size_t frame, const std::optional<std::size_t>& column) {
+  if (!column || !rec.is_tracked(frame, *column)) return Vec3::Zero();
+  const Point3& p = rec.position(frame, *column);
+  return Vec3(p[0], p[1], p[2]);
+}
+
+bool Usable(const SpotterFrame& f) {
+  auto tracked = [](const Vec3& p) { return !(p[0] == 0.0F && p[1] == 0.0F && p[2] == 0.0F); };
+  return tracked(f.hand) && tracked(f.hip_centre) && tracked(f.shoulder_centre);
+}
+
+std::int64_t GridTime(std::int64_t t0, std::int64_t k) {
+  return t0 + (k * 2000000 + kResampleRateHz) / (2 * kResampleRateHz);  // as Track::TimeOfFrame
+}
+}  // namespace
+
+std::vector<TimedFrame> LiveFrames(const Recording& recording, Joint hand) {
+  const std::optional<std::size_t> h = recording.JointIndex(hand);
+  const std::optional<std::size_t> hip = recording.JointIndex(Joint::kHipCenter);
+  std::optional<std::size_t> shoulder = recording.JointIndex(Joint::kShoulderCenter);
+  if (!shoulder) shoulder = recording.JointIndex(Joint::kSpineShoulder);
+  if (!h || !hip || !shoulder) {
+    throw std::invalid_argument(recording.path + ": spotting needs " + std::string(JointName(hand)) +
+                                ", HIP_CENTER and SHOULDER_CENTER (or SPINE_SHOULDER)");
+  }
+  std::vector<TimedFrame> frames(recording.frame_count());
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    frames[k].t_us = recording.timestamps_us[k];
+    frames[k].joints = {JointAt(recording, k, h), JointAt(recording, k, hip), JointAt(recording, k, shoulder)};
+  }
+  for (const Tag& tag : recording.tags) {  // on the nearest frame, like a beckon-CSV cell
+    auto it = std::lower_bound(recording.timestamps_us.begin(), recording.timestamps_us.end(), tag.timestamp_us);
+    std::size_t k = static_cast<std::size_t>(it - recording.timestamps_us.begin());
+    if (k == frames.size() || (k > 0 && tag.timestamp_us - frames[k - 1].t_us <= frames[k].t_us - tag.timestamp_us)) {
+      if (k == 0) continue;
+      --k;
+    }
+    frames[k].tag = tag;
+  }
+  return frames;
+}
+
+bool Resampler30::Push(const TimedFrame& in, std::vector<TimedFrame>* out) {
+  out->clear();
+  if (!Usable(in.joints)) return false;
+  if (last_ && in.t_us <= last_->t_us) return false;
+  if (!last_) {
+    t0_us_ = in.t_us;
+    next_k_ = 1;
+    last_ = in;
+    out->push_back(in);
+    return true;
+  }
+  const double period = 1.0e6 / kResampleRateHz;
+  const auto missing = static_cast<std::int64_t>(std::llround(static_cast<double>(in.t_us - last_->t_us) / period)) - 1;
+  if (missing > kMaxGapFrames) {  // not bridged: the grid restarts here
+    ++gaps_;
+    t0_us_ = in.t_us;
+    next_k_ = 1;
+    last_ = in;
+    out->push_back(in);
+    return true;
+  }
+  for (;; ++next_k_) {
+    const std::int64_t t = GridTime(t0_us_, next_k_);
+    if (t > in.t_us) break;
+    const float a = static_cast<float>(static_cast<double>(t - last_->t_us) / static_cast<double>(in.t_us - last_->t_us));
+    TimedFrame f;
+    f.t_us = t;
+    f.joints.hand = last_->joints.hand + a * (in.joints.hand - last_->joints.hand);
+    f.joints.hip_centre = last_->joints.hip_centre + a * (in.joints.hip_centre - last_->joints.hip_centre);
+    f.joints.shoulder_centre =
+        last_->joints.shoulder_centre + a * (in.joints.shoulder_centre - last_->joints.shoulder_centre);
+    out->push_back(f);
+  }
+  // A tag rides on the next grid frame (evaluation uses the tag's own time).
+  if (in.tag) pending_tag_ = in.tag;
+  if (pending_tag_ && !out->empty()) {
+    out->front().tag = pending_tag_;
+    pending_tag_.reset();
+  }
+  last_ = in;
+  return true;
+}
+
+void LineStream::Report(const std::string& reason) {
+  ++malformed_;
+  if (errors_.size() >= kKeptErrors) errors_.erase(errors_.begin());
+  errors_.push_back(name_ + ":" + std::to_string(line_) + ": " + reason);
+}
+
+std::optional<TimedFrame> LineStream::Feed(const std::string& line) {
+  ++line_;
+  if (line.size() > kMaxLineBytes) {
+    Report("line of " + std::to_string(line.size()) + " bytes refused (at most " + std::to_string(kMaxLineBytes) + ")");
+    return std::nullopt;
+  }
+  std::string text = line;
+  if (!text.empty() && text.back() == '\r') text.pop_back();
+  if (text.find_first_not_of(" \t") == std::string::npos) return std::nullopt;  // blank
+  if (header_.empty()) {
+    try {  // a header alone is no recording; check it with one dummy row of zeros
+      const std::size_t cells = static_cast<std::size_t>(std::count(text.begin(), text.end(), ','));
+      std::string row = "0";
+      for (std::size_t c = 0; c < cells; ++c) row += ",0";
+      if (text.size() >= 8 && text.compare(text.size() - 8, 8, ",gesture") == 0) row.pop_back();
+      (void)ParseRecording(name_, text + "\n" + row + "\n", StreamFormat::kBeckonCsv);
+      header_ = text;
+    } catch (const std::exception& e) {
+      Report(std::string("not a beckon-CSV header (docs/formats.md): ") + e.what());
+    }
+    return std::nullopt;
+  }
+  try {
+    const Recording rec = ParseRecording(name_, header_ + "\n" + text + "\n", StreamFormat::kBeckonCsv);
+    const std::int64_t t = rec.timestamps_us.front();
+    if (last_t_us_ && t <= *last_t_us_) {
+      Report("timestamp " + std::to_string(t) + " us does not increase (previous " + std::to_string(*last_t_us_) + ")");
+      return std::nullopt;
+    }
+    std::vector<TimedFrame> frames = LiveFrames(rec, hand_);
+    last_t_us_ = t;
+    ++frames_;
+    return frames.front();
+  } catch (const ReadError& e) {
+    Report(e.reason());
+  } catch (const std::exception& e) {
+    Report(e.what());
+  }
+  return std::nullopt;
+}
+
+LiveSpotting::LiveSpotting(GngEngine& engine, const SpotterConfig& config, float threshold, bool reject)
+    : engine_(engine), threshold_(threshold), reject_(reject) {
+  Reset(config);
+}
+
+void LiveSpotting::Reset(const SpotterConfig& config) {
+  if (spotter_.Init(config) != Status::kOk) throw std::invalid_argument("invalid spotter configuration");
+  times_.clear();
+}
+
+std::optional<SpotEvent> LiveSpotting::Push(const TimedFrame& frame) {
+  Spot spot;
+  bool due = false;
+  if (PushLive(engine_, spotter_, frame.joints, &spot, &due) != Status::kOk) {
+    ++refused_;
+    return std::nullopt;
+  }
+  times_.push_back(frame.t_us);
+  if (!due) return std::nullopt;
+  SpotEvent e;
+  e.spot = spot;
+  e.start_s = static_cast<double>(times_[spot.first]) / 1e6;
+  e.centre_s = static_cast<double>(times_[spot.centre]) / 1e6;
+  e.decision_s = static_cast<double>(frame.t_us) / 1e6;
+  e.window_first_s = static_cast<double>(times_[spot.due + 1U - kWindowFrames]) / 1e6;
+  Descriptor xi;
+  e.status = engine_.Describe(&xi);
+  if (e.status != Status::kOk) return e;
+  const float d_sq = NearestDistanceSq(engine_.model(), xi);
+  e.distance = d_sq < 0.0F ? -1.0 : std::sqrt(static_cast<double>(d_sq));
+  if (reject_ && IsUnknown(engine_.model(), xi, threshold_)) return e;  // unknown: nothing moves
+  e.status = engine_.DecideOn(xi, &e.decision);
+  e.accepted = e.status == Status::kOk;
+  e.node = e.decision.node;
+  return e;
+}
+
+float PretrainForSpotting(GngEngine& engine, const Dataset& data, int epochs, std::uint64_t seed,
+                          const RejectOptions& reject) {
+  std::vector<std::size_t> order(data.samples.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  Rng data_rng(seed, 0x59A7);
+  for (int e = 0; e < epochs; ++e) {
+    Shuffle(order, data_rng);
+    for (std::size_t i : order) {
+      if (engine.Pretrain(data.samples[i].scaled) != Status::kOk) {
+        throw std::runtime_error(data.samples[i].origin + ": pretraining refused the window");
+      }
+    }
+  }
+  std::vector<float> d_sq;
+  for (const Sample& s : data.samples) d_sq.push_back(std::max(0.0F, NearestDistanceSq(engine.model(), s.scaled)));
+  float threshold = 0.0F;
+  if (d_sq.empty() || RejectionThreshold(d_sq.data(), d_sq.size(), static_cast<float>(reject.quantile),
+                                         static_cast<float>(reject.scale), &threshold) != Status::kOk) {
+    throw std::invalid_argument("cannot derive a rejection threshold (quantile in (0, 1], scale in (0, 100])");
+  }
+  return threshold;
+}
+
+SpotScore Evaluate(const std::vector<EvalTag>& tags, const std::vector<EvalSpot>& spots) {
+  SpotScore s;
+  s.tags = tags.size();
+  s.spotted = spots.size();
+  std::vector<bool> used(spots.size(), false);
+  std::vector<double> latencies;
+  std::size_t accepted_in = 0;
+  std::size_t rejected_out = 0;
+  std::vector<std::size_t> order(tags.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return tags[a].t_us < tags[b].t_us; });
+  for (std::size_t ti : order) {
+    const EvalTag& tag = tags[ti];
+    (tag.in_vocabulary ? s.in_vocabulary : s.out_of_vocabulary)++;
+    std::optional<std::size_t> best;
+    for (std::size_t k = 0; k < spots.size(); ++k) {
+      const EvalSpot& p = spots[k];
+      if (used[k] || p.file != tag.file) continue;
+      if (p.decision_us < tag.t_us || p.decision_us - tag.t_us > kMatchWindowUs) continue;
+      if (tag.t_us < p.window_first_us || tag.t_us > p.window_last_us) continue;
+      if (!best || p.decision_us < spots[*best].decision_us) best = k;
+    }
+    const bool accepted = best && spots[*best].accepted;
+    if (best) {
+      used[*best] = true;
+      ++s.matched;
+      latencies.push_back(static_cast<double>(spots[*best].decision_us - tag.t_us) / 1e6);
+    }
+    if (tag.in_vocabulary && accepted) ++accepted_in;
+    if (!tag.in_vocabulary && !accepted) ++rejected_out;
+  }
+  auto share = [](std::size_t n, std::size_t of) { return of == 0 ? 0.0 : static_cast<double>(n) / static_cast<double>(of); };
+  s.precision = share(s.matched, s.spotted);
+  s.recall = share(s.matched, s.tags);
+  s.f1 = s.precision + s.recall > 0.0 ? 2.0 * s.precision * s.recall / (s.precision + s.recall) : 0.0;
+  if (!latencies.empty()) {
+    std::sort(latencies.begin(), latencies.end());
+    const std::size_t n = latencies.size();
+    s.latency_median_s = n % 2 == 1 ? latencies[n / 2] : 0.5 * (latencies[n / 2 - 1] + latencies[n / 2]);
+  }
+  s.accepted_in_vocabulary = share(accepted_in, s.in_vocabulary);
+  s.rejected_out_of_vocabulary = share(rejected_out, s.out_of_vocabulary);
+  return s;
+}
+
+}  // namespace beckon::host
