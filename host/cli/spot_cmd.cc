@@ -245,7 +245,7 @@ void AddSpot(CLI::App& app) {
       }
       const nlohmann::json report = {{"stream", {{"lines", lines.lines()}, {"frames", lines.frames()},
                                                  {"malformed", lines.malformed()}, {"gaps", resampler.gaps()},
-                                                 {"refused_frames", live.refused()}}}};
+                                                 {"unusable_frames", resampler.unusable()}, {"refused_frames", live.refused()}}}};
       std::fprintf(stderr, "%s\n", report.dump().c_str());
     }
     if (!tags.empty()) {

@@ -16,10 +16,20 @@ Vec3 JointAt(const Recording& rec, std::size_t frame, const std::optional<std::s
   return Vec3(p[0], p[1], p[2]);
 }
 
-bool Usable(const SpotterFrame& f) {
-  auto tracked = [](const Vec3& p) { return !(p[0] == 0.0F && p[1] == 0.0F && p[2] == 0.0F); };
-  return tracked(f.hand) && tracked(f.hip_centre) && tracked(f.shoulder_centre);
+// All three joints tracked, finite and within bound (an absurd value must not reach the
+// interpolation, where it would swamp its neighbours).
+bool Usable(const SpotterFrame& f, float bound) {
+  auto ok = [bound](const Vec3& p) {
+    if (p[0] == 0.0F && p[1] == 0.0F && p[2] == 0.0F) return false;
+    for (int i = 0; i < 3; ++i) {
+      if (!(std::fabs(p[i]) <= bound)) return false;
+    }
+    return true;
+  };
+  return ok(f.hand) && ok(f.hip_centre) && ok(f.shoulder_centre);
 }
+
+Vec3 Lerp(const Vec3& a, const Vec3& b, float t) { return (1.0F - t) * a + t * b; }  // exact at t = 0 and 1
 
 std::int64_t GridTime(std::int64_t t0, std::int64_t k) {
   return t0 + (k * 2000000 + kResampleRateHz) / (2 * kResampleRateHz);  // as Track::TimeOfFrame
@@ -54,7 +64,10 @@ std::vector<TimedFrame> LiveFrames(const Recording& recording, Joint hand) {
 
 bool Resampler30::Push(const TimedFrame& in, std::vector<TimedFrame>* out) {
   out->clear();
-  if (!Usable(in.joints)) return false;
+  if (!Usable(in.joints, max_abs_m_)) {
+    ++unusable_;
+    return false;
+  }
   if (last_ && in.t_us <= last_->t_us) return false;
   if (!last_) {
     t0_us_ = in.t_us;
@@ -79,10 +92,9 @@ bool Resampler30::Push(const TimedFrame& in, std::vector<TimedFrame>* out) {
     const float a = static_cast<float>(static_cast<double>(t - last_->t_us) / static_cast<double>(in.t_us - last_->t_us));
     TimedFrame f;
     f.t_us = t;
-    f.joints.hand = last_->joints.hand + a * (in.joints.hand - last_->joints.hand);
-    f.joints.hip_centre = last_->joints.hip_centre + a * (in.joints.hip_centre - last_->joints.hip_centre);
-    f.joints.shoulder_centre =
-        last_->joints.shoulder_centre + a * (in.joints.shoulder_centre - last_->joints.shoulder_centre);
+    f.joints.hand = Lerp(last_->joints.hand, in.joints.hand, a);
+    f.joints.hip_centre = Lerp(last_->joints.hip_centre, in.joints.hip_centre, a);
+    f.joints.shoulder_centre = Lerp(last_->joints.shoulder_centre, in.joints.shoulder_centre, a);
     out->push_back(f);
   }
   // A tag rides on the next grid frame (evaluation uses the tag's own time).

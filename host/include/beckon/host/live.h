@@ -43,12 +43,18 @@ std::vector<TimedFrame> LiveFrames(const Recording& recording, Joint hand);
 /// kMaxGapFrames missing frames is not bridged (the grid resumes at the next frame).
 class Resampler30 {
  public:
+  /// max_abs_m: a frame with a coordinate beyond this (metres) is unusable (the engine's bound).
+  explicit Resampler30(float max_abs_m = EngineConfig{}.max_abs_coordinate_m) : max_abs_m_(max_abs_m) {}
   /// Appends the grid frames `in` completes to *out (cleared first). Frames at or before the
-  /// previous one are ignored (returns false); so are unusable ones.
+  /// previous one are ignored (returns false); so are unusable ones (counted).
   bool Push(const TimedFrame& in, std::vector<TimedFrame>* out);
   std::size_t gaps() const { return gaps_; }
+  /// Frames with an untracked, non-finite or out-of-range joint.
+  std::size_t unusable() const { return unusable_; }
 
  private:
+  float max_abs_m_;
+  std::size_t unusable_ = 0;
   std::optional<TimedFrame> last_;
   std::optional<Tag> pending_tag_;
   std::int64_t t0_us_ = 0;

@@ -1,0 +1,267 @@
+// Live input (live.h): resampling, the beckon-CSV line stream under hostile input, spotting a
+// stream exactly as the file it came from, and the scoring of beyond-the-paper §3.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "beckon/host/dataset.h"
+#include "beckon/host/live.h"
+#include "beckon/model_image.h"
+#include "temp_dir.h"
+
+namespace beckon::host {
+namespace {
+
+const std::string kData = std::string(BECKON_SHARED_DATA_DIR) + "/msrc12/";
+
+TimedFrame At(std::int64_t t_us, float x) {
+  TimedFrame f;
+  f.t_us = t_us;
+  f.joints.hip_centre = Vec3(0.0F, 0.0F, 2.5F);
+  f.joints.shoulder_centre = Vec3(0.0F, 0.5F, 2.5F);
+  f.joints.hand = Vec3(x, 0.2F, 2.3F);
+  return f;
+}
+
+std::int64_t Grid(std::int64_t k) { return (k * 2000000 + 30) / 60; }
+
+TEST_CASE("Resampler30: exact 30 Hz passes through, a dropped frame is interpolated, a long gap restarts") {
+  Resampler30 r;
+  std::vector<TimedFrame> out;
+  std::vector<TimedFrame> all;
+  auto push = [&](const TimedFrame& f) {
+    const bool taken = r.Push(f, &out);
+    all.insert(all.end(), out.begin(), out.end());
+    return taken;
+  };
+  for (std::int64_t k = 0; k < 5; ++k) CHECK(push(At(Grid(k), static_cast<float>(k))));
+  CHECK(all.size() == 5U);
+  CHECK(push(At(Grid(7), 7.0F)));  // frames 5 and 6 dropped: interpolated on the grid
+  REQUIRE(all.size() == 8U);
+  CHECK(all[5].t_us == Grid(5));
+  CHECK(all[5].joints.hand[0] == doctest::Approx(5.0F).epsilon(1e-4));
+  CHECK(all[6].joints.hand[0] == doctest::Approx(6.0F).epsilon(1e-4));
+  CHECK(!push(At(Grid(7), 9.0F)));      // not after the previous frame
+  TimedFrame lost = At(Grid(8), 8.0F);
+  lost.joints.hip_centre = Vec3::Zero();
+  CHECK(!push(lost));                    // untracked
+  CHECK(push(At(Grid(20), 20.0F)));      // 12 missing: not bridged
+  CHECK(r.gaps() == 1U);
+  CHECK(all.size() == 9U);
+  CHECK(all.back().t_us == Grid(20));
+}
+
+// The beckon-CSV lines of a recording, as `beckon play` sends them.
+std::vector<std::string> WireLines(const Recording& rec, const test::TempDir& dir) {
+  const std::string path = dir.Path("wire.csv");
+  WriteBeckonCsv(rec, path);
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+TEST_CASE("LineStream: every hostile line is counted and reported, and none is a frame") {
+  LineStream s("test", Joint::kHandRight);
+  CHECK(!s.Feed("garbage, not a header"));
+  CHECK(!s.has_header());
+  CHECK(!s.Feed("timestamp_us,HIP_CENTER.x,HIP_CENTER.y,HIP_CENTER.z,SHOULDER_CENTER.x,SHOULDER_CENTER.y,"
+                "SHOULDER_CENTER.z,HAND_RIGHT.x,HAND_RIGHT.y,HAND_RIGHT.z,gesture"));
+  REQUIRE(s.has_header());
+  CHECK(s.Feed("1000,0,0,2.5,0,0.5,2.5,0.3,0.2,2.3,"));
+  CHECK(s.Feed("34333,0,0,2.5,0,0.5,2.5,0.3,0.2,2.3,G3 Push right")->tag->msrc_gesture_id == 3);
+  const std::vector<std::string> hostile = {
+      "nonsense",
+      "67666,0,0,2.5,0,0.5,2.5,nan,0.2,2.3,",
+      "67666,0,0,2.5,0,0.5,2.5,inf,0.2,2.3,",
+      "67666,0,0,2.5,0,0.5,2.5,1e39,0.2,2.3,",
+      "67666,0,0,2.5,0,0.5,2.5,0.3,0.2,",
+      "67666,0,0,2.5,0,0.5,2.5,0.3,0.2,2.3,x,y",
+      "34333,0,0,2.5,0,0.5,2.5,0.3,0.2,2.3,",  // timestamp does not increase
+      "67666,0,0,2.5,0,0.5,2.5,0.3,0.2,2.3\x01,",
+      std::string(LineStream::kMaxLineBytes + 1, '7'),
+  };
+  for (const std::string& line : hostile) CHECK(!s.Feed(line));
+  CHECK(s.malformed() == hostile.size() + 1U);  // and the bad header
+  CHECK(s.frames() == 2U);
+  REQUIRE(!s.errors().empty());
+  CHECK(s.errors().back().rfind("test:13: ", 0) == 0);  // the stream's own line number
+  CHECK(s.errors()[2].find("not finite") != std::string::npos);
+  CHECK(s.Feed("67666,0,0,2.5,0,0.5,2.5,0.3,0.2,2.3,"));  // and it goes on
+}
+
+struct Spotting {
+  std::unique_ptr<GngEngine> engine = std::make_unique<GngEngine>();
+  float threshold = 0.0F;
+};
+
+Spotting Pretrained() {
+  DatasetOptions options;
+  options.joint = JointChoice::Named(Joint::kHandRight);
+  const Dataset data = LoadRecorded(kData, {kData + "P3_1_3_p01.csv", kData + "P3_1_6_p01.csv", kData + "P3_1_11_p01.csv"},
+                                    options);
+  Spotting s;
+  EngineConfig config;
+  config.descriptor = data.descriptor;
+  REQUIRE(s.engine->Init(config, 5) == Status::kOk);
+  s.threshold = PretrainForSpotting(*s.engine, data, 5, 5, RejectOptions{});
+  return s;
+}
+
+std::vector<std::uint8_t> Image(const GngEngine& e) {
+  std::vector<std::uint8_t> bytes(64 * 1024);
+  std::size_t size = 0;
+  REQUIRE(SaveModelImage(e, bytes.data(), bytes.size(), &size) == Status::kOk);
+  bytes.resize(size);
+  return bytes;
+}
+
+// Runs lines through the live path, rewarding every accepted spot +1 (so the model changes).
+std::vector<SpotEvent> RunLines(GngEngine& engine, float threshold, const std::vector<std::string>& lines, LineStream* s) {
+  LiveSpotting live(engine, SpotterConfig{}, threshold, true);
+  Resampler30 resampler;
+  std::vector<TimedFrame> grid;
+  std::vector<SpotEvent> events;
+  for (const std::string& line : lines) {
+    const std::optional<TimedFrame> f = s->Feed(line);
+    if (!f || !resampler.Push(*f, &grid)) continue;
+    for (const TimedFrame& g : grid) {
+      if (auto e = live.Push(g)) {
+        events.push_back(*e);
+        if (e->accepted) REQUIRE(engine.Reward(1) == Status::kOk);
+      }
+    }
+  }
+  return events;
+}
+
+TEST_CASE("live: a stream with hostile lines spots and learns exactly as the clean stream; the model is byte-identical") {
+  const test::TempDir dir;
+  const Recording rec = ReadRecording(kData + "P3_2_3_p02.csv");
+  const std::vector<std::string> clean = WireLines(rec, dir);
+  std::vector<std::string> dirty;
+  std::size_t inserted = 0;
+  for (std::size_t i = 0; i < clean.size(); ++i) {
+    dirty.push_back(clean[i]);
+    if (i == 0 || i % 50 != 0) continue;
+    const std::string cut = clean[i].substr(0, clean[i].size() / 2);  // a row cut mid-line
+    for (const std::string& bad : {std::string("\x7f\x45LF\x02\x01"), cut, std::string("1e999") + clean[i].substr(clean[i].find(',')),
+                                   clean[i] /* the same timestamp again */, std::string(70000, 'A')}) {
+      dirty.push_back(bad);
+      ++inserted;
+    }
+  }
+  Spotting a = Pretrained();
+  Spotting b{std::make_unique<GngEngine>(*a.engine), a.threshold};
+  LineStream sa("clean", Joint::kHandRight);
+  LineStream sb("dirty", Joint::kHandRight);
+  const std::vector<SpotEvent> ea = RunLines(*a.engine, a.threshold, clean, &sa);
+  const std::vector<SpotEvent> eb = RunLines(*b.engine, b.threshold, dirty, &sb);
+  CHECK(sa.malformed() == 0U);
+  CHECK(sb.malformed() == inserted);
+  CHECK(sb.frames() == sa.frames());
+  REQUIRE(ea.size() == eb.size());
+  CHECK(ea.size() >= 5U);  // about ten repetitions in the take
+  std::size_t accepted = 0;
+  for (std::size_t i = 0; i < ea.size(); ++i) {
+    CHECK(ea[i].decision_s == eb[i].decision_s);
+    CHECK(ea[i].accepted == eb[i].accepted);
+    CHECK(ea[i].node == eb[i].node);
+    accepted += ea[i].accepted ? 1U : 0U;
+  }
+  CHECK(accepted > 0U);
+  CHECK(Image(*a.engine) == Image(*b.engine));
+}
+
+TEST_CASE("live: nothing but hostile input and rest leaves the model byte-identical") {
+  Spotting s = Pretrained();
+  const std::vector<std::uint8_t> before = Image(*s.engine);
+  std::vector<std::string> lines = {"timestamp_us,HIP_CENTER.x,HIP_CENTER.y,HIP_CENTER.z,SHOULDER_CENTER.x,"
+                                    "SHOULDER_CENTER.y,SHOULDER_CENTER.z,HAND_RIGHT.x,HAND_RIGHT.y,HAND_RIGHT.z"};
+  for (int k = 0; k < 600; ++k) {
+    const std::string t = std::to_string(Grid(k));
+    lines.push_back(t + ",0,0,2.5,0,0.5,2.5,0.1,0.1,2.4");  // hand at rest by the hip
+    if (k % 3 == 0) lines.push_back(std::to_string(Grid(k) + 1) + ",0,0,2.5,0,0.5,2.5,1e30,1e30,1e30");  // absurd: refused
+    if (k % 7 == 0) lines.push_back("\xff\xfe garbage");
+  }
+  LineStream stream("rest", Joint::kHandRight);
+  const std::vector<SpotEvent> events = RunLines(*s.engine, s.threshold, lines, &stream);
+  CHECK(events.empty());
+  CHECK(stream.malformed() == 86U);  // k % 7 == 0 for k in 0..599
+  CHECK(Image(*s.engine) == before);
+}
+
+TEST_CASE("live: spotting a recording and its wire lines gives the same spots") {
+  const test::TempDir dir;
+  const Recording rec = ReadRecording(kData + "P2_1_11_p03.csv");
+  Spotting a = Pretrained();
+  Spotting b{std::make_unique<GngEngine>(*a.engine), a.threshold};
+  LiveSpotting live(*a.engine, SpotterConfig{}, a.threshold, true);
+  Resampler30 resampler;
+  std::vector<TimedFrame> grid;
+  std::vector<SpotEvent> from_file;
+  for (const TimedFrame& f : LiveFrames(rec, Joint::kHandRight)) {
+    if (!resampler.Push(f, &grid)) continue;
+    for (const TimedFrame& g : grid) {
+      if (auto e = live.Push(g)) from_file.push_back(*e);
+    }
+  }
+  // No rewards here: both engines decide on the same frames with the same state.
+  LineStream s("wire", Joint::kHandRight);
+  LiveSpotting live_b(*b.engine, SpotterConfig{}, b.threshold, true);
+  Resampler30 rb;
+  std::vector<SpotEvent> from_wire;
+  for (const std::string& line : WireLines(rec, dir)) {
+    const std::optional<TimedFrame> f = s.Feed(line);
+    if (!f || !rb.Push(*f, &grid)) continue;
+    for (const TimedFrame& g : grid) {
+      if (auto e = live_b.Push(g)) from_wire.push_back(*e);
+    }
+  }
+  REQUIRE(from_file.size() == from_wire.size());
+  CHECK(from_file.size() >= 5U);
+  for (std::size_t i = 0; i < from_file.size(); ++i) {
+    CHECK(from_file[i].decision_s == from_wire[i].decision_s);
+    CHECK(from_file[i].distance == from_wire[i].distance);
+    CHECK(from_file[i].accepted == from_wire[i].accepted);
+  }
+}
+
+TEST_CASE("Evaluate: within 3 s after the tag and inside the window; one spot per tag; shares") {
+  const std::int64_t s = 1000000;
+  std::vector<EvalTag> tags = {
+      {"a", 10 * s, "G3", true},  // matched by the spot deciding at 12.4 s
+      {"a", 20 * s, "G3", true},  // its spot decides 3.5 s later: missed
+      {"a", 30 * s, "G1", false},  // matched, but by an unknown spot: rejected
+      {"a", 40 * s, "G1", false},  // matched by an accepted spot: not rejected
+      {"b", 10 * s, "G6", true},  // the only spot near it is in file a: missed
+  };
+  std::vector<EvalSpot> spots = {
+      {"a", 12400000, 7400000, 12400000, true},
+      {"a", 12500000, 7500000, 12500000, true},  // a second spot for tag 1: unmatched
+      {"a", 23500000, 18500000, 23500000, true},
+      {"a", 31000000, 26000000, 31000000, false},
+      {"a", 42000000, 37000000, 42000000, true},
+      {"a", 11000000, 10500000, 11000000, true},  // window starts after the tag: no match
+  };
+  const SpotScore r = Evaluate(tags, spots);
+  CHECK(r.tags == 5U);
+  CHECK(r.in_vocabulary == 3U);
+  CHECK(r.out_of_vocabulary == 2U);
+  CHECK(r.spotted == 6U);
+  CHECK(r.matched == 3U);
+  CHECK(r.precision == doctest::Approx(3.0 / 6.0));
+  CHECK(r.recall == doctest::Approx(3.0 / 5.0));
+  CHECK(r.f1 == doctest::Approx(2.0 * 0.5 * 0.6 / 1.1));
+  CHECK(r.latency_median_s == doctest::Approx(2.0));  // 2.4, 1.0, 2.0
+  CHECK(r.accepted_in_vocabulary == doctest::Approx(1.0 / 3.0));
+  CHECK(r.rejected_out_of_vocabulary == doctest::Approx(0.5));
+}
+
+}  // namespace
+}  // namespace beckon::host
