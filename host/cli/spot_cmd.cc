@@ -70,6 +70,7 @@ void AddSpot(CLI::App& app) {
     std::uint64_t seed = 1;
     int pretrain_epochs = 50;
     std::string radius = "large";
+    std::string train_windows = "spotted";
     LiveOptions live;
     EngineOptions engine;
     DataOptions data_options;
@@ -104,6 +105,10 @@ void AddSpot(CLI::App& app) {
   cmd->add_option("--pretrain-epochs", args->pretrain_epochs, "GNG pretraining epochs over the training windows")
       ->check(CLI::Range(1, 10000))->capture_default_str();
   cmd->add_option("--radius", args->radius, "neighbourhood")->check(CLI::IsMember({"small", "medium", "large"}))->capture_default_str();
+  cmd->add_option("--train-windows", args->train_windows,
+                  "pretrain on the windows the spotter cuts around each training tag's movement (spotted), or on "
+                  "tag-centred windows as the datasets are (tags); rejection needs the windows aligned alike")
+      ->check(CLI::IsMember({"spotted", "tags"}))->capture_default_str();
   AddLiveOptions(*cmd, args->live);
   AddEngineOptions(*cmd, args->engine);
   AddDataOptions(*cmd, args->data_options);
@@ -122,7 +127,10 @@ void AddSpot(CLI::App& app) {
     }
     if (train_files.empty()) throw std::runtime_error(args->train + ": no training recordings of the given subjects");
     std::fprintf(stderr, "pretraining on %zu recordings of %s ...\n", train_files.size(), args->train.c_str());
-    const host::Dataset data = host::LoadRecorded(args->train, train_files, dopt);
+    const SpotterConfig spotter = MakeSpotterConfig(args->live);
+    const host::Dataset data = args->train_windows == "tags"
+                                   ? host::LoadRecorded(args->train, train_files, dopt)
+                                   : host::SpottedDataset(args->train, train_files, dopt, spotter, hand);
     EngineConfig config = MakeEngineConfig(args->engine);
     config.descriptor = data.descriptor;
     config.learner.radius = args->radius == "small" ? Radius::kSmall : args->radius == "medium" ? Radius::kMedium : Radius::kLarge;
@@ -133,7 +141,6 @@ void AddSpot(CLI::App& app) {
     std::fprintf(stderr, "%zu windows, %zu nodes, rejection threshold %.4f%s\n", data.samples.size(), engine->model().size(),
                  static_cast<double>(threshold), args->live.no_reject ? " (rejection off)" : "");
 
-    const SpotterConfig spotter = MakeSpotterConfig(args->live);
     host::LiveSpotting live(*engine, spotter, threshold, !args->live.no_reject);
     RobotOut robot(robot_out);
     Printer out{args->json};
@@ -142,7 +149,7 @@ void AddSpot(CLI::App& app) {
     std::vector<host::EvalSpot> spots;
     std::vector<host::TimedFrame> grid;
 
-    // The gesture a spot's window belongs to: the tag nearest its centre inside the window.
+    // The gesture a spot's window belongs to (TagForSpot): the goal teacher rewards by it.
     std::vector<host::EvalTag> window_tags;  // of the current stream
     auto handle = [&](const std::string& name, const host::SpotEvent& e) {
       spots.push_back({name, static_cast<std::int64_t>(e.decision_s * 1e6 + 0.5),
@@ -150,12 +157,10 @@ void AddSpot(CLI::App& app) {
                        e.accepted});
       std::string gesture;
       std::string reward;
-      const host::EvalTag* nearest = nullptr;
-      for (const host::EvalTag& t : window_tags) {
-        const double ts = static_cast<double>(t.t_us) / 1e6;
-        if (ts < e.window_first_s || ts > e.decision_s) continue;
-        if (!nearest || std::abs(ts - e.centre_s) < std::abs(static_cast<double>(nearest->t_us) / 1e6 - e.centre_s)) nearest = &t;
-      }
+      const std::optional<std::size_t> tag = host::TagForSpot(window_tags, name, spots.back().window_first_us,
+                                                              static_cast<std::int64_t>(e.centre_s * 1e6 + 0.5),
+                                                              spots.back().decision_us);
+      const host::EvalTag* nearest = tag ? &window_tags[*tag] : nullptr;
       if (nearest) gesture = nearest->label;
       if (e.accepted) {
         const std::optional<Gesture> g = nearest ? dopt.gestures.Lookup(nearest->label) : std::nullopt;

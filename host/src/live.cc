@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 
 namespace beckon::host {
@@ -212,6 +213,74 @@ float PretrainForSpotting(GngEngine& engine, const Dataset& data, int epochs, st
     throw std::invalid_argument("cannot derive a rejection threshold (quantile in (0, 1], scale in (0, 100])");
   }
   return threshold;
+}
+
+std::optional<std::size_t> TagForSpot(const std::vector<EvalTag>& tags, const std::string& file,
+                                      std::int64_t window_first_us, std::int64_t centre_us, std::int64_t decision_us) {
+  std::optional<std::size_t> best;
+  for (std::size_t i = 0; i < tags.size(); ++i) {
+    const EvalTag& t = tags[i];
+    if (t.file != file || t.t_us < window_first_us || t.t_us > decision_us || decision_us - t.t_us > kMatchWindowUs) continue;
+    if (!best || std::llabs(t.t_us - centre_us) < std::llabs(tags[*best].t_us - centre_us)) best = i;
+  }
+  return best;
+}
+
+Dataset SpottedDataset(const std::string& name, const std::vector<std::string>& files, const DatasetOptions& options,
+                       const SpotterConfig& spotter_config, Joint hand) {
+  Dataset d;
+  d.name = name;
+  d.descriptor = options.descriptor;
+  auto engine = std::make_unique<GngEngine>();  // only its window: the spotter's frames
+  DescriptorScratch scratch{};
+  ScalingAccumulator acc;
+  for (const std::string& file : files) {
+    Recording rec;
+    try {
+      rec = ReadRecording(file, options.format);
+    } catch (const ReadError& e) {
+      d.skipped.push_back(std::string(e.what()) + " (file skipped)");
+      continue;
+    }
+    std::vector<EvalTag> tags;  // the vocabulary's only
+    std::vector<Gesture> gesture;
+    for (const Tag& t : rec.tags) {
+      if (auto g = options.gestures.ClassifyTag(t)) {
+        tags.push_back({file, t.timestamp_us, t.gesture, true});
+        gesture.push_back(*g);
+      }
+    }
+    Spotter spotter;
+    if (engine->Init(EngineConfig{}, 1) != Status::kOk || spotter.Init(spotter_config) != Status::kOk) {
+      throw std::invalid_argument("invalid spotter configuration");
+    }
+    Resampler30 resampler;
+    std::vector<TimedFrame> grid;
+    std::vector<std::int64_t> times;
+    for (const TimedFrame& f : LiveFrames(rec, hand)) {
+      if (!resampler.Push(f, &grid)) continue;
+      for (const TimedFrame& g : grid) {
+        Spot spot;
+        bool due = false;
+        if (PushLive(*engine, spotter, g.joints, &spot, &due) != Status::kOk) continue;
+        times.push_back(g.t_us);
+        if (!due) continue;
+        const std::optional<std::size_t> tag =
+            TagForSpot(tags, file, times[spot.due + 1U - kWindowFrames], times[spot.centre], g.t_us);
+        Sample s;
+        if (!tag || ExtractInstants(engine->window(), options.descriptor, scratch, &s.raw) != Status::kOk) continue;
+        s.type = gesture[*tag];
+        s.origin = file + " spot at " + std::to_string(static_cast<double>(g.t_us - rec.timestamps_us.front()) / 1e6) + " s";
+        acc.Add(s.raw);
+        d.samples.push_back(std::move(s));
+      }
+    }
+  }
+  if (d.samples.empty() || acc.Ranges(options.scaling, &d.descriptor.ranges) != Status::kOk) {
+    throw std::runtime_error(name + ": no spotted gesture windows to pretrain on");
+  }
+  for (Sample& s : d.samples) s.scaled = ScaleDescriptor(s.raw, d.descriptor);
+  return d;
 }
 
 SpotScore Evaluate(const std::vector<EvalTag>& tags, const std::vector<EvalSpot>& spots) {

@@ -1,10 +1,12 @@
 // Prints the decision trace of the example learning loop with kTraceConfig (10,000 decisions
 // on noisy streams of the three takes). Built twice from this file and learning_loop.cc:
 // for the host (beckon_trace_host) and for the board (beckon_trace_target, under QEMU).
+// Then the continuous mode (live_loop.cc): spotting decisions are compared too.
 // tests/trace/compare_traces.cmake checks that both print exactly the same text.
 #include <cstddef>
 
 #include "learning_loop.h"
+#include "live_loop.h"
 
 #if BECKON_TRACE_ON_BOARD
 #include "beckon/board/board.h"
@@ -15,6 +17,7 @@
 namespace {
 
 beckon::GngEngine engine;
+beckon::Spotter spotter;
 
 void WriteStdout(void* /*context*/, const char* text, std::size_t length) {
 #if BECKON_TRACE_ON_BOARD
@@ -29,5 +32,9 @@ void WriteStdout(void* /*context*/, const char* text, std::size_t length) {
 int main() {
   const beckon::example::LoopResult result =
       beckon::example::RunLearningLoop(engine, beckon::example::kTraceConfig, {nullptr, WriteStdout});
-  return beckon::Ok(result.status) ? 0 : 1;
+  if (!beckon::Ok(result.status)) return 1;
+  // The continuous mode too: every spot, rejection, decision and reward, and the digest.
+  const beckon::example::LiveResult live =
+      beckon::example::RunLiveLoop(engine, spotter, beckon::example::kLiveConfig, {nullptr, WriteStdout});
+  return beckon::Ok(live.status) ? 0 : 1;
 }

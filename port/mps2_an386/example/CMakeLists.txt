@@ -5,7 +5,7 @@
 # ../shared/data/kinect2-laban and kept in the source tree; the ctest gesture_table_up_to_date
 # regenerates it into the build tree and compares.
 
-add_library(beckon_example_loop STATIC learning_loop.cc)
+add_library(beckon_example_loop STATIC learning_loop.cc live_loop.cc)
 target_include_directories(beckon_example_loop PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(beckon_example_loop PUBLIC beckon::core PRIVATE beckon_warnings)
 
@@ -15,6 +15,15 @@ target_link_libraries(beckon_firmware PRIVATE beckon_example_loop beckon_warning
 # Exit 0 only when all three gestures were learned and a verification round gave reward 0.
 add_test(NAME firmware_learns_three_gestures COMMAND beckon_firmware)
 set_tests_properties(firmware_learns_three_gestures PROPERTIES TIMEOUT 300)
+
+# Continuous mode: a 112 s recording (live_stream.h, tools/gen_live_stream) spotted, rejected
+# or decided, and learned on the target. Exit 0 only when the spots match the recording's
+# tags (recall and precision >= 0.8, beyond-the-paper §3) and some were accepted and learned.
+add_executable(beckon_firmware_live live_main.cc)
+beckon_target_image(beckon_firmware_live)
+target_link_libraries(beckon_firmware_live PRIVATE beckon_example_loop beckon_warnings)
+add_test(NAME firmware_spots_continuous_stream COMMAND beckon_firmware_live)
+set_tests_properties(firmware_spots_continuous_stream PROPERTIES TIMEOUT 600)
 
 # --- per-gesture cost: instruction counts under QEMU -icount shift=0 --------------------------
 set(BECKON_CYCLE_GOAL_INSTRUCTIONS 0 CACHE STRING
@@ -33,7 +42,16 @@ add_test(NAME bench_instructions_per_gesture
   COMMAND ${qemu} -icount shift=0 -kernel $<TARGET_FILE:beckon_bench>)
 set_tests_properties(bench_instructions_per_gesture PROPERTIES TIMEOUT 300)
 
-# --- the generated table is what the generator makes today -----------------------------------
+# --- the generated tables are what the generators make today ---------------------------------
+if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/data/msrc12)
+  add_test(NAME live_stream_table_up_to_date
+    COMMAND ${CMAKE_COMMAND}
+      -DGENERATOR=${PROJECT_SOURCE_DIR}/tools/gen_live_stream
+      -DDATA=${PROJECT_SOURCE_DIR}/../shared/data/msrc12
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/live_stream.h
+      -DCOMMITTED=${CMAKE_CURRENT_SOURCE_DIR}/live_stream.h
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_gesture_table.cmake)
+endif()
 if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/data/kinect2-laban)
   add_test(NAME gesture_table_up_to_date
     COMMAND ${CMAKE_COMMAND}

@@ -152,6 +152,19 @@ struct EvalTag {
   bool in_vocabulary = false;
 };
 
+/// The tag a spot belongs to: of the tags of its file inside its window
+/// [window_first_us, decision_us] that its decision follows by at most 3 s, the nearest to
+/// its centre. nullopt if none.
+std::optional<std::size_t> TagForSpot(const std::vector<EvalTag>& tags, const std::string& file,
+                                      std::int64_t window_first_us, std::int64_t centre_us, std::int64_t decision_us);
+
+/// Pretraining windows aligned the way the spotter aligns them: the spotter runs over each
+/// recording, and every spot that belongs to a tag the gesture map knows yields its window
+/// (centred on the movement's peak, not on the tag). Scaled with ranges over these windows.
+/// Throws std::runtime_error if none.
+Dataset SpottedDataset(const std::string& name, const std::vector<std::string>& files, const DatasetOptions& options,
+                       const SpotterConfig& spotter, Joint hand);
+
 struct EvalSpot {
   std::string file;
   std::int64_t decision_us = 0;
