@@ -13,6 +13,7 @@
 
 #include "beckon/board/board.h"
 #include "learning_loop.h"
+#include "live_loop.h"
 #include "text_line.h"
 
 #ifndef BECKON_BENCH_MAX_CYCLE_INSTRUCTIONS
@@ -24,6 +25,7 @@ namespace {
 using beckon::example::TextLine;
 
 beckon::GngEngine engine;
+beckon::Spotter spotter;
 beckon::DescriptorScratch scratch;
 volatile float sink;  // keeps the separately measured descriptor live
 
@@ -124,6 +126,33 @@ int main() {
   json.Text(",\"descriptor_mean\":").Unsigned(descriptor.sum * per_kilo_tick / kCycles / 1000U);
   json.Text(",\"push150_mean\":").Unsigned(push.sum * per_kilo_tick / kCycles / 1000U).Text("}");
   Print(json);
+  // Continuous mode: one PushLive per frame of the compiled-in recording (spotter + the
+  // engine's window), excluding the decision on a due spot. Measured over the whole stream.
+  if (!Ok(spotter.Init(SpotterConfig{}))) return 2;
+  Stat frame;
+  std::uint32_t frames = 0;
+  std::uint32_t dues = 0;
+  for (std::size_t k = 0; k < example::kLiveFrames; ++k) {
+    const SpotterFrame f = example::LiveFrame(k);
+    Spot spot;
+    bool due = false;
+    const std::uint64_t a = beckon_board_ticks();
+    const Status s = PushLive(engine, spotter, f, &spot, &due);
+    const std::uint64_t b = beckon_board_ticks();
+    if (!Ok(s)) continue;
+    frame.Add(b - a - overhead);
+    ++frames;
+    dues += due ? 1U : 0U;
+  }
+  TextLine live;
+  live.Text("bench: push one live frame (spotter + window) mean ").Unsigned(frame.sum * per_kilo_tick / frames / 1000U);
+  live.Text(" max ").Unsigned(frame.max * per_kilo_tick / 1000U).Text(" instructions over ").Unsigned(frames);
+  live.Text(" frames, ").Unsigned(dues).Text(" spots due");
+  Print(live);
+  TextLine live_json;
+  live_json.Text("{\"bench\":\"live_frame\",\"instructions_mean\":").Unsigned(frame.sum * per_kilo_tick / frames / 1000U);
+  live_json.Text(",\"instructions_max\":").Unsigned(frame.max * per_kilo_tick / 1000U).Text("}");
+  Print(live_json);
   if (BECKON_BENCH_MAX_CYCLE_INSTRUCTIONS > 0 && mean_cycle > BECKON_BENCH_MAX_CYCLE_INSTRUCTIONS) {
     TextLine over;
     over.Text("bench: OVER the goal of ").Unsigned(BECKON_BENCH_MAX_CYCLE_INSTRUCTIONS).Text(" instructions per cycle");
