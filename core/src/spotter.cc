@@ -163,8 +163,11 @@ Status RejectionThreshold(float* d_sq, std::size_t count, float quantile, float 
     }
     d_sq[j] = v;
   }
-  // Nearest rank: ceil(q * count) values at or below, computed in double so q = 1 is exact.
-  auto rank = static_cast<std::size_t>(std::ceil(static_cast<double>(quantile) * static_cast<double>(count)));
+  // Nearest rank: ceil(q * count) values at or below. Single precision only (the M4F has no
+  // double unit; soft doubles would cost 2 KiB of flash).
+  const float r = quantile * static_cast<float>(count);
+  auto rank = static_cast<std::size_t>(r);
+  if (static_cast<float>(rank) < r) ++rank;
   if (rank < 1U) rank = 1U;
   if (rank > count) rank = count;
   *out = std::sqrt(d_sq[rank - 1U]) * scale;

@@ -8,12 +8,16 @@
 #include <cstdint>
 
 #include "beckon/engine.h"
+#include "beckon/spotter.h"
 #include "beckon/teacher.h"
 
 namespace {
 
 beckon::GngEngine engine;
 beckon::Decision decision;
+beckon::Spotter spotter;  // the continuous mode: spotter + rejection (spotter.h)
+beckon::Spot spot;
+bool spot_due = false;
 
 // The optimiser must treat inputs as unknown and outputs as observed.
 volatile float input[3] = {0.1F, 0.2F, 2.5F};
@@ -64,6 +68,34 @@ __attribute__((noinline)) int beckon_entry_teacher() {
   return static_cast<int>(r);
 }
 
+__attribute__((noinline)) int beckon_entry_spotter_init() { return static_cast<int>(spotter.Init(beckon::SpotterConfig{})); }
+
+__attribute__((noinline)) int beckon_entry_push_live() {
+  beckon::SpotterFrame f;
+  f.hand = VolatileFrame();
+  f.hip_centre = VolatileFrame() * 0.5F;
+  f.shoulder_centre = VolatileFrame() * 0.75F;
+  return static_cast<int>(beckon::PushLive(engine, spotter, f, &spot, &spot_due));
+}
+
+__attribute__((noinline)) int beckon_entry_reject() {
+  beckon::Descriptor xi;
+  const beckon::Status s = engine.Describe(&xi);
+  const float threshold = input[0];
+  return static_cast<int>(s) + (beckon::IsUnknown(engine.model(), xi, threshold) ? 1 : 0);
+}
+
+__attribute__((noinline)) int beckon_entry_threshold() {
+  const float a = input[0];
+  const float b = input[1];
+  const float c = input[2];
+  float d_sq[4] = {a, b, c, a};
+  float t = 0.0F;
+  const beckon::Status s = beckon::RejectionThreshold(d_sq, 4, b, c, &t);
+  sink = sink + static_cast<std::uint32_t>(t);
+  return static_cast<int>(s);
+}
+
 __attribute__((noinline)) int beckon_entry_pretrain() {
   return static_cast<int>(engine.Pretrain(VolatileDescriptor()));
 }
@@ -74,6 +106,10 @@ int main() {
   std::uint32_t status = static_cast<std::uint32_t>(beckon_entry_init());
   for (std::size_t i = 0; i < beckon::kWindowFrames; ++i) status |= static_cast<std::uint32_t>(beckon_entry_push_frame());
   status |= static_cast<std::uint32_t>(beckon_entry_pretrain());
+  status |= static_cast<std::uint32_t>(beckon_entry_spotter_init());
+  status |= static_cast<std::uint32_t>(beckon_entry_push_live());
+  status |= static_cast<std::uint32_t>(beckon_entry_reject());
+  status |= static_cast<std::uint32_t>(beckon_entry_threshold());
   status |= static_cast<std::uint32_t>(beckon_entry_decide());
   input_reward = beckon_entry_teacher();
   status |= static_cast<std::uint32_t>(beckon_entry_reward());
