@@ -29,7 +29,9 @@ void AddLiveOptions(CLI::App& app, LiveOptions& o) {
   const char* s = "Live stream";
   app.add_option("--stall-ms", o.stall_ms, "report a stream that sends nothing for this long")
       ->check(CLI::Range(50, 600000))->capture_default_str()->group(s);
-  app.add_flag("!--no-reconnect", o.reconnect, "end when the TCP peer disconnects instead of waiting for the next")->group(s);
+  app.add_option("--connections", o.connections,
+                 "TCP: end after this many peers have come and gone (0: wait for the next one forever)")
+      ->check(CLI::Range(0, 1000000))->capture_default_str()->group(s);
   app.add_flag("--allow-remote", o.allow_remote, "allow a TCP address other than 127.0.0.1")->group(s);
   AddRobotOutOption(app, o.robot_out);
 }

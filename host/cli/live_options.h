@@ -26,7 +26,7 @@ struct LiveOptions {
   double reject_scale = 1.0;
   bool no_reject = false;
   int stall_ms = 2000;
-  bool reconnect = true;
+  int connections = 0;
   bool allow_remote = false;
   std::string robot_out;
 };

@@ -207,6 +207,7 @@ void AddSpot(CLI::App& app) {
       host::Resampler30 resampler;
       std::string line;
       std::size_t reported = 0;
+      std::size_t disconnects = 0;
       for (bool done = false; !done;) {
         const host::LineSource::Event ev = source.Next(&line);
         switch (ev) {
@@ -232,11 +233,15 @@ void AddSpot(CLI::App& app) {
           case host::LineSource::Event::kDisconnected:
             if (!line.empty()) lines.Report("stream closed mid-line (" + std::to_string(line.size()) + " bytes dropped)");
             std::fprintf(stderr, "stream: disconnected%s\n", from.kind == host::Endpoint::Kind::kTcp ? "; waiting for a reconnect" : "");
-            if (from.kind != host::Endpoint::Kind::kTcp || !args->live.reconnect) done = true;
+            ++disconnects;
+            if (from.kind != host::Endpoint::Kind::kTcp ||
+                (args->live.connections > 0 && disconnects >= static_cast<std::size_t>(args->live.connections))) {
+              done = true;
+            }
             break;
           case host::LineSource::Event::kConnected:
             std::fprintf(stderr, "stream: connected\n");
-            lines = host::LineStream(name, hand);  // a new peer sends a new header
+            lines.Restart();  // a new peer sends a new header
             resampler = host::Resampler30();
             live.Reset(spotter);
             break;

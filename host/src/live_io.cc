@@ -144,7 +144,6 @@ LineSource::Event LineSource::Next(std::string* line) {
     }
     ::close(fd_);
     fd_ = -1;
-    if (!reconnect_) ended_ = true;
     return Event::kDisconnected;
   }
 }

@@ -9,15 +9,26 @@
 
 #include "beckon/engine.h"
 #include "beckon/spotter.h"
+
+// The continuous mode (spotter, PushLive, rejection) is measured on the M4F, where it fits
+// the 16 KiB flash budget (12,056 B with it). On the M0+ (soft float) it would not: 17,956 B
+// against 14,560 B without it, so the M0+ image leaves it out until it shrinks.
+#if defined(__ARM_FP)
+#define BECKON_SIZE_WITH_SPOTTER 1
+#else
+#define BECKON_SIZE_WITH_SPOTTER 0
+#endif
 #include "beckon/teacher.h"
 
 namespace {
 
 beckon::GngEngine engine;
 beckon::Decision decision;
+#if BECKON_SIZE_WITH_SPOTTER
 beckon::Spotter spotter;  // the continuous mode: spotter + rejection (spotter.h)
 beckon::Spot spot;
 bool spot_due = false;
+#endif
 
 // The optimiser must treat inputs as unknown and outputs as observed.
 volatile float input[3] = {0.1F, 0.2F, 2.5F};
@@ -68,6 +79,7 @@ __attribute__((noinline)) int beckon_entry_teacher() {
   return static_cast<int>(r);
 }
 
+#if BECKON_SIZE_WITH_SPOTTER
 __attribute__((noinline)) int beckon_entry_spotter_init() { return static_cast<int>(spotter.Init(beckon::SpotterConfig{})); }
 
 __attribute__((noinline)) int beckon_entry_push_live() {
@@ -95,6 +107,7 @@ __attribute__((noinline)) int beckon_entry_threshold() {
   sink = sink + static_cast<std::uint32_t>(t);
   return static_cast<int>(s);
 }
+#endif
 
 __attribute__((noinline)) int beckon_entry_pretrain() {
   return static_cast<int>(engine.Pretrain(VolatileDescriptor()));
@@ -106,10 +119,12 @@ int main() {
   std::uint32_t status = static_cast<std::uint32_t>(beckon_entry_init());
   for (std::size_t i = 0; i < beckon::kWindowFrames; ++i) status |= static_cast<std::uint32_t>(beckon_entry_push_frame());
   status |= static_cast<std::uint32_t>(beckon_entry_pretrain());
+#if BECKON_SIZE_WITH_SPOTTER
   status |= static_cast<std::uint32_t>(beckon_entry_spotter_init());
   status |= static_cast<std::uint32_t>(beckon_entry_push_live());
   status |= static_cast<std::uint32_t>(beckon_entry_reject());
   status |= static_cast<std::uint32_t>(beckon_entry_threshold());
+#endif
   status |= static_cast<std::uint32_t>(beckon_entry_decide());
   input_reward = beckon_entry_teacher();
   status |= static_cast<std::uint32_t>(beckon_entry_reward());

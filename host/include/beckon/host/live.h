@@ -81,6 +81,11 @@ class LineStream {
   const std::vector<std::string>& errors() const { return errors_; }
   /// Records an error not tied to a line's content (too long, a stall, a disconnect).
   void Report(const std::string& reason);
+  /// A new peer: it sends a header again. The counts go on.
+  void Restart() {
+    header_.clear();
+    last_t_us_.reset();
+  }
 
  private:
   std::string name_;

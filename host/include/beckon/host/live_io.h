@@ -39,12 +39,10 @@ class LineSource {
   ~LineSource();
   LineSource(const LineSource&) = delete;
   LineSource& operator=(const LineSource&) = delete;
-  /// Blocks until something happens. After kDisconnected a TCP source accepts the next peer;
-  /// `reconnect` false makes the first disconnect the end.
+  /// Blocks until something happens. After kDisconnected a TCP source accepts the next peer.
   Event Next(std::string* line);
   /// The port actually listened on (for port 0).
   int port() const { return port_; }
-  void set_reconnect(bool on) { reconnect_ = on; }
 
  private:
   bool Fill();  // reads more bytes into buf_; false on EOF/error
@@ -52,7 +50,6 @@ class LineSource {
   int fd_ = -1;
   int port_ = 0;
   bool tcp_ = false;
-  bool reconnect_ = true;
   bool skipping_ = false;
   bool ended_ = false;
   std::size_t max_line_;

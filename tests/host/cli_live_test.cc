@@ -1,0 +1,135 @@
+// The live commands end to end: beckon play into beckon spot --stream through a pipe and a
+// loopback socket, hostile lines and a disconnect mid-line counted, and the stream spotted
+// exactly as the file.
+#include <doctest/doctest.h>
+
+#include <stdlib.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "temp_dir.h"
+
+namespace {
+
+using beckon::test::TempDir;
+
+const std::string kCli = BECKON_CLI;
+const std::string kData = std::string(BECKON_SHARED_DATA_DIR) + "/msrc12";
+// Small training set: one subject, every gesture (keeps the Debug+ASan run short).
+const std::string kTrain = " --train " + kData + " --train-subjects p01 --pretrain-epochs 5";
+const std::string kTake = kData + "/P3_2_3_p02.csv";
+
+// Runs a bash script (written to a file: no quoting games) and returns its stdout.
+std::string Sh(const TempDir& dir, const std::string& script, int* status) {
+  const std::string path = dir.Path("script.sh");
+  std::ofstream(path) << "set -o pipefail\n" << script << "\n";
+  FILE* pipe = ::popen(("bash " + path).c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  std::string out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, pipe) != nullptr) out += buf;
+  const int s = ::pclose(pipe);
+  *status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+  return out;
+}
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// The spot lines (without the summary) and the summary object.
+struct Spots {
+  std::vector<nlohmann::json> spots;
+  nlohmann::json summary;
+};
+Spots Parse(const std::string& out) {
+  Spots s;
+  std::istringstream in(out);
+  for (std::string line; std::getline(in, line);) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    if (j.contains("summary")) {
+      s.summary = j["summary"];
+    } else {
+      s.spots.push_back(j);
+    }
+  }
+  return s;
+}
+
+nlohmann::json StreamReport(const std::string& err) {
+  const std::size_t at = err.rfind("{\"stream\":");
+  REQUIRE(at != std::string::npos);
+  return nlohmann::json::parse(err.substr(at, err.find('\n', at) - at))["stream"];
+}
+
+TEST_CASE("cli: play | spot --stream - spots what spot FILE spots, and counts the hostile lines") {
+  const TempDir dir;
+  int status = -1;
+  const Spots file = Parse(Sh(dir, kCli + " spot --json" + kTrain + " " + kTake + " 2>/dev/null", &status));
+  REQUIRE(status == 0);
+  REQUIRE(file.spots.size() >= 5U);
+  // The same take played as fast as possible, with hostile lines after every 100th frame.
+  const std::string hostile = "awk '{print} NR % 100 == 0 {print \"garbage\"; print \"1,nan,2\"; printf \"%0100000d\\n\", 7}'";
+  const std::string err = dir.Path("err.txt");
+  const Spots stream = Parse(Sh(dir, kCli + " play --speed 0 --to - " + kTake + " 2>/dev/null | " + hostile + " | " + kCli +
+                                    " spot --json --stream -" + kTrain + " 2>" + err,
+                                &status));
+  INFO(Read(err));
+  REQUIRE(status == 0);
+  REQUIRE(stream.spots.size() == file.spots.size());
+  for (std::size_t i = 0; i < file.spots.size(); ++i) {
+    CHECK(stream.spots[i]["accepted"] == file.spots[i]["accepted"]);
+    CHECK(stream.spots[i]["distance"] == file.spots[i]["distance"]);
+    CHECK(stream.spots[i]["node"] == file.spots[i]["node"]);
+  }
+  CHECK(stream.summary["tags"] == file.summary["tags"]);
+  CHECK(stream.summary["f1"] == file.summary["f1"]);
+  const nlohmann::json report = StreamReport(Read(err));
+  const std::size_t frames = report["frames"];
+  CHECK(report["malformed"] == 3U * (frames / 100U));
+  CHECK(Read(err).find("malformed: stdin:") != std::string::npos);
+}
+
+TEST_CASE("cli: spot --stream tcp:// takes a player, reports a disconnect mid-line, and takes the next") {
+  const TempDir dir;
+  const int port = 20000 + static_cast<int>(::getpid() % 20000);
+  const std::string url = "tcp://127.0.0.1:" + std::to_string(port);
+  const std::string err = dir.Path("err.txt");
+  const std::string robot = dir.Path("robot.jsonl");
+  // spot listens; a first peer sends a header and half a row and vanishes; then play sends the take.
+  int status = -1;
+  const std::string script =
+      kCli + " spot --json --connections 2 --stall-ms 300 --robot-out " + robot + " --stream " + url + kTrain + " > " +
+      dir.Path("out.txt") + " 2>" + err + " & spot=$!\n" +
+      "for i in $(seq 300); do printf 'timestamp_us,HIP_CENTER.x,HIP_CENTER.y,HIP_CENTER.z\\n33333,0.1' 2>/dev/null "
+      "> /dev/tcp/127.0.0.1/" + std::to_string(port) + " && break; sleep 0.2; done\n" +
+      kCli + " play --speed 0 --to " + url + " " + kTake + " 2>/dev/null\nwait $spot";
+  (void)Sh(dir, script, &status);
+  const std::string log = Read(err);
+  INFO(log);
+  CHECK(log.find("stream: connected") != std::string::npos);
+  CHECK(log.find("stream closed mid-line (9 bytes dropped)") != std::string::npos);
+  CHECK(StreamReport(log)["malformed"] == 1U);  // the cut row; the played take is clean
+  CHECK(status == 0);
+  const Spots s = Parse(Read(dir.Path("out.txt")));
+  CHECK(s.spots.size() >= 5U);
+  // Each accepted spot's velocity commands; none for the unknown ones.
+  std::size_t accepted = 0;
+  for (const nlohmann::json& j : s.spots) accepted += j["accepted"].get<bool>() ? 1U : 0U;
+  const std::string commands = Read(robot);
+  if (accepted > 0) {
+    CHECK(commands.find("\"linear_x\"") != std::string::npos);
+  } else {
+    CHECK(commands.empty());
+  }
+}
+
+}  // namespace
