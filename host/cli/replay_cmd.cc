@@ -11,6 +11,7 @@
 #include "beckon/model_image.h"
 #include "beckon/port/host/file_model_store.h"
 #include "commands.h"
+#include "live_options.h"
 #include "options.h"
 
 namespace beckon::cli {
@@ -22,6 +23,7 @@ void AddReplay(CLI::App& app) {
     int hop = 30;
     std::string radius = "large";
     std::string model;
+    std::string robot_out;
     EngineOptions engine;
     DataOptions data_options;
   };
@@ -44,10 +46,12 @@ void AddReplay(CLI::App& app) {
                   "model image file: if it exists, load it before replaying (its scaling ranges replace the ones of "
                   "the files; the engine options must match the ones it was learned with), and save the model to it "
                   "afterwards (atomic replace)");
+  AddRobotOutOption(*cmd, args->robot_out);
   AddEngineOptions(*cmd, args->engine);
   AddDataOptions(*cmd, args->data_options);
   cmd->callback([args] {
     const host::DatasetOptions dopt = MakeDatasetOptions(args->data_options);
+    RobotOut robot(RobotOutEndpoint(args->robot_out, false));
     // Scaling ranges over every accepted window of the files.
     std::vector<host::Recording> recordings;
     ScalingAccumulator acc;
@@ -93,7 +97,8 @@ void AddReplay(CLI::App& app) {
     }
 
     std::printf("%-28s %9s %5s %8s %8s %8s  %-12s %s\n", "file", "time_s", "node", "x", "y", "theta", "gesture", "reward");
-    auto print = [](const std::string& file, double time_s, const Decision& d, const char* gesture, const char* reward) {
+    auto print = [&robot](const std::string& file, double time_s, const Decision& d, const char* gesture, const char* reward) {
+      robot.Perform(d, time_s);
       std::printf("%-28s %9.3f %5u %8.3f %8.3f %8.3f  %-12s %s\n", file.c_str(), time_s, d.node,
                   static_cast<double>(d.action.x), static_cast<double>(d.action.y), static_cast<double>(d.action.theta),
                   gesture, reward);
