@@ -14,6 +14,14 @@ add_library(beckon_core STATIC
 )
 add_library(beckon::core ALIAS beckon_core)
 
+# x86-64: the node-parallel nearest-node kernels (core/src/gng_lanes.h), one unit per vector
+# width; gng.cc picks the widest the CPU runs, so the build still runs on any x86-64.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  target_sources(beckon_core PRIVATE src/gng_lanes_avx512.cc src/gng_lanes_avx2.cc src/gng_lanes_sse2.cc)
+  set_source_files_properties(src/gng_lanes_avx512.cc PROPERTIES COMPILE_OPTIONS "-mavx512f")
+  set_source_files_properties(src/gng_lanes_avx2.cc PROPERTIES COMPILE_OPTIONS "-mavx2")
+endif()
+
 target_include_directories(beckon_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)

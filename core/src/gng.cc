@@ -1,8 +1,10 @@
 #include "beckon/gng.h"
 
 #include "beckon/distance.h"
+#include "gng_lanes.h"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace beckon {
@@ -21,12 +23,29 @@ namespace {
 
 std::uint8_t& Age(const GngView& v, std::size_t a, std::size_t b) { return v.age[EdgeIndex(a, b)]; }
 
-bool HasEdge(const GngView& v, std::size_t a, std::size_t b) { return Age(v, a, b) != kNoEdge; }
+std::uint32_t* Row(const GngView& v, std::size_t i) { return v.adjacency + i * AdjacencyWords(v.capacity); }
+
+void SetBit(std::uint32_t* row, std::size_t j) { row[j / 32U] |= 1U << (j % 32U); }
+void ClearBit(std::uint32_t* row, std::size_t j) { row[j / 32U] &= ~(1U << (j % 32U)); }
+
+// Every edge change goes through these two, so ages and adjacency bits always agree.
+void Link(const GngView& v, std::size_t a, std::size_t b, std::uint8_t age) {
+  Age(v, a, b) = age;
+  SetBit(Row(v, a), b);
+  SetBit(Row(v, b), a);
+}
+
+void Unlink(const GngView& v, std::size_t a, std::size_t b) {
+  Age(v, a, b) = kNoEdge;
+  ClearBit(Row(v, a), b);
+  ClearBit(Row(v, b), a);
+}
 
 bool Isolated(const GngView& v, std::size_t i) {
-  bool isolated = true;
-  ForEachSlot(v.age, v.capacity, i, [&](std::size_t, std::uint8_t age) { isolated = isolated && age == kNoEdge; });
-  return isolated;
+  const std::uint32_t* row = Row(v, i);
+  std::uint32_t any = 0U;
+  for (std::size_t w = 0; w < AdjacencyWords(v.capacity); ++w) any |= row[w];
+  return any == 0U;
 }
 
 std::size_t FreeSlot(const GngView& v) {
@@ -36,10 +55,19 @@ std::size_t FreeSlot(const GngView& v) {
   return v.capacity;
 }
 
+// w_i += rate * (xi - w_i), component by component (the Eigen expression it replaces).
+void MoveToward(const GngView& v, std::size_t i, const Descriptor& xi, float rate) {
+  float* w = Column(v, i);
+  for (std::size_t k = 0; k < kDescriptorDim; ++k) {
+    float& wk = w[k * kNodeLanes];
+    wk += rate * (xi[static_cast<Eigen::Index>(k)] - wk);
+  }
+}
+
 void Remove(const GngView& v, std::size_t i) {
-  ForEachSlot(v.age, v.capacity, i, [](std::size_t, std::uint8_t& age) { age = kNoEdge; });
+  ForEachNeighbour(v, i, [&](std::size_t j) { Unlink(v, i, j); });
   v.alive[i] = 0U;
-  v.weight[i].setZero();
+  SetWeight(v, i, Descriptor::Zero());
   v.error[i] = 0.0F;
   --*v.count;
 }
@@ -53,17 +81,16 @@ NodeIndex Insert(const GngView& v) {
   }
   if (q == v.capacity) return kNoNode;
   std::size_t f = v.capacity;
-  for (std::size_t j = 0; j < v.capacity; ++j) {
-    if (j == q || v.alive[j] == 0U || !HasEdge(v, q, j)) continue;
+  ForEachNeighbour(v, q, [&](std::size_t j) {
     if (f == v.capacity || v.error[j] > v.error[f]) f = j;
-  }
+  });
   if (f == v.capacity) return kNoNode;  // q has no neighbour: skip
   const std::size_t r = FreeSlot(v);
   if (r == v.capacity) return kNoNode;
-  v.weight[r] = (v.weight[q] + v.weight[f]) * 0.5F;
-  Age(v, q, f) = kNoEdge;
-  Age(v, q, r) = 0U;
-  Age(v, f, r) = 0U;
+  SetWeight(v, r, (Weight(v, q) + Weight(v, f)) * 0.5F);
+  Unlink(v, q, f);
+  Link(v, q, r, 0U);
+  Link(v, f, r, 0U);
   v.error[q] *= (1.0F - c.alpha);
   v.error[f] *= (1.0F - c.alpha);
   v.error[r] = (v.error[q] + v.error[f]) * 0.5F;
@@ -72,45 +99,13 @@ NodeIndex Insert(const GngView& v) {
   return static_cast<NodeIndex>(r);
 }
 
-}  // namespace
-
-std::size_t EdgeIndex(std::size_t a, std::size_t b) {
-  const std::size_t lo = a < b ? a : b;
-  const std::size_t hi = a < b ? b : a;
-  return hi * (hi - 1U) / 2U + lo;
-}
-
-void Clear(const GngView& v) {
-  for (std::size_t i = 0; i < v.capacity; ++i) {
-    v.weight[i].setZero();
-    v.error[i] = 0.0F;
-    v.alive[i] = 0U;
-  }
-  for (std::size_t k = 0; k < EdgeSlots(v.capacity); ++k) v.age[k] = kNoEdge;
-  *v.count = 0;
-  *v.num_inputs = 0;
-}
-
-NodeIndex Seed(const GngView& v, const Descriptor& w) {
-  if (*v.count >= 2U) return kNoNode;
-  for (std::size_t i = 0; i < v.capacity; ++i) {
-    if (v.alive[i] != 0U && v.weight[i] == w) return kNoNode;  // the two seeds must differ
-  }
-  const std::size_t r = FreeSlot(v);
-  v.weight[r] = w;
-  v.error[r] = 0.0F;
-  v.alive[r] = 1U;
-  ++*v.count;
-  return static_cast<NodeIndex>(r);
-}
-
-Nearest FindNearest(const GngView& v, const Descriptor& xi) {
+// s1, s2 from the squared distances of alive nodes, scanned in slot order: the first
+// smallest wins a tie. Distances that are not below +inf are never chosen.
+struct Best2 {
   Nearest n;
   float d1 = std::numeric_limits<float>::infinity();
   float d2 = std::numeric_limits<float>::infinity();
-  for (std::size_t i = 0; i < v.capacity; ++i) {
-    if (v.alive[i] == 0U) continue;
-    const float d = SquaredDistance(xi, v.weight[i], d2);
+  void Offer(std::size_t i, float d) {
     if (d < d1) {
       d2 = d1;
       n.s2 = n.s1;
@@ -121,9 +116,114 @@ Nearest FindNearest(const GngView& v, const Descriptor& xi) {
       n.s2 = static_cast<NodeIndex>(i);
     }
   }
-  n.d1_sq = n.s1 != kNoNode ? d1 : 0.0F;
-  n.d2_sq = n.s2 != kNoNode ? d2 : 0.0F;
+  Nearest Done() {
+    n.d1_sq = n.s1 != kNoNode ? d1 : 0.0F;
+    n.d2_sq = n.s2 != kNoNode ? d2 : 0.0F;
+    return n;
+  }
+};
+
+#if defined(__x86_64__) && !defined(BECKON_SCALAR_DISTANCE)
+static_assert(kNodeLanes == 16 && kDescriptorDim == 20, "gng_lanes.h: blocks of 16 nodes, 20 components");
+
+// The widest kernel this CPU runs, chosen once.
+lanes::Kernel PickKernel() {
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f")) return lanes::Nearest16;
+  if (__builtin_cpu_supports("avx2")) return lanes::Nearest8;
+  return lanes::Nearest4;
+}
+
+lanes::Kernel Kernel() {
+  static const lanes::Kernel kernel = PickKernel();
+  return kernel;
+}
+#endif
+
+}  // namespace
+
+std::size_t EdgeIndex(std::size_t a, std::size_t b) {
+  const std::size_t lo = a < b ? a : b;
+  const std::size_t hi = a < b ? b : a;
+  return hi * (hi - 1U) / 2U + lo;
+}
+
+Descriptor Weight(const GngView& v, std::size_t i) {
+  Descriptor w;
+  const float* c = Column(v, i);
+  for (std::size_t k = 0; k < kDescriptorDim; ++k) w[static_cast<Eigen::Index>(k)] = c[k * kNodeLanes];
+  return w;
+}
+
+void SetWeight(const GngView& v, std::size_t i, const Descriptor& w) {
+  float* c = Column(v, i);
+  for (std::size_t k = 0; k < kDescriptorDim; ++k) c[k * kNodeLanes] = w[static_cast<Eigen::Index>(k)];
+}
+
+void RebuildAdjacency(const GngView& v) {
+  for (std::size_t k = 0; k < v.capacity * AdjacencyWords(v.capacity); ++k) v.adjacency[k] = 0U;
+  for (std::size_t hi = 1; hi < v.capacity; ++hi) {
+    for (std::size_t lo = 0; lo < hi; ++lo) {
+      if (Age(v, lo, hi) != kNoEdge) Link(v, lo, hi, Age(v, lo, hi));
+    }
+  }
+}
+
+void Clear(const GngView& v) {
+  for (std::size_t k = 0; k < kDescriptorDim * v.stride; ++k) v.weight[k] = 0.0F;
+  for (std::size_t i = 0; i < v.stride; ++i) v.alive[i] = 0U;
+  for (std::size_t i = 0; i < v.capacity; ++i) v.error[i] = 0.0F;
+  for (std::size_t k = 0; k < EdgeSlots(v.capacity); ++k) v.age[k] = kNoEdge;
+  for (std::size_t k = 0; k < v.capacity * AdjacencyWords(v.capacity); ++k) v.adjacency[k] = 0U;
+  *v.count = 0;
+  *v.num_inputs = 0;
+}
+
+NodeIndex Seed(const GngView& v, const Descriptor& w) {
+  if (*v.count >= 2U) return kNoNode;
+  for (std::size_t i = 0; i < v.capacity; ++i) {
+    if (v.alive[i] != 0U && Weight(v, i) == w) return kNoNode;  // the two seeds must differ
+  }
+  const std::size_t r = FreeSlot(v);
+  SetWeight(v, r, w);
+  v.error[r] = 0.0F;
+  v.alive[r] = 1U;
+  ++*v.count;
+  return static_cast<NodeIndex>(r);
+}
+
+Nearest FindNearestScalar(const GngView& v, const Descriptor& xi) {
+  Best2 best;
+  for (std::size_t i = 0; i < v.capacity; ++i) {
+    if (v.alive[i] != 0U) best.Offer(i, SquaredDistanceStrided(xi, Column(v, i), kNodeLanes, best.d2));
+  }
+  return best.Done();
+}
+
+Nearest FindNearest(const GngView& v, const Descriptor& xi, float* scratch) {
+#if defined(__x86_64__) && !defined(BECKON_SCALAR_DISTANCE)
+  lanes::Result r{};
+  Kernel()(xi.data(), v.weight, v.alive, v.stride, scratch, &r);
+  Nearest n;
+  if (r.s1 >= 0) n = Nearest{static_cast<NodeIndex>(r.s1), kNoNode, r.d1, 0.0F};
+  if (r.s2 >= 0) {
+    n.s2 = static_cast<NodeIndex>(r.s2);
+    n.d2_sq = r.d2;
+  }
   return n;
+#else
+  (void)scratch;
+  return FindNearestScalar(v, xi);
+#endif
+}
+
+std::size_t NearestLanes() {
+#if defined(__x86_64__) && !defined(BECKON_SCALAR_DISTANCE)
+  const lanes::Kernel k = Kernel();
+  return k == lanes::Nearest16 ? 16U : k == lanes::Nearest8 ? 8U : 4U;
+#else
+  return 1U;
+#endif
 }
 
 GngStepResult Step(const GngView& v, const Descriptor& xi, const Nearest& nearest) {
@@ -135,34 +235,28 @@ GngStepResult Step(const GngView& v, const Descriptor& xi, const Nearest& neares
   ++*v.num_inputs;
 
   // 2. Connect s1 and s2 (age 0). 3. Accumulate the squared error of the winner.
-  Age(v, s1, s2) = 0U;
+  Link(v, s1, s2, 0U);
   v.error[s1] += nearest.d1_sq;
 
   // 4. Move the winner and its topological neighbours toward xi.
-  // 5. Age every edge at s1 (the refreshed one becomes 1). 6. Drop edges older than max_age.
-  // (Edges only ever join alive nodes: removal clears a node's row.)
-  v.weight[s1] += c.eps_b * (xi - v.weight[s1]);
-  bool dropped = false;
-  ForEachSlot(v.age, v.capacity, s1, [&](std::size_t j, std::uint8_t& age) {
-    if (age == kNoEdge) return;
-    v.weight[j] += c.eps_n * (xi - v.weight[j]);
+  // 5. Age every edge at s1 (the refreshed one becomes 1). 6. Drop edges older than max_age,
+  // and under kAll remove a node its dropped edge left isolated: only s1's former neighbours
+  // can become isolated (there are never isolated nodes otherwise), and whether one is
+  // depends on its own edges only, which the rest of this walk does not touch.
+  MoveToward(v, s1, xi, c.eps_b);
+  ForEachNeighbour(v, s1, [&](std::size_t j) {
+    MoveToward(v, j, xi, c.eps_n);
+    std::uint8_t& age = Age(v, s1, j);
     age = static_cast<std::uint8_t>(age + 1U);
-    if (age > c.max_age) {
-      age = kNoEdge;
-      dropped = true;
+    if (age <= c.max_age) return;
+    Unlink(v, s1, j);
+    if (c.removal == IsolatedRemoval::kAll && Isolated(v, j)) {
+      Remove(v, j);
+      ++result.removed;
     }
   });
-  // 6. Remove nodes left without edges. Only s1's former neighbours can become isolated
-  // under kAll (there are never isolated nodes otherwise); kOnePerStep scans every node,
-  // as DemoGNG does, because isolated nodes may outlive a step there.
-  if (c.removal == IsolatedRemoval::kAll) {
-    for (std::size_t j = 0; j < v.capacity && dropped; ++j) {
-      if (j != s1 && v.alive[j] != 0U && Isolated(v, j)) {
-        Remove(v, j);
-        ++result.removed;
-      }
-    }
-  } else if (*v.count > 2U) {
+  // kOnePerStep scans every node, as DemoGNG does: isolated nodes may outlive a step there.
+  if (c.removal == IsolatedRemoval::kOnePerStep && *v.count > 2U) {
     for (std::size_t j = 0; j < v.capacity; ++j) {
       if (v.alive[j] != 0U && Isolated(v, j)) {
         Remove(v, j);
@@ -177,11 +271,10 @@ GngStepResult Step(const GngView& v, const Descriptor& xi, const Nearest& neares
   if (insertion_step && *v.count < v.capacity) result.inserted = Insert(v);
 
   // 8. Decay all errors (every step by default; the paper's listing: insertion steps only).
+  // Free slots hold 0, so the loop needs no alive test (and vectorises).
   if (c.decay == ErrorDecay::kEveryStep || insertion_step) {
     const float keep = 1.0F - c.beta;
-    for (std::size_t i = 0; i < v.capacity; ++i) {
-      if (v.alive[i] != 0U) v.error[i] *= keep;
-    }
+    for (std::size_t i = 0; i < v.capacity; ++i) v.error[i] *= keep;
   }
   return result;
 }

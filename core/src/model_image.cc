@@ -361,16 +361,20 @@ void Apply(const image::ModelView& v, const std::uint8_t* b, std::size_t knn_cou
   v.rng->Restore(state, rng.U64());
   Reader r(b, kOffsetModel);
   if (v.kind == ModelKind::kGng) {
-    *v.num_inputs = r.U32();
-    *v.count = r.U16();
+    const GngView& g = v.gng;
+    *g.num_inputs = r.U32();
+    *g.count = r.U16();
     for (std::size_t i = 0; i < v.capacity; ++i) {
-      v.alive[i] = r.U8();
+      g.alive[i] = r.U8();
       v.reward[i] = static_cast<Reward>(static_cast<std::int8_t>(r.U8()));
-      ReadDescriptor(r, v.weight[i]);
-      v.error[i] = r.F32();
+      Descriptor w;
+      ReadDescriptor(r, w);
+      gng::SetWeight(g, i, w);
+      g.error[i] = r.F32();
       ReadPose(r, v.pose[i]);
     }
-    for (std::size_t k = 0; k < EdgeSlots(v.capacity); ++k) v.age[k] = r.U8();
+    for (std::size_t k = 0; k < EdgeSlots(v.capacity); ++k) g.age[k] = r.U8();
+    gng::RebuildAdjacency(g);
     *v.nearest = Nearest{};
   } else {
     r.Skip(2U);
@@ -438,7 +442,7 @@ Status ReadModelImageConfig(const std::uint8_t* buffer, std::size_t size, Engine
 namespace image {
 
 Status Save(const ModelView& v, std::uint8_t* buffer, std::size_t capacity, std::size_t* size) {
-  const std::size_t count = v.kind == ModelKind::kGng ? *v.count : *v.knn_count;
+  const std::size_t count = v.kind == ModelKind::kGng ? *v.gng.count : *v.knn_count;
   const std::size_t bytes = v.kind == ModelKind::kGng ? GngImageBytes(v.capacity) : KnnImageBytes(count);
   if (buffer == nullptr || capacity < bytes) return Status::kBufferTooSmall;
   Writer w(buffer);
@@ -455,16 +459,17 @@ Status Save(const ModelView& v, std::uint8_t* buffer, std::size_t capacity, std:
   w.U64(v.rng->state());
   w.U64(v.rng->increment());
   if (v.kind == ModelKind::kGng) {
-    w.U32(*v.num_inputs);
-    w.U16(*v.count);
+    const GngView& g = v.gng;
+    w.U32(*g.num_inputs);
+    w.U16(*g.count);
     for (std::size_t i = 0; i < v.capacity; ++i) {
-      w.U8(v.alive[i]);
+      w.U8(g.alive[i]);
       w.U8(static_cast<std::uint8_t>(static_cast<std::int8_t>(v.reward[i])));
-      WriteDescriptor(w, v.weight[i]);
-      w.F32(v.error[i]);
+      WriteDescriptor(w, gng::Weight(g, i));
+      w.F32(g.error[i]);
       WritePose(w, v.pose[i]);
     }
-    for (std::size_t k = 0; k < EdgeSlots(v.capacity); ++k) w.U8(v.age[k]);
+    for (std::size_t k = 0; k < EdgeSlots(v.capacity); ++k) w.U8(g.age[k]);
   } else {
     w.U16(static_cast<std::uint16_t>(count));
     for (std::size_t i = 0; i < count; ++i) {

@@ -17,23 +17,22 @@ std::size_t GngNeighbourhood(const GngView& g, NodeIndex s, Radius radius, NodeI
   std::size_t n = 0;
   out[n++] = s;
   if (radius == Radius::kSmall) return n;
-  float mean = 0.0F;
-  if (radius == Radius::kMedium) {
-    // INTERPRETED (spec §4): mu = mean feature distance of s's linked neighbours from s.
-    float sum = 0.0F;
-    std::size_t links = 0;
-    gng::ForEachSlot(g.age, g.capacity, s, [&](std::size_t j, std::uint8_t age) {
-      if (age == kNoEdge) return;
-      sum += Distance(g.weight[j], g.weight[s]);
-      ++links;
-    });
-    if (links == 0) return n;
-    mean = sum / static_cast<float>(links);
+  if (radius == Radius::kLarge) {
+    gng::ForEachNeighbour(g, s, [&](NodeIndex j) { out[n++] = j; });
+    return n;
   }
-  gng::ForEachSlot(g.age, g.capacity, s, [&](std::size_t j, std::uint8_t age) {
-    if (age == kNoEdge) return;
-    if (radius == Radius::kMedium && Distance(g.weight[j], g.weight[s]) > mean) return;
-    out[n++] = static_cast<NodeIndex>(j);
+  // INTERPRETED (spec §4): mu = mean feature distance of s's linked neighbours from s.
+  const Descriptor ws = gng::Weight(g, s);
+  float sum = 0.0F;
+  std::size_t links = 0;
+  gng::ForEachNeighbour(g, s, [&](NodeIndex j) {
+    sum += Distance(gng::Weight(g, j), ws);
+    ++links;
+  });
+  if (links == 0) return n;
+  const float mean = sum / static_cast<float>(links);
+  gng::ForEachNeighbour(g, s, [&](NodeIndex j) {
+    if (!(Distance(gng::Weight(g, j), ws) > mean)) out[n++] = j;
   });
   return n;
 }

@@ -1,9 +1,12 @@
 // beckon bench: timing figures of the core and of the whole protocol, as JSON.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -20,6 +23,39 @@ double Now() { return std::chrono::duration<double>(std::chrono::steady_clock::n
 // Defeats dead-code elimination of benchmarked results.
 volatile float g_sink = 0.0F;
 
+// Median of `rounds` timings of f(), each in ns per call of `calls` calls.
+template <class F>
+double MedianNs(int rounds, int calls, F&& f) {
+  std::vector<double> ns;
+  for (int r = 0; r < rounds; ++r) {
+    const double t0 = Now();
+    for (int i = 0; i < calls; ++i) f(i);
+    ns.push_back((Now() - t0) / calls * 1e9);
+  }
+  std::sort(ns.begin(), ns.end());
+  return ns[ns.size() / 2];
+}
+
+std::string CpuModel() {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("model name", 0) == 0) {
+      const std::size_t colon = line.find(':');
+      return colon == std::string::npos ? line : line.substr(line.find_first_not_of(' ', colon + 1));
+    }
+  }
+  return "unknown";
+}
+
+const char* LanesIsa(std::size_t lanes) {
+  switch (lanes) {
+    case 16: return "avx512f";
+    case 8: return "avx2";
+    case 4: return "sse2";
+    default: return "scalar";
+  }
+}
+
 }  // namespace
 
 void AddBench(CLI::App& app) {
@@ -27,22 +63,35 @@ void AddBench(CLI::App& app) {
     bool json = false;
     int runs = 100;
     std::vector<std::string> data{"ideal"};
+    std::vector<std::string> only{"gng", "descriptor", "engine", "protocol"};
     std::uint64_t seed = 1;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
       "bench",
-      "Timing figures: descriptor_ns (one 150-frame window), gng_step_ns (nearest + step at 100 nodes,\n"
-      "20-D), engine_step_ns (push 150 frames, decide, reward) and protocol_s (the full protocol, 100\n"
-      "runs x six learners, per dataset). Release builds only give meaningful numbers.\n\n"
+      "Timing figures (median of 5 rounds each): descriptor_ns (one 150-frame window),\n"
+      "gng_step_ns and gng_steps_per_s (nearest + step at 100 nodes, 20-D; gng_nearest_ns the search\n"
+      "alone), engine_step_ns (push 150 frames, decide, reward) and protocol_s (the full protocol,\n"
+      "100 runs x six learners, per dataset). The JSON names the CPU and the vector width of the\n"
+      "nearest-node kernel. Release builds only give meaningful numbers.\n\n"
       "Example:  beckon bench --json\n"
-      "          beckon bench --json --data ideal,../shared/data/msrc12");
+      "          beckon bench --json --only gng\n"
+      "          beckon bench --json --only protocol --data ideal,../shared/data/msrc12");
   cmd->add_flag("--json", args->json, "print one JSON object instead of text");
+  cmd->add_option("--only", args->only, "figures to measure (comma separated)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"gng", "descriptor", "engine", "protocol"}))
+      ->capture_default_str();
   cmd->add_option("--runs", args->runs, "protocol runs per learner")->check(CLI::Range(1, 100000))->capture_default_str();
   cmd->add_option("--data", args->data, "datasets for protocol_s (comma separated)")->delimiter(',')->capture_default_str();
   cmd->add_option("--seed", args->seed, "seed")->capture_default_str();
   cmd->callback([args] {
+    auto want = [&](const char* name) { return std::find(args->only.begin(), args->only.end(), name) != args->only.end(); };
     nlohmann::json j;
+    j["cpu"] = CpuModel();
+    j["threads"] = std::thread::hardware_concurrency();
+    j["gng_vector_lanes"] = gng::NearestLanes();
+    j["gng_vector_isa"] = LanesIsa(gng::NearestLanes());
     Rng rng(args->seed);
     // A realistic engine: ideal-data ranges, a pretrained 100-node GNG.
     const host::Dataset ideal = LoadDataset("ideal", host::DatasetOptions{}, args->seed);
@@ -53,65 +102,58 @@ void AddBench(CLI::App& app) {
     for (int e = 0; e < 50; ++e) {
       for (std::size_t i = 0; i < 300; ++i) (void)engine->Pretrain(ideal.samples[rng.Below(static_cast<std::uint32_t>(ideal.samples.size()))].scaled);
     }
-    // descriptor_ns
-    {
+    if (want("descriptor")) {
       beckon::Window w;
       for (std::size_t t = 0; t < kWindowFrames; ++t) w.Push(Vec3(rng.Uniform01(), rng.Uniform01(), 2.0F + rng.Uniform01()));
       static DescriptorScratch scratch;
       Descriptor raw;
-      const int n = 20000;
-      const double t0 = Now();
-      for (int i = 0; i < n; ++i) {
+      j["descriptor_ns"] = MedianNs(5, 4000, [&](int) {
         (void)ExtractInstants(w, config.descriptor, scratch, &raw);
         g_sink = g_sink + raw[0];
-      }
-      j["descriptor_ns"] = (Now() - t0) / n * 1e9;
+      });
     }
-    // gng_step_ns
-    {
+    if (want("gng")) {
+      const auto& samples = ideal.samples;
+      auto xi = [&](int i) -> const Descriptor& { return samples[static_cast<std::size_t>(i) % samples.size()].scaled; };
       Gng<kMaxNodes> g = engine->model().gng();
-      const int n = 200000;
-      const double t0 = Now();
-      for (int i = 0; i < n; ++i) {
-        const Descriptor& xi = ideal.samples[static_cast<std::size_t>(i) % ideal.samples.size()].scaled;
-        const Nearest near = g.FindNearest(xi);
-        const GngStepResult r = g.Step(xi, near);
-        g_sink = g_sink + static_cast<float>(r.removed);
-      }
-      j["gng_step_ns"] = (Now() - t0) / n * 1e9;
+      const double nearest_ns = MedianNs(5, 100000, [&](int i) { g_sink = g_sink + g.FindNearest(xi(i)).d1_sq; });
+      const double step_ns = MedianNs(5, 100000, [&](int i) {
+        const Nearest near = g.FindNearest(xi(i));
+        g_sink = g_sink + static_cast<float>(g.Step(xi(i), near).removed);
+      });
+      j["gng_nearest_ns"] = nearest_ns;
+      j["gng_step_ns"] = step_ns;
+      j["gng_steps_per_s"] = 1e9 / step_ns;
       j["gng_nodes"] = g.size();
     }
-    // engine_step_ns: 150 frames, decide, reward
-    {
-      const int n = 5000;
+    if (want("engine")) {  // 150 frames, decide, reward
       Decision d;
-      const double t0 = Now();
-      for (int i = 0; i < n; ++i) {
+      j["engine_step_ns"] = MedianNs(5, 1000, [&](int i) {
         for (std::size_t t = 0; t < kWindowFrames; ++t) (void)engine->PushFrame(Vec3(rng.Uniform01(), rng.Uniform01(), 2.0F));
         (void)engine->Decide(&d);
         (void)engine->Reward(static_cast<int>(GoalReward(d, kTableIGoals[static_cast<std::size_t>(i) % 3], 0.1F)));
+      });
+    }
+    if (want("protocol")) {
+      nlohmann::json protocol = nlohmann::json::object();
+      double total = 0.0;
+      for (const std::string& spec : args->data) {
+        const host::Dataset data = spec == "ideal" ? ideal : LoadDataset(spec, host::DatasetOptions{}, args->seed);
+        host::ExperimentOptions opt;
+        opt.runs = args->runs;
+        opt.seed = args->seed;
+        auto bar = std::make_shared<host::ProgressBar>("protocol " + spec);
+        opt.progress = [bar](std::size_t done, std::size_t n) { bar->Update(done, n); };
+        const host::ExperimentResult r = host::RunExperiment(data, opt);
+        bar->Finish();
+        protocol[spec] = r.wall_s;
+        if (total == 0.0) j["protocol_s"] = r.wall_s;
+        total += r.wall_s;
       }
-      j["engine_step_ns"] = (Now() - t0) / n * 1e9;
+      j["protocol_s_by_dataset"] = protocol;
+      j["protocol_s_total"] = total;
+      j["protocol_runs"] = args->runs;
     }
-    // protocol_s per dataset
-    nlohmann::json protocol = nlohmann::json::object();
-    double first = 0.0;
-    for (const std::string& spec : args->data) {
-      const host::Dataset data = spec == "ideal" ? ideal : LoadDataset(spec, host::DatasetOptions{}, args->seed);
-      host::ExperimentOptions opt;
-      opt.runs = args->runs;
-      opt.seed = args->seed;
-      auto bar = std::make_shared<host::ProgressBar>("protocol " + spec);
-      opt.progress = [bar](std::size_t done, std::size_t total) { bar->Update(done, total); };
-      const host::ExperimentResult r = host::RunExperiment(data, opt);
-      bar->Finish();
-      protocol[spec] = r.wall_s;
-      if (first == 0.0) first = r.wall_s;
-    }
-    j["protocol_s"] = first;
-    j["protocol_s_by_dataset"] = protocol;
-    j["protocol_runs"] = args->runs;
-    j["threads"] = std::thread::hardware_concurrency();
     if (args->json) {
       std::printf("%s\n", j.dump().c_str());
     } else {

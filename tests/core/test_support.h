@@ -46,6 +46,13 @@ int GngViolations(const Gng<kCap>& g) {
       if (g.age(i, j) > g.config().max_age) ++bad;  // ages bounded
     }
   }
+  // The adjacency bit matrix says exactly what the ages say, in every slot, alive or not.
+  for (std::size_t i = 0; i < kCap; ++i) {
+    if (g.adjacent(i, i)) ++bad;
+    for (std::size_t j = 0; j < kCap; ++j) {
+      if (j != i && g.adjacent(i, j) != g.connected(i, j)) ++bad;
+    }
+  }
   if (alive != g.size()) ++bad;
   if (g.size() > kCap) ++bad;
   return bad;

@@ -53,4 +53,20 @@ inline float SquaredDistance(const Descriptor& a, const Descriptor& b,
 #endif
 }
 
+/// SquaredDistance(a, b, bound) with b's components `stride` floats apart (a GNG weight
+/// column): the same operations in the same order, so the same bits.
+inline float SquaredDistanceStrided(const Descriptor& a, const float* b, std::size_t stride,
+                                    float bound = std::numeric_limits<float>::infinity()) {
+  const float* pa = a.data();
+  float s[4] = {0.0F, 0.0F, 0.0F, 0.0F};
+  for (std::size_t k = 0; k < kDescriptorDim; k += 4) {
+    for (std::size_t l = 0; l < 4; ++l) {
+      const float d = pa[k + l] - b[(k + l) * stride];
+      s[l] += d * d;
+    }
+    if (k >= 4 && k <= 12 && (s[0] + s[1]) + (s[2] + s[3]) > bound) break;  // after 8, 12, 16 terms
+  }
+  return (s[0] + s[1]) + (s[2] + s[3]);
+}
+
 }  // namespace beckon

@@ -1,11 +1,12 @@
 #pragma once
 // Spec §2: Growing Neural Gas (Fritzke 1995, DemoGNG step order) over a static pool.
 //
-// Gng<kCapacity> holds everything by value: node weights and errors, an alive flag per
-// slot, and the edge ages as a strict upper-triangular byte matrix (capacity*(capacity-1)/2
-// bytes; 0xFF = no edge). Edges are therefore symmetric by construction and edge storage can
-// never overflow. Node slots are stable: a removed node frees its slot, an inserted node takes
-// the lowest free slot. The logic is compiled once (gng.cc) over a capacity-erased view.
+// Gng<kCapacity> holds everything by value: node weights (node-parallel: one row per
+// component), errors, an alive flag per slot, the edge ages as a strict triangular byte
+// matrix (capacity*(capacity-1)/2 bytes; 0xFF = no edge), so edges are symmetric by
+// construction and edge storage can never overflow, and an adjacency bit matrix kept equal to
+// "age != 0xFF" that lists a node's neighbours in O(degree). Node slots are stable: a removed
+// node frees its slot, an inserted node takes the lowest free slot. The logic is compiled once (gng.cc) over a capacity-erased view.
 
 #include <cstddef>
 #include <cstdint>
@@ -62,42 +63,78 @@ inline constexpr std::uint8_t kNoEdge = 0xFF;
 /// Number of bytes of the triangular age matrix of a capacity.
 constexpr std::size_t EdgeSlots(std::size_t capacity) { return capacity * (capacity - 1U) / 2U; }
 
+/// Nodes per vector operation of the nearest-node search. x86-64 hosts compute 16 nodes at
+/// once (gng.cc picks AVX-512, AVX2 or SSE2 at run time); elsewhere one node at a time.
+#if defined(__x86_64__) && !defined(BECKON_SCALAR_DISTANCE)
+inline constexpr std::size_t kNodeLanes = 16;
+#else
+inline constexpr std::size_t kNodeLanes = 1;
+#endif
+
+/// Slots rounded up to whole blocks of kNodeLanes (the padding slots are never alive).
+constexpr std::size_t NodeStride(std::size_t capacity) { return (capacity + kNodeLanes - 1U) / kNodeLanes * kNodeLanes; }
+
+/// 32-bit words per row of the adjacency bit matrix.
+constexpr std::size_t AdjacencyWords(std::size_t capacity) { return (capacity + 31U) / 32U; }
+
 /// Capacity-erased view of a Gng's storage, built per call; never stored.
 struct GngView {
-  Descriptor* weight;
-  float* error;
-  std::uint8_t* alive;
-  std::uint8_t* age;
+  float* weight;            ///< blocks of kNodeLanes nodes, component-major inside: see Column
+  float* error;             ///< capacity entries; 0 in free slots
+  std::uint8_t* alive;      ///< stride entries; the padding lanes stay 0
+  std::uint8_t* age;        ///< EdgeSlots(capacity) bytes, EdgeIndex order, kNoEdge = no edge
+  std::uint32_t* adjacency; ///< capacity rows of AdjacencyWords(capacity): bit j of row i = edge (i, j)
   std::size_t capacity;
+  std::size_t stride;       ///< NodeStride(capacity)
   std::uint16_t* count;
   std::uint32_t* num_inputs;
   const GngConfig* config;
 };
 
 namespace gng {
-/// Calls f(j, age) for every slot j != i of row i of the triangular age matrix, ascending j,
-/// with `age` a reference into the matrix. O(capacity), no index arithmetic per element.
+/// Component 0 of node i's weight; component k is k * kNodeLanes floats further. Within a
+/// block of kNodeLanes nodes the weights are stored component by component, so one vector
+/// load takes one component of kNodeLanes nodes; with one lane this is plain node-by-node.
+inline float* Column(const GngView& v, std::size_t i) {
+  return v.weight + (i / kNodeLanes) * kNodeLanes * kDescriptorDim + i % kNodeLanes;
+}
+
+/// Calls f(j) for every neighbour j of node i, ascending j. O(degree + capacity / 32).
 template <class F>
-void ForEachSlot(std::uint8_t* age, std::size_t capacity, std::size_t i, F&& f) {
-  const std::size_t base = i > 0 ? i * (i - 1U) / 2U : 0U;  // EdgeIndex(i, j) for j < i
-  for (std::size_t j = 0; j < i; ++j) f(j, age[base + j]);
-  std::size_t idx = (i + 1U) * i / 2U + i;  // EdgeIndex(i, i + 1); then += j per step
-  for (std::size_t j = i + 1U; j < capacity; ++j) {
-    f(j, age[idx]);
-    idx += j;
+void ForEachNeighbour(const GngView& v, std::size_t i, F&& f) {
+  const std::size_t words = AdjacencyWords(v.capacity);
+  const std::uint32_t* row = v.adjacency + i * words;
+  for (std::size_t w = 0; w < words; ++w) {
+    for (std::uint32_t bits = row[w]; bits != 0U; bits &= bits - 1U) {
+      f(static_cast<NodeIndex>(w * 32U + static_cast<std::size_t>(__builtin_ctz(bits))));
+    }
   }
 }
 
 void Clear(const GngView& v);
 NodeIndex Seed(const GngView& v, const Descriptor& w);
-Nearest FindNearest(const GngView& v, const Descriptor& xi);
+/// `scratch`: NodeStride(capacity) floats when kNodeLanes > 1 (unused otherwise).
+Nearest FindNearest(const GngView& v, const Descriptor& xi, float* scratch);
+/// One node at a time with the exact early exit (distance.h): the Cortex-M search, and the
+/// reference the node-parallel kernels are tested against. Same result as FindNearest.
+Nearest FindNearestScalar(const GngView& v, const Descriptor& xi);
+/// Nodes per vector operation of FindNearest on this CPU: 16 (AVX-512), 8 (AVX2), 4 (SSE2),
+/// 1 (no vector kernel).
+std::size_t NearestLanes();
 GngStepResult Step(const GngView& v, const Descriptor& xi, const Nearest& nearest);
 std::size_t EdgeIndex(std::size_t a, std::size_t b);
+Descriptor Weight(const GngView& v, std::size_t i);
+void SetWeight(const GngView& v, std::size_t i, const Descriptor& w);
+/// Rebuilds the adjacency bits from the ages (after the ages were written directly).
+void RebuildAdjacency(const GngView& v);
 }  // namespace gng
 
 template <std::size_t kCapacity>
 class Gng {
   static_assert(kCapacity >= 2, "a GNG needs at least two nodes");
+  static_assert(kCapacity < kNoNode, "node indices are 16 bits");
+  static constexpr std::size_t kStride = NodeStride(kCapacity);
+  static constexpr std::size_t kWords = AdjacencyWords(kCapacity);
 
  public:
   static constexpr std::size_t capacity() { return kCapacity; }
@@ -116,7 +153,10 @@ class Gng {
   NodeIndex Seed(const Descriptor& w) { return gng::Seed(view(), w); }
 
   /// s1 and s2 of xi. O(capacity * dim).
-  Nearest FindNearest(const Descriptor& xi) const { return gng::FindNearest(view(), xi); }
+  Nearest FindNearest(const Descriptor& xi) const {
+    float scratch[kNodeLanes > 1 ? kStride : 1];
+    return gng::FindNearest(view(), xi, scratch);
+  }
 
   /// One adaptation step (spec §2 steps 2-8) with s1 and s2 from FindNearest(xi) on the
   /// unchanged network. Precondition: size() >= 2 and nearest.s2 != kNoNode.
@@ -126,22 +166,24 @@ class Gng {
   std::uint32_t num_inputs() const { return num_inputs_; }
   const GngConfig& config() const { return config_; }
   bool alive(std::size_t i) const { return i < kCapacity && alive_[i] != 0U; }
-  const Descriptor& weight(std::size_t i) const { return weight_[i]; }
+  Descriptor weight(std::size_t i) const { return gng::Weight(view(), i); }
   float error(std::size_t i) const { return error_[i]; }
   /// Age of edge (a, b), or kNoEdge. a != b.
   std::uint8_t age(std::size_t a, std::size_t b) const { return age_[gng::EdgeIndex(a, b)]; }
   bool connected(std::size_t a, std::size_t b) const { return a != b && age(a, b) != kNoEdge; }
+  /// The adjacency bit of (a, b): kept equal to connected(a, b) (tests check it).
+  bool adjacent(std::size_t a, std::size_t b) const { return ((adjacency_[a * kWords + b / 32U] >> (b % 32U)) & 1U) != 0U; }
 
   /// Calls f(j) for every neighbour j of node i, in ascending slot order.
   template <class F>
   void ForEachNeighbour(std::size_t i, F&& f) const {
-    gng::ForEachSlot(const_cast<std::uint8_t*>(age_), kCapacity, i, [&](std::size_t j, std::uint8_t age) {
-      if (age != kNoEdge) f(static_cast<NodeIndex>(j));
-    });
+    gng::ForEachNeighbour(view(), i, f);
   }
 
   /// The capacity-erased view the core algorithms work on (gng.cc, models.h).
-  GngView view() { return {weight_, error_, alive_, age_, kCapacity, &count_, &num_inputs_, &config_}; }
+  GngView view() {
+    return {weight_, error_, alive_, age_, adjacency_, kCapacity, kStride, &count_, &num_inputs_, &config_};
+  }
   GngView view() const { return const_cast<Gng*>(this)->view(); }
 
   std::size_t edge_count() const {
@@ -152,10 +194,12 @@ class Gng {
 
  private:
   GngConfig config_{};
-  Descriptor weight_[kCapacity] = {};
+  // Node-parallel blocks (gng::Column): one vector load takes one component of 16 nodes.
+  alignas(kNodeLanes * sizeof(float)) float weight_[kDescriptorDim * kStride] = {};
   float error_[kCapacity] = {};
-  std::uint8_t alive_[kCapacity] = {};
+  std::uint8_t alive_[kStride] = {};
   std::uint8_t age_[EdgeSlots(kCapacity)] = {};
+  std::uint32_t adjacency_[kCapacity * kWords] = {};
   std::uint32_t num_inputs_ = 0;
   std::uint16_t count_ = 0;
 };

@@ -86,12 +86,7 @@ struct ModelView {
   Pose* pose;
   Reward* reward;
   // GNG (null for kNN)
-  Descriptor* weight;
-  float* error;
-  std::uint8_t* alive;
-  std::uint8_t* age;
-  std::uint16_t* count;
-  std::uint32_t* num_inputs;
+  GngView gng;
   Nearest* nearest;
   // kNN (null for GNG)
   Descriptor* memory;
@@ -108,7 +103,6 @@ struct Access {
   template <std::size_t kCap>
   static ModelView View(Engine<GngModel<kCap>>& e) {
     GngModel<kCap>& m = e.model_;
-    GngView g = m.gng_.view();
     ModelView v{};
     v.kind = ModelKind::kGng;
     v.capacity = kCap;
@@ -116,12 +110,7 @@ struct Access {
     v.rng = &e.rng_;
     v.pose = m.actions_.view().pose;
     v.reward = m.actions_.view().reward;
-    v.weight = g.weight;
-    v.error = g.error;
-    v.alive = g.alive;
-    v.age = g.age;
-    v.count = g.count;
-    v.num_inputs = g.num_inputs;
+    v.gng = m.gng_.view();
     v.nearest = &m.nearest_;
     v.has_pending = &e.has_pending_;
     return v;

@@ -1,0 +1,36 @@
+#pragma once
+// Node-parallel nearest-node search of gng.cc for x86-64 hosts (internal to the core).
+//
+// Weights are stored in blocks of 16 nodes, component-major inside a block (gng.h), so W
+// consecutive nodes' component k load as one vector at a constant offset. Lane i of a block performs exactly the scalar loop's operations in its order (four
+// accumulators over the terms k = l mod 4, then (s0 + s1) + (s2 + s3); -ffp-contract=off), so
+// every distance has the bits SquaredDistanceStrided gives on the Cortex-M.
+//
+// The AVX-512 and AVX2 kernels live in their own translation units, compiled with -mavx512f
+// / -mavx2 (a GCC vector type gets its machine mode from the flags of the whole unit, not
+// from a function's target attribute). Those units include nothing that defines an inline
+// function, so no wide-instruction copy of shared code can reach the rest of the program.
+
+#include <cstddef>
+#include <cstdint>
+
+namespace beckon::gng::lanes {
+
+/// s1 / s2 as slot indices (-1 = none) and their squared distances.
+struct Result {
+  std::int32_t s1;
+  std::int32_t s2;
+  float d1;
+  float d2;
+};
+
+/// Every kernel: x = the 20 input components; w = stride / 16 blocks of 20 x 16 floats;
+/// alive = stride bytes (0 = free); dist = stride floats of scratch; stride a multiple of 16.
+using Kernel = void (*)(const float* x, const float* w, const std::uint8_t* alive, std::size_t stride, float* dist,
+                        Result* out);
+
+void Nearest16(const float* x, const float* w, const std::uint8_t* alive, std::size_t stride, float* dist, Result* out);
+void Nearest8(const float* x, const float* w, const std::uint8_t* alive, std::size_t stride, float* dist, Result* out);
+void Nearest4(const float* x, const float* w, const std::uint8_t* alive, std::size_t stride, float* dist, Result* out);
+
+}  // namespace beckon::gng::lanes

@@ -1,0 +1,170 @@
+#pragma once
+// The kernel body of gng_lanes.h, instantiated once per vector width by the unit that
+// includes it (each unit defines BECKON_LANES_WIDTH first). Internal linkage only.
+
+#include <cstddef>
+#include <cstdint>
+
+#include "gng_lanes.h"
+
+#ifndef BECKON_LANES_WIDTH
+#error "define BECKON_LANES_WIDTH (16, 8 or 4) before including gng_lanes_body.h"
+#endif
+
+namespace beckon::gng::lanes {
+namespace {
+
+constexpr std::size_t kW = BECKON_LANES_WIDTH;
+constexpr std::size_t kDim = 20;    // kDescriptorDim (config.h), checked in gng.cc
+constexpr std::size_t kBlock = 16;  // kNodeLanes (gng.h): nodes per storage block
+using F = float __attribute__((vector_size(4 * kW)));
+using I = std::int32_t __attribute__((vector_size(4 * kW)));
+
+#define BECKON_LANES_INLINE inline __attribute__((always_inline))
+#if BECKON_LANES_WIDTH == 16
+#define BECKON_LANES_IOTA {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15}
+#elif BECKON_LANES_WIDTH == 8
+#define BECKON_LANES_IOTA {0, 1, 2, 3, 4, 5, 6, 7}
+#else
+#define BECKON_LANES_IOTA {0, 1, 2, 3}
+#endif
+
+template <class V>
+BECKON_LANES_INLINE void Load(V* out, const void* p) {
+  __builtin_memcpy(out, p, sizeof *out);
+}
+
+// The alive bytes of a block as 32-bit lanes (GCC 12 widens bytes to ints lane by lane).
+BECKON_LANES_INLINE I AliveLanes(const std::uint8_t* p) {
+#if BECKON_LANES_WIDTH == 16
+  using Words = std::int32_t __attribute__((vector_size(16)));
+  Words words;
+  Load(&words, p);
+  const I shift = {0, 8, 16, 24, 0, 8, 16, 24, 0, 8, 16, 24, 0, 8, 16, 24};
+  return (__builtin_shufflevector(words, words, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3) >> shift) & 0xFF;
+#elif BECKON_LANES_WIDTH == 8
+  using Words = std::int32_t __attribute__((vector_size(8)));
+  Words words;
+  Load(&words, p);
+  const I shift = {0, 8, 16, 24, 0, 8, 16, 24};
+  return (__builtin_shufflevector(words, words, 0, 0, 0, 0, 1, 1, 1, 1) >> shift) & 0xFF;
+#else
+  std::int32_t word;
+  Load(&word, p);
+  const I shift = {0, 8, 16, 24};
+  return ((I{} + word) >> shift) & 0xFF;
+#endif
+}
+
+BECKON_LANES_INLINE F Min(F a, F b) { return b < a ? b : a; }
+BECKON_LANES_INLINE F Max(F a, F b) { return b < a ? a : b; }
+
+// Lane l of the result holds lane l ^ kStep of v (a butterfly: after log2(kW) steps every
+// lane has seen every other). The mask is a literal so that it folds to one permute.
+template <std::int32_t kStep, class V>
+BECKON_LANES_INLINE V Swap(V v) {
+  const I iota = BECKON_LANES_IOTA;
+  return __builtin_shuffle(v, iota ^ kStep);
+}
+
+// Runs f(Swap<1>), f(Swap<2>), ... up to kW / 2.
+template <class G>
+BECKON_LANES_INLINE void Butterfly(G&& step) {
+  step([](auto v) { return Swap<1>(v); });
+  step([](auto v) { return Swap<2>(v); });
+#if BECKON_LANES_WIDTH >= 8
+  step([](auto v) { return Swap<4>(v); });
+#endif
+#if BECKON_LANES_WIDTH >= 16
+  step([](auto v) { return Swap<8>(v); });
+#endif
+}
+
+// Smallest and second smallest of the multiset of per-lane pairs (m1 <= m2 in every lane):
+// {a1 <= a2} and {b1 <= b2} merge to min(a1, b1), min(max(a1, b1), min(a2, b2)).
+BECKON_LANES_INLINE void TwoSmallest(const F* m1, const F* m2, float* out1, float* out2) {
+  F a1 = *m1;
+  F a2 = *m2;
+  Butterfly([&](auto swap) {
+    const F b1 = swap(a1);
+    const F b2 = swap(a2);
+    a2 = Min(Max(a1, b1), Min(a2, b2));
+    a1 = Min(a1, b1);
+  });
+  *out1 = a1[0];
+  *out2 = a2[0];
+}
+
+BECKON_LANES_INLINE std::int32_t LowestLane(const I* v) {
+  I a = *v;
+  Butterfly([&](auto swap) {
+    const I b = swap(a);
+    a = b < a ? b : a;
+  });
+  return a[0];
+}
+
+// Slot order decides ties, as in the scalar scan: s1 is the first node at the smallest
+// distance, s2 the first other node at the second smallest of the multiset of distances.
+BECKON_LANES_INLINE void NearestBody(const float* x, const float* w, const std::uint8_t* alive, std::size_t stride,
+                                     float* dist, Result* out) {
+  const float inf = __builtin_inff();
+  const F infs = F{} + inf;
+  const std::size_t blocks = stride / kW;
+  F m1 = infs;
+  F m2 = infs;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    // Storage blocks are 16 nodes (kBlock); a narrower kernel takes them in kW-lane parts.
+    const float* wb = w + (b * kW / kBlock) * kBlock * kDim + (b * kW) % kBlock;
+    F s[4];
+    for (std::size_t k = 0; k < kDim; k += 4) {
+      for (std::size_t l = 0; l < 4; ++l) {
+        F wk;
+        Load(&wk, wb + (k + l) * kBlock);
+        const F d = x[k + l] - wk;
+        s[l] = k == 0 ? d * d : s[l] + d * d;  // 0 + d * d is d * d: a square is never -0
+      }
+    }
+    F d = (s[0] + s[1]) + (s[2] + s[3]);
+    d = ((AliveLanes(alive + b * kW) != 0) & (d < infs)) ? d : infs;  // free slots never win
+    __builtin_memcpy(dist + b * kW, &d, sizeof d);
+    const F hi = d < m1 ? m1 : d;  // the two smallest per lane: m2 = min(m2, max(m1, d))
+    m2 = hi < m2 ? hi : m2;
+    m1 = d < m1 ? d : m1;
+  }
+  float d1 = inf;
+  float d2 = inf;
+  TwoSmallest(&m1, &m2, &d1, &d2);
+  *out = Result{-1, -1, 0.0F, 0.0F};
+  if (!(d1 < inf)) return;
+  const I iota = BECKON_LANES_IOTA;
+  const F v1 = F{} + d1;
+  const F v2 = F{} + d2;
+  I first1 = I{} + static_cast<std::int32_t>(stride);
+  I first2 = first1;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    F d;
+    Load(&d, dist + b * kW);
+    const I index = iota + static_cast<std::int32_t>(b * kW);
+    first1 = ((d == v1) & (index < first1)) ? index : first1;
+    first2 = ((d == v2) & (index < first2)) ? index : first2;
+  }
+  out->s1 = LowestLane(&first1);
+  out->d1 = d1;
+  if (!(d2 < inf)) return;
+  std::int32_t s2 = LowestLane(&first2);
+  if (s2 == out->s1) {  // d2 == d1: s2 is the next node at that distance
+    s2 = -1;
+    for (std::size_t i = static_cast<std::size_t>(out->s1) + 1U; i < stride && s2 < 0; ++i) {
+      if (dist[i] == d2) s2 = static_cast<std::int32_t>(i);
+    }
+  }
+  out->s2 = s2;
+  out->d2 = d2;
+}
+
+#undef BECKON_LANES_INLINE
+#undef BECKON_LANES_IOTA
+
+}  // namespace
+}  // namespace beckon::gng::lanes
