@@ -195,7 +195,7 @@ NodeIndex Seed(const GngView& v, const Descriptor& w) {
 Nearest FindNearestScalar(const GngView& v, const Descriptor& xi) {
   Best2 best;
   for (std::size_t i = 0; i < v.capacity; ++i) {
-    if (v.alive[i] != 0U) best.Offer(i, SquaredDistanceStrided(xi, Column(v, i), kNodeLanes, best.d2));
+    if (v.alive[i] != 0U) best.Offer(i, SquaredDistanceStrided(xi.data(), 1, Column(v, i), kNodeLanes, best.d2));
   }
   return best.Done();
 }

@@ -9,7 +9,10 @@ namespace beckon {
 namespace models {
 namespace {
 
-float Distance(const Descriptor& a, const Descriptor& b) { return std::sqrt(SquaredDistance(a, b)); }
+// Feature distance of GNG nodes a and b (the order of SquaredDistance(w_a, w_b)).
+float NodeDistance(const GngView& g, std::size_t a, std::size_t b) {
+  return std::sqrt(SquaredDistanceStrided(gng::Column(g, a), kNodeLanes, gng::Column(g, b), kNodeLanes));
+}
 
 }  // namespace
 
@@ -22,17 +25,16 @@ std::size_t GngNeighbourhood(const GngView& g, NodeIndex s, Radius radius, NodeI
     return n;
   }
   // INTERPRETED (spec §4): mu = mean feature distance of s's linked neighbours from s.
-  const Descriptor ws = gng::Weight(g, s);
   float sum = 0.0F;
   std::size_t links = 0;
   gng::ForEachNeighbour(g, s, [&](NodeIndex j) {
-    sum += Distance(gng::Weight(g, j), ws);
+    sum += NodeDistance(g, j, s);
     ++links;
   });
   if (links == 0) return n;
   const float mean = sum / static_cast<float>(links);
   gng::ForEachNeighbour(g, s, [&](NodeIndex j) {
-    if (!(Distance(gng::Weight(g, j), ws) > mean)) out[n++] = j;
+    if (!(NodeDistance(g, j, s) > mean)) out[n++] = j;
   });
   return n;
 }

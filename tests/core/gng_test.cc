@@ -2,11 +2,20 @@
 #include <doctest/doctest.h>
 
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <limits>
 #include <type_traits>
 
+#include "beckon/distance.h"
 #include "beckon/gng.h"
 #include "beckon/rng.h"
 #include "test_support.h"
+
+#if defined(__x86_64__) && !defined(BECKON_SCALAR_DISTANCE)
+#include "../../core/src/gng_lanes.h"  // the kernels themselves, to test every width on this CPU
+#define BECKON_TEST_LANES 1
+#endif
 
 namespace beckon {
 namespace {
@@ -67,6 +76,106 @@ TEST_CASE_TEMPLATE("gng: node count is 2 + floor(inputs / lambda) until the cap"
   }
   CHECK(removals == 0);
   CHECK(mismatches == 0);
+  CHECK(g.size() == kCap);
+}
+
+// The reference: every alive node's full distance (no early exit), scanned in slot order,
+// the first smallest winning a tie (the search before the node-parallel layout).
+template <std::size_t kCap>
+Nearest BruteNearest(const Gng<kCap>& g, const Descriptor& xi) {
+  Nearest n;
+  float d1 = std::numeric_limits<float>::infinity();
+  float d2 = d1;
+  for (std::size_t i = 0; i < kCap; ++i) {
+    if (!g.alive(i)) continue;
+    const float d = SquaredDistance(xi, g.weight(i));
+    if (d < d1) {
+      d2 = d1;
+      n.s2 = n.s1;
+      d1 = d;
+      n.s1 = static_cast<NodeIndex>(i);
+    } else if (d < d2) {
+      d2 = d;
+      n.s2 = static_cast<NodeIndex>(i);
+    }
+  }
+  n.d1_sq = n.s1 != kNoNode ? d1 : 0.0F;
+  n.d2_sq = n.s2 != kNoNode ? d2 : 0.0F;
+  return n;
+}
+
+std::uint32_t Bits(float f) {
+  std::uint32_t u = 0;
+  std::memcpy(&u, &f, sizeof u);
+  return u;
+}
+
+bool Same(const Nearest& a, const Nearest& b) {
+  return a.s1 == b.s1 && a.s2 == b.s2 && Bits(a.d1_sq) == Bits(b.d1_sq) && Bits(a.d2_sq) == Bits(b.d2_sq);
+}
+
+// Every search path: FindNearest (the kernel this CPU runs), the scalar Cortex-M search, and
+// on x86-64 each vector kernel this CPU can execute. Returns the number that differ from
+// the reference.
+template <std::size_t kCap>
+int SearchMismatches(const Gng<kCap>& g, const Descriptor& xi) {
+  const Nearest want = BruteNearest(g, xi);
+  int bad = 0;
+  bad += Same(g.FindNearest(xi), want) ? 0 : 1;
+  bad += Same(gng::FindNearestScalar(g.view(), xi), want) ? 0 : 1;
+#ifdef BECKON_TEST_LANES
+  const GngView v = g.view();
+  const bool runs[3] = {__builtin_cpu_supports("avx512f") != 0, __builtin_cpu_supports("avx2") != 0, true};
+  const gng::lanes::Kernel kernels[3] = {gng::lanes::Nearest16, gng::lanes::Nearest8, gng::lanes::Nearest4};
+  for (std::size_t k = 0; k < 3; ++k) {
+    if (!runs[k]) continue;
+    float dist[NodeStride(kCap)];
+    gng::lanes::Result r{};
+    kernels[k](xi.data(), v.weight, v.alive, v.stride, dist, &r);
+    Nearest n;
+    if (r.s1 >= 0) n = Nearest{static_cast<NodeIndex>(r.s1), kNoNode, r.d1, 0.0F};
+    if (r.s2 >= 0) {
+      n.s2 = static_cast<NodeIndex>(r.s2);
+      n.d2_sq = r.d2;
+    }
+    bad += Same(n, want) ? 0 : 1;
+  }
+#endif
+  return bad;
+}
+
+TEST_CASE_TEMPLATE("gng: every nearest-node search gives the reference's nodes and bits, ties included", C, Cap4,
+                   Cap100) {
+  constexpr std::size_t kCap = C::value;
+  static Gng<kCap> g;
+  Rng rng(23);
+  GngConfig config;
+  config.lambda = 10;
+  REQUIRE(g.Init(config) == Status::kOk);
+  int bad = SearchMismatches(g, test::UniformDescriptor(rng));  // empty: no s1, no s2
+  (void)g.Seed(test::UniformDescriptor(rng));
+  bad += SearchMismatches(g, test::UniformDescriptor(rng));  // one node: no s2
+  int checked = 0;
+  for (int step = 0; step < 1200; ++step) {
+    const Descriptor xi = test::UniformDescriptor(rng);
+    bad += SearchMismatches(g, xi);
+    (void)Feed(g, xi);
+    ++checked;
+    if (step % 100 == 99 && g.size() >= 4) {
+      // Plant ties: copy one node's weight onto another, then query at it and between.
+      std::size_t a = rng.Below(static_cast<std::uint32_t>(kCap));
+      std::size_t b = rng.Below(static_cast<std::uint32_t>(kCap));
+      while (!g.alive(a)) a = (a + 1) % kCap;
+      while (!g.alive(b) || b == a) b = (b + 1) % kCap;
+      gng::SetWeight(g.view(), b, g.weight(a));
+      bad += SearchMismatches(g, g.weight(a));                       // d1 == d2 == 0
+      bad += SearchMismatches(g, (g.weight(a) + xi) * 0.5F);         // d1 == d2 > 0
+      bad += SearchMismatches(g, g.weight(a) + Descriptor::Constant(0.01F));
+      checked += 3;
+    }
+  }
+  CHECK(checked > 1200);
+  CHECK(bad == 0);
   CHECK(g.size() == kCap);
 }
 

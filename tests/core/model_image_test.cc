@@ -207,6 +207,7 @@ TEST_CASE_TEMPLATE("model image: round trip is bit-exact and decisions continue 
   CHECK(f.b.window().size() == 20);  // the window is not part of the model
   CHECK(f.b.rng().state() == f.a.rng().state());
   CHECK(f.b.model().size() == f.a.model().size());
+  if constexpr (!IsKnn<Model>::value) CHECK(test::GngViolations(f.b.model().gng()) == 0);  // adjacency rebuilt
   std::size_t size2 = 0;
   REQUIRE(SaveModelImage(f.b, f.again, sizeof f.again, &size2) == Status::kOk);
   CHECK(size2 == f.size);

@@ -10,3 +10,9 @@ target_link_libraries(size_base PRIVATE beckon_warnings)
 add_executable(size_with_engine with_engine.cc)
 beckon_target_image(size_with_engine)
 target_link_libraries(size_with_engine PRIVATE beckon::core beckon_warnings)
+
+# The same image with model save / load through the two-slot store (engine + image + store).
+add_executable(size_with_store with_engine.cc)
+beckon_target_image(size_with_store)
+target_link_libraries(size_with_store PRIVATE beckon::core beckon_warnings)
+target_compile_definitions(size_with_store PRIVATE BECKON_SIZE_WITH_STORE=1)

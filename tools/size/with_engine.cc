@@ -1,6 +1,8 @@
 // Size-check image: one production engine (GNG, 100 nodes, 150-frame window) in a static,
 // driven through every public entry point with volatile input so that nothing can be
 // optimised away, plus the goal teacher. tools/size_report measures it against base.cc.
+// Built a second time with BECKON_SIZE_WITH_STORE=1 (size_with_store.elf), it also saves
+// the model to the board's storage region and loads it back (model image + two-slot store).
 //
 // Each engine call sits in its own out-of-line extern "C" function beckon_entry_*: the
 // stack report roots its call-graph walk there (worst case over the entries; the small
@@ -9,11 +11,18 @@
 
 #include "beckon/engine.h"
 #include "beckon/teacher.h"
+#if defined(BECKON_SIZE_WITH_STORE)
+#include "beckon/model_store.h"
+#endif
 
 namespace {
 
 beckon::GngEngine engine;
 beckon::Decision decision;
+#if defined(BECKON_SIZE_WITH_STORE)
+beckon::ModelStore store;
+std::uint8_t image[beckon::ModelImageCapacity<beckon::GngModel<beckon::kMaxNodes>>()];  // save / load scratch
+#endif
 
 // The optimiser must treat inputs as unknown and outputs as observed.
 volatile float input[3] = {0.1F, 0.2F, 2.5F};
@@ -68,6 +77,16 @@ __attribute__((noinline)) int beckon_entry_pretrain() {
   return static_cast<int>(engine.Pretrain(VolatileDescriptor()));
 }
 
+#if defined(BECKON_SIZE_WITH_STORE)
+__attribute__((noinline)) int beckon_entry_save() {
+  beckon::Status s = store.Init(beckon::port::DefaultStorage());
+  if (s == beckon::Status::kOk) s = store.SaveEngine(engine, image, sizeof image);
+  return static_cast<int>(s);
+}
+
+__attribute__((noinline)) int beckon_entry_load() { return static_cast<int>(store.LoadEngine(engine, image, sizeof image)); }
+#endif
+
 }  // extern "C"
 
 int main() {
@@ -79,6 +98,10 @@ int main() {
   status |= static_cast<std::uint32_t>(beckon_entry_reward());
   status |= static_cast<std::uint32_t>(beckon_entry_decide_on());
   status |= static_cast<std::uint32_t>(beckon_entry_reward());
+#if defined(BECKON_SIZE_WITH_STORE)
+  status |= static_cast<std::uint32_t>(beckon_entry_save());
+  status |= static_cast<std::uint32_t>(beckon_entry_load());
+#endif
   sink = status + decision.node + static_cast<std::uint32_t>(decision.action.x * 1000.0F);
   return static_cast<int>(status);
 }

@@ -19,6 +19,21 @@
 
 namespace beckon {
 
+/// The scalar path: a and b with their components `a_stride` and `b_stride` floats apart
+/// (contiguous descriptors: 1; GNG weight columns, gng::Column: kNodeLanes).
+inline float SquaredDistanceStrided(const float* a, std::size_t a_stride, const float* b, std::size_t b_stride,
+                                    float bound = std::numeric_limits<float>::infinity()) {
+  float s[4] = {0.0F, 0.0F, 0.0F, 0.0F};
+  for (std::size_t k = 0; k < kDescriptorDim; k += 4) {
+    for (std::size_t l = 0; l < 4; ++l) {
+      const float d = a[(k + l) * a_stride] - b[(k + l) * b_stride];
+      s[l] += d * d;
+    }
+    if (k >= 4 && k <= 12 && (s[0] + s[1]) + (s[2] + s[3]) > bound) break;  // after 8, 12, 16 terms
+  }
+  return (s[0] + s[1]) + (s[2] + s[3]);
+}
+
 inline float SquaredDistance(const Descriptor& a, const Descriptor& b,
                              float bound = std::numeric_limits<float>::infinity()) {
   static_assert(kDescriptorDim % 4 == 0, "the descriptor splits into groups of four");
@@ -41,32 +56,8 @@ inline float SquaredDistance(const Descriptor& a, const Descriptor& b,
   }
   return horizontal(acc);
 #else
-  float s[4] = {0.0F, 0.0F, 0.0F, 0.0F};
-  for (std::size_t k = 0; k < kDescriptorDim; k += 4) {
-    for (std::size_t l = 0; l < 4; ++l) {
-      const float d = pa[k + l] - pb[k + l];
-      s[l] += d * d;
-    }
-    if (k >= 4 && k <= 12 && (s[0] + s[1]) + (s[2] + s[3]) > bound) break;  // after 8, 12, 16 terms
-  }
-  return (s[0] + s[1]) + (s[2] + s[3]);
+  return SquaredDistanceStrided(pa, 1, pb, 1, bound);
 #endif
-}
-
-/// SquaredDistance(a, b, bound) with b's components `stride` floats apart (a GNG weight
-/// column): the same operations in the same order, so the same bits.
-inline float SquaredDistanceStrided(const Descriptor& a, const float* b, std::size_t stride,
-                                    float bound = std::numeric_limits<float>::infinity()) {
-  const float* pa = a.data();
-  float s[4] = {0.0F, 0.0F, 0.0F, 0.0F};
-  for (std::size_t k = 0; k < kDescriptorDim; k += 4) {
-    for (std::size_t l = 0; l < 4; ++l) {
-      const float d = pa[k + l] - b[(k + l) * stride];
-      s[l] += d * d;
-    }
-    if (k >= 4 && k <= 12 && (s[0] + s[1]) + (s[2] + s[3]) > bound) break;  // after 8, 12, 16 terms
-  }
-  return (s[0] + s[1]) + (s[2] + s[3]);
 }
 
 }  // namespace beckon
