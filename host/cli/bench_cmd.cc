@@ -125,6 +125,7 @@ void AddBench(CLI::App& app) {
       j["gng_step_ns"] = step_ns;
       j["gng_steps_per_s"] = 1e9 / step_ns;
       j["gng_nodes"] = g.size();
+      j["gng_edges"] = g.edge_count();
     }
     if (want("engine")) {  // 150 frames, decide, reward
       Decision d;

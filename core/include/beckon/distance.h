@@ -23,15 +23,21 @@ namespace beckon {
 /// (contiguous descriptors: 1; GNG weight columns, gng::Column: kNodeLanes).
 inline float SquaredDistanceStrided(const float* a, std::size_t a_stride, const float* b, std::size_t b_stride,
                                     float bound = std::numeric_limits<float>::infinity()) {
-  float s[4] = {0.0F, 0.0F, 0.0F, 0.0F};
-  for (std::size_t k = 0; k < kDescriptorDim; k += 4) {
-    for (std::size_t l = 0; l < 4; ++l) {
-      const float d = a[(k + l) * a_stride] - b[(k + l) * b_stride];
-      s[l] += d * d;
-    }
-    if (k >= 4 && k <= 12 && (s[0] + s[1]) + (s[2] + s[3]) > bound) break;  // after 8, 12, 16 terms
+  // Four named accumulators, not an array: at -Os GCC keeps an array in memory (a load and a
+  // store per term on the Cortex-M).
+  float s0 = 0.0F, s1 = 0.0F, s2 = 0.0F, s3 = 0.0F;
+  for (std::size_t k = 0; k < kDescriptorDim; k += 4, a += 4 * a_stride, b += 4 * b_stride) {
+    const float d0 = a[0] - b[0];
+    const float d1 = a[a_stride] - b[b_stride];
+    const float d2 = a[2 * a_stride] - b[2 * b_stride];
+    const float d3 = a[3 * a_stride] - b[3 * b_stride];
+    s0 += d0 * d0;
+    s1 += d1 * d1;
+    s2 += d2 * d2;
+    s3 += d3 * d3;
+    if (k >= 4 && k <= 12 && (s0 + s1) + (s2 + s3) > bound) break;  // after 8, 12, 16 terms
   }
-  return (s[0] + s[1]) + (s[2] + s[3]);
+  return (s0 + s1) + (s2 + s3);
 }
 
 inline float SquaredDistance(const Descriptor& a, const Descriptor& b,
