@@ -67,7 +67,8 @@ void MoveToward(const GngView& v, std::size_t i, const Descriptor& xi, float rat
 void Remove(const GngView& v, std::size_t i) {
   ForEachNeighbour(v, i, [&](std::size_t j) { Unlink(v, i, j); });
   v.alive[i] = 0U;
-  SetWeight(v, i, Descriptor::Zero());
+  float* w = Column(v, i);
+  for (std::size_t k = 0; k < kDescriptorDim * kNodeLanes; k += kNodeLanes) w[k] = 0.0F;
   v.error[i] = 0.0F;
   --*v.count;
 }
@@ -87,7 +88,10 @@ NodeIndex Insert(const GngView& v) {
   if (f == v.capacity) return kNoNode;  // q has no neighbour: skip
   const std::size_t r = FreeSlot(v);
   if (r == v.capacity) return kNoNode;
-  SetWeight(v, r, (Weight(v, q) + Weight(v, f)) * 0.5F);
+  const float* wq = Column(v, q);
+  const float* wf = Column(v, f);
+  float* wr = Column(v, r);
+  for (std::size_t k = 0; k < kDescriptorDim * kNodeLanes; k += kNodeLanes) wr[k] = (wq[k] + wf[k]) * 0.5F;
   Unlink(v, q, f);
   Link(v, q, r, 0U);
   Link(v, f, r, 0U);

@@ -1,6 +1,6 @@
 // beckon bench: timing figures of the core and of the whole protocol, as JSON.
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -18,19 +18,25 @@
 namespace beckon::cli {
 namespace {
 
-double Now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+// CPU time of this thread: on a shared machine it leaves out the time other processes had the
+// core (wall time does not).
+double ThreadCpu() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
+}
 
 // Defeats dead-code elimination of benchmarked results.
 volatile float g_sink = 0.0F;
 
-// Median of `rounds` timings of f(), each in ns per call of `calls` calls.
+// Median of `rounds` timings of f() in thread CPU time, each in ns per call of `calls` calls.
 template <class F>
 double MedianNs(int rounds, int calls, F&& f) {
   std::vector<double> ns;
   for (int r = 0; r < rounds; ++r) {
-    const double t0 = Now();
+    const double t0 = ThreadCpu();
     for (int i = 0; i < calls; ++i) f(i);
-    ns.push_back((Now() - t0) / calls * 1e9);
+    ns.push_back((ThreadCpu() - t0) / calls * 1e9);
   }
   std::sort(ns.begin(), ns.end());
   return ns[ns.size() / 2];
@@ -69,7 +75,8 @@ void AddBench(CLI::App& app) {
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
       "bench",
-      "Timing figures (median of 5 rounds each): descriptor_ns (one 150-frame window),\n"
+      "Timing figures (median of 5 rounds each, in thread CPU time; protocol_s in wall time):\n"
+      "descriptor_ns (one 150-frame window),\n"
       "gng_step_ns and gng_steps_per_s (nearest + step at 100 nodes, 20-D; gng_nearest_ns the search\n"
       "alone), engine_step_ns (push 150 frames, decide, reward) and protocol_s (the full protocol,\n"
       "100 runs x six learners, per dataset). The JSON names the CPU and the vector width of the\n"
@@ -89,6 +96,7 @@ void AddBench(CLI::App& app) {
     auto want = [&](const char* name) { return std::find(args->only.begin(), args->only.end(), name) != args->only.end(); };
     nlohmann::json j;
     j["cpu"] = CpuModel();
+    j["timer"] = "thread CPU time (protocol_s: wall time)";
     j["threads"] = std::thread::hardware_concurrency();
     j["gng_vector_lanes"] = gng::NearestLanes();
     j["gng_vector_isa"] = LanesIsa(gng::NearestLanes());
@@ -137,6 +145,7 @@ void AddBench(CLI::App& app) {
     }
     if (want("protocol")) {
       nlohmann::json protocol = nlohmann::json::object();
+      nlohmann::json protocol_cpu = nlohmann::json::object();  // all threads: ~ wall time x cores when idle
       double total = 0.0;
       for (const std::string& spec : args->data) {
         const host::Dataset data = spec == "ideal" ? ideal : LoadDataset(spec, host::DatasetOptions{}, args->seed);
@@ -145,13 +154,16 @@ void AddBench(CLI::App& app) {
         opt.seed = args->seed;
         auto bar = std::make_shared<host::ProgressBar>("protocol " + spec);
         opt.progress = [bar](std::size_t done, std::size_t n) { bar->Update(done, n); };
+        const std::clock_t cpu0 = std::clock();
         const host::ExperimentResult r = host::RunExperiment(data, opt);
+        protocol_cpu[spec] = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
         bar->Finish();
         protocol[spec] = r.wall_s;
         if (total == 0.0) j["protocol_s"] = r.wall_s;
         total += r.wall_s;
       }
       j["protocol_s_by_dataset"] = protocol;
+      j["protocol_cpu_s_by_dataset"] = protocol_cpu;
       j["protocol_s_total"] = total;
       j["protocol_runs"] = args->runs;
     }
