@@ -34,26 +34,24 @@ BECKON_LANES_INLINE void Load(V* out, const void* p) {
   __builtin_memcpy(out, p, sizeof *out);
 }
 
-// The alive bytes of a block as 32-bit lanes (GCC 12 widens bytes to ints lane by lane).
+// Lane l is set where alive[l] != 0. The flags are 0 or 1 (the model image refuses others), so
+// one multiplication gathers 8 of them into the bits of a byte; a lane then tests its bit.
+// (GCC 12 widens bytes to ints lane by lane, through memory, which stalls the loop.)
 BECKON_LANES_INLINE I AliveLanes(const std::uint8_t* p) {
+  std::uint32_t bits = 0;
+  for (std::size_t half = 0; half < (kW + 7) / 8; ++half) {
+    std::uint64_t flags = 0;
+    __builtin_memcpy(&flags, p + 8 * half, kW < 8 ? kW : 8);
+    bits |= static_cast<std::uint32_t>((flags * 0x0102040810204080ULL) >> 56U) << (8 * half);
+  }
 #if BECKON_LANES_WIDTH == 16
-  using Words = std::int32_t __attribute__((vector_size(16)));
-  Words words;
-  Load(&words, p);
-  const I shift = {0, 8, 16, 24, 0, 8, 16, 24, 0, 8, 16, 24, 0, 8, 16, 24};
-  return (__builtin_shufflevector(words, words, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3) >> shift) & 0xFF;
+  const I lane_bit = {1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048, 4096, 8192, 16384, 32768};
 #elif BECKON_LANES_WIDTH == 8
-  using Words = std::int32_t __attribute__((vector_size(8)));
-  Words words;
-  Load(&words, p);
-  const I shift = {0, 8, 16, 24, 0, 8, 16, 24};
-  return (__builtin_shufflevector(words, words, 0, 0, 0, 0, 1, 1, 1, 1) >> shift) & 0xFF;
+  const I lane_bit = {1, 2, 4, 8, 16, 32, 64, 128};
 #else
-  std::int32_t word;
-  Load(&word, p);
-  const I shift = {0, 8, 16, 24};
-  return ((I{} + word) >> shift) & 0xFF;
+  const I lane_bit = {1, 2, 4, 8};
 #endif
+  return ((I{} + static_cast<std::int32_t>(bits)) & lane_bit) != 0;
 }
 
 BECKON_LANES_INLINE F Min(F a, F b) { return b < a ? b : a; }
@@ -126,7 +124,7 @@ BECKON_LANES_INLINE void NearestBody(const float* x, const float* w, const std::
       }
     }
     F d = (s[0] + s[1]) + (s[2] + s[3]);
-    d = ((AliveLanes(alive + b * kW) != 0) & (d < infs)) ? d : infs;  // free slots never win
+    d = (AliveLanes(alive + b * kW) & (d < infs)) ? d : infs;  // free slots never win
     __builtin_memcpy(dist + b * kW, &d, sizeof d);
     const F hi = d < m1 ? m1 : d;  // the two smallest per lane: m2 = min(m2, max(m1, d))
     m2 = hi < m2 ? hi : m2;
