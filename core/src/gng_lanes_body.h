@@ -21,12 +21,19 @@ using F = float __attribute__((vector_size(4 * kW)));
 using I = std::int32_t __attribute__((vector_size(4 * kW)));
 
 #define BECKON_LANES_INLINE inline __attribute__((always_inline))
+// The lane indices, and each xor s (the shuffle indices of Swap; GCC and clang both take
+// __builtin_shufflevector).
 #if BECKON_LANES_WIDTH == 16
 #define BECKON_LANES_IOTA {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15}
+#define BECKON_LANES_XOR(s)                                                                                 \
+  0 ^ (s), 1 ^ (s), 2 ^ (s), 3 ^ (s), 4 ^ (s), 5 ^ (s), 6 ^ (s), 7 ^ (s), 8 ^ (s), 9 ^ (s), 10 ^ (s), 11 ^ (s), \
+      12 ^ (s), 13 ^ (s), 14 ^ (s), 15 ^ (s)
 #elif BECKON_LANES_WIDTH == 8
 #define BECKON_LANES_IOTA {0, 1, 2, 3, 4, 5, 6, 7}
+#define BECKON_LANES_XOR(s) 0 ^ (s), 1 ^ (s), 2 ^ (s), 3 ^ (s), 4 ^ (s), 5 ^ (s), 6 ^ (s), 7 ^ (s)
 #else
 #define BECKON_LANES_IOTA {0, 1, 2, 3}
+#define BECKON_LANES_XOR(s) 0 ^ (s), 1 ^ (s), 2 ^ (s), 3 ^ (s)
 #endif
 
 template <class V>
@@ -61,8 +68,7 @@ BECKON_LANES_INLINE F Max(F a, F b) { return b < a ? a : b; }
 // lane has seen every other). The mask is a literal so that it folds to one permute.
 template <std::int32_t kStep, class V>
 BECKON_LANES_INLINE V Swap(V v) {
-  const I iota = BECKON_LANES_IOTA;
-  return __builtin_shuffle(v, iota ^ kStep);
+  return __builtin_shufflevector(v, v, BECKON_LANES_XOR(kStep));
 }
 
 // Runs f(Swap<1>), f(Swap<2>), ... up to kW / 2.
@@ -163,6 +169,7 @@ BECKON_LANES_INLINE void NearestBody(const float* x, const float* w, const std::
 
 #undef BECKON_LANES_INLINE
 #undef BECKON_LANES_IOTA
+#undef BECKON_LANES_XOR
 
 }  // namespace
 }  // namespace beckon::gng::lanes

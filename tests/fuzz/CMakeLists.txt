@@ -30,6 +30,9 @@ add_compile_options(-fsanitize=fuzzer-no-link ${BECKON_FUZZ_SANITIZERS}
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wdouble-promotion -Wundef)
 
 file(GLOB BECKON_FUZZ_CORE_SOURCES CONFIGURE_DEPENDS ${BECKON_ROOT}/core/src/*.cc)
+# The nearest-node kernels need their unit's vector flag, as in core/CMakeLists.txt.
+set_source_files_properties(${BECKON_ROOT}/core/src/gng_lanes_avx512.cc PROPERTIES COMPILE_OPTIONS "-mavx512f")
+set_source_files_properties(${BECKON_ROOT}/core/src/gng_lanes_avx2.cc PROPERTIES COMPILE_OPTIONS "-mavx2")
 add_library(fuzz_beckon STATIC
   ${BECKON_FUZZ_CORE_SOURCES}
   ${BECKON_ROOT}/port/host/port_host.cc
