@@ -9,7 +9,10 @@ namespace beckon {
 namespace models {
 namespace {
 
-float Distance(const Descriptor& a, const Descriptor& b) { return std::sqrt(SquaredDistance(a, b)); }
+// Feature distance of GNG nodes a and b (the order of SquaredDistance(w_a, w_b)).
+float NodeDistance(const GngView& g, std::size_t a, std::size_t b) {
+  return std::sqrt(SquaredDistanceStrided(gng::Column(g, a), kNodeLanes, gng::Column(g, b), kNodeLanes));
+}
 
 }  // namespace
 
@@ -17,23 +20,21 @@ std::size_t GngNeighbourhood(const GngView& g, NodeIndex s, Radius radius, NodeI
   std::size_t n = 0;
   out[n++] = s;
   if (radius == Radius::kSmall) return n;
-  float mean = 0.0F;
-  if (radius == Radius::kMedium) {
-    // INTERPRETED (spec §4): mu = mean feature distance of s's linked neighbours from s.
-    float sum = 0.0F;
-    std::size_t links = 0;
-    gng::ForEachSlot(g.age, g.capacity, s, [&](std::size_t j, std::uint8_t age) {
-      if (age == kNoEdge) return;
-      sum += Distance(g.weight[j], g.weight[s]);
-      ++links;
-    });
-    if (links == 0) return n;
-    mean = sum / static_cast<float>(links);
+  if (radius == Radius::kLarge) {
+    gng::ForEachNeighbour(g, s, [&](NodeIndex j) { out[n++] = j; });
+    return n;
   }
-  gng::ForEachSlot(g.age, g.capacity, s, [&](std::size_t j, std::uint8_t age) {
-    if (age == kNoEdge) return;
-    if (radius == Radius::kMedium && Distance(g.weight[j], g.weight[s]) > mean) return;
-    out[n++] = static_cast<NodeIndex>(j);
+  // INTERPRETED (spec §4): mu = mean feature distance of s's linked neighbours from s.
+  float sum = 0.0F;
+  std::size_t links = 0;
+  gng::ForEachNeighbour(g, s, [&](NodeIndex j) {
+    sum += NodeDistance(g, j, s);
+    ++links;
+  });
+  if (links == 0) return n;
+  const float mean = sum / static_cast<float>(links);
+  gng::ForEachNeighbour(g, s, [&](NodeIndex j) {
+    if (!(NodeDistance(g, j, s) > mean)) out[n++] = j;
   });
   return n;
 }

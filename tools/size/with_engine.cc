@@ -1,6 +1,8 @@
 // Size-check image: one production engine (GNG, 100 nodes, 150-frame window) in a static,
 // driven through every public entry point with volatile input so that nothing can be
 // optimised away, plus the goal teacher. tools/size_report measures it against base.cc.
+// Built a second time with BECKON_SIZE_WITH_STORE=1 (size_with_store.elf), it also saves
+// the model to the board's storage region and loads it back (model image + two-slot store).
 //
 // Each engine call sits in its own out-of-line extern "C" function beckon_entry_*: the
 // stack report roots its call-graph walk there (worst case over the entries; the small
@@ -19,6 +21,9 @@
 #define BECKON_SIZE_WITH_SPOTTER 0
 #endif
 #include "beckon/teacher.h"
+#if defined(BECKON_SIZE_WITH_STORE)
+#include "beckon/model_store.h"
+#endif
 
 namespace {
 
@@ -28,6 +33,10 @@ beckon::Decision decision;
 beckon::Spotter spotter;  // the continuous mode: spotter + rejection (spotter.h)
 beckon::Spot spot;
 bool spot_due = false;
+#endif
+#if defined(BECKON_SIZE_WITH_STORE)
+beckon::ModelStore store;
+std::uint8_t image[beckon::ModelImageCapacity<beckon::GngModel<beckon::kMaxNodes>>()];  // save / load scratch
 #endif
 
 // The optimiser must treat inputs as unknown and outputs as observed.
@@ -113,6 +122,16 @@ __attribute__((noinline)) int beckon_entry_pretrain() {
   return static_cast<int>(engine.Pretrain(VolatileDescriptor()));
 }
 
+#if defined(BECKON_SIZE_WITH_STORE)
+__attribute__((noinline)) int beckon_entry_save() {
+  beckon::Status s = store.Init(beckon::port::DefaultStorage());
+  if (s == beckon::Status::kOk) s = store.SaveEngine(engine, image, sizeof image);
+  return static_cast<int>(s);
+}
+
+__attribute__((noinline)) int beckon_entry_load() { return static_cast<int>(store.LoadEngine(engine, image, sizeof image)); }
+#endif
+
 }  // extern "C"
 
 int main() {
@@ -130,6 +149,10 @@ int main() {
   status |= static_cast<std::uint32_t>(beckon_entry_reward());
   status |= static_cast<std::uint32_t>(beckon_entry_decide_on());
   status |= static_cast<std::uint32_t>(beckon_entry_reward());
+#if defined(BECKON_SIZE_WITH_STORE)
+  status |= static_cast<std::uint32_t>(beckon_entry_save());
+  status |= static_cast<std::uint32_t>(beckon_entry_load());
+#endif
   sink = status + decision.node + static_cast<std::uint32_t>(decision.action.x * 1000.0F);
   return static_cast<int>(status);
 }
