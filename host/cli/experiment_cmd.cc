@@ -1,5 +1,10 @@
 // beckon demo and beckon experiment: the paper's protocol (spec §6) with plots.
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <cstdio>
 #include <memory>
 #include <mutex>
@@ -7,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "beckon/port/host/file_model_store.h"
+#include "beckon/host/model_file.h"
 #include "commands.h"
 #include "options.h"
 
@@ -24,17 +29,37 @@ std::vector<host::LearnerSpec> SelectLearners(const std::vector<std::string>& na
   return out;
 }
 
+/// Creates the output folder now and checks it takes files, so that a bad --out fails before
+/// the computation rather than after it.
+void CheckOutputFolder(const std::string& out) {
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec || !std::filesystem::is_directory(out)) {
+    throw std::runtime_error("--out " + out + ": cannot create the folder" + (ec ? ": " + ec.message() : ""));
+  }
+  if (::access(out.c_str(), W_OK | X_OK) != 0) {
+    throw std::runtime_error("--out " + out + ": cannot write in the folder: " + std::strerror(errno));
+  }
+}
+
 void RunAndReport(const host::Dataset& data, host::ExperimentOptions opt, const std::string& out_dir) {
   std::printf("dataset %s: %zu samples (come closer %zu, go away %zu, stop %zu)\n", data.name.c_str(),
               data.samples.size(), data.CountOf(Gesture::kComeCloser), data.CountOf(Gesture::kGoAway),
               data.CountOf(Gesture::kStop));
   std::fflush(stdout);
-  auto bar = std::make_shared<host::ProgressBar>("learning");
+  for (const std::string& w : host::ExperimentWarnings(data, opt)) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  auto bar = std::make_shared<host::ProgressBar>("learning", "runs");
   opt.progress = [bar](std::size_t done, std::size_t total) { bar->Update(done, total); };
+  bar->Update(0, static_cast<std::size_t>(opt.runs) * (opt.learners.empty() ? host::AllLearners().size() : opt.learners.size()));
   const host::ExperimentResult r = host::RunExperiment(data, opt);
   bar->Finish();
   std::printf("\n%s", host::FormatTable(r).c_str());
-  const std::vector<std::string> files = host::WriteExperiment(r, out_dir);
+  std::vector<std::string> stale;
+  const std::vector<std::string> files = host::WriteExperiment(r, out_dir, &stale);
+  if (!stale.empty()) {
+    std::printf("\nremoved %zu file(s) of an earlier run in %s/ that this run does not write (e.g. %s)\n", stale.size(),
+                out_dir.c_str(), std::filesystem::path(stale.front()).filename().string().c_str());
+  }
   std::printf("\n%zu runs x %zu learners in %.1f s; wrote %zu files to %s/ (summary.json, curves.csv, "
               "learning_curves.png, trajectories_*.png, ...)\n",
               static_cast<std::size_t>(opt.runs), r.results.size(), r.wall_s, files.size(), out_dir.c_str());
@@ -63,8 +88,10 @@ void AddDemo(CLI::App& app) {
   cmd->add_option("--epochs", args->epochs, "action-learning epochs per run")->check(CLI::Range(1, 100000))->capture_default_str();
   cmd->add_option("--seed", args->seed, "seed; the same seed reproduces every figure")->capture_default_str();
   cmd->add_option("--out", args->out, "output folder")->capture_default_str();
-  cmd->add_option("--threads", args->threads, "worker threads (0: all cores)")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "worker threads (0: all cores; at most 256)")
+      ->check(CLI::Range(0, 256))->capture_default_str();
   cmd->callback([args] {
+    CheckOutputFolder(args->out);
     host::DatasetOptions dopt;
     const host::Dataset data = LoadDataset("ideal", dopt, args->seed);
     ReportSkipped(data, false);
@@ -113,7 +140,8 @@ void AddExperiment(CLI::App& app) {
   cmd->add_option("--learners", args->learners, "learners to compare: gng, knn")
       ->delimiter(',')->check(CLI::IsMember({"gng", "knn"}))->capture_default_str();
   cmd->add_option("--out", args->out, "output folder")->capture_default_str();
-  cmd->add_option("--threads", args->threads, "worker threads (0: all cores)")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "worker threads (0: all cores; at most 256)")
+      ->check(CLI::Range(0, 256))->capture_default_str();
   cmd->add_flag("--verbose", args->verbose, "list every skipped window");
   cmd->add_option("--model", args->model,
                   "also save the learned model of run 0 of GNG large (kNN k=5 when only knn runs) to this model image "
@@ -121,6 +149,9 @@ void AddExperiment(CLI::App& app) {
   AddEngineOptions(*cmd, args->engine);
   AddDataOptions(*cmd, args->data_options);
   cmd->callback([args] {
+    // Fail before the work: the output folder and the model file.
+    CheckOutputFolder(args->out);
+    if (!args->model.empty()) host::CheckWritable(args->model);
     const host::DatasetOptions dopt = MakeDatasetOptions(args->data_options);
     const host::Dataset data = LoadDataset(args->data, dopt, args->seed);
     ReportSkipped(data, args->verbose);
@@ -153,7 +184,7 @@ void AddExperiment(CLI::App& app) {
     RunAndReport(data, opt, args->out);
     if (!args->model.empty()) {
       if (saved->image.empty()) throw std::runtime_error("no model of " + keep.Label() + " to save");
-      port::host::WriteFileAtomically(args->model, saved->image.data(), saved->image.size());
+      host::WriteFileAtomically(args->model, saved->image.data(), saved->image.size());
       std::printf("wrote the model of %s, run 0 (%zu bytes) to %s\n", keep.Label().c_str(), saved->image.size(),
                   args->model.c_str());
     }

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "commands.h"
+#include "usage.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -14,9 +15,12 @@ int main(int argc, char** argv) {
       "Start with:   beckon demo\n"
       "Then try:     beckon experiment --data ../shared/data/msrc12 --runs 10\n"};
   app.require_subcommand(1);
-  // Usage errors read like every other error: one line (--help still prints the full help).
-  app.failure_message([](const CLI::App*, const CLI::Error& e) {
-    return "beckon: error: " + std::string(e.what()) + " (see --help)\n";
+  app.set_version_flag("--version", "beckon " BECKON_VERSION);
+  // Usage errors read like every other error: one line (--help still prints the full help),
+  // with a hint for a near miss.
+  app.failure_message([](const CLI::App* a, const CLI::Error& e) {
+    const std::string hint = dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr ? beckon::cli::DidYouMean(*a, a->remaining(true)) : "";
+    return "beckon: error: " + std::string(e.what()) + hint + " (see --help)\n";
   });
   beckon::cli::AddDemo(app);
   beckon::cli::AddExperiment(app);
@@ -30,13 +34,16 @@ int main(int argc, char** argv) {
     found = found || (argc > 1 && sub->get_name() == argv[1]);
   }
   if (argc > 1 && argv[1][0] != '-' && !found) {
-    std::fprintf(stderr, "beckon: error: unknown command '%s' (commands: %s; see beckon --help)\n", argv[1], known.c_str());
-    return 2;
+    const std::string hint = beckon::cli::DidYouMean(app, {argv[1]});
+    std::fprintf(stderr, "beckon: error: unknown command '%s'%s (commands: %s; see beckon --help)\n", argv[1], hint.c_str(),
+                 known.c_str());
+    return beckon::cli::kUsageExit;
   }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version exit 0; every usage error one code, whatever CLI11's own would be.
+    return app.exit(e) == 0 ? 0 : beckon::cli::kUsageExit;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "beckon: error: %s\n", e.what());
     return 1;

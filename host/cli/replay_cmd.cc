@@ -9,8 +9,9 @@
 #include "beckon/host/dataset.h"
 #include "beckon/host/streams.h"
 #include "beckon/model_image.h"
-#include "beckon/port/host/file_model_store.h"
+#include "beckon/host/model_file.h"
 #include "commands.h"
+#include "config_text.h"
 #include "options.h"
 
 namespace beckon::cli {
@@ -22,6 +23,7 @@ void AddReplay(CLI::App& app) {
     int hop = 30;
     std::string radius = "large";
     std::string model;
+    bool no_save = false;
     EngineOptions engine;
     DataOptions data_options;
   };
@@ -43,20 +45,35 @@ void AddReplay(CLI::App& app) {
   cmd->add_option("--model", args->model,
                   "model image file: if it exists, load it before replaying (its scaling ranges replace the ones of "
                   "the files; the engine options must match the ones it was learned with), and save the model to it "
-                  "afterwards (atomic replace)");
+                  "afterwards (atomic replace). A model keeps its own settings: options left out take the model's "
+                  "values, an option given that contradicts them is an error");
+  cmd->add_flag("--no-save", args->no_save, "with --model: evaluate the model, do not save it back");
   AddEngineOptions(*cmd, args->engine);
   AddDataOptions(*cmd, args->data_options);
-  cmd->callback([args] {
+  cmd->callback([args, cmd] {
+    // Fail before the work: a model that cannot be saved is known now.
+    if (!args->model.empty() && !args->no_save) host::CheckWritable(args->model);
     const host::DatasetOptions dopt = MakeDatasetOptions(args->data_options);
-    // Scaling ranges over every accepted window of the files.
+    // Scaling ranges over every accepted window of the files. A file that cannot be read is
+    // reported and skipped, as experiment does (docs/formats.md, "Several files").
     std::vector<host::Recording> recordings;
     ScalingAccumulator acc;
     DescriptorScratch scratch{};
+    std::string no_window;  // per file, why it gave no accepted window
     for (const std::string& f : args->files) {
-      recordings.push_back(host::ReadRecording(f, dopt.format));
+      try {
+        recordings.push_back(host::ReadRecording(f, dopt.format));
+      } catch (const host::ReadError& e) {
+        std::fprintf(stderr, "skipped: %s (file skipped)\n", e.what());
+        continue;
+      }
       const host::Recording& rec = recordings.back();
       for (const host::Diagnostic& w : rec.warnings) std::fprintf(stderr, "warning: %s\n", w.ToString().c_str());
-      for (const host::Window& w : host::CutWindows(rec, host::JointFor(rec, dopt.joint))) {
+      const std::vector<host::Window> windows = host::CutWindows(rec, host::JointFor(rec, dopt.joint));
+      bool any = false;
+      for (const host::Window& w : windows) any = any || w.accepted();
+      if (!any) no_window += "; " + (windows.empty() ? f + ": no window" : windows.front().Describe());
+      for (const host::Window& w : windows) {
         if (!w.accepted()) continue;
         beckon::Window win;
         for (const auto& p : w.frames) win.Push(Vec3(p[0], p[1], p[2]));
@@ -68,27 +85,28 @@ void AddReplay(CLI::App& app) {
     config.descriptor = dopt.descriptor;
     config.learner.radius = args->radius == "small" ? Radius::kSmall : args->radius == "medium" ? Radius::kMedium : Radius::kLarge;
     // A model to continue from: its scaling ranges are part of what it learned.
+    if (recordings.empty()) throw std::runtime_error("none of the " + std::to_string(args->files.size()) + " file(s) could be read");
     std::optional<std::vector<std::uint8_t>> model;
-    if (!args->model.empty()) model = port::host::ReadFileBytes(args->model, port::host::kMaxModelFileBytes);
+    if (!args->model.empty()) model = host::ReadFileBytes(args->model, host::kMaxModelFileBytes);
     if (model) {
+      // The model's own settings, as beckon teach uses them (docs/model-image.md).
       EngineConfig stored;
       const Status s = ReadModelImageConfig(model->data(), model->size(), &stored);
-      if (s != Status::kOk) throw port::host::ModelFileError(args->model, s);
+      if (s != Status::kOk) throw host::ModelFileError(args->model, s);
       config.descriptor.ranges = stored.descriptor.ranges;
+      const std::vector<OptionDifference> taken = RequireExplicitOptionsMatch(*cmd, stored, config, args->model);
+      if (!taken.empty()) {
+        std::fprintf(stderr, "note: %s keeps its own settings: %s\n", args->model.c_str(), JoinDifferences(taken).c_str());
+      }
+      config = stored;
     } else if (acc.Ranges(dopt.scaling, &config.descriptor.ranges) != Status::kOk) {
-      throw std::runtime_error("no accepted window in the given files to compute scaling ranges from");
+      throw std::runtime_error("no accepted window in the given files to compute scaling ranges from" + no_window);
     }
     auto engine = std::make_unique<GngEngine>();
     if (engine->Init(config, args->seed) != Status::kOk) throw std::runtime_error("invalid engine configuration");
     if (model) {
       const Status s = LoadModelImage(*engine, model->data(), model->size());
-      if (s == Status::kConfigMismatch) {
-        EngineConfig stored;
-        (void)ReadModelImageConfig(model->data(), model->size(), &stored);
-        throw std::runtime_error(args->model + ": the model was learned with other settings: " +
-                                 ConfigDifference(stored, config) + "; pass the options it was learned with");
-      }
-      if (s != Status::kOk) throw port::host::ModelFileError(args->model, s);
+      if (s != Status::kOk) throw host::ModelFileError(args->model, s);
       std::fprintf(stderr, "loaded model %s (%zu nodes)\n", args->model.c_str(), engine->model().size());
     }
 
@@ -136,8 +154,8 @@ void AddReplay(CLI::App& app) {
         print(name, w.centre_s, d, g ? host::GestureKey(*g) : "-", reward.c_str());
       }
     }
-    if (!args->model.empty()) {
-      port::host::FileModelStore(args->model).Save(*engine);
+    if (!args->model.empty() && !args->no_save) {
+      host::FileModelStore(args->model).Save(*engine);
       std::fprintf(stderr, "saved model %s (%zu nodes)\n", args->model.c_str(), engine->model().size());
     }
   });

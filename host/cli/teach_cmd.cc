@@ -13,6 +13,7 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "beckon/host/teach.h"
 #include "commands.h"
@@ -152,9 +153,13 @@ void RunTty(host::TeachSession& session) {
   (void)session.SetAuto(false, std::nullopt);
 }
 
-void RunServer(host::TeachSession& session, const std::string& host, int port) {
+void RunServer(host::TeachSession& session, const std::string& host, int port,
+               const std::vector<std::string>& allow_hosts) {
   host::TeachServer server(session);
   const int bound = server.Bind(host, port);
+  for (const std::string& name : allow_hosts) server.AllowHost(name);
+  const std::string exposed = server.ExposureWarning();
+  if (!exposed.empty()) std::fprintf(stderr, "beckon teach: warning: %s\n", exposed.c_str());
   server.Start();
   std::printf("beckon teach: %s\n", session.start_note().c_str());
   std::printf("beckon teach: serving http://%s:%d/ - open it in a browser; Ctrl-C stops%s\n",
@@ -175,6 +180,7 @@ void AddTeach(CLI::App& app) {
     std::string model;
     int port = 8765;
     std::string host = "127.0.0.1";
+    std::vector<std::string> allow_hosts;
     std::uint64_t seed = 1;
     std::string radius = "large";
     bool tty = false;
@@ -205,6 +211,9 @@ void AddTeach(CLI::App& app) {
   cmd->add_option("--port", args->port, "port to listen on (0: any free port)")->check(CLI::Range(0, 65535))->capture_default_str();
   cmd->add_option("--host", args->host, "address to listen on; anything but a loopback address lets other machines in")
       ->capture_default_str();
+  cmd->add_option("--allow-host", args->allow_hosts,
+                  "another name the page may be opened under (a name of this machine in /etc/hosts); by default "
+                  "only 127.0.0.1, localhost and [::1] with the port are answered, against DNS rebinding");
   cmd->add_option("--seed", args->seed, "seed of the dataset, pretraining and engine")->capture_default_str();
   cmd->add_option("--radius", args->radius, "neighbourhood")->check(CLI::IsMember({"small", "medium", "large"}))->capture_default_str();
   cmd->add_flag("--tty", args->tty, "teach in the terminal instead of a web page");
@@ -238,7 +247,7 @@ void AddTeach(CLI::App& app) {
     if (args->tty) {
       RunTty(session);
     } else {
-      RunServer(session, args->host, args->port);
+      RunServer(session, args->host, args->port, args->allow_hosts);
     }
     const std::string saved = session.SaveOnExit();
     if (!saved.empty()) std::printf("beckon teach: %s\n", saved.c_str());

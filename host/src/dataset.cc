@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -171,23 +172,33 @@ Dataset LoadRecorded(const std::string& path, const DatasetOptions& options) {
   Dataset d;
   d.name = path;
   d.descriptor = options.descriptor;
+  // Why nothing was usable, in the user's terms: the first unreadable file and rejected window,
+  // and the labels the gesture map does not know.
+  std::size_t unreadable = 0;
+  std::size_t rejected = 0;
+  std::string first_unreadable;
+  std::string first_rejected;
+  std::map<std::string, std::size_t> unknown;
   for (const std::string& file : RecordingFiles(path)) {
     Recording rec;
     try {
       rec = ReadRecording(file, options.format);
     } catch (const ReadError& e) {
       d.skipped.push_back(std::string(e.what()) + " (file skipped)");
+      if (unreadable++ == 0) first_unreadable = e.what();
       continue;
     }
     for (const Diagnostic& w : rec.warnings) d.skipped.push_back(w.ToString());
     for (const Window& w : CutWindows(rec, JointFor(rec, options.joint))) {
       if (!w.accepted()) {
         d.skipped.push_back(w.Describe());
+        if (rejected++ == 0) first_rejected = w.Describe();
         continue;
       }
       const std::optional<Gesture> g = options.gestures.Classify(w);
       if (!g) {
         d.skipped.push_back(w.Describe() + " (no gesture mapping for it; see --gestures)");
+        ++unknown[w.tag ? w.tag->gesture : fs::path(w.file).stem().string()];
         continue;
       }
       Sample s;
@@ -197,7 +208,21 @@ Dataset LoadRecorded(const std::string& path, const DatasetOptions& options) {
       d.samples.push_back(std::move(s));
     }
   }
-  if (d.samples.empty()) throw std::runtime_error(path + ": no usable gesture windows");
+  if (d.samples.empty()) {
+    std::string why;
+    if (unreadable > 0) why += "; " + std::to_string(unreadable) + " file(s) unreadable, the first: " + first_unreadable;
+    if (rejected > 0) why += "; " + std::to_string(rejected) + " window(s) rejected, the first: " + first_rejected;
+    if (!unknown.empty()) {
+      std::string names;
+      for (const auto& [label, count] : unknown) {
+        names += (names.empty() ? "" : ", ") + label + " (" + std::to_string(count) + ")";
+      }
+      why += "; labels the gesture map does not know: " + names +
+             " - map them to come_closer / go_away / stop with --gestures FILE.json (docs/formats.md)";
+    }
+    if (why.empty()) why = "; no recordings (.csv) found";
+    throw std::runtime_error(path + ": no usable gesture windows" + why);
+  }
   ScaleAll(d, options.scaling);
   return d;
 }

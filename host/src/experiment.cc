@@ -300,7 +300,17 @@ Rgb TypeColor(std::size_t g) { return SeriesColor(g); }
 
 }  // namespace
 
-std::vector<std::string> WriteExperiment(const ExperimentResult& r, const std::string& out_dir) {
+std::string DatasetDisplayName(const std::string& dataset) {
+  const std::size_t colon = dataset.find(':');
+  const std::string prefix = colon == std::string::npos ? "" : dataset.substr(0, colon + 1);
+  std::string path = dataset.substr(prefix.size());
+  while (path.size() > 1 && path.back() == '/') path.pop_back();
+  const std::size_t slash = path.find_last_of('/');
+  return prefix + (slash == std::string::npos ? path : path.substr(slash + 1));
+}
+
+std::vector<std::string> WriteExperiment(const ExperimentResult& r, const std::string& out_dir,
+                                         std::vector<std::string>* removed) {
   fs::create_directories(out_dir);
   std::vector<std::string> written;
   {
@@ -325,11 +335,25 @@ std::vector<std::string> WriteExperiment(const ExperimentResult& r, const std::s
     if (!f) throw std::runtime_error(path + ": cannot write");
     written.push_back(path);
   }
-  // Fig. 9: one panel per learner, one curve per gesture type with a +-1 std band.
+  // Fig. 9: one panel per learner, one curve per gesture type with a +-1 std band, and the
+  // error of a robot that never moves (every Table I goal is 5.59 units from the spawn).
+  double still = 0.0;
+  for (const Goal& goal : kTableIGoals) still += static_cast<double>(GoalError(beckon::Pose{}, goal)) / static_cast<double>(kGestureCount);
+  char still_label[48];
+  std::snprintf(still_label, sizeof still_label, "no learning (%.2f)", still);
   std::vector<Panel> panels;
   for (const LearnerResult& lr : r.results) {
     Panel p;
     p.title = lr.spec.Label();
+    if (!lr.curve_mean.empty()) {
+      Series none;
+      none.label = still_label;
+      none.color = Rgb{128, 128, 128};
+      none.dashed = true;
+      none.line_width = 1.0;
+      none.y.assign(lr.curve_mean.size(), still);
+      p.series.push_back(std::move(none));
+    }
     for (std::size_t g = 0; g < kGestureCount; ++g) {
       Series s;
       s.label = GestureTitle(static_cast<Gesture>(g));
@@ -344,7 +368,9 @@ std::vector<std::string> WriteExperiment(const ExperimentResult& r, const std::s
     panels.push_back(std::move(p));
   }
   PanelGridOptions grid;
-  grid.title = "Average error per gesture type - " + r.dataset + " (" + std::to_string(r.options.runs) + " runs, mean +- 1 std)";
+  grid.title = "Average error per gesture type - " + DatasetDisplayName(r.dataset) + " (" + std::to_string(r.options.runs) +
+               " runs, mean +- 1 std)";
+  grid.y_label = "average error (turtlesim units)";
   grid.columns = 3;
   for (const std::string& f : PlotPanels(out_dir + "/learning_curves", panels, grid)) written.push_back(f);
 
@@ -355,7 +381,7 @@ std::vector<std::string> WriteExperiment(const ExperimentResult& r, const std::s
     std::vector<TrajectoryScene> scenes;
     for (std::size_t g = 0; g < kGestureCount; ++g) {
       TrajectoryScene scene;
-      scene.title = std::string(GestureTitle(static_cast<Gesture>(g))) + " - " + lr.spec.Label();
+      scene.title = std::string(GestureTitle(static_cast<Gesture>(g))) + " - " + lr.spec.Label() + " (run 0)";
       const Goal& goal = kTableIGoals[g];
       scene.goals.push_back({kSpawnX + static_cast<double>(goal.x), kSpawnY + static_cast<double>(goal.y),
                              static_cast<double>(goal.theta), GestureTitle(static_cast<Gesture>(g))});
@@ -365,8 +391,10 @@ std::vector<std::string> WriteExperiment(const ExperimentResult& r, const std::s
         const MoveResult move = MoveFromSpawn(sim, "turtle1", RelativePose{static_cast<double>(a.x), static_cast<double>(a.y), static_cast<double>(a.theta)});
         TrajectoryTrace trace;
         trace.label = "after " + std::to_string(lr.snapshots[s].epoch) + " epochs";
-        const auto shade = static_cast<std::uint8_t>(255 - 60 * (lr.snapshots.size() - 1 - s));
-        trace.color = Rgb{shade, shade, 255};
+        // Distinct on the turtlesim blue, the last (the learned action) white like the pen.
+        static constexpr Rgb kEarlier[] = {{255, 214, 102}, {255, 140, 120}, {140, 255, 170}};
+        const std::size_t from_last = lr.snapshots.size() - 1 - s;
+        trace.color = from_last == 0 ? Rgb{255, 255, 255} : kEarlier[(from_last - 1) % 3];
         trace.poses = move.path;
         trace.draw_turtle = s + 1 == lr.snapshots.size();
         scene.traces.push_back(std::move(trace));
@@ -377,7 +405,41 @@ std::vector<std::string> WriteExperiment(const ExperimentResult& r, const std::s
       written.push_back(f);
     }
   }
+  // What an earlier run wrote here and this one did not.
+  for (const fs::directory_entry& e : fs::directory_iterator(out_dir)) {
+    const std::string name = e.path().filename().string();
+    const std::string ext = e.path().extension().string();
+    const bool ours = name == "summary.json" || name == "curves.csv" ||
+                      ((name.rfind("learning_curves.", 0) == 0 || name.rfind("trajectories_", 0) == 0) &&
+                       (ext == ".png" || ext == ".svg"));
+    if (!ours || !e.is_regular_file()) continue;
+    if (std::find(written.begin(), written.end(), out_dir + "/" + name) != written.end()) continue;
+    std::error_code ec;
+    fs::remove(e.path(), ec);
+    if (!ec && removed != nullptr) removed->push_back(e.path().string());
+  }
   return written;
+}
+
+std::vector<std::string> ExperimentWarnings(const Dataset& data, const ExperimentOptions& options) {
+  std::size_t memory = 0;  // StratifiedSplit's pretraining share, per gesture
+  for (std::size_t g = 0; g < kGestureCount; ++g) {
+    const auto n = static_cast<double>(data.CountOf(static_cast<Gesture>(g)));
+    memory += static_cast<std::size_t>(std::lround(options.pretrain_fraction * n));
+  }
+  memory = std::min(memory, kKnnCapacity);
+  std::vector<std::string> out;
+  const std::vector<LearnerSpec> learners = options.learners.empty() ? AllLearners() : options.learners;
+  for (const LearnerSpec& spec : learners) {
+    if (spec.kind != LearnerKind::kKnn) continue;
+    const std::size_t k = options.engine.learner.knn_k[static_cast<std::size_t>(spec.radius)];
+    if (memory >= k) continue;
+    out.push_back(spec.Label() + ": the kNN memory holds only " + std::to_string(memory) + " samples (the " +
+                  std::to_string(static_cast<int>(std::lround(options.pretrain_fraction * 100))) + " % pretraining share of " +
+                  std::to_string(data.samples.size()) + "), fewer than k = " + std::to_string(k) +
+                  ": it decides like k = " + std::to_string(memory) + ", and its results equal the smaller k's");
+  }
+  return out;
 }
 
 std::string FormatTable(const ExperimentResult& r) {
@@ -409,31 +471,6 @@ std::string FormatTable(const ExperimentResult& r) {
     out << line;
   }
   return out.str();
-}
-
-ProgressBar::ProgressBar(std::string label)
-    : label_(std::move(label)), tty_(isatty(STDERR_FILENO) != 0), start_s_(NowSeconds()) {}
-
-void ProgressBar::Update(std::size_t done, std::size_t total) {
-  if (!tty_ || total == 0) return;
-  static std::mutex mutex;  // workers report from several threads
-  std::lock_guard<std::mutex> lock(mutex);
-  const int permille = static_cast<int>(1000 * done / total);
-  if (permille == last_permille_) return;
-  last_permille_ = permille;
-  const double elapsed = NowSeconds() - start_s_;
-  const double eta = done > 0 ? elapsed * static_cast<double>(total - done) / static_cast<double>(done) : 0.0;
-  constexpr int kWidth = 30;
-  const int filled = kWidth * permille / 1000;
-  std::fprintf(stderr, "\r%s [%.*s%*s] %5.1f%%  %zu/%zu  %4.0fs elapsed, ETA %4.0fs ", label_.c_str(), filled,
-               "##############################", kWidth - filled, "", permille / 10.0, done, total, elapsed, eta);
-  std::fflush(stderr);
-}
-
-void ProgressBar::Finish() {
-  if (!tty_) return;
-  std::fprintf(stderr, "\r%*s\r", 100, "");
-  std::fflush(stderr);
 }
 
 }  // namespace beckon::host

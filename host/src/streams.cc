@@ -239,6 +239,17 @@ class LineParser {
     return value;
   }
 
+  /// A position coordinate in metres: a number no body sensor reports beyond
+  /// kMaxPlausibleMetres is refused like a non-finite one (it would poison the scaling ranges).
+  float Metres(std::size_t i) const {
+    const float value = Float(i);
+    if (std::fabs(value) > kMaxPlausibleMetres) {
+      Fail(What(i) + " is not a plausible position: " + Quoted(fields_[i]) + " m (at most " +
+           std::to_string(static_cast<int>(kMaxPlausibleMetres)) + " m from the sensor)");
+    }
+    return value;
+  }
+
  private:
   void Check(Parsed result, std::size_t i, const char* expected) const {
     switch (result) {
@@ -425,7 +436,7 @@ void ReadMsrc(Recording& rec, const std::vector<Line>& lines) {
     }
     frames.Begin(parse.Int(0), line);
     for (std::size_t j = 0; j < kKinect1JointCount; ++j) {
-      const Point3 p = {parse.Float(1 + 4 * j), parse.Float(2 + 4 * j), parse.Float(3 + 4 * j)};
+      const Point3 p = {parse.Metres(1 + 4 * j), parse.Metres(2 + 4 * j), parse.Metres(3 + 4 * j)};
       parse.Float(4 + 4 * j);  // w: checked, not kept
       frames.Joint3(p, !AllZero(p));
     }
@@ -460,7 +471,7 @@ void ReadKinect2(Recording& rec, const std::vector<Line>& lines) {
     if (ticks < 0) parse.Fail(parse.What(0) + " is negative: " + Quoted(fields[0]));
     frames.Begin(ticks / 10 + (ticks % 10 >= 5 ? 1 : 0), line);  // to µs, rounded half up
     for (std::size_t j = 0; j < kJointCount; ++j) {
-      const Point3 p = {parse.Float(1 + 4 * j), parse.Float(2 + 4 * j), parse.Float(3 + 4 * j)};
+      const Point3 p = {parse.Metres(1 + 4 * j), parse.Metres(2 + 4 * j), parse.Metres(3 + 4 * j)};
       const std::int64_t state = parse.Int(4 + 4 * j);
       if (state < 0 || state > 2)
         parse.Fail(parse.What(4 + 4 * j) + " must be 0, 1 or 2: " + Quoted(fields[4 + 4 * j]));
@@ -536,7 +547,7 @@ void ReadBeckonCsv(Recording& rec, const std::vector<Line>& lines) {
     }
     frames.Begin(parse.Int(0), line);
     for (std::size_t c = 1; c < joint_end; c += 3) {
-      const Point3 p = {parse.Float(c), parse.Float(c + 1), parse.Float(c + 2)};
+      const Point3 p = {parse.Metres(c), parse.Metres(c + 1), parse.Metres(c + 2)};
       frames.Joint3(p, !AllZero(p));
     }
     if (has_gesture && !fields.back().empty()) {
@@ -755,8 +766,9 @@ void WriteBeckonCsv(const Recording& recording, const std::string& path) {
     for (std::size_t j = 0; j < joints; ++j) {
       const Point3& p = recording.position(f, j);
       for (float v : p) {
-        if (!std::isfinite(v)) {
-          throw std::invalid_argument(path + ": frame " + std::to_string(f) + " holds a non-finite position");
+        if (!std::isfinite(v) || std::fabs(v) > kMaxPlausibleMetres) {
+          throw std::invalid_argument(path + ": frame " + std::to_string(f) + " holds a non-finite or implausible position (beyond " +
+                                      std::to_string(static_cast<int>(kMaxPlausibleMetres)) + " m)");
         }
       }
       const bool tracked = recording.is_tracked(f, j);

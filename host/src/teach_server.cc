@@ -16,7 +16,9 @@
 
 // After every Eigen header: glibc's <resolv.h>, which httplib.h includes, defines a macro `_res`
 // that Eigen uses as a parameter name.
-#include <httplib.h>
+#include "http_guard.h"
+
+#include <arpa/inet.h>
 
 namespace beckon::host {
 
@@ -75,8 +77,17 @@ json ParseJsonBody(const Request& req, bool optional) {
   return body;
 }
 
-bool IsLoopbackName(const std::string& host) {
-  return host == "localhost" || host == "::1" || host == "[::1]" || host.rfind("127.", 0) == 0;
+/// A loopback address to bind: localhost, ::1, or an IPv4 literal in 127.0.0.0/8 (not a name
+/// that merely starts with "127.").
+bool IsLoopbackAddress(const std::string& host) {
+  if (host == "localhost" || host == "::1" || host == "[::1]") return true;
+  in_addr v4{};
+  return ::inet_pton(AF_INET, host.c_str(), &v4) == 1 && (ntohl(v4.s_addr) >> 24) == 127;
+}
+
+/// "[::1]" for an IPv6 literal, the name otherwise: how a Host header writes it.
+std::string HostForm(const std::string& host) {
+  return host.find(':') != std::string::npos && host.front() != '[' ? "[" + host + "]" : host;
 }
 
 struct Route {
@@ -90,30 +101,70 @@ struct Route {
 }  // namespace
 
 struct TeachServer::Impl {
-  explicit Impl(TeachSession& s) : session(s) {}
+  Impl(TeachSession& s, const Limits& l) : session(s), limits(l), server(limits, kMaxBodyBytes) {}
   TeachSession& session;
-  httplib::Server server;
+  Limits limits;
+  http::GuardedServer server;
   std::thread thread;
   std::string host;
+  int port = 0;
   bool loopback = true;
   bool bound = false;
+  std::vector<std::string> allowed;  ///< Host values answered on loopback (lower case, with the port)
+  std::vector<std::string> extra_names;
   std::atomic<bool> finished{false};
   std::vector<Route> routes;  ///< registered once, never changed (the handlers point into it)
   json route_list = json::array();
 
-  /// DNS rebinding guard: served on a loopback address, only loopback Host names are answered.
-  void CheckHost(const Request& req) const {
-    if (!loopback || !req.has_header("Host")) return;
-    std::string name = Lower(req.get_header_value("Host"));
-    if (!name.empty() && name.front() == '[') {
-      name = name.substr(0, name.find(']') + 1);
-    } else if (name.find(':') != std::string::npos) {
-      name = name.substr(0, name.find(':'));
-    }
-    if (!IsLoopbackName(name) && name != Lower(host)) {
-      throw TeachError(403, "forbidden-host", "this server answers only requests addressed to " + host);
+  /// The Host values the DNS-rebinding guard answers: the exact loopback literals, the bound
+  /// address and the names allowed explicitly, each with the served port (bare on port 80).
+  void ListAllowedHosts() {
+    allowed.clear();
+    std::vector<std::string> names = {"127.0.0.1", "localhost", "[::1]", HostForm(Lower(host))};
+    for (const std::string& n : extra_names) names.push_back(HostForm(Lower(n)));
+    for (const std::string& n : names) {
+      allowed.push_back(n + ":" + std::to_string(port));
+      if (port == 80) allowed.push_back(n);
     }
   }
+
+  /// HTTP/1.1 requires Host; served on loopback, only the allowed Host values are answered (a
+  /// page on another name that resolves to 127.0.0.1, DNS rebinding, is refused).
+  void CheckHost(const Request& req) const {
+    if (!req.has_header("Host")) {
+      if (req.version == "HTTP/1.1") throw TeachError(400, "bad-request", "an HTTP/1.1 request needs a Host header");
+      return;
+    }
+    if (!loopback) return;
+    const std::string name = Lower(req.get_header_value("Host"));
+    if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
+      throw TeachError(403, "forbidden-host",
+                       "this server answers only requests addressed to " + allowed.front() + " (or localhost, [::1])");
+    }
+  }
+
+  /// Before the body is read: refuse a declared body over the limit at once, and bound a
+  /// chunked or length-less one on the wire (httplib 0.11 bounds neither).
+  void CheckDeclaredBody(const Request& req, Response& res) const {
+    http::ConnectionStream* conn = http::GuardedServer::Current();
+    if (!req.has_header("Content-Length")) {
+      if (conn != nullptr) conn->LimitBody(kMaxBodyBytes + kMaxChunkFraming);
+      return;
+    }
+    const std::string text = req.get_header_value("Content-Length");
+    const bool digits = !text.empty() && text.size() <= 15 && text.find_first_not_of("0123456789") == std::string::npos;
+    const std::size_t length = digits ? static_cast<std::size_t>(std::stoull(text)) : 0;
+    if (!digits || length > kMaxBodyBytes) {
+      if (conn != nullptr) conn->CloseAfterResponse();
+      res.set_header("Connection", "close");
+      if (!digits) throw TeachError(400, "bad-request", "Content-Length is not a number");
+      throw TeachError(413, "payload-too-large", "the request body exceeds the 8 MiB limit");
+    }
+    if (conn != nullptr) conn->LimitBody(length);
+  }
+
+  /// Chunk-size lines and trailers around an 8 MiB chunked body, on the wire.
+  static constexpr std::size_t kMaxChunkFraming = 64U << 10U;
 
   void CheckBody(const Request& req, Body body) const {
     if (body == Body::kNone) return;
@@ -150,7 +201,9 @@ struct TeachServer::Impl {
       auto dispatch = [this, of, allow](const std::string& method) {
         return [this, of, allow, method](const Request& req, Response& res) {
           try {
-            CheckHost(req);
+            if (req.body.size() > kMaxBodyBytes) {  // a chunked body within the framing allowance
+              throw TeachError(413, "payload-too-large", "the request body exceeds the 8 MiB limit");
+            }
             const Route* route = nullptr;
             for (const Route* r : of) {
               if (r->method == method) route = r;
@@ -193,7 +246,6 @@ std::optional<Gesture> GestureFromJson(const json& v) {
 void ServeAsset(Response& res, const web::Asset& a) {
   res.status = 200;
   res.set_header("Cache-Control", "no-cache");
-  res.set_header("X-Content-Type-Options", "nosniff");
   res.set_header("Referrer-Policy", "no-referrer");
   res.set_header("Content-Security-Policy",
                  "default-src 'self'; img-src 'self' data:; style-src 'self'; script-src 'self'; "
@@ -203,15 +255,28 @@ void ServeAsset(Response& res, const web::Asset& a) {
 
 }  // namespace
 
-TeachServer::TeachServer(TeachSession& session) : impl_(std::make_unique<Impl>(session)) {
+TeachServer::TeachServer(TeachSession& session, const Limits& limits)
+    : impl_(std::make_unique<Impl>(session, limits)) {
   httplib::Server& svr = impl_->server;
   TeachSession* sp = &impl_->session;
   Impl* impl = impl_.get();
-  svr.new_task_queue = [] { return new httplib::ThreadPool(4); };
+  // Timeouts, workers and socket options are the GuardedServer's (http_guard.h).
   svr.set_payload_max_length(kMaxBodyBytes);
-  svr.set_keep_alive_timeout(1);
-  svr.set_read_timeout(5);
-  svr.set_write_timeout(5);
+  svr.set_keep_alive_max_count(limits.requests_per_connection);
+  svr.set_keep_alive_timeout(std::max<time_t>(1, static_cast<time_t>(limits.idle.count() / 1000)));
+  // Every answer, errors and assets included: never let a browser guess another type.
+  svr.set_default_headers({{"X-Content-Type-Options", "nosniff"}});
+  // Before routing, and before any body is read: the Host guard and the body limits.
+  svr.set_pre_routing_handler([impl](const Request& req, Response& res) {
+    try {
+      impl->CheckHost(req);
+      impl->CheckDeclaredBody(req, res);
+    } catch (const TeachError& e) {
+      SendError(res, e.http_status(), e.code(), e.what());
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
 
   std::vector<Route>& routes = impl_->routes;
   auto add = [&routes](std::string method, std::string path, Body body, std::string summary,
@@ -331,11 +396,12 @@ TeachServer::TeachServer(TeachSession& session) : impl_(std::make_unique<Impl>(s
   }
   impl_->Register(routes);
 
-  svr.set_error_handler(httplib::Server::HandlerWithResponse([](const Request& req, Response& res) {
+  svr.set_error_handler(httplib::Server::HandlerWithResponse([](const Request&, Response& res) {
     if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
     switch (res.status) {
       case 404:
-        SendError(res, 404, "not-found", "no route " + req.method + " " + req.path + " (GET /api lists them)");
+        // The path is not echoed: an answer never reflects what a foreign page put in a URL.
+        SendError(res, 404, "not-found", "no such route (GET /api lists them)");
         break;
       case 413:
         SendError(res, 413, "payload-too-large", "the request body exceeds the 8 MiB limit");
@@ -366,7 +432,7 @@ TeachServer::~TeachServer() { Stop(); }
 int TeachServer::Bind(const std::string& host, int port) {
   if (port < 0 || port > 65535) throw std::runtime_error("port " + std::to_string(port) + " is not in 0..65535");
   impl_->host = host;
-  impl_->loopback = IsLoopbackName(Lower(host));
+  impl_->loopback = IsLoopbackAddress(Lower(host));
   int bound = port;
   if (port == 0) {
     bound = impl_->server.bind_to_any_port(host);
@@ -377,8 +443,24 @@ int TeachServer::Bind(const std::string& host, int port) {
     throw std::runtime_error("cannot listen on " + host + ":" + std::to_string(port) +
                              (port == 0 ? "" : " (in use? try --port 0 for any free port)"));
   }
+  impl_->server.WidenBacklog();
+  impl_->port = bound;
+  impl_->ListAllowedHosts();
   impl_->bound = true;
   return bound;
+}
+
+void TeachServer::AllowHost(const std::string& name) {
+  impl_->extra_names.push_back(name);
+  if (impl_->bound) impl_->ListAllowedHosts();
+}
+
+std::string TeachServer::ExposureWarning() const {
+  if (impl_->loopback) return "";
+  return "listening on " + impl_->host +
+         ", not a loopback address: anyone who can reach this machine on port " + std::to_string(impl_->port) +
+         " can drive the robot, reset it, download the model and overwrite the --model file; no password "
+         "protects it";
 }
 
 void TeachServer::Start() {
@@ -393,6 +475,8 @@ void TeachServer::Start() {
 void TeachServer::Stop() {
   if (!impl_ || !impl_->thread.joinable()) return;
   // httplib's stop() is a no-op until the listening loop runs: wait for it to start (or end).
+  // Wake every connection first: idle and half-sent requests end now, running handlers finish.
+  impl_->server.BeginStop();
   bool stopped = false;
   while (!impl_->finished) {
     if (!stopped && impl_->server.is_running()) {

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "beckon/host/experiment.h"
+#include "beckon/host/model_file.h"
 #include "beckon/host/teach.h"
 #include "beckon/model_image.h"
 
@@ -74,12 +75,11 @@ bool RawDescriptorOf(const std::vector<Point3>& frames, const DescriptorConfig& 
   return ExtractInstants(w, config, scratch, raw) == Status::kOk;
 }
 
-std::vector<std::uint8_t> ReadFileBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open");
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw std::runtime_error(path + ": read error");
-  return bytes;
+/// The model file through the one model-file store (size cap, regular files only).
+std::vector<std::uint8_t> ReadModelFile(const std::string& path) {
+  std::optional<std::vector<std::uint8_t>> bytes = ReadFileBytes(path);
+  if (!bytes) throw std::runtime_error(path + ": does not exist");
+  return std::move(*bytes);
 }
 
 /// A file name safe to create in a private temp folder: its last path component, with
@@ -236,7 +236,7 @@ TeachSession::TeachSession(TeachData data, const TeachConfig& config)
   if (!config_.model_path.empty() && fs::exists(config_.model_path)) {
     std::vector<std::uint8_t> bytes;
     try {
-      bytes = ReadFileBytes(config_.model_path);
+      bytes = ReadModelFile(config_.model_path);
       (void)LoadImageLocked(bytes, config_.model_path);
     } catch (const std::exception& e) {
       throw std::runtime_error(config_.model_path + ": cannot load the model: " + e.what());
@@ -570,16 +570,11 @@ nlohmann::json TeachSession::Save() {
     throw TeachError(409, "no-model-file", "no model file: start beckon teach with --model FILE to save");
   }
   const std::vector<std::uint8_t> image = ImageLocked();
-  const std::string tmp = config_.model_path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(image.data()), static_cast<std::streamsize>(image.size()));
-    out.close();
-    if (!out) throw TeachError(500, "write-failed", "cannot write " + tmp);
+  try {
+    WriteFileAtomically(config_.model_path, image.data(), image.size());  // fsync, rename, no .tmp left
+  } catch (const std::exception& e) {
+    throw TeachError(500, "write-failed", std::string("the model was not saved: ") + e.what());
   }
-  std::error_code ec;
-  fs::rename(tmp, config_.model_path, ec);
-  if (ec) throw TeachError(500, "write-failed", "cannot replace " + config_.model_path + ": " + ec.message());
   model_note_ = "saved the model to " + config_.model_path;
   Touch();
   return {{"saved", config_.model_path}, {"bytes", image.size()}, {"state", StateLocked()}};
@@ -595,7 +590,7 @@ nlohmann::json TeachSession::Load() {
   }
   std::vector<std::uint8_t> bytes;
   try {
-    bytes = ReadFileBytes(config_.model_path);
+    bytes = ReadModelFile(config_.model_path);
   } catch (const std::exception& e) {
     throw TeachError(500, "read-failed", e.what());
   }

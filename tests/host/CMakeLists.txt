@@ -22,3 +22,7 @@ if(BECKON_VALGRIND AND NOT BECKON_SANITIZE)
             $<TARGET_FILE:beckon> experiment --runs 1 --epochs 3 --out ${CMAKE_CURRENT_BINARY_DIR}/valgrind_experiment)
   set_tests_properties(valgrind_experiment_smoke PROPERTIES LABELS valgrind TIMEOUT 120)
 endif()
+# The loopback load and slow-client figures of beckon teach (docs/results.md): a measuring
+# tool, not a test (beckon_host brings httplib and nlohmann-json).
+add_executable(teach_load ${PROJECT_SOURCE_DIR}/tests/load/teach_load.cc)
+target_link_libraries(teach_load PRIVATE beckon_host beckon_warnings)

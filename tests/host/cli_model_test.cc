@@ -3,6 +3,7 @@
 // exit, never a crash.
 #include <doctest/doctest.h>
 
+#include "run_cli.h"
 #include "temp_dir.h"
 #include <stdlib.h>
 #include <sys/wait.h>
@@ -19,26 +20,9 @@ namespace {
 
 using beckon::test::TempDir;
 
-struct Result {
-  int status = -1;
-  std::string out;  // stdout
-  std::string err;  // stderr
-};
+using Result = beckon::test::CliResult;
 
-Result Run(const std::string& args, const TempDir& dir) {
-  const std::string err_path = dir.Path("stderr.txt");
-  const std::string command = std::string(BECKON_CLI) + " " + args + " 2>" + err_path;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  Result r;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, pipe) != nullptr) r.out += buf;
-  const int status = ::pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err_path);
-  r.err.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  return r;
-}
+Result Run(const std::string& args, const TempDir& dir) { return beckon::test::RunCli(args, dir); }
 
 std::vector<char> Bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -114,13 +98,13 @@ TEST_CASE("cli: a bad model file, option or recording is one error line and a no
       {"replay --model " + write("flip.bkm", flipped) + " " + kTake, "bad-checksum"},
       {"replay --model " + garbage + " " + kTake, "bad-magic"},
       {"replay --model " + write("empty.bkm", {}) + " " + kTake, "truncated-image"},
-      {"replay --model " + dir.Path("x") + " " + kTake, "not a regular file"},
+      {"replay --model " + dir.Path("x") + " " + kTake, "is a folder, not a model file"},
       {"replay --model " + write("big.bkm", std::vector<char>(100000, 'B')) + " " + kTake, "bad-magic"},
       {"replay --model " + model + " --radius small " + kTake,
-       "the model was learned with other settings: learner.radius 2 (model) vs 0 (options)"},
-      {"replay --model " + model + " --evolution pm " + kTake, "descriptor.evolution 0 (model) vs 1 (options)"},
-      {"replay --model " + dir.Path("no/such/dir/m.bkm") + " " + kTake, "m.bkm.tmp: cannot create"},
-      {"experiment --runs 1 --epochs 1 --out " + dir.Path("y") + " --model " + dir.Path("no/such/m.bkm"), "cannot create"},
+       "the model was learned with other settings: --radius large (model) vs small (options)"},
+      {"replay --model " + model + " --evolution pm " + kTake, "--evolution linear (model) vs pm (options)"},
+      {"replay --model " + dir.Path("no/such/dir/m.bkm") + " " + kTake, "no/such/dir: the folder is not there"},
+      {"experiment --runs 1 --epochs 1 --out " + dir.Path("y") + " --model " + dir.Path("no/such/m.bkm"), "no/such: the folder is not there"},
       {"replay " + garbage, "binary data"},
       {"replay --hop 0 " + kTake, "--hop"},
       {"demo --runs 0", "--runs"},

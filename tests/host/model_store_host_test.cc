@@ -1,16 +1,19 @@
 // Power-safe storage on the host backend: the emulated flash with fault injection
 // (port/host/emulated_flash.h) under the two-slot store, and the atomic model file
-// (port/host/file_model_store.h).
+// (host/model_file.h).
 #include <doctest/doctest.h>
 
 #include "temp_dir.h"
 #include <stdlib.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <vector>
@@ -19,13 +22,13 @@
 #include "beckon/model_image.h"
 #include "beckon/model_store.h"
 #include "beckon/port/host/emulated_flash.h"
-#include "beckon/port/host/file_model_store.h"
+#include "beckon/host/model_file.h"
 #include "beckon/teacher.h"
 
 namespace fs = std::filesystem;
 using beckon::port::host::EmulatedFlash;
-using beckon::port::host::FileModelStore;
-using beckon::port::host::ModelFileError;
+using beckon::host::FileModelStore;
+using beckon::host::ModelFileError;
 
 namespace beckon {
 namespace {
@@ -335,7 +338,7 @@ TEST_CASE("model file: truncated, flipped, foreign or mismatched files are refus
   // Too large to be an image of this engine, a folder, an unwritable place.
   WriteBytes(path, std::vector<std::uint8_t>(10000, 0x42), 10000);
   CHECK_THROWS_WITH_AS((void)file.Load(*im.loader), doctest::Contains("bad-magic"), ModelFileError);
-  fs::resize_file(path, port::host::kMaxModelFileBytes + 1);  // sparse: refused before reading
+  fs::resize_file(path, host::kMaxModelFileBytes + 1);  // sparse: refused before reading
   CHECK_THROWS_WITH_AS((void)file.Load(*im.loader), doctest::Contains("too large for a model image"), std::runtime_error);
   CHECK_THROWS_WITH_AS((void)FileModelStore(dir.path().string()).Load(*im.loader), doctest::Contains("not a regular file"),
                        std::runtime_error);
@@ -346,6 +349,89 @@ TEST_CASE("model file: truncated, flipped, foreign or mismatched files are refus
     CHECK_THROWS_WITH_AS(FileModelStore(dir.Path("m2.bkm")).Save(*im.engine), doctest::Contains("Permission denied"),
                          std::runtime_error);
     fs::permissions(dir.path(), fs::perms::owner_all);
+  }
+}
+
+
+std::vector<std::uint8_t> FileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::vector<std::uint8_t>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+TEST_CASE("model file: FIFOs, devices, links and write-protected files (docs/model-image.md)") {
+  const TempDir dir;
+  Images<GngModel<4>> im;
+  SUBCASE("a FIFO is refused at once, not waited on") {
+    const std::string fifo = dir.Path("fifo.bkm");
+    REQUIRE(::mkfifo(fifo.c_str(), 0644) == 0);
+    CHECK_THROWS_WITH_AS((void)FileModelStore(fifo).Load(*im.loader), doctest::Contains("is a FIFO"), std::runtime_error);
+    CHECK_THROWS_WITH_AS(FileModelStore(fifo).Save(*im.engine), doctest::Contains("is a FIFO"), std::runtime_error);
+    CHECK_THROWS_WITH_AS(beckon::host::CheckWritable(fifo), doctest::Contains("is a FIFO"), std::runtime_error);
+  }
+  SUBCASE("a device is refused before a byte is read") {
+    CHECK_THROWS_WITH_AS((void)FileModelStore("/dev/zero").Load(*im.loader), doctest::Contains("is a device"),
+                         std::runtime_error);
+  }
+  SUBCASE("a symbolic link is followed: its target is replaced, the link stays") {
+    fs::create_directory(dir.Path("models"));
+    const std::string target = dir.Path("models/real.bkm");
+    const std::string link = dir.Path("link.bkm");
+    WriteBytes(target, im.image[0], im.image[0].size());
+    fs::create_symlink("models/real.bkm", link);
+    FileModelStore(link).Save(*im.engine);
+    CHECK(fs::is_symlink(link));
+    CHECK(FileBytes(target) == im.image[2]);
+    CHECK_FALSE(fs::exists(target + ".tmp"));
+    CHECK_FALSE(fs::exists(link + ".tmp"));
+    // A dangling link names the file to create.
+    const std::string dangling = dir.Path("dangling.bkm");
+    fs::create_symlink("models/new.bkm", dangling);
+    FileModelStore(dangling).Save(*im.engine);
+    CHECK(fs::is_symlink(dangling));
+    CHECK(FileBytes(dir.Path("models/new.bkm")) == im.image[2]);
+  }
+  SUBCASE("a write-protected file is not replaced; an existing file keeps its mode") {
+    const std::string ro = dir.Path("ro.bkm");
+    WriteBytes(ro, im.image[0], im.image[0].size());
+    fs::permissions(ro, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+    CHECK_THROWS_WITH_AS(FileModelStore(ro).Save(*im.engine), doctest::Contains("write-protected (mode 444)"),
+                         std::runtime_error);
+    CHECK_THROWS_WITH_AS(beckon::host::CheckWritable(ro), doctest::Contains("write-protected"), std::runtime_error);
+    CHECK(FileBytes(ro) == im.image[0]);
+    CHECK((fs::status(ro).permissions() & fs::perms::all) == (fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read));
+    const std::string priv = dir.Path("private.bkm");
+    WriteBytes(priv, im.image[0], im.image[0].size());
+    fs::permissions(priv, fs::perms::owner_read | fs::perms::owner_write);
+    FileModelStore(priv).Save(*im.engine);
+    CHECK((fs::status(priv).permissions() & fs::perms::all) == (fs::perms::owner_read | fs::perms::owner_write));
+    CHECK(FileBytes(priv) == im.image[2]);
+  }
+  SUBCASE("a save that fails half-way (file size limit, as on a full disk) leaves no temporary and the old file") {
+    const std::string path = dir.Path("full.bkm");
+    WriteBytes(path, im.image[0], im.image[0].size());
+    rlimit old{};
+    REQUIRE(::getrlimit(RLIMIT_FSIZE, &old) == 0);
+    void (*old_handler)(int) = std::signal(SIGXFSZ, SIG_IGN);
+    rlimit small = old;
+    small.rlim_cur = 64;  // the write of the image fails with EFBIG after 64 bytes
+    REQUIRE(::setrlimit(RLIMIT_FSIZE, &small) == 0);
+    bool threw = false;
+    try {
+      FileModelStore(path).Save(*im.engine);
+    } catch (const std::runtime_error& e) {
+      threw = true;
+      CHECK(std::string(e.what()).find("cannot write") != std::string::npos);
+    }
+    REQUIRE(::setrlimit(RLIMIT_FSIZE, &old) == 0);
+    std::signal(SIGXFSZ, old_handler);
+    CHECK(threw);
+    CHECK_FALSE(fs::exists(path + ".tmp"));
+    CHECK(FileBytes(path) == im.image[0]);
+  }
+  SUBCASE("CheckWritable names a missing folder before any work") {
+    CHECK_THROWS_WITH_AS(beckon::host::CheckWritable(dir.Path("nodir/x.bkm")), doctest::Contains("nodir"),
+                         std::runtime_error);
+    CHECK_NOTHROW(beckon::host::CheckWritable(dir.Path("fresh.bkm")));
   }
 }
 

@@ -3,7 +3,8 @@
 # seeds for 10,000 decisions; the traces must be identical, bit for bit (floats are
 # printed from their bits). Host builds make beckon_trace_host; bare-metal builds make
 # beckon_trace_target and the comparison test, which runs the host program named by
-# BECKON_HOST_TRACE_PROGRAM (by default the host preset's build; tools/test builds it first).
+# BECKON_HOST_TRACE_PROGRAM (by default the host preset's build, which the test brings up to
+# date itself when it is configured, and skips, saying how to run it, when it is not).
 set(BECKON_EXAMPLE_DIR ${PROJECT_SOURCE_DIR}/port/mps2_an386/example)
 
 if(BECKON_BARE_METAL)
@@ -22,8 +23,9 @@ if(BECKON_BARE_METAL)
       -DIMAGE=$<TARGET_FILE:beckon_trace_target>
       -DWORK=${CMAKE_CURRENT_BINARY_DIR}
       -DMIN_STEPS=10000
+      -DHOST_BUILD=${PROJECT_SOURCE_DIR}/build/host
       -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_traces.cmake)
-  set_tests_properties(trace_host_equals_target PROPERTIES TIMEOUT 600)
+  set_tests_properties(trace_host_equals_target PROPERTIES TIMEOUT 900 SKIP_REGULAR_EXPRESSION "SKIPPED:")
 else()
   add_executable(beckon_trace_host trace_main.cc ${BECKON_EXAMPLE_DIR}/learning_loop.cc)
   target_include_directories(beckon_trace_host PRIVATE ${BECKON_EXAMPLE_DIR})

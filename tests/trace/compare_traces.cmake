@@ -3,10 +3,25 @@
 # Runs the trace program on the host and the trace image under QEMU and requires identical
 # output: every decision (reference node, branch, action bits, reward, node count) and the
 # final state digest.
+# The host program comes from the host preset's build: if that build is configured, bring the
+# program up to date first (a stale one would differ for the wrong reason); if it is not, skip
+# with the way to run the comparison (ctest reads "SKIPPED:" through SKIP_REGULAR_EXPRESSION).
+if(HOST_BUILD AND EXISTS "${HOST_BUILD}/CMakeCache.txt")
+  string(FIND "${HOST}" "${HOST_BUILD}/" in_host_build)
+  if(in_host_build EQUAL 0)
+    execute_process(COMMAND ${CMAKE_COMMAND} --build ${HOST_BUILD} --target beckon_trace_host
+                    RESULT_VARIABLE build_rc OUTPUT_QUIET)
+    if(NOT build_rc EQUAL 0)
+      message(FATAL_ERROR "building beckon_trace_host in ${HOST_BUILD} failed (exit ${build_rc})")
+    endif()
+  endif()
+endif()
 if(NOT EXISTS "${HOST}")
-  message(FATAL_ERROR "host trace program not found: ${HOST}\n"
-    "Build the host preset first (cmake --preset host && cmake --build --preset host), or "
-    "point the cache variable BECKON_HOST_TRACE_PROGRAM at a beckon_trace_host binary.")
+  message(STATUS "SKIPPED: the host trace program ${HOST} does not exist, so there is nothing to "
+    "compare the target against. Configure the host preset once (cmake --preset host), then this "
+    "test builds it itself; or point the cache variable BECKON_HOST_TRACE_PROGRAM at a "
+    "beckon_trace_host binary.")
+  return()
 endif()
 separate_arguments(qemu UNIX_COMMAND "${QEMU}")
 set(host_out ${WORK}/trace_host.txt)

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "beckon/host/progress.h"  // ProgressBar, used with ExperimentOptions::progress
 #include "beckon/engine.h"
 #include "beckon/host/dataset.h"
 
@@ -83,24 +84,23 @@ ExperimentResult RunExperiment(const Dataset& data, const ExperimentOptions& opt
 
 /// The files of an experiment folder: summary.json, curves.csv, learning_curves.{png,svg},
 /// trajectories_<learner>.{png,svg}. Returns the paths written.
-std::vector<std::string> WriteExperiment(const ExperimentResult& r, const std::string& out_dir);
+/// Files of an earlier run that this one does not write again (a kNN-only rerun after a full
+/// one: trajectories_gng_*.png) are removed, so the folder shows one run; only file names
+/// WriteExperiment writes are touched, and `removed` (if given) lists them.
+std::vector<std::string> WriteExperiment(const ExperimentResult& r, const std::string& out_dir,
+                                         std::vector<std::string>* removed = nullptr);
+
+/// A dataset as a figure's title names it: "msrc12" for /work/shared/data/msrc12,
+/// "ideal:msrc12" for ideal:/.../msrc12; the machine's path stays out of published figures.
+std::string DatasetDisplayName(const std::string& dataset);
+
+/// What the user should know before a run: a kNN memory (the pretraining split, at most the
+/// engine's capacity) that holds fewer samples than a learner's k makes that learner decide
+/// like a smaller k (k = 3 and k = 5 then give the same results). One sentence each.
+std::vector<std::string> ExperimentWarnings(const Dataset& data, const ExperimentOptions& options);
 
 /// A Table II-style text table (learner, radius, CE mean +- std, final-epoch errors), with
 /// the paper's values beside where they exist.
 std::string FormatTable(const ExperimentResult& r);
-
-/// A progress bar with an ETA on stderr when it is a terminal; silent otherwise.
-class ProgressBar {
- public:
-  explicit ProgressBar(std::string label);
-  void Update(std::size_t done, std::size_t total);
-  void Finish();
-
- private:
-  std::string label_;
-  bool tty_;
-  double start_s_;
-  int last_permille_ = -1;
-};
 
 }  // namespace beckon::host

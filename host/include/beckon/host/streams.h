@@ -115,6 +115,12 @@ std::optional<StreamFormat> ParseStreamFormat(std::string_view name);
 /// A position in metres, sensor space: {x, y, z}.
 using Point3 = std::array<float, 3>;
 
+/// Readers refuse a coordinate farther than this from the sensor (file, line and field named),
+/// as they refuse a non-finite one: depth sensors see a few metres, one 1e30 would dominate
+/// the scaling ranges, and the engine refuses such a frame anyway (EngineConfig's default
+/// max_abs_coordinate_m, the same 20 m). The writer refuses it too, so what it writes reads back.
+inline constexpr float kMaxPlausibleMetres = 20.0F;
+
 /// Something about one line of one file: an error's location, or a warning.
 struct Diagnostic {
   std::string file;

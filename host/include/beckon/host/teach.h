@@ -14,6 +14,7 @@
 
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
@@ -175,6 +176,20 @@ class TeachSession {
   std::thread auto_thread_;
 };
 
+/// What one connection may cost (docs/teach.md, "Limits"): a slow or hostile client holds
+/// one worker for at most `head` (or `request` while it sends a body) and is then answered
+/// 408 and closed; an idle keep-alive connection is closed after `idle`.
+struct TeachServerLimits {
+  std::chrono::milliseconds idle{2000};      ///< keep-alive: wait for the next request
+  std::chrono::milliseconds head{10000};     ///< request line and headers, from their first byte
+  std::chrono::milliseconds request{30000};  ///< the whole request, body included
+  std::chrono::milliseconds write{10000};    ///< sending one response
+  std::size_t max_head_bytes = 64U << 10U;   ///< request line + headers (431 beyond)
+  std::size_t max_header_lines = 100;        ///< header fields (431 beyond)
+  std::size_t workers = 64;                  ///< connections served at once
+  std::size_t requests_per_connection = 10000;
+};
+
 /// The local HTTP server of one session (cpp-httplib). Every asset is compiled in.
 class TeachServer {
  public:
@@ -182,7 +197,9 @@ class TeachServer {
   static constexpr std::size_t kMaxBodyBytes = 8U << 20U;
   static constexpr std::size_t kMaxJsonBytes = 64U << 10U;
 
-  explicit TeachServer(TeachSession& session);
+  using Limits = TeachServerLimits;
+
+  explicit TeachServer(TeachSession& session, const Limits& limits = Limits());
   ~TeachServer();
   TeachServer(const TeachServer&) = delete;
   TeachServer& operator=(const TeachServer&) = delete;
@@ -190,6 +207,11 @@ class TeachServer {
   /// Binds host:port; port 0 picks a free port. Returns the port bound; throws
   /// std::runtime_error if it cannot bind.
   int Bind(const std::string& host, int port);
+  /// Another Host name the DNS-rebinding guard answers (with the served port), besides
+  /// 127.0.0.1, localhost, [::1] and the bound address. Call before Start().
+  void AllowHost(const std::string& name);
+  /// "" when bound to a loopback address; otherwise one sentence on what is exposed.
+  std::string ExposureWarning() const;
   /// Serves on a background thread until Stop(). Precondition: Bind() succeeded.
   void Start();
   /// Stops serving and joins the thread (idempotent).

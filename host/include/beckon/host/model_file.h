@@ -1,10 +1,17 @@
 #pragma once
-// A model image in a file, replaced atomically: Save writes PATH.tmp, fsyncs it, renames it
-// over PATH and fsyncs the folder. rename() is atomic on POSIX file systems, so after a crash
-// PATH holds the old image or the new one, never a mix; a stale PATH.tmp is ignored and
-// overwritten by the next Save. (The two-slot ModelStore gives flash the same guarantee; a
-// file system already has it, so one file is enough.) The image's own CRC and checks
-// (LoadModelImage) catch anything else: a truncated copy, bit rot, a file that is not a model.
+// Model images in files: the one store every writer of model files uses (replay, experiment,
+// teach). docs/model-image.md ("Model files") states the promises; in short:
+//
+// - Save writes a temporary beside the file (PATH.tmp), fsyncs it, renames it over PATH and
+//   fsyncs the folder. rename() is atomic on POSIX file systems, so after a crash PATH holds the
+//   old image or the new one, never a mix. A failed save (a full disk, EFBIG, EIO) removes its
+//   temporary and throws; PATH is untouched.
+// - A symbolic link is followed: the file it points to is replaced (in its own folder), the
+//   link stays a link. A write-protected file (no write bit in its mode) is refused, not
+//   replaced: the user protected it. An existing file keeps its permission bits.
+// - Reading opens without blocking (a FIFO never hangs), accepts only regular files, and
+//   refuses a file larger than kMaxModelFileBytes before reading a byte.
+// The image's own CRC and checks (LoadModelImage) catch anything else.
 //
 // Host only: std::string, std::vector, exceptions (std::runtime_error, ModelFileError).
 
@@ -20,26 +27,32 @@
 #include "beckon/model_image.h"
 #include "beckon/status.h"
 
-namespace beckon::port::host {
-
-/// Writes data to path atomically (see above). Throws std::runtime_error naming the path,
-/// the step and the system error.
-void WriteFileAtomically(const std::string& path, const std::uint8_t* data, std::size_t size);
+namespace beckon::host {
 
 /// Files larger than this are refused before they are read: far beyond any model image
 /// (the largest production image, KnnEngine, is 47.7 KB), small enough to read at once.
 inline constexpr std::size_t kMaxModelFileBytes = std::size_t{16} << 20;
 
+/// Writes data to path atomically (see above). Throws std::runtime_error naming the path,
+/// the step and the system error.
+void WriteFileAtomically(const std::string& path, const std::uint8_t* data, std::size_t size);
+
+/// Throws std::runtime_error if a later WriteFileAtomically(path) is bound to fail for a reason
+/// known now: the folder does not exist or is not writable, the path is a folder, a FIFO or a
+/// device, or the file is write-protected. Commands call it before a long computation.
+void CheckWritable(const std::string& path);
+
 /// The whole file, or nullopt if it does not exist. Throws std::runtime_error if it exists
 /// but cannot be read, is not a regular file, or is larger than max_bytes.
-std::optional<std::vector<std::uint8_t>> ReadFileBytes(const std::string& path, std::size_t max_bytes);
+std::optional<std::vector<std::uint8_t>> ReadFileBytes(const std::string& path,
+                                                       std::size_t max_bytes = kMaxModelFileBytes);
 
-/// A model file whose image an engine refused: what() is "PATH: not a usable model image:
-/// STATUS-NAME (explanation)".
 /// One sentence on what a model-image status means for the user ("the model was learned with
 /// other settings ...").
 const char* ExplainImageStatus(Status status);
 
+/// A model file whose image an engine refused: what() is "PATH: not a usable model image:
+/// STATUS-NAME (explanation)".
 class ModelFileError : public std::runtime_error {
  public:
   ModelFileError(const std::string& path, Status status)
@@ -86,4 +99,4 @@ class FileModelStore {
   std::string path_;
 };
 
-}  // namespace beckon::port::host
+}  // namespace beckon::host

@@ -1,4 +1,4 @@
-#include "beckon/port/host/file_model_store.h"
+#include "beckon/host/model_file.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -7,9 +7,11 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <string>
+#include <system_error>
 
-namespace beckon::port::host {
+namespace beckon::host {
 namespace {
 
 [[noreturn]] void Fail(const std::string& path, const char* what, int error) {
@@ -58,35 +60,90 @@ const char* ExplainImageStatus(Status status) {
   }
 }
 
+namespace {
+
+/// "a FIFO", "a folder", ... for a file that is not a regular one.
+const char* KindOf(mode_t mode) {
+  if (S_ISDIR(mode)) return "a folder";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISCHR(mode) || S_ISBLK(mode)) return "a device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "a special file";
+}
+
+/// Where a save of `path` lands: the file itself, or what a symbolic link points to.
+struct Target {
+  std::string path;
+  bool exists = false;
+  mode_t mode = 0;
+};
+
+Target Resolve(const std::string& path) {
+  std::string at = path;
+  struct stat st {};
+  for (int hops = 0;; ++hops) {
+    if (::lstat(at.c_str(), &st) != 0) {
+      if (errno == ENOENT) return Target{at, false, 0};
+      Fail(at, "cannot stat", errno);
+    }
+    if (!S_ISLNK(st.st_mode)) break;
+    if (hops == 40) Fail(path, "cannot resolve the link", ELOOP);
+    // Followed by hand so that a dangling link names the file to create.
+    std::error_code ec;
+    const std::filesystem::path to = std::filesystem::read_symlink(at, ec);
+    if (ec) Fail(at, "cannot read the link", ec.value());
+    at = (to.is_absolute() ? to : std::filesystem::path(at).parent_path() / to).string();
+  }
+  if (!S_ISREG(st.st_mode)) {
+    throw std::runtime_error(at + ": is " + std::string(KindOf(st.st_mode)) + ", not a model file beckon can replace");
+  }
+  if ((st.st_mode & 0222) == 0) {
+    throw std::runtime_error(at + ": is write-protected (mode " + std::to_string((st.st_mode >> 6) & 7) +
+                             std::to_string((st.st_mode >> 3) & 7) + std::to_string(st.st_mode & 7) +
+                             "); beckon does not replace it: chmod u+w it, or choose another file");
+  }
+  return Target{at, true, st.st_mode};
+}
+
+}  // namespace
+
+void CheckWritable(const std::string& path) {
+  const Target target = Resolve(path);
+  const std::string folder = Folder(target.path);
+  struct stat st {};
+  if (::stat(folder.c_str(), &st) != 0) Fail(folder, "the folder is not there", errno);
+  if (!S_ISDIR(st.st_mode)) throw std::runtime_error(folder + ": is not a folder");
+  if (::access(folder.c_str(), W_OK | X_OK) != 0) Fail(folder, "cannot write in the folder", errno);
+}
+
 void WriteFileAtomically(const std::string& path, const std::uint8_t* data, std::size_t size) {
-  const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const Target target = Resolve(path);
+  const std::string tmp = target.path + ".tmp";
+  // A stale temporary (a save that died) is replaced; O_EXCL | O_NOFOLLOW: never through a link.
+  if (::unlink(tmp.c_str()) != 0 && errno != ENOENT) Fail(tmp, "cannot remove the stale temporary", errno);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd < 0) Fail(tmp, "cannot create", errno);
-  if (!WriteAll(fd, data, size)) {
-    const int error = errno;
+  auto fail = [&](const std::string& what, int error) {
     ::close(fd);
     ::unlink(tmp.c_str());
-    Fail(tmp, "cannot write", error);
-  }
-  if (::fsync(fd) != 0) {
-    const int error = errno;
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    Fail(tmp, "cannot fsync", error);
-  }
+    Fail(tmp, what.c_str(), error);
+  };
+  if (target.exists && ::fchmod(fd, target.mode & 07777) != 0) fail("cannot keep the permissions", errno);
+  if (!WriteAll(fd, data, size)) fail("cannot write", errno == 0 ? EIO : errno);
+  if (::fsync(fd) != 0) fail("cannot fsync", errno);
   if (::close(fd) != 0) {
     const int error = errno;
     ::unlink(tmp.c_str());
     Fail(tmp, "cannot close", error);
   }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+  if (::rename(tmp.c_str(), target.path.c_str()) != 0) {
     const int error = errno;
     ::unlink(tmp.c_str());
-    Fail(path, "cannot replace", error);
+    Fail(target.path, "cannot replace", error);
   }
   // The rename itself is durable once the folder is synced. Some file systems refuse to
   // fsync a directory (EINVAL); the replacement is still atomic there.
-  const std::string folder = Folder(path);
+  const std::string folder = Folder(target.path);
   const int dir = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dir >= 0) {
     const int rc = ::fsync(dir);
@@ -97,7 +154,8 @@ void WriteFileAtomically(const std::string& path, const std::uint8_t* data, std:
 }
 
 std::optional<std::vector<std::uint8_t>> ReadFileBytes(const std::string& path, std::size_t max_bytes) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused below.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) {
     if (errno == ENOENT) return std::nullopt;
     Fail(path, "cannot open", errno);
@@ -110,7 +168,7 @@ std::optional<std::vector<std::uint8_t>> ReadFileBytes(const std::string& path, 
   }
   if (!S_ISREG(st.st_mode)) {
     ::close(fd);
-    throw std::runtime_error(path + ": not a regular file");
+    throw std::runtime_error(path + ": is " + std::string(KindOf(st.st_mode)) + ", not a regular file");
   }
   if (static_cast<std::uint64_t>(st.st_size) > max_bytes) {
     ::close(fd);
@@ -140,4 +198,4 @@ bool FileModelStore::Exists() const {
   return ::stat(path_.c_str(), &st) == 0;
 }
 
-}  // namespace beckon::port::host
+}  // namespace beckon::host

@@ -1,0 +1,23 @@
+#pragma once
+// Usage errors of the `beckon` CLI: one exit code (kUsageExit) for all of them, and a hint for
+// a near miss ("--run: did you mean --runs?").
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+namespace beckon::cli {
+
+/// The exit status of every usage error (unknown command or option, a bad value, a missing
+/// argument), as getopt-style tools use; CLI11 would return 105, 106, 109, ...
+inline constexpr int kUsageExit = 2;
+
+/// The closest of `known` to `word` within an edit distance that makes a typo likely (1 for
+/// words under 4 characters, 2 from 4 on), or "" if none is.
+std::string Nearest(const std::string& word, const std::vector<std::string>& known);
+
+/// " (did you mean --runs?)" for the unexpected arguments of a CLI11 error, from the options
+/// of the subcommand being parsed (or of `app`); "" if nothing is close.
+std::string DidYouMean(const CLI::App& app, const std::vector<std::string>& unexpected);
+
+}  // namespace beckon::cli

@@ -1,0 +1,217 @@
+// The CLI as a careful user tries it (issue 12, items 10-21): implausible and unusable input is
+// named with file, line and reason; several files follow one policy; long runs show progress;
+// bad paths and options fail before the work, with one usage exit code and a hint; a model's
+// settings are named in option terms; a rerun leaves no stale plots; small kNN memories warn.
+#include <doctest/doctest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "beckon/host/experiment.h"
+#include "beckon/host/progress.h"
+#include "beckon/host/streams.h"
+#include "run_cli.h"
+#include "temp_dir.h"
+
+namespace fs = std::filesystem;
+using beckon::test::TempDir;
+
+namespace {
+
+using Result = beckon::test::CliResult;
+
+Result Run(const std::string& args, const TempDir& dir) { return beckon::test::RunCli(args, dir); }
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+const std::string kTake = std::string(BECKON_SOURCE_DIR) + "/host/data/kinect2-laban/Ges04_comehere.csv";
+
+/// A beckon CSV of both hands, 200 frames at 30 Hz, the right hand moving along x (the active
+/// one): `x_of_frame_50` replaces the right hand's x on frame 50 (line 52); `tag` adds a
+/// gesture column with that label on frame 100; `tracked` false makes every joint untracked.
+std::string BeckonCsv(const std::string& x_of_frame_50 = "", const std::string& tag = "", bool tracked = true) {
+  std::string csv = std::string("timestamp_us,HAND_RIGHT.x,HAND_RIGHT.y,HAND_RIGHT.z,HAND_LEFT.x,HAND_LEFT.y,HAND_LEFT.z") +
+                    (tag.empty() ? "" : ",gesture") + "\n";
+  for (int f = 0; f < 200; ++f) {
+    const std::string x = f == 50 && !x_of_frame_50.empty() ? x_of_frame_50 : std::to_string(0.1 + 0.002 * f);
+    csv += std::to_string(f * 33333) + "," + (tracked ? x + ",0.2,2.0,-0.3,0.2,2.0" : "0,0,0,0,0,0");
+    if (!tag.empty()) csv += f == 100 ? "," + tag : ",";
+    csv += "\n";
+  }
+  return csv;
+}
+
+}  // namespace
+
+TEST_CASE("bad input: an implausible coordinate is refused with file, line and field, in replay and experiment") {
+  const TempDir dir;
+  const std::string bad = dir.Write("far.csv", BeckonCsv("1e30"));
+  const Result replay = Run("replay " + bad, dir);
+  CHECK(replay.status == 1);
+  CHECK(replay.err.find("far.csv:52: field 2 (HAND_RIGHT.x) is not a plausible position: '1e30'") != std::string::npos);
+  CHECK(replay.out.find("Ges") == std::string::npos);  // no decision printed from it
+  const Result experiment = Run("experiment --runs 1 --epochs 1 --out " + dir.Path("o") + " --data " + bad, dir);
+  CHECK(experiment.status == 1);
+  CHECK(experiment.err.find("far.csv:52: field 2 (HAND_RIGHT.x) is not a plausible position") != std::string::npos);
+  // The limit is the engine's own, so a value the reader passes is never dropped by the engine.
+  CHECK(beckon::host::kMaxPlausibleMetres == beckon::EngineConfig{}.max_abs_coordinate_m);
+}
+
+TEST_CASE("bad input: no usable window names the file and the reason; unknown labels point at --gestures") {
+  const TempDir dir;
+  const std::string untracked = dir.Write("untracked.csv", BeckonCsv("", "", false));
+  const Result r = Run("replay " + untracked, dir);
+  CHECK(r.status == 1);
+  CHECK(r.err.find("no accepted window in the given files to compute scaling ranges from; " + untracked) != std::string::npos);
+  CHECK(r.err.find("rejected") != std::string::npos);
+
+  const std::string unknown = dir.Write("chalearn.csv", BeckonCsv("", "vieniqui"));
+  const Result e = Run("experiment --runs 1 --epochs 1 --out " + dir.Path("o") + " --data " + unknown, dir);
+  CHECK(e.status == 1);
+  CHECK(e.err.find("labels the gesture map does not know: vieniqui (1)") != std::string::npos);
+  CHECK(e.err.find("--gestures") != std::string::npos);
+}
+
+TEST_CASE("several files: an unreadable one is reported and skipped, in replay as in experiment") {
+  const TempDir dir;
+  const std::string bad = dir.Write("bad.csv", BeckonCsv("nan"));
+  const Result r = Run("replay " + bad + " " + kTake, dir);
+  CHECK(r.status == 0);
+  CHECK(r.err.find("skipped: " + bad + ":52: field 2 (HAND_RIGHT.x) is not finite") != std::string::npos);
+  CHECK(r.out.find("Ges04_comehere.csv") != std::string::npos);  // the good file's decision
+  const Result none = Run("replay " + bad, dir);
+  CHECK(none.status == 1);
+  CHECK(none.err.find("none of the 1 file(s) could be read") != std::string::npos);
+}
+
+TEST_CASE("progress: a bar on a terminal, one plain line per tenth otherwise") {
+  const TempDir dir;
+  const std::string path = dir.Path("progress.txt");
+  {
+    FILE* f = std::fopen(path.c_str(), "w");
+    REQUIRE(f != nullptr);
+    beckon::host::ProgressBar bar("learning", "runs", f, false);
+    for (std::size_t done = 0; done <= 100; ++done) bar.Update(done, 100);
+    bar.Finish();
+    std::fclose(f);
+  }
+  const std::string log = Slurp(path);
+  std::vector<std::string> lines;
+  for (std::size_t at = 0, nl; (nl = log.find('\n', at)) != std::string::npos; at = nl + 1) lines.push_back(log.substr(at, nl - at));
+  REQUIRE(lines.size() == 12);  // 0, the first run (its ETA), then 10 % ... 100 %
+  CHECK(lines[0] == "learning: 0/100 runs (0 %), 0 s elapsed, ETA unknown");
+  CHECK(lines[1].find("learning: 1/100 runs (1 %)") == 0);
+  CHECK(lines[1].find("ETA ") != std::string::npos);
+  CHECK(lines[11].find("learning: 100/100 runs (100 %)") == 0);
+  CHECK(lines[11].find(", done") != std::string::npos);
+  CHECK(log.find('\r') == std::string::npos);
+  CHECK(beckon::host::ProgressBar::Duration(3725) == "1 h 02 min");
+  CHECK(beckon::host::ProgressBar::Duration(200000) == "2.3 days");
+  // The demo logs its progress when stderr is not a terminal.
+  const Result demo = Run("demo --runs 2 --epochs 2 --threads 1 --out " + dir.Path("demo"), dir);
+  CHECK(demo.status == 0);
+  CHECK(demo.err.find("learning: 12/12 runs (100 %)") != std::string::npos);
+}
+
+TEST_CASE("fail fast: --out and --model are checked before the computation; --threads is bounded") {
+  const TempDir dir;
+  Result r = Run("demo --runs 1 --epochs 1 --out /proc/beckon-no/x", dir);
+  CHECK(r.status == 1);
+  CHECK(r.err.find("--out /proc/beckon-no/x: cannot create the folder") != std::string::npos);
+  CHECK(r.out.empty());  // nothing was computed
+  r = Run("replay --model " + dir.Path("nodir/x.bkm") + " " + kTake, dir);
+  CHECK(r.status == 1);
+  CHECK(r.err.find("nodir: the folder is not there") != std::string::npos);
+  CHECK(r.err.find(".tmp") == std::string::npos);
+  CHECK(r.out.empty());  // no decision was replayed
+  r = Run("experiment --runs 1 --epochs 1 --out " + dir.Path("o") + " --model " + dir.Path("nodir/m.bkm"), dir);
+  CHECK(r.status == 1);
+  CHECK(r.out.empty());
+  for (const char* threads : {"1000", "-1"}) {
+    CAPTURE(threads);
+    r = Run(std::string("demo --threads ") + threads, dir);
+    CHECK(r.status == 2);
+    CHECK(r.err.find("--threads") != std::string::npos);
+  }
+}
+
+TEST_CASE("usage: --version, one exit code for usage errors, and did-you-mean") {
+  const TempDir dir;
+  Result r = Run("--version", dir);
+  CHECK(r.status == 0);
+  CHECK(r.out.find("beckon 0.") == 0);
+  struct Case {
+    const char* args;
+    const char* hint;
+  };
+  for (const Case& c : {Case{"demo --run 5", "did you mean --runs"}, Case{"experiment --epoch 3", "did you mean --epochs"},
+                        Case{"dmeo", "did you mean demo"}, Case{"demo --runs 0", ""}, Case{"experiment --epochs x", ""},
+                        Case{"replay", ""}, Case{"demo --frobnicate", ""}}) {
+    CAPTURE(c.args);
+    r = Run(c.args, dir);
+    CAPTURE(r.err);
+    CHECK(r.status == 2);
+    CHECK(r.err.find(c.hint) != std::string::npos);
+  }
+}
+
+TEST_CASE("model settings in option terms: explicit contradictions refused, others taken from the model; --no-save") {
+  const TempDir dir;
+  const std::string model = dir.Path("m.bkm");
+  REQUIRE(Run("experiment --runs 1 --epochs 2 --learners gng --out " + dir.Path("x") + " --model " + model, dir).status == 0);
+  const std::string before = Slurp(model);
+  Result r = Run("replay --model " + model + " --radius small --delta-max-deg 10 " + kTake, dir);
+  CHECK(r.status == 1);
+  CHECK(r.err.find("--radius large (model) vs small (options)") != std::string::npos);
+  CHECK(r.err.find("--delta-max-deg 40 (model) vs 10 (options)") != std::string::npos);
+  r = Run("replay --model " + model + " --no-save " + kTake, dir);
+  CHECK(r.status == 0);
+  CHECK(Slurp(model) == before);  // evaluated, not saved
+  CHECK(r.err.find("saved model") == std::string::npos);
+}
+
+TEST_CASE("experiment: a small kNN memory warns; a rerun removes the plots it no longer writes") {
+  beckon::host::Dataset small;
+  for (int g = 0; g < 3; ++g) {
+    for (int i = 0; i < 2; ++i) {
+      beckon::host::Sample s;
+      s.type = static_cast<beckon::Gesture>(g);
+      small.samples.push_back(s);
+    }
+  }
+  const std::vector<std::string> warnings = beckon::host::ExperimentWarnings(small, beckon::host::ExperimentOptions{});
+  REQUIRE(warnings.size() == 1);  // memory 3 (40 % of 2, per gesture): k = 5 only
+  CHECK(warnings[0].find("kNN k=5: the kNN memory holds only 3 samples") == 0);
+
+  const TempDir dir;
+  const std::string out = dir.Path("out");
+  fs::create_directories(out);
+  std::ofstream(out + "/trajectories_gng_large.png") << "stale";
+  std::ofstream(out + "/notes.txt") << "mine";
+  beckon::host::ExperimentOptions opt;
+  opt.runs = 1;
+  opt.epochs = 6;  // past the first trajectory snapshot (epoch 5)
+  opt.learners = {beckon::host::LearnerSpec{beckon::host::LearnerKind::kKnn, beckon::Radius::kLarge}};
+  const beckon::host::Dataset ideal =
+      beckon::host::MakeIdeal(beckon::host::LoadRecorded(beckon::host::BundledLabanDir(), {}), {}, 1);
+  std::vector<std::string> removed;
+  (void)beckon::host::WriteExperiment(beckon::host::RunExperiment(ideal, opt), out, &removed);
+  CHECK_FALSE(fs::exists(out + "/trajectories_gng_large.png"));
+  CHECK(fs::exists(out + "/trajectories_knn_large.png"));
+  CHECK(fs::exists(out + "/notes.txt"));
+  REQUIRE(removed.size() == 1);
+  CHECK(removed[0] == out + "/trajectories_gng_large.png");
+}
+
+TEST_CASE("plots: a figure names the dataset's folder, not the machine's path") {
+  CHECK(beckon::host::DatasetDisplayName("/work/shared/data/msrc12") == "msrc12");
+  CHECK(beckon::host::DatasetDisplayName("ideal:/work/shared/data/msrc12/") == "ideal:msrc12");
+  CHECK(beckon::host::DatasetDisplayName("ideal") == "ideal");
+}
