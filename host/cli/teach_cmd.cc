@@ -15,8 +15,11 @@
 #include <thread>
 #include <vector>
 
+#include "beckon/host/model_file.h"
 #include "beckon/host/teach.h"
+#include "beckon/model_image.h"
 #include "commands.h"
+#include "config_text.h"
 #include "options.h"
 
 namespace beckon::cli {
@@ -223,12 +226,13 @@ void AddTeach(CLI::App& app) {
   cmd->add_flag("--verbose", args->verbose, "list every skipped window");
   AddEngineOptions(*cmd, args->engine);
   AddDataOptions(*cmd, args->data_options);
-  cmd->callback([args] {
+  cmd->callback([args, cmd] {
     if (!args->model.empty()) {
       const std::filesystem::path parent = std::filesystem::absolute(args->model).parent_path();
       if (!std::filesystem::is_directory(parent)) {
         throw std::runtime_error("--model " + args->model + ": the folder " + parent.string() + " does not exist");
       }
+      host::CheckWritable(args->model);  // a FIFO, a device, a write-protected file: now, not at exit
     }
     const host::DatasetOptions dopt = MakeDatasetOptions(args->data_options);
     host::TeachData data = host::LoadTeachData(args->data, dopt, args->seed);
@@ -238,6 +242,17 @@ void AddTeach(CLI::App& app) {
     config.engine.learner.radius = args->radius == "small"    ? Radius::kSmall
                                    : args->radius == "medium" ? Radius::kMedium
                                                               : Radius::kLarge;
+    // A model keeps its own settings (as in replay); an option given that contradicts it is an error.
+    if (!args->model.empty()) {
+      if (const auto image = host::ReadFileBytes(args->model)) {
+        EngineConfig stored;
+        if (ReadModelImageConfig(image->data(), image->size(), &stored) == Status::kOk) {
+          EngineConfig asked = config.engine;
+          asked.descriptor = dopt.descriptor;  // --evolution and --evolution-steps
+          (void)RequireExplicitOptionsMatch(*cmd, stored, asked, args->model);
+        }
+      }
+    }
     config.seed = args->seed;
     config.pretrain_epochs = args->pretrain_epochs;
     config.model_path = args->model;

@@ -765,13 +765,14 @@ void WriteBeckonCsv(const Recording& recording, const std::string& path) {
     out += std::to_string(ts[f]);
     for (std::size_t j = 0; j < joints; ++j) {
       const Point3& p = recording.position(f, j);
+      const bool tracked = recording.is_tracked(f, j);
       for (float v : p) {
-        if (!std::isfinite(v) || std::fabs(v) > kMaxPlausibleMetres) {
+        // An untracked joint is written as 0,0,0, so only a tracked one must be plausible.
+        if (!std::isfinite(v) || (tracked && std::fabs(v) > kMaxPlausibleMetres)) {
           throw std::invalid_argument(path + ": frame " + std::to_string(f) + " holds a non-finite or implausible position (beyond " +
                                       std::to_string(static_cast<int>(kMaxPlausibleMetres)) + " m)");
         }
       }
-      const bool tracked = recording.is_tracked(f, j);
       for (float v : p) out += "," + FormatFloat(tracked ? v : 0.0F);
     }
     if (has_gesture) out += "," + row_label[f];

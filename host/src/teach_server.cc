@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <utility>
@@ -28,11 +29,13 @@ using httplib::Request;
 using httplib::Response;
 using nlohmann::json;
 
-void SendJson(Response& res, int status, const json& body) {
+void SendBody(Response& res, int status, const std::string& body) {
   res.status = status;
   res.set_header("Cache-Control", "no-store");
-  res.set_content(body.dump(), "application/json; charset=utf-8");
+  res.set_content(body, "application/json; charset=utf-8");
 }
+
+void SendJson(Response& res, int status, const json& body) { SendBody(res, status, body.dump()); }
 
 void SendError(Response& res, int status, const std::string& code, const std::string& message) {
   SendJson(res, status, {{"error", code}, {"message", message}, {"status", status}});
@@ -115,6 +118,13 @@ struct TeachServer::Impl {
   std::atomic<bool> finished{false};
   std::vector<Route> routes;  ///< registered once, never changed (the handlers point into it)
   json route_list = json::array();
+  /// GET /api/state of the last revision, serialised: polling pages and clients ask far more
+  /// often than the state changes, and a state is a PCA and ~30 KB of JSON.
+  struct {
+    std::mutex mutex;
+    std::uint64_t revision = 0;
+    std::string body;
+  } state_cache;
 
   /// The Host values the DNS-rebinding guard answers: the exact loopback literals, the bound
   /// address and the names allowed explicitly, each with the served port (bare on port 80).
@@ -300,8 +310,24 @@ TeachServer::TeachServer(TeachSession& session, const Limits& limits)
   add("GET", "/api", Body::kNone, "this list of routes", [impl](const Request&, Response&) -> json {
     return {{"routes", impl->route_list}, {"docs", "docs/teach.md"}};
   });
-  add("GET", "/api/state", Body::kNone, "everything the page shows", [sp](const Request&, Response&) -> json {
-    return sp->State();
+  add("GET", "/api/state", Body::kNone, "everything the page shows", [sp, impl](const Request&, Response& res) -> json {
+    auto& cache = impl->state_cache;
+    {
+      const std::lock_guard<std::mutex> lock(cache.mutex);
+      if (!cache.body.empty() && cache.revision == sp->revision()) {
+        SendBody(res, 200, cache.body);
+        return nullptr;
+      }
+    }
+    const json state = sp->State();  // carries its own revision: the cache never mixes two
+    std::string body = state.dump();
+    {
+      const std::lock_guard<std::mutex> lock(cache.mutex);
+      cache.revision = state["revision"].get<std::uint64_t>();
+      cache.body = body;
+    }
+    SendBody(res, 200, body);
+    return nullptr;
   });
   add("GET", "/api/model", Body::kNone, "the model image (application/octet-stream)",
       [sp](const Request&, Response& res) -> json {

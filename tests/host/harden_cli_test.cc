@@ -4,6 +4,12 @@
 // settings are named in option terms; a rerun leaves no stale plots; small kNN memories warn.
 #include <doctest/doctest.h>
 
+#include <cairo.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -197,7 +203,7 @@ TEST_CASE("experiment: a small kNN memory warns; a rerun removes the plots it no
   std::ofstream(out + "/notes.txt") << "mine";
   beckon::host::ExperimentOptions opt;
   opt.runs = 1;
-  opt.epochs = 6;  // past the first trajectory snapshot (epoch 5)
+  opt.epochs = 26;  // two trajectory snapshots (epochs 5 and 25)
   opt.learners = {beckon::host::LearnerSpec{beckon::host::LearnerKind::kKnn, beckon::Radius::kLarge}};
   const beckon::host::Dataset ideal =
       beckon::host::MakeIdeal(beckon::host::LoadRecorded(beckon::host::BundledLabanDir(), {}), {}, 1);
@@ -208,10 +214,38 @@ TEST_CASE("experiment: a small kNN memory warns; a rerun removes the plots it no
   CHECK(fs::exists(out + "/notes.txt"));
   REQUIRE(removed.size() == 1);
   CHECK(removed[0] == out + "/trajectories_gng_large.png");
+
+  // Fig. 10: the earlier snapshot is drawn in a colour of its own (amber), not a near-white
+  // shade of the last one.
+  cairo_surface_t* png = cairo_image_surface_create_from_png((out + "/trajectories_knn_large.png").c_str());
+  REQUIRE(cairo_surface_status(png) == CAIRO_STATUS_SUCCESS);
+  const unsigned char* data = cairo_image_surface_get_data(png);
+  const int stride = cairo_image_surface_get_stride(png);
+  std::size_t amber = 0;
+  for (int y = 0; y < cairo_image_surface_get_height(png); ++y) {
+    for (int x = 0; x < cairo_image_surface_get_width(png); ++x) {
+      std::uint32_t px = 0;
+      std::memcpy(&px, data + y * stride + 4 * x, 4);
+      const int r = static_cast<int>((px >> 16) & 0xFF), g = static_cast<int>((px >> 8) & 0xFF), b = static_cast<int>(px & 0xFF);
+      if (std::abs(r - 255) < 12 && std::abs(g - 214) < 12 && std::abs(b - 102) < 12) ++amber;
+    }
+  }
+  cairo_surface_destroy(png);
+  CHECK(amber > 20);
 }
 
 TEST_CASE("plots: a figure names the dataset's folder, not the machine's path") {
   CHECK(beckon::host::DatasetDisplayName("/work/shared/data/msrc12") == "msrc12");
   CHECK(beckon::host::DatasetDisplayName("ideal:/work/shared/data/msrc12/") == "ideal:msrc12");
   CHECK(beckon::host::DatasetDisplayName("ideal") == "ideal");
+}
+
+TEST_CASE("teach treats a model's settings like replay: an explicit contradiction is refused before serving") {
+  const TempDir dir;
+  const std::string model = dir.Path("m.bkm");
+  REQUIRE(Run("experiment --runs 1 --epochs 2 --learners gng --out " + dir.Path("x") + " --model " + model, dir).status == 0);
+  const Result r = Run("teach --port 0 --pretrain-epochs 0 --model " + model + " --radius small", dir);
+  CHECK(r.status == 1);
+  CHECK(r.err.find("--radius large (model) vs small (options)") != std::string::npos);
+  CHECK(r.out.find("serving") == std::string::npos);
 }

@@ -424,7 +424,8 @@ TEST_CASE("streams: beckon CSV round trip (write, then read)") {
     Recording rec = Synthetic({Joint::kHandLeft, Joint::kHead, Joint::kThumbRight}, {-5, 0, 33333, 66667, 100000},
                               [](std::size_t f, Joint j) -> Point3 {
                                 if (f == 2 && j == Joint::kHead) return {0.0F, 0.0F, 0.0F};
-                                return {0.1F * static_cast<float>(f), -1.0F / 3.0F, 2.0F + static_cast<float>(j)};
+                                // Within the 20 m a reader accepts (kMaxPlausibleMetres).
+                                return {0.1F * static_cast<float>(f), -1.0F / 3.0F, 2.0F + 0.5F * static_cast<float>(j)};
                               });
     rec.tags.push_back(TagAt(33333, 0));
     rec.tags.back().gesture = "come here";

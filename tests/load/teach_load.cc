@@ -50,8 +50,17 @@ double Percentile(std::vector<double> v, double p) {
   return v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())))];
 }
 
+json StateOf(int port) {
+  httplib::Client cli("127.0.0.1", port);
+  auto r = cli.Get("/api/state");
+  return r ? json::parse(r->body, nullptr, false) : json();
+}
+
 int Load(int port, int pid, int clients, int seconds) {
   const long rss_before = RssKb(pid, "VmRSS:");
+  const json start = StateOf(port);  // the counts below are compared as differences
+  const long episodes0 = start.is_object() ? start["rewards"]["episodes"].get<long>() : 0;
+  const long good0 = start.is_object() ? start["rewards"]["good"].get<long>() : 0;
   std::mutex m;
   std::vector<double> ms;
   std::atomic<long> failures{0}, conflicts{0}, gestures{0}, rewards{0}, backwards{0};
@@ -110,11 +119,9 @@ int Load(int port, int pid, int clients, int seconds) {
     });
   }
   for (std::thread& t : threads) t.join();
-  httplib::Client cli("127.0.0.1", port);
-  auto r = cli.Get("/api/state");
-  const json st = r ? json::parse(r->body, nullptr, false) : json();
-  const long episodes = st.is_object() ? st["rewards"]["episodes"].get<long>() : -1;
-  const long good = st.is_object() ? st["rewards"]["good"].get<long>() : -1;
+  const json st = StateOf(port);
+  const long episodes = st.is_object() ? st["rewards"]["episodes"].get<long>() - episodes0 : -1;
+  const long good = st.is_object() ? st["rewards"]["good"].get<long>() - good0 : -1;
   std::printf("clients %d, %d s: %zu requests, %.0f requests/s, p50 %.2f ms, p99 %.2f ms, max %.2f ms\n", clients,
               seconds, ms.size(), static_cast<double>(ms.size()) / seconds, Percentile(ms, 0.5), Percentile(ms, 0.99),
               Percentile(ms, 1.0));
