@@ -70,7 +70,7 @@ TEST_CASE("bad input: an implausible coordinate is refused with file, line and f
   CHECK(beckon::host::kMaxPlausibleMetres == beckon::EngineConfig{}.max_abs_coordinate_m);
 }
 
-TEST_CASE("bad input: no usable window names the file and the reason; unknown labels point at --gestures") {
+TEST_CASE("bad input: no usable window names the file and the reason, and unknown labels point at --gestures") {
   const TempDir dir;
   const std::string untracked = dir.Write("untracked.csv", BeckonCsv("", "", false));
   const Result r = Run("replay " + untracked, dir);
@@ -126,7 +126,7 @@ TEST_CASE("progress: a bar on a terminal, one plain line per tenth otherwise") {
   CHECK(demo.err.find("learning: 12/12 runs (100 %)") != std::string::npos);
 }
 
-TEST_CASE("fail fast: --out and --model are checked before the computation; --threads is bounded") {
+TEST_CASE("fail fast: --out and --model are checked before the computation, and --threads is bounded") {
   const TempDir dir;
   Result r = Run("demo --runs 1 --epochs 1 --out /proc/beckon-no/x", dir);
   CHECK(r.status == 1);
@@ -168,7 +168,7 @@ TEST_CASE("usage: --version, one exit code for usage errors, and did-you-mean") 
   }
 }
 
-TEST_CASE("model settings in option terms: explicit contradictions refused, others taken from the model; --no-save") {
+TEST_CASE("model settings in option terms: explicit contradictions refused, others taken from the model, and --no-save") {
   const TempDir dir;
   const std::string model = dir.Path("m.bkm");
   REQUIRE(Run("experiment --runs 1 --epochs 2 --learners gng --out " + dir.Path("x") + " --model " + model, dir).status == 0);
@@ -183,7 +183,7 @@ TEST_CASE("model settings in option terms: explicit contradictions refused, othe
   CHECK(r.err.find("saved model") == std::string::npos);
 }
 
-TEST_CASE("experiment: a small kNN memory warns; a rerun removes the plots it no longer writes") {
+TEST_CASE("experiment: a small kNN memory warns, and a rerun removes the plots it no longer writes") {
   beckon::host::Dataset small;
   for (int g = 0; g < 3; ++g) {
     for (int i = 0; i < 2; ++i) {

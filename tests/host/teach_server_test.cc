@@ -321,7 +321,7 @@ TEST_CASE("teach server: one keep-alive connection serves many requests") {
   }
 }
 
-TEST_CASE("teach server: every answer says nosniff; a 404 does not echo the path") {
+TEST_CASE("teach server: every answer says nosniff, and a 404 does not echo the path") {
   Server s;
   const std::string host = "127.0.0.1:" + std::to_string(s.port);
   for (const std::string& request : std::vector<std::string>{Request("GET", "/api/state", host), Request("GET", "/api/model", host), Request("GET", "/", host),
