@@ -48,6 +48,8 @@ void RunAndReport(const host::Dataset& data, host::ExperimentOptions opt, const 
               data.CountOf(Gesture::kStop));
   std::fflush(stdout);
   for (const std::string& w : host::ExperimentWarnings(data, opt)) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  const std::string estimate = host::WorkEstimate(data, opt);
+  if (!estimate.empty()) std::fprintf(stderr, "note: %s\n", estimate.c_str());
   auto bar = std::make_shared<host::ProgressBar>("learning", "runs");
   opt.progress = [bar](std::size_t done, std::size_t total) { bar->Update(done, total); };
   bar->Update(0, static_cast<std::size_t>(opt.runs) * (opt.learners.empty() ? host::AllLearners().size() : opt.learners.size()));

@@ -442,6 +442,21 @@ std::vector<std::string> ExperimentWarnings(const Dataset& data, const Experimen
   return out;
 }
 
+std::string WorkEstimate(const Dataset& data, const ExperimentOptions& options) {
+  constexpr double kDemoDecisions = 100.0 * 6 * 250 * 450;  // the demo, at the pace below
+  constexpr double kDemoSeconds = 25.0;
+  const double learners = static_cast<double>(options.learners.empty() ? AllLearners().size() : options.learners.size());
+  const double decisions = static_cast<double>(options.runs) * learners * static_cast<double>(options.epochs) *
+                           (1.0 - options.pretrain_fraction) * static_cast<double>(data.samples.size());
+  const double seconds = decisions / kDemoDecisions * kDemoSeconds;
+  if (seconds < 600) return "";
+  char text[200];
+  std::snprintf(text, sizeof text, "%d runs x %.0f learners x %d epochs is %.2g decisions: roughly %s on two idle cores "
+                "(the demo's pace; the progress line's ETA, after the first run, is measured)",
+                options.runs, learners, options.epochs, decisions, ProgressBar::Duration(seconds).c_str());
+  return text;
+}
+
 std::string FormatTable(const ExperimentResult& r) {
   // Table II of the paper (average cumulative error, 100 runs), GNG only.
   const bool ideal = r.dataset.rfind("ideal", 0) == 0;

@@ -249,3 +249,15 @@ TEST_CASE("teach treats a model's settings like replay: an explicit contradictio
   CHECK(r.err.find("--radius large (model) vs small (options)") != std::string::npos);
   CHECK(r.out.find("serving") == std::string::npos);
 }
+
+TEST_CASE("fail fast: a huge run says how long it will take before it starts") {
+  beckon::host::Dataset ideal_sized;
+  ideal_sized.samples.resize(750);
+  beckon::host::ExperimentOptions opt;
+  CHECK(beckon::host::WorkEstimate(ideal_sized, opt).empty());  // the demo: 25 s
+  opt.runs = 100000;
+  opt.epochs = 100000;
+  const std::string note = beckon::host::WorkEstimate(ideal_sized, opt);
+  CHECK(note.find("100000 runs x 6 learners x 100000 epochs is 2.7e+13 decisions: roughly") == 0);
+  CHECK(note.find("days") != std::string::npos);
+}

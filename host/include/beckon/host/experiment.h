@@ -99,6 +99,12 @@ std::string DatasetDisplayName(const std::string& dataset);
 /// like a smaller k (k = 3 and k = 5 then give the same results). One sentence each.
 std::vector<std::string> ExperimentWarnings(const Dataset& data, const ExperimentOptions& options);
 
+/// "" for a run of ordinary size; for a long one, a sentence with its size and a rough duration
+/// from the demo's documented pace (100 runs x 6 learners x 250 epochs of 450 decisions in
+/// about 25 s on two idle cores; docs/results.md), so `--runs 100000 --epochs 100000` says
+/// what it asks before it starts. The progress line's ETA is the measured one.
+std::string WorkEstimate(const Dataset& data, const ExperimentOptions& options);
+
 /// A Table II-style text table (learner, radius, CE mean +- std, final-epoch errors), with
 /// the paper's values beside where they exist.
 std::string FormatTable(const ExperimentResult& r);
