@@ -13,14 +13,18 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "beckon/host/experiment.h"
 #include "beckon/host/plot.h"
 #include "beckon/host/simulated_teacher.h"
+#include "beckon/host/model_file.h"
 #include "beckon/host/teach.h"
+#include "beckon/model_image.h"
 #include "commands.h"
+#include "config_text.h"
 #include "options.h"
 
 namespace beckon::cli {
@@ -157,9 +161,13 @@ void RunTty(host::TeachSession& session) {
   (void)session.SetAuto(false, std::nullopt);
 }
 
-void RunServer(host::TeachSession& session, const std::string& host, int port) {
+void RunServer(host::TeachSession& session, const std::string& host, int port,
+               const std::vector<std::string>& allow_hosts) {
   host::TeachServer server(session);
   const int bound = server.Bind(host, port);
+  for (const std::string& name : allow_hosts) server.AllowHost(name);
+  const std::string exposed = server.ExposureWarning();
+  if (!exposed.empty()) std::fprintf(stderr, "beckon teach: warning: %s\n", exposed.c_str());
   server.Start();
   std::printf("beckon teach: %s\n", session.start_note().c_str());
   std::printf("beckon teach: serving http://%s:%d/ - open it in a browser; Ctrl-C stops%s\n",
@@ -258,6 +266,7 @@ void AddTeach(CLI::App& app) {
     std::string model;
     int port = 8765;
     std::string host = "127.0.0.1";
+    std::vector<std::string> allow_hosts;
     std::uint64_t seed = 1;
     std::string radius = "large";
     bool tty = false;
@@ -291,6 +300,9 @@ void AddTeach(CLI::App& app) {
   cmd->add_option("--port", args->port, "port to listen on (0: any free port)")->check(CLI::Range(0, 65535))->capture_default_str();
   cmd->add_option("--host", args->host, "address to listen on; anything but a loopback address lets other machines in")
       ->capture_default_str();
+  cmd->add_option("--allow-host", args->allow_hosts,
+                  "another name the page may be opened under (a name of this machine in /etc/hosts); by default "
+                  "only 127.0.0.1, localhost and [::1] with the port are answered, against DNS rebinding");
   cmd->add_option("--seed", args->seed, "seed of the dataset, pretraining and engine")->capture_default_str();
   cmd->add_option("--radius", args->radius, "neighbourhood")->check(CLI::IsMember({"small", "medium", "large"}))->capture_default_str();
   cmd->add_flag("--tty", args->tty, "teach in the terminal instead of a web page");
@@ -317,12 +329,13 @@ void AddTeach(CLI::App& app) {
   cmd->add_option("--lean", args->sim.lean, "noisy: extra share of bad outcomes called good")->check(CLI::Range(0.0, 1.0))->capture_default_str()->group(sg);
   AddEngineOptions(*cmd, args->engine, kPresetFewRewards);
   AddDataOptions(*cmd, args->data_options);
-  cmd->callback([args] {
+  cmd->callback([args, cmd] {
     if (!args->model.empty()) {
       const std::filesystem::path parent = std::filesystem::absolute(args->model).parent_path();
       if (!std::filesystem::is_directory(parent)) {
         throw std::runtime_error("--model " + args->model + ": the folder " + parent.string() + " does not exist");
       }
+      host::CheckWritable(args->model);  // a FIFO, a device, a write-protected file: now, not at exit
     }
     const host::DatasetOptions dopt = MakeDatasetOptions(args->data_options);
     host::TeachData data = host::LoadTeachData(args->data, dopt, args->seed);
@@ -332,6 +345,17 @@ void AddTeach(CLI::App& app) {
     config.engine.learner.radius = args->radius == "small"    ? Radius::kSmall
                                    : args->radius == "medium" ? Radius::kMedium
                                                               : Radius::kLarge;
+    // A model keeps its own settings (as in replay); an option given that contradicts it is an error.
+    if (!args->model.empty()) {
+      if (const auto image = host::ReadFileBytes(args->model)) {
+        EngineConfig stored;
+        if (ReadModelImageConfig(image->data(), image->size(), &stored) == Status::kOk) {
+          EngineConfig asked = config.engine;
+          asked.descriptor = dopt.descriptor;  // --evolution and --evolution-steps
+          (void)RequireExplicitOptionsMatch(*cmd, stored, asked, args->model);
+        }
+      }
+    }
     config.seed = args->seed;
     config.pretrain_epochs = args->pretrain_epochs;
     if (!args->sim.teacher.empty()) {
@@ -356,7 +380,7 @@ void AddTeach(CLI::App& app) {
     if (args->tty) {
       RunTty(session);
     } else {
-      RunServer(session, args->host, args->port);
+      RunServer(session, args->host, args->port, args->allow_hosts);
     }
     const std::string saved = session.SaveOnExit();
     if (!saved.empty()) std::printf("beckon teach: %s\n", saved.c_str());
