@@ -219,8 +219,12 @@ void RunSimulation(const host::TeachData& data, const host::SessionConfig& confi
   }
   std::filesystem::create_directories(sim.out);
   host::LinePlotOptions plot;
-  plot.title = std::string("Presses until taught: ") + host::TeacherName(config.teacher.kind) + " teacher, " + preset +
-               ", " + data_name + " (" + std::to_string(sim.runs) + " sessions)";
+  // The data's own name (not its path: the figure goes into documents).
+  const std::string shown = std::filesystem::path(data_name).filename().string().empty()
+                                ? data_name
+                                : std::filesystem::path(data_name).filename().string();
+  plot.title = std::string("Presses until taught: ") + host::TeacherName(config.teacher.kind) + ", " + preset + ", " +
+               shown + ", " + std::to_string(sim.runs) + " runs";
   plot.x_label = "presses (good + bad + done)";
   plot.y_label = "share of sessions taught";
   plot.y_range = host::AxisRange{0.0, 1.0};

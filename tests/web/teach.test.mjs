@@ -5,13 +5,13 @@
 //
 // Needs: chromium (/usr/bin/chromium, or $CHROMIUM), node >= 20 and `npm ci` in this folder.
 // Writes <artifacts>/teach.png (the page after teaching) and teach-initial.png.
-import { spawn } from 'node:child_process';
 import fs from 'node:fs';
-import net from 'node:net';
 import os from 'node:os';
 import path from 'node:path';
 import process from 'node:process';
 import { fileURLToPath } from 'node:url';
+
+import { freePort, launchBrowser, poseOf, settled, startBeckon as start } from './harness.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const args = process.argv.slice(2);
@@ -43,59 +43,11 @@ function check(ok, what) {
   if (!ok) failures += 1;
 }
 
-function freePort() {
-  return new Promise((resolve, reject) => {
-    const srv = net.createServer();
-    srv.unref();
-    srv.on('error', reject);
-    srv.listen(0, '127.0.0.1', () => {
-      const { port } = srv.address();
-      srv.close(() => resolve(port));
-    });
-  });
-}
-
 function startBeckon(port, modelPath) {
-  const child = spawn(beckon, ['teach', '--port', String(port), '--data', 'ideal', '--seed', '1', '--model', modelPath],
-    { stdio: ['ignore', 'pipe', 'pipe'] });
-  let out = '';
-  let err = '';
-  child.stdout.on('data', (d) => { out += d; });
-  child.stderr.on('data', (d) => { err += d; });
-  const ready = new Promise((resolve, reject) => {
-    const timer = setTimeout(() => reject(new Error(`beckon teach did not start within 180 s\n${out}\n${err}`)), 180000);
-    child.stdout.on('data', () => {
-      if (out.includes('serving http://')) {
-        clearTimeout(timer);
-        resolve();
-      }
-    });
-    child.on('exit', (code) => {
-      clearTimeout(timer);
-      reject(new Error(`beckon teach exited with ${code} before serving\n${out}\n${err}`));
-    });
-  });
-  const exited = new Promise((resolve) => child.on('exit', (code, signal) => resolve({ code, signal })));
-  return { child, ready, exited, output: () => out, errors: () => err };
+  return start(beckon, port, ['--data', 'ideal', '--seed', '1', '--model', modelPath]);
 }
 
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-
-async function poseOf(page) {
-  return page.$eval('#pose', (p) => ({
-    x: Number(p.dataset.x), y: Number(p.dataset.y), theta: Number(p.dataset.theta),
-    seq: Number(p.dataset.seq), animating: p.dataset.animating === 'true',
-  }));
-}
-
-/// Waits until the page shows performance `seq` at rest.
-async function settled(page, seq) {
-  await page.waitForFunction((s) => {
-    const p = document.getElementById('pose');
-    return Number(p.dataset.seq) === s && p.dataset.animating === 'false';
-  }, seq, { timeout: 20000 });
-  return poseOf(page);
-}
 
 async function stateOf(page) {
   return page.evaluate(async () => (await fetch('/api/state')).json());
@@ -112,13 +64,7 @@ try {
   console.log(`beckon teach is serving ${url}`);
   fs.mkdirSync(artifacts, { recursive: true });
 
-  context = await chromium.launchPersistentContext(path.join(work, 'profile'), {
-    executablePath: chromiumPath,
-    headless: true,
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-    viewport: { width: 1480, height: 1000 },
-  });
+  context = await launchBrowser(chromium, chromiumPath, path.join(work, 'profile'));
   const page = context.pages()[0] || await context.newPage();
   const problems = [];
   page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
