@@ -46,12 +46,23 @@ namespace {
 float Clamp(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
 // The headings one kAlternate sweep tries besides the last accepted one: h + j d for
-// j = 1, -1, 2, -2, ... while |j d| <= pi, pi itself once (d = 40 deg: 8, 90 deg: 3).
+// j = 1, -1, 2, -2, ... while |j d| <= pi, pi itself once (d = 40 deg: 8, 90 deg: 3), at most
+// kMaxSweep. Counted, not divided: the M0+ has no divide instruction.
+constexpr unsigned kMaxSweep = 64U;
 unsigned SweepLength(const LearnerConfig& config) {
   if (!(config.delta_max_rad > 0.0F)) return 1U;
-  const float per_turn = 2.0F * kPi / config.delta_max_rad;
-  const auto headings = static_cast<unsigned>(std::ceil(per_turn - 1e-4F));
+  unsigned headings = 1U;
+  for (float turned = config.delta_max_rad; turned < 2.0F * kPi - 1e-4F && headings <= kMaxSweep; turned += config.delta_max_rad) {
+    ++headings;
+  }
   return headings > 1U ? headings - 1U : 1U;
+}
+
+// Where the r-th rejection in a row (r >= 1) falls in its sweep: 0 for the first of each.
+unsigned SweepPosition(unsigned rejections, unsigned sweep) {
+  unsigned k = rejections > 0U ? rejections - 1U : 0U;  // rejections <= kRejectionMask
+  while (k >= sweep) k -= sweep;
+  return k;
 }
 
 // The length of s's next step: its last one, grown after a +1 and shrunk after a -1. With
@@ -63,9 +74,9 @@ float NextStep(const ActionView& v, NodeIndex s, const LearnerConfig& config) {
   float step = v.step[s];
   if (v.reward[s] == Reward::kGood) step *= config.step_growth;
   if (v.reward[s] == Reward::kBad) {
-    const unsigned rejections = v.search[s] & kRejectionMask;
-    const bool sweep_start = rejections <= 1U || (rejections - 1U) % SweepLength(config) == 0U;
-    if (config.search == HeadingSearch::kRandom || sweep_start) step *= config.step_shrink;
+    const bool sweep_start =
+        config.search == HeadingSearch::kRandom || SweepPosition(v.search[s] & kRejectionMask, SweepLength(config)) == 0U;
+    if (sweep_start) step *= config.step_shrink;
   }
   return Clamp(step, config.step_min, config.step_max);
 }
@@ -75,10 +86,9 @@ float Correction(const ActionView& v, NodeIndex s, const LearnerConfig& config, 
   if (config.search == HeadingSearch::kRandom) return rng.Uniform(-config.delta_max_rad, config.delta_max_rad);
   // The k-th rejection in a row turns by (-1)^(k+1) k delta: net +d, -d, +2d, -2d, ... from
   // the last heading that was not rejected, around the circle in one sweep.
-  const unsigned rejections = v.search[s] & kRejectionMask;
-  const unsigned k = (rejections > 0U ? rejections - 1U : 0U) % SweepLength(config) + 1U;
+  const unsigned k = SweepPosition(v.search[s] & kRejectionMask, SweepLength(config)) + 1U;
   const float turn = static_cast<float>(k) * config.delta_max_rad;
-  return (k % 2U == 1U) ? turn : -turn;
+  return (k & 1U) != 0U ? turn : -turn;
 }
 
 }  // namespace
@@ -98,38 +108,16 @@ bool WantsAdoption(const ActionView& v, NodeIndex s, const LearnerConfig& config
          (v.reward[s] == Reward::kUnset || v.reward[s] == Reward::kGood);
 }
 
-Decision Propose(const ActionView& v, NodeIndex s, const NodeIndex* members, std::size_t count,
-                 const ClusterHint& hint, const LearnerConfig& config, Rng& rng) {
+namespace {
+
+// The step rule for entry s over members[0..count): the positive branch (eq. 3) or the
+// negative one. s is not trained.
+Decision Step(const ActionView& v, NodeIndex s, const NodeIndex* members, std::size_t count, const LearnerConfig& config,
+              Rng& rng) {
   Decision d;
   d.node = s;
   d.source = s;
   const Pose& own = v.pose[s];
-  if (v.reward[s] == Reward::kDone) {  // trained: frozen (Algorithm 2 lines 7-8)
-    d.branch = Branch::kTrained;
-    d.action = own;
-    d.base = own;
-    return d;
-  }
-  const NodeIndex adopt = hint.adopt;
-  if (adopt != kNoNode && adopt != s && v.reward[adopt] == Reward::kDone && WantsAdoption(v, s, config)) {
-    d.branch = Branch::kAdopt;  // what the cluster learned, tried as it is
-    d.source = adopt;
-    d.action = v.pose[adopt];
-    d.base = own;
-    return d;
-  }
-  const NodeIndex follow = hint.follow;
-  if (config.spread != Spread::kNone && follow != kNoNode && follow != s && v.reward[follow] != Reward::kDone &&
-      v.reward[follow] != Reward::kUnset && v.stamp[follow] != 0U && v.stamp[follow] > v.stamp[s]) {
-    // The cluster's newest walk goes on from its newest node, with that node's state.
-    const NodeIndex self[1] = {follow};
-    d = Propose(v, follow, self, 1, ClusterHint{}, config, rng);
-    d.node = s;
-    d.source = follow;
-    d.follows = true;
-    return d;
-  }
-
   // Candidates: positively rewarded members; trained ones (r == 0) are thereby excluded.
   const float q_own = QValue(own);
   NodeIndex best = kNoNode;
@@ -190,14 +178,45 @@ Decision Propose(const ActionView& v, NodeIndex s, const NodeIndex* members, std
   return d;
 }
 
-void Commit(const ActionView& v, const Decision& d, Reward r, const LearnerConfig& config) {
-  if (d.follows && r == Reward::kBad) {  // the walk's rejection: the followed node searches on
-    Decision own = d;
-    own.node = d.source;
-    own.follows = false;
-    Commit(v, own, r, config);
-    return;
+}  // namespace
+
+Decision Propose(const ActionView& v, NodeIndex s, const NodeIndex* members, std::size_t count,
+                 const ClusterHint& hint, const LearnerConfig& config, Rng& rng) {
+  Decision d;
+  d.node = s;
+  d.source = s;
+  const Pose& own = v.pose[s];
+  if (v.reward[s] == Reward::kDone) {  // trained: frozen (Algorithm 2 lines 7-8)
+    d.branch = Branch::kTrained;
+    d.action = own;
+    d.base = own;
+    return d;
   }
+  const NodeIndex adopt = hint.adopt;
+  if (adopt != kNoNode && adopt != s && v.reward[adopt] == Reward::kDone && WantsAdoption(v, s, config)) {
+    d.branch = Branch::kAdopt;  // what the cluster learned, tried as it is
+    d.source = adopt;
+    d.action = v.pose[adopt];
+    d.base = own;
+    return d;
+  }
+  const NodeIndex follow = hint.follow;
+  if (config.spread != Spread::kNone && follow != kNoNode && follow != s && v.reward[follow] != Reward::kDone &&
+      v.reward[follow] != Reward::kUnset && v.stamp[follow] != 0U && v.stamp[follow] > v.stamp[s]) {
+    // The cluster's newest walk goes on from its newest node, with that node's state.
+    const NodeIndex self[1] = {follow};
+    d = Step(v, follow, self, 1, config, rng);
+    d.node = s;
+    d.source = follow;
+    d.follows = true;
+    return d;
+  }
+  return Step(v, s, members, count, config, rng);
+}
+
+void Commit(const ActionView& v, const Decision& performed, Reward r, const LearnerConfig& config) {
+  Decision d = performed;
+  if (d.follows && r == Reward::kBad) d.node = d.source;  // the walk's rejection: the followed node searches on
   if (r != Reward::kBad && d.branch != Branch::kTrained) v.stamp[d.node] = ++*v.clock;
   const NodeIndex s = d.node;
   std::uint8_t rejections = v.search[s] & kRejectionMask;
