@@ -20,6 +20,13 @@ beckon::Decision At(float x, float y, float base_x, float base_y) {
   return d;
 }
 
+bh::TeacherConfig Teacher(bh::TeacherKind kind, double silence = 0.3) {
+  bh::TeacherConfig c;
+  c.kind = kind;
+  c.silence = silence;
+  return c;
+}
+
 const bh::TeachData& IdealData() {
   static const bh::TeachData data = bh::LoadTeachData("ideal", bh::DatasetOptions{}, 1);
   return data;
@@ -40,13 +47,13 @@ TEST_CASE("simulated teachers: the learner's world is the simulator's") {
 
 TEST_CASE("simulated teachers: perfect is the goal teacher, visible judges the pose it sees") {
   const beckon::Goal& goal = beckon::kTableIGoals[0];  // (3.95, 3.95)
-  bh::SimulatedTeacher perfect(bh::TeacherConfig{bh::TeacherKind::kPerfect}, 1);
+  bh::SimulatedTeacher perfect(Teacher(bh::TeacherKind::kPerfect), 1);
   CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(1.0F, 1.0F, 0.0F, 0.0F), {1.0, 1.0}) == 1);
   CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(0.0F, 0.0F, 1.0F, 1.0F), {0.0, 0.0}) == -1);
   CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(goal.x + 0.05F, goal.y, 0.0F, 0.0F), {}) == 0);
   CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(goal.x + 0.3F, goal.y, 0.0F, 0.0F), {}) == 1);  // 0.1 tolerance
 
-  bh::SimulatedTeacher visible(bh::TeacherConfig{bh::TeacherKind::kVisible}, 1);
+  bh::SimulatedTeacher visible(Teacher(bh::TeacherKind::kVisible), 1);
   // Against the previous performance of the same gesture (the spawn before the first)...
   CHECK(visible.Judge(beckon::Gesture::kComeCloser, At(2, 2, 0, 0), {2.0, 2.0}) == 1);
   CHECK(visible.Judge(beckon::Gesture::kComeCloser, At(1, 1, 0, 0), {1.0, 1.0}) == -1);
@@ -58,7 +65,7 @@ TEST_CASE("simulated teachers: perfect is the goal teacher, visible judges the p
 }
 
 TEST_CASE("simulated teachers: noisy is silent, flips and leans positive at its rates") {
-  bh::TeacherConfig c{bh::TeacherKind::kNoisy};
+  const bh::TeacherConfig c = Teacher(bh::TeacherKind::kNoisy);
   bh::SimulatedTeacher noisy(c, 7);
   int silent = 0;
   int given_bad = 0;
@@ -91,7 +98,7 @@ TEST_CASE("simulated teachers: noisy is silent, flips and leans positive at its 
   CHECK(near(silent, n, 0.3));
   CHECK(near(good_called_bad, given_good, 0.1));
   CHECK(near(bad_called_good, given_bad, 0.2));
-  CHECK_THROWS_AS(bh::SimulatedTeacher(bh::TeacherConfig{bh::TeacherKind::kNoisy, std::nullopt, 1.5}, 1), std::invalid_argument);
+  CHECK_THROWS_AS(bh::SimulatedTeacher(Teacher(bh::TeacherKind::kNoisy, 1.5), 1), std::invalid_argument);
 }
 
 TEST_CASE("teaching sessions: seeded, and the few-rewards learner needs fewer presses than the paper's") {
