@@ -205,54 +205,20 @@ void AddSpot(CLI::App& app) {
       const std::string name = from.kind == host::Endpoint::Kind::kTcp ? "tcp" : "stdin";
       host::LineStream lines(name, hand);
       host::Resampler30 resampler;
-      std::string line;
-      std::size_t reported = 0;
-      std::size_t disconnects = 0;
-      for (bool done = false; !done;) {
-        const host::LineSource::Event ev = source.Next(&line);
-        switch (ev) {
-          case host::LineSource::Event::kLine:
-            if (auto f = lines.Feed(line)) {
-              if (lines.frames() == 1) out.origin_s = static_cast<double>(f->t_us) / 1e6;
-              if (f->tag) {
-                window_tags.push_back(tag_of(name, *f->tag));
-                tags.push_back(window_tags.back());
-              }
-              if (!resampler.Push(*f, &grid)) break;
-              for (const host::TimedFrame& g : grid) {
-                if (auto e = live.Push(g)) handle(name, *e);
-              }
-            }
-            break;
-          case host::LineSource::Event::kTooLong:
-            lines.Report("line longer than " + std::to_string(host::LineStream::kMaxLineBytes) + " bytes refused");
-            break;
-          case host::LineSource::Event::kStall:
-            std::fprintf(stderr, "stream: nothing for %d ms (stalled; still waiting)\n", args->live.stall_ms);
-            break;
-          case host::LineSource::Event::kDisconnected:
-            if (!line.empty()) lines.Report("stream closed mid-line (" + std::to_string(line.size()) + " bytes dropped)");
-            std::fprintf(stderr, "stream: disconnected%s\n", from.kind == host::Endpoint::Kind::kTcp ? "; waiting for a reconnect" : "");
-            ++disconnects;
-            if (from.kind != host::Endpoint::Kind::kTcp ||
-                (args->live.connections > 0 && disconnects >= static_cast<std::size_t>(args->live.connections))) {
-              done = true;
-            }
-            break;
-          case host::LineSource::Event::kConnected:
-            std::fprintf(stderr, "stream: connected\n");
-            lines.Restart();  // a new peer sends a new header
-            resampler = host::Resampler30();
-            live.Reset(spotter);
-            break;
-          case host::LineSource::Event::kEnd:
-            done = true;
-            break;
+      host::StreamHooks hooks;
+      hooks.frame = [&](const host::TimedFrame& f, const std::vector<host::TimedFrame>& grid30) {
+        if (lines.frames() == 1) out.origin_s = static_cast<double>(f.t_us) / 1e6;
+        if (f.tag) {
+          window_tags.push_back(tag_of(name, *f.tag));
+          tags.push_back(window_tags.back());
         }
-        for (; reported < lines.errors().size() && reported < 20; ++reported) {
-          std::fprintf(stderr, "malformed: %s\n", lines.errors()[reported].c_str());
+        for (const host::TimedFrame& g : grid30) {
+          if (auto e = live.Push(g)) handle(name, *e);
         }
-      }
+      };
+      hooks.connected = [&] { live.Reset(spotter); };
+      host::RunStream(source, from.kind == host::Endpoint::Kind::kTcp, args->live.stall_ms, args->live.connections, lines,
+                      resampler, hooks);
       const nlohmann::json report = {{"stream", {{"lines", lines.lines()}, {"frames", lines.frames()},
                                                  {"malformed", lines.malformed()}, {"gaps", resampler.gaps()},
                                                  {"unusable_frames", resampler.unusable()}, {"refused_frames", live.refused()}}}};

@@ -17,10 +17,13 @@
 #include <nlohmann/json.hpp>
 
 #include "beckon/host/experiment.h"
+#include "beckon/host/live.h"
+#include "beckon/host/live_io.h"
 #include "beckon/host/plot.h"
 #include "beckon/host/simulated_teacher.h"
 #include "beckon/host/teach.h"
 #include "commands.h"
+#include "live_options.h"
 #include "options.h"
 
 namespace beckon::cli {
@@ -157,9 +160,53 @@ void RunTty(host::TeachSession& session) {
   (void)session.SetAuto(false, std::nullopt);
 }
 
-void RunServer(host::TeachSession& session, const std::string& host, int port) {
+/// teach --stream: a thread reads the stream into the session until Ctrl-C (it looks at least
+/// every --stall-ms) or, for stdin, the stream's end.
+class StreamThread {
+ public:
+  StreamThread(host::TeachSession& session, const std::string& stream, const LiveOptions& o, host::Joint hand) {
+    if (stream.empty()) return;
+    const host::Endpoint from = host::ParseEndpoint(stream, false, o.allow_remote);
+    const bool tcp = from.kind == host::Endpoint::Kind::kTcp;
+    source_ = std::make_unique<host::LineSource>(from, host::LineStream::kMaxLineBytes, std::chrono::milliseconds(o.stall_ms));
+    host::TeachLiveConfig live;
+    live.spotter = MakeSpotterConfig(o);
+    live.reject = MakeRejectOptions(o);
+    live.source = tcp ? "tcp://127.0.0.1:" + std::to_string(source_->port()) : "stdin";
+    live.hand = hand;
+    session.EnableLive(live);
+    std::printf("beckon teach: spotting gestures in %s (%s)\n", live.source.c_str(), tcp ? "listening" : "reading");
+    thread_ = std::thread([this, &session, tcp, o, hand, name = tcp ? "tcp" : "stdin"] {
+      host::LineStream lines(name, hand);
+      host::Resampler30 resampler;
+      host::StreamHooks hooks;
+      hooks.frame = [&](const host::TimedFrame& f, const std::vector<host::TimedFrame>& grid) { session.PushLive(f, grid); };
+      hooks.connected = [&] { session.LiveConnected(); };
+      hooks.status = [&](const std::string& what, const host::LineStream& l, const host::Resampler30& r) { session.LiveStatus(what, l, r); };
+      hooks.stop = [] { return g_stop != 0; };
+      try {
+        host::RunStream(*source_, tcp, o.stall_ms, o.connections, lines, resampler, hooks);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "beckon teach: the stream stopped: %s\n", e.what());
+      }
+    });
+  }
+  ~StreamThread() {
+    if (thread_.joinable()) thread_.join();
+  }
+  StreamThread(const StreamThread&) = delete;
+  StreamThread& operator=(const StreamThread&) = delete;
+
+ private:
+  std::unique_ptr<host::LineSource> source_;
+  std::thread thread_;
+};
+
+void RunServer(host::TeachSession& session, const std::string& host, int port, const std::string& stream,
+               const LiveOptions& live, host::Joint hand) {
   host::TeachServer server(session);
   const int bound = server.Bind(host, port);
+  StreamThread reader(session, stream, live, hand);
   server.Start();
   std::printf("beckon teach: %s\n", session.start_note().c_str());
   std::printf("beckon teach: serving http://%s:%d/ - open it in a browser; Ctrl-C stops%s\n",
@@ -264,6 +311,8 @@ void AddTeach(CLI::App& app) {
     int pretrain_epochs = 50;
     double rate = 4.0;
     bool verbose = false;
+    std::string stream;
+    LiveOptions live;
     EngineOptions engine;
     DataOptions data_options;
     SimulateArgs sim;
@@ -315,6 +364,11 @@ void AddTeach(CLI::App& app) {
   cmd->add_option("--silence", args->sim.silence, "noisy: share of performances without a reward")->check(CLI::Range(0.0, 1.0))->capture_default_str()->group(sg);
   cmd->add_option("--flip", args->sim.flip, "noisy: share of rewards given the wrong way round")->check(CLI::Range(0.0, 1.0))->capture_default_str()->group(sg);
   cmd->add_option("--lean", args->sim.lean, "noisy: extra share of bad outcomes called good")->check(CLI::Range(0.0, 1.0))->capture_default_str()->group(sg);
+  cmd->add_option("--stream", args->stream,
+                  "spot gestures in a live stream of beckon-CSV lines, '-' (stdin) or tcp://127.0.0.1:PORT (listens; "
+                  "reconnects): accepted ones are performed and wait for a reward, unknown ones are only shown")
+      ->group("Live stream");
+  AddLiveOptions(*cmd, args->live);
   AddEngineOptions(*cmd, args->engine, kPresetFewRewards);
   AddDataOptions(*cmd, args->data_options);
   cmd->callback([args] {
@@ -348,15 +402,26 @@ void AddTeach(CLI::App& app) {
       RunSimulation(data, sc, args->sim, args->data, args->engine.preset, args->seed);
       return;
     }
+    const host::Joint hand = LiveHand(dopt);
+    RobotOut robot(RobotOutEndpoint(args->live));
+    const auto started = std::chrono::steady_clock::now();
+    config.on_perform = [&robot, started](const Decision& d) {
+      try {
+        robot.Perform(d, std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "beckon teach: %s\n", e.what());
+      }
+    };
     config.model_path = args->model;
     config.auto_rate_hz = args->rate;
     config.preset = args->engine.preset;
     InstallStopHandlers();
     host::TeachSession session(std::move(data), config);
+    if (args->tty && !args->stream.empty()) throw std::invalid_argument("--stream shows its spots on the page: leave out --tty");
     if (args->tty) {
       RunTty(session);
     } else {
-      RunServer(session, args->host, args->port);
+      RunServer(session, args->host, args->port, args->stream, args->live, hand);
     }
     const std::string saved = session.SaveOnExit();
     if (!saved.empty()) std::printf("beckon teach: %s\n", saved.c_str());

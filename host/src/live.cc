@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <stdexcept>
 
@@ -205,6 +206,10 @@ float PretrainForSpotting(GngEngine& engine, const Dataset& data, int epochs, st
       }
     }
   }
+  return RejectionThresholdFor(engine, data, reject);
+}
+
+float RejectionThresholdFor(const GngEngine& engine, const Dataset& data, const RejectOptions& reject) {
   std::vector<float> d_sq;
   for (const Sample& s : data.samples) d_sq.push_back(std::max(0.0F, NearestDistanceSq(engine.model(), s.scaled)));
   float threshold = 0.0F;
@@ -213,6 +218,54 @@ float PretrainForSpotting(GngEngine& engine, const Dataset& data, int epochs, st
     throw std::invalid_argument("cannot derive a rejection threshold (quantile in (0, 1], scale in (0, 100])");
   }
   return threshold;
+}
+
+void RunStream(LineSource& source, bool tcp, int stall_ms, int connections, LineStream& lines, Resampler30& resampler,
+               const StreamHooks& hooks) {
+  std::string line;
+  std::vector<TimedFrame> grid;
+  std::size_t reported = 0;
+  std::size_t disconnects = 0;
+  for (bool done = false; !done;) {
+    std::string what;
+    switch (source.Next(&line)) {
+      case LineSource::Event::kLine:
+        if (auto f = lines.Feed(line)) {
+          if (!resampler.Push(*f, &grid)) grid.clear();
+          if (hooks.frame) hooks.frame(*f, grid);
+        }
+        break;
+      case LineSource::Event::kTooLong:
+        what = "line longer than " + std::to_string(LineStream::kMaxLineBytes) + " bytes refused";
+        lines.Report(what);
+        break;
+      case LineSource::Event::kStall:
+        what = "nothing for " + std::to_string(stall_ms) + " ms (stalled; still waiting)";
+        break;
+      case LineSource::Event::kDisconnected:
+        if (!line.empty()) lines.Report("stream closed mid-line (" + std::to_string(line.size()) + " bytes dropped)");
+        what = tcp ? "disconnected; waiting for a reconnect" : "disconnected";
+        ++disconnects;
+        done = !tcp || (connections > 0 && disconnects >= static_cast<std::size_t>(connections));
+        break;
+      case LineSource::Event::kConnected:
+        what = "connected";
+        lines.Restart();  // a new peer sends a new header
+        resampler = Resampler30();
+        if (hooks.connected) hooks.connected();
+        break;
+      case LineSource::Event::kEnd:
+        what = "ended";
+        done = true;
+        break;
+    }
+    if (!what.empty()) std::fprintf(stderr, "stream: %s\n", what.c_str());
+    for (; reported < lines.errors().size() && reported < 20; ++reported) {
+      std::fprintf(stderr, "malformed: %s\n", lines.errors()[reported].c_str());
+    }
+    if (hooks.status) hooks.status(what, lines, resampler);
+    if (hooks.stop && hooks.stop()) done = true;
+  }
 }
 
 std::optional<std::size_t> TagForSpot(const std::vector<EvalTag>& tags, const std::string& file,

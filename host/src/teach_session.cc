@@ -18,6 +18,7 @@
 #include "beckon/host/simulated_teacher.h"
 #include "beckon/host/teach.h"
 #include "beckon/model_image.h"
+#include "teach_live.h"
 
 namespace beckon::host {
 
@@ -323,7 +324,11 @@ nlohmann::json TeachSession::DecideWindowLocked(const std::vector<Point3>& frame
   Decision d;
   const Status st = engine_->Decide(&d);
   if (st != Status::kOk) throw TeachError(422, "no-decision", std::string("the engine cannot decide: ") + StatusName(st));
+  return EpisodeLocked(d, frames, g, origin, by);
+}
 
+nlohmann::json TeachSession::EpisodeLocked(const Decision& d, const std::vector<Point3>& frames, std::optional<Gesture> g,
+                                           const std::string& origin, const std::string& by) {
   auto ep = std::make_unique<Episode>();
   ep->gesture = g;
   ep->decision = d;
@@ -389,6 +394,7 @@ nlohmann::json TeachSession::DecideWindowLocked(const std::vector<Point3>& frame
 
   last_ = std::move(ep);
   last_json_ = perf;
+  if (config_.on_perform) config_.on_perform(d);
   Touch();
   return perf;
 }
@@ -768,6 +774,7 @@ nlohmann::json TeachSession::StateLocked() const {
   state["pending"] = pending;
   state["last"] = last_json_;
   state["undo"] = {{"available", undo_.size()}};
+  state["live"] = live_ ? LiveStateLocked() : nlohmann::json(nullptr);
   // What each reward button will do with the pending decision, in words.
   if (pending) {
     const Decision& d = last_->decision;

@@ -329,8 +329,64 @@
     renderGng();
     renderAuto();
     renderModel();
+    renderLive();
     renderControls();
     schedulePoll();
+  }
+
+  // --- teach --stream: the hand's trail and the spotted gestures ---------------------------------
+  function renderLive() {
+    const live = state.live;
+    el('live').hidden = !live;
+    if (!live) return;
+    const st = live.stream;
+    el('live-source').textContent = live.source;
+    const where = st.stalled ? 'stalled' : st.connected ? 'connected' : 'not connected';
+    el('live-stream').textContent = `${where} · ${st.note || ''} · ${st.frames || 0} frames, ${st.malformed || 0} malformed lines`;
+    el('live-stream').dataset.malformed = String(st.malformed || 0);
+    el('live-stream').dataset.frames = String(st.frames || 0);
+    el('live-stream').dataset.connected = String(!!st.connected);
+    const c = live.counts;
+    el('live-counts').textContent = `${c.spotted} spotted: ${c.accepted} accepted, ${c.unknown} unknown · rejection ` +
+      (live.reject ? `beyond ${live.threshold} from every node` : 'off');
+    el('live-counts').dataset.spotted = String(c.spotted);
+    el('live-counts').dataset.accepted = String(c.accepted);
+    el('live-counts').dataset.unknown = String(c.unknown);
+    const ol = el('live-spots');
+    ol.replaceChildren(...live.spots.map((p) => {
+      const li = document.createElement('li');
+      li.className = p.accepted ? 'accepted' : 'unknown';
+      li.dataset.n = String(p.n);
+      const what = p.accepted ? `accepted → node ${p.node}, the turtle acts` : `${p.verdict || 'unknown'}: nothing moves`;
+      li.textContent = `${p.decision_s.toFixed(1)} s · ${what} · distance ${p.distance} (${p.tag || 'no tag'})`;
+      return li;
+    }));
+    el('live-errors').replaceChildren(...(st.errors || []).map((e) => {
+      const li = document.createElement('li');
+      li.textContent = e;
+      return li;
+    }));
+    drawTrail(live.trail);
+  }
+
+  function drawTrail(trail) {
+    const cv = el('live-trail');
+    const g = cv.getContext('2d');
+    g.clearRect(0, 0, cv.width, cv.height);
+    if (trail.length < 2) return;
+    const xs = trail.map((p) => p[0]);
+    const ys = trail.map((p) => p[1]);
+    const x0 = Math.min(...xs); const y0 = Math.min(...ys);
+    const span = Math.max(0.3, Math.max(...xs) - x0, Math.max(...ys) - y0);  // metres; small jitter stays small
+    const k = (Math.min(cv.width, cv.height) - 12) / span;
+    g.lineWidth = 2;
+    for (let i = 1; i < trail.length; ++i) {
+      g.strokeStyle = `rgba(30, 90, 200, ${(0.15 + 0.85 * i / trail.length).toFixed(3)})`;  // older fades
+      g.beginPath();
+      g.moveTo(6 + (trail[i - 1][0] - x0) * k, cv.height - 6 - (trail[i - 1][1] - y0) * k);
+      g.lineTo(6 + (trail[i][0] - x0) * k, cv.height - 6 - (trail[i][1] - y0) * k);
+      g.stroke();
+    }
   }
 
   function renderControls() {
@@ -823,7 +879,7 @@
   // --- polling: the automatic teacher (and other tabs) change the state too ---------------------------
   function schedulePoll() {
     if (pollTimer) clearTimeout(pollTimer);
-    pollTimer = setTimeout(poll, state && state.auto.on ? 250 : 1500);
+    pollTimer = setTimeout(poll, state && (state.auto.on || state.live) ? 250 : 1500);
   }
   async function poll() {
     pollTimer = null;

@@ -14,12 +14,14 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "beckon/engine.h"
 #include "beckon/host/dataset.h"
+#include "beckon/host/live_io.h"
 #include "beckon/host/streams.h"
 #include "beckon/spotter.h"
 
@@ -148,6 +150,30 @@ class LiveSpotting {
 /// and returns the rejection threshold from their nearest-node distances afterwards.
 float PretrainForSpotting(GngEngine& engine, const Dataset& data, int epochs, std::uint64_t seed,
                           const RejectOptions& reject);
+
+/// The rejection threshold for `engine` as it is now: reject.quantile of the dataset's
+/// nearest-node distances, times reject.scale. Throws std::invalid_argument if it cannot.
+float RejectionThresholdFor(const GngEngine& engine, const Dataset& data, const RejectOptions& reject);
+
+/// What a live stream's reader tells its user (spot --stream, teach --stream). Every hook is
+/// optional.
+struct StreamHooks {
+  /// A frame as read (`read`: tags, the trail) and the 30 Hz frames it completed.
+  std::function<void(const TimedFrame& read, const std::vector<TimedFrame>& grid)> frame;
+  /// A (new) peer connected: the spotter forgets (LiveSpotting::Reset).
+  std::function<void()> connected;
+  /// After every event: what happened in words ("" for an ordinary line), with the counts.
+  std::function<void(const std::string& what, const LineStream& lines, const Resampler30& resampler)> status;
+  /// Checked after every event (a source reports a stall every stall time): true ends the loop.
+  std::function<bool()> stop;
+};
+
+/// The read loop of a live stream: lines -> frames -> 30 Hz frames, malformed lines, stalls
+/// and disconnects counted and reported on stderr (the first 20 errors). A TCP source waits
+/// for the next peer after a disconnect, until `connections` peers have gone (0: forever);
+/// stdin ends the loop at its end. `lines` and `resampler` hold the counts afterwards.
+void RunStream(LineSource& source, bool tcp, int stall_ms, int connections, LineStream& lines, Resampler30& resampler,
+               const StreamHooks& hooks);
 
 /// One tag of an evaluated stream.
 struct EvalTag {

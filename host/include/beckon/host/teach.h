@@ -17,6 +17,7 @@
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -29,6 +30,7 @@
 
 #include "beckon/engine.h"
 #include "beckon/host/dataset.h"
+#include "beckon/host/live.h"
 #include "beckon/host/streams.h"
 #include "beckon/host/turtlesim.h"
 #include "beckon/teacher.h"
@@ -82,6 +84,16 @@ struct TeachConfig {
   std::string preset = "paper";     ///< the learner preset's name, shown on the page
   double auto_rate_hz = 4.0;        ///< automatic teacher: episodes per second
   std::size_t history_limit = 200;  ///< rewarded episodes kept (the state shows the last 30)
+  /// Called (under the session's lock) with every decision the turtle performs: --robot-out.
+  std::function<void(const Decision&)> on_perform;
+};
+
+/// Live input of a session (teach --stream): the spotter's settings and rejection.
+struct TeachLiveConfig {
+  SpotterConfig spotter;
+  RejectOptions reject;
+  std::string source;  ///< shown on the page ("stdin", "tcp://127.0.0.1:PORT")
+  Joint hand = Joint::kHandRight;
 };
 
 /// One teaching session. Construction initialises the engine and either loads config.model_path
@@ -130,6 +142,17 @@ class TeachSession {
   /// Increases on every change (decisions, rewards, auto, load, reset).
   std::uint64_t revision() const { return revision_.load(); }
 
+  /// Live input (teach_live.cc). EnableLive: the session spots gestures in frames pushed
+  /// by PushLive (the rejection threshold from the dataset's nearest-node distances, as
+  /// `spot` sets it); an accepted spot is decided and performed like a button press and waits
+  /// for a reward; an unknown one is shown, nothing moves, nothing is learned. LiveStatus
+  /// reports the stream's state and counts for the page. Throws std::invalid_argument on a
+  /// bad spotter configuration.
+  void EnableLive(const TeachLiveConfig& live);
+  void PushLive(const TimedFrame& read, const std::vector<TimedFrame>& grid);
+  void LiveConnected();
+  void LiveStatus(const std::string& what, const LineStream& lines, const Resampler30& resampler);
+
   /// Saves to config.model_path if one is set; returns a line for the person (empty if no
   /// path). Throws std::runtime_error if the file cannot be written.
   std::string SaveOnExit();
@@ -144,6 +167,9 @@ class TeachSession {
   nlohmann::json PerformLocked(Gesture g, const std::string& by);
   nlohmann::json DecideWindowLocked(const std::vector<Point3>& frames, std::optional<Gesture> g,
                                     const std::string& origin, const std::string& by);
+  nlohmann::json EpisodeLocked(const Decision& d, const std::vector<Point3>& frames, std::optional<Gesture> g,
+                               const std::string& origin, const std::string& by);
+  nlohmann::json LiveStateLocked() const;
   nlohmann::json RewardLocked(int r, const std::string& by);
   nlohmann::json StateLocked() const;
   nlohmann::json LoadImageLocked(const std::vector<std::uint8_t>& image, const std::string& from);
@@ -171,6 +197,8 @@ class TeachSession {
   mutable std::vector<double> pca_prev_;  ///< last PCA basis (keeps the picture from flipping)
   std::string model_note_;
   std::atomic<std::uint64_t> revision_{1};
+  struct Live;
+  std::unique_ptr<Live> live_;  ///< teach --stream; after engine_ (destroyed first)
 
   // Automatic teacher.
   std::condition_variable auto_cv_;
