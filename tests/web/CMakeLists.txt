@@ -2,6 +2,7 @@
 #   teach_web  the page in Debian's chromium, headless, driven by playwright-core (node);
 #              needs `chromium`, `nodejs` + `npm`, and `npm ci` in tests/web;
 #              writes ${CMAKE_BINARY_DIR}/artifacts/teach.png
+#   teach_web_stream  beckon play into teach --stream, the page spotting (issue 10)
 #   teach_tty  `beckon teach --tty` in a detached tmux session; needs `tmux`.
 # The API's error paths are doctest cases in tests/host/teach_test.cc (host_tests).
 find_program(BECKON_NODE node)
@@ -22,6 +23,13 @@ if(BECKON_NODE AND BECKON_CHROMIUM)
             --beckon $<TARGET_FILE:beckon> --artifacts ${CMAKE_BINARY_DIR}/artifacts
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(teach_web_visible PROPERTIES TIMEOUT 600 LABELS "teach;browser"
+    ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}")
+  # Issue 10: beckon play -> teach --stream over loopback TCP, spotted and rewarded on the page.
+  add_test(NAME teach_web_stream
+    COMMAND ${BECKON_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/teach_stream.test.mjs
+            --beckon $<TARGET_FILE:beckon> --artifacts ${CMAKE_BINARY_DIR}/artifacts
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(teach_web_stream PROPERTIES TIMEOUT 600 LABELS "teach;live;browser"
     ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}")
 else()
   message(STATUS "teach_web not registered: needs node and chromium")
