@@ -111,7 +111,18 @@ try {
   const p3 = await settled(page, 3);
   check(Math.abs(p3.x - p2.x) < 2e-3 && Math.abs(p3.y - p2.y) < 2e-3, 'a trained gesture repeats its action');
   check((await page.textContent('#d-branch')).startsWith('trained'), 'the decision card says the node is trained');
-  await page.keyboard.press('b');  // a bad reward for a trained node changes nothing learned
+  // teach's preset retrains a trained node that is told "bad" (the page says so first); Undo
+  // takes that back, and the node is trained again.
+  check((await page.getAttribute('#r-bad', 'title')).includes('learns again'), 'Bad on a trained node says it will learn again');
+  await page.keyboard.press('b');
+  await page.waitForFunction(() => document.querySelectorAll('#history li').length === 3);
+  state = await stateOf(page);
+  check(state.reference.trained === false, 'Bad made the trained node learn again');
+  await page.keyboard.press('u');
+  await page.waitForFunction(() => document.querySelectorAll('#history li').length === 2);
+  state = await stateOf(page);
+  check(state.reference.trained === true && state.pending === true, 'Undo takes the bad back: trained again, the decision pending');
+  await page.keyboard.press('g');  // good keeps the trained action
   await page.waitForFunction(() => document.querySelectorAll('#history li').length === 3);
 
   // Other gestures, and the GNG picture highlights the reference node.
