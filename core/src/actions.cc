@@ -227,7 +227,8 @@ void Commit(const ActionView& v, const Decision& performed, Reward r, const Lear
     rejections = 0U;
   }
   if (d.branch == Branch::kTrained) {
-    if (config.retrain_on_miss && r != Reward::kDone) {
+    // A "bad" (the goal teacher's miss) retrains; a "good" agrees with the trained action.
+    if (config.retrain_on_miss && r == Reward::kBad) {
       v.reward[s] = Reward::kBad;
       v.search[s] = static_cast<std::uint8_t>(refused | rejections);
     }

@@ -349,7 +349,7 @@ nlohmann::json TeachSession::EpisodeLocked(const Decision& d, const std::vector<
   }
   const host::Pose end = move.path.empty() ? host::Pose{kSpawnX, kSpawnY, 0.0, 0.0, 0.0} : move.path.back();
   ep->reached = Reached{end.x - kSpawnX, end.y - kSpawnY};
-  ep->hit_wall = move.hit_wall;
+  ep->hit_wall = move.hit_wall || move.goal_clamped;
 
   const auto& model = engine_->model();
   NodeIndex members[kMaxNodes];
@@ -814,7 +814,7 @@ nlohmann::json TeachSession::StateLocked() const {
                           {"stored_note", gap > 0.05 ? "the stored action (" + Fixed2(stored.x) + ", " + Fixed2(stored.y) +
                                                           ") is not where the robot ended (" + Fixed2(reached.x) + ", " +
                                                           Fixed2(reached.y) + "): " +
-                                                          (last_->hit_wall ? "a wall stopped the robot" : "the node kept its last good action")
+                                                          (last_->hit_wall ? "the wall stops the robot" : "the node kept its last good action")
                                                     : std::string()},
                           {"neighbourhood", nb}};
   } else {

@@ -241,10 +241,19 @@ void LoadImage(const std::uint8_t* data, std::size_t size, bool repair) {
                    std::string("a refused image changed the engine: ") + StatusName(s));
     return;
   }
-  // Accepted: it is exactly what the engine saves back, and the engine keeps working.
+  // Accepted: a current-version image is exactly what the engine saves back (an older one is
+  // saved in the current version, and that loads again), and the engine keeps working.
   std::size_t n = 0;
   FUZZ_CHECK(SaveModelImage(lab.engine, lab.again, sizeof lab.again, &n) == Status::kOk);
-  FUZZ_CHECK(n == bytes.size() && std::memcmp(lab.again, bytes.data(), n) == 0);
+  const bool current = bytes.size() >= 6 && bytes[4] == static_cast<std::uint8_t>(kModelImageVersion & 0xFFU) &&
+                       bytes[5] == static_cast<std::uint8_t>(kModelImageVersion >> 8U);
+  if (current) {
+    FUZZ_CHECK(n == bytes.size() && std::memcmp(lab.again, bytes.data(), n) == 0);
+  } else {
+    std::memcpy(lab.before, &lab.engine, sizeof lab.engine);
+    FUZZ_CHECK(LoadModelImage(lab.engine, lab.again, n) == Status::kOk);
+    FUZZ_CHECK(std::memcmp(lab.before, &lab.engine, sizeof lab.engine) == 0);
+  }
   FUZZ_CHECK(!lab.engine.has_pending());
   for (int i = 0; i < 12; ++i) {
     const auto g = static_cast<std::size_t>(i % 3);

@@ -192,7 +192,9 @@ TEST_CASE("live: nothing but hostile input and rest leaves the model byte-identi
   LineStream stream("rest", Joint::kHandRight);
   const std::vector<SpotEvent> events = RunLines(*s.engine, s.threshold, lines, &stream);
   CHECK(events.empty());
-  CHECK(stream.malformed() == 86U);  // k % 7 == 0 for k in 0..599
+  // Garbage (k % 7 == 0: 86 lines) and, since the readers refuse implausible coordinates with
+  // their line and field (issue 12), the 1e30 frames too (k % 3 == 0: 200 lines).
+  CHECK(stream.malformed() == 86U + 200U);
   CHECK(Image(*s.engine) == before);
 }
 

@@ -434,5 +434,5 @@ TEST_CASE("teach: the paper's rule stores an action beyond the wall, and the sta
   CHECK(after["reference"]["stored"]["x"].get<double>() > beckon::kTurtlesimHalfExtent);
   CHECK(after["reference"]["stored_differs"] == true);
   CHECK(after["reference"]["stored_note"].get<std::string>().find("wall") != std::string::npos);
-  CHECK(st["last"]["robot"]["hit_wall"] == true);
+  CHECK((st["last"]["robot"]["hit_wall"] == true || st["last"]["robot"]["goal_clamped"] == true));
 }

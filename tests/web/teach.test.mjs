@@ -118,10 +118,12 @@ try {
   await page.waitForFunction(() => document.querySelectorAll('#history li').length === 3);
   state = await stateOf(page);
   check(state.reference.trained === false, 'Bad made the trained node learn again');
+  await page.waitForFunction(() => !document.getElementById('r-undo').disabled);
   await page.keyboard.press('u');
   await page.waitForFunction(() => document.querySelectorAll('#history li').length === 2);
   state = await stateOf(page);
   check(state.reference.trained === true && state.pending === true, 'Undo takes the bad back: trained again, the decision pending');
+  await page.waitForFunction(() => !document.getElementById('r-good').disabled);
   await page.keyboard.press('g');  // good keeps the trained action
   await page.waitForFunction(() => document.querySelectorAll('#history li').length === 3);
 

@@ -58,6 +58,8 @@ try {
     let streak = 0;
     let own = 0;
     while (streak < 3 && presses < kMaxPresses) {
+      // As a person: press once the page takes gestures again (the last reward has landed).
+      await page.waitForFunction((g) => !document.getElementById(`g-${g}`).disabled, gesture);
       await page.keyboard.press(key);
       seq += 1;
       const p = await settled(page, seq);
@@ -66,6 +68,7 @@ try {
       const answer = now <= kTolerance ? 'd' : now < before ? 'g' : 'b';
       previous = { x: p.x, y: p.y };
       streak = answer === 'd' ? streak + 1 : 0;
+      await page.waitForFunction(() => !document.getElementById('r-good').disabled);
       await page.keyboard.press(answer);
       presses += 1;
       own += 1;
@@ -82,9 +85,11 @@ try {
 
   // Undo, as a person who pressed the wrong key: take back a "done", the node is untrained
   // again and the same decision waits for a reward.
+  await page.waitForFunction(() => !document.getElementById('g-come_closer').disabled);
   await page.keyboard.press('1');
   seq += 1;
   await settled(page, seq);
+  await page.waitForFunction(() => !document.getElementById('r-done').disabled);
   await page.keyboard.press('d');
   await page.waitForFunction(() => !document.getElementById('r-undo').disabled);
   const before = await page.evaluate(async () => (await fetch('/api/state')).json());
