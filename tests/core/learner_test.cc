@@ -128,6 +128,8 @@ TEST_CASE("learner: options - strict Q, retrain on miss, random initial heading"
   retrain.retrain_on_miss = true;
   const Decision t = actions::Propose(table.view(), 1, self1, 1, actions::ClusterHint{}, retrain, rng);
   CHECK(t.branch == Branch::kTrained);
+  actions::Commit(table.view(), t, Reward::kGood, retrain);  // a "good" agrees: still trained
+  CHECK(table.trained(1));
   actions::Commit(table.view(), t, Reward::kBad, retrain);
   CHECK(table.reward(1) == Reward::kBad);
 
