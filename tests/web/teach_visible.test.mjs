@@ -30,7 +30,8 @@ try {
 }
 requireFiles([['beckon', beckon], ['chromium', chromiumPath]], 'teach_visible.test');
 
-const { check, ...result } = checker();
+const result = checker();
+const { check } = result;
 const kTolerance = 0.5;
 const kMaxPresses = 100;
 const work = fs.mkdtempSync(path.join(os.tmpdir(), 'beckon-teach-visible-'));
@@ -97,7 +98,7 @@ try {
   await page.waitForFunction(() => document.getElementById('status').textContent.startsWith('Took back'));
   const after = await page.evaluate(async () => (await fetch('/api/state')).json());
   check(after.pending === true && !(await page.isDisabled('#r-done')), 'after Undo the decision waits for a reward again');
-  check(after.history.length === before.history.length - 1, 'Undo removes the reward from the history');
+  check(after.rewards.done === before.rewards.done - 1, `Undo takes the "done" out of the counts (${before.rewards.done} -> ${after.rewards.done})`);
   check((await page.textContent('#button-effects')).includes('trained action'), 'the buttons say what they will do with a trained node');
 } catch (e) {
   console.error(e);
