@@ -267,9 +267,8 @@ void RunSimulation(const host::TeachData& data, const host::SessionConfig& confi
   std::filesystem::create_directories(sim.out);
   host::LinePlotOptions plot;
   // The data's own name (not its path: the figure goes into documents).
-  const std::string shown = std::filesystem::path(data_name).filename().string().empty()
-                                ? data_name
-                                : std::filesystem::path(data_name).filename().string();
+  const std::string leaf = std::filesystem::path(data_name).filename().string();
+  const std::string shown = leaf.empty() ? data_name : leaf;
   plot.title = std::string("Presses until taught: ") + host::TeacherName(config.teacher.kind) + ", " + preset + ", " +
                shown + ", " + std::to_string(sim.runs) + " runs";
   plot.x_label = "presses (good + bad + done)";

@@ -429,19 +429,13 @@ TEST_CASE("model image: hand-made images with a valid CRC and bad content are re
   CHECK(k.Unchanged());
 }
 
-// The learner options beyond the paper, as the few-rewards preset sets them.
+// The learner options beyond the paper, as the few-rewards preset sets them, with the whole
+// component as the cluster (the spread option the preset does not use).
 EngineConfig FewRewardsImageConfig() {
   EngineConfig c = ImageConfig();
-  c.learner.rule = UpdateRule::kMonotone;
+  c.learner = FewRewardsLearner();
   c.learner.spread = Spread::kComponent;
-  c.learner.search = HeadingSearch::kAlternate;
-  c.learner.delta_max_rad = 1.5707964F;
-  c.learner.step_len = 1.0F;
-  c.learner.step_growth = 1.5F;
-  c.learner.step_shrink = 0.5F;
-  c.learner.step_min = 0.05F;
-  c.learner.step_max = 4.0F;
-  c.learner.world_half_extent = kTurtlesimHalfExtent;
+  c.learner.init_heading = InitHeading::kRandom;  // as ImageConfig: fresh nodes draw from the PRNG
   return c;
 }
 

@@ -105,17 +105,7 @@ TEST_CASE("teaching sessions: seeded, and the few-rewards learner needs fewer pr
   bh::SessionConfig paper;
   paper.max_presses = 3000;
   bh::SessionConfig few = paper;
-  beckon::LearnerConfig& l = few.engine.learner;
-  l.rule = beckon::UpdateRule::kMonotone;
-  l.spread = beckon::Spread::kNeighbours;
-  l.search = beckon::HeadingSearch::kAlternate;
-  l.delta_max_rad = 1.5707964F;
-  l.step_len = 1.0F;
-  l.step_growth = 1.5F;
-  l.step_shrink = 0.5F;
-  l.step_min = 0.05F;
-  l.step_max = 4.0F;
-  l.world_half_extent = beckon::kTurtlesimHalfExtent;
+  few.engine.learner = beckon::FewRewardsLearner();
   const bh::SessionResult a = bh::RunTeachingSession(IdealData(), few, 3);
   const bh::SessionResult b = bh::RunTeachingSession(IdealData(), few, 3);
   const bh::SessionResult p = bh::RunTeachingSession(IdealData(), paper, 3);

@@ -4,6 +4,7 @@ import { spawn } from 'node:child_process';
 import fs from 'node:fs';
 import net from 'node:net';
 import path from 'node:path';
+import process from 'node:process';
 
 export function freePort() {
   return new Promise((resolve, reject) => {
@@ -87,3 +88,25 @@ export function requireFiles(pairs, name) {
 }
 
 export const here = (url) => path.dirname(new URL(url).pathname);
+
+/// What every browser test starts with: --beckon and --artifacts from the command line (the
+/// defaults beside the host build), Debian's chromium ($CHROMIUM) and playwright-core.
+export async function setup(name, url) {
+  const dir = here(url);
+  const args = process.argv.slice(2);
+  const arg = (flag, fallback) => {
+    const i = args.indexOf(flag);
+    return i >= 0 && i + 1 < args.length ? args[i + 1] : fallback;
+  };
+  const beckon = path.resolve(arg('--beckon', process.env.BECKON_BIN || path.join(dir, '../../build/host/bin/beckon')));
+  const artifacts = path.resolve(arg('--artifacts', process.env.BECKON_ARTIFACTS || path.join(path.dirname(beckon), '../artifacts')));
+  const chromiumPath = process.env.CHROMIUM || '/usr/bin/chromium';
+  let chromium;
+  try {
+    ({ chromium } = await import('playwright-core'));
+  } catch (e) {
+    console.error(`${name}: playwright-core is not installed: run \`npm ci\` in ${dir}`);
+    process.exit(1);
+  }
+  return { dir, beckon, artifacts, chromium, chromiumPath };
+}

@@ -9,33 +9,11 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import process from 'node:process';
-import { fileURLToPath } from 'node:url';
 
-import { freePort, launchBrowser, poseOf, settled, startBeckon as start } from './harness.mjs';
+import { freePort, launchBrowser, poseOf, requireFiles, settled, setup, startBeckon as start } from './harness.mjs';
 
-const here = path.dirname(fileURLToPath(import.meta.url));
-const args = process.argv.slice(2);
-const arg = (name, fallback) => {
-  const i = args.indexOf(name);
-  return i >= 0 && i + 1 < args.length ? args[i + 1] : fallback;
-};
-const beckon = path.resolve(arg('--beckon', process.env.BECKON_BIN || path.join(here, '../../build/host/bin/beckon')));
-const artifacts = path.resolve(arg('--artifacts', process.env.BECKON_ARTIFACTS || path.join(path.dirname(beckon), '../artifacts')));
-const chromiumPath = process.env.CHROMIUM || '/usr/bin/chromium';
-
-let chromium;
-try {
-  ({ chromium } = await import('playwright-core'));
-} catch (e) {
-  console.error(`teach.test: playwright-core is not installed: run \`npm ci\` in ${here}`);
-  process.exit(1);
-}
-for (const [what, file] of [['beckon', beckon], ['chromium', chromiumPath]]) {
-  if (!fs.existsSync(file)) {
-    console.error(`teach.test: ${what} not found at ${file}`);
-    process.exit(1);
-  }
-}
+const { beckon, artifacts, chromium, chromiumPath } = await setup('teach.test', import.meta.url);
+requireFiles([['beckon', beckon], ['chromium', chromiumPath]], 'teach.test');
 
 let failures = 0;
 function check(ok, what) {

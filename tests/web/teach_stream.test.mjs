@@ -11,24 +11,9 @@ import os from 'node:os';
 import path from 'node:path';
 import process from 'node:process';
 
-import { checker, freePort, here, launchBrowser, poseOf, requireFiles, startBeckon } from './harness.mjs';
+import { checker, freePort, launchBrowser, poseOf, requireFiles, setup, startBeckon } from './harness.mjs';
 
-const dir = here(import.meta.url);
-const args = process.argv.slice(2);
-const arg = (name, fallback) => {
-  const i = args.indexOf(name);
-  return i >= 0 && i + 1 < args.length ? args[i + 1] : fallback;
-};
-const beckon = path.resolve(arg('--beckon', path.join(dir, '../../build/host/bin/beckon')));
-const artifacts = path.resolve(arg('--artifacts', path.join(path.dirname(beckon), '../artifacts')));
-const chromiumPath = process.env.CHROMIUM || '/usr/bin/chromium';
-let chromium;
-try {
-  ({ chromium } = await import('playwright-core'));
-} catch (e) {
-  console.error(`teach_stream.test: playwright-core is not installed: run \`npm ci\` in ${dir}`);
-  process.exit(1);
-}
+const { dir, beckon, artifacts, chromium, chromiumPath } = await setup('teach_stream.test', import.meta.url);
 const streams = path.join(dir, '../data/streams');
 const takes = ['P2_2_3_p05.csv', 'P2_2_11_p05.csv'].map((f) => path.join(streams, f));
 requireFiles([['beckon', beckon], ['chromium', chromiumPath], ...takes.map((t) => ['recording', t])], 'teach_stream.test');

@@ -1,5 +1,5 @@
 // A person teaches all three gestures through the page, with `beckon teach`'s defaults, the way
-// beckon-the-paper.md's `visible` teacher would: from what the page shows only (where the turtle
+// beyond-the-paper.md's `visible` teacher would: from what the page shows only (where the turtle
 // ends, and the goal markers), good when it ended closer to the goal than the previous time
 // that gesture was performed, bad otherwise, done within 0.5 units; a gesture is taught when
 // three performances in a row end within 0.5. Issue 9 asks for fewer than 100 presses in total.
@@ -10,24 +10,9 @@ import os from 'node:os';
 import path from 'node:path';
 import process from 'node:process';
 
-import { checker, freePort, here, launchBrowser, requireFiles, settled, startBeckon } from './harness.mjs';
+import { checker, freePort, launchBrowser, requireFiles, settled, setup, startBeckon } from './harness.mjs';
 
-const dir = here(import.meta.url);
-const args = process.argv.slice(2);
-const arg = (name, fallback) => {
-  const i = args.indexOf(name);
-  return i >= 0 && i + 1 < args.length ? args[i + 1] : fallback;
-};
-const beckon = path.resolve(arg('--beckon', path.join(dir, '../../build/host/bin/beckon')));
-const artifacts = path.resolve(arg('--artifacts', path.join(path.dirname(beckon), '../artifacts')));
-const chromiumPath = process.env.CHROMIUM || '/usr/bin/chromium';
-let chromium;
-try {
-  ({ chromium } = await import('playwright-core'));
-} catch (e) {
-  console.error(`teach_visible.test: playwright-core is not installed: run \`npm ci\` in ${dir}`);
-  process.exit(1);
-}
+const { beckon, artifacts, chromium, chromiumPath } = await setup('teach_visible.test', import.meta.url);
 requireFiles([['beckon', beckon], ['chromium', chromiumPath]], 'teach_visible.test');
 
 const result = checker();

@@ -128,6 +128,14 @@ Status Load(const ModelView& v, const std::uint8_t* buffer, std::size_t size);
 
 /// Reaches the private state of Engine, GngModel and KnnModel (they befriend it). Internal.
 struct Access {
+  static void SetActions(const ActionView& a, ModelView* v) {
+    v->pose = a.pose;
+    v->reward = a.reward;
+    v->step = a.step;
+    v->search = a.search;
+    v->stamp = a.stamp;
+    v->clock = a.clock;
+  }
   template <std::size_t kCap>
   static ModelView View(Engine<GngModel<kCap>>& e) {
     GngModel<kCap>& m = e.model_;
@@ -136,13 +144,7 @@ struct Access {
     v.capacity = kCap;
     v.config = &e.config_;
     v.rng = &e.rng_;
-    const ActionView a = m.actions_.view();
-    v.pose = a.pose;
-    v.reward = a.reward;
-    v.step = a.step;
-    v.search = a.search;
-    v.stamp = a.stamp;
-    v.clock = a.clock;
+    SetActions(m.actions_.view(), &v);
     v.gng = m.gng_.view();
     v.nearest = &m.nearest_;
     v.has_pending = &e.has_pending_;
@@ -156,13 +158,7 @@ struct Access {
     v.capacity = kCap;
     v.config = &e.config_;
     v.rng = &e.rng_;
-    const ActionView a = m.actions_.view();
-    v.pose = a.pose;
-    v.reward = a.reward;
-    v.step = a.step;
-    v.search = a.search;
-    v.stamp = a.stamp;
-    v.clock = a.clock;
+    SetActions(m.actions_.view(), &v);
     v.memory = m.memory_;
     v.knn_count = &m.count_;
     v.has_pending = &e.has_pending_;
