@@ -247,7 +247,7 @@ Status CheckHeader(const std::uint8_t* b, std::size_t size, Header* h) {
   Reader r(b, kOffsetVersion);
   const std::uint16_t version = r.U16();
   if (version < kModelImageOldestVersion || version > kModelImageVersion) return Status::kBadVersion;
-  const image::Layout& layout = version == 1U ? image::kLayoutV1 : image::kLayout;
+  const image::Layout& layout = version == 1U ? image::kLayoutV1 : version == 2U ? image::kLayoutV2 : image::kLayout;
   const std::uint32_t declared = Load32(b + kOffsetSize);
   if (declared < layout.knn_bytes(0)) return Status::kCorruptImage;
   if (size < declared) return Status::kTruncatedImage;
@@ -402,6 +402,38 @@ Status CheckConfig(const EngineConfig& engine, const std::uint8_t* b, const Head
   return Status::kOk;
 }
 
+// --- the rejection section (version 3) --------------------------------------------------
+
+std::size_t RejectionAt(const Header& h) { return h.size - kModelImageCrcBytes - h.layout->rejection_bytes; }
+
+// A flag 0 / 1 and a threshold: with the flag finite and in [0, kMaxRejectionThreshold],
+// without it all bits 0 (one encoding per state, so a loaded image saves back identically).
+Status ValidateRejection(const std::uint8_t* b, const Header& h) {
+  if (h.layout->rejection_bytes == 0U) return Status::kOk;
+  Reader r(b, RejectionAt(h));
+  const std::uint8_t set = r.U8();
+  const float threshold = r.F32();
+  if (set > 1U) return Status::kCorruptImage;
+  if (set == 0U) return Bits(threshold) == 0U ? Status::kOk : Status::kCorruptImage;
+  if (!std::isfinite(threshold)) return Status::kImageNonFinite;
+  return threshold >= 0.0F && threshold <= kMaxRejectionThreshold ? Status::kOk : Status::kCorruptImage;
+}
+
+// Older images have no threshold: the engine gets none (rejection off), as it was saved.
+float ReadRejection(const std::uint8_t* b, const Header& h) {
+  if (h.layout->rejection_bytes == 0U) return -1.0F;
+  Reader r(b, RejectionAt(h));
+  const bool set = r.U8() == 1U;
+  const float threshold = r.F32();
+  return set ? threshold : -1.0F;
+}
+
+void WriteRejection(Writer& w, float threshold) {
+  const bool set = threshold >= 0.0F;
+  w.U8(set ? 1U : 0U);
+  w.F32(set ? threshold : 0.0F);
+}
+
 Status Validate(const image::ModelView& v, const std::uint8_t* b, std::size_t size, Header* header,
                 std::size_t* knn_count) {
   Header& h = *header;
@@ -421,7 +453,8 @@ Status Validate(const image::ModelView& v, const std::uint8_t* b, std::size_t si
   (void)rng.U64();
   if ((rng.U64() & 1U) == 0U) return Status::kCorruptImage;  // a PCG increment is odd
   *knn_count = count;
-  return v.kind == ModelKind::kGng ? ValidateGng(v, b, h) : ValidateKnn(v, b, h, count);
+  BECKON_TRY(v.kind == ModelKind::kGng ? ValidateGng(v, b, h) : ValidateKnn(v, b, h, count));
+  return ValidateRejection(b, h);
 }
 
 // --- apply (after Validate) ----------------------------------------------------------------
@@ -495,6 +528,7 @@ void Apply(const image::ModelView& v, const std::uint8_t* b, const Header& h, st
       }
     }
   }
+  *v.rejection = ReadRejection(b, h);
   *v.has_pending = false;
 }
 
@@ -594,6 +628,7 @@ Status Save(const ModelView& v, std::uint8_t* buffer, std::size_t capacity, std:
       WriteStep(w, v, i);
     }
   }
+  WriteRejection(w, *v.rejection);
   w.U32(Crc32(buffer, w.pos()));
   BECKON_DCHECK(w.pos() == bytes);
   if (size != nullptr) *size = bytes;

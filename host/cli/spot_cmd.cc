@@ -12,10 +12,13 @@
 
 #include "beckon/engine.h"
 #include "beckon/host/dataset.h"
+#include "beckon/host/model_file.h"
 #include "beckon/host/live.h"
 #include "beckon/host/live_io.h"
+#include "beckon/model_image.h"
 #include "beckon/spotter.h"
 #include "commands.h"
+#include "config_text.h"
 #include "live_options.h"
 #include "options.h"
 
@@ -57,11 +60,58 @@ struct Printer {
   }
 };
 
+// Pretrains on the tagged windows of --train (of the chosen subjects) and sets the engine's
+// rejection threshold from them.
+void PretrainSpotModel(const std::string& train, const std::vector<std::string>& subjects, const std::string& windows,
+                       int epochs, std::uint64_t seed, EngineConfig config, const host::DatasetOptions& dopt,
+                       const SpotterConfig& spotter, const host::RejectOptions& reject, host::Joint hand, GngEngine& engine) {
+  if (train.empty()) throw std::invalid_argument("--train is needed: there is no model to spot with yet");
+  std::vector<std::string> train_files;
+  for (const std::string& f : host::RecordingFiles(train)) {
+    if (subjects.empty() || std::find(subjects.begin(), subjects.end(), SubjectOf(f)) != subjects.end()) train_files.push_back(f);
+  }
+  if (train_files.empty()) throw std::runtime_error(train + ": no training recordings of the given subjects");
+  std::fprintf(stderr, "pretraining on %zu recordings of %s ...\n", train_files.size(), train.c_str());
+  const host::Dataset data = windows == "tags" ? host::LoadRecorded(train, train_files, dopt)
+                                               : host::SpottedDataset(train, train_files, dopt, spotter, hand);
+  config.descriptor = data.descriptor;
+  if (engine.Init(config, seed) != Status::kOk) throw std::runtime_error("invalid engine configuration");
+  const float threshold = host::PretrainForSpotting(engine, data, epochs, seed, reject);
+  std::fprintf(stderr, "%zu windows, %zu nodes, rejection threshold %.4f\n", data.samples.size(), engine.model().size(),
+               static_cast<double>(threshold));
+}
+
+// A model keeps its own settings (as in replay and teach): options given that contradict it
+// are an error. Its rejection threshold comes with it; an image older than format 3 has none.
+void LoadSpotModel(const CLI::App& cmd, const std::string& path, const std::vector<std::uint8_t>& image,
+                   EngineConfig asked, std::uint64_t seed, GngEngine& engine) {
+  EngineConfig stored;
+  Status s = ReadModelImageConfig(image.data(), image.size(), &stored);
+  if (s != Status::kOk) throw host::ModelFileError(path, s);
+  asked.descriptor.ranges = stored.descriptor.ranges;  // learned from the training windows, not an option
+  const std::vector<OptionDifference> taken = RequireExplicitOptionsMatch(cmd, stored, asked, path);
+  if (!taken.empty()) std::fprintf(stderr, "note: %s keeps its own settings: %s\n", path.c_str(), JoinDifferences(taken).c_str());
+  if (engine.Init(stored, seed) != Status::kOk) throw std::runtime_error("invalid engine configuration");
+  s = LoadModelImage(engine, image.data(), image.size());
+  if (s != Status::kOk) throw host::ModelFileError(path, s);
+  if (engine.has_rejection_threshold()) {
+    std::fprintf(stderr, "loaded model %s (%zu nodes, rejection threshold %.4f)\n", path.c_str(), engine.model().size(),
+                 static_cast<double>(engine.rejection_threshold()));
+  } else {
+    std::fprintf(stderr,
+                 "loaded model %s (%zu nodes) without a rejection threshold (saved before model format 3): nothing "
+                 "is rejected; pretrain anew with --train to set one\n",
+                 path.c_str(), engine.model().size());
+  }
+}
+
 }  // namespace
 
 void AddSpot(CLI::App& app) {
   struct Args {
     std::string train;
+    std::string model;
+    bool no_save = false;
     std::vector<std::string> train_subjects;
     std::vector<std::string> files;
     std::string stream;
@@ -89,10 +139,18 @@ void AddSpot(CLI::App& app) {
       "never learned. With tags, a last line {\"summary\": {...}}: precision, recall, F1, latency\n"
       "(beyond-the-paper §3: a tag is detected when a spot's decision comes within 3 s after it and its\n"
       "window contains it).\n\n"
+      "--model FILE keeps the pretrained model and its rejection threshold: pretrained on --train and saved\n"
+      "when FILE does not exist yet, loaded (no --train needed) when it does, saved back at the end.\n\n"
       "Example:  beckon spot --train ../shared/data/msrc12 --train-subjects p01,p02,p03,p04,p05 \\\n"
       "                      ../shared/data/msrc12/*_p0[6-9].csv ../shared/data/msrc12/*_p10.csv\n"
+      "          beckon spot --train ../shared/data/msrc12 --model spot.bkmi take.csv   # then: spot --model spot.bkmi\n"
       "          beckon play take.csv --to - | beckon spot --train ../shared/data/msrc12 --stream -");
-  cmd->add_option("--train", args->train, "folder (or file) of tagged recordings to pretrain on")->required();
+  cmd->add_option("--train", args->train, "folder (or file) of tagged recordings to pretrain on (unless --model exists)");
+  cmd->add_option("--model", args->model,
+                  "model image file: if it exists, spot with it (its settings, nodes and rejection threshold); "
+                  "otherwise pretrain on --train and keep the model in it. Saved back at the end (atomic replace), "
+                  "with what the rewards taught");
+  cmd->add_flag("--no-save", args->no_save, "with --model: do not save the model back");
   cmd->add_option("--train-subjects", args->train_subjects,
                   "only the training files of these subjects (MSRC-12 names end in _pNN), e.g. p01,p02")
       ->delimiter(',')
@@ -112,36 +170,32 @@ void AddSpot(CLI::App& app) {
   AddLiveOptions(*cmd, args->live);
   AddEngineOptions(*cmd, args->engine);
   AddDataOptions(*cmd, args->data_options);
-  cmd->callback([args] {
+  cmd->callback([args, cmd] {
     if (args->files.empty() == args->stream.empty()) throw std::invalid_argument("give recordings to spot in, or --stream, not both");
     host::DatasetOptions dopt = MakeDatasetOptions(args->data_options);
     const host::Joint hand = LiveHand(dopt);
     dopt.joint = host::JointChoice::Named(hand);
     const std::optional<host::Endpoint> robot_out = RobotOutEndpoint(args->live);
-    std::vector<std::string> train_files;
-    for (const std::string& f : host::RecordingFiles(args->train)) {
-      if (args->train_subjects.empty() ||
-          std::find(args->train_subjects.begin(), args->train_subjects.end(), SubjectOf(f)) != args->train_subjects.end()) {
-        train_files.push_back(f);
-      }
-    }
-    if (train_files.empty()) throw std::runtime_error(args->train + ": no training recordings of the given subjects");
-    std::fprintf(stderr, "pretraining on %zu recordings of %s ...\n", train_files.size(), args->train.c_str());
     const SpotterConfig spotter = MakeSpotterConfig(args->live);
-    const host::Dataset data = args->train_windows == "tags"
-                                   ? host::LoadRecorded(args->train, train_files, dopt)
-                                   : host::SpottedDataset(args->train, train_files, dopt, spotter, hand);
-    EngineConfig config = MakeEngineConfig(args->engine);
-    config.descriptor = data.descriptor;
-    config.learner.radius = args->radius == "small" ? Radius::kSmall : args->radius == "medium" ? Radius::kMedium : Radius::kLarge;
+    std::optional<std::vector<std::uint8_t>> image;
+    if (!args->model.empty()) {
+      if (!args->no_save) host::CheckWritable(args->model);  // now, not after the work
+      image = host::ReadFileBytes(args->model, host::kMaxModelFileBytes);
+    }
+    EngineConfig asked = MakeEngineConfig(args->engine);
+    asked.descriptor = dopt.descriptor;  // --evolution, --evolution-steps; the ranges come from the data
+    asked.learner.radius = args->radius == "small" ? Radius::kSmall : args->radius == "medium" ? Radius::kMedium : Radius::kLarge;
     auto engine = std::make_unique<GngEngine>();
-    if (engine->Init(config, args->seed) != Status::kOk) throw std::runtime_error("invalid engine configuration");
-    const float threshold =
-        host::PretrainForSpotting(*engine, data, args->pretrain_epochs, args->seed, MakeRejectOptions(args->live));
-    std::fprintf(stderr, "%zu windows, %zu nodes, rejection threshold %.4f%s\n", data.samples.size(), engine->model().size(),
-                 static_cast<double>(threshold), args->live.no_reject ? " (rejection off)" : "");
+    if (image) {
+      LoadSpotModel(*cmd, args->model, *image, asked, args->seed, *engine);
+    } else {
+      PretrainSpotModel(args->train, args->train_subjects, args->train_windows, args->pretrain_epochs, args->seed, asked,
+                        dopt, spotter, MakeRejectOptions(args->live), hand, *engine);
+    }
+    if (args->live.no_reject) std::fprintf(stderr, "rejection off (--no-reject)\n");
+    const EngineConfig config = engine->config();
 
-    host::LiveSpotting live(*engine, spotter, threshold, !args->live.no_reject);
+    host::LiveSpotting live(*engine, spotter, !args->live.no_reject);
     RobotOut robot(robot_out);
     Printer out{args->json};
     out.Header();
@@ -234,6 +288,10 @@ void AddSpot(CLI::App& app) {
                                   {"accepted_in_vocabulary", s.accepted_in_vocabulary},
                                   {"rejected_out_of_vocabulary", s.rejected_out_of_vocabulary}}}};
       std::printf("%s\n", j.dump().c_str());
+    }
+    if (!args->model.empty() && !args->no_save) {
+      host::FileModelStore(args->model).Save(*engine);
+      std::fprintf(stderr, "saved model %s (%zu nodes)\n", args->model.c_str(), engine->model().size());
     }
   });
 }

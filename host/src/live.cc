@@ -156,8 +156,8 @@ std::optional<TimedFrame> LineStream::Feed(const std::string& line) {
   return std::nullopt;
 }
 
-LiveSpotting::LiveSpotting(GngEngine& engine, const SpotterConfig& config, float threshold, bool reject)
-    : engine_(engine), threshold_(threshold), reject_(reject) {
+LiveSpotting::LiveSpotting(GngEngine& engine, const SpotterConfig& config, bool reject)
+    : engine_(engine), reject_(reject) {
   Reset(config);
 }
 
@@ -186,7 +186,7 @@ std::optional<SpotEvent> LiveSpotting::Push(const TimedFrame& frame) {
   if (e.status != Status::kOk) return e;
   const float d_sq = NearestDistanceSq(engine_.model(), xi);
   e.distance = d_sq < 0.0F ? -1.0 : std::sqrt(static_cast<double>(d_sq));
-  if (reject_ && IsUnknown(engine_.model(), xi, threshold_)) return e;  // unknown: nothing moves
+  if (threshold() >= 0.0F && IsUnknown(engine_.model(), xi, threshold())) return e;  // unknown: nothing moves
   e.status = engine_.DecideOn(xi, &e.decision);
   e.accepted = e.status == Status::kOk;
   e.node = e.decision.node;
@@ -206,7 +206,16 @@ float PretrainForSpotting(GngEngine& engine, const Dataset& data, int epochs, st
       }
     }
   }
-  return RejectionThresholdFor(engine, data, reject);
+  const float threshold = RejectionThresholdFor(engine, data, reject);
+  if (engine.SetRejectionThreshold(threshold) != Status::kOk) throw std::runtime_error("the rejection threshold is out of range");
+  return threshold;
+}
+
+float EnsureRejectionThreshold(GngEngine& engine, const Dataset& data, const RejectOptions& reject) {
+  if (engine.has_rejection_threshold()) return engine.rejection_threshold();
+  const float threshold = RejectionThresholdFor(engine, data, reject);
+  if (engine.SetRejectionThreshold(threshold) != Status::kOk) throw std::runtime_error("the rejection threshold is out of range");
+  return threshold;
 }
 
 float RejectionThresholdFor(const GngEngine& engine, const Dataset& data, const RejectOptions& reject) {

@@ -17,7 +17,8 @@ void TeachSession::EnableLive(const TeachLiveConfig& config) {
   if (config.spotter.Validate() != Status::kOk) throw std::invalid_argument("invalid spotter configuration");
   live_ = std::make_unique<Live>();
   live_->config = config;
-  live_->threshold = RejectionThresholdFor(*engine_, data_.dataset, config.reject);
+  // The model's own threshold (kept in its image); one derived from the data if it has none.
+  live_->threshold = EnsureRejectionThreshold(*engine_, data_.dataset, config.reject);
   live_->stream = {{"connected", false}, {"note", "waiting for the stream"}};
   Touch();
 }
@@ -58,8 +59,8 @@ void TeachSession::PushLive(const TimedFrame& read, const std::vector<TimedFrame
   // The spotter works on this engine: rebuilt (threshold again) when Reset or Load replaced
   // it, restarted when a button or an upload filled the engine's window in between.
   if (!L.spotting || L.engine != engine_.get()) {
-    L.threshold = RejectionThresholdFor(*engine_, data_.dataset, L.config.reject);
-    L.spotting = std::make_unique<LiveSpotting>(*engine_, L.config.spotter, L.threshold, L.config.reject.enabled);
+    L.threshold = EnsureRejectionThreshold(*engine_, data_.dataset, L.config.reject);
+    L.spotting = std::make_unique<LiveSpotting>(*engine_, L.config.spotter, L.config.reject.enabled);
     L.engine = engine_.get();
     L.window.clear();
     L.episodes_seen = episodes_;

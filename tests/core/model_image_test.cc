@@ -12,14 +12,16 @@
 #include "beckon/model_image.h"
 #include "beckon/teacher.h"
 #include "data/model_image_v1.h"
+#include "data/model_image_v2.h"
 #include "test_support.h"
 
 namespace beckon {
 namespace {
 
-// Offsets of the version 2 layout (model_image.h), spelled out independently of the code:
+// Offsets of the version 3 layout (model_image.h), spelled out independently of the code:
 // header 20, config 107, PRNG 16; GNG: inputs 4, count 2, clock 4, slots of 2 + 80 + 4 + 12
-// + 4 (step) + 1 (search) + 4 (stamp); kNN: count 2, clock 4, entries of 1 + 80 + 12 + 9.
+// + 4 (step) + 1 (search) + 4 (stamp); kNN: count 2, clock 4, entries of 1 + 80 + 12 + 9;
+// then the rejection section (flag 1, threshold 4) and the CRC (4).
 constexpr std::size_t kRngAt = 127;
 constexpr std::size_t kModelAt = 143;
 constexpr std::size_t kSlotBytes = 107;
@@ -29,6 +31,7 @@ std::size_t AgesAt() {
   return kModelAt + 10 + kCap * kSlotBytes;
 }
 std::size_t KnnEntryAt(std::size_t i) { return kModelAt + 6 + i * 102; }
+std::size_t RejectionAt(std::size_t size) { return size - 4 - 5; }
 
 template <class M>
 struct IsKnn : std::false_type {};
@@ -122,6 +125,7 @@ template <class Model>
 void PrepareTrained(Fixture<Model>& f, bool knn) {
   REQUIRE(f.a.Init(ImageConfig(), 11) == Status::kOk);
   Train(f.a, 5, knn ? 150 : 300, 120);
+  REQUIRE(f.a.SetRejectionThreshold(0.25F) == Status::kOk);  // the section is part of every check
   REQUIRE(SaveModelImage(f.a, f.image, sizeof f.image, &f.size) == Status::kOk);
 }
 
@@ -179,8 +183,8 @@ TEST_CASE("model image: the header is little endian, byte by byte") {
   auto& f = GetFixture<GngModel<4>>();
   PrepareTrained(f, false);
   CHECK(f.size == ModelImageCapacity<GngModel<4>>());
-  CHECK(f.size == kModelAt + 10 + 4 * kSlotBytes + 6 + 4);
-  const std::uint8_t head[] = {'B', 'K', 'M', 'I', 2, 0, 1, 20, 4, 0, 0, 0};
+  CHECK(f.size == kModelAt + 10 + 4 * kSlotBytes + 6 + 5 + 4);
+  const std::uint8_t head[] = {'B', 'K', 'M', 'I', 3, 0, 1, 20, 4, 0, 0, 0};
   CHECK(std::memcmp(f.image, head, sizeof head) == 0);
   CHECK(f.image[12] == (f.size & 0xFFU));
   CHECK(f.image[13] == (f.size >> 8U));
@@ -197,6 +201,9 @@ TEST_CASE("model image: the header is little endian, byte by byte") {
   CHECK(ConfigHash(read) == hash);
   CHECK(kind == ModelKind::kGng);
   CHECK(capacity == 4);
+  // The rejection section: flag 1, then 0.25 (0x3E800000), low byte first.
+  const std::uint8_t rejection[] = {1, 0x00, 0x00, 0x80, 0x3E};
+  CHECK(std::memcmp(f.image + RejectionAt(f.size), rejection, sizeof rejection) == 0);
 }
 
 TEST_CASE_TEMPLATE("model image: round trip is bit-exact and decisions continue identically", Model, GngModel<4>,
@@ -224,6 +231,7 @@ TEST_CASE_TEMPLATE("model image: round trip is bit-exact and decisions continue 
   REQUIRE(SaveModelImage(f.b, f.again, sizeof f.again, &size2) == Status::kOk);
   CHECK(size2 == f.size);
   CHECK(std::memcmp(f.image, f.again, f.size) == 0);
+  CHECK(f.b.rejection_threshold() == 0.25F);
 
   CHECK(DivergentSteps(f.a, f.b, 77, 150) == 0);
   REQUIRE(SaveModelImage(f.a, f.image, sizeof f.image, &f.size) == Status::kOk);
@@ -523,12 +531,145 @@ TEST_CASE("model image: a version 1 image (before the learner options) loads as 
     REQUIRE(e.Reward(static_cast<int>(GoalReward(d, kTableIGoals[g], 0.1F))) == Status::kOk);
   }
   CHECK(differ == 0);
-  // Saved again, it is a version 2 image of the same model.
+  // Saved again, it is a current (version 3) image of the same model.
   static std::uint8_t again[ModelImageCapacity<GngModel<8>>()];
   std::size_t size = 0;
   REQUIRE(SaveModelImage(e, again, sizeof again, &size) == Status::kOk);
-  CHECK(again[4] == 2);
+  CHECK(again[4] == 3);
   CHECK(size == ModelImageCapacity<GngModel<8>>());
+}
+
+TEST_CASE("engine: the rejection threshold is finite and in range, or nothing changes") {
+  static Engine<GngModel<4>> e;
+  REQUIRE(e.Init(ImageConfig(), 1) == Status::kOk);
+  CHECK_FALSE(e.has_rejection_threshold());
+  CHECK(e.SetRejectionThreshold(std::numeric_limits<float>::quiet_NaN()) == Status::kNonFiniteInput);
+  CHECK(e.SetRejectionThreshold(std::numeric_limits<float>::infinity()) == Status::kNonFiniteInput);
+  CHECK(e.SetRejectionThreshold(-0.1F) == Status::kInputOutOfRange);
+  CHECK(e.SetRejectionThreshold(2e15F) == Status::kInputOutOfRange);
+  CHECK_FALSE(e.has_rejection_threshold());
+  REQUIRE(e.SetRejectionThreshold(0.0F) == Status::kOk);  // everything off a node is unknown
+  CHECK(e.has_rejection_threshold());
+  REQUIRE(e.SetRejectionThreshold(0.3F) == Status::kOk);
+  CHECK(e.SetRejectionThreshold(-1.0F) == Status::kInputOutOfRange);
+  CHECK(e.rejection_threshold() == 0.3F);
+  e.ClearRejectionThreshold();
+  CHECK_FALSE(e.has_rejection_threshold());
+  REQUIRE(e.SetRejectionThreshold(0.3F) == Status::kOk);
+  REQUIRE(e.Init(ImageConfig(), 1) == Status::kOk);  // a new model has none
+  CHECK_FALSE(e.has_rejection_threshold());
+}
+
+TEST_CASE_TEMPLATE("model image: the rejection threshold round-trips; a corrupt one is refused, the engine untouched",
+                   Model, GngModel<4>, KnnModel<4>) {
+  auto& f = GetFixture<Model>();
+  PrepareTrained(f, IsKnn<Model>::value);
+  const std::size_t at = RejectionAt(f.size);
+  // No threshold: flag 0 and zero bits; it loads as none, over an engine that had one.
+  f.a.ClearRejectionThreshold();
+  REQUIRE(SaveModelImage(f.a, f.image, sizeof f.image, &f.size) == Status::kOk);
+  const std::uint8_t none[] = {0, 0, 0, 0, 0};
+  CHECK(std::memcmp(f.image + at, none, sizeof none) == 0);
+  REQUIRE(f.b.Init(ImageConfig(), 5) == Status::kOk);
+  REQUIRE(f.b.SetRejectionThreshold(0.7F) == Status::kOk);
+  REQUIRE(LoadModelImage(f.b, f.image, f.size) == Status::kOk);
+  CHECK_FALSE(f.b.has_rejection_threshold());
+  // A threshold, bit for bit.
+  const float threshold = 0x1.3c8f5cp-2F;
+  REQUIRE(f.a.SetRejectionThreshold(threshold) == Status::kOk);
+  REQUIRE(SaveModelImage(f.a, f.image, sizeof f.image, &f.size) == Status::kOk);
+  REQUIRE(LoadModelImage(f.b, f.image, f.size) == Status::kOk);
+  REQUIRE(f.b.has_rejection_threshold());
+  CHECK(f.b.rejection_threshold() == threshold);
+  std::size_t size2 = 0;
+  REQUIRE(SaveModelImage(f.b, f.again, sizeof f.again, &size2) == Status::kOk);
+  CHECK(std::memcmp(f.image, f.again, f.size) == 0);
+
+  // Corrupt sections with a valid CRC: refused by name, the engine byte for byte as it was.
+  REQUIRE(f.b.SetRejectionThreshold(0.7F) == Status::kOk);
+  f.Snapshot();
+  struct Case {
+    std::uint8_t flag;
+    float threshold;
+    Status want;
+  };
+  const Case cases[] = {
+      {1, std::numeric_limits<float>::quiet_NaN(), Status::kImageNonFinite},
+      {1, std::numeric_limits<float>::infinity(), Status::kImageNonFinite},
+      {1, -0.5F, Status::kCorruptImage},
+      {1, -std::numeric_limits<float>::denorm_min(), Status::kCorruptImage},
+      {1, 2e15F, Status::kCorruptImage},
+      {2, 0.5F, Status::kCorruptImage},        // a flag that is neither
+      {0, 0.5F, Status::kCorruptImage},        // a threshold without the flag
+      {0, -0.0F, Status::kCorruptImage},       // none is all bits 0
+  };
+  int wrong = 0;
+  for (const Case& c : cases) {
+    std::memcpy(f.work, f.image, f.size);
+    f.work[at] = c.flag;
+    PutF32(f.work + at + 1, c.threshold);
+    FixCrc(f.work, f.size);
+    wrong += LoadModelImage(f.b, f.work, f.size) == c.want ? 0 : 1;
+    wrong += f.Unchanged() ? 0 : 1;
+  }
+  CHECK(wrong == 0);
+  CHECK(f.b.rejection_threshold() == 0.7F);
+}
+
+// The config the version 2 fixture (data/model_image_v2.h) was written with: V1Config() and
+// options of version 2 (alternating search, adaptive steps, turtlesim's world).
+EngineConfig V2Config() {
+  EngineConfig c = V1Config();
+  c.learner.search = HeadingSearch::kAlternate;
+  c.learner.step_growth = 1.5F;
+  c.learner.step_shrink = 0.5F;
+  c.learner.step_min = 0.02F;
+  c.learner.step_max = 1.0F;
+  c.learner.world_half_extent = kTurtlesimHalfExtent;
+  return c;
+}
+
+TEST_CASE("model image: a version 2 image (before the rejection section) loads with rejection off") {
+  static Engine<GngModel<8>> e;
+  const std::size_t n = sizeof test::kModelImageV2;
+  EngineConfig read;
+  REQUIRE(ReadModelImageConfig(test::kModelImageV2, n, &read) == Status::kOk);
+  CHECK(ConfigHash(read) == ConfigHash(V2Config()));
+  REQUIRE(e.Init(V2Config(), 1) == Status::kOk);
+  REQUIRE(e.SetRejectionThreshold(0.4F) == Status::kOk);
+  static std::uint8_t work[sizeof test::kModelImageV2];
+  std::memcpy(work, test::kModelImageV2, n);
+  work[n - 9] ^= 0x01U;  // the last byte of the edge ages in version 2: every byte still matters
+  CHECK(LoadModelImage(e, work, n) == Status::kBadChecksum);
+  CHECK(e.rejection_threshold() == 0.4F);
+  REQUIRE(LoadModelImage(e, test::kModelImageV2, n) == Status::kOk);
+  CHECK_FALSE(e.has_rejection_threshold());  // saved without one: nothing is rejected
+  // The decisions the writing program took next, from the same samples.
+  Rng data(7, 3);
+  for (int i = 0; i < 300 + 60; ++i) (void)V1Sample(data, i < 300 ? i % 3 : (i - 300) % 3);
+  int differ = 0;
+  for (int i = 0; i < 12; ++i) {
+    const int g = i % 3;
+    Decision d;
+    REQUIRE(e.DecideOn(V1Sample(data, g), &d) == Status::kOk);
+    const float* want = test::kExpectedAfterV2[i];
+    differ += (d.action.x == want[0] && d.action.y == want[1] && d.action.theta == want[2] &&
+               static_cast<float>(d.node) == want[3])
+                  ? 0
+                  : 1;
+    REQUIRE(e.Reward(static_cast<int>(GoalReward(d, kTableIGoals[g], e.config().learner.step_len))) == Status::kOk);
+  }
+  CHECK(differ == 0);
+  // Saved again, it is a version 3 image: the version 2 bytes with an empty rejection section.
+  static std::uint8_t again[ModelImageCapacity<GngModel<8>>()];
+  std::size_t size = 0;
+  REQUIRE(LoadModelImage(e, test::kModelImageV2, n) == Status::kOk);
+  REQUIRE(SaveModelImage(e, again, sizeof again, &size) == Status::kOk);
+  CHECK(size == n + 5);
+  CHECK(again[4] == 3);
+  CHECK(std::memcmp(again + 12 + 4, test::kModelImageV2 + 12 + 4, n - 4 - 16) == 0);  // config .. edges
+  const std::uint8_t none[] = {0, 0, 0, 0, 0};
+  CHECK(std::memcmp(again + n - 4, none, sizeof none) == 0);
 }
 
 }  // namespace

@@ -133,3 +133,39 @@ TEST_CASE("cli: spot --stream tcp:// takes a player, reports a disconnect mid-li
 }
 
 }  // namespace
+
+TEST_CASE("cli: spot --model keeps the pretrained model and its rejection threshold; loaded, it spots alike") {
+  const TempDir dir;
+  const std::string model = dir.Path("spot.bkmi");
+  const std::string other = kData + "-more/P1_1_10_p02.csv";  // out-of-vocabulary movements
+  int status = -1;
+  // A tight threshold, so that some spots are unknown: the loaded model must judge them alike.
+  const std::string first = Sh(dir, kCli + " spot --json --no-learn --reject-scale 0.5" + kTrain + " --model " + model + " " +
+                                        kTake + " " + other + " 2>" + dir.Path("err1.txt"), &status);
+  REQUIRE(status == 0);
+  CHECK(Read(dir.Path("err1.txt")).find("saved model") != std::string::npos);
+  // No --train: the model is loaded, its threshold with it (not the default scale 1 one).
+  const std::string second =
+      Sh(dir, kCli + " spot --json --no-learn --no-save --model " + model + " " + kTake + " " + other + " 2>" + dir.Path("err2.txt"),
+         &status);
+  REQUIRE(status == 0);
+  const std::string err2 = Read(dir.Path("err2.txt"));
+  CHECK(err2.find("loaded model") != std::string::npos);
+  CHECK(err2.find("pretraining") == std::string::npos);
+  const Spots a = Parse(first);
+  const Spots b = Parse(second);
+  REQUIRE(a.spots.size() >= 5U);
+  REQUIRE(a.spots.size() == b.spots.size());
+  std::size_t unknown = 0;
+  for (std::size_t i = 0; i < a.spots.size(); ++i) {
+    CHECK(a.spots[i]["distance"] == b.spots[i]["distance"]);
+    CHECK(a.spots[i]["accepted"] == b.spots[i]["accepted"]);
+    unknown += a.spots[i]["accepted"].get<bool>() ? 0U : 1U;
+  }
+  CHECK(unknown > 0U);
+  CHECK(unknown < a.spots.size());
+  // Without --train and without a model file there is nothing to spot with.
+  (void)Sh(dir, kCli + " spot --model " + dir.Path("none.bkmi") + " " + kTake + " 2>" + dir.Path("err3.txt"), &status);
+  CHECK(status != 0);
+  CHECK(Read(dir.Path("err3.txt")).find("--train is needed") != std::string::npos);
+}

@@ -122,8 +122,8 @@ std::vector<std::uint8_t> Image(const GngEngine& e) {
 }
 
 // Runs lines through the live path, rewarding every accepted spot +1 (so the model changes).
-std::vector<SpotEvent> RunLines(GngEngine& engine, float threshold, const std::vector<std::string>& lines, LineStream* s) {
-  LiveSpotting live(engine, SpotterConfig{}, threshold, true);
+std::vector<SpotEvent> RunLines(GngEngine& engine, const std::vector<std::string>& lines, LineStream* s) {
+  LiveSpotting live(engine, SpotterConfig{}, true);
   Resampler30 resampler;
   std::vector<TimedFrame> grid;
   std::vector<SpotEvent> events;
@@ -160,8 +160,8 @@ TEST_CASE("live: a stream with hostile lines spots and learns exactly as the cle
   Spotting b{std::make_unique<GngEngine>(*a.engine), a.threshold};
   LineStream sa("clean", Joint::kHandRight);
   LineStream sb("dirty", Joint::kHandRight);
-  const std::vector<SpotEvent> ea = RunLines(*a.engine, a.threshold, clean, &sa);
-  const std::vector<SpotEvent> eb = RunLines(*b.engine, b.threshold, dirty, &sb);
+  const std::vector<SpotEvent> ea = RunLines(*a.engine, clean, &sa);
+  const std::vector<SpotEvent> eb = RunLines(*b.engine, dirty, &sb);
   CHECK(sa.malformed() == 0U);
   CHECK(sb.malformed() == inserted);
   CHECK(sb.frames() == sa.frames());
@@ -190,7 +190,7 @@ TEST_CASE("live: nothing but hostile input and rest leaves the model byte-identi
     if (k % 7 == 0) lines.push_back("\xff\xfe garbage");
   }
   LineStream stream("rest", Joint::kHandRight);
-  const std::vector<SpotEvent> events = RunLines(*s.engine, s.threshold, lines, &stream);
+  const std::vector<SpotEvent> events = RunLines(*s.engine, lines, &stream);
   CHECK(events.empty());
   // Garbage (k % 7 == 0: 86 lines) and, since the readers refuse implausible coordinates with
   // their line and field (issue 12), the 1e30 frames too (k % 3 == 0: 200 lines).
@@ -203,7 +203,7 @@ TEST_CASE("live: spotting a recording and its wire lines gives the same spots") 
   const Recording rec = ReadRecording(kData + "P2_1_11_p03.csv");
   Spotting a = Pretrained();
   Spotting b{std::make_unique<GngEngine>(*a.engine), a.threshold};
-  LiveSpotting live(*a.engine, SpotterConfig{}, a.threshold, true);
+  LiveSpotting live(*a.engine, SpotterConfig{}, true);
   Resampler30 resampler;
   std::vector<TimedFrame> grid;
   std::vector<SpotEvent> from_file;
@@ -215,7 +215,7 @@ TEST_CASE("live: spotting a recording and its wire lines gives the same spots") 
   }
   // No rewards here: both engines decide on the same frames with the same state.
   LineStream s("wire", Joint::kHandRight);
-  LiveSpotting live_b(*b.engine, SpotterConfig{}, b.threshold, true);
+  LiveSpotting live_b(*b.engine, SpotterConfig{}, true);
   Resampler30 rb;
   std::vector<SpotEvent> from_wire;
   for (const std::string& line : WireLines(rec, dir)) {
@@ -232,6 +232,47 @@ TEST_CASE("live: spotting a recording and its wire lines gives the same spots") 
     CHECK(from_file[i].distance == from_wire[i].distance);
     CHECK(from_file[i].accepted == from_wire[i].accepted);
   }
+}
+
+TEST_CASE("live: the rejection threshold travels in the model image; without one nothing is rejected") {
+  Spotting a = Pretrained();
+  REQUIRE(a.engine->has_rejection_threshold());
+  CHECK(a.engine->rejection_threshold() == a.threshold);
+  CHECK(a.threshold > 0.0F);
+  const std::vector<std::uint8_t> image = Image(*a.engine);
+  auto b = std::make_unique<GngEngine>();
+  REQUIRE(b->Init(a.engine->config(), 99) == Status::kOk);
+  CHECK(!b->has_rejection_threshold());
+  REQUIRE(LoadModelImage(*b, image.data(), image.size()) == Status::kOk);
+  REQUIRE(b->has_rejection_threshold());
+  CHECK(b->rejection_threshold() == a.threshold);
+  // A tight threshold (kept in the image like the derived one) makes some spots unknown; the
+  // loaded engine judges every spot as the saved one, and without a threshold accepts all.
+  REQUIRE(a.engine->SetRejectionThreshold(0.5F * a.threshold) == Status::kOk);
+  const std::vector<std::uint8_t> tight = Image(*a.engine);
+  REQUIRE(LoadModelImage(*b, tight.data(), tight.size()) == Status::kOk);
+  auto c = std::make_unique<GngEngine>(*b);
+  c->ClearRejectionThreshold();
+  const test::TempDir dir;
+  const std::vector<std::string> lines = WireLines(ReadRecording(kData + "P2_1_11_p03.csv"), dir);
+  LineStream sa("a", Joint::kHandRight);
+  LineStream sb("b", Joint::kHandRight);
+  LineStream sc("c", Joint::kHandRight);
+  const std::vector<SpotEvent> ea = RunLines(*a.engine, lines, &sa);
+  const std::vector<SpotEvent> eb = RunLines(*b, lines, &sb);
+  const std::vector<SpotEvent> ec = RunLines(*c, lines, &sc);
+  REQUIRE(ea.size() == eb.size());
+  REQUIRE(ea.size() == ec.size());
+  std::size_t unknown = 0;
+  for (std::size_t i = 0; i < ea.size(); ++i) {
+    CHECK(ea[i].accepted == eb[i].accepted);
+    CHECK(ea[i].node == eb[i].node);
+    unknown += ea[i].accepted ? 0U : 1U;
+  }
+  CHECK(unknown > 0U);
+  std::size_t accepted_c = 0;
+  for (const SpotEvent& e : ec) accepted_c += e.accepted ? 1U : 0U;
+  CHECK(accepted_c == ec.size());
 }
 
 TEST_CASE("Evaluate: within 3 s after the tag and inside the window; one spot per tag; shares") {

@@ -36,6 +36,10 @@ struct EngineConfig {
 };
 static_assert(sizeof(EngineConfig) == 112, "EngineConfig has no implicit padding");
 
+/// The largest rejection threshold an engine holds (far beyond any distance between scaled
+/// descriptors bounded by max_abs_descriptor; squared, it stays finite).
+inline constexpr float kMaxRejectionThreshold = 1e15F;
+
 template <class Model>
 class Engine {
  public:
@@ -46,6 +50,7 @@ class Engine {
     rng_.Seed(seed);
     window_.Clear();
     has_pending_ = false;
+    rejection_ = kNoRejection;
     return model_.Init(config_.gng, config_.learner, rng_);
   }
 
@@ -118,6 +123,22 @@ class Engine {
     return Status::kOk;
   }
 
+  /// Rejection (issue 10): a descriptor whose nearest node is farther than this (scaled
+  /// descriptor units) is no taught gesture (IsUnknown, spotter.h). It is derived from the
+  /// pretraining data (RejectionThreshold), learned state like the nodes, so the model image
+  /// keeps it. kNonFiniteInput / kInputOutOfRange (negative, above kMaxRejectionThreshold)
+  /// change nothing. Init and images without one leave none: rejection is off.
+  Status SetRejectionThreshold(float threshold) {
+    if (!std::isfinite(threshold)) return Status::kNonFiniteInput;
+    if (!(threshold >= 0.0F && threshold <= kMaxRejectionThreshold)) return Status::kInputOutOfRange;
+    rejection_ = threshold;
+    return Status::kOk;
+  }
+  void ClearRejectionThreshold() { rejection_ = kNoRejection; }
+  bool has_rejection_threshold() const { return rejection_ >= 0.0F; }
+  /// The threshold; meaningful when has_rejection_threshold().
+  float rejection_threshold() const { return rejection_; }
+
   const EngineConfig& config() const { return config_; }
   const Window& window() const { return window_; }
   const Model& model() const { return model_; }
@@ -153,8 +174,11 @@ class Engine {
   DescriptorScratch scratch_{};
   Model model_;
   Rng rng_;
+  static constexpr float kNoRejection = -1.0F;
+
   Descriptor pending_xi_ = Descriptor::Zero();
   Decision pending_{};
+  float rejection_ = kNoRejection;  // < 0: no threshold
   bool has_pending_ = false;
 };
 

@@ -14,7 +14,7 @@
 // learned; Load leaves it as it is), the descriptor scratch, and a pending decision (Load
 // drops it: a decision taken before the load is never rewarded into the loaded model).
 //
-// Byte layout, format version 2. Every field is little endian, written byte by byte, so the
+// Byte layout, format version 3. Every field is little endian, written byte by byte, so the
 // host and a Cortex-M produce identical images; floats are their IEEE-754 bit patterns.
 //
 //   offset  size  field
@@ -33,6 +33,8 @@
 //           u32 stamp; then EdgeSlots(capacity) age bytes in EdgeIndex order (0xFF = no edge)
 //     kNN:  u16 count, u32 clock, then per entry i < count: u8 reward, 20 x f32 descriptor,
 //           3 x f32 pose, f32 step, u8 search, u32 stamp
+//   end-9   1     rejection (issue 10): 1 = a threshold is set, 0 = none (rejection off)
+//   end-8   4     f32 rejection threshold, scaled descriptor units (all bits 0 when none)
 //   end-4   4     CRC-32 (IEEE 802.3) of every byte before it
 //
 // Version 1 (before the learner options of beyond-the-paper.md) still loads: its config is
@@ -40,6 +42,10 @@
 // slots have no step, search and stamp; it loads into an engine whose new learner fields are the defaults (the paper's
 // rule), with every step = step_len, the search state derived from the last reward and
 // every stamp and the clock 0.
+// Version 2 (before the rejection section) still loads: it has no rejection section, and the
+// engine it loads into has no threshold (rejection off, as the model was saved without one;
+// a host that still has the pretraining data derives the default again, docs/model-image.md).
+// Version 1 images load the same way.
 // Save always writes the current version.
 //
 // Rewards are stored as the int8 value of beckon::Reward (FF = -1, 00, 01, 02 = unset).
@@ -60,7 +66,7 @@
 namespace beckon {
 
 inline constexpr std::uint32_t kModelImageMagic = 0x494D4B42U;  // "BKMI" as bytes
-inline constexpr std::uint16_t kModelImageVersion = 2;
+inline constexpr std::uint16_t kModelImageVersion = 3;
 inline constexpr std::uint16_t kModelImageOldestVersion = 1;  ///< the oldest version Load reads
 inline constexpr std::size_t kModelImageHeaderBytes = 20;
 inline constexpr std::size_t kModelImageConfigBytes = 107;
@@ -82,17 +88,21 @@ struct Layout {
   std::size_t gng_slot_bytes;
   std::size_t knn_entry_bytes;
   bool has_step;  ///< a u32 clock after the counts; slots carry f32 step, u8 search, u32 stamp
+  std::size_t rejection_bytes;  ///< the rejection section before the CRC (0: none)
   constexpr std::size_t preamble() const { return kModelImageHeaderBytes + config_bytes + kModelImageRngBytes; }
   constexpr std::size_t clock_bytes() const { return has_step ? 4U : 0U; }
   constexpr std::size_t gng_bytes(std::size_t capacity) const {
-    return preamble() + 4 + 2 + clock_bytes() + capacity * gng_slot_bytes + EdgeSlots(capacity) + kModelImageCrcBytes;
+    return preamble() + 4 + 2 + clock_bytes() + capacity * gng_slot_bytes + EdgeSlots(capacity) + rejection_bytes +
+           kModelImageCrcBytes;
   }
   constexpr std::size_t knn_bytes(std::size_t count) const {
-    return preamble() + 2 + clock_bytes() + count * knn_entry_bytes + kModelImageCrcBytes;
+    return preamble() + 2 + clock_bytes() + count * knn_entry_bytes + rejection_bytes + kModelImageCrcBytes;
   }
 };
-inline constexpr Layout kLayoutV1{84, 1 + 1 + kDescriptorDim * 4 + 4 + 12, 1 + kDescriptorDim * 4 + 12, false};
-inline constexpr Layout kLayout{kModelImageConfigBytes, kGngSlotBytes, kKnnEntryBytes, true};
+inline constexpr std::size_t kRejectionBytes = 1 + 4;
+inline constexpr Layout kLayoutV1{84, 1 + 1 + kDescriptorDim * 4 + 4 + 12, 1 + kDescriptorDim * 4 + 12, false, 0};
+inline constexpr Layout kLayoutV2{kModelImageConfigBytes, kGngSlotBytes, kKnnEntryBytes, true, 0};
+inline constexpr Layout kLayout{kModelImageConfigBytes, kGngSlotBytes, kKnnEntryBytes, true, kRejectionBytes};
 static_assert(kLayout.preamble() == kModelImagePreambleBytes, "one preamble");
 
 /// Exact size of a GNG image of a capacity.
@@ -121,6 +131,7 @@ struct ModelView {
   std::size_t* knn_count;
   // engine
   bool* has_pending;
+  float* rejection;  ///< the engine's rejection threshold (< 0: none)
 };
 
 Status Save(const ModelView& v, std::uint8_t* buffer, std::size_t capacity, std::size_t* size);
@@ -148,6 +159,7 @@ struct Access {
     v.gng = m.gng_.view();
     v.nearest = &m.nearest_;
     v.has_pending = &e.has_pending_;
+    v.rejection = &e.rejection_;
     return v;
   }
   template <std::size_t kCap>
@@ -162,6 +174,7 @@ struct Access {
     v.memory = m.memory_;
     v.knn_count = &m.count_;
     v.has_pending = &e.has_pending_;
+    v.rejection = &e.rejection_;
     return v;
   }
 };
@@ -209,8 +222,10 @@ Status SaveModelImage(const Engine<Model>& e, std::uint8_t* buffer, std::size_t 
 /// theta outside [-pi, pi]: bounds no engine reaches, so a loaded model never overflows
 /// later), kImageBadCount
 /// (node count != alive slots), kImageBadEdge (an age above max_age but not 0xFF, or an
-/// edge with a dead end; the triangular matrix makes edges symmetric by construction).
-/// O(image size).
+/// edge with a dead end; the triangular matrix makes edges symmetric by construction), then
+/// the rejection section: kImageNonFinite (a NaN / Inf threshold), kCorruptImage (a flag not
+/// 0 / 1, a negative threshold or one above kMaxRejectionThreshold, a non-zero threshold
+/// without the flag). O(image size).
 template <class Model>
 Status LoadModelImage(Engine<Model>& e, const std::uint8_t* buffer, std::size_t size) {
   return image::Load(image::Access::View(e), buffer, size);

@@ -122,38 +122,45 @@ struct SpotEvent {
   Status status = Status::kOk;  ///< the engine's answer (kOk, or why nothing was decided)
 };
 
-/// The engine, the spotter and the rejection threshold over one stream. The caller owns the
-/// engine; LiveSpotting never learns: a decision is pending in the engine until the caller
-/// rewards it (or the next one replaces it).
+/// The engine, the spotter and rejection over one stream. The caller owns the engine;
+/// LiveSpotting never learns: a decision is pending in the engine until the caller rewards it
+/// (or the next one replaces it). With `reject`, a spot is unknown when the engine's
+/// rejection threshold (Engine::rejection_threshold, kept in the model image) says so; an
+/// engine without one rejects nothing.
 class LiveSpotting {
  public:
-  LiveSpotting(GngEngine& engine, const SpotterConfig& config, float threshold, bool reject);
+  LiveSpotting(GngEngine& engine, const SpotterConfig& config, bool reject);
   /// A new stream: the spotter forgets (the engine's window fills again).
   void Reset(const SpotterConfig& config);
   /// One 30 Hz frame. Returns the spot it completed, if any.
   std::optional<SpotEvent> Push(const TimedFrame& frame);
   /// Frames the engine or spotter refused (untracked, out of range), by status name.
   std::size_t refused() const { return refused_; }
-  float threshold() const { return threshold_; }
+  /// The threshold spots are judged by; -1 when nothing is rejected.
+  float threshold() const { return reject_ && engine_.has_rejection_threshold() ? engine_.rejection_threshold() : -1.0F; }
   const Spotter& spotter() const { return spotter_; }
 
  private:
   GngEngine& engine_;
   Spotter spotter_;
-  float threshold_;
   bool reject_;
   std::vector<std::int64_t> times_;  // time of every accepted frame, by spotter frame number
   std::size_t refused_ = 0;
 };
 
 /// Pretrains `engine` (already Init'ed) on the dataset's samples, `epochs` shuffled passes,
-/// and returns the rejection threshold from their nearest-node distances afterwards.
+/// then sets the engine's rejection threshold from their nearest-node distances
+/// (RejectionThresholdFor) and returns it.
 float PretrainForSpotting(GngEngine& engine, const Dataset& data, int epochs, std::uint64_t seed,
                           const RejectOptions& reject);
 
 /// The rejection threshold for `engine` as it is now: reject.quantile of the dataset's
 /// nearest-node distances, times reject.scale. Throws std::invalid_argument if it cannot.
 float RejectionThresholdFor(const GngEngine& engine, const Dataset& data, const RejectOptions& reject);
+
+/// The engine's own threshold if it has one (a model image keeps it); otherwise derives it
+/// from `data` (RejectionThresholdFor), sets it on the engine and returns it.
+float EnsureRejectionThreshold(GngEngine& engine, const Dataset& data, const RejectOptions& reject);
 
 /// What a live stream's reader tells its user (spot --stream, teach --stream). Every hook is
 /// optional.
