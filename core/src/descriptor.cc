@@ -34,6 +34,7 @@ bool RanksAbove(float a, std::size_t ta, float b, std::size_t tb) { return a > b
 Status DescriptorConfig::Validate() const {
   if (evolution != Evolution::kLinear && evolution != Evolution::kPeronaMalik) return Status::kInvalidConfig;
   if (evolution_steps > 64) return Status::kInvalidConfig;
+  if (frame != DescriptorFrame::kSensor && frame != DescriptorFrame::kBody) return Status::kInvalidConfig;
   if (!(pm_lambda > 0.0F && pm_lambda <= 0.25F)) return Status::kInvalidConfig;
   for (std::size_t a = 0; a < 3; ++a) {
     if (!FiniteRange(ranges.coord_min[a], ranges.coord_max[a])) return Status::kInvalidConfig;

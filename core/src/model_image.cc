@@ -106,6 +106,19 @@ LearnerConfig WithVersion1Defaults(LearnerConfig l) {
   return l;
 }
 
+// Version 3 (issue 10): the descriptor frame, after the version 2 fields.
+void EncodeLiveConfig(const EngineConfig& c, Writer& w, const image::Layout& layout) {
+  if (layout.config_bytes == image::kLayout.config_bytes) w.U8(static_cast<std::uint8_t>(c.descriptor.frame));
+}
+
+// Decodes what EncodeLiveConfig wrote; older versions decode as the sensor frame (the paper).
+bool DecodeLiveConfig(Reader& r, EngineConfig* c, const image::Layout& layout) {
+  if (layout.config_bytes != image::kLayout.config_bytes) return true;
+  const std::uint8_t frame = r.U8();
+  c->descriptor.frame = static_cast<DescriptorFrame>(frame);
+  return frame <= static_cast<std::uint8_t>(DescriptorFrame::kBody);
+}
+
 // The fields of a layout, in order. Version 1 stops after max_abs_descriptor.
 void EncodeConfig(const EngineConfig& c, Writer& w, const image::Layout& layout = image::kLayout) {
   const DescriptorConfig& d = c.descriptor;
@@ -144,6 +157,7 @@ void EncodeConfig(const EngineConfig& c, Writer& w, const image::Layout& layout 
   w.F32(l.step_min);
   w.F32(l.step_max);
   w.F32(l.world_half_extent);
+  EncodeLiveConfig(c, w, layout);
 }
 
 // Decodes what EncodeConfig wrote. kCorruptImage for a bool or enum byte out of range, or a
@@ -210,6 +224,7 @@ Status DecodeConfig(Reader& r, EngineConfig* out, const image::Layout& layout) {
   } else {
     l = WithVersion1Defaults(l);
   }
+  ok = DecodeLiveConfig(r, &c, layout) && ok;
   if (!ok || c.Validate() != Status::kOk) return Status::kCorruptImage;
   *out = c;
   return Status::kOk;
@@ -394,6 +409,9 @@ Status CheckConfig(const EngineConfig& engine, const std::uint8_t* b, const Head
   const std::size_t n = h.layout->config_bytes;
   if (Load32(b + kOffsetHash) != Crc32(config, n)) return Status::kConfigMismatch;
   if (std::memcmp(config, b + kOffsetConfig, n) != 0) return Status::kConfigMismatch;
+  if (h.layout->config_bytes != image::kLayout.config_bytes && engine.descriptor.frame != DescriptorFrame::kSensor) {
+    return Status::kConfigMismatch;  // older images describe in the sensor frame
+  }
   if (!h.layout->has_step) {
     EngineConfig as_v1 = engine;
     as_v1.learner = WithVersion1Defaults(engine.learner);

@@ -63,6 +63,7 @@ const std::vector<Setting>& Settings() {
       BECKON_SETTING("--evolution", descriptor.evolution,
                      c.descriptor.evolution == Evolution::kPeronaMalik ? "pm" : "linear"),
       BECKON_SETTING("--evolution-steps", descriptor.evolution_steps, Number(c.descriptor.evolution_steps)),
+      BECKON_SETTING("--descriptor-frame", descriptor.frame, c.descriptor.frame == DescriptorFrame::kBody ? "body" : "sensor"),
   };
   return settings;
 }

@@ -171,6 +171,7 @@ std::string ConfigDifference(const EngineConfig& model, const EngineConfig& opti
 #define BECKON_FIELD(path) field(#path, AsNumber(model.path), AsNumber(options.path))
   BECKON_FIELD(descriptor.evolution);
   BECKON_FIELD(descriptor.evolution_steps);
+  BECKON_FIELD(descriptor.frame);
   BECKON_FIELD(descriptor.pm_lambda);
   for (int a = 0; a < 3; ++a) {
     BECKON_FIELD(descriptor.ranges.coord_min[a]);

@@ -407,6 +407,9 @@ void AddTeach(CLI::App& app) {
       if (const auto image = host::ReadFileBytes(args->model)) {
         EngineConfig stored;
         if (ReadModelImageConfig(image->data(), image->size(), &stored) == Status::kOk) {
+          if (stored.descriptor.frame != DescriptorFrame::kSensor) {  // the buttons perform sensor-space windows
+            throw std::runtime_error(args->model + ": describes body-relative windows (spot --descriptor-frame body); teach needs a sensor-frame model");
+          }
           EngineConfig asked = config.engine;
           asked.descriptor = dopt.descriptor;  // --evolution and --evolution-steps
           (void)RequireExplicitOptionsMatch(*cmd, stored, asked, args->model);

@@ -294,6 +294,8 @@ Dataset SpottedDataset(const std::string& name, const std::vector<std::string>& 
   d.name = name;
   d.descriptor = options.descriptor;
   auto engine = std::make_unique<GngEngine>();  // only its window: the spotter's frames
+  EngineConfig window_config;
+  window_config.descriptor.frame = options.descriptor.frame;  // what PushLive puts in the window
   DescriptorScratch scratch{};
   ScalingAccumulator acc;
   for (const std::string& file : files) {
@@ -313,7 +315,7 @@ Dataset SpottedDataset(const std::string& name, const std::vector<std::string>& 
       }
     }
     Spotter spotter;
-    if (engine->Init(EngineConfig{}, 1) != Status::kOk || spotter.Init(spotter_config) != Status::kOk) {
+    if (engine->Init(window_config, 1) != Status::kOk || spotter.Init(spotter_config) != Status::kOk) {
       throw std::invalid_argument("invalid spotter configuration");
     }
     Resampler30 resampler;

@@ -19,11 +19,11 @@ namespace beckon {
 namespace {
 
 // Offsets of the version 3 layout (model_image.h), spelled out independently of the code:
-// header 20, config 107, PRNG 16; GNG: inputs 4, count 2, clock 4, slots of 2 + 80 + 4 + 12
+// header 20, config 108, PRNG 16; GNG: inputs 4, count 2, clock 4, slots of 2 + 80 + 4 + 12
 // + 4 (step) + 1 (search) + 4 (stamp); kNN: count 2, clock 4, entries of 1 + 80 + 12 + 9;
 // then the rejection section (flag 1, threshold 4) and the CRC (4).
-constexpr std::size_t kRngAt = 127;
-constexpr std::size_t kModelAt = 143;
+constexpr std::size_t kRngAt = 128;
+constexpr std::size_t kModelAt = 144;
 constexpr std::size_t kSlotBytes = 107;
 std::size_t SlotAt(std::size_t i) { return kModelAt + 10 + i * kSlotBytes; }
 template <std::size_t kCap>
@@ -147,6 +147,7 @@ TEST_CASE("model image: CRC-32 and the config hash") {
   auto differs = [&](const EngineConfig& x) { unchanged += ConfigHash(x) == ConfigHash(base) ? 1 : 0; };
   c = base; c.descriptor.evolution = Evolution::kPeronaMalik; differs(c);
   c = base; c.descriptor.evolution_steps = 3; differs(c);
+  c = base; c.descriptor.frame = DescriptorFrame::kBody; differs(c);
   c = base; c.descriptor.pm_lambda = 0.2F; differs(c);
   c = base; c.descriptor.ranges.coord_min[1] = -0.5F; differs(c);
   c = base; c.descriptor.ranges.coord_max[2] = 2.0F; differs(c);
@@ -642,6 +643,13 @@ TEST_CASE("model image: a version 2 image (before the rejection section) loads w
   work[n - 9] ^= 0x01U;  // the last byte of the edge ages in version 2: every byte still matters
   CHECK(LoadModelImage(e, work, n) == Status::kBadChecksum);
   CHECK(e.rejection_threshold() == 0.4F);
+  // Version 2 described in the sensor frame: a body-frame engine is not the one it was learned with.
+  EngineConfig body = V2Config();
+  body.descriptor.frame = DescriptorFrame::kBody;
+  static Engine<GngModel<8>> other;
+  REQUIRE(other.Init(body, 1) == Status::kOk);
+  CHECK(LoadModelImage(other, test::kModelImageV2, n) == Status::kConfigMismatch);
+  CHECK(read.descriptor.frame == DescriptorFrame::kSensor);
   REQUIRE(LoadModelImage(e, test::kModelImageV2, n) == Status::kOk);
   CHECK_FALSE(e.has_rejection_threshold());  // saved without one: nothing is rejected
   // The decisions the writing program took next, from the same samples.
@@ -660,16 +668,48 @@ TEST_CASE("model image: a version 2 image (before the rejection section) loads w
     REQUIRE(e.Reward(static_cast<int>(GoalReward(d, kTableIGoals[g], e.config().learner.step_len))) == Status::kOk);
   }
   CHECK(differ == 0);
-  // Saved again, it is a version 3 image: the version 2 bytes with an empty rejection section.
+  // Saved again, it is a version 3 image: the version 2 config and a sensor frame byte, the
+  // same PRNG and model, and an empty rejection section.
   static std::uint8_t again[ModelImageCapacity<GngModel<8>>()];
   std::size_t size = 0;
   REQUIRE(LoadModelImage(e, test::kModelImageV2, n) == Status::kOk);
   REQUIRE(SaveModelImage(e, again, sizeof again, &size) == Status::kOk);
-  CHECK(size == n + 5);
+  CHECK(size == n + 1 + 5);
   CHECK(again[4] == 3);
-  CHECK(std::memcmp(again + 12 + 4, test::kModelImageV2 + 12 + 4, n - 4 - 16) == 0);  // config .. edges
+  CHECK(std::memcmp(again + 20, test::kModelImageV2 + 20, 107) == 0);
+  CHECK(again[127] == 0);  // DescriptorFrame::kSensor
+  CHECK(std::memcmp(again + 128, test::kModelImageV2 + 127, n - 4 - 127) == 0);  // PRNG .. edges
   const std::uint8_t none[] = {0, 0, 0, 0, 0};
-  CHECK(std::memcmp(again + n - 4, none, sizeof none) == 0);
+  CHECK(std::memcmp(again + n + 1 - 4, none, sizeof none) == 0);
+}
+
+TEST_CASE("model image: the descriptor frame is in the config; a frame byte out of range is refused") {
+  auto& f = GetFixture<GngModel<4>>();
+  EngineConfig body = ImageConfig();
+  body.descriptor.frame = DescriptorFrame::kBody;
+  REQUIRE(f.a.Init(body, 11) == Status::kOk);
+  Train(f.a, 5, 100, 20);
+  REQUIRE(SaveModelImage(f.a, f.image, sizeof f.image, &f.size) == Status::kOk);
+  CHECK(f.image[127] == 1);
+  EngineConfig read;
+  REQUIRE(ReadModelImageConfig(f.image, f.size, &read) == Status::kOk);
+  CHECK(read.descriptor.frame == DescriptorFrame::kBody);
+  REQUIRE(f.b.Init(ImageConfig(), 2) == Status::kOk);  // the sensor frame: another engine
+  f.Snapshot();
+  CHECK(LoadModelImage(f.b, f.image, f.size) == Status::kConfigMismatch);
+  CHECK(f.Unchanged());
+  // Frame byte 2 with a matching hash and CRC: a config no engine has.
+  std::memcpy(f.work, f.image, f.size);
+  f.work[127] = 2;
+  const std::uint32_t hash = Crc32(f.work + 20, 108);
+  for (int k = 0; k < 4; ++k) f.work[16 + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(hash >> (8 * k));
+  FixCrc(f.work, f.size);
+  CHECK(ReadModelImageConfig(f.work, f.size, &read) == Status::kCorruptImage);
+  REQUIRE(f.b.Init(body, 2) == Status::kOk);
+  f.Snapshot();
+  CHECK(LoadModelImage(f.b, f.work, f.size) == Status::kConfigMismatch);
+  CHECK(f.Unchanged());
+  REQUIRE(LoadModelImage(f.b, f.image, f.size) == Status::kOk);
 }
 
 }  // namespace

@@ -259,6 +259,55 @@ TEST_CASE("PushLive: the engine's window is the spot's centred window") {
   CHECK(dues == 1);
 }
 
+TEST_CASE("PushLive, body frame: the window holds the hand from the hip in torso lengths, wherever the person is") {
+  EngineConfig config;
+  config.descriptor.frame = DescriptorFrame::kBody;
+  auto near = std::make_unique<GngEngine>();
+  auto far = std::make_unique<GngEngine>();
+  auto sensor = std::make_unique<GngEngine>();
+  REQUIRE(near->Init(config, 1) == Status::kOk);
+  REQUIRE(far->Init(config, 1) == Status::kOk);
+  REQUIRE(sensor->Init(EngineConfig{}, 1) == Status::kOk);
+  Spotter a;
+  Spotter b;
+  Spotter c;
+  REQUIRE(a.Init(SpotterConfig{}) == Status::kOk);
+  REQUIRE(b.Init(SpotterConfig{}) == Status::kOk);
+  REQUIRE(c.Init(SpotterConfig{}) == Status::kOk);
+  int differ = 0;
+  for (std::uint32_t k = 0; k < 200; ++k) {
+    const float e = Profile(k, 80, 45, 1.6F);
+    Spot spot;
+    bool due_a = false;
+    bool due_b = false;
+    bool due_c = false;
+    // The same movement by a person 1.5 times the size, 2 m to the side.
+    REQUIRE(PushLive(*near, a, Person(e), &spot, &due_a) == Status::kOk);
+    REQUIRE(PushLive(*far, b, Person(e, 1.5F, 2.0F), &spot, &due_b) == Status::kOk);
+    REQUIRE(PushLive(*sensor, c, Person(e, 1.5F, 2.0F), &spot, &due_c) == Status::kOk);
+    differ += due_a == due_b ? 0 : 1;
+    const Vec3 want = Vec3(0.6F, 0.8F, 0.0F) * e;  // Person(): hand = hip + (0.6, 0.8, 0) * torso * e
+    differ += (near->window().at(near->window().size() - 1U) - want).norm() < 1e-5F ? 0 : 1;
+    differ += (far->window().at(far->window().size() - 1U) - want).norm() < 1e-5F ? 0 : 1;
+    differ += sensor->window().at(sensor->window().size() - 1U) == Person(e, 1.5F, 2.0F).hand ? 0 : 1;
+  }
+  CHECK(differ == 0);
+  // A hand more than max_abs_coordinate_m torso lengths from the hip is refused by the engine
+  // (here 25 torso lengths: 12.5 m, within the spotter's 20 m): neither takes it.
+  SpotterFrame absurd = Person(1.0F);
+  absurd.hand = absurd.hip_centre + Vec3(12.5F, 0.0F, 0.0F);
+  const Vec3 last = near->window().at(near->window().size() - 1U);
+  Spot spot;
+  bool is_due = false;
+  CHECK(PushLive(*near, a, absurd, &spot, &is_due) == Status::kInputOutOfRange);
+  CHECK(a.frames() == 200U);
+  CHECK(near->window().at(near->window().size() - 1U) == last);
+  CHECK(PushLive(*sensor, c, absurd, &spot, &is_due) == Status::kOk);  // in sensor space it is 12.5 m: fine
+  // The frame is part of the descriptor config: validated, hashed.
+  config.descriptor.frame = static_cast<DescriptorFrame>(2);
+  CHECK(config.Validate() == Status::kInvalidConfig);
+}
+
 TEST_CASE("RejectionThreshold: the nearest-rank quantile, scaled; bad input writes nothing") {
   float d_sq[10] = {81, 1, 64, 4, 49, 9, 36, 16, 25, 100};  // distances 1..10, shuffled
   float t = -1.0F;

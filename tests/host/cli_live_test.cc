@@ -169,3 +169,33 @@ TEST_CASE("cli: spot --model keeps the pretrained model and its rejection thresh
   CHECK(status != 0);
   CHECK(Read(dir.Path("err3.txt")).find("--train is needed") != std::string::npos);
 }
+
+TEST_CASE("cli: spot --descriptor-frame body is kept by the model; it describes otherwise; it needs spotted windows") {
+  const TempDir dir;
+  const std::string model = dir.Path("body.bkmi");
+  int status = -1;
+  const Spots sensor = Parse(Sh(dir, kCli + " spot --json --no-learn" + kTrain + " " + kTake + " 2>/dev/null", &status));
+  REQUIRE(status == 0);
+  const Spots body = Parse(Sh(dir, kCli + " spot --json --no-learn --descriptor-frame body" + kTrain + " --model " + model +
+                                       " " + kTake + " 2>/dev/null", &status));
+  REQUIRE(status == 0);
+  // The spotter is the same (its extension is body-relative already); the descriptors are not.
+  REQUIRE(body.spots.size() == sensor.spots.size());
+  REQUIRE(!body.spots.empty());
+  int same_distance = 0;
+  for (std::size_t i = 0; i < body.spots.size(); ++i) {
+    CHECK(body.spots[i]["decision_s"] == sensor.spots[i]["decision_s"]);
+    same_distance += body.spots[i]["distance"] == sensor.spots[i]["distance"] ? 1 : 0;
+  }
+  CHECK(same_distance == 0);
+  CHECK(body.summary["f1"] == sensor.summary["f1"]);
+  // The model keeps its frame: asking for the sensor frame explicitly contradicts it.
+  (void)Sh(dir, kCli + " spot --no-save --descriptor-frame sensor --model " + model + " " + kTake + " 2>" + dir.Path("err.txt"),
+           &status);
+  CHECK(status != 0);
+  CHECK(Read(dir.Path("err.txt")).find("--descriptor-frame body (model) vs sensor (options)") != std::string::npos);
+  (void)Sh(dir, kCli + " spot --descriptor-frame body --train-windows tags" + kTrain + " " + kTake + " 2>" + dir.Path("err2.txt"),
+           &status);
+  CHECK(status != 0);
+  CHECK(Read(dir.Path("err2.txt")).find("needs --train-windows spotted") != std::string::npos);
+}

@@ -31,6 +31,14 @@ enum class Scaling : std::uint8_t {
   kPerAxis,  ///< option: one min/max per axis
 };
 
+/// The space the followed joint's positions are described in (issue 10, beyond-the-paper §3).
+enum class DescriptorFrame : std::uint8_t {
+  kSensor,  ///< default (the paper): metres in sensor space, as the sensor reports the joint
+  kBody,    ///< option: (joint - hip centre) / |shoulder centre - hip centre|, in torso lengths,
+            ///< so a person standing elsewhere or of another size describes a gesture alike.
+            ///< Needs the two body joints: PushLive (spotter.h) makes these positions.
+};
+
 /// [0, 1] scaling ranges: v' = (v - min) / (max - min). Pooled ranges have three equal
 /// coordinate ranges. Every max must exceed its min.
 struct ScalingRanges {
@@ -44,7 +52,8 @@ struct DescriptorConfig {
   Evolution evolution = Evolution::kLinear;
   /// Evolution steps after the first smoothing pass, 0..64 (the paper: 7).
   std::uint8_t evolution_steps = 7;
-  std::uint8_t reserved[2] = {};  ///< explicit padding
+  DescriptorFrame frame = DescriptorFrame::kSensor;
+  std::uint8_t reserved[1] = {};  ///< explicit padding
   /// Perona-Malik step size, (0, 0.25] (stable for <= 0.25).
   float pm_lambda = 0.25F;
   /// Fixed by firmware; computed from a dataset by the harness (ScalingAccumulator).

@@ -25,9 +25,9 @@
 //   8       4     model capacity (GNG slots / kNN entries)
 //   12      4     image size in bytes, CRC included
 //   16      4     ConfigHash of the config below
-//   20      107   EngineConfig, field by field (kModelImageConfigBytes; model_image.cc)
-//   127     16    PRNG state (u64), PRNG increment (u64)
-//   143     ...   model section
+//   20      108   EngineConfig, field by field (kModelImageConfigBytes; model_image.cc)
+//   128     16    PRNG state (u64), PRNG increment (u64)
+//   144     ...   model section
 //     GNG:  u32 inputs, u16 count, u32 clock, then per slot: u8 alive, u8 reward,
 //           20 x f32 weight, f32 error, 3 x f32 pose (x, y, theta), f32 step, u8 search,
 //           u32 stamp; then EdgeSlots(capacity) age bytes in EdgeIndex order (0xFF = no edge)
@@ -42,7 +42,8 @@
 // slots have no step, search and stamp; it loads into an engine whose new learner fields are the defaults (the paper's
 // rule), with every step = step_len, the search state derived from the last reward and
 // every stamp and the clock 0.
-// Version 2 (before the rejection section) still loads: it has no rejection section, and the
+// Version 2 (before issue 10) still loads: its config is 107 bytes (no descriptor frame: it
+// loads into an engine with the sensor frame, the paper's), it has no rejection section, and the
 // engine it loads into has no threshold (rejection off, as the model was saved without one;
 // a host that still has the pretraining data derives the default again, docs/model-image.md).
 // Version 1 images load the same way.
@@ -69,7 +70,7 @@ inline constexpr std::uint32_t kModelImageMagic = 0x494D4B42U;  // "BKMI" as byt
 inline constexpr std::uint16_t kModelImageVersion = 3;
 inline constexpr std::uint16_t kModelImageOldestVersion = 1;  ///< the oldest version Load reads
 inline constexpr std::size_t kModelImageHeaderBytes = 20;
-inline constexpr std::size_t kModelImageConfigBytes = 107;
+inline constexpr std::size_t kModelImageConfigBytes = 108;
 inline constexpr std::size_t kModelImageRngBytes = 16;
 inline constexpr std::size_t kModelImageCrcBytes = 4;
 /// Header, config and PRNG: the bytes before the model section.
@@ -101,7 +102,7 @@ struct Layout {
 };
 inline constexpr std::size_t kRejectionBytes = 1 + 4;
 inline constexpr Layout kLayoutV1{84, 1 + 1 + kDescriptorDim * 4 + 4 + 12, 1 + kDescriptorDim * 4 + 12, false, 0};
-inline constexpr Layout kLayoutV2{kModelImageConfigBytes, kGngSlotBytes, kKnnEntryBytes, true, 0};
+inline constexpr Layout kLayoutV2{107, kGngSlotBytes, kKnnEntryBytes, true, 0};
 inline constexpr Layout kLayout{kModelImageConfigBytes, kGngSlotBytes, kKnnEntryBytes, true, kRejectionBytes};
 static_assert(kLayout.preamble() == kModelImagePreambleBytes, "one preamble");
 

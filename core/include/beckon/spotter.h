@@ -140,12 +140,21 @@ class Spotter {
   bool open_ = false;
 };
 
+/// The hand relative to the hip centre in torso lengths (DescriptorFrame::kBody). The frame
+/// must pass Spotter::Check (a torso of at least min_torso_m).
+inline Vec3 BodyRelative(const SpotterFrame& frame) {
+  return (frame.hand - frame.hip_centre) / (frame.shoulder_centre - frame.hip_centre).norm();
+}
+
 /// Feeds one frame to the spotter and its hand to the engine's window, both or neither, so
-/// the window always holds the frames the spotter counted. The engine's own bounds apply too.
+/// the window always holds the frames the spotter counted. The engine's own bounds apply too
+/// (to the body-relative position with DescriptorFrame::kBody: a hand more than
+/// max_abs_coordinate_m torso lengths from the hip is refused, one on the hip is untracked).
 template <class Model>
 Status PushLive(Engine<Model>& engine, Spotter& spotter, const SpotterFrame& frame, Spot* due, bool* is_due) {
   BECKON_TRY(spotter.Check(frame));
-  BECKON_TRY(engine.PushFrame(frame.hand));
+  const bool body = engine.config().descriptor.frame == DescriptorFrame::kBody;
+  BECKON_TRY(engine.PushFrame(body ? BodyRelative(frame) : frame.hand));
   return spotter.Push(frame, due, is_due);
 }
 

@@ -198,7 +198,8 @@ std::optional<std::size_t> TagForSpot(const std::vector<EvalTag>& tags, const st
 
 /// Pretraining windows aligned the way the spotter aligns them: the spotter runs over each
 /// recording, and every spot that belongs to a tag the gesture map knows yields its window
-/// (centred on the movement's peak, not on the tag). Scaled with ranges over these windows.
+/// (centred on the movement's peak, not on the tag), in options.descriptor.frame (PushLive).
+/// Scaled with ranges over these windows.
 /// Throws std::runtime_error if none.
 Dataset SpottedDataset(const std::string& name, const std::vector<std::string>& files, const DatasetOptions& options,
                        const SpotterConfig& spotter, Joint hand);
