@@ -299,7 +299,7 @@ TEST_CASE("model image: header errors name their check") {
   f.work[0] = 'X';
   CHECK(LoadModelImage(f.b, f.work, f.size) == Status::kBadMagic);
   std::memcpy(f.work, f.image, f.size);
-  f.work[4] = 3;
+  f.work[4] = 4;  // a version after this one
   CHECK(LoadModelImage(f.b, f.work, f.size) == Status::kBadVersion);
   f.work[4] = 0;
   CHECK(LoadModelImage(f.b, f.work, f.size) == Status::kBadVersion);
@@ -493,6 +493,24 @@ Descriptor V1Sample(Rng& data, int g) {
   return d;
 }
 
+// The fixtures' writing program took 12 more decisions after the save, on the samples that
+// follow its 300 pretraining and 60 taught ones, each rewarded by the goal teacher: how many
+// of the loaded engine's differ (x, y, theta, node bit for bit).
+int DecisionsDifferingFromFixture(Engine<GngModel<8>>& e, const float (*want)[4]) {
+  Rng data(7, 3);
+  for (int i = 0; i < 300 + 60; ++i) (void)V1Sample(data, i < 300 ? i % 3 : (i - 300) % 3);
+  int differ = 0;
+  for (int i = 0; i < 12; ++i) {
+    const int g = i % 3;
+    Decision d;
+    REQUIRE(e.DecideOn(V1Sample(data, g), &d) == Status::kOk);
+    const float* w = want[i];
+    differ += (d.action.x == w[0] && d.action.y == w[1] && d.action.theta == w[2] && static_cast<float>(d.node) == w[3]) ? 0 : 1;
+    REQUIRE(e.Reward(static_cast<int>(GoalReward(d, kTableIGoals[g], e.config().learner.step_len))) == Status::kOk);
+  }
+  return differ;
+}
+
 TEST_CASE("model image: a version 1 image (before the learner options) loads as the paper's rule") {
   static Engine<GngModel<8>> e;
   const std::size_t n = sizeof test::kModelImageV1;
@@ -516,22 +534,7 @@ TEST_CASE("model image: a version 1 image (before the learner options) loads as 
 
   REQUIRE(e.Init(V1Config(), 1) == Status::kOk);
   REQUIRE(LoadModelImage(e, test::kModelImageV1, n) == Status::kOk);
-  // The decisions the writing program took next, from the same samples.
-  Rng data(7, 3);
-  for (int i = 0; i < 300 + 60; ++i) (void)V1Sample(data, i < 300 ? i % 3 : (i - 300) % 3);
-  int differ = 0;
-  for (int i = 0; i < 12; ++i) {
-    const int g = i % 3;
-    Decision d;
-    REQUIRE(e.DecideOn(V1Sample(data, g), &d) == Status::kOk);
-    const float* want = test::kExpectedAfterV1[i];
-    differ += (d.action.x == want[0] && d.action.y == want[1] && d.action.theta == want[2] &&
-               static_cast<float>(d.node) == want[3])
-                  ? 0
-                  : 1;
-    REQUIRE(e.Reward(static_cast<int>(GoalReward(d, kTableIGoals[g], 0.1F))) == Status::kOk);
-  }
-  CHECK(differ == 0);
+  CHECK(DecisionsDifferingFromFixture(e, test::kExpectedAfterV1) == 0);
   // Saved again, it is a current (version 3) image of the same model.
   static std::uint8_t again[ModelImageCapacity<GngModel<8>>()];
   std::size_t size = 0;
@@ -561,7 +564,7 @@ TEST_CASE("engine: the rejection threshold is finite and in range, or nothing ch
   CHECK_FALSE(e.has_rejection_threshold());
 }
 
-TEST_CASE_TEMPLATE("model image: the rejection threshold round-trips; a corrupt one is refused, the engine untouched",
+TEST_CASE_TEMPLATE("model image: the rejection threshold round-trips, and a corrupt one is refused with the engine untouched",
                    Model, GngModel<4>, KnnModel<4>) {
   auto& f = GetFixture<Model>();
   PrepareTrained(f, IsKnn<Model>::value);
@@ -640,7 +643,7 @@ TEST_CASE("model image: a version 2 image (before the rejection section) loads w
   REQUIRE(e.SetRejectionThreshold(0.4F) == Status::kOk);
   static std::uint8_t work[sizeof test::kModelImageV2];
   std::memcpy(work, test::kModelImageV2, n);
-  work[n - 9] ^= 0x01U;  // the last byte of the edge ages in version 2: every byte still matters
+  work[n - 9] ^= 0x01U;  // an edge age: every byte still matters
   CHECK(LoadModelImage(e, work, n) == Status::kBadChecksum);
   CHECK(e.rejection_threshold() == 0.4F);
   // Version 2 described in the sensor frame: a body-frame engine is not the one it was learned with.
@@ -652,22 +655,7 @@ TEST_CASE("model image: a version 2 image (before the rejection section) loads w
   CHECK(read.descriptor.frame == DescriptorFrame::kSensor);
   REQUIRE(LoadModelImage(e, test::kModelImageV2, n) == Status::kOk);
   CHECK_FALSE(e.has_rejection_threshold());  // saved without one: nothing is rejected
-  // The decisions the writing program took next, from the same samples.
-  Rng data(7, 3);
-  for (int i = 0; i < 300 + 60; ++i) (void)V1Sample(data, i < 300 ? i % 3 : (i - 300) % 3);
-  int differ = 0;
-  for (int i = 0; i < 12; ++i) {
-    const int g = i % 3;
-    Decision d;
-    REQUIRE(e.DecideOn(V1Sample(data, g), &d) == Status::kOk);
-    const float* want = test::kExpectedAfterV2[i];
-    differ += (d.action.x == want[0] && d.action.y == want[1] && d.action.theta == want[2] &&
-               static_cast<float>(d.node) == want[3])
-                  ? 0
-                  : 1;
-    REQUIRE(e.Reward(static_cast<int>(GoalReward(d, kTableIGoals[g], e.config().learner.step_len))) == Status::kOk);
-  }
-  CHECK(differ == 0);
+  CHECK(DecisionsDifferingFromFixture(e, test::kExpectedAfterV2) == 0);
   // Saved again, it is a version 3 image: the version 2 config and a sensor frame byte, the
   // same PRNG and model, and an empty rejection section.
   static std::uint8_t again[ModelImageCapacity<GngModel<8>>()];
@@ -683,7 +671,7 @@ TEST_CASE("model image: a version 2 image (before the rejection section) loads w
   CHECK(std::memcmp(again + n + 1 - 4, none, sizeof none) == 0);
 }
 
-TEST_CASE("model image: the descriptor frame is in the config; a frame byte out of range is refused") {
+TEST_CASE("model image: the descriptor frame is in the config, and a frame byte out of range is refused") {
   auto& f = GetFixture<GngModel<4>>();
   EngineConfig body = ImageConfig();
   body.descriptor.frame = DescriptorFrame::kBody;

@@ -134,13 +134,13 @@ TEST_CASE("cli: spot --stream tcp:// takes a player, reports a disconnect mid-li
 
 }  // namespace
 
-TEST_CASE("cli: spot --model keeps the pretrained model and its rejection threshold; loaded, it spots alike") {
+TEST_CASE("cli: spot --model keeps the pretrained model and its rejection threshold, and loaded it spots alike") {
   const TempDir dir;
   const std::string model = dir.Path("spot.bkmi");
-  const std::string other = kData + "-more/P1_1_10_p02.csv";  // out-of-vocabulary movements
+  const std::string other = kData + "-more/P3_2_10_p02.csv";  // out-of-vocabulary movements
   int status = -1;
   // A tight threshold, so that some spots are unknown: the loaded model must judge them alike.
-  const std::string first = Sh(dir, kCli + " spot --json --no-learn --reject-scale 0.5" + kTrain + " --model " + model + " " +
+  const std::string first = Sh(dir, kCli + " spot --json --no-learn --reject-scale 0.8" + kTrain + " --model " + model + " " +
                                         kTake + " " + other + " 2>" + dir.Path("err1.txt"), &status);
   REQUIRE(status == 0);
   CHECK(Read(dir.Path("err1.txt")).find("saved model") != std::string::npos);
@@ -170,7 +170,7 @@ TEST_CASE("cli: spot --model keeps the pretrained model and its rejection thresh
   CHECK(Read(dir.Path("err3.txt")).find("--train is needed") != std::string::npos);
 }
 
-TEST_CASE("cli: spot --descriptor-frame body is kept by the model; it describes otherwise; it needs spotted windows") {
+TEST_CASE("cli: spot --descriptor-frame body is kept by the model, describes otherwise and needs spotted windows") {
   const TempDir dir;
   const std::string model = dir.Path("body.bkmi");
   int status = -1;

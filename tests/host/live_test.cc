@@ -234,7 +234,7 @@ TEST_CASE("live: spotting a recording and its wire lines gives the same spots") 
   }
 }
 
-TEST_CASE("live: the rejection threshold travels in the model image; without one nothing is rejected") {
+TEST_CASE("live: the rejection threshold travels in the model image, and without one nothing is rejected") {
   Spotting a = Pretrained();
   REQUIRE(a.engine->has_rejection_threshold());
   CHECK(a.engine->rejection_threshold() == a.threshold);
