@@ -69,6 +69,8 @@ void TeachSession::PushLive(const TimedFrame& read, const std::vector<TimedFrame
     L.window.clear();
     L.episodes_seen = episodes_;
   }
+  // An undo can bring back an engine from before its threshold was derived.
+  if (!engine_->has_rejection_threshold()) L.threshold = EnsureRejectionThreshold(*engine_, data_.dataset, L.config.reject);
   bool changed = false;
   for (const TimedFrame& g : grid) {
     const std::size_t refused = L.spotting->refused();

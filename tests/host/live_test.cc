@@ -11,6 +11,8 @@
 
 #include "beckon/host/dataset.h"
 #include "beckon/host/live.h"
+#include "beckon/host/model_file.h"
+#include "beckon/host/teach.h"
 #include "beckon/model_image.h"
 #include "temp_dir.h"
 
@@ -273,6 +275,38 @@ TEST_CASE("live: the rejection threshold travels in the model image, and without
   std::size_t accepted_c = 0;
   for (const SpotEvent& e : ec) accepted_c += e.accepted ? 1U : 0U;
   CHECK(accepted_c == ec.size());
+}
+
+TEST_CASE("teach --stream: the session's threshold is kept in its model file and used again after a load") {
+  const test::TempDir dir;
+  const std::string path = dir.Path("teach.bkmi");
+  const TeachData data = LoadTeachData("ideal", DatasetOptions{}, 1);
+  TeachConfig config;
+  config.pretrain_epochs = 5;
+  config.model_path = path;
+  TeachLiveConfig live;
+  float derived = 0.0F;
+  {
+    TeachSession session(data, config);
+    session.EnableLive(live);
+    derived = session.State()["live"]["threshold"].get<float>();
+    CHECK(derived > 0.0F);
+    (void)session.Save();
+  }
+  const std::optional<std::vector<std::uint8_t>> image = ReadFileBytes(path);
+  REQUIRE(image);
+  EngineConfig stored;
+  REQUIRE(ReadModelImageConfig(image->data(), image->size(), &stored) == Status::kOk);
+  auto engine = std::make_unique<GngEngine>();
+  REQUIRE(engine->Init(stored, 1) == Status::kOk);
+  REQUIRE(LoadModelImage(*engine, image->data(), image->size()) == Status::kOk);
+  REQUIRE(engine->has_rejection_threshold());
+  CHECK(std::fabs(engine->rejection_threshold() - derived) < 1e-3F);  // the page rounds to 3 places
+  // A session that loads the file judges by the stored threshold, even with other options.
+  live.reject.scale = 2.0;
+  TeachSession again(data, config);
+  again.EnableLive(live);
+  CHECK(again.State()["live"]["threshold"].get<float>() == doctest::Approx(derived).epsilon(1e-3));
 }
 
 TEST_CASE("Evaluate: within 3 s after the tag and inside the window; one spot per tag; shares") {
