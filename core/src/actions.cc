@@ -15,7 +15,8 @@ Status LearnerConfig::Validate() const {
     if (k < 1U || k > kMaxK) return Status::kInvalidConfig;
   }
   if (rule != UpdateRule::kPaper && rule != UpdateRule::kMonotone) return Status::kInvalidConfig;
-  if (spread != Spread::kNone && spread != Spread::kNeighbours && spread != Spread::kComponent) {
+  if (spread != Spread::kNone && spread != Spread::kNeighbours && spread != Spread::kComponent &&
+      spread != Spread::kTaught) {
     return Status::kInvalidConfig;
   }
   if (search != HeadingSearch::kRandom && search != HeadingSearch::kAlternate) return Status::kInvalidConfig;
@@ -93,6 +94,14 @@ float Correction(const ActionView& v, NodeIndex s, const LearnerConfig& config, 
 
 }  // namespace
 
+unsigned TaughtCell(const Pose& action, const LearnerConfig& config) {
+  const float half = config.world_half_extent > 0.0F ? config.world_half_extent : 8.0F;
+  const float scale = 2.0F / half;  // cells of half / 2 units: index = (x + half) / (half / 2)
+  const float fx = Clamp((action.x + half) * scale, 0.0F, 3.0F);
+  const float fy = Clamp((action.y + half) * scale, 0.0F, 3.0F);
+  return static_cast<unsigned>(fx) + 4U * static_cast<unsigned>(fy);
+}
+
 void ResetEntry(const ActionView& v, std::size_t i, const LearnerConfig& config, Rng& rng) {
   float theta0 = 0.0F;
   if (config.init_heading == InitHeading::kRandom) theta0 = WrapAngle(rng.Uniform(-kPi, kPi));
@@ -101,9 +110,11 @@ void ResetEntry(const ActionView& v, std::size_t i, const LearnerConfig& config,
   v.step[i] = config.step_len;
   v.search[i] = 0U;
   v.stamp[i] = 0U;
+  v.tried[i] = 0U;
 }
 
 bool WantsAdoption(const ActionView& v, NodeIndex s, const LearnerConfig& config) {
+  if (config.spread == Spread::kTaught) return v.reward[s] != Reward::kDone;  // the hint skips what s tried
   return config.spread != Spread::kNone && (v.search[s] & kAdoptionRefused) == 0U &&
          (v.reward[s] == Reward::kUnset || v.reward[s] == Reward::kGood);
 }
@@ -226,11 +237,30 @@ void Commit(const ActionView& v, const Decision& performed, Reward r, const Lear
   } else {
     rejections = 0U;
   }
+  const bool taught = config.spread == Spread::kTaught;
+  if (r == Reward::kDone) v.tried[s] = 0U;
   if (d.branch == Branch::kTrained) {
     // A "bad" (the goal teacher's miss) retrains; a "good" agrees with the trained action.
     if (config.retrain_on_miss && r == Reward::kBad) {
       v.reward[s] = Reward::kBad;
       v.search[s] = static_cast<std::uint8_t>(refused | rejections);
+      if (taught) v.tried[s] = static_cast<std::uint16_t>(1U << TaughtCell(d.action, config));
+    }
+    return;
+  }
+  if (d.branch == Branch::kAdopt && taught) {
+    if (r == Reward::kDone) {
+      v.pose[s] = d.action;
+      v.reward[s] = r;
+      v.search[s] = 0U;
+      return;
+    }
+    // Tried, not done: never offered again; a +1 walks on from the taught action.
+    v.tried[s] = static_cast<std::uint16_t>(v.tried[s] | (1U << TaughtCell(d.action, config)));
+    if (r == Reward::kGood) {
+      v.pose[s] = d.action;
+      v.reward[s] = r;
+      v.search[s] = 0U;
     }
     return;
   }

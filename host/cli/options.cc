@@ -14,7 +14,7 @@ LearnerConfig PresetLearner(const std::string& preset) {
 
 const char* RuleName(UpdateRule r) { return r == UpdateRule::kMonotone ? "monotone" : "paper"; }
 const char* SpreadName(Spread s) {
-  return s == Spread::kComponent ? "component" : s == Spread::kNeighbours ? "neighbours" : "none";
+  return s == Spread::kTaught ? "taught" : s == Spread::kComponent ? "component" : s == Spread::kNeighbours ? "neighbours" : "none";
 }
 const char* SearchName(HeadingSearch s) { return s == HeadingSearch::kAlternate ? "alternate" : "random"; }
 
@@ -36,7 +36,7 @@ void AddEngineOptions(CLI::App& app, EngineOptions& o, const std::string& preset
   app.add_option("--rule", o.rule, "reward rule: paper (spec §3) or monotone (judged against the node's own pose; a rejected attempt is never stored)")
       ->check(CLI::IsMember({"paper", "monotone"}))->group(g);
   app.add_option("--spread", o.spread, "a fresh node first tries the action of a trained node of its cluster: none, neighbours or component")
-      ->check(CLI::IsMember({"none", "neighbours", "component"}))->group(g);
+      ->check(CLI::IsMember({"none", "neighbours", "component", "taught"}))->group(g);
   app.add_option("--search", o.search, "heading after a bad answer: random (theta + U(-d, d)) or alternate (+d, -d, +2d, -2d, ...)")
       ->check(CLI::IsMember({"random", "alternate"}))->group(g);
   app.add_option("--step-growth", o.step_growth, "step factor after a good answer (1: fixed steps)")->check(CLI::Range(1.0, 4.0))->group(g);
@@ -85,7 +85,7 @@ EngineConfig MakeEngineConfig(const EngineOptions& o) {
   if (given(o.retrain_option)) c.learner.retrain_on_miss = o.retrain_on_miss;
   if (!o.rule.empty()) c.learner.rule = o.rule == "monotone" ? UpdateRule::kMonotone : UpdateRule::kPaper;
   if (!o.spread.empty()) {
-    c.learner.spread = o.spread == "component" ? Spread::kComponent : o.spread == "neighbours" ? Spread::kNeighbours : Spread::kNone;
+    c.learner.spread = o.spread == "taught" ? Spread::kTaught : o.spread == "component" ? Spread::kComponent : o.spread == "neighbours" ? Spread::kNeighbours : Spread::kNone;
   }
   if (!o.search.empty()) c.learner.search = o.search == "alternate" ? HeadingSearch::kAlternate : HeadingSearch::kRandom;
   if (o.step_growth > 0.0) c.learner.step_growth = static_cast<float>(o.step_growth);

@@ -238,6 +238,7 @@ struct SimulateArgs {
   double silence = 0.3;
   double flip = 0.1;
   double lean = 0.1;
+  double margin = 0.022;
 };
 
 /// beckon teach --simulate: sessions with a simulated person; a table or one JSON object on
@@ -379,6 +380,9 @@ void AddTeach(CLI::App& app) {
   cmd->add_option("--silence", args->sim.silence, "noisy: share of performances without a reward")->check(CLI::Range(0.0, 1.0))->capture_default_str()->group(sg);
   cmd->add_option("--flip", args->sim.flip, "noisy: share of rewards given the wrong way round")->check(CLI::Range(0.0, 1.0))->capture_default_str()->group(sg);
   cmd->add_option("--lean", args->sim.lean, "noisy: extra share of bad outcomes called good")->check(CLI::Range(0.0, 1.0))->capture_default_str()->group(sg);
+  cmd->add_option("--margin", args->sim.margin,
+                  "visible, noisy: an end counts as closer only when closer by more than this (units; a person "
+                  "does not see less)")->check(CLI::Range(0.0, 5.0))->capture_default_str()->group(sg);
   cmd->add_option("--stream", args->stream,
                   "spot gestures in a live stream of beckon-CSV lines, '-' (stdin) or tcp://127.0.0.1:PORT (listens; "
                   "reconnects): accepted ones are performed and wait for a reward, unknown ones are only shown")
@@ -423,6 +427,7 @@ void AddTeach(CLI::App& app) {
       sc.teacher.silence = args->sim.silence;
       sc.teacher.flip = args->sim.flip;
       sc.teacher.lean = args->sim.lean;
+      sc.teacher.margin = args->sim.margin;
       sc.teacher.Validate();
       sc.pretrain_epochs = args->pretrain_epochs;
       sc.max_presses = args->sim.max_presses;

@@ -35,6 +35,7 @@ void TeacherConfig::Validate() const {
   for (double share : {silence, flip, lean}) {
     if (!(share >= 0.0 && share <= 1.0)) throw std::invalid_argument("the teacher's silence, flip and lean are shares in [0, 1]");
   }
+  if (!(margin >= 0.0 && margin <= 5.0)) throw std::invalid_argument("the teacher's margin must lie in [0, 5] turtlesim units");
   if (flip + lean > 1.0) throw std::invalid_argument("the teacher's flip + lean must not exceed 1");
 }
 
@@ -56,7 +57,7 @@ std::optional<int> SimulatedTeacher::Judge(Gesture g, const Decision& d, const R
   const double now_error = GoalDistance(reached, goal);
   const double before_error = GoalDistance(before, goal);
   before = reached;
-  int r = now_error <= tolerance ? 0 : (now_error < before_error ? 1 : -1);
+  int r = now_error <= tolerance ? 0 : (now_error < before_error - config_.margin ? 1 : -1);
   if (config_.kind == TeacherKind::kVisible) return r;
   // Noisy: draw every number in the same order whatever the outcome, so a session's random
   // stream does not depend on earlier outcomes' branches.

@@ -8,6 +8,7 @@
 #include "beckon/actions.h"
 #include "beckon/engine.h"
 #include "beckon/math.h"
+#include "beckon/models.h"
 #include "beckon/teacher.h"
 #include "test_support.h"
 
@@ -225,6 +226,105 @@ TEST_CASE("spread: an untrained node continues its cluster's newest walk; a -1 i
   // An older walk is not followed.
   hint.follow = 0;
   CHECK_FALSE(ProposeAlone(t, 1, c, rng, hint).follows);
+}
+
+TEST_CASE("taught: the world's 4 x 4 cells, worked out by hand") {
+  LearnerConfig c;
+  c.world_half_extent = kTurtlesimHalfExtent;  // cells 2.77 units wide, x first
+  CHECK(actions::TaughtCell(Pose{0.0F, 0.0F, 0.0F}, c) == 2U + 4U * 2U);  // the spawn: a cell corner
+  CHECK(actions::TaughtCell(Pose{3.95F, 3.95F, 0.0F}, c) == 3U + 4U * 3U);
+  CHECK(actions::TaughtCell(Pose{3.95F, -3.95F, 0.0F}, c) == 3U + 4U * 0U);
+  CHECK(actions::TaughtCell(Pose{-3.95F, -3.95F, 0.0F}, c) == 0U);
+  CHECK(actions::TaughtCell(Pose{-1.0F, 2.0F, 0.0F}, c) == 1U + 4U * 2U);
+  CHECK(actions::TaughtCell(Pose{40.0F, -40.0F, 0.0F}, c) == 3U);  // outside: the border cell
+  c.world_half_extent = 0.0F;  // unbounded: cells of 4 units over [-8, 8]
+  CHECK(actions::TaughtCell(Pose{-5.0F, 7.9F, 0.0F}, c) == 0U + 4U * 3U);
+  CHECK(actions::TaughtCell(Pose{0.0F, 0.0F, 0.0F}, c) == 2U + 4U * 2U);
+}
+
+TEST_CASE("taught: a node tries each taught action once per cell, a walking node too; done clears the record") {
+  ActionTable<4> t;
+  LearnerConfig c = FewRewardsLearner();
+  c.spread = Spread::kTaught;
+  Rng rng(1);
+  for (std::size_t i = 0; i < 4; ++i) actions::ResetEntry(t.view(), i, c, rng);
+  Decision taught;
+  taught.node = 1;
+  taught.branch = Branch::kExtend;
+  taught.action = Pose{3.0F, 4.0F, 0.9F};
+  actions::Commit(t.view(), taught, Reward::kDone, c);
+  REQUIRE(t.trained(1));
+  const std::uint16_t cell = static_cast<std::uint16_t>(1U << actions::TaughtCell(taught.action, c));
+  actions::ClusterHint hint;
+  hint.adopt = 1;
+  Decision d = ProposeAlone(t, 0, c, rng, hint);
+  CHECK(d.branch == Branch::kAdopt);
+  actions::Commit(t.view(), d, Reward::kBad, c);  // not node 0's: its pose stays, the cell is tried
+  CHECK(t.pose(0).x == 0.0F);
+  CHECK(t.reward(0) == Reward::kUnset);
+  CHECK(t.tried(0) == cell);
+  CHECK(actions::WantsAdoption(t.view(), 0, c));  // another cell's action may still come
+  // A walking node (last reward -1) still tries what was taught; a +1 walks on from it.
+  d = ProposeAlone(t, 2, c, rng);
+  actions::Commit(t.view(), d, Reward::kBad, c);
+  REQUIRE(t.reward(2) == Reward::kBad);
+  REQUIRE(actions::WantsAdoption(t.view(), 2, c));
+  d = ProposeAlone(t, 2, c, rng, hint);
+  CHECK(d.branch == Branch::kAdopt);
+  actions::Commit(t.view(), d, Reward::kGood, c);
+  CHECK(t.pose(2).x == 3.0F);
+  CHECK(t.reward(2) == Reward::kGood);
+  CHECK(t.tried(2) == cell);
+  // Done clears the record: a node that is taught has tried nothing yet.
+  d = ProposeAlone(t, 2, c, rng);
+  actions::Commit(t.view(), d, Reward::kDone, c);
+  CHECK(t.trained(2));
+  CHECK(t.tried(2) == 0U);
+  // A trained node that misses learns again, and does not offer itself its own cell.
+  d = ProposeAlone(t, 1, c, rng);
+  REQUIRE(d.branch == Branch::kTrained);
+  actions::Commit(t.view(), d, Reward::kBad, c);
+  CHECK(t.reward(1) == Reward::kBad);
+  CHECK(t.tried(1) == cell);
+}
+
+TEST_CASE("taught: the GNG offers the trained node nearest to the input, anywhere, skipping tried cells") {
+  GngModel<8> m;
+  LearnerConfig c = FewRewardsLearner();
+  c.spread = Spread::kTaught;
+  GngConfig g;
+  g.lambda = 1000000;  // no insertion: the two seeds stay the only nodes
+  Rng rng(3);
+  REQUIRE(m.Init(g, c, rng) == Status::kOk);
+  Descriptor a = Descriptor::Zero();
+  Descriptor b = Descriptor::Zero();
+  b[0] = 1.0F;
+  REQUIRE(m.Pretrain(a, c, rng) == Status::kOk);
+  REQUIRE(m.Pretrain(b, c, rng) == Status::kOk);
+  const NodeIndex na = m.Reference(a);
+  const NodeIndex nb = m.Reference(b);
+  REQUIRE(na != nb);
+  // Teach node a (3, 4) by hand.
+  Decision d;
+  REQUIRE(m.Propose(a, c, rng, &d) == Status::kOk);
+  d.action = Pose{3.0F, 4.0F, 0.9F};
+  m.Commit(a, d, Reward::kDone, c, rng);
+  REQUIRE(m.actions().trained(na));
+  // Node b is offered a's action; refused, it walks on its own (no other taught cell).
+  REQUIRE(m.Propose(b, c, rng, &d) == Status::kOk);
+  CHECK(d.node == nb);
+  CHECK(d.branch == Branch::kAdopt);
+  CHECK(d.source == na);
+  m.Commit(b, d, Reward::kBad, c, rng);
+  REQUIRE(m.Propose(b, c, rng, &d) == Status::kOk);
+  CHECK(d.branch == Branch::kExtend);
+  // With kNeighbours the refused adoption is not offered again either, but a walking node
+  // is never offered one: only kTaught tries what was taught on a node that has walked.
+  m.Commit(b, d, Reward::kBad, c, rng);
+  LearnerConfig one_hop = c;
+  one_hop.spread = Spread::kNeighbours;
+  REQUIRE(m.Propose(b, one_hop, rng, &d) == Status::kOk);
+  CHECK(d.branch != Branch::kAdopt);
 }
 
 TEST_CASE("the default learner takes none of the new branches and no new state") {

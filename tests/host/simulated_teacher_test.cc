@@ -62,6 +62,19 @@ TEST_CASE("simulated teachers: perfect is the goal teacher, visible judges the p
   CHECK(visible.Judge(beckon::Gesture::kComeCloser, At(40, 3.9F, 0, 0), {3.6, 3.9}) == 0);
   // Gestures are judged apart.
   CHECK(visible.Judge(beckon::Gesture::kStop, At(1, 1, 0, 0), {1.0, 1.0}) == -1);  // from the spawn: farther from (-3.95, -3.95)
+  // An end no visibly closer (within the margin, a pixel by default) is not better: the same
+  // end again (a wall held the turtle), and one closer by less than the margin.
+  CHECK(visible.Judge(beckon::Gesture::kGoAway, At(2, -2, 0, 0), {2.0, -2.0}) == 1);
+  CHECK(visible.Judge(beckon::Gesture::kGoAway, At(2, -2, 0, 0), {2.0, -2.0}) == -1);
+  CHECK(visible.Judge(beckon::Gesture::kGoAway, At(2, -2, 0, 0), {2.01, -2.0}) == -1);
+  CHECK(visible.Judge(beckon::Gesture::kGoAway, At(2, -2, 0, 0), {2.2, -2.0}) == 1);
+  bh::TeacherConfig blunt = Teacher(bh::TeacherKind::kVisible);
+  blunt.margin = 0.5;
+  bh::SimulatedTeacher coarse(blunt, 1);
+  CHECK(coarse.Judge(beckon::Gesture::kGoAway, At(1, -1, 0, 0), {1.0, -1.0}) == 1);  // 1.41 closer than the spawn
+  CHECK(coarse.Judge(beckon::Gesture::kGoAway, At(1.3F, -1.3F, 0, 0), {1.3, -1.3}) == -1);  // 0.42 closer: not seen
+  blunt.margin = -0.1;
+  CHECK_THROWS_AS(blunt.Validate(), std::invalid_argument);
 }
 
 TEST_CASE("simulated teachers: noisy is silent, flips and leans positive at its rates") {

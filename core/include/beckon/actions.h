@@ -15,7 +15,10 @@
 //   spread           a fresh node first tries the action of the nearest trained node of
 //                    its cluster (branch kAdopt); an untrained node continues the walk of
 //                    its cluster's most recently improved node (Decision::follows), so a
-//                    cluster learns as one walk instead of one walk per node;
+//                    cluster learns as one walk instead of one walk per node; kTaught
+//                    offers every untrained node the taught actions of the whole network,
+//                    nearest taught node to the input first, each cell of the world once
+//                    (on real data the GNG's neighbours are often another gesture's);
 //   step_growth /    the step grows after a +1 and shrinks after a -1 (Rprop-style), within
 //   step_shrink      [step_min, step_max];
 //   search kAlternate after a -1 the heading turns +d, -2d, +3d, ... (net +d, -d, +2d, ...)
@@ -57,6 +60,7 @@ enum class Spread : std::uint8_t {
   kNone,        ///< default: the paper (a trained node is no candidate for anyone)
   kNeighbours,  ///< its GNG neighbours (kNN: its k nearest)
   kComponent,   ///< its connected GNG component, nearest in hops first (kNN: its k nearest)
+  kTaught,      ///< every taught action, nearest taught node to the input first, each tried once
 };
 
 /// The heading of the negative branch.
@@ -102,13 +106,13 @@ static_assert(sizeof(LearnerConfig) == 40, "LearnerConfig has no implicit paddin
 inline constexpr float kTurtlesimHalfExtent = 5.544445F;
 
 /// The few-rewards preset (`beckon teach`'s default; docs/results.md measures it): the monotone
-/// rule, spread over GNG neighbours, steps from 1 unit x1.5 after a +1 / x0.5 after a -1 within
+/// rule, spread of what was taught (kTaught) and of the walks of GNG neighbours, steps from 1 unit x1.5 after a +1 / x0.5 after a -1 within
 /// [0.05, 4], the alternating heading search in 90 degree turns, actions inside turtlesim's world,
 /// and a trained node that misses learns again. Radius and knn_k are the defaults.
 constexpr LearnerConfig FewRewardsLearner() {
   LearnerConfig l;
   l.rule = UpdateRule::kMonotone;
-  l.spread = Spread::kNeighbours;
+  l.spread = Spread::kTaught;
   l.search = HeadingSearch::kAlternate;
   l.delta_max_rad = 1.5707964F;
   l.step_len = 1.0F;
@@ -162,10 +166,15 @@ struct ActionView {
   std::uint8_t* search;  ///< kRejectionMask | kAdoptionRefused
   std::uint32_t* stamp;  ///< clock value of the entry's last +1 or 0 (0: never)
   std::uint32_t* clock;  ///< the table's count of +1 and 0 rewards
+  std::uint16_t* tried;  ///< kTaught: the world cells (TaughtCell) whose taught action s tried
   std::size_t capacity;
 };
 
 namespace actions {
+/// kTaught: the cell of the world an action lies in, 0..15 (a 4 x 4 grid over the square of
+/// world_half_extent, 8 units when unbounded); two taught actions in one cell count as one.
+unsigned TaughtCell(const Pose& action, const LearnerConfig& config);
+
 /// Resets entry i to the Algorithm 2 start: (0, 0, theta0), reward unset.
 void ResetEntry(const ActionView& v, std::size_t i, const LearnerConfig& config, Rng& rng);
 
@@ -196,7 +205,7 @@ template <std::size_t kCapacity>
 class ActionTable {
  public:
   static constexpr std::size_t capacity() { return kCapacity; }
-  ActionView view() { return {pose_, reward_, step_, search_, stamp_, &clock_, kCapacity}; }
+  ActionView view() { return {pose_, reward_, step_, search_, stamp_, &clock_, tried_, kCapacity}; }
   const Pose& pose(std::size_t i) const { return pose_[i]; }
   Reward reward(std::size_t i) const { return reward_[i]; }
   float step(std::size_t i) const { return step_[i]; }
@@ -204,6 +213,7 @@ class ActionTable {
   bool adoption_refused(std::size_t i) const { return (search_[i] & kAdoptionRefused) != 0U; }
   std::uint32_t stamp(std::size_t i) const { return stamp_[i]; }
   std::uint32_t clock() const { return clock_; }
+  std::uint16_t tried(std::size_t i) const { return tried_[i]; }
   float q(std::size_t i) const { return QValue(pose_[i]); }
   bool trained(std::size_t i) const { return reward_[i] == Reward::kDone; }
 
@@ -214,6 +224,7 @@ class ActionTable {
   std::uint8_t search_[kCapacity] = {};
   std::uint32_t stamp_[kCapacity] = {};
   std::uint32_t clock_ = 0;
+  std::uint16_t tried_[kCapacity] = {};
 };
 
 /// A neighbourhood: the reference entry first, then the other members in ascending order.

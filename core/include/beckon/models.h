@@ -60,7 +60,7 @@ class GngModel {
     nearest_ = gng_.FindNearest(xi);
     Neighbourhood<kCapacity> nb;
     nb.count = models::GngNeighbourhood(gng_.view(), nearest_.s1, learner.radius, nb.member);
-    *out = actions::Propose(actions_.view(), nearest_.s1, nb.member, nb.count, Hint(nearest_.s1, learner), learner, rng);
+    *out = actions::Propose(actions_.view(), nearest_.s1, nb.member, nb.count, Hint(xi, nearest_.s1, learner), learner, rng);
     return Status::kOk;
   }
 
@@ -68,9 +68,26 @@ class GngModel {
   /// edges (kNeighbours: one hop), the nearest trained node (in hops, then in weight space,
   /// then the lowest slot) and the untrained node with the newest stamp. O(capacity^2) at
   /// worst, only with spread on.
-  actions::ClusterHint Hint(NodeIndex s, const LearnerConfig& learner) const {
+  /// kTaught: the adopt candidate is the alive trained node nearest to xi whose action's
+  /// cell s has not tried (O(capacity)); the walk to follow as with kNeighbours.
+  actions::ClusterHint Hint(const Descriptor& xi, NodeIndex s, const LearnerConfig& learner) const {
     actions::ClusterHint hint;
     if (s == kNoNode || learner.spread == Spread::kNone) return hint;
+    if (learner.spread == Spread::kTaught) {
+      hint = Hint(xi, s, FollowOnly(learner));
+      hint.adopt = kNoNode;
+      float adopt_d = 0.0F;
+      for (std::size_t j = 0; j < kCapacity; ++j) {
+        if (j == s || !gng_.alive(j) || !actions_.trained(j)) continue;
+        if ((actions_.tried(s) >> actions::TaughtCell(actions_.pose(j), learner) & 1U) != 0U) continue;
+        const float d = (gng_.weight(j) - xi).squaredNorm();
+        if (hint.adopt == kNoNode || d < adopt_d) {
+          hint.adopt = static_cast<NodeIndex>(j);
+          adopt_d = d;
+        }
+      }
+      return hint;
+    }
     NodeIndex queue[kCapacity];
     bool seen[kCapacity] = {};
     std::size_t head = 0;
@@ -102,6 +119,12 @@ class GngModel {
       }
     }
     return hint;
+  }
+
+  static LearnerConfig FollowOnly(const LearnerConfig& learner) {
+    LearnerConfig one_hop = learner;
+    one_hop.spread = Spread::kNeighbours;
+    return one_hop;
   }
 
   void Commit(const Descriptor& xi, const Decision& d, Reward r, const LearnerConfig& learner, Rng& rng) {
@@ -200,7 +223,9 @@ class KnnModel {
       for (std::size_t i = 1; i < count; ++i) {
         const NodeIndex m = members[i];
         if (actions_.trained(m)) {
-          if (hint.adopt == kNoNode) hint.adopt = m;
+          const bool tried = learner.spread == Spread::kTaught &&
+                             (actions_.tried(members[0]) >> actions::TaughtCell(actions_.pose(m), learner) & 1U) != 0U;
+          if (hint.adopt == kNoNode && !tried) hint.adopt = m;
         } else if (actions_.stamp(m) != 0U && (hint.follow == kNoNode || actions_.stamp(m) > actions_.stamp(hint.follow))) {
           hint.follow = m;
         }

@@ -45,8 +45,13 @@ struct TeacherConfig {
   double silence = 0.3;  ///< noisy: share of performances that get no reward
   double flip = 0.1;     ///< noisy: share of good / bad rewards given the wrong way round
   double lean = 0.1;     ///< noisy: extra share of bad outcomes called good
+  /// visible, noisy: "closer" means closer by more than this (turtlesim units; 0.022 = one pixel
+  /// of turtlesim's 500 px window): a person calls an end they cannot tell from the last one
+  /// "not better". [0, 5].
+  double margin = 0.022;
   double Tolerance() const { return tolerance ? *tolerance : (kind == TeacherKind::kPerfect ? 0.1 : 0.5); }
-  /// Throws std::invalid_argument for a tolerance outside (0, 5] or a share outside [0, 1].
+  /// Throws std::invalid_argument for a tolerance outside (0, 5], a margin outside [0, 5] or a
+  /// share outside [0, 1].
   void Validate() const;
 };
 
