@@ -211,7 +211,7 @@ Status DecodeConfig(Reader& r, EngineConfig* out, const image::Layout& layout) {
     const std::uint8_t spread = r.U8();
     const std::uint8_t search = r.U8();
     ok = ok && rule <= static_cast<std::uint8_t>(UpdateRule::kMonotone) &&
-         spread <= static_cast<std::uint8_t>(Spread::kComponent) &&
+         spread <= static_cast<std::uint8_t>(Spread::kTaught) &&
          search <= static_cast<std::uint8_t>(HeadingSearch::kAlternate);
     l.rule = static_cast<UpdateRule>(rule);
     l.spread = static_cast<Spread>(spread);
@@ -328,11 +328,12 @@ Status CheckDescriptor(Reader& r, bool bounded, float bound) {
 
 // A stored step length: finite (kImageNonFinite) and in (0, 10] (kCorruptImage). The search
 // byte that follows it takes any value (7-bit count, adoption flag); the stamp must not be
-// beyond the clock (kCorruptImage).
-Status CheckStep(Reader& r, std::uint32_t clock) {
+// beyond the clock (kCorruptImage); the tried record (version 3) is any set of the 16 cells.
+Status CheckStep(Reader& r, std::uint32_t clock, const image::Layout& layout) {
   const float step = r.F32();
   (void)r.U8();
   const std::uint32_t stamp = r.U32();
+  if (layout.has_tried) (void)r.U16();
   if (!std::isfinite(step)) return Status::kImageNonFinite;
   return step > 0.0F && step <= 10.0F && stamp <= clock ? Status::kOk : Status::kCorruptImage;
 }
@@ -367,7 +368,7 @@ Status ValidateGng(const image::ModelView& v, const std::uint8_t* b, const Heade
     const Status p = CheckPose(r);
     if (p != Status::kOk) note(p);
     if (h.layout->has_step) {
-      const Status st = CheckStep(r, clock);
+      const Status st = CheckStep(r, clock, *h.layout);
       if (st != Status::kOk) note(st);
     }
     if (content == Status::kImageNonFinite) return content;
@@ -395,7 +396,7 @@ Status ValidateKnn(const image::ModelView& v, const std::uint8_t* b, const Heade
     if (!ValidReward(r.U8())) return Status::kImageBadReward;
     BECKON_TRY(CheckDescriptor(r, true, bound));
     BECKON_TRY(CheckPose(r));
-    if (h.layout->has_step) BECKON_TRY(CheckStep(r, clock));
+    if (h.layout->has_step) BECKON_TRY(CheckStep(r, clock, *h.layout));
   }
   return Status::kOk;
 }
@@ -487,8 +488,9 @@ void ReadPose(Reader& r, Pose& p) {
   p.theta = r.F32();
 }
 
-// Step, search and stamp of entry i: stored (version 2), or what version 1 implies: every
-// step was step_len, a node whose last reward was -1 has been rejected once, no stamps.
+// Step, search, stamp and tried record of entry i: stored (versions 2 and 3), or what an
+// older version implies: every step was step_len, a node whose last reward was -1 has been
+// rejected once, no stamps, nothing tried.
 void ReadStep(Reader& r, const image::ModelView& v, const Header& h, std::size_t i) {
   if (h.layout->has_step) {
     v.step[i] = r.F32();
@@ -499,6 +501,7 @@ void ReadStep(Reader& r, const image::ModelView& v, const Header& h, std::size_t
     v.search[i] = v.reward[i] == Reward::kBad ? 1U : 0U;
     v.stamp[i] = 0U;
   }
+  v.tried[i] = h.layout->has_tried ? r.U16() : 0U;
 }
 
 std::uint32_t ReadClock(Reader& r, const Header& h) { return h.layout->has_step ? r.U32() : 0U; }
@@ -543,6 +546,7 @@ void Apply(const image::ModelView& v, const std::uint8_t* b, const Header& h, st
         v.step[i] = v.config->learner.step_len;
         v.search[i] = 0U;
         v.stamp[i] = 0U;
+        v.tried[i] = 0U;
       }
     }
   }
@@ -564,6 +568,7 @@ void WriteStep(Writer& w, const image::ModelView& v, std::size_t i) {
   w.F32(v.step[i]);
   w.U8(v.search[i]);
   w.U32(v.stamp[i]);
+  w.U16(v.tried[i]);
 }
 
 }  // namespace

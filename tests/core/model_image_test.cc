@@ -24,13 +24,13 @@ namespace {
 // then the rejection section (flag 1, threshold 4) and the CRC (4).
 constexpr std::size_t kRngAt = 128;
 constexpr std::size_t kModelAt = 144;
-constexpr std::size_t kSlotBytes = 107;
+constexpr std::size_t kSlotBytes = 109;
 std::size_t SlotAt(std::size_t i) { return kModelAt + 10 + i * kSlotBytes; }
 template <std::size_t kCap>
 std::size_t AgesAt() {
   return kModelAt + 10 + kCap * kSlotBytes;
 }
-std::size_t KnnEntryAt(std::size_t i) { return kModelAt + 6 + i * 102; }
+std::size_t KnnEntryAt(std::size_t i) { return kModelAt + 6 + i * 104; }
 std::size_t RejectionAt(std::size_t size) { return size - 4 - 5; }
 
 template <class M>
@@ -443,7 +443,7 @@ TEST_CASE("model image: hand-made images with a valid CRC and bad content are re
 EngineConfig FewRewardsImageConfig() {
   EngineConfig c = ImageConfig();
   c.learner = FewRewardsLearner();
-  c.learner.spread = Spread::kComponent;
+  // spread kTaught (the preset's): the image keeps which taught actions each node tried
   c.learner.init_heading = InitHeading::kRandom;  // as ImageConfig: fresh nodes draw from the PRNG
   return c;
 }
@@ -452,15 +452,25 @@ TEST_CASE("model image: the rule, the few-reward options and the walk state roun
   auto& f = GetFixture<GngModel<100>>();
   REQUIRE(f.a.Init(FewRewardsImageConfig(), 11) == Status::kOk);
   Train(f.a, 5, 300, 200);
-  // The walk state is not trivial: steps adapted, rejections counted, stamps set.
+  {  // then the teacher moves one gesture's goal: its taught nodes miss and record what they tried
+    Rng rng(5);
+    Descriptor exemplars[3];
+    for (auto& x : exemplars) x = test::UniformDescriptor(rng);
+    for (int i = 0; i < 20; ++i) (void)test::TeachOnce(f.a, test::ClusteredDescriptor(rng, exemplars, 0), Goal{0.0F, -5.0F, 0.0F});
+  }
+  // The walk state is not trivial: steps adapted, rejections counted, stamps set, taught
+  // actions tried.
   int adapted = 0;
   int stamped = 0;
+  int tried = 0;
   for (std::size_t i = 0; i < 100; ++i) {
     adapted += f.a.model().actions().step(i) != 1.0F ? 1 : 0;
     stamped += f.a.model().actions().stamp(i) != 0U ? 1 : 0;
+    tried += f.a.model().actions().tried(i) != 0U ? 1 : 0;
   }
   CHECK(adapted > 0);
   CHECK(stamped > 0);
+  CHECK(tried > 0);
   CHECK(f.a.model().actions().clock() > 0U);
   REQUIRE(SaveModelImage(f.a, f.image, sizeof f.image, &f.size) == Status::kOk);
   EngineConfig read;
@@ -662,13 +672,25 @@ TEST_CASE("model image: a version 2 image (before the rejection section) loads w
   std::size_t size = 0;
   REQUIRE(LoadModelImage(e, test::kModelImageV2, n) == Status::kOk);
   REQUIRE(SaveModelImage(e, again, sizeof again, &size) == Status::kOk);
-  CHECK(size == n + 1 + 5);
+  // Version 3 adds a frame byte, two tried bytes per slot (nothing tried) and the section.
+  constexpr std::size_t kSlots = 8;
+  constexpr std::size_t kOldSlot = kSlotBytes - 2;
+  CHECK(size == n + 1 + 2 * kSlots + 5);
   CHECK(again[4] == 3);
   CHECK(std::memcmp(again + 20, test::kModelImageV2 + 20, 107) == 0);
   CHECK(again[127] == 0);  // DescriptorFrame::kSensor
-  CHECK(std::memcmp(again + 128, test::kModelImageV2 + 127, n - 4 - 127) == 0);  // PRNG .. edges
+  CHECK(std::memcmp(again + 128, test::kModelImageV2 + 127, 16 + 10) == 0);  // PRNG, counts, clock
+  for (std::size_t i = 0; i < kSlots; ++i) {
+    const std::uint8_t* now = again + 128 + 26 + i * kSlotBytes;
+    CHECK(std::memcmp(now, test::kModelImageV2 + 127 + 26 + i * kOldSlot, kOldSlot) == 0);
+    CHECK(now[kOldSlot] == 0);
+    CHECK(now[kOldSlot + 1] == 0);
+  }
+  const std::size_t edges_old = 127 + 26 + kSlots * kOldSlot;
+  const std::size_t edges_now = 128 + 26 + kSlots * kSlotBytes;
+  CHECK(std::memcmp(again + edges_now, test::kModelImageV2 + edges_old, n - 4 - edges_old) == 0);
   const std::uint8_t none[] = {0, 0, 0, 0, 0};
-  CHECK(std::memcmp(again + n + 1 - 4, none, sizeof none) == 0);
+  CHECK(std::memcmp(again + size - 4 - sizeof none, none, sizeof none) == 0);
 }
 
 TEST_CASE("model image: the descriptor frame is in the config, and a frame byte out of range is refused") {

@@ -30,9 +30,10 @@
 //   144     ...   model section
 //     GNG:  u32 inputs, u16 count, u32 clock, then per slot: u8 alive, u8 reward,
 //           20 x f32 weight, f32 error, 3 x f32 pose (x, y, theta), f32 step, u8 search,
-//           u32 stamp; then EdgeSlots(capacity) age bytes in EdgeIndex order (0xFF = no edge)
+//           u32 stamp, u16 tried; then EdgeSlots(capacity) age bytes in EdgeIndex order
+//           (0xFF = no edge)
 //     kNN:  u16 count, u32 clock, then per entry i < count: u8 reward, 20 x f32 descriptor,
-//           3 x f32 pose, f32 step, u8 search, u32 stamp
+//           3 x f32 pose, f32 step, u8 search, u32 stamp, u16 tried
 //   end-9   1     rejection (issue 10): 1 = a threshold is set, 0 = none (rejection off)
 //   end-8   4     f32 rejection threshold, scaled descriptor units (all bits 0 when none)
 //   end-4   4     CRC-32 (IEEE 802.3) of every byte before it
@@ -43,7 +44,8 @@
 // rule), with every step = step_len, the search state derived from the last reward and
 // every stamp and the clock 0.
 // Version 2 (before issue 10) still loads: its config is 107 bytes (no descriptor frame: it
-// loads into an engine with the sensor frame, the paper's), it has no rejection section, and the
+// loads into an engine with the sensor frame, the paper's), its slots have no tried record
+// (spread kTaught came later: nothing was tried), it has no rejection section, and the
 // engine it loads into has no threshold (rejection off, as the model was saved without one;
 // a host that still has the pretraining data derives the default again, docs/model-image.md).
 // Version 1 images load the same way.
@@ -80,8 +82,8 @@ inline constexpr std::size_t kModelImagePreambleBytes =
 enum class ModelKind : std::uint8_t { kGng = 1, kKnn = 2 };
 
 namespace image {
-inline constexpr std::size_t kGngSlotBytes = 1 + 1 + kDescriptorDim * 4 + 4 + 12 + 9;
-inline constexpr std::size_t kKnnEntryBytes = 1 + kDescriptorDim * 4 + 12 + 9;
+inline constexpr std::size_t kGngSlotBytes = 1 + 1 + kDescriptorDim * 4 + 4 + 12 + 11;
+inline constexpr std::size_t kKnnEntryBytes = 1 + kDescriptorDim * 4 + 12 + 11;
 
 /// The sizes that differ between format versions (kModelImageOldestVersion..kModelImageVersion).
 struct Layout {
@@ -89,6 +91,7 @@ struct Layout {
   std::size_t gng_slot_bytes;
   std::size_t knn_entry_bytes;
   bool has_step;  ///< a u32 clock after the counts; slots carry f32 step, u8 search, u32 stamp
+  bool has_tried;  ///< slots carry a u16 tried record after the stamp
   std::size_t rejection_bytes;  ///< the rejection section before the CRC (0: none)
   constexpr std::size_t preamble() const { return kModelImageHeaderBytes + config_bytes + kModelImageRngBytes; }
   constexpr std::size_t clock_bytes() const { return has_step ? 4U : 0U; }
@@ -101,9 +104,9 @@ struct Layout {
   }
 };
 inline constexpr std::size_t kRejectionBytes = 1 + 4;
-inline constexpr Layout kLayoutV1{84, 1 + 1 + kDescriptorDim * 4 + 4 + 12, 1 + kDescriptorDim * 4 + 12, false, 0};
-inline constexpr Layout kLayoutV2{107, kGngSlotBytes, kKnnEntryBytes, true, 0};
-inline constexpr Layout kLayout{kModelImageConfigBytes, kGngSlotBytes, kKnnEntryBytes, true, kRejectionBytes};
+inline constexpr Layout kLayoutV1{84, 1 + 1 + kDescriptorDim * 4 + 4 + 12, 1 + kDescriptorDim * 4 + 12, false, false, 0};
+inline constexpr Layout kLayoutV2{107, kGngSlotBytes - 2, kKnnEntryBytes - 2, true, false, 0};
+inline constexpr Layout kLayout{kModelImageConfigBytes, kGngSlotBytes, kKnnEntryBytes, true, true, kRejectionBytes};
 static_assert(kLayout.preamble() == kModelImagePreambleBytes, "one preamble");
 
 /// Exact size of a GNG image of a capacity.
@@ -123,6 +126,7 @@ struct ModelView {
   float* step;
   std::uint8_t* search;
   std::uint32_t* stamp;
+  std::uint16_t* tried;
   std::uint32_t* clock;
   // GNG (null for kNN)
   GngView gng;
@@ -146,6 +150,7 @@ struct Access {
     v->step = a.step;
     v->search = a.search;
     v->stamp = a.stamp;
+    v->tried = a.tried;
     v->clock = a.clock;
   }
   template <std::size_t kCap>
