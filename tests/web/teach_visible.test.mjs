@@ -1,7 +1,8 @@
 // A person teaches all three gestures through the page, with `beckon teach`'s defaults, the way
 // beyond-the-paper.md's `visible` teacher would: from what the page shows only (where the turtle
-// ends, and the goal markers), good when it ended closer to the goal than the previous time
-// that gesture was performed, bad otherwise, done within 0.5 units; a gesture is taught when
+// ends, and the goal markers), good when it ended visibly closer (by more than a pixel, 0.022
+// units, as the simulated teacher's --margin) to the goal than the previous time that gesture
+// was performed, bad otherwise, done within 0.5 units; a gesture is taught when
 // three performances in a row end within 0.5. Issue 9 asks for fewer than 100 presses in total.
 //
 //   node teach_visible.test.mjs --beckon build/host/bin/beckon [--artifacts DIR]
@@ -18,6 +19,7 @@ requireFiles([['beckon', beckon], ['chromium', chromiumPath]], 'teach_visible.te
 const result = checker();
 const { check } = result;
 const kTolerance = 0.5;
+const kMargin = 0.022;  // one pixel of turtlesim's 500 px window
 const kMaxPresses = 100;
 const work = fs.mkdtempSync(path.join(os.tmpdir(), 'beckon-teach-visible-'));
 const port = await freePort();
@@ -51,7 +53,7 @@ try {
       const p = await settled(page, seq);
       const now = Math.hypot(p.x - goal.x, p.y - goal.y);
       const before = Math.hypot(previous.x - goal.x, previous.y - goal.y);
-      const answer = now <= kTolerance ? 'd' : now < before ? 'g' : 'b';
+      const answer = now <= kTolerance ? 'd' : now < before - kMargin ? 'g' : 'b';
       previous = { x: p.x, y: p.y };
       streak = answer === 'd' ? streak + 1 : 0;
       await page.waitForFunction(() => !document.getElementById('r-good').disabled);
