@@ -50,6 +50,12 @@ endif()
 if(BECKON_BUILD_TESTS)
   enable_testing()
 endif()
+# A test that cannot run here (a tool or a data set is missing) is still registered: it
+# reports itself skipped with the reason, so the ctest summary shows it.
+function(beckon_skipped_test name reason)
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: ${reason}")
+  set_tests_properties(${name} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: ")
+endfunction()
 
 add_subdirectory(core)
 add_subdirectory(port)

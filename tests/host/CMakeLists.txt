@@ -21,6 +21,12 @@ if(BECKON_VALGRIND AND NOT BECKON_SANITIZE)
     COMMAND ${BECKON_VALGRIND} --error-exitcode=1 --quiet
             $<TARGET_FILE:beckon> experiment --runs 1 --epochs 3 --out ${CMAKE_CURRENT_BINARY_DIR}/valgrind_experiment)
   set_tests_properties(valgrind_experiment_smoke PROPERTIES LABELS valgrind TIMEOUT 120)
+elseif(BECKON_SANITIZE)
+  beckon_skipped_test(valgrind_experiment_smoke "valgrind cannot run ASan binaries (tools/test runs memcheck on host-release)")
+  set_tests_properties(valgrind_experiment_smoke PROPERTIES LABELS valgrind)
+else()
+  beckon_skipped_test(valgrind_experiment_smoke "needs valgrind")
+  set_tests_properties(valgrind_experiment_smoke PROPERTIES LABELS valgrind)
 endif()
 # The loopback load and slow-client figures of beckon teach (docs/results.md): a measuring
 # tool, not a test (beckon_host brings httplib and nlohmann-json).

@@ -13,10 +13,12 @@
 #include <fstream>
 #include <iterator>
 #include <memory>
+#include <set>
 #include <string>
 #include <thread>
 
 #include "beckon/host/dataset.h"
+#include "temp_dir.h"
 
 // After every Eigen header: glibc's <resolv.h> (included by httplib.h) defines a macro `_res`.
 #include <httplib.h>
@@ -115,7 +117,25 @@ TEST_CASE("teach API: the page, its assets and the route list are served") {
     CHECK_FALSE(r->body.empty());
   }
   const json routes = Body(s.Get("/api"));
-  CHECK(routes["routes"].size() == 11);
+  // The route list is the API's contract (docs/teach.md): exactly these, each with a summary,
+  // and every GET among them is served.
+  const std::set<std::string> api = {"GET /api",         "GET /api/state",  "GET /api/model",  "POST /api/gesture",
+                                     "POST /api/upload", "POST /api/reward", "POST /api/undo",  "POST /api/auto",
+                                     "POST /api/save",   "POST /api/load",  "POST /api/reset"};
+  std::set<std::string> listed;
+  for (const json& r : routes["routes"]) {
+    const std::string method = r["method"].get<std::string>();
+    const std::string path = r["path"].get<std::string>();
+    listed.insert(method + " " + path);
+    CHECK_FALSE(r["summary"].get<std::string>().empty());
+    if (method == "GET") {
+      const auto answer = s.Get(path);
+      REQUIRE(answer);
+      CHECK(answer->status == 200);
+    }
+  }
+  CHECK(listed == api);
+  CHECK(routes["routes"].size() == api.size());  // no route listed twice
   const json state = Body(s.Get("/api/state"));
   CHECK(state["session"]["dataset"] == "ideal");
   CHECK(state["gng"]["nodes"].size() >= 3);

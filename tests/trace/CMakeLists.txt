@@ -31,6 +31,8 @@ else()
   target_include_directories(beckon_trace_host PRIVATE ${BECKON_EXAMPLE_DIR})
   target_compile_definitions(beckon_trace_host PRIVATE BECKON_TRACE_ON_BOARD=0)
   target_link_libraries(beckon_trace_host PRIVATE beckon::core beckon::port beckon_warnings beckon_sanitizers)
-  add_test(NAME trace_host_runs COMMAND beckon_trace_host)
-  set_tests_properties(trace_host_runs PROPERTIES TIMEOUT 600)
+  # Host side only: the comparison itself needs the target (trace_host_equals_target above).
+  add_test(NAME trace_host_side_only
+    COMMAND ${CMAKE_COMMAND} -DHOST=$<TARGET_FILE:beckon_trace_host> -P ${CMAKE_CURRENT_SOURCE_DIR}/run_host_side.cmake)
+  set_tests_properties(trace_host_side_only PROPERTIES TIMEOUT 600)
 endif()

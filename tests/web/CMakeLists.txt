@@ -1,4 +1,4 @@
-# Tests of the teaching UIs (issue 6), registered only where their tools exist:
+# Tests of the teaching UIs (issue 6); where their tools are missing they report themselves skipped:
 #   teach_web  the page in Debian's chromium, headless, driven by playwright-core (node);
 #              needs `chromium`, `nodejs` + `npm`, and `npm ci` in tests/web;
 #              writes ${CMAKE_BINARY_DIR}/artifacts/teach.png
@@ -32,12 +32,14 @@ if(BECKON_NODE AND BECKON_CHROMIUM)
   set_tests_properties(teach_web_stream PROPERTIES TIMEOUT 600 LABELS "teach;live;browser"
     ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}")
 else()
-  message(STATUS "teach_web not registered: needs node and chromium")
+  foreach(name IN ITEMS teach_web teach_web_visible teach_web_stream)
+    beckon_skipped_test(${name} "needs node and chromium (and npm ci in tests/web)")
+  endforeach()
 endif()
 
 if(BECKON_TMUX AND BECKON_BASH)
   add_test(NAME teach_tty COMMAND ${BECKON_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tty_test.sh $<TARGET_FILE:beckon>)
   set_tests_properties(teach_tty PROPERTIES TIMEOUT 600 LABELS "teach;tty")
 else()
-  message(STATUS "teach_tty not registered: needs tmux")
+  beckon_skipped_test(teach_tty "needs tmux and bash")
 endif()

@@ -52,7 +52,9 @@ try {
 
   await page.goto(url);
   await page.waitForFunction(() => document.getElementById('s-dataset').textContent.startsWith('ideal'));
-  check(true, 'the page loads and shows the session');
+  const loaded = await stateOf(page);
+  check((await page.textContent('#s-dataset')) === `${loaded.session.dataset} (${loaded.session.samples})` && loaded.session.samples > 0,
+    `the page loads and shows the server's session (${loaded.session.dataset}, ${loaded.session.samples} samples)`);
   const start = await poseOf(page);
   check(Math.abs(start.x - 5.5444) < 1e-3 && Math.abs(start.y - 5.5444) < 1e-3, `the turtle starts at the spawn pose (${start.x}, ${start.y})`);
   check(await page.isDisabled('#r-good'), 'Good is disabled before any gesture');
@@ -70,7 +72,9 @@ try {
   // Good (click), then the same gesture again: the action is extended by one step.
   await page.click('#r-good');
   await page.waitForFunction(() => document.querySelectorAll('#history li.r1').length === 1);
-  check(true, 'Good is recorded in the reward history');
+  state = await stateOf(page);
+  check(state.history.length === 1 && state.history[0].reward === 1 && state.pending === false,
+    'Good is recorded in the reward history (the server has one +1, nothing pending)');
   await page.keyboard.press('1');
   const p2 = await settled(page, 2);
   const q1 = Math.hypot(p1.x - 5.544445, p1.y - 5.544445);
@@ -137,19 +141,26 @@ try {
   state = await stateOf(page);
   check(state.auto.on === false && state.auto.episodes >= 10, `the automatic teacher ran (${state.auto.episodes} episodes)`);
   await settled(page, state.last.seq);
-  // The pen: a point of the last trial's path, well away from the turtle, is pen coloured.
-  // The pen: the middle of the last trial's straight drive is pen coloured.
+  // The pen: the last trial's drive point farthest from the turtle (the turtle covers the
+  // trail's end) is pen coloured. A drive too short to leave the turtle's outline fails: the
+  // check would have nothing to look at.
   const robot = state.last.robot;
-  const mid = robot.path[Math.floor(((robot.phases.drive ?? 0) + (robot.phases.turn ?? robot.path.length - 1)) / 2)];
   const end = robot.path[robot.path.length - 1];
+  const last = Math.min(robot.phases.turn ?? robot.path.length - 1, robot.path.length - 1);
+  let far = end;
+  for (let i = Math.max(2, robot.phases.drive ?? 0); i <= last; ++i) {
+    const p = robot.path[i];
+    if (Math.hypot(p[0] - end[0], p[1] - end[1]) > Math.hypot(far[0] - end[0], far[1] - end[1])) far = p;
+  }
+  const away = Math.hypot(far[0] - end[0], far[1] - end[1]);
   const pen = await page.$eval('#world', (c, p) => {
     const k = c.width / 500;
     const px = Math.round(p[0] * 45 * k);
     const py = Math.round((11.0889 - p[1]) * 45 * k);
     return Array.from(c.getContext('2d').getImageData(px, py, 1, 1).data).slice(0, 3);
-  }, mid);
-  check(Math.hypot(mid[0] - end[0], mid[1] - end[1]) < 0.6 || pen.join(',') === '179,184,255',
-    `the pen trail is drawn in turtlesim's pen colour (${pen} at ${mid[0]}, ${mid[1]}; the turtle at ${end[0]}, ${end[1]})`);
+  }, far);
+  check(away >= 0.6 && pen.join(',') === '179,184,255',
+    `the pen trail is drawn in turtlesim's pen colour (${pen} at ${far[0]}, ${far[1]}, ${away.toFixed(2)} from the turtle)`);
 
   // Save writes the --model file.
   await page.click('#save');

@@ -51,6 +51,8 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/data/msrc12)
       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/live_stream.h
       -DCOMMITTED=${CMAKE_CURRENT_SOURCE_DIR}/live_stream.h
       -P ${CMAKE_CURRENT_SOURCE_DIR}/check_gesture_table.cmake)
+else()
+  beckon_skipped_test(live_stream_table_up_to_date "needs ../shared/data/msrc12")
 endif()
 if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/data/kinect2-laban)
   add_test(NAME gesture_table_up_to_date
@@ -60,4 +62,6 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/data/kinect2-laban)
       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/gesture_takes.h
       -DCOMMITTED=${CMAKE_CURRENT_SOURCE_DIR}/gesture_takes.h
       -P ${CMAKE_CURRENT_SOURCE_DIR}/check_gesture_table.cmake)
+else()
+  beckon_skipped_test(gesture_table_up_to_date "needs ../shared/data/kinect2-laban")
 endif()
