@@ -9,7 +9,11 @@ constexpr std::size_t kMargin = 2;  // frames touched by the kernel's padding at
 
 bool FiniteRange(float lo, float hi) { return std::isfinite(lo) && std::isfinite(hi) && hi > lo; }
 
-// Median of |x[t+1] - x[t]| over one axis, using buf (>= count - 1 floats) as work space.
+// True if candidate (a, ta) ranks above (b, tb): larger A first, then the earlier frame.
+bool RanksAbove(float a, std::size_t ta, float b, std::size_t tb) { return a > b || (a == b && ta < tb); }
+
+}  // namespace
+
 float MedianAbsGradient(const float* values, std::size_t count, std::size_t stride, float* buf) {
   if (count < 2) return 0.0F;
   const std::size_t n = count - 1;
@@ -25,11 +29,6 @@ float MedianAbsGradient(const float* values, std::size_t count, std::size_t stri
   }
   return buf[n / 2];
 }
-
-// True if candidate (a, ta) ranks above (b, tb): larger A first, then the earlier frame.
-bool RanksAbove(float a, std::size_t ta, float b, std::size_t tb) { return a > b || (a == b && ta < tb); }
-
-}  // namespace
 
 Status DescriptorConfig::Validate() const {
   if (evolution != Evolution::kLinear && evolution != Evolution::kPeronaMalik) return Status::kInvalidConfig;

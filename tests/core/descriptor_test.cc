@@ -209,5 +209,85 @@ TEST_CASE("scaling: pooled and per-axis ranges from an accumulator, then 0..1") 
   CHECK(bad.Validate() == Status::kInvalidConfig);
 }
 
+
+TEST_CASE("perona-malik: K is the median |gradient| of the values") {
+  float buf[8];
+  const float odd[] = {0.0F, 1.0F, 3.0F, 3.0F, 7.0F};  // |gradients| 1 2 0 4: the upper median, 2
+  CHECK(MedianAbsGradient(odd, 5, 1, buf) == 2.0F);
+  const float even[] = {5.0F, 3.0F, 4.0F, 8.0F};  // 2 1 4: 2
+  CHECK(MedianAbsGradient(even, 4, 1, buf) == 2.0F);
+  // Strided (one axis of (x, y, z) rows): x = 0, 10, 10.5, 20 -> 10 0.5 9.5: 9.5.
+  const float rows[] = {0.0F, 99.0F, 99.0F, 10.0F, -9.0F, 0.0F, 10.5F, 1.0F, 1.0F, 20.0F, 0.0F, 0.0F};
+  CHECK(MedianAbsGradient(rows, 4, 3, buf) == 9.5F);
+  const float one[] = {3.0F};
+  CHECK(MedianAbsGradient(one, 1, 1, buf) == 0.0F);
+}
+
+// Spec §1 steps 1-7 written out from the building blocks tested above, one axis at a time
+// (stride 1, not the extractor's rows): the expected raw descriptor of a window.
+Descriptor SpecDescriptor(const Window& w, const DescriptorConfig& c) {
+  constexpr std::size_t n = kWindowFrames;
+  static float axis[3][n];  // static: the target test's stack is small
+  static float accel[n];
+  for (std::size_t a = 0; a < 3; ++a) {
+    for (std::size_t t = 0; t < n; ++t) axis[a][t] = w.at(t)[static_cast<Eigen::Index>(a)];
+    GaussianSmoothInPlace(axis[a], n, 1);  // step 1
+    if (c.evolution == Evolution::kLinear) {  // step 2: evolution_steps more passes
+      for (int k = 0; k < c.evolution_steps; ++k) GaussianSmoothInPlace(axis[a], n, 1);
+    } else {  // or Perona-Malik with K from the smoothed axis
+      const float k_edge = MedianAbsGradient(axis[a], n, 1, accel);
+      for (int k = 0; k < c.evolution_steps; ++k) PeronaMalikInPlace(axis[a], n, 1, c.pm_lambda, k_edge);
+    }
+  }
+  accel[0] = accel[n - 1] = 0.0F;
+  for (std::size_t t = 1; t + 1 < n; ++t) {  // steps 3-4
+    float sum = 0.0F;
+    for (std::size_t a = 0; a < 3; ++a) {
+      const float acc = axis[a][t + 1] - 2.0F * axis[a][t] + axis[a][t - 1];
+      sum += acc * acc;
+    }
+    accel[t] = std::sqrt(sum);
+  }
+  const InstantFrames f = SelectInstants(accel, n);  // steps 5-7
+  Descriptor d;
+  for (std::size_t i = 0; i < kInstants; ++i) {
+    for (std::size_t a = 0; a < 3; ++a) d[static_cast<Eigen::Index>(4 * i + a)] = axis[a][f.frame[i]];
+    d[static_cast<Eigen::Index>(4 * i + 3)] = static_cast<float>(f.frame[i]);
+  }
+  return d;
+}
+
+TEST_CASE("descriptor: evolution_steps and Perona-Malik reach the extractor as the spec's pipeline") {
+  const Leg legs[] = {{15, 0}, {35, 120}, {55, 10}, {75, 90}, {95, 150}, {115, 45}};
+  static Window w;
+  BuildTrajectory(w, legs, 6, 135, 0.01F);
+  static DescriptorScratch scratch{};
+  const auto extract = [&](const DescriptorConfig& c) {
+    Descriptor raw = Descriptor::Zero();
+    REQUIRE(ExtractInstants(w, c, scratch, &raw) == Status::kOk);
+    return raw;
+  };
+  const auto same = [](const Descriptor& a, const Descriptor& b) { return (a - b).cwiseAbs().maxCoeff() < 1e-6F; };
+  DescriptorConfig linear0;
+  linear0.evolution_steps = 0;
+  DescriptorConfig linear1;
+  linear1.evolution_steps = 1;
+  DescriptorConfig linear7;  // the paper's 7
+  DescriptorConfig pm;
+  pm.evolution = Evolution::kPeronaMalik;
+  DescriptorConfig pm_half = pm;
+  pm_half.pm_lambda = 0.125F;
+  for (const DescriptorConfig& c : {linear0, linear1, linear7, pm, pm_half}) {
+    CAPTURE(static_cast<int>(c.evolution));
+    CAPTURE(static_cast<int>(c.evolution_steps));
+    CHECK(same(extract(c), SpecDescriptor(w, c)));
+  }
+  // ...and each setting matters: more passes smooth more, Perona-Malik is not the linear pass.
+  CHECK_FALSE(same(extract(linear0), extract(linear1)));
+  CHECK_FALSE(same(extract(linear1), extract(linear7)));
+  CHECK_FALSE(same(extract(linear7), extract(pm)));
+  CHECK_FALSE(same(extract(pm), extract(pm_half)));
+}
+
 }  // namespace
 }  // namespace beckon

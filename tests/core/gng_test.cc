@@ -321,5 +321,90 @@ TEST_CASE("gng: DemoGNG removal option removes at most one isolated node per ste
   CHECK(g.size() >= 2);
 }
 
+
+// Builds a network by hand through the view: node i at Constant(w) with error e.
+template <std::size_t kCap>
+void Place(Gng<kCap>& g, std::size_t i, float w, float e) {
+  const GngView v = g.view();
+  gng::SetWeight(v, i, Descriptor::Constant(w));
+  v.alive[i] = 1U;
+  v.error[i] = e;
+  ++*v.count;
+}
+template <std::size_t kCap>
+void Connect(Gng<kCap>& g, std::size_t a, std::size_t b, std::uint8_t age) {
+  g.view().age[gng::EdgeIndex(a, b)] = age;
+  gng::RebuildAdjacency(g.view());
+}
+
+TEST_CASE("gng: q is the node of largest error, f its neighbour of largest error, not the runner-up overall") {
+  // Chain 0 - 1 - 2 - 3 - 4 at 0, .3, .5, .7, 1 with errors 4.8, 1, 5, 3, 4.5: q = 2 and
+  // f = 3 (node 0 and node 4 have more error than 3 but are not q's neighbours).
+  Gng<8> g;
+  GngConfig config;
+  config.lambda = 1;
+  config.eps_n = 0.0F;  // the neighbours stay where they are: w_r is exact
+  config.beta = 0.0F;
+  REQUIRE(g.Init(config) == Status::kOk);
+  const float w[] = {0.0F, 0.3F, 0.5F, 0.7F, 1.0F};
+  const float e[] = {4.8F, 1.0F, 5.0F, 3.0F, 4.5F};
+  for (std::size_t i = 0; i < 5; ++i) Place(g, i, w[i], e[i]);
+  for (std::size_t i = 0; i + 1 < 5; ++i) Connect(g, i, i + 1, 0);
+  REQUIRE(test::GngViolations(g) == 0);
+  const Descriptor xi = Descriptor::Constant(0.3F);  // on node 1: s1 = 1 (no error added), s2 = 2
+  const Nearest n = g.FindNearest(xi);
+  REQUIRE(n.s1 == 1);
+  REQUIRE(n.s2 == 2);
+  const GngStepResult r = g.Step(xi, n);
+  REQUIRE(r.inserted == 5);  // the lowest free slot
+  CHECK((g.weight(5) - Descriptor::Constant(0.6F)).cwiseAbs().maxCoeff() < 1e-6F);  // (0.5 + 0.7) / 2
+  CHECK_FALSE(g.connected(2, 3));
+  CHECK(g.connected(2, 5));
+  CHECK(g.connected(3, 5));
+  CHECK(g.error(2) == doctest::Approx(2.5F));  // 5 (1 - alpha)
+  CHECK(g.error(3) == doctest::Approx(1.5F));  // 3 (1 - alpha)
+  CHECK(g.error(5) == doctest::Approx(2.0F));  // (2.5 + 1.5) / 2
+  CHECK(g.error(0) == doctest::Approx(4.8F));
+  CHECK(g.error(4) == doctest::Approx(4.5F));
+  CHECK(test::GngViolations(g) == 0);
+}
+
+TEST_CASE("gng: one step that kills several edges removes every node it isolates (kAll), one (kOnePerStep)") {
+  // A star: hub 0 with leaves 1, 2, 3, every edge at max_age. An input near the hub and leaf
+  // 1 refreshes 0 - 1 and ages the other two past max_age: leaves 2 and 3 are isolated.
+  for (const IsolatedRemoval removal : {IsolatedRemoval::kAll, IsolatedRemoval::kOnePerStep}) {
+    CAPTURE(static_cast<int>(removal));
+    Gng<8> g;
+    GngConfig config;
+    config.lambda = 1000;
+    config.max_age = 3;
+    config.removal = removal;
+    REQUIRE(g.Init(config) == Status::kOk);
+    const float w[] = {0.0F, 0.1F, 0.9F, -0.9F};
+    for (std::size_t i = 0; i < 4; ++i) Place(g, i, w[i], 0.0F);
+    for (std::size_t leaf = 1; leaf < 4; ++leaf) Connect(g, 0, leaf, 3);
+    const Descriptor xi = Descriptor::Constant(0.02F);
+    const Nearest n = g.FindNearest(xi);
+    REQUIRE(n.s1 == 0);
+    REQUIRE(n.s2 == 1);
+    const GngStepResult r = g.Step(xi, n);
+    CHECK(g.age(0, 1) == 1);  // refreshed to 0, then aged
+    CHECK_FALSE(g.connected(0, 2));
+    CHECK_FALSE(g.connected(0, 3));
+    if (removal == IsolatedRemoval::kAll) {
+      CHECK(r.removed == 2);
+      CHECK(g.size() == 2);
+      CHECK_FALSE(g.alive(2));
+      CHECK_FALSE(g.alive(3));
+    } else {  // DemoGNG: the first isolated node in slot order, the other waits
+      CHECK(r.removed == 1);
+      CHECK(g.size() == 3);
+      CHECK_FALSE(g.alive(2));
+      CHECK(g.alive(3));
+    }
+    CHECK(test::GngViolations(g) == 0);
+  }
+}
+
 }  // namespace
 }  // namespace beckon

@@ -283,5 +283,76 @@ TEST_CASE_TEMPLATE("models: the GNG and kNN learners at capacity 4 and 100 from 
   }
 }
 
+
+// A table of four fresh entries with the given (pose, reward) for entries 1..3 (entry 0 fresh).
+struct Table4 {
+  ActionTable<4> table;
+  LearnerConfig config;
+  Rng rng{9};
+  Table4() {
+    for (std::size_t i = 0; i < 4; ++i) actions::ResetEntry(table.view(), i, config, rng);
+  }
+  void Set(std::size_t i, Pose p, Reward r) {
+    table.view().pose[i] = p;
+    table.view().reward[i] = r;
+  }
+  Decision Propose(NodeIndex s, const NodeIndex* members, std::size_t count) {
+    return actions::Propose(table.view(), s, members, count, actions::ClusterHint{}, config, rng);
+  }
+};
+
+TEST_CASE("learner: a step borrowed from a neighbour is recorded for s, the neighbour keeps its pose") {
+  // Algorithm 2: the neighbour's pose is the base of s's step; the reward is s's.
+  for (const Reward r : {Reward::kGood, Reward::kBad}) {
+    CAPTURE(static_cast<int>(r));
+    Table4 t;
+    t.Set(1, Pose{0.3F, 0.4F, 0.0F}, Reward::kGood);  // Q 0.5 > Q of the fresh s (0)
+    const NodeIndex members[] = {0, 1};
+    const Decision d = t.Propose(0, members, 2);
+    REQUIRE(d.branch == Branch::kExtend);
+    CHECK(d.node == 0);
+    CHECK(d.source == 1);
+    CHECK(d.action.x == doctest::Approx(0.4F));  // (0.3, 0.4) + 0.1 (cos 0, sin 0)
+    CHECK(d.action.y == doctest::Approx(0.4F));
+    actions::Commit(t.table.view(), d, r, t.config);
+    CHECK(t.table.pose(0).x == doctest::Approx(0.4F));
+    CHECK(t.table.pose(0).y == doctest::Approx(0.4F));
+    CHECK(t.table.reward(0) == r);
+    CHECK(t.table.pose(1).x == 0.3F);  // the neighbour is untouched
+    CHECK(t.table.pose(1).y == 0.4F);
+    CHECK(t.table.reward(1) == Reward::kGood);
+  }
+}
+
+TEST_CASE("learner: equal Q goes to s, then to the lowest index, whatever the member order") {
+  // (0.3, 0.4) and (0.4, 0.3) have the same Q (x*x + y*y adds the same two products).
+  SUBCASE("two neighbours tie: the lower index") {
+    Table4 t;
+    t.Set(1, Pose{0.3F, 0.4F, 0.5F}, Reward::kGood);
+    t.Set(2, Pose{0.4F, 0.3F, -0.5F}, Reward::kGood);
+    const NodeIndex members[] = {0, 2, 1};
+    const Decision d = t.Propose(0, members, 3);
+    CHECK(d.source == 1);
+    CHECK(d.action.theta == 0.5F);
+  }
+  SUBCASE("s ties with a lower index: s") {
+    Table4 t;
+    t.Set(1, Pose{0.3F, 0.4F, 0.5F}, Reward::kGood);
+    t.Set(3, Pose{0.4F, 0.3F, -0.5F}, Reward::kGood);
+    const NodeIndex members[] = {3, 1};
+    const Decision d = t.Propose(3, members, 2);
+    CHECK(d.source == 3);
+    CHECK(d.action.theta == -0.5F);
+  }
+  SUBCASE("a higher Q beats the tie") {
+    Table4 t;
+    t.Set(1, Pose{0.3F, 0.4F, 0.5F}, Reward::kGood);
+    t.Set(2, Pose{0.4F, 0.3F, -0.5F}, Reward::kGood);
+    t.Set(3, Pose{0.3F, 0.41F, 1.0F}, Reward::kGood);
+    const NodeIndex members[] = {0, 1, 2, 3};
+    CHECK(t.Propose(0, members, 4).source == 3);
+  }
+}
+
 }  // namespace
 }  // namespace beckon
