@@ -208,6 +208,12 @@ Status ExtractInstants(const Window& window, const DescriptorConfig& config, Des
   return Status::kOk;
 }
 
+Descriptor NoisyCopy(const Descriptor& exemplar, float margin, Rng& rng) {
+  Descriptor d = exemplar;
+  for (Eigen::Index k = 0; k < d.size(); ++k) d[k] *= 1.0F + rng.Uniform(-margin, margin);
+  return d;
+}
+
 Descriptor ScaleDescriptor(const Descriptor& raw, const DescriptorConfig& config) {
   const ScalingRanges& r = config.ranges;
   Descriptor out;

@@ -4,12 +4,7 @@
 
 namespace beckon {
 
-float WrapAngle(float radians) {
-  float w = radians - kTwoPi * std::floor((radians + kPi) / kTwoPi);  // [-pi, pi)
-  if (w <= -kPi) w += kTwoPi;                                       // (-pi, pi]
-  if (w > kPi) w = kPi;
-  return w;
-}
+float WrapAngle(float radians) { return WrapToPi(radians, kPi, kTwoPi); }
 
 void SinCos(float radians, float* sine, float* cosine) {
   // Reduce to r in [-pi/4, pi/4] around the nearest multiple k of pi/2 (Cody-Waite split of

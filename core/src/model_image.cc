@@ -3,7 +3,9 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 
+#include "beckon/config_fields.h"
 #include "beckon/math.h"
 #include "beckon/port/port.h"
 
@@ -106,44 +108,40 @@ LearnerConfig WithVersion1Defaults(LearnerConfig l) {
   return l;
 }
 
-// The fields of a layout, in order. Version 1 stops after max_abs_descriptor.
+// One config field on the wire, by its type: floats as F32, lambda as U32, counts as U8,
+// bools and enums as one byte.
+void Put(Writer& w, float v) { w.F32(v); }
+void Put(Writer& w, std::uint32_t v) { w.U32(v); }
+void Put(Writer& w, std::uint8_t v) { w.U8(v); }
+void Put(Writer& w, bool v) { w.U8(v ? 1U : 0U); }
+template <class E, class = std::enable_if_t<std::is_enum_v<E>>>
+void Put(Writer& w, E v) {
+  w.U8(static_cast<std::uint8_t>(v));
+}
+// ...and back; *ok turns false for a bool byte above 1 or an enum byte above `last`.
+void Get(Reader& r, float* v, int /*last*/, bool* /*ok*/) { *v = r.F32(); }
+void Get(Reader& r, std::uint32_t* v, int /*last*/, bool* /*ok*/) { *v = r.U32(); }
+void Get(Reader& r, std::uint8_t* v, int /*last*/, bool* /*ok*/) { *v = r.U8(); }
+void Get(Reader& r, bool* v, int /*last*/, bool* ok) {
+  const std::uint8_t b = r.U8();
+  *ok = *ok && b <= 1U;
+  *v = b == 1U;
+}
+template <class E>
+void Get(Reader& r, E* v, E last, bool* ok) {
+  const std::uint8_t b = r.U8();
+  *ok = *ok && b <= static_cast<std::uint8_t>(last);
+  *v = static_cast<E>(b);
+}
+
+// The fields of a layout, in order (config_fields.h). Version 1 stops after max_abs_descriptor.
 void EncodeConfig(const EngineConfig& c, Writer& w, const image::Layout& layout = image::kLayout) {
-  const DescriptorConfig& d = c.descriptor;
-  w.U8(static_cast<std::uint8_t>(d.evolution));
-  w.U8(d.evolution_steps);
-  w.F32(d.pm_lambda);
-  for (float v : d.ranges.coord_min) w.F32(v);
-  for (float v : d.ranges.coord_max) w.F32(v);
-  w.F32(d.ranges.frame_min);
-  w.F32(d.ranges.frame_max);
-  const GngConfig& g = c.gng;
-  w.F32(g.eps_b);
-  w.F32(g.eps_n);
-  w.U32(g.lambda);
-  w.F32(g.alpha);
-  w.F32(g.beta);
-  w.U8(g.max_age);
-  w.U8(static_cast<std::uint8_t>(g.decay));
-  w.U8(static_cast<std::uint8_t>(g.removal));
-  const LearnerConfig& l = c.learner;
-  w.F32(l.step_len);
-  w.F32(l.delta_max_rad);
-  w.U8(static_cast<std::uint8_t>(l.radius));
-  w.U8(l.strict_q ? 1U : 0U);
-  w.U8(l.retrain_on_miss ? 1U : 0U);
-  w.U8(static_cast<std::uint8_t>(l.init_heading));
-  for (std::uint8_t k : l.knn_k) w.U8(k);
-  w.F32(c.max_abs_coordinate_m);
-  w.F32(c.max_abs_descriptor);
-  if (!layout.has_step) return;
-  w.U8(static_cast<std::uint8_t>(l.rule));
-  w.U8(static_cast<std::uint8_t>(l.spread));
-  w.U8(static_cast<std::uint8_t>(l.search));
-  w.F32(l.step_growth);
-  w.F32(l.step_shrink);
-  w.F32(l.step_min);
-  w.F32(l.step_max);
-  w.F32(l.world_half_extent);
+#define BECKON_PUT(path, last) Put(w, c.path);
+  BECKON_CONFIG_FIELDS_V1(BECKON_PUT)
+  if (layout.has_step) {
+    BECKON_CONFIG_FIELDS_V2(BECKON_PUT)
+  }
+#undef BECKON_PUT
 }
 
 // Decodes what EncodeConfig wrote. kCorruptImage for a bool or enum byte out of range, or a
@@ -151,65 +149,14 @@ void EncodeConfig(const EngineConfig& c, Writer& w, const image::Layout& layout 
 Status DecodeConfig(Reader& r, EngineConfig* out, const image::Layout& layout) {
   EngineConfig c;
   bool ok = true;
-  auto boolean = [&ok](std::uint8_t b) {
-    ok = ok && b <= 1U;
-    return b == 1U;
-  };
-  DescriptorConfig& d = c.descriptor;
-  const std::uint8_t evolution = r.U8();
-  ok = ok && evolution <= static_cast<std::uint8_t>(Evolution::kPeronaMalik);
-  d.evolution = static_cast<Evolution>(evolution);
-  d.evolution_steps = r.U8();
-  d.pm_lambda = r.F32();
-  for (float& v : d.ranges.coord_min) v = r.F32();
-  for (float& v : d.ranges.coord_max) v = r.F32();
-  d.ranges.frame_min = r.F32();
-  d.ranges.frame_max = r.F32();
-  GngConfig& g = c.gng;
-  g.eps_b = r.F32();
-  g.eps_n = r.F32();
-  g.lambda = r.U32();
-  g.alpha = r.F32();
-  g.beta = r.F32();
-  g.max_age = r.U8();
-  const std::uint8_t decay = r.U8();
-  const std::uint8_t removal = r.U8();
-  ok = ok && decay <= static_cast<std::uint8_t>(ErrorDecay::kInsertionSteps) &&
-       removal <= static_cast<std::uint8_t>(IsolatedRemoval::kOnePerStep);
-  g.decay = static_cast<ErrorDecay>(decay);
-  g.removal = static_cast<IsolatedRemoval>(removal);
-  LearnerConfig& l = c.learner;
-  l.step_len = r.F32();
-  l.delta_max_rad = r.F32();
-  const std::uint8_t radius = r.U8();
-  ok = ok && radius <= static_cast<std::uint8_t>(Radius::kLarge);
-  l.radius = static_cast<Radius>(radius);
-  l.strict_q = boolean(r.U8());
-  l.retrain_on_miss = boolean(r.U8());
-  const std::uint8_t heading = r.U8();
-  ok = ok && heading <= static_cast<std::uint8_t>(InitHeading::kRandom);
-  l.init_heading = static_cast<InitHeading>(heading);
-  for (std::uint8_t& k : l.knn_k) k = r.U8();
-  c.max_abs_coordinate_m = r.F32();
-  c.max_abs_descriptor = r.F32();
+#define BECKON_GET(path, last) Get(r, &c.path, last, &ok);
+  BECKON_CONFIG_FIELDS_V1(BECKON_GET)
   if (layout.has_step) {
-    const std::uint8_t rule = r.U8();
-    const std::uint8_t spread = r.U8();
-    const std::uint8_t search = r.U8();
-    ok = ok && rule <= static_cast<std::uint8_t>(UpdateRule::kMonotone) &&
-         spread <= static_cast<std::uint8_t>(Spread::kComponent) &&
-         search <= static_cast<std::uint8_t>(HeadingSearch::kAlternate);
-    l.rule = static_cast<UpdateRule>(rule);
-    l.spread = static_cast<Spread>(spread);
-    l.search = static_cast<HeadingSearch>(search);
-    l.step_growth = r.F32();
-    l.step_shrink = r.F32();
-    l.step_min = r.F32();
-    l.step_max = r.F32();
-    l.world_half_extent = r.F32();
+    BECKON_CONFIG_FIELDS_V2(BECKON_GET)
   } else {
-    l = WithVersion1Defaults(l);
+    c.learner = WithVersion1Defaults(c.learner);
   }
+#undef BECKON_GET
   if (!ok || c.Validate() != Status::kOk) return Status::kCorruptImage;
   *out = c;
   return Status::kOk;

@@ -4,6 +4,24 @@
 
 namespace beckon {
 
+const char* GestureKey(Gesture g) {
+  switch (g) {
+    case Gesture::kComeCloser: return "come_closer";
+    case Gesture::kGoAway: return "go_away";
+    case Gesture::kStop: return "stop";
+  }
+  return "?";
+}
+
+const char* GestureTitle(Gesture g) {
+  switch (g) {
+    case Gesture::kComeCloser: return "come closer";
+    case Gesture::kGoAway: return "go away";
+    case Gesture::kStop: return "stop";
+  }
+  return "?";
+}
+
 float GoalError(const Pose& p, const Goal& goal) { return Hypot(p.x - goal.x, p.y - goal.y); }
 
 Reward GoalReward(const Decision& d, const Goal& goal, float tolerance) {

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "beckon/config_fields.h"
+
 namespace beckon::cli {
 
 LearnerConfig PresetLearner(const std::string& preset) {
@@ -168,41 +170,9 @@ std::string ConfigDifference(const EngineConfig& model, const EngineConfig& opti
     std::snprintf(text, sizeof text, "%s%s %.9g (model) vs %.9g (options)", out.empty() ? "" : "; ", name, a, b);
     out += text;
   };
-#define BECKON_FIELD(path) field(#path, AsNumber(model.path), AsNumber(options.path))
-  BECKON_FIELD(descriptor.evolution);
-  BECKON_FIELD(descriptor.evolution_steps);
-  BECKON_FIELD(descriptor.pm_lambda);
-  for (int a = 0; a < 3; ++a) {
-    BECKON_FIELD(descriptor.ranges.coord_min[a]);
-    BECKON_FIELD(descriptor.ranges.coord_max[a]);
-  }
-  BECKON_FIELD(descriptor.ranges.frame_min);
-  BECKON_FIELD(descriptor.ranges.frame_max);
-  BECKON_FIELD(gng.eps_b);
-  BECKON_FIELD(gng.eps_n);
-  BECKON_FIELD(gng.lambda);
-  BECKON_FIELD(gng.alpha);
-  BECKON_FIELD(gng.beta);
-  BECKON_FIELD(gng.max_age);
-  BECKON_FIELD(gng.decay);
-  BECKON_FIELD(gng.removal);
-  BECKON_FIELD(learner.step_len);
-  BECKON_FIELD(learner.delta_max_rad);
-  BECKON_FIELD(learner.radius);
-  BECKON_FIELD(learner.strict_q);
-  BECKON_FIELD(learner.retrain_on_miss);
-  BECKON_FIELD(learner.init_heading);
-  for (int k = 0; k < 3; ++k) BECKON_FIELD(learner.knn_k[k]);
-  BECKON_FIELD(learner.rule);
-  BECKON_FIELD(learner.spread);
-  BECKON_FIELD(learner.search);
-  BECKON_FIELD(learner.step_growth);
-  BECKON_FIELD(learner.step_shrink);
-  BECKON_FIELD(learner.step_min);
-  BECKON_FIELD(learner.step_max);
-  BECKON_FIELD(learner.world_half_extent);
-  BECKON_FIELD(max_abs_coordinate_m);
-  BECKON_FIELD(max_abs_descriptor);
+#define BECKON_FIELD(path, last) field(#path, AsNumber(model.path), AsNumber(options.path));
+  BECKON_CONFIG_FIELDS_V1(BECKON_FIELD)
+  BECKON_CONFIG_FIELDS_V2(BECKON_FIELD)
 #undef BECKON_FIELD
   return out;
 }

@@ -16,24 +16,6 @@
 namespace beckon::host {
 namespace fs = std::filesystem;
 
-const char* GestureKey(Gesture g) {
-  switch (g) {
-    case Gesture::kComeCloser: return "come_closer";
-    case Gesture::kGoAway: return "go_away";
-    case Gesture::kStop: return "stop";
-  }
-  return "?";
-}
-
-const char* GestureTitle(Gesture g) {
-  switch (g) {
-    case Gesture::kComeCloser: return "come closer";
-    case Gesture::kGoAway: return "go away";
-    case Gesture::kStop: return "stop";
-  }
-  return "?";
-}
-
 std::optional<Gesture> ParseGesture(const std::string& key) {
   for (std::size_t g = 0; g < kGestureCount; ++g) {
     const auto gesture = static_cast<Gesture>(g);
@@ -262,10 +244,7 @@ Dataset MakeIdeal(const Dataset& source, const DatasetOptions& options, std::uin
     const Descriptor exemplar = Medoid(source, gesture);
     for (std::size_t i = 0; i < options.ideal_per_type; ++i) {
       Sample s;
-      s.raw = exemplar;
-      for (Eigen::Index k = 0; k < s.raw.size(); ++k) {
-        s.raw[k] *= 1.0F + rng.Uniform(-options.ideal_noise, options.ideal_noise);
-      }
+      s.raw = NoisyCopy(exemplar, options.ideal_noise, rng);
       s.type = gesture;
       s.origin = "ideal #" + std::to_string(i) + " of " + GestureTitle(gesture);
       d.samples.push_back(std::move(s));
@@ -280,13 +259,6 @@ Dataset MakeIdeal(const Dataset& source, const DatasetOptions& options, std::uin
 std::string BundledLabanDir() {
   if (const char* env = std::getenv("BECKON_DATA_DIR")) return std::string(env) + "/kinect2-laban";
   return std::string(BECKON_DATA_DIR) + "/kinect2-laban";
-}
-
-void Shuffle(std::vector<std::size_t>& v, Rng& rng) {
-  for (std::size_t i = v.size(); i > 1; --i) {
-    const std::size_t j = rng.Below(static_cast<std::uint32_t>(i));
-    std::swap(v[i - 1], v[j]);
-  }
 }
 
 Split StratifiedSplit(const Dataset& d, double fraction, Rng& rng) {

@@ -12,12 +12,14 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <memory>
 #include <sstream>
 
 #include "beckon/host/experiment.h"
 #include "beckon/host/simulated_teacher.h"
 #include "beckon/host/model_file.h"
 #include "beckon/host/teach.h"
+#include "beckon/host/temp_dir.h"
 #include "beckon/model_image.h"
 #include "teach_live.h"
 
@@ -98,25 +100,14 @@ std::string SafeFileName(const std::string& name) {
   return out;
 }
 
-/// A private temp folder, removed with everything in it when this goes out of scope.
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "beckon-teach-XXXXXX").string();
-    if (mkdtemp(tmpl.data()) == nullptr) throw TeachError(500, "internal", "cannot create a temporary folder");
-    path_ = tmpl;
+/// The private folder an upload is read from (the readers take paths).
+std::unique_ptr<TempDir> UploadDir() {
+  try {
+    return std::make_unique<TempDir>("beckon-teach");
+  } catch (const std::runtime_error&) {
+    throw TeachError(500, "internal", "cannot create a temporary folder");
   }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
+}
 
 }  // namespace
 
@@ -402,8 +393,8 @@ nlohmann::json TeachSession::EpisodeLocked(const Decision& d, const std::vector<
 nlohmann::json TeachSession::PerformRecording(const std::string& bytes, const std::string& name, std::size_t window) {
   if (bytes.empty()) throw TeachError(400, "empty-body", "the upload is empty: send the bytes of a recorded stream file");
   // Read outside the lock: parsing a large recording must not stall the other requests.
-  TempDir dir;
-  const std::string path = dir.path() + "/" + SafeFileName(name.empty() ? "upload.csv" : name);
+  const std::unique_ptr<TempDir> dir = UploadDir();
+  const std::string path = dir->Path(SafeFileName(name.empty() ? "upload.csv" : name));
   {
     std::ofstream out(path, std::ios::binary);
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "beckon/math.h"
+
 namespace beckon::host {
 namespace {
 
@@ -25,14 +27,7 @@ double PointSegmentDistance(double px, double py, double ax, double ay, double b
 
 }  // namespace
 
-double WrapAngle(double theta) {
-  double wrapped = theta - kTwoPi * std::floor((theta + kPi) / kTwoPi);
-  // Rounding can land exactly on +pi (e.g. theta a hair below -pi); keep the interval
-  // half-open.
-  if (wrapped >= kPi) wrapped -= kTwoPi;
-  if (wrapped < -kPi) wrapped = -kPi;
-  return wrapped;
-}
+double WrapAngle(double theta) { return WrapToPi(theta, kPi, kTwoPi); }
 
 double WorldToPixelX(double x) { return x * kPixelsPerUnit; }
 double WorldToPixelY(double y) { return (kWorldPixels - 1) - y * kPixelsPerUnit; }

@@ -7,6 +7,7 @@
 #include <string>
 #include <utility>
 
+#include "beckon/descriptor.h"
 #include "beckon/host/streams.h"
 
 namespace beckon::host {
@@ -28,22 +29,14 @@ std::string Seconds(double seconds) {
   return buffer;
 }
 
-// One [1,4,6,4,1]/16 pass per axis, clamped (replicate) ends.
+// The core's [1,4,6,4,1]/16 pass (descriptor.h), once per axis.
 std::vector<Point3> Smooth(const std::vector<Point3>& frames) {
-  const std::size_t n = frames.size();
-  std::vector<Point3> out(n);
-  constexpr std::array<double, 5> kKernel = {1.0, 4.0, 6.0, 4.0, 1.0};
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t a = 0; a < 3; ++a) {
-      double sum = 0.0;
-      for (std::size_t k = 0; k < kKernel.size(); ++k) {
-        const std::ptrdiff_t at = static_cast<std::ptrdiff_t>(i + k) - 2;
-        const std::size_t j =
-            static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(at, 0, static_cast<std::ptrdiff_t>(n) - 1));
-        sum += kKernel[k] * static_cast<double>(frames[j][a]);
-      }
-      out[i][a] = static_cast<float>(sum / 16.0);
-    }
+  std::vector<Point3> out = frames;
+  std::vector<float> axis(frames.size());
+  for (std::size_t a = 0; a < 3; ++a) {
+    for (std::size_t i = 0; i < frames.size(); ++i) axis[i] = frames[i][a];
+    GaussianSmoothInPlace(axis.data(), axis.size(), 1);
+    for (std::size_t i = 0; i < frames.size(); ++i) out[i][a] = axis[i];
   }
   return out;
 }

@@ -23,15 +23,6 @@ struct Sample {
   std::size_t type;
 };
 
-void Shuffle(std::size_t* order, std::size_t n, Rng& rng) {
-  for (std::size_t i = n; i > 1; --i) {
-    const std::size_t j = rng.Below(static_cast<std::uint32_t>(i));
-    const std::size_t t = order[i - 1];
-    order[i - 1] = order[j];
-    order[j] = t;
-  }
-}
-
 // Returns the last epoch's mean error per type.
 void RunIdeal(std::uint64_t seed, Radius radius, float final_error[kGestureCount], float* cumulative) {
   static Sample pretrain[kPretrainPerType * kGestureCount];

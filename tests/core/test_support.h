@@ -21,9 +21,7 @@ inline Descriptor UniformDescriptor(Rng& rng) {
 
 /// A sample of cluster c of three well separated 20-D clusters (+-5 % multiplicative noise).
 inline Descriptor ClusteredDescriptor(Rng& rng, const Descriptor* exemplars, std::size_t c) {
-  Descriptor d = exemplars[c];
-  for (Eigen::Index k = 0; k < d.size(); ++k) d[k] *= 1.0F + rng.Uniform(-0.05F, 0.05F);
-  return d;
+  return NoisyCopy(exemplars[c], 0.05F, rng);
 }
 
 /// Every GNG invariant of spec §2; returns the number of violations found (0 = all hold).

@@ -17,6 +17,7 @@
 
 #include "beckon/engine.h"
 #include "beckon/host/streams.h"
+#include "beckon/host/temp_dir.h"
 #include "beckon/math.h"
 #include "beckon/model_image.h"
 #include "beckon/teacher.h"
@@ -48,38 +49,20 @@ class Scratch {
     static Scratch s;
     return s;
   }
-  ~Scratch() {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string Write(const std::string& name, std::string_view bytes) const {
-    const std::string path = Path(name);
-    std::FILE* f = std::fopen(path.c_str(), "wb");
-    if (f == nullptr) throw std::runtime_error("fuzz scratch: cannot create " + path);
-    if (!bytes.empty() && std::fwrite(bytes.data(), 1, bytes.size(), f) != bytes.size()) {
-      std::fclose(f);
-      throw std::runtime_error("fuzz scratch: cannot write " + path);
-    }
-    std::fclose(f);
-    return path;
-  }
+  std::string Path(const std::string& name) const { return dir_.Path(name); }
+  std::string Write(const std::string& name, std::string_view bytes) const { return dir_.Write(name, bytes); }
   void Remove(const std::string& name) const {
     std::error_code ec;
     fs::remove(Path(name), ec);
   }
 
  private:
-  Scratch() {
+  static fs::path Base() {
     std::error_code ec;
-    const fs::path base = fs::is_directory("/dev/shm", ec) && ::access("/dev/shm", W_OK) == 0
-                              ? fs::path("/dev/shm")
-                              : fs::temp_directory_path();
-    std::string pattern = (base / "beckon-fuzz-XXXXXX").string();
-    if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("fuzz scratch: mkdtemp failed");
-    dir_ = pattern;
+    return fs::is_directory("/dev/shm", ec) && ::access("/dev/shm", W_OK) == 0 ? fs::path("/dev/shm") : fs::path();
   }
-  fs::path dir_;
+  Scratch() : dir_("beckon-fuzz", Base()) {}
+  host::TempDir dir_;
 };
 
 void CheckRecording(const host::Recording& rec) {

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "beckon/host/dataset.h"
+#include "temp_dir.h"
 
 namespace beckon::host {
 namespace {
@@ -26,21 +27,16 @@ TEST_CASE("dataset: the default gesture map and a JSON override") {
   CHECK(m.Lookup("come_closer") == Gesture::kComeCloser);
   CHECK_FALSE(m.Lookup("G7").has_value());
 
-  const auto dir = std::filesystem::temp_directory_path() / "beckon_gesture_map_test";
-  std::filesystem::create_directories(dir);
-  const std::string good = (dir / "map.json").string();
-  std::ofstream(good) << R"({"gestures": {"G3": "stop", "Wave": "go_away"}})";
+  const beckon::test::TempDir dir;
+  const std::string good = dir.Write("map.json", R"({"gestures": {"G3": "stop", "Wave": "go_away"}})");
   const GestureMap o = GestureMap::FromJsonFile(good);
   CHECK(o.Lookup("G3") == Gesture::kStop);
   CHECK(o.Lookup("wave") == Gesture::kGoAway);
   CHECK(o.Lookup("G11") == Gesture::kComeCloser);  // defaults stay
-  const std::string bad = (dir / "bad.json").string();
-  std::ofstream(bad) << R"({"gestures": {"G3": "sit"}})";
+  const std::string bad = dir.Write("bad.json", R"({"gestures": {"G3": "sit"}})");
   CHECK_THROWS_WITH_AS(GestureMap::FromJsonFile(bad), doctest::Contains("G3"), std::runtime_error);
-  const std::string broken = (dir / "broken.json").string();
-  std::ofstream(broken) << "{ not json";
+  const std::string broken = dir.Write("broken.json", "{ not json");
   CHECK_THROWS_WITH_AS(GestureMap::FromJsonFile(broken), doctest::Contains("not valid JSON"), std::runtime_error);
-  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("dataset: recorded MSRC-12 fixtures become scaled descriptors of known gestures") {

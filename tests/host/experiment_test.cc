@@ -15,19 +15,13 @@
 #include <nlohmann/json.hpp>
 
 #include "beckon/host/experiment.h"
+#include "temp_dir.h"
 
 namespace beckon::host {
 namespace {
 namespace fs = std::filesystem;
 
 Dataset Ideal(std::uint64_t seed) { return MakeIdeal(LoadRecorded(BundledLabanDir(), DatasetOptions{}), DatasetOptions{}, seed); }
-
-std::string TempDir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("beckon_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p.string();
-}
 
 // Runs a shell command; returns its exit status and its combined output.
 int Run(const std::string& command, std::string* output) {
@@ -48,7 +42,8 @@ TEST_CASE("experiment: a smoke run writes every file, and summary.json follows t
   opt.seed = 5;
   const ExperimentResult r = RunExperiment(Ideal(5), opt);
   REQUIRE(r.results.size() == 6);
-  const std::string dir = TempDir("smoke");
+  const beckon::test::TempDir temp;
+  const std::string dir = temp.path().string();
   const std::vector<std::string> files = WriteExperiment(r, dir);
   for (const char* f : {"summary.json", "curves.csv", "learning_curves.png", "learning_curves.svg",
                         "trajectories_gng_large.png", "trajectories_knn_small.svg"}) {
@@ -138,7 +133,8 @@ TEST_CASE("experiment: on ideal data over 10 runs, large beats small for GNG and
 
 TEST_CASE("cli: experiment smoke run, and every error is one readable line with a non-zero exit") {
   const std::string cli = BECKON_CLI;
-  const std::string dir = TempDir("cli");
+  const beckon::test::TempDir temp;
+  const std::string dir = temp.path().string();
   std::string out;
   CHECK(Run(cli + " experiment --runs 1 --epochs 3 --learners gng --out " + dir, &out) == 0);
   CHECK(out.find("GNG large") != std::string::npos);

@@ -15,10 +15,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "beckon/host/temp_dir.h"
 #include "beckon/host/turtlesim.h"
 
 namespace bh = beckon::host;
@@ -35,26 +37,16 @@ class OutDir {
     if (const char* keep = std::getenv("BECKON_TEST_OUTPUT_DIR"); keep != nullptr && *keep) {
       path_ = keep;
       fs::create_directories(path_);
-      keep_ = true;
     } else {
-      std::string templ = (fs::temp_directory_path() / "beckon_plot_XXXXXX").string();
-      REQUIRE(mkdtemp(templ.data()) != nullptr);
-      path_ = templ;
+      temp_.emplace("beckon-plot");
+      path_ = temp_->path();
     }
   }
-  ~OutDir() {
-    if (!keep_) {
-      std::error_code ec;
-      fs::remove_all(path_, ec);
-    }
-  }
-  OutDir(const OutDir&) = delete;
-  OutDir& operator=(const OutDir&) = delete;
   [[nodiscard]] std::string Stem(const std::string& name) const { return (path_ / name).string(); }
 
  private:
   fs::path path_;
-  bool keep_ = false;
+  std::optional<beckon::host::TempDir> temp_;  // removed at scope end; a kept folder is not
 };
 
 // A PNG read back through cairo.

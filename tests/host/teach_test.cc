@@ -89,10 +89,6 @@ std::string ReadFile(const std::string& path) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-std::string TempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("beckon-teach-test-" + std::to_string(::getpid()) + "-" + name)).string();
-}
-
 }  // namespace
 
 TEST_CASE("teach: the data has one recorded window per gesture for the ideal dataset") {
@@ -321,8 +317,8 @@ TEST_CASE("teach API: the automatic teacher performs and rewards by itself") {
 }
 
 TEST_CASE("teach: save, load and the model file at start") {
-  const std::string path = TempPath("model.bkmi");
-  std::filesystem::remove(path);
+  const beckon::test::TempDir dir;
+  const std::string path = dir.Path("model.bkmi");
   {
     Served s(QuickConfig(path));
     REQUIRE(s.Post("/api/gesture", R"({"gesture": "go_away"})")->status == 200);
@@ -361,7 +357,6 @@ TEST_CASE("teach: save, load and the model file at start") {
     }
     CHECK(what == path + ": cannot load the model: not a usable model image: bad-checksum");
   }
-  std::filesystem::remove(path);
 }
 
 TEST_CASE("teach: the terminal view shows the pose and the status") {

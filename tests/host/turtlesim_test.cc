@@ -114,18 +114,19 @@ TEST_CASE("turtlesim: driving into a wall clamps and flags a wall hit") {
   }
 }
 
-TEST_CASE("turtlesim: theta wraps to -pi..pi (pi excluded)") {
+TEST_CASE("turtlesim: theta wraps to -pi..pi (-pi excluded), the core's range") {
   CHECK(bh::WrapAngle(0.5) == doctest::Approx(0.5));
-  CHECK(bh::WrapAngle(kPi) == doctest::Approx(-kPi));
-  CHECK(bh::WrapAngle(-kPi) == doctest::Approx(-kPi));
-  CHECK(bh::WrapAngle(3.0 * kPi) == doctest::Approx(-kPi));
+  CHECK(bh::WrapAngle(kPi) == kPi);
+  CHECK(bh::WrapAngle(-kPi) == kPi);
+  CHECK(bh::WrapAngle(3.0 * kPi) == doctest::Approx(kPi));
   CHECK(bh::WrapAngle(-kPi - 0.1) == doctest::Approx(kPi - 0.1));
   CHECK(bh::WrapAngle(7.0) == doctest::Approx(7.0 - 2.0 * kPi));
-  CHECK(bh::WrapAngle(std::nextafter(-kPi, -4.0)) < kPi);
+  CHECK(bh::WrapAngle(std::nextafter(-kPi, -4.0)) <= kPi);
+  CHECK(bh::WrapAngle(std::nextafter(-kPi, 0.0)) > -kPi);
   for (double a = -20.0; a < 20.0; a += 0.37) {
     const double w = bh::WrapAngle(a);
-    CHECK(w >= -kPi);
-    CHECK(w < kPi);
+    CHECK(w > -kPi);
+    CHECK(w <= kPi);
     CHECK(std::remainder(w - a, 2.0 * kPi) == doctest::Approx(0.0).epsilon(1e-9));
   }
 

@@ -13,6 +13,7 @@
 #include <cstdint>
 
 #include "beckon/config.h"
+#include "beckon/rng.h"
 #include "beckon/status.h"
 #include "beckon/types.h"
 #include "beckon/window.h"
@@ -95,6 +96,11 @@ Status ExtractInstants(const Window& window, const DescriptorConfig& config, Des
 /// Scales a raw descriptor to [0, 1] with the config's ranges. Values outside the ranges
 /// scale outside [0, 1]; they are not clamped.
 Descriptor ScaleDescriptor(const Descriptor& raw, const DescriptorConfig& config);
+
+/// The ideal dataset's copy of an exemplar (spec §1): every raw field times (1 + u),
+/// u ~ U[-margin, margin) drawn independently, component by component. The one noise rule
+/// of the harness's ideal dataset, the firmware example's pretraining and the test data.
+Descriptor NoisyCopy(const Descriptor& exemplar, float margin, Rng& rng);
 
 /// Accumulates scaling ranges over raw descriptors (a dataset, or a firmware calibration).
 class ScalingAccumulator {

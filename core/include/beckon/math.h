@@ -4,12 +4,25 @@
 // same bits on every IEEE-754 platform built with -ffp-contract=off, so host and target
 // make identical decisions.
 
+#include <cmath>
+
 namespace beckon {
 
 inline constexpr float kPi = 3.14159265358979323846F;
 inline constexpr float kTwoPi = 6.28318530717958647692F;
 
-/// Wraps an angle to (-pi, pi].
+/// Wraps an angle to (-pi, pi]: the one angle range of beckon (learner headings, the model
+/// image, the host's simulated turtle), in T's precision with pi and two_pi given in it.
+/// Rounding that lands on -pi or beyond pi is folded back into the range.
+template <class T>
+T WrapToPi(T radians, T pi, T two_pi) {
+  T w = radians - two_pi * std::floor((radians + pi) / two_pi);  // [-pi, pi)
+  if (w <= -pi) w += two_pi;                                       // (-pi, pi]
+  if (w > pi) w = pi;
+  return w;
+}
+
+/// WrapToPi in float (the learner's precision).
 float WrapAngle(float radians);
 
 /// sin and cos of an angle in radians, |x| <= 1e4 (larger inputs lose precision, never

@@ -2,6 +2,7 @@
 // A small seeded PRNG (PCG32, O'Neill 2014) that the caller owns. Same seed, same sequence,
 // on every platform: integer arithmetic only, floats built from the top 24 bits.
 
+#include <cstddef>
 #include <cstdint>
 
 namespace beckon {
@@ -58,5 +59,17 @@ class Rng {
   std::uint64_t state_ = 0x853C49E6748FEA9BULL;
   std::uint64_t inc_ = 0xDA3E39CB94B95BDBULL;
 };
+
+/// Fisher-Yates over items[0..n), n < 2^32: the one shuffle of the harness, the tests and
+/// the firmware (same rng state, same order on every platform).
+template <class T>
+void Shuffle(T* items, std::size_t n, Rng& rng) {
+  for (std::size_t i = n; i > 1; --i) {
+    const std::size_t j = rng.Below(static_cast<std::uint32_t>(i));
+    const T t = items[i - 1];
+    items[i - 1] = items[j];
+    items[j] = t;
+  }
+}
 
 }  // namespace beckon

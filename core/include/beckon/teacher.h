@@ -12,6 +12,12 @@ namespace beckon {
 enum class Gesture : std::uint8_t { kComeCloser = 0, kGoAway = 1, kStop = 2 };
 inline constexpr std::size_t kGestureCount = 3;
 
+/// The one spelling of each gesture: "come_closer", "go_away", "stop" (file names, JSON,
+/// the CLI, the firmware's trace).
+const char* GestureKey(Gesture g);
+/// For people: "come closer", "go away", "stop".
+const char* GestureTitle(Gesture g);
+
 /// A goal configuration relative to the start pose (turtlesim units, radians).
 struct Goal {
   float x;

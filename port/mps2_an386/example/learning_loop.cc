@@ -14,18 +14,6 @@ void Emit(const LineSink& sink, TextLine& line) {
   sink.write(sink.context, text, length);
 }
 
-const char* GestureName(Gesture g) {
-  switch (g) {
-    case Gesture::kComeCloser:
-      return "come-closer";
-    case Gesture::kGoAway:
-      return "go-away";
-    case Gesture::kStop:
-      return "stop";
-  }
-  return "?";
-}
-
 class Fnv1a {
  public:
   void Add(std::uint32_t word) {
@@ -57,7 +45,7 @@ Status Step(GngEngine& engine, const LoopConfig& config, std::uint32_t step, std
   *reward = r;
   if (config.print_steps) {
     TextLine line;
-    line.Text("step=").Unsigned(step).Text(" gesture=").Text(GestureName(gesture));
+    line.Text("step=").Unsigned(step).Text(" gesture=").Text(GestureKey(gesture));
     line.Text(" node=").Unsigned(d.node).Text(" branch=").Text(BranchName(d.branch));
     line.Text(" action=(").Fixed3(d.action.x).Text(",").Fixed3(d.action.y).Text(",").Fixed3(d.action.theta);
     line.Text(") reward=").Signed(static_cast<int>(r)).Text(" nodes=").Unsigned(static_cast<std::uint32_t>(engine.model().size()));
@@ -94,8 +82,7 @@ Status TakeDescriptors(const EngineConfig& config, Descriptor raw[kTakeCount]) {
 
 Status PretrainIdeal(GngEngine& engine, const Descriptor raw[kTakeCount], std::uint32_t inputs, Rng& rng) {
   for (std::uint32_t i = 0; i < inputs; ++i) {
-    Descriptor noisy = raw[rng.Below(static_cast<std::uint32_t>(kTakeCount))];
-    for (Eigen::Index k = 0; k < noisy.size(); ++k) noisy[k] *= 1.0F + rng.Uniform(-0.05F, 0.05F);
+    const Descriptor noisy = NoisyCopy(raw[rng.Below(static_cast<std::uint32_t>(kTakeCount))], 0.05F, rng);
     BECKON_TRY(engine.Pretrain(ScaleDescriptor(noisy, engine.config().descriptor)));
   }
   return Status::kOk;
@@ -161,7 +148,7 @@ LoopResult RunLearningLoop(GngEngine& engine, const LoopConfig& config, const Li
       result.learned_step[g] = step;
       ++learned;
       TextLine line;
-      line.Text("learned gesture=").Text(GestureName(kTakes[t].gesture)).Text(" step=").Unsigned(step);
+      line.Text("learned gesture=").Text(GestureKey(kTakes[t].gesture)).Text(" step=").Unsigned(step);
       Emit(sink, line);
     }
     if (config.stop_when_learned && learned == kGestureCount) break;
@@ -183,7 +170,7 @@ LoopResult RunLearningLoop(GngEngine& engine, const LoopConfig& config, const Li
   line.Text("summary steps=").Unsigned(result.steps).Text(" learned=").Unsigned(static_cast<std::uint32_t>(learned));
   line.Text("/").Unsigned(static_cast<std::uint32_t>(kGestureCount));
   for (std::size_t g = 0; g < kGestureCount; ++g) {
-    line.Text(" ").Text(GestureName(static_cast<Gesture>(g))).Text("@").Unsigned(result.learned_step[g]);
+    line.Text(" ").Text(GestureKey(static_cast<Gesture>(g))).Text("@").Unsigned(result.learned_step[g]);
   }
   line.Text(" rewards(-1/0/+1)=").Unsigned(result.rewards[0]).Text("/").Unsigned(result.rewards[1]);
   line.Text("/").Unsigned(result.rewards[2]);

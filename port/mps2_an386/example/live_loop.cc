@@ -109,8 +109,7 @@ LiveResult RunLiveLoop(GngEngine& engine, Spotter& spotter, const LiveLoopConfig
   // and the rejection threshold measures a spread, not zero.
   Rng rng(config.stream_seed);
   for (std::uint32_t i = 0; i < config.pretrain_inputs; ++i) {
-    Descriptor raw = tag_raw[rng.Below(static_cast<std::uint32_t>(kLiveTagCount))];
-    for (Eigen::Index k = 0; k < raw.size(); ++k) raw[k] *= 1.0F + rng.Uniform(-0.05F, 0.05F);
+    const Descriptor raw = NoisyCopy(tag_raw[rng.Below(static_cast<std::uint32_t>(kLiveTagCount))], 0.05F, rng);
     s = engine.Pretrain(ScaleDescriptor(raw, engine_config.descriptor));
     if (!Ok(s)) return fail(s);
   }

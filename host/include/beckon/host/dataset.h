@@ -19,10 +19,7 @@
 
 namespace beckon::host {
 
-/// "come_closer", "go_away", "stop".
-const char* GestureKey(Gesture g);
-/// "come closer", "go away", "stop".
-const char* GestureTitle(Gesture g);
+/// The gesture whose GestureKey (beckon/teacher.h) is key.
 std::optional<Gesture> ParseGesture(const std::string& key);
 
 /// Which recorded label means which gesture (and so which goal). Keys are matched
@@ -110,7 +107,7 @@ struct Split {
 };
 Split StratifiedSplit(const Dataset& d, double fraction, Rng& rng);
 
-/// Fisher-Yates with the core PRNG (deterministic on every platform).
-void Shuffle(std::vector<std::size_t>& v, Rng& rng);
+/// beckon::Shuffle (rng.h) over a vector.
+inline void Shuffle(std::vector<std::size_t>& v, Rng& rng) { beckon::Shuffle(v.data(), v.size(), rng); }
 
 }  // namespace beckon::host

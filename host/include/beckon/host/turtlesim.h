@@ -81,8 +81,10 @@ struct TrailSegment {
   int width_px = kDefaultPenWidth_px;
 };
 
-/// Wraps an angle to [-pi, pi): theta - 2 pi floor((theta + pi) / 2 pi), the convention
-/// turtlesim has used since 2016. Precondition: finite input.
+/// Wraps an angle to (-pi, pi]: the core's WrapToPi (beckon/math.h) in double, so the
+/// simulated turtle and the learner share one range. (ROS turtlesim reports [-pi, pi); the
+/// two differ only at exactly -pi / +pi, and a heading error of exactly pi turns the turtle
+/// counter-clockwise here.) Precondition: finite input.
 [[nodiscard]] double WrapAngle(double theta);
 
 /// Converts world units to canvas pixels (y flipped; the pixel grid spans 0..kWorldPixels-1
