@@ -20,6 +20,7 @@ endif()
 set(BECKON_PORT "host" CACHE STRING "port backend: host | mps2_an386 | ...")
 option(BECKON_WERROR "treat warnings as errors" OFF)
 option(BECKON_SANITIZE "build with ASan + UBSan (host only)" OFF)
+option(BECKON_DCHECK "check the core's preconditions with BECKON_DCHECK (the host-dcheck preset)" OFF)
 # Used through add_subdirectory() by a firmware project, beckon builds only its libraries.
 option(BECKON_BUILD_HOST "build the host harness and CLI" ${PROJECT_IS_TOP_LEVEL})
 option(BECKON_BUILD_TESTS "build the tests" ${PROJECT_IS_TOP_LEVEL})

@@ -31,6 +31,17 @@ target_link_libraries(beckon_core
   PRIVATE beckon_warnings beckon_sanitizers)
 target_compile_features(beckon_core PUBLIC cxx_std_17)
 
+# The capacities are part of every type's layout: they travel with the target, so a library
+# and the application that links it can never disagree (config.h checks the values).
+set(BECKON_MAX_NODES 100 CACHE STRING "GNG pool size of the production engine (2..1000)")
+set(BECKON_KNN_CAPACITY 512 CACHE STRING "kNN memory entries of the production engine (1..65535)")
+target_compile_definitions(beckon_core PUBLIC
+  BECKON_MAX_NODES=${BECKON_MAX_NODES} BECKON_KNN_CAPACITY=${BECKON_KNN_CAPACITY})
+# Precondition checks (port.h BECKON_DCHECK): off in every shipped build, on in host-dcheck.
+if(BECKON_DCHECK)
+  target_compile_definitions(beckon_core PUBLIC BECKON_ENABLE_DCHECK=1)
+endif()
+
 # These settings are part of the core's ABI and numerics, so they travel with the target:
 # - no SIMD alignment or vectorisation: the M4 has none, and host and target must sum floats
 #   in the same order;
@@ -40,7 +51,8 @@ target_compile_definitions(beckon_core
   PUBLIC EIGEN_DONT_VECTORIZE EIGEN_MAX_STATIC_ALIGN_BYTES=0 EIGEN_UNROLLING_LIMIT=0
   # Any heap request from Eigen inside the core asserts (fixed sizes never ask). Host code
   # may use dynamic Eigen types, so this stays private to the core's own sources.
-  PRIVATE EIGEN_NO_MALLOC)
+  # No stream operators in the core either (docs/porting.md §2 says what this cannot remove).
+  PRIVATE EIGEN_NO_MALLOC EIGEN_NO_IO)
 target_compile_options(beckon_core
   PUBLIC -ffp-contract=off -fno-math-errno
   PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti>)

@@ -1,6 +1,7 @@
 #include "beckon/gng.h"
 
 #include "beckon/distance.h"
+#include "beckon/port/port.h"
 #include "gng_lanes.h"
 
 #include <cmath>
@@ -147,12 +148,13 @@ lanes::Kernel Kernel() {
 }  // namespace
 
 std::size_t EdgeIndex(std::size_t a, std::size_t b) {
+  BECKON_DCHECK(a != b);  // (a, a) would alias another edge's byte
   const std::size_t lo = a < b ? a : b;
   const std::size_t hi = a < b ? b : a;
   return hi * (hi - 1U) / 2U + lo;
 }
 
-Descriptor Weight(const GngView& v, std::size_t i) {
+Descriptor Weight(const ConstGngView& v, std::size_t i) {
   Descriptor w;
   const float* c = Column(v, i);
   for (std::size_t k = 0; k < kDescriptorDim; ++k) w[static_cast<Eigen::Index>(k)] = c[k * kNodeLanes];
@@ -196,7 +198,7 @@ NodeIndex Seed(const GngView& v, const Descriptor& w) {
   return static_cast<NodeIndex>(r);
 }
 
-Nearest FindNearestScalar(const GngView& v, const Descriptor& xi) {
+Nearest FindNearestScalar(const ConstGngView& v, const Descriptor& xi) {
   Best2 best;
   for (std::size_t i = 0; i < v.capacity; ++i) {
     if (v.alive[i] != 0U) best.Offer(i, SquaredDistanceStrided(xi.data(), 1, Column(v, i), kNodeLanes, best.d2));
@@ -204,7 +206,7 @@ Nearest FindNearestScalar(const GngView& v, const Descriptor& xi) {
   return best.Done();
 }
 
-Nearest FindNearest(const GngView& v, const Descriptor& xi, float* scratch) {
+Nearest FindNearest(const ConstGngView& v, const Descriptor& xi, float* scratch) {
 #if defined(__x86_64__) && !defined(BECKON_SCALAR_DISTANCE)
   lanes::Result r{};
   Kernel()(xi.data(), v.weight, v.alive, v.stride, scratch, &r);
@@ -235,7 +237,9 @@ GngStepResult Step(const GngView& v, const Descriptor& xi, const Nearest& neares
   GngStepResult result;
   const std::size_t s1 = nearest.s1;
   const std::size_t s2 = nearest.s2;
-  if (s1 >= v.capacity || s2 >= v.capacity || s1 == s2 || v.alive[s1] == 0U || v.alive[s2] == 0U) return result;
+  const bool valid = s1 < v.capacity && s2 < v.capacity && s1 != s2 && v.alive[s1] != 0U && v.alive[s2] != 0U;
+  BECKON_DCHECK(valid);  // a caller bug (the models pass FindNearest's pair); release builds skip the step
+  if (!valid) return result;
   ++*v.num_inputs;
 
   // 2. Connect s1 and s2 (age 0). 3. Accumulate the squared error of the winner.

@@ -10,13 +10,13 @@ namespace models {
 namespace {
 
 // Feature distance of GNG nodes a and b (the order of SquaredDistance(w_a, w_b)).
-float NodeDistance(const GngView& g, std::size_t a, std::size_t b) {
+float NodeDistance(const ConstGngView& g, std::size_t a, std::size_t b) {
   return std::sqrt(SquaredDistanceStrided(gng::Column(g, a), kNodeLanes, gng::Column(g, b), kNodeLanes));
 }
 
 }  // namespace
 
-std::size_t GngNeighbourhood(const GngView& g, NodeIndex s, Radius radius, NodeIndex* out) {
+std::size_t GngNeighbourhood(const ConstGngView& g, NodeIndex s, Radius radius, NodeIndex* out) {
   std::size_t n = 0;
   out[n++] = s;
   if (radius == Radius::kSmall) return n;

@@ -124,7 +124,7 @@ int SearchMismatches(const Gng<kCap>& g, const Descriptor& xi) {
   bad += Same(g.FindNearest(xi), want) ? 0 : 1;
   bad += Same(gng::FindNearestScalar(g.view(), xi), want) ? 0 : 1;
 #ifdef BECKON_TEST_LANES
-  const GngView v = g.view();
+  const ConstGngView v = g.view();
   const bool runs[3] = {__builtin_cpu_supports("avx512f") != 0, __builtin_cpu_supports("avx2") != 0, true};
   const gng::lanes::Kernel kernels[3] = {gng::lanes::Nearest16, gng::lanes::Nearest8, gng::lanes::Nearest4};
   for (std::size_t k = 0; k < 3; ++k) {

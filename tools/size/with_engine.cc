@@ -11,6 +11,7 @@
 
 #include "beckon/engine.h"
 #include "beckon/spotter.h"
+#include "budgets.h"
 
 // The continuous mode (spotter, PushLive, rejection) is measured on the M4F, where it fits
 // the 16 KiB flash budget (12,056 B with it). On the M0+ (soft float) it would not: 17,956 B
@@ -23,6 +24,14 @@
 #include "beckon/teacher.h"
 #if defined(BECKON_SIZE_WITH_STORE)
 #include "beckon/model_store.h"
+#endif
+
+// The RAM budget at compile time (tools/size_report measures the linked image): a capacity
+// (BECKON_MAX_NODES) or a member that outgrows it fails here, before any report runs.
+static_assert(sizeof(beckon::GngEngine) <= BECKON_RAM_BUDGET, "one GngEngine exceeds the RAM budget (tools/size/budgets.h)");
+#if BECKON_SIZE_WITH_SPOTTER
+static_assert(sizeof(beckon::GngEngine) + sizeof(beckon::Spotter) <= BECKON_RAM_BUDGET,
+              "engine + spotter exceed the RAM budget (tools/size/budgets.h)");
 #endif
 
 namespace {

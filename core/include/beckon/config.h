@@ -1,6 +1,8 @@
 #pragma once
-// Compile-time capacities of the production engine. Override with -D before including any
-// beckon header; every value is checked below. Runtime tunables live in the config structs
+// Compile-time capacities of the production engine. The CMake target beckon::core exports
+// them as compile definitions (cache variables BECKON_MAX_NODES, BECKON_KNN_CAPACITY), so
+// everything that links it agrees; the defaults below are for builds without CMake. Every
+// value is checked below. Runtime tunables live in the config structs
 // of the module they tune (descriptor.h, gng.h, actions.h).
 
 #include <cstddef>

@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include "beckon/config.h"
 #include "beckon/status.h"
@@ -77,31 +78,42 @@ constexpr std::size_t NodeStride(std::size_t capacity) { return (capacity + kNod
 /// 32-bit words per row of the adjacency bit matrix.
 constexpr std::size_t AdjacencyWords(std::size_t capacity) { return (capacity + 31U) / 32U; }
 
-/// Capacity-erased view of a Gng's storage, built per call; never stored.
-struct GngView {
-  float* weight;            ///< blocks of kNodeLanes nodes, component-major inside: see Column
-  float* error;             ///< capacity entries; 0 in free slots
-  std::uint8_t* alive;      ///< stride entries; the padding lanes stay 0
-  std::uint8_t* age;        ///< EdgeSlots(capacity) bytes, EdgeIndex order, kNoEdge = no edge
-  std::uint32_t* adjacency; ///< capacity rows of AdjacencyWords(capacity): bit j of row i = edge (i, j)
+/// Capacity-erased view of a Gng's storage, built per call; never stored. GngView writes,
+/// ConstGngView (what a const Gng gives) only reads; a GngView converts to a ConstGngView.
+template <bool kConst>
+struct BasicGngView {
+  template <class T>
+  using Ptr = std::conditional_t<kConst, const T*, T*>;
+  Ptr<float> weight;              ///< blocks of kNodeLanes nodes, component-major inside: see Column
+  Ptr<float> error;               ///< capacity entries; 0 in free slots
+  Ptr<std::uint8_t> alive;        ///< stride entries; the padding lanes stay 0
+  Ptr<std::uint8_t> age;          ///< EdgeSlots(capacity) bytes, EdgeIndex order, kNoEdge = no edge
+  Ptr<std::uint32_t> adjacency;   ///< capacity rows of AdjacencyWords(capacity): bit j of row i = edge (i, j)
   std::size_t capacity;
-  std::size_t stride;       ///< NodeStride(capacity)
-  std::uint16_t* count;
-  std::uint32_t* num_inputs;
+  std::size_t stride;             ///< NodeStride(capacity)
+  Ptr<std::uint16_t> count;
+  Ptr<std::uint32_t> num_inputs;
   const GngConfig* config;
+
+  template <bool kC = kConst, std::enable_if_t<!kC, int> = 0>
+  operator BasicGngView<true>() const {  // implicit by design: writable -> read-only
+    return {weight, error, alive, age, adjacency, capacity, stride, count, num_inputs, config};
+  }
 };
+using GngView = BasicGngView<false>;
+using ConstGngView = BasicGngView<true>;
 
 namespace gng {
 /// Component 0 of node i's weight; component k is k * kNodeLanes floats further. Within a
 /// block of kNodeLanes nodes the weights are stored component by component, so one vector
 /// load takes one component of kNodeLanes nodes; with one lane this is plain node-by-node.
-inline float* Column(const GngView& v, std::size_t i) {
-  return v.weight + (i / kNodeLanes) * kNodeLanes * kDescriptorDim + i % kNodeLanes;
-}
+inline std::size_t ColumnOffset(std::size_t i) { return (i / kNodeLanes) * kNodeLanes * kDescriptorDim + i % kNodeLanes; }
+inline float* Column(const GngView& v, std::size_t i) { return v.weight + ColumnOffset(i); }
+inline const float* Column(const ConstGngView& v, std::size_t i) { return v.weight + ColumnOffset(i); }
 
 /// Calls f(j) for every neighbour j of node i, ascending j. O(degree + capacity / 32).
 template <class F>
-void ForEachNeighbour(const GngView& v, std::size_t i, F&& f) {
+void ForEachNeighbour(const ConstGngView& v, std::size_t i, F&& f) {
   const std::size_t words = AdjacencyWords(v.capacity);
   const std::uint32_t* row = v.adjacency + i * words;
   for (std::size_t w = 0; w < words; ++w) {
@@ -114,16 +126,16 @@ void ForEachNeighbour(const GngView& v, std::size_t i, F&& f) {
 void Clear(const GngView& v);
 NodeIndex Seed(const GngView& v, const Descriptor& w);
 /// `scratch`: NodeStride(capacity) floats when kNodeLanes > 1 (unused otherwise).
-Nearest FindNearest(const GngView& v, const Descriptor& xi, float* scratch);
+Nearest FindNearest(const ConstGngView& v, const Descriptor& xi, float* scratch);
 /// One node at a time with the exact early exit (distance.h): the Cortex-M search, and the
 /// reference the node-parallel kernels are tested against. Same result as FindNearest.
-Nearest FindNearestScalar(const GngView& v, const Descriptor& xi);
+Nearest FindNearestScalar(const ConstGngView& v, const Descriptor& xi);
 /// Nodes per vector operation of FindNearest on this CPU: 16 (AVX-512), 8 (AVX2), 4 (SSE2),
 /// 1 (no vector kernel).
 std::size_t NearestLanes();
 GngStepResult Step(const GngView& v, const Descriptor& xi, const Nearest& nearest);
 std::size_t EdgeIndex(std::size_t a, std::size_t b);
-Descriptor Weight(const GngView& v, std::size_t i);
+Descriptor Weight(const ConstGngView& v, std::size_t i);
 void SetWeight(const GngView& v, std::size_t i, const Descriptor& w);
 /// Rebuilds the adjacency bits from the ages (after the ages were written directly).
 void RebuildAdjacency(const GngView& v);
@@ -184,7 +196,9 @@ class Gng {
   GngView view() {
     return {weight_, error_, alive_, age_, adjacency_, kCapacity, kStride, &count_, &num_inputs_, &config_};
   }
-  GngView view() const { return const_cast<Gng*>(this)->view(); }
+  ConstGngView view() const {
+    return {weight_, error_, alive_, age_, adjacency_, kCapacity, kStride, &count_, &num_inputs_, &config_};
+  }
 
   std::size_t edge_count() const {
     std::size_t n = 0;

@@ -37,10 +37,16 @@ inline constexpr std::size_t kSlotHeaderBytes = 32;
 /// Payload bytes a slot of the default region holds.
 inline constexpr std::size_t kDefaultSlotCapacity =
     static_cast<std::size_t>(port::kDefaultStoragePages / 2U) * port::kDefaultStoragePageBytes - kSlotHeaderBytes;
-static_assert(kDefaultSlotCapacity >= ModelImageCapacity<KnnModel<kKnnCapacity>>() &&
-                  kDefaultSlotCapacity >= ModelImageCapacity<GngModel<kMaxNodes>>(),
-              "the default storage region must hold two slots of the largest production image: "
-              "raise BECKON_STORAGE_PAGES");
+
+/// Whether a slot of the default region holds a Model's image. Only the GNG engine's is
+/// required here: a GNG-only firmware must not reserve flash for kNN images. A firmware that
+/// stores kNN models asserts its own: static_assert(FitsDefaultSlot<KnnModel<kKnnCapacity>>()).
+template <class Model>
+constexpr bool FitsDefaultSlot() {
+  return kDefaultSlotCapacity >= ModelImageCapacity<Model>();
+}
+static_assert(FitsDefaultSlot<GngModel<kMaxNodes>>(),
+              "the default storage region must hold two slots of the GNG engine's image: raise BECKON_STORAGE_PAGES");
 
 /// What a slot holds.
 struct SlotInfo {

@@ -30,7 +30,7 @@ struct Access;  // model_image.h: saves and restores the private state below
 
 namespace models {
 /// Medium / large / small neighbourhood of s in a GNG (spec §4). Writes s first.
-std::size_t GngNeighbourhood(const GngView& g, NodeIndex s, Radius radius, NodeIndex* out);
+std::size_t GngNeighbourhood(const ConstGngView& g, NodeIndex s, Radius radius, NodeIndex* out);
 /// The k nearest of xi among memory[0..count), nearest first (ties: lower index).
 std::size_t KNearest(const Descriptor* memory, std::size_t count, const Descriptor& xi, std::size_t k,
                      NodeIndex* out);
