@@ -19,7 +19,10 @@
 
 namespace beckon::host {
 
-/// The gesture whose GestureKey (beckon/teacher.h) is key.
+// The core's spellings (beckon/teacher.h), also as host::GestureKey / host::GestureTitle.
+using beckon::GestureKey;
+using beckon::GestureTitle;
+/// The gesture whose GestureKey is key.
 std::optional<Gesture> ParseGesture(const std::string& key);
 
 /// Which recorded label means which gesture (and so which goal). Keys are matched
