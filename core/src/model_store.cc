@@ -1,7 +1,5 @@
 #include "beckon/model_store.h"
 
-#include "beckon/port/port.h"
-
 namespace beckon {
 namespace {
 
@@ -95,12 +93,7 @@ Status ModelStore::Inspect(std::size_t slot, SlotInfo* info) const {
     crc = Crc32Update(crc, chunk, n);
     done += n;
   }
-  if (crc != Get32(header + 12)) {
-    // A header without its image: a save was cut short. Not an error (the other slot holds
-    // the previous model), but worth a line in the device's log.
-    port::Log("model store: a slot's image fails its CRC (an interrupted save); it is ignored");
-    return Status::kOk;
-  }
+  if (crc != Get32(header + 12)) return Status::kOk;
   info->valid = true;
   info->sequence = Get32(header + 4);
   info->length = length;
