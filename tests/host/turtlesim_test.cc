@@ -475,7 +475,7 @@ TEST_CASE("turtlesim controller: a goal outside the world is clamped and reporte
   CHECK(c.goal_clamped);
   CHECK(c.goal_x == 0.0);
   CHECK(c.goal_y == 0.0);
-  CHECK(c.goal_theta == doctest::Approx(-kPi));
+  CHECK(c.goal_theta == doctest::Approx(kPi));  // spawn 0 + pi, wrapped to (-pi, pi]
 }
 
 TEST_CASE("turtlesim controller: bounded ticks, bad input") {
