@@ -141,17 +141,13 @@ try {
   state = await stateOf(page);
   check(state.auto.on === false && state.auto.episodes >= 10, `the automatic teacher ran (${state.auto.episodes} episodes)`);
   await settled(page, state.last.seq);
-  // The pen: the last trial's drive point farthest from the turtle (the turtle covers the
-  // trail's end) is pen coloured. A drive too short to leave the turtle's outline fails: the
-  // check would have nothing to look at.
+  // The pen: the middle of the last trial's straight drive is pen coloured. It must be well
+  // away from the turtle (which covers the trail's end): a drive too short for that fails,
+  // the check would have nothing to look at. (The drive's start is no good either: the start
+  // pose's cross and the older, fainter trails meet there.)
   const robot = state.last.robot;
   const end = robot.path[robot.path.length - 1];
-  const last = Math.min(robot.phases.turn ?? robot.path.length - 1, robot.path.length - 1);
-  let far = end;
-  for (let i = Math.max(2, robot.phases.drive ?? 0); i <= last; ++i) {
-    const p = robot.path[i];
-    if (Math.hypot(p[0] - end[0], p[1] - end[1]) > Math.hypot(far[0] - end[0], far[1] - end[1])) far = p;
-  }
+  const far = robot.path[Math.floor(((robot.phases.drive ?? 0) + (robot.phases.turn ?? robot.path.length - 1)) / 2)];
   const away = Math.hypot(far[0] - end[0], far[1] - end[1]);
   const pen = await page.$eval('#world', (c, p) => {
     const k = c.width / 500;
