@@ -13,10 +13,12 @@
 #include <fstream>
 #include <iterator>
 #include <memory>
+#include <set>
 #include <string>
 #include <thread>
 
 #include "beckon/host/dataset.h"
+#include "temp_dir.h"
 
 // After every Eigen header: glibc's <resolv.h> (included by httplib.h) defines a macro `_res`.
 #include <httplib.h>
@@ -87,10 +89,6 @@ std::string ReadFile(const std::string& path) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-std::string TempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("beckon-teach-test-" + std::to_string(::getpid()) + "-" + name)).string();
-}
-
 }  // namespace
 
 TEST_CASE("teach: the data has one recorded window per gesture for the ideal dataset") {
@@ -115,7 +113,25 @@ TEST_CASE("teach API: the page, its assets and the route list are served") {
     CHECK_FALSE(r->body.empty());
   }
   const json routes = Body(s.Get("/api"));
-  CHECK(routes["routes"].size() == 11);
+  // The route list is the API's contract (docs/teach.md): exactly these, each with a summary,
+  // and every GET among them is served.
+  const std::set<std::string> api = {"GET /api",         "GET /api/state",  "GET /api/model",  "POST /api/gesture",
+                                     "POST /api/upload", "POST /api/reward", "POST /api/undo",  "POST /api/auto",
+                                     "POST /api/save",   "POST /api/load",  "POST /api/reset"};
+  std::set<std::string> listed;
+  for (const json& r : routes["routes"]) {
+    const std::string method = r["method"].get<std::string>();
+    const std::string path = r["path"].get<std::string>();
+    listed.insert(method + " " + path);
+    CHECK_FALSE(r["summary"].get<std::string>().empty());
+    if (method == "GET") {
+      const auto answer = s.Get(path);
+      REQUIRE(answer);
+      CHECK(answer->status == 200);
+    }
+  }
+  CHECK(listed == api);
+  CHECK(routes["routes"].size() == api.size());  // no route listed twice
   const json state = Body(s.Get("/api/state"));
   CHECK(state["session"]["dataset"] == "ideal");
   CHECK(state["gng"]["nodes"].size() >= 3);
@@ -301,8 +317,8 @@ TEST_CASE("teach API: the automatic teacher performs and rewards by itself") {
 }
 
 TEST_CASE("teach: save, load and the model file at start") {
-  const std::string path = TempPath("model.bkmi");
-  std::filesystem::remove(path);
+  const beckon::test::TempDir dir;
+  const std::string path = dir.Path("model.bkmi");
   {
     Served s(QuickConfig(path));
     REQUIRE(s.Post("/api/gesture", R"({"gesture": "go_away"})")->status == 200);
@@ -341,7 +357,6 @@ TEST_CASE("teach: save, load and the model file at start") {
     }
     CHECK(what == path + ": cannot load the model: not a usable model image: bad-checksum");
   }
-  std::filesystem::remove(path);
 }
 
 TEST_CASE("teach: the terminal view shows the pose and the status") {

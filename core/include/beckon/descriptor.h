@@ -13,6 +13,7 @@
 #include <cstdint>
 
 #include "beckon/config.h"
+#include "beckon/rng.h"
 #include "beckon/status.h"
 #include "beckon/types.h"
 #include "beckon/window.h"
@@ -76,12 +77,18 @@ struct InstantFrames {
 };
 
 /// One [1,4,6,4,1]/16 pass over count values spaced stride floats apart, in place, with
-/// replicate (clamp) padding of two samples at each end. count <= kWindowFrames.
+/// replicate (clamp) padding of two samples at each end. Any count (the descriptor's is
+/// kWindowFrames; the harness smooths whole recordings with it too).
 void GaussianSmoothInPlace(float* values, std::size_t count, std::size_t stride);
 
 /// One Perona-Malik iteration in place (spec §1 option), conductance exp(-(g/K)^2),
 /// replicate ends. K <= 0 means no diffusion.
 void PeronaMalikInPlace(float* values, std::size_t count, std::size_t stride, float lambda, float k);
+
+/// Median of |x[t+1] - x[t]| over count values spaced stride floats apart (the upper one of
+/// the two middle values when count - 1 is even; 0 for count < 2): the Perona-Malik K of an
+/// axis. buf: count - 1 floats of work space.
+float MedianAbsGradient(const float* values, std::size_t count, std::size_t stride, float* buf);
 
 /// Picks the five DIs from A[0..count) (spec §1 steps 5-6): strict local maxima
 /// A[t] > A[t-1] and A[t] >= A[t+1] for t in [2, count-3], the five largest (ties: earlier
@@ -98,6 +105,11 @@ Status ExtractInstants(const Window& window, const DescriptorConfig& config, Des
 /// Scales a raw descriptor to [0, 1] with the config's ranges. Values outside the ranges
 /// scale outside [0, 1]; they are not clamped.
 Descriptor ScaleDescriptor(const Descriptor& raw, const DescriptorConfig& config);
+
+/// The ideal dataset's copy of an exemplar (spec §1): every raw field times (1 + u),
+/// u ~ U[-margin, margin) drawn independently, component by component. The one noise rule
+/// of the harness's ideal dataset, the firmware example's pretraining and the test data.
+Descriptor NoisyCopy(const Descriptor& exemplar, float margin, Rng& rng);
 
 /// Accumulates scaling ranges over raw descriptors (a dataset, or a firmware calibration).
 class ScalingAccumulator {
