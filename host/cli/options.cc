@@ -24,7 +24,7 @@ void AddEngineOptions(CLI::App& app, EngineOptions& o, const std::string& preset
   o.preset = preset;
   const char* g = "Learner (spec §3-§4; beyond the paper: docs/algorithm.md)";
   app.add_option("--preset", o.preset,
-                 "learner preset: paper (the spec) or few-rewards (monotone rule, spread over GNG neighbours, "
+                 "learner preset: paper (the spec) or few-rewards (monotone rule, spread of what was taught, "
                  "steps from 1 unit x1.5 / x0.5, alternating 90 deg heading search, actions inside the world, "
                  "retrain on a miss); "
                  "the options below override it")
@@ -37,7 +37,8 @@ void AddEngineOptions(CLI::App& app, EngineOptions& o, const std::string& preset
   o.retrain_option = app.add_flag("--retrain-on-miss,!--no-retrain-on-miss", o.retrain_on_miss, "a trained node that misses resumes learning")->group(g);
   app.add_option("--rule", o.rule, "reward rule: paper (spec §3) or monotone (judged against the node's own pose; a rejected attempt is never stored)")
       ->check(CLI::IsMember({"paper", "monotone"}))->group(g);
-  app.add_option("--spread", o.spread, "a fresh node first tries the action of a trained node of its cluster: none, neighbours or component")
+  app.add_option("--spread", o.spread, "what a node tries before it walks: none (the paper), neighbours or component (a trained node's action "
+                 "from its GNG cluster, once), taught (every taught action, nearest first, once per world cell)")
       ->check(CLI::IsMember({"none", "neighbours", "component", "taught"}))->group(g);
   app.add_option("--search", o.search, "heading after a bad answer: random (theta + U(-d, d)) or alternate (+d, -d, +2d, -2d, ...)")
       ->check(CLI::IsMember({"random", "alternate"}))->group(g);
