@@ -29,6 +29,19 @@ Decision ProposeAlone(ActionTable<4>& t, NodeIndex s, const LearnerConfig& c, Rn
   return actions::Propose(t.view(), s, self, 1, hint, c, rng);
 }
 
+// A table of four fresh entries under c whose entry 1 is trained at (3, 4).
+ActionTable<4> WithNodeOneTrained(const LearnerConfig& c, Rng& rng) {
+  ActionTable<4> t;
+  for (std::size_t i = 0; i < 4; ++i) actions::ResetEntry(t.view(), i, c, rng);
+  Decision trained;
+  trained.node = 1;
+  trained.branch = Branch::kExtend;
+  trained.action = Pose{3.0F, 4.0F, 0.9F};
+  trained.step = 0.1F;
+  actions::Commit(t.view(), trained, Reward::kDone, c);
+  return t;
+}
+
 TEST_CASE("monotone: a rejected attempt keeps the pose and records only the rejected heading") {
   ActionTable<4> t;
   const LearnerConfig c = Monotone();
@@ -155,18 +168,10 @@ TEST_CASE("world clamp: an action never leaves the square the robot can reach") 
 }
 
 TEST_CASE("spread: a fresh node tries a trained node's action as it is, once") {
-  ActionTable<4> t;
   LearnerConfig c = Monotone();
   c.spread = Spread::kNeighbours;
   Rng rng(1);
-  for (std::size_t i = 0; i < 4; ++i) actions::ResetEntry(t.view(), i, c, rng);
-  // Node 1 trained at (3, 4).
-  Decision trained;
-  trained.node = 1;
-  trained.branch = Branch::kExtend;
-  trained.action = Pose{3.0F, 4.0F, 0.9F};
-  trained.step = 0.1F;
-  actions::Commit(t.view(), trained, Reward::kDone, c);
+  ActionTable<4> t = WithNodeOneTrained(c, rng);
   REQUIRE(t.trained(1));
   actions::ClusterHint hint;
   hint.adopt = 1;
@@ -243,18 +248,12 @@ TEST_CASE("taught: the world's 4 x 4 cells, worked out by hand") {
 }
 
 TEST_CASE("taught: a node tries each taught action once per cell, a walking node too; done clears the record") {
-  ActionTable<4> t;
   LearnerConfig c = FewRewardsLearner();
   c.spread = Spread::kTaught;
   Rng rng(1);
-  for (std::size_t i = 0; i < 4; ++i) actions::ResetEntry(t.view(), i, c, rng);
-  Decision taught;
-  taught.node = 1;
-  taught.branch = Branch::kExtend;
-  taught.action = Pose{3.0F, 4.0F, 0.9F};
-  actions::Commit(t.view(), taught, Reward::kDone, c);
+  ActionTable<4> t = WithNodeOneTrained(c, rng);
   REQUIRE(t.trained(1));
-  const std::uint16_t cell = static_cast<std::uint16_t>(1U << actions::TaughtCell(taught.action, c));
+  const std::uint16_t cell = static_cast<std::uint16_t>(1U << actions::TaughtCell(t.pose(1), c));
   actions::ClusterHint hint;
   hint.adopt = 1;
   Decision d = ProposeAlone(t, 0, c, rng, hint);
