@@ -71,30 +71,24 @@ class GngModel {
   /// kTaught: the adopt candidate is the alive trained node nearest to xi whose action's
   /// cell s has not tried (O(capacity)); the walk to follow as with kNeighbours.
   actions::ClusterHint Hint(const Descriptor& xi, NodeIndex s, const LearnerConfig& learner) const {
+    if (s == kNoNode || learner.spread == Spread::kNone) return {};
+    actions::ClusterHint hint = Cluster(s, learner.spread == Spread::kComponent ? kCapacity : 1U);
+    if (learner.spread == Spread::kTaught) hint.adopt = NearestTaught(xi, s, learner);
+    return hint;
+  }
+
+ private:
+  // Breadth first over the edges from s, max_hops deep: the nearest trained node of the
+  // nearest level that has one (in weight space, then the lowest slot), and the untrained node
+  // with the newest stamp.
+  actions::ClusterHint Cluster(NodeIndex s, std::size_t max_hops) const {
     actions::ClusterHint hint;
-    if (s == kNoNode || learner.spread == Spread::kNone) return hint;
-    if (learner.spread == Spread::kTaught) {
-      hint = Hint(xi, s, FollowOnly(learner));
-      hint.adopt = kNoNode;
-      float adopt_d = 0.0F;
-      for (std::size_t j = 0; j < kCapacity; ++j) {
-        if (j == s || !gng_.alive(j) || !actions_.trained(j)) continue;
-        if ((actions_.tried(s) >> actions::TaughtCell(actions_.pose(j), learner) & 1U) != 0U) continue;
-        const float d = (gng_.weight(j) - xi).squaredNorm();
-        if (hint.adopt == kNoNode || d < adopt_d) {
-          hint.adopt = static_cast<NodeIndex>(j);
-          adopt_d = d;
-        }
-      }
-      return hint;
-    }
     NodeIndex queue[kCapacity];
     bool seen[kCapacity] = {};
     std::size_t head = 0;
     std::size_t tail = 0;
     queue[tail++] = s;
     seen[s] = true;
-    const std::size_t max_hops = learner.spread == Spread::kNeighbours ? 1U : kCapacity;
     float adopt_d = 0.0F;
     for (std::size_t hop = 1; hop <= max_hops && head < tail; ++hop) {
       const std::size_t level_end = tail;
@@ -121,12 +115,23 @@ class GngModel {
     return hint;
   }
 
-  static LearnerConfig FollowOnly(const LearnerConfig& learner) {
-    LearnerConfig one_hop = learner;
-    one_hop.spread = Spread::kNeighbours;
-    return one_hop;
+  // kTaught: the alive trained node nearest to xi whose action's cell s has not tried.
+  NodeIndex NearestTaught(const Descriptor& xi, NodeIndex s, const LearnerConfig& learner) const {
+    NodeIndex best = kNoNode;
+    float best_d = 0.0F;
+    for (std::size_t j = 0; j < kCapacity; ++j) {
+      if (j == s || !gng_.alive(j) || !actions_.trained(j)) continue;
+      if ((actions_.tried(s) >> actions::TaughtCell(actions_.pose(j), learner) & 1U) != 0U) continue;
+      const float d = (gng_.weight(j) - xi).squaredNorm();
+      if (best == kNoNode || d < best_d) {
+        best = static_cast<NodeIndex>(j);
+        best_d = d;
+      }
+    }
+    return best;
   }
 
+ public:
   void Commit(const Descriptor& xi, const Decision& d, Reward r, const LearnerConfig& learner, Rng& rng) {
     actions::Commit(actions_.view(), d, r, learner);
     if (nearest_.s2 != kNoNode) Adapt(xi, nearest_, learner, rng);
