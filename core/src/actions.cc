@@ -97,8 +97,10 @@ float Correction(const ActionView& v, NodeIndex s, const LearnerConfig& config, 
 unsigned TaughtCell(const Pose& action, const LearnerConfig& config) {
   const float half = config.world_half_extent > 0.0F ? config.world_half_extent : 8.0F;
   const float scale = 2.0F / half;  // cells of half / 2 units: index = (x + half) / (half / 2)
-  const float fx = Clamp((action.x + half) * scale, 0.0F, 3.0F);
-  const float fy = Clamp((action.y + half) * scale, 0.0F, 3.0F);
+  float fx = Clamp((action.x + half) * scale, 0.0F, 3.0F);
+  float fy = Clamp((action.y + half) * scale, 0.0F, 3.0F);
+  if (!(fx >= 0.0F)) fx = 0.0F;  // poses are finite; a NaN must still not reach the conversion
+  if (!(fy >= 0.0F)) fy = 0.0F;
   return static_cast<unsigned>(fx) + 4U * static_cast<unsigned>(fy);
 }
 
