@@ -41,6 +41,16 @@ const char* BranchName(Branch b) {
   return "?";
 }
 
+const char* SpreadName(Spread s) {
+  switch (s) {
+    case Spread::kNone: return "none";
+    case Spread::kNeighbours: return "neighbours";
+    case Spread::kComponent: return "component";
+    case Spread::kTaught: return "taught";
+  }
+  return "?";
+}
+
 namespace actions {
 namespace {
 

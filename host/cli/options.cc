@@ -15,8 +15,10 @@ LearnerConfig PresetLearner(const std::string& preset) {
 }
 
 const char* RuleName(UpdateRule r) { return r == UpdateRule::kMonotone ? "monotone" : "paper"; }
-const char* SpreadName(Spread s) {
-  return s == Spread::kTaught ? "taught" : s == Spread::kComponent ? "component" : s == Spread::kNeighbours ? "neighbours" : "none";
+std::vector<std::string> SpreadNames() {
+  std::vector<std::string> names;
+  for (Spread s : kSpreads) names.emplace_back(SpreadName(s));
+  return names;
 }
 const char* SearchName(HeadingSearch s) { return s == HeadingSearch::kAlternate ? "alternate" : "random"; }
 
@@ -39,7 +41,7 @@ void AddEngineOptions(CLI::App& app, EngineOptions& o, const std::string& preset
       ->check(CLI::IsMember({"paper", "monotone"}))->group(g);
   app.add_option("--spread", o.spread, "what a node tries before it walks: none (the paper), neighbours or component (a trained node's action "
                  "from its GNG cluster, once), taught (every taught action, nearest first, once per world cell)")
-      ->check(CLI::IsMember({"none", "neighbours", "component", "taught"}))->group(g);
+      ->check(CLI::IsMember(SpreadNames()))->group(g);
   app.add_option("--search", o.search, "heading after a bad answer: random (theta + U(-d, d)) or alternate (+d, -d, +2d, -2d, ...)")
       ->check(CLI::IsMember({"random", "alternate"}))->group(g);
   app.add_option("--step-growth", o.step_growth, "step factor after a good answer (1: fixed steps)")->check(CLI::Range(1.0, 4.0))->group(g);
@@ -88,7 +90,9 @@ EngineConfig MakeEngineConfig(const EngineOptions& o) {
   if (given(o.retrain_option)) c.learner.retrain_on_miss = o.retrain_on_miss;
   if (!o.rule.empty()) c.learner.rule = o.rule == "monotone" ? UpdateRule::kMonotone : UpdateRule::kPaper;
   if (!o.spread.empty()) {
-    c.learner.spread = o.spread == "taught" ? Spread::kTaught : o.spread == "component" ? Spread::kComponent : o.spread == "neighbours" ? Spread::kNeighbours : Spread::kNone;
+    for (Spread s : kSpreads) {
+      if (o.spread == SpreadName(s)) c.learner.spread = s;
+    }
   }
   if (!o.search.empty()) c.learner.search = o.search == "alternate" ? HeadingSearch::kAlternate : HeadingSearch::kRandom;
   if (o.step_growth > 0.0) c.learner.step_growth = static_cast<float>(o.step_growth);

@@ -67,7 +67,6 @@ void AddDataOptions(CLI::App& app, DataOptions& o);
 EngineConfig MakeEngineConfig(const EngineOptions& o);
 /// "paper" / "monotone", and the other learner names as the options spell them.
 const char* RuleName(UpdateRule r);
-const char* SpreadName(Spread s);
 const char* SearchName(HeadingSearch s);
 host::DatasetOptions MakeDatasetOptions(const DataOptions& o);
 

@@ -282,7 +282,7 @@ nlohmann::json SummaryJson(const ExperimentResult& r) {
                          {"retrain_on_miss", lc.retrain_on_miss},
                          {"init_heading", lc.init_heading == InitHeading::kZero ? "zero" : "random"},
                          {"rule", lc.rule == UpdateRule::kMonotone ? "monotone" : "paper"},
-                         {"spread", lc.spread == Spread::kNone ? "none" : lc.spread == Spread::kNeighbours ? "neighbours" : lc.spread == Spread::kTaught ? "taught" : "component"},
+                         {"spread", SpreadName(lc.spread)},
                          {"search", lc.search == HeadingSearch::kAlternate ? "alternate" : "random"},
                          {"step_growth", lc.step_growth},
                          {"step_shrink", lc.step_shrink},

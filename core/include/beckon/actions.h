@@ -152,6 +152,9 @@ static_assert(sizeof(Decision) == 36, "Decision has no implicit padding");
 
 /// "trained", "extend", "correct", "adopt".
 const char* BranchName(Branch b);
+/// "none", "neighbours", "component", "taught" (the names `--spread` takes).
+const char* SpreadName(Spread s);
+inline constexpr Spread kSpreads[] = {Spread::kNone, Spread::kNeighbours, Spread::kComponent, Spread::kTaught};
 
 /// Per-entry search state beside the pose: bits 0-6 count the consecutive rejections
 /// (saturating), bit 7 says an adoption was rejected (spread offers no second one).
