@@ -49,8 +49,8 @@ class GestureMap {
 };
 
 struct Sample {
-  Descriptor raw;      ///< unscaled DIs (metres, frames)
-  Descriptor scaled;   ///< [0, 1] with the dataset's ranges
+  Descriptor raw = Descriptor::Zero();     ///< unscaled DIs (metres, frames)
+  Descriptor scaled = Descriptor::Zero();  ///< [0, 1] with the dataset's ranges
   Gesture type = Gesture::kComeCloser;
   std::string origin;  ///< where it came from (file:line, "ideal #n")
 };
