@@ -128,13 +128,13 @@ void RunTty(host::TeachSession& session) {
         case '1':
         case '2':
         case '3':
-          message = Describe(session.Perform(static_cast<Gesture>(key - '1'))["performance"]);
+          message = Describe(session.Perform(static_cast<Gesture>(key - '1')).body["performance"]);
           break;
         case 'g':
         case 'b':
         case 'd': {
           const int r = key == 'g' ? 1 : key == 'b' ? -1 : 0;
-          const nlohmann::json out = session.Reward(r);
+          const nlohmann::json out = session.Reward(r).body;
           message = std::string(r == 1 ? "good" : r == -1 ? "bad" : "done") + " -> node " +
                     std::to_string(out["reward"]["node"].get<int>()) +
                     (out["reward"]["trained"].get<bool>() ? " is trained." : ". Perform it again to see what it learned.");
@@ -147,7 +147,7 @@ void RunTty(host::TeachSession& session) {
           break;
         }
         case 's': {
-          const nlohmann::json out = session.Save();
+          const nlohmann::json out = session.Save().body;
           message = "saved " + std::to_string(out["bytes"].get<std::size_t>()) + " bytes to " + out["saved"].get<std::string>();
           break;
         }

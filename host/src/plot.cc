@@ -529,6 +529,14 @@ void DrawPanel(cairo_t* cr, const Rect& cell, const Panel& panel, const Axis& xa
   cairo_clip(cr);
   for (const Series& s : panel.series) DrawSeries(cr, s, m);
   cairo_restore(cr);
+  const bool has_data = std::any_of(panel.series.begin(), panel.series.end(), [](const Series& s) {
+    return std::any_of(s.y.begin(), s.y.end(), [](double v) { return std::isfinite(v); });
+  });
+  if (!has_data && !panel.empty_note.empty()) {
+    SetFont(cr, 13.0);
+    cairo_set_source_rgb(cr, kEmptyNoteColor.r / 255.0, kEmptyNoteColor.g / 255.0, kEmptyNoteColor.b / 255.0);
+    DrawText(cr, area.x + 0.5 * area.w, area.y + 0.5 * area.h, panel.empty_note, HAlign::kCenter, VAlign::kMiddle);
+  }
 
   // Frame and ticks.
   cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);

@@ -37,6 +37,12 @@ void SendBody(Response& res, int status, const std::string& body) {
 
 void SendJson(Response& res, int status, const json& body) { SendBody(res, status, body.dump()); }
 
+/// A call that changed the session: its answer with the state, serialised once.
+json SendAnswer(Response& res, const TeachAnswer& answer) {
+  SendBody(res, 200, answer.Text());
+  return nullptr;
+}
+
 void SendError(Response& res, int status, const std::string& code, const std::string& message) {
   SendJson(res, status, {{"error", code}, {"message", message}, {"status", status}});
 }
@@ -118,13 +124,6 @@ struct TeachServer::Impl {
   std::atomic<bool> finished{false};
   std::vector<Route> routes;  ///< registered once, never changed (the handlers point into it)
   json route_list = json::array();
-  /// GET /api/state of the last revision, serialised: polling pages and clients ask far more
-  /// often than the state changes, and a state is a PCA and ~30 KB of JSON.
-  struct {
-    std::mutex mutex;
-    std::uint64_t revision = 0;
-    std::string body;
-  } state_cache;
 
   /// The Host values the DNS-rebinding guard answers: the exact loopback literals, the bound
   /// address and the names allowed explicitly, each with the served port (bare on port 80).
@@ -310,23 +309,9 @@ TeachServer::TeachServer(TeachSession& session, const Limits& limits)
   add("GET", "/api", Body::kNone, "this list of routes", [impl](const Request&, Response&) -> json {
     return {{"routes", impl->route_list}, {"docs", "docs/teach.md"}};
   });
-  add("GET", "/api/state", Body::kNone, "everything the page shows", [sp, impl](const Request&, Response& res) -> json {
-    auto& cache = impl->state_cache;
-    {
-      const std::lock_guard<std::mutex> lock(cache.mutex);
-      if (!cache.body.empty() && cache.revision == sp->revision()) {
-        SendBody(res, 200, cache.body);
-        return nullptr;
-      }
-    }
-    const json state = sp->State();  // carries its own revision: the cache never mixes two
-    std::string body = state.dump();
-    {
-      const std::lock_guard<std::mutex> lock(cache.mutex);
-      cache.revision = state["revision"].get<std::uint64_t>();
-      cache.body = body;
-    }
-    SendBody(res, 200, body);
+  add("GET", "/api/state", Body::kNone, "everything the page shows", [sp](const Request&, Response& res) -> json {
+    // Polling pages ask far more often than the state changes: the session keeps the text.
+    SendBody(res, 200, *sp->StateText());
     return nullptr;
   });
   add("GET", "/api/model", Body::kNone, "the model image (application/octet-stream)",
@@ -339,7 +324,7 @@ TeachServer::TeachServer(TeachSession& session, const Limits& limits)
         return nullptr;
       });
   add("POST", "/api/gesture", Body::kJson, "perform a gesture: {\"gesture\": \"come_closer\" | \"go_away\" | \"stop\"}",
-      [sp](const Request& req, Response&) -> json {
+      [sp](const Request& req, Response& res) -> json {
         const json body = ParseJsonBody(req, false);
         if (!body.contains("gesture")) throw TeachError(400, "bad-request", "missing \"gesture\": come_closer, go_away or stop");
         const std::optional<Gesture> g = GestureFromJson(body["gesture"]);
@@ -347,11 +332,11 @@ TeachServer::TeachServer(TeachSession& session, const Limits& limits)
           throw TeachError(400, "unknown-gesture",
                            "unknown gesture " + body["gesture"].dump() + ": use come_closer, go_away or stop");
         }
-        return sp->Perform(*g);
+        return SendAnswer(res, sp->Perform(*g));
       });
   add("POST", "/api/upload", Body::kBinary,
       "perform a recorded stream: the file's bytes; ?name=FILE.csv&window=N",
-      [sp](const Request& req, Response&) -> json {
+      [sp](const Request& req, Response& res) -> json {
         std::size_t window = 0;
         if (req.has_param("window")) {
           const std::string w = req.get_param_value("window");
@@ -360,10 +345,10 @@ TeachServer::TeachServer(TeachSession& session, const Limits& limits)
           }
           window = static_cast<std::size_t>(std::stoul(w));
         }
-        return sp->PerformRecording(req.body, req.get_param_value("name"), window);
+        return SendAnswer(res, sp->PerformRecording(req.body, req.get_param_value("name"), window));
       });
   add("POST", "/api/reward", Body::kJson, "reward the pending decision: {\"reward\": 1 | -1 | 0}",
-      [sp](const Request& req, Response&) -> json {
+      [sp](const Request& req, Response& res) -> json {
         const json body = ParseJsonBody(req, false);
         if (!body.contains("reward")) throw TeachError(400, "bad-request", "missing \"reward\": 1 (good), -1 (bad) or 0 (done)");
         const json& v = body["reward"];
@@ -376,12 +361,12 @@ TeachServer::TeachServer(TeachSession& session, const Limits& limits)
           r = t == "good" ? 1 : t == "bad" ? -1 : t == "done" ? 0 : 2;
         }
         if (r == 2) throw TeachError(400, "bad-reward", "reward " + v.dump() + " is not 1 (good), -1 (bad) or 0 (done)");
-        return sp->Reward(r);
+        return SendAnswer(res, sp->Reward(r));
       });
   add("POST", "/api/undo", Body::kOptionalJson, "take back the last reward (a done too): the engine as it was before it",
-      [sp](const Request&, Response&) -> json { return sp->Undo(); });
+      [sp](const Request&, Response& res) -> json { return SendAnswer(res, sp->Undo()); });
   add("POST", "/api/auto", Body::kJson, "the automatic goal teacher: {\"on\": true, \"rate_hz\": 4, \"tolerance\": 0.1}",
-      [sp](const Request& req, Response&) -> json {
+      [sp](const Request& req, Response& res) -> json {
         const json body = ParseJsonBody(req, false);
         if (!body.contains("on") || !body["on"].is_boolean()) throw TeachError(400, "bad-request", "\"on\" must be true or false");
         std::optional<double> rate;
@@ -394,27 +379,27 @@ TeachServer::TeachServer(TeachSession& session, const Limits& limits)
           if (!body["tolerance"].is_number()) throw TeachError(400, "bad-tolerance", "\"tolerance\" must be a number in [0.01, 2]");
           tolerance = body["tolerance"].get<double>();
         }
-        return sp->SetAuto(body["on"].get<bool>(), rate, tolerance);
+        return SendAnswer(res, sp->SetAuto(body["on"].get<bool>(), rate, tolerance));
       });
   add("POST", "/api/save", Body::kOptionalJson, "save the model to the --model file",
-      [sp](const Request& req, Response&) -> json {
+      [sp](const Request& req, Response& res) -> json {
         (void)ParseJsonBody(req, true);
-        return sp->Save();
+        return SendAnswer(res, sp->Save());
       });
   add("POST", "/api/load", Body::kBinaryOrJson, "load the model: from the --model file, or the image in the body",
-      [sp](const Request& req, Response&) -> json {
+      [sp](const Request& req, Response& res) -> json {
         if (MediaType(req) == "application/octet-stream") {
           if (req.body.empty()) throw TeachError(400, "empty-body", "send the bytes of a model image, or a JSON body to load the --model file");
           const std::vector<std::uint8_t> image(req.body.begin(), req.body.end());
-          return sp->LoadImage(image, "an uploaded image");
+          return SendAnswer(res, sp->LoadImage(image, "an uploaded image"));
         }
         (void)ParseJsonBody(req, true);
-        return sp->Load();
+        return SendAnswer(res, sp->Load());
       });
   add("POST", "/api/reset", Body::kOptionalJson, "start over: a fresh, pretrained engine",
-      [sp](const Request& req, Response&) -> json {
+      [sp](const Request& req, Response& res) -> json {
         (void)ParseJsonBody(req, true);
-        return sp->Reset();
+        return SendAnswer(res, sp->Reset());
       });
 
   for (const Route& r : routes) {

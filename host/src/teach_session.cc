@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -14,6 +15,7 @@
 #include <limits>
 #include <memory>
 #include <sstream>
+#include <type_traits>
 
 #include "beckon/host/experiment.h"
 #include "beckon/host/simulated_teacher.h"
@@ -44,6 +46,22 @@ std::string Fixed2(double v) {
   return text;
 }
 std::string Fixed2(float v) { return Fixed2(static_cast<double>(v)); }
+
+/// A JSON number: the shortest text that reads back as v (null if v is not finite, as nlohmann
+/// writes it).
+void AppendNumber(std::string& out, double v) {
+  if (!std::isfinite(v)) {
+    out += "null";
+    return;
+  }
+  char text[32];
+  out.append(text, std::to_chars(text, text + sizeof text, v).ptr);
+}
+template <typename Integer, std::enable_if_t<std::is_integral_v<Integer>, int> = 0>
+void AppendNumber(std::string& out, Integer v) {
+  char text[24];
+  out.append(text, std::to_chars(text, text + sizeof text, v).ptr);
+}
 
 nlohmann::json PoseJson(const beckon::Pose& p) {
   return {{"x", R4(p.x)}, {"y", R4(p.y)}, {"theta", R4(p.theta)}};
@@ -203,7 +221,7 @@ struct TeachSession::Snapshot {
   std::vector<unsigned char> engine;
   Episode last;
   nlohmann::json last_json;
-  std::vector<nlohmann::json> history;
+  std::optional<nlohmann::json> dropped;  ///< the history's oldest entry, if the reward pushed it out
   std::array<std::array<std::uint32_t, 4>, kGestureCount + 1> counts{};
 };
 
@@ -275,10 +293,12 @@ void TeachSession::InitEngineLocked() {
   engine_ = std::move(engine);
 }
 
-nlohmann::json TeachSession::Perform(Gesture g) {
+TeachAnswer TeachSession::Perform(Gesture g) {
   const std::lock_guard<std::mutex> lock(mutex_);
   if (auto_on_) throw TeachError(409, "auto-on", "the automatic teacher is performing: turn it off first");
-  return {{"performance", PerformLocked(g, "teacher")}, {"state", StateLocked()}};
+  nlohmann::json body = nlohmann::json::object();
+  body["performance"] = PerformLocked(g, "teacher");  // moved in (a braced list would copy)
+  return AnswerLocked(std::move(body));
 }
 
 nlohmann::json TeachSession::PerformLocked(Gesture g, const std::string& by) {
@@ -384,13 +404,13 @@ nlohmann::json TeachSession::EpisodeLocked(const Decision& d, const std::vector<
   perf["hand"] = hand;
 
   last_ = std::move(ep);
-  last_json_ = perf;
+  last_json_ = std::move(perf);
   if (config_.on_perform) config_.on_perform(d);
   Touch();
-  return perf;
+  return last_json_;
 }
 
-nlohmann::json TeachSession::PerformRecording(const std::string& bytes, const std::string& name, std::size_t window) {
+TeachAnswer TeachSession::PerformRecording(const std::string& bytes, const std::string& name, std::size_t window) {
   if (bytes.empty()) throw TeachError(400, "empty-body", "the upload is empty: send the bytes of a recorded stream file");
   // Read outside the lock: parsing a large recording must not stall the other requests.
   const std::unique_ptr<TempDir> dir = UploadDir();
@@ -446,14 +466,14 @@ nlohmann::json TeachSession::PerformRecording(const std::string& bytes, const st
   const std::lock_guard<std::mutex> lock(mutex_);
   if (auto_on_) throw TeachError(409, "auto-on", "the automatic teacher is performing: turn it off first");
   nlohmann::json perf = DecideWindowLocked(w.frames, data_.options.gestures.Classify(w), origin, "upload");
-  return {{"performance", perf}, {"windows", listed}, {"usable_windows", accepted.size()}, {"state", StateLocked()}};
+  return AnswerLocked({{"performance", perf}, {"windows", listed}, {"usable_windows", accepted.size()}});
 }
 
-nlohmann::json TeachSession::Reward(int r) {
+TeachAnswer TeachSession::Reward(int r) {
   const std::lock_guard<std::mutex> lock(mutex_);
   if (auto_on_) throw TeachError(409, "auto-on", "the automatic teacher is rewarding: turn it off first");
   nlohmann::json given = RewardLocked(r, "teacher");
-  return {{"reward", given}, {"state", StateLocked()}};
+  return AnswerLocked({{"reward", given}});
 }
 
 nlohmann::json TeachSession::RewardLocked(int r, const std::string& by) {
@@ -466,7 +486,6 @@ nlohmann::json TeachSession::RewardLocked(int r, const std::string& by) {
   std::memcpy(snap.engine.data(), static_cast<const void*>(engine_.get()), sizeof(GngEngine));
   snap.last = *last_;
   snap.last_json = last_json_;
-  snap.history = history_;
   snap.counts = counts_;
   const Status st = engine_->Reward(r);
   if (st != Status::kOk) throw TeachError(409, "no-pending-decision", std::string("the engine refused the reward: ") + StatusName(st));
@@ -488,7 +507,10 @@ nlohmann::json TeachSession::RewardLocked(int r, const std::string& by) {
       {"trained", alive && actions.trained(n)},
   };
   history_.push_back(entry);
-  if (history_.size() > config_.history_limit) history_.erase(history_.begin());
+  if (history_.size() > config_.history_limit) {
+    snap.dropped = std::move(history_.front());
+    history_.erase(history_.begin());
+  }
   last_json_["reward"] = r;
   undo_.push_back(std::move(snap));
   if (undo_.size() > kUndoDepth) undo_.erase(undo_.begin());
@@ -503,7 +525,7 @@ std::vector<unsigned char> TeachSession::EngineBytes() const {
   return bytes;
 }
 
-nlohmann::json TeachSession::Undo() {
+TeachAnswer TeachSession::Undo() {
   const std::lock_guard<std::mutex> lock(mutex_);
   if (auto_on_) throw TeachError(409, "auto-on", "the automatic teacher is rewarding: turn it off first");
   if (undo_.empty()) throw TeachError(409, "nothing-to-undo", "there is no reward to take back");
@@ -513,17 +535,18 @@ nlohmann::json TeachSession::Undo() {
   std::memcpy(static_cast<void*>(engine_.get()), snap.engine.data(), sizeof(GngEngine));
   last_ = std::make_unique<Episode>(snap.last);
   last_json_ = snap.last_json;
-  history_ = std::move(snap.history);
+  if (!history_.empty()) history_.pop_back();  // the entry of the reward taken back
+  if (snap.dropped) history_.insert(history_.begin(), std::move(*snap.dropped));
   counts_ = snap.counts;
   // The turtle shows the decision that is pending again.
   sim_.Clear();
   (void)MoveFromSpawn(sim_, kDefaultTurtle, RelativePose{last_->decision.action.x, last_->decision.action.y, last_->decision.action.theta});
   model_note_ = "took back the last reward";
   Touch();
-  return {{"undone", undone}, {"state", StateLocked()}};
+  return AnswerLocked({{"undone", undone}});
 }
 
-nlohmann::json TeachSession::SetAuto(bool on, std::optional<double> rate_hz, std::optional<double> tolerance) {
+TeachAnswer TeachSession::SetAuto(bool on, std::optional<double> rate_hz, std::optional<double> tolerance) {
   if (rate_hz && !(*rate_hz >= kMinAutoRate && *rate_hz <= kMaxAutoRate)) {
     throw TeachError(400, "bad-rate", "rate_hz must lie in [0.2, 20] episodes per second");
   }
@@ -541,7 +564,7 @@ nlohmann::json TeachSession::SetAuto(bool on, std::optional<double> rate_hz, std
   }
   auto_cv_.notify_all();
   const std::lock_guard<std::mutex> lock(mutex_);
-  return {{"auto", {{"on", auto_on_}, {"rate_hz", auto_rate_hz_}, {"tolerance", R4(auto_tolerance_)}}}, {"state", StateLocked()}};
+  return AnswerLocked({{"auto", {{"on", auto_on_}, {"rate_hz", auto_rate_hz_}, {"tolerance", R4(auto_tolerance_)}}}});
 }
 
 void TeachSession::AutoLoop() {
@@ -598,7 +621,7 @@ std::vector<std::uint8_t> TeachSession::Image() const {
   return ImageLocked();
 }
 
-nlohmann::json TeachSession::Save() {
+TeachAnswer TeachSession::Save() {
   const std::lock_guard<std::mutex> lock(mutex_);
   if (config_.model_path.empty()) {
     throw TeachError(409, "no-model-file", "no model file: start beckon teach with --model FILE to save");
@@ -611,10 +634,10 @@ nlohmann::json TeachSession::Save() {
   }
   model_note_ = "saved the model to " + config_.model_path;
   Touch();
-  return {{"saved", config_.model_path}, {"bytes", image.size()}, {"state", StateLocked()}};
+  return AnswerLocked({{"saved", config_.model_path}, {"bytes", image.size()}});
 }
 
-nlohmann::json TeachSession::Load() {
+TeachAnswer TeachSession::Load() {
   const std::lock_guard<std::mutex> lock(mutex_);
   if (config_.model_path.empty()) {
     throw TeachError(409, "no-model-file", "no model file: start beckon teach with --model FILE, or send an image");
@@ -628,16 +651,12 @@ nlohmann::json TeachSession::Load() {
   } catch (const std::exception& e) {
     throw TeachError(500, "read-failed", e.what());
   }
-  nlohmann::json out = LoadImageLocked(bytes, config_.model_path);
-  out["state"] = StateLocked();
-  return out;
+  return AnswerLocked(LoadImageLocked(bytes, config_.model_path));
 }
 
-nlohmann::json TeachSession::LoadImage(const std::vector<std::uint8_t>& image, const std::string& from) {
+TeachAnswer TeachSession::LoadImage(const std::vector<std::uint8_t>& image, const std::string& from) {
   const std::lock_guard<std::mutex> lock(mutex_);
-  nlohmann::json out = LoadImageLocked(image, from);
-  out["state"] = StateLocked();
-  return out;
+  return AnswerLocked(LoadImageLocked(image, from));
 }
 
 nlohmann::json TeachSession::LoadImageLocked(const std::vector<std::uint8_t>& image, const std::string& from) {
@@ -667,7 +686,7 @@ nlohmann::json TeachSession::LoadImageLocked(const std::vector<std::uint8_t>& im
   return {{"loaded", from}, {"bytes", image.size()}};
 }
 
-nlohmann::json TeachSession::Reset() {
+TeachAnswer TeachSession::Reset() {
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     auto_on_ = false;
@@ -687,34 +706,71 @@ nlohmann::json TeachSession::Reset() {
   auto_episodes_ = 0;
   auto_next_ = 0;
   pca_prev_.clear();
+  gng_model_.clear();  // the picture starts over with the PCA's first sign choice
   model_note_ = "reset: " + std::string(config_.pretrain_epochs > 0 ? "pretrained again" : "empty GNG");
   Touch();
-  return {{"reset", true}, {"state", StateLocked()}};
+  return AnswerLocked({{"reset", true}});
 }
 
 std::string TeachSession::SaveOnExit() {
   if (config_.model_path.empty()) return "";
   try {
-    const nlohmann::json r = Save();
-    return "saved the model to " + config_.model_path + " (" + std::to_string(r["bytes"].get<std::size_t>()) + " bytes)";
+    const TeachAnswer r = Save();
+    return "saved the model to " + config_.model_path + " (" + std::to_string(r.body["bytes"].get<std::size_t>()) + " bytes)";
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string("could not save the model: ") + e.what());
   }
 }
 
-nlohmann::json TeachSession::State() const {
+std::string TeachAnswer::Text() const {
+  std::string text = body.dump();  // an object: "{...}"
+  text.pop_back();
+  if (text.size() > 1) text += ',';
+  text += "\"state\":";
+  text += *state;
+  text += '}';
+  return text;
+}
+
+nlohmann::json TeachAnswer::Json() const { return nlohmann::json::parse(Text()); }
+
+std::shared_ptr<const std::string> TeachSession::StateText() const {
   const std::lock_guard<std::mutex> lock(mutex_);
-  return StateLocked();
+  return StateTextLocked();
+}
+
+nlohmann::json TeachSession::State() const { return nlohmann::json::parse(*StateText()); }
+
+std::shared_ptr<const std::string> TeachSession::StateTextLocked() const {
+  const std::uint64_t revision = revision_.load();  // read first: a change while building rebuilds next time
+  if (state_text_ && state_revision_ == revision) return state_text_;
+  nlohmann::json state = StateLocked();
+  state["revision"] = revision;
+  // The large members are written as text after the rest, not copied into its DOM first.
+  std::string text = state.dump();
+  text.pop_back();  // the object's '}'
+  text += ",\"last\":";
+  text += last_json_.dump();
+  text += ",\"history\":[";
+  const std::size_t first = history_.size() > kShownHistory ? history_.size() - kShownHistory : 0;
+  for (std::size_t i = first; i < history_.size(); ++i) {
+    if (i > first) text += ',';
+    text += history_[i].dump();
+  }
+  text += "],\"gng\":";
+  text += GngTextLocked();
+  text += '}';
+  state_text_ = std::make_shared<const std::string>(std::move(text));
+  state_revision_ = revision;
+  return state_text_;
 }
 
 nlohmann::json TeachSession::StateLocked() const {
   const auto& model = engine_->model();
-  const auto& gng = model.gng();
   const auto& actions = model.actions();
   const EngineConfig& cfg = engine_->config();
 
   nlohmann::json state;
-  state["revision"] = revision_.load();
 
   std::array<std::size_t, kGestureCount> windows{};
   for (const GestureWindow& w : data_.windows) ++windows[static_cast<std::size_t>(w.gesture)];
@@ -758,7 +814,6 @@ nlohmann::json TeachSession::StateLocked() const {
 
   const bool pending = engine_->has_pending() && last_ && !last_->rewarded;
   state["pending"] = pending;
-  state["last"] = last_json_;
   state["undo"] = {{"available", undo_.size()}};
   state["live"] = live_ ? LiveStateLocked() : nlohmann::json(nullptr);
   // What each reward button will do with the pending decision, in words.
@@ -840,10 +895,6 @@ nlohmann::json TeachSession::StateLocked() const {
   }
   state["gestures"] = gestures;
 
-  nlohmann::json history = nlohmann::json::array();
-  const std::size_t first = history_.size() > kShownHistory ? history_.size() - kShownHistory : 0;
-  for (std::size_t i = first; i < history_.size(); ++i) history.push_back(history_[i]);
-  state["history"] = history;
   std::uint32_t good = 0;
   std::uint32_t bad = 0;
   std::uint32_t done = 0;
@@ -858,6 +909,23 @@ nlohmann::json TeachSession::StateLocked() const {
                    {"tolerance", R4(auto_tolerance_)},
                    {"episodes", auto_episodes_},
                    {"finished", auto_finished_}};
+
+  return state;
+}
+
+const std::string& TeachSession::GngTextLocked() const {
+  // The picture depends on the model alone: rebuilt only when its bytes changed (a reward, an
+  // undo, a load, a reset), not for a decision.
+  // (The model's other member, the last decision's nearest nodes, changes with every decision.)
+  const auto& model = engine_->model();
+  const auto& gng = model.gng();
+  const auto& actions = model.actions();
+  const auto* gng_bytes = reinterpret_cast<const unsigned char*>(&gng);
+  const auto* action_bytes = reinterpret_cast<const unsigned char*>(&actions);
+  if (gng_model_.size() == sizeof(gng) + sizeof(actions) && std::memcmp(gng_model_.data(), gng_bytes, sizeof(gng)) == 0 &&
+      std::memcmp(gng_model_.data() + sizeof(gng), action_bytes, sizeof(actions)) == 0) {
+    return gng_text_;
+  }
 
   // The GNG: a 2-D PCA projection of the alive nodes' weights, with edges.
   std::vector<NodeIndex> ids;
@@ -904,7 +972,32 @@ nlohmann::json TeachSession::StateLocked() const {
       explained[1] = es.eigenvalues()(dim - 2) / total;
     }
   }
-  nlohmann::json nodes = nlohmann::json::array();
+  // Written straight to text: a DOM of its ~2,000 values cost more than everything else a
+  // request does. Same members, in the order nlohmann would sort them.
+  std::string& out = gng_text_;
+  out.clear();
+  out += "{\"capacity\":";
+  AppendNumber(out, gng.capacity());
+  out += ",\"edges\":[";
+  bool first = true;
+  for (NodeIndex a : ids) {
+    gng.ForEachNeighbour(a, [&](NodeIndex b) {
+      if (b >= a) return;
+      out += first ? "[" : ",[";
+      first = false;
+      AppendNumber(out, b);
+      out += ',';
+      AppendNumber(out, a);
+      out += ']';
+    });
+  }
+  out += "],\"explained\":[";
+  AppendNumber(out, R4(explained[0]));
+  out += ',';
+  AppendNumber(out, R4(explained[1]));
+  out += "],\"inputs\":";
+  AppendNumber(out, gng.num_inputs());
+  out += ",\"nodes\":[";
   std::size_t trained = 0;
   for (Eigen::Index r = 0; r < n; ++r) {
     const NodeIndex id = ids[static_cast<std::size_t>(r)];
@@ -912,28 +1005,38 @@ nlohmann::json TeachSession::StateLocked() const {
     const beckon::Reward rw = actions.reward(id);
     const bool has_direction = rw != beckon::Reward::kUnset && (p.x != 0.0F || p.y != 0.0F);
     if (actions.trained(id)) ++trained;
-    nodes.push_back({{"id", id},
-                     {"p", {R4(proj(r, 0)), R4(proj(r, 1))}},
-                     {"q", R4(actions.q(id))},
-                     {"reward", RewardName(rw)},
-                     {"trained", actions.trained(id)},
-                     {"dir", has_direction ? nlohmann::json(R4(std::atan2(static_cast<double>(p.y), static_cast<double>(p.x)) * 180.0 / kPi))
-                                           : nlohmann::json(nullptr)},
-                     {"action", PoseJson(p)}});
+    out += r == 0 ? "{\"action\":{\"theta\":" : ",{\"action\":{\"theta\":";
+    AppendNumber(out, R4(p.theta));
+    out += ",\"x\":";
+    AppendNumber(out, R4(p.x));
+    out += ",\"y\":";
+    AppendNumber(out, R4(p.y));
+    out += "},\"dir\":";
+    if (has_direction) {
+      AppendNumber(out, R4(std::atan2(static_cast<double>(p.y), static_cast<double>(p.x)) * 180.0 / kPi));
+    } else {
+      out += "null";
+    }
+    out += ",\"id\":";
+    AppendNumber(out, id);
+    out += ",\"p\":[";
+    AppendNumber(out, R4(proj(r, 0)));
+    out += ',';
+    AppendNumber(out, R4(proj(r, 1)));
+    out += "],\"q\":";
+    AppendNumber(out, R4(actions.q(id)));
+    out += ",\"reward\":\"";
+    out += RewardName(rw);
+    out += "\",\"trained\":";
+    out += actions.trained(id) ? "true" : "false";
+    out += '}';
   }
-  nlohmann::json edges = nlohmann::json::array();
-  for (NodeIndex a : ids) {
-    gng.ForEachNeighbour(a, [&](NodeIndex b) {
-      if (b < a) edges.push_back({b, a});
-    });
-  }
-  state["gng"] = {{"nodes", nodes},
-                  {"edges", edges},
-                  {"explained", {R4(explained[0]), R4(explained[1])}},
-                  {"inputs", gng.num_inputs()},
-                  {"capacity", gng.capacity()},
-                  {"trained", trained}};
-  return state;
+  out += "],\"trained\":";
+  AppendNumber(out, trained);
+  out += '}';
+  gng_model_.assign(gng_bytes, gng_bytes + sizeof(gng));
+  gng_model_.insert(gng_model_.end(), action_bytes, action_bytes + sizeof(actions));
+  return gng_text_;
 }
 
 }  // namespace beckon::host

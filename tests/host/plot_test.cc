@@ -279,6 +279,23 @@ TEST_CASE("plot: a 3 x 3 grid of panels like Fig. 9") {
   CHECK(png4.width() == 3 * loose.panel_width_px);
   CHECK(png4.height() == 2 * loose.panel_height_px);
   CHECK_THROWS_AS(bh::PlotPanels(out.Stem("nopanels"), {}, loose), std::invalid_argument);
+  CHECK(png4.Count(bh::kEmptyNoteColor) == 0);  // every panel has data: no note
+
+  // A panel with nothing to draw (no series, or only missing values) says so.
+  panels[1].series.clear();
+  panels[2].series = {bh::Series{}};
+  panels[2].series[0].y = {std::nan(""), std::nan("")};
+  const auto empty = bh::PlotPanels(out.Stem("grid4_empty"), panels, loose);
+  Png png_empty(empty[0]);
+  REQUIRE(png_empty.ok());
+  const int note = png_empty.Count(bh::kEmptyNoteColor);
+  CHECK(note > 20);
+  panels[2].series = panels[0].series;
+  const auto one_empty = bh::PlotPanels(out.Stem("grid4_one_empty"), panels, loose);
+  Png png_one(one_empty[0]);
+  REQUIRE(png_one.ok());
+  CHECK(png_one.Count(bh::kEmptyNoteColor) > 10);
+  CHECK(png_one.Count(bh::kEmptyNoteColor) < note);  // one note, not two
 }
 
 TEST_CASE("plot: turtlesim trajectory picture like Fig. 10") {

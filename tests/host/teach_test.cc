@@ -385,12 +385,12 @@ TEST_CASE("teach: undo takes back a reward, a done too, and leaves the engine by
   config.engine.learner.retrain_on_miss = true;
   bh::TeachSession s(IdealData(), config);
   CHECK_THROWS_AS(s.Undo(), bh::TeachError);  // nothing to take back yet
-  json out = s.Perform(beckon::Gesture::kComeCloser);
+  json out = s.Perform(beckon::Gesture::kComeCloser).Json();
   const std::vector<unsigned char> before = s.EngineBytes();
   const json state_before = out["state"];
   (void)s.Reward(1);
   CHECK(s.EngineBytes() != before);
-  out = s.Undo();
+  out = s.Undo().Json();
   CHECK(s.EngineBytes() == before);
   CHECK(out["state"]["pending"] == true);
   CHECK(out["undone"]["reward"] == 1);
@@ -400,7 +400,7 @@ TEST_CASE("teach: undo takes back a reward, a done too, and leaves the engine by
   (void)s.Reward(0);
   CHECK(s.State()["reference"]["trained"] == true);
   // The done taken back: trained no more, and the same decision waits for a reward.
-  const json done_state = s.Undo()["state"];
+  const json done_state = s.Undo().Json()["state"];
   CHECK(s.EngineBytes() == before);
   CHECK(done_state["reference"]["trained"] == false);
   CHECK(done_state["last"]["decision"] == state_before["last"]["decision"]);
@@ -414,18 +414,81 @@ TEST_CASE("teach: undo takes back a reward, a done too, and leaves the engine by
   CHECK_THROWS_AS(s.Undo(), bh::TeachError);
 }
 
+TEST_CASE("teach: undo past the history limit brings back the entry the reward pushed out") {
+  bh::TeachConfig config = QuickConfig();
+  config.history_limit = 3;
+  bh::TeachSession s(IdealData(), config);
+  for (int i = 0; i < 4; ++i) {
+    (void)s.Perform(beckon::Gesture::kGoAway);
+    (void)s.Reward(1);
+  }
+  auto seq_list = [](const json& state) {
+    std::vector<int> out;
+    for (const json& e : state["history"]) out.push_back(e["seq"].get<int>());
+    return out;
+  };
+  CHECK(seq_list(s.State()) == std::vector<int>{2, 3, 4});
+  (void)s.Undo();
+  CHECK(seq_list(s.State()) == std::vector<int>{1, 2, 3});
+  (void)s.Undo();
+  CHECK(seq_list(s.State()) == std::vector<int>{1, 2});
+}
+
+TEST_CASE("teach: the state's GNG picture follows the model, and an answer's state is what GET serves") {
+  Served served;
+  bh::TeachSession& s = *served.session;
+  const json before = s.State();
+  const json performed = s.Perform(beckon::Gesture::kComeCloser).Json();
+  // A decision changes the state but not the model: the picture stays, the revision moves.
+  CHECK(performed["state"]["gng"] == before["gng"]);
+  CHECK(performed["state"]["revision"].get<std::uint64_t>() > before["revision"].get<std::uint64_t>());
+  CHECK(performed["state"]["last"]["seq"] == 1);
+  CHECK(Body(served.Get("/api/state")) == performed["state"]);
+
+  const int node = performed["performance"]["decision"]["node"].get<int>();
+  const json rewarded = s.Reward(1).Json();
+  const json& gng = rewarded["state"]["gng"];
+  // The reward's GNG step is one more input, and the rewarded node shows its reward.
+  CHECK(gng["inputs"].get<int>() == before["gng"]["inputs"].get<int>() + 1);
+  bool found = false;
+  std::set<int> ids;
+  for (const json& n : gng["nodes"]) {
+    ids.insert(n["id"].get<int>());
+    if (n["id"] == node) {
+      found = true;
+      CHECK(n["reward"] == "good");
+      CHECK(n["action"] == performed["performance"]["decision"]["action"]);
+    }
+  }
+  CHECK(found);
+  CHECK(ids.size() == gng["nodes"].size());
+  std::set<std::pair<int, int>> edges;
+  for (const json& e : gng["edges"]) {
+    const int a = e[0].get<int>();
+    const int b = e[1].get<int>();
+    CHECK(a < b);
+    CHECK(ids.count(a) == 1);
+    CHECK(ids.count(b) == 1);
+    CHECK(edges.insert({a, b}).second);  // each edge once
+  }
+  CHECK(Body(served.Get("/api/state")) == rewarded["state"]);
+  // Undo restores the model byte for byte: the picture is the one before the reward again.
+  const json undone = s.Undo().Json();
+  CHECK(undone["state"]["gng"] == performed["state"]["gng"]);
+}
+
 TEST_CASE("teach: after done the buttons say what they will do, and the state shows stored against reached") {
   bh::TeachConfig config = QuickConfig();
   config.engine.learner.rule = beckon::UpdateRule::kMonotone;
   config.engine.learner.retrain_on_miss = true;
   config.preset = "few-rewards";
   bh::TeachSession s(IdealData(), config);
-  json st = s.Perform(beckon::Gesture::kStop)["state"];
+  json st = s.Perform(beckon::Gesture::kStop).Json()["state"];
   CHECK(st["session"]["rule"] == "monotone");
   CHECK(st["session"]["preset"] == "few-rewards");
   CHECK(st["buttons"]["bad"].get<std::string>().find("another direction") != std::string::npos);
   (void)s.Reward(0);
-  st = s.Perform(beckon::Gesture::kStop)["state"];
+  st = s.Perform(beckon::Gesture::kStop).Json()["state"];
   CHECK(st["last"]["decision"]["branch"] == "trained");
   CHECK(st["buttons"]["good"].get<std::string>().find("nothing changes") != std::string::npos);
   CHECK(st["buttons"]["bad"].get<std::string>().find("learns again") != std::string::npos);
@@ -443,7 +506,7 @@ TEST_CASE("teach: the paper's rule stores an action beyond the wall, and the sta
     (void)s.Perform(beckon::Gesture::kComeCloser);
     (void)s.Reward(1);
   }
-  const json st = s.Perform(beckon::Gesture::kComeCloser)["state"];
+  const json st = s.Perform(beckon::Gesture::kComeCloser).Json()["state"];
   (void)s.Reward(1);
   const json after = s.State();
   CHECK(after["reference"]["stored"]["x"].get<double>() > beckon::kTurtlesimHalfExtent);

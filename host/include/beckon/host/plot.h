@@ -47,7 +47,13 @@ struct Series {
 struct Panel {
   std::string title;
   std::vector<Series> series;
+  /// Written in the middle of a panel none of whose series has a finite point, so an empty
+  /// panel reads as "nothing was measured here" rather than as a drawing error.
+  std::string empty_note = "no data";
 };
+
+/// The colour of a panel's empty_note (exposed for tests).
+inline constexpr Rgb kEmptyNoteColor{96, 112, 140};  // slate: no antialiased grey or series colour gives it
 
 /// A suggested palette for up to 8 series (colour-blind friendly, after Okabe & Ito).
 [[nodiscard]] Rgb SeriesColor(std::size_t index);

@@ -97,10 +97,22 @@ struct TeachLiveConfig {
   Joint hand = Joint::kHandRight;
 };
 
+/// The answer of a call that changed the session: what it did, and the whole state right after
+/// it as JSON text. The state is serialised once per revision and shared with GET /api/state
+/// (building it is most of a request's cost: a PCA and ~30 KB of JSON).
+struct TeachAnswer {
+  nlohmann::json body;                       ///< {"performance": ...}, {"reward": ...}, ...
+  std::shared_ptr<const std::string> state;  ///< the state (docs/teach.md) as JSON text
+  /// The body with "state" among its members: the HTTP answer.
+  std::string Text() const;
+  /// The same, parsed (tests, the terminal interface).
+  nlohmann::json Json() const;
+};
+
 /// One teaching session. Construction initialises the engine and either loads config.model_path
 /// (when that file exists; any defect throws std::runtime_error naming the file, and nothing is
 /// half-loaded) or pretrains the GNG (config.pretrain_epochs over config.pretrain_fraction of
-/// the samples; no action learning). Every other call returns a JSON body (docs/teach.md) or
+/// the samples; no action learning). Every other call returns its answer (docs/teach.md) or
 /// throws TeachError; a call that throws has changed nothing.
 class TeachSession {
  public:
@@ -111,32 +123,35 @@ class TeachSession {
 
   /// Performs a recorded window of gesture g (the sensor's place): 150 frames through PushFrame,
   /// then Decide; drives the turtle; the decision waits for a reward. {performance, state}.
-  nlohmann::json Perform(Gesture g);
+  TeachAnswer Perform(Gesture g);
   /// Performs a recorded stream (the bytes of a file in any format ReadRecording reads): cuts its
   /// windows and decides on window `window` (0: the first accepted). `name` is the file's name
   /// (its stem can name the gesture, as the bundled takes do). {performance, windows, state}.
-  nlohmann::json PerformRecording(const std::string& bytes, const std::string& name, std::size_t window);
+  TeachAnswer PerformRecording(const std::string& bytes, const std::string& name, std::size_t window);
   /// Rewards the pending decision: -1 bad, 0 done, +1 good. {reward, state}.
-  nlohmann::json Reward(int r);
+  TeachAnswer Reward(int r);
   /// Takes back the last reward (a "done" too): the engine is byte for byte what it was
   /// before it, the decision pending again. Up to kUndoDepth rewards. {undone, state}.
-  nlohmann::json Undo();
+  TeachAnswer Undo();
   static constexpr std::size_t kUndoDepth = 50;
   /// Turns the automatic (goal) teacher on or off; rate_hz in [0.2, 20] and the tolerance
   /// within which it says "done" in [0.01, 2] turtlesim units, when given (default: the step
   /// length, the paper's 0.1). {auto, state}.
-  nlohmann::json SetAuto(bool on, std::optional<double> rate_hz, std::optional<double> tolerance = std::nullopt);
+  TeachAnswer SetAuto(bool on, std::optional<double> rate_hz, std::optional<double> tolerance = std::nullopt);
   /// Writes the model image to config.model_path (atomically). {saved, bytes, state}.
-  nlohmann::json Save();
+  TeachAnswer Save();
   /// Replaces the model with the image in config.model_path. {loaded, bytes, state}.
-  nlohmann::json Load();
+  TeachAnswer Load();
   /// Replaces the model with an image given as bytes. {loaded, bytes, state}.
-  nlohmann::json LoadImage(const std::vector<std::uint8_t>& image, const std::string& from);
+  TeachAnswer LoadImage(const std::vector<std::uint8_t>& image, const std::string& from);
   /// The current model image.
   std::vector<std::uint8_t> Image() const;
   /// A fresh engine (same config and seed, pretrained again), empty history, auto off.
-  nlohmann::json Reset();
-  /// Everything the page shows (docs/teach.md, "The state").
+  TeachAnswer Reset();
+  /// Everything the page shows (docs/teach.md, "The state"), as JSON text: built once per
+  /// revision, so polling costs a copy.
+  std::shared_ptr<const std::string> StateText() const;
+  /// The same, parsed.
   nlohmann::json State() const;
   /// The engine's bytes (tests: an undo must restore them exactly).
   std::vector<unsigned char> EngineBytes() const;
@@ -172,7 +187,10 @@ class TeachSession {
                                const std::string& origin, const std::string& by);
   nlohmann::json LiveStateLocked() const;
   nlohmann::json RewardLocked(int r, const std::string& by);
-  nlohmann::json StateLocked() const;
+  TeachAnswer AnswerLocked(nlohmann::json body) const { return TeachAnswer{std::move(body), StateTextLocked()}; }
+  std::shared_ptr<const std::string> StateTextLocked() const;
+  nlohmann::json StateLocked() const;  ///< all but the last performance, the history and the GNG picture
+  const std::string& GngTextLocked() const;
   nlohmann::json LoadImageLocked(const std::vector<std::uint8_t>& image, const std::string& from);
   std::vector<std::uint8_t> ImageLocked() const;
   void InitEngineLocked();
@@ -196,6 +214,12 @@ class TeachSession {
   std::uint64_t episodes_ = 0;
   std::array<std::array<std::uint32_t, 4>, kGestureCount + 1> counts_{};  ///< performed, good, bad, done
   mutable std::vector<double> pca_prev_;  ///< last PCA basis (keeps the picture from flipping)
+  // The serialised state of revision state_revision_, and the GNG picture of the GNG and action
+  // table whose bytes are gng_model_: a decision changes the state but not the picture.
+  mutable std::shared_ptr<const std::string> state_text_;
+  mutable std::uint64_t state_revision_ = 0;
+  mutable std::string gng_text_;
+  mutable std::vector<unsigned char> gng_model_;
   std::string model_note_;
   std::atomic<std::uint64_t> revision_{1};
   struct Live;
