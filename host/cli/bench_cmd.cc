@@ -140,7 +140,7 @@ void AddBench(CLI::App& app) {
       j["engine_step_ns"] = MedianNs(5, 1000, [&](int i) {
         for (std::size_t t = 0; t < kWindowFrames; ++t) (void)engine->PushFrame(Vec3(rng.Uniform01(), rng.Uniform01(), 2.0F));
         (void)engine->Decide(&d);
-        (void)engine->Reward(static_cast<int>(GoalReward(d, kTableIGoals[static_cast<std::size_t>(i) % 3], 0.1F)));
+        (void)engine->Reward(GoalReward(d, kTableIGoals[static_cast<std::size_t>(i) % 3], 0.1F));
       });
     }
     if (want("protocol")) {

@@ -153,7 +153,7 @@ void AddReplay(CLI::App& app) {
         std::string reward = "-";
         if (g) {
           const Reward r = GoalReward(d, kTableIGoals[static_cast<std::size_t>(*g)], config.learner.step_len);
-          if (engine->Reward(static_cast<int>(r)) != Status::kOk) throw std::runtime_error("reward refused");
+          if (engine->Reward(r) != Status::kOk) throw std::runtime_error("reward refused");
           reward = r == Reward::kGood ? "+1" : r == Reward::kBad ? "-1" : "0";
         }
         print(name, w.centre_s, d, g ? host::GestureKey(*g) : "-", reward.c_str());

@@ -130,7 +130,7 @@ RunOutput RunOne(const Dataset& data, const ExperimentOptions& opt, const Learne
       }
       if (decided != Status::kOk) throw std::runtime_error("decide failed");
       const Reward r = GoalReward(d, goal, tolerance);
-      if (engine->Reward(static_cast<int>(r)) != Status::kOk) throw std::runtime_error("reward failed");
+      if (engine->Reward(r) != Status::kOk) throw std::runtime_error("reward failed");
       sum[static_cast<std::size_t>(s.type)] += static_cast<double>(GoalError(d.action, goal));
     }
     auto& row = out.curve[static_cast<std::size_t>(epoch - 1)];

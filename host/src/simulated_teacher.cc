@@ -47,25 +47,25 @@ double GoalDistance(const Reached& r, const Goal& goal) {
   return std::hypot(r.x - static_cast<double>(goal.x), r.y - static_cast<double>(goal.y));
 }
 
-std::optional<int> SimulatedTeacher::Judge(Gesture g, const Decision& d, const Reached& reached) {
+std::optional<Reward> SimulatedTeacher::Judge(Gesture g, const Decision& d, const Reached& reached) {
   const Goal& goal = kTableIGoals[static_cast<std::size_t>(g)];
   const double tolerance = config_.Tolerance();
   if (config_.kind == TeacherKind::kPerfect) {
-    return static_cast<int>(GoalReward(d, goal, static_cast<float>(tolerance)));
+    return GoalReward(d, goal, static_cast<float>(tolerance));
   }
   Reached& before = previous_[static_cast<std::size_t>(g)];
   const double now_error = GoalDistance(reached, goal);
   const double before_error = GoalDistance(before, goal);
   before = reached;
-  int r = now_error <= tolerance ? 0 : (now_error < before_error - config_.margin ? 1 : -1);
+  Reward r = now_error <= tolerance ? Reward::kDone : (now_error < before_error - config_.margin ? Reward::kGood : Reward::kBad);
   if (config_.kind == TeacherKind::kVisible) return r;
   // Noisy: draw every number in the same order whatever the outcome, so a session's random
   // stream does not depend on earlier outcomes' branches.
   const bool silent = rng_.Uniform01() < static_cast<float>(config_.silence);
   const float u = rng_.Uniform01();
   if (silent) return std::nullopt;
-  if (r == 1 && u < static_cast<float>(config_.flip)) r = -1;
-  else if (r == -1 && u < static_cast<float>(config_.flip + config_.lean)) r = 1;
+  if (r == Reward::kGood && u < static_cast<float>(config_.flip)) r = Reward::kBad;
+  else if (r == Reward::kBad && u < static_cast<float>(config_.flip + config_.lean)) r = Reward::kGood;
   return r;
 }
 
@@ -129,7 +129,7 @@ SessionResult RunTeachingSession(const TeachData& data, const SessionConfig& con
     const Goal& goal = kTableIGoals[g];
     GestureOutcome& out = result.gestures[g];
     ++out.performances;
-    const std::optional<int> r = teacher.Judge(static_cast<Gesture>(g), d, reached);
+    const std::optional<Reward> r = teacher.Judge(static_cast<Gesture>(g), d, reached);
     if (r) {
       if (engine->Reward(*r) != Status::kOk) throw std::runtime_error("the engine refused a reward");
       ++out.presses;

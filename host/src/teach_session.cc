@@ -457,7 +457,8 @@ nlohmann::json TeachSession::Reward(int r) {
 }
 
 nlohmann::json TeachSession::RewardLocked(int r, const std::string& by) {
-  if (r < -1 || r > 1) throw TeachError(400, "bad-reward", "a reward is -1 (bad), 0 (done) or 1 (good)");
+  beckon::Reward reward = beckon::Reward::kUnset;
+  if (!Ok(RewardFromInt(r, &reward))) throw TeachError(400, "bad-reward", "a reward is -1 (bad), 0 (done) or 1 (good)");
   if (!engine_->has_pending() || !last_ || last_->rewarded) {
     throw TeachError(409, "no-pending-decision", "there is nothing to reward: perform a gesture first");
   }
@@ -468,7 +469,7 @@ nlohmann::json TeachSession::RewardLocked(int r, const std::string& by) {
   snap.last_json = last_json_;
   snap.history = history_;
   snap.counts = counts_;
-  const Status st = engine_->Reward(r);
+  const Status st = engine_->Reward(reward);
   if (st != Status::kOk) throw TeachError(409, "no-pending-decision", std::string("the engine refused the reward: ") + StatusName(st));
   last_->rewarded = true;
   const std::size_t row = last_->gesture ? static_cast<std::size_t>(*last_->gesture) : kUnlabelled;

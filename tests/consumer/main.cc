@@ -24,7 +24,7 @@ int main() {
     beckon::Decision d;
     if (!beckon::Ok(engine.Decide(&d))) return 3;
     const beckon::Reward r = beckon::GoalReward(d, beckon::kTableIGoals[0], config.learner.step_len);
-    if (!beckon::Ok(engine.Reward(static_cast<int>(r)))) return 4;
+    if (!beckon::Ok(engine.Reward(r))) return 4;
   }
   std::printf("consumer: %zu GNG nodes after 6 decisions\n", engine.model().size());
   return 0;

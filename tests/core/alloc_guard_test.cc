@@ -108,14 +108,14 @@ TEST_CASE("allocation guard: 100,000 engine steps allocate nothing") {
     ok(gng.PushFrame(Vec3(rng.Uniform01(), rng.Uniform01(), 2.0F)));
     if (i % 150 == 149) {
       ok(gng.Decide(&d));
-      ok(gng.Reward(1));
+      ok(gng.Reward(Reward::kGood));
     }
     const auto g = static_cast<std::size_t>(i % 3);
     const Descriptor xi = test::ClusteredDescriptor(rng, exemplars, g);
     ok(gng.DecideOn(xi, &d));
-    ok(gng.Reward(static_cast<int>(GoalReward(d, kTableIGoals[g], 0.1F))));
+    ok(gng.Reward(GoalReward(d, kTableIGoals[g], 0.1F)));
     ok(knn.DecideOn(xi, &d));
-    ok(knn.Reward(static_cast<int>(GoalReward(d, kTableIGoals[g], 0.1F))));
+    ok(knn.Reward(GoalReward(d, kTableIGoals[g], 0.1F)));
   }
   g_counting = false;
   CHECK(failures == 0);

@@ -115,8 +115,8 @@ int BadCalls(E& e, Watch<E>& w) {
       expect(e.Pretrain(x), Status::kInputOutOfRange);
     }
   }
-  for (int r : {2, -2, 3, 100, -100, INT_MAX, INT_MIN}) {
-    expect(e.Reward(r), e.has_pending() ? Status::kRewardOutOfRange : Status::kNoPendingDecision);
+  for (int r : {2, -2, 3, 100, -100, 127, -128}) {  // int8 values outside the enum, and kUnset
+    expect(e.Reward(static_cast<Reward>(r)), e.has_pending() ? Status::kRewardOutOfRange : Status::kNoPendingDecision);
   }
   // Invalid configs change nothing either.
   EngineConfig c = e.config();
@@ -164,7 +164,7 @@ TEST_CASE_TEMPLATE("bad input: refused with its own status, model hash and engin
   w.Take();
   Decision d;
   CHECK(e.Decide(&d) == Status::kWindowNotFull);
-  CHECK(e.Reward(0) == Status::kNoPendingDecision);
+  CHECK(e.Reward(Reward::kDone) == Status::kNoPendingDecision);
   if (std::is_same<E, KnnEngine>::value) CHECK(e.DecideOn(Descriptor::Constant(0.5F), &d) == Status::kEmptyModel);
   CHECK(w.Same());
   CHECK(BadCalls(e, w) == 0);
@@ -174,7 +174,7 @@ TEST_CASE_TEMPLATE("bad input: refused with its own status, model hash and engin
   for (int t = 0; t < 40; ++t) REQUIRE(e.PushFrame(Vec3(0.3F, 0.1F * static_cast<float>(t % 5), 0.5F)) == Status::kOk);
   w.Take();
   CHECK(e.Decide(&d) == Status::kWindowNotFull);
-  CHECK(e.Reward(1) == Status::kNoPendingDecision);
+  CHECK(e.Reward(Reward::kGood) == Status::kNoPendingDecision);
   CHECK(w.Same());
   CHECK(BadCalls(e, w) == 0);
 
@@ -183,9 +183,9 @@ TEST_CASE_TEMPLATE("bad input: refused with its own status, model hash and engin
   w.Take();
   CHECK(BadCalls(e, w) == 0);
   CHECK(e.has_pending());
-  CHECK(e.Reward(-1) == Status::kOk);
+  CHECK(e.Reward(Reward::kBad) == Status::kOk);
   w.Take();
-  CHECK(e.Reward(-1) == Status::kNoPendingDecision);  // rewarded twice
+  CHECK(e.Reward(Reward::kBad) == Status::kNoPendingDecision);  // rewarded twice
   CHECK(w.Same());
   // A decision dropped by Pretrain cannot be rewarded.
   REQUIRE(e.DecideOn(Descriptor::Constant(0.6F), &d) == Status::kOk);
@@ -193,7 +193,7 @@ TEST_CASE_TEMPLATE("bad input: refused with its own status, model hash and engin
   CHECK((pre == Status::kOk || pre == Status::kCapacityExhausted));
   if (pre == Status::kOk) {
     w.Take();
-    CHECK(e.Reward(1) == Status::kNoPendingDecision);
+    CHECK(e.Reward(Reward::kGood) == Status::kNoPendingDecision);
     CHECK(w.Same());
   }
 
@@ -201,7 +201,7 @@ TEST_CASE_TEMPLATE("bad input: refused with its own status, model hash and engin
   CHECK(e.PushFrame(Vec3(kDenormal, 0.0F, 0.0F)) == Status::kOk);
   CHECK(e.PushFrame(Vec3(20.0F, -20.0F, -0.0F)) == Status::kOk);
   CHECK(e.DecideOn(Descriptor::Constant(1000.0F), &d) == Status::kOk);
-  CHECK(e.Reward(0) == Status::kOk);
+  CHECK(e.Reward(Reward::kDone) == Status::kOk);
 }
 
 TEST_CASE("bad input: a full window whose descriptor scales to Inf or beyond the bound is refused") {

@@ -2,6 +2,7 @@
 // changes nothing.
 #include <doctest/doctest.h>
 
+#include <climits>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -45,7 +46,7 @@ Decision PerformAndTeach(E& engine, std::size_t g, Rng& data_rng) {
   Decision d;
   CHECK(engine.Decide(&d) == Status::kOk);
   const Reward r = GoalReward(d, kTableIGoals[g], engine.config().learner.step_len);
-  CHECK(engine.Reward(static_cast<int>(r)) == Status::kOk);
+  CHECK(engine.Reward(r) == Status::kOk);
   return d;
 }
 
@@ -89,7 +90,7 @@ TEST_CASE("engine: every bad input returns its own error and leaves every byte a
   snapshot();
   CHECK(e.Decide(&d) == Status::kWindowNotFull);
   CHECK(unchanged());
-  CHECK(e.Reward(1) == Status::kNoPendingDecision);
+  CHECK(e.Reward(Reward::kGood) == Status::kNoPendingDecision);
   CHECK(unchanged());
 
   // A partly filled window, then a learned model with a pending decision.
@@ -104,9 +105,9 @@ TEST_CASE("engine: every bad input returns its own error and leaves every byte a
   CHECK(e.PushFrame(Vec3(0.0F, 0.0F, -inf)) == Status::kNonFiniteInput);
   CHECK(e.PushFrame(Vec3(1e9F, 0.0F, 2.0F)) == Status::kInputOutOfRange);
   CHECK(e.PushFrame(Vec3(0.0F, -21.0F, 2.0F)) == Status::kInputOutOfRange);
-  CHECK(e.Reward(2) == Status::kRewardOutOfRange);
-  CHECK(e.Reward(-2) == Status::kRewardOutOfRange);
-  CHECK(e.Reward(100) == Status::kRewardOutOfRange);
+  CHECK(e.Reward(Reward::kUnset) == Status::kRewardOutOfRange);
+  CHECK(e.Reward(static_cast<Reward>(5)) == Status::kRewardOutOfRange);  // a byte cast from outside
+  CHECK(e.Reward(static_cast<Reward>(-2)) == Status::kRewardOutOfRange);
   Descriptor bad = Descriptor::Constant(0.5F);
   bad[7] = nan;
   CHECK(e.DecideOn(bad, &d) == Status::kNonFiniteInput);
@@ -126,10 +127,25 @@ TEST_CASE("engine: every bad input returns its own error and leaves every byte a
   CHECK(e.has_pending());
 
   // The pending decision is still there to reward; afterwards a second reward is refused.
-  CHECK(e.Reward(0) == Status::kOk);
+  CHECK(e.Reward(Reward::kDone) == Status::kOk);
   snapshot();
-  CHECK(e.Reward(1) == Status::kNoPendingDecision);
+  CHECK(e.Reward(Reward::kGood) == Status::kNoPendingDecision);
   CHECK(unchanged());
+}
+
+TEST_CASE("RewardFromInt: -1, 0 and +1 are bad, done and good; any other number is refused and writes nothing") {
+  Reward r = Reward::kUnset;
+  CHECK(RewardFromInt(-1, &r) == Status::kOk);
+  CHECK(r == Reward::kBad);
+  CHECK(RewardFromInt(0, &r) == Status::kOk);
+  CHECK(r == Reward::kDone);
+  CHECK(RewardFromInt(1, &r) == Status::kOk);
+  CHECK(r == Reward::kGood);
+  for (int bad : {2, -2, 100, INT_MAX, INT_MIN}) {
+    r = Reward::kUnset;
+    CHECK(RewardFromInt(bad, &r) == Status::kRewardOutOfRange);
+    CHECK(r == Reward::kUnset);
+  }
 }
 
 TEST_CASE("engine: decide returns the reference node and an action one step from its base") {
@@ -208,8 +224,8 @@ TEST_CASE("engine: kNN decisions with a kept neighbourhood are identical to full
       REQUIRE(searched.DecideOn(samples[i], &a) == Status::kOk);
       REQUIRE(kept.DecideOnNeighbourhood(samples[i], nb[i], nb_count[i], &b) == Status::kOk);
       mismatches += std::memcmp(&a, &b, sizeof a) == 0 ? 0 : 1;
-      REQUIRE(searched.Reward(static_cast<int>(GoalReward(a, goal, 0.1F))) == Status::kOk);
-      REQUIRE(kept.Reward(static_cast<int>(GoalReward(b, goal, 0.1F))) == Status::kOk);
+      REQUIRE(searched.Reward(GoalReward(a, goal, 0.1F)) == Status::kOk);
+      REQUIRE(kept.Reward(GoalReward(b, goal, 0.1F)) == Status::kOk);
     }
   }
   CHECK(mismatches == 0);
@@ -236,7 +252,7 @@ TEST_CASE("engine: a pending decision is replaced by the next decide and dropped
   CHECK(d.node == 1);
   REQUIRE(e.Pretrain(Descriptor::Constant(0.5F)) == Status::kOk);
   CHECK_FALSE(e.has_pending());
-  CHECK(e.Reward(1) == Status::kNoPendingDecision);
+  CHECK(e.Reward(Reward::kGood) == Status::kNoPendingDecision);
 }
 
 }  // namespace

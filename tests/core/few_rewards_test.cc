@@ -83,7 +83,7 @@ TEST_CASE("monotone: with the goal teacher no node's distance to its goal ever g
       REQUIRE(e.DecideOn(test::ClusteredDescriptor(rng, exemplars, g), &d) == Status::kOk);
       const float before = GoalError(e.model().actions().pose(d.node), kTableIGoals[g]);
       const std::size_t nodes = e.model().size();
-      REQUIRE(e.Reward(static_cast<int>(GoalReward(d, kTableIGoals[g], 0.1F))) == Status::kOk);
+      REQUIRE(e.Reward(GoalReward(d, kTableIGoals[g], 0.1F)) == Status::kOk);
       if (e.model().size() != nodes || !e.model().alive(d.node)) continue;  // the GNG reset slots
       grew += GoalError(e.model().actions().pose(d.node), kTableIGoals[g]) > before ? 1 : 0;
     }

@@ -105,7 +105,7 @@ int DivergentSteps(E& x, E& y, std::uint64_t data_seed, int steps) {
     if (sx != Status::kOk) continue;
     bad += std::memcmp(&dx, &dy, sizeof dx) == 0 ? 0 : 1;
     const Reward r = GoalReward(dx, kTableIGoals[g], x.config().learner.step_len);
-    bad += x.Reward(static_cast<int>(r)) == y.Reward(static_cast<int>(r)) ? 0 : 1;
+    bad += x.Reward(r) == y.Reward(r) ? 0 : 1;
   }
   return bad;
 }
@@ -223,7 +223,7 @@ TEST_CASE_TEMPLATE("model image: round trip is bit-exact and decisions continue 
   }
   REQUIRE(LoadModelImage(f.b, f.image, f.size) == Status::kOk);
   CHECK_FALSE(f.b.has_pending());
-  CHECK(f.b.Reward(1) == Status::kNoPendingDecision);
+  CHECK(f.b.Reward(Reward::kGood) == Status::kNoPendingDecision);
   CHECK(f.b.window().size() == 20);  // the window is not part of the model
   CHECK(f.b.rng().state() == f.a.rng().state());
   CHECK(f.b.model().size() == f.a.model().size());
@@ -516,7 +516,7 @@ int DecisionsDifferingFromFixture(Engine<GngModel<8>>& e, const float (*want)[4]
     REQUIRE(e.DecideOn(V1Sample(data, g), &d) == Status::kOk);
     const float* w = want[i];
     differ += (d.action.x == w[0] && d.action.y == w[1] && d.action.theta == w[2] && static_cast<float>(d.node) == w[3]) ? 0 : 1;
-    REQUIRE(e.Reward(static_cast<int>(GoalReward(d, kTableIGoals[g], e.config().learner.step_len))) == Status::kOk);
+    REQUIRE(e.Reward(GoalReward(d, kTableIGoals[g], e.config().learner.step_len)) == Status::kOk);
   }
   return differ;
 }

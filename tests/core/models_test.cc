@@ -34,7 +34,7 @@ TEST_CASE("GNG-Q: a reward runs one GNG step with the decision's s1 and s2, afte
   CHECK(g.weight(0) == Descriptor::Constant(0.2F));
   CHECK_FALSE(g.connected(0, 1));
 
-  REQUIRE(engine.Reward(1) == Status::kOk);
+  REQUIRE(engine.Reward(Reward::kGood) == Status::kOk);
   CHECK(g.num_inputs() == 1U);
   CHECK(MaxDiff(g.weight(0), Descriptor::Constant(0.25F)) < 1e-6F);   // 0.2 + 0.5 (0.3 - 0.2)
   CHECK(MaxDiff(g.weight(1), Descriptor::Constant(0.675F)) < 1e-6F);  // 0.8 + 0.25 (0.3 - 0.8)

@@ -89,7 +89,7 @@ float TeachOnce(E& engine, const Descriptor& xi, const Goal& goal) {
   Decision d;
   CHECK(engine.DecideOn(xi, &d) == Status::kOk);
   const Reward r = GoalReward(d, goal, engine.config().learner.step_len);
-  CHECK(engine.Reward(static_cast<int>(r)) == Status::kOk);
+  CHECK(engine.Reward(r) == Status::kOk);
   return GoalError(d.action, goal);
 }
 

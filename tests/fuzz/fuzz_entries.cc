@@ -199,7 +199,7 @@ void Prepare(Lab<Model>& lab) {
     (void)lab.pristine.Pretrain(ClusterSample(g, static_cast<std::uint8_t>(i)));
     Decision d;
     if (lab.pristine.DecideOn(ClusterSample(g, static_cast<std::uint8_t>(i * 3)), &d) == Status::kOk) {
-      (void)lab.pristine.Reward(static_cast<int>(GoalReward(d, kTableIGoals[g], 0.1F)));
+      (void)lab.pristine.Reward(GoalReward(d, kTableIGoals[g], 0.1F));
     }
   }
   lab.ready = true;
@@ -245,7 +245,7 @@ void LoadImage(const std::uint8_t* data, std::size_t size, bool repair) {
     FUZZ_CHECK(decided == Status::kOk || decided == Status::kEmptyModel);
     if (decided == Status::kOk) {
       CheckDecision(d);
-      FUZZ_CHECK(lab.engine.Reward(static_cast<int>(GoalReward(d, kTableIGoals[g], 0.1F))) == Status::kOk);
+      FUZZ_CHECK(lab.engine.Reward(GoalReward(d, kTableIGoals[g], 0.1F)) == Status::kOk);
     }
     const Status pre = lab.engine.Pretrain(ClusterSample(g, static_cast<std::uint8_t>(i * 5)));
     FUZZ_CHECK(pre == Status::kOk || pre == Status::kCapacityExhausted);
@@ -391,9 +391,16 @@ void RunCalls(Bytes& in) {
         const std::uint8_t r = in.U8();
         const int reward = r < 192 ? static_cast<int>(r % 3U) - 1 : static_cast<int>(static_cast<std::int8_t>(r)) * 1000;
         const bool pending = e.has_pending();
-        s = e.Reward(reward);
+        Reward given = Reward::kUnset;
+        s = RewardFromInt(reward, &given);
+        if (reward < -1 || reward > 1) {
+          FUZZ_CHECK(s == Status::kRewardOutOfRange && given == Reward::kUnset);
+          // The number's low byte cast straight to the enum, as a careless caller would.
+          given = static_cast<Reward>(static_cast<std::int8_t>(reward));
+        }
+        s = e.Reward(given);
         if (!pending) FUZZ_CHECK(s == Status::kNoPendingDecision);
-        else if (reward < -1 || reward > 1) FUZZ_CHECK(s == Status::kRewardOutOfRange);
+        else if (!IsGivenReward(given)) FUZZ_CHECK(s == Status::kRewardOutOfRange);
         else FUZZ_CHECK(s == Status::kOk);
         break;
       }

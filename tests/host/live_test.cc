@@ -135,7 +135,7 @@ std::vector<SpotEvent> RunLines(GngEngine& engine, const std::vector<std::string
     for (const TimedFrame& g : grid) {
       if (auto e = live.Push(g)) {
         events.push_back(*e);
-        if (e->accepted) REQUIRE(engine.Reward(1) == Status::kOk);
+        if (e->accepted) REQUIRE(engine.Reward(Reward::kGood) == Status::kOk);
       }
     }
   }

@@ -65,7 +65,7 @@ struct Images {
         Decision d;
         if (engine->DecideOn(Sample(rng, g), &d) != Status::kOk) continue;
         const Reward r = GoalReward(d, kTableIGoals[g], 0.1F);
-        REQUIRE(engine->Reward(static_cast<int>(r)) == Status::kOk);
+        REQUIRE(engine->Reward(r) == Status::kOk);
       }
       std::vector<std::uint8_t> bytes(ModelImageCapacity<Model>());
       std::size_t n = 0;

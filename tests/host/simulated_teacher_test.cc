@@ -48,31 +48,31 @@ TEST_CASE("simulated teachers: the learner's world is the simulator's") {
 TEST_CASE("simulated teachers: perfect is the goal teacher, visible judges the pose it sees") {
   const beckon::Goal& goal = beckon::kTableIGoals[0];  // (3.95, 3.95)
   bh::SimulatedTeacher perfect(Teacher(bh::TeacherKind::kPerfect), 1);
-  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(1.0F, 1.0F, 0.0F, 0.0F), {1.0, 1.0}) == 1);
-  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(0.0F, 0.0F, 1.0F, 1.0F), {0.0, 0.0}) == -1);
-  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(goal.x + 0.05F, goal.y, 0.0F, 0.0F), {}) == 0);
-  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(goal.x + 0.3F, goal.y, 0.0F, 0.0F), {}) == 1);  // 0.1 tolerance
+  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(1.0F, 1.0F, 0.0F, 0.0F), {1.0, 1.0}) == beckon::Reward::kGood);
+  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(0.0F, 0.0F, 1.0F, 1.0F), {0.0, 0.0}) == beckon::Reward::kBad);
+  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(goal.x + 0.05F, goal.y, 0.0F, 0.0F), {}) == beckon::Reward::kDone);
+  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(goal.x + 0.3F, goal.y, 0.0F, 0.0F), {}) == beckon::Reward::kGood);  // 0.1 tolerance
 
   bh::SimulatedTeacher visible(Teacher(bh::TeacherKind::kVisible), 1);
   // Against the previous performance of the same gesture (the spawn before the first)...
-  CHECK(visible.Judge(beckon::Gesture::kComeCloser, At(2, 2, 0, 0), {2.0, 2.0}) == 1);
-  CHECK(visible.Judge(beckon::Gesture::kComeCloser, At(1, 1, 0, 0), {1.0, 1.0}) == -1);
-  CHECK(visible.Judge(beckon::Gesture::kComeCloser, At(1.5F, 1.5F, 0, 0), {1.5, 1.5}) == 1);  // closer than (1, 1)
+  CHECK(visible.Judge(beckon::Gesture::kComeCloser, At(2, 2, 0, 0), {2.0, 2.0}) == beckon::Reward::kGood);
+  CHECK(visible.Judge(beckon::Gesture::kComeCloser, At(1, 1, 0, 0), {1.0, 1.0}) == beckon::Reward::kBad);
+  CHECK(visible.Judge(beckon::Gesture::kComeCloser, At(1.5F, 1.5F, 0, 0), {1.5, 1.5}) == beckon::Reward::kGood);  // closer than (1, 1)
   // ... what the robot reached, not the action (a wall stopped it short), done within 0.5.
-  CHECK(visible.Judge(beckon::Gesture::kComeCloser, At(40, 3.9F, 0, 0), {3.6, 3.9}) == 0);
+  CHECK(visible.Judge(beckon::Gesture::kComeCloser, At(40, 3.9F, 0, 0), {3.6, 3.9}) == beckon::Reward::kDone);
   // Gestures are judged apart.
-  CHECK(visible.Judge(beckon::Gesture::kStop, At(1, 1, 0, 0), {1.0, 1.0}) == -1);  // from the spawn: farther from (-3.95, -3.95)
+  CHECK(visible.Judge(beckon::Gesture::kStop, At(1, 1, 0, 0), {1.0, 1.0}) == beckon::Reward::kBad);  // from the spawn: farther from (-3.95, -3.95)
   // An end no visibly closer (within the margin, a pixel by default) is not better: the same
   // end again (a wall held the turtle), and one closer by less than the margin.
-  CHECK(visible.Judge(beckon::Gesture::kGoAway, At(2, -2, 0, 0), {2.0, -2.0}) == 1);
-  CHECK(visible.Judge(beckon::Gesture::kGoAway, At(2, -2, 0, 0), {2.0, -2.0}) == -1);
-  CHECK(visible.Judge(beckon::Gesture::kGoAway, At(2, -2, 0, 0), {2.01, -2.0}) == -1);
-  CHECK(visible.Judge(beckon::Gesture::kGoAway, At(2, -2, 0, 0), {2.2, -2.0}) == 1);
+  CHECK(visible.Judge(beckon::Gesture::kGoAway, At(2, -2, 0, 0), {2.0, -2.0}) == beckon::Reward::kGood);
+  CHECK(visible.Judge(beckon::Gesture::kGoAway, At(2, -2, 0, 0), {2.0, -2.0}) == beckon::Reward::kBad);
+  CHECK(visible.Judge(beckon::Gesture::kGoAway, At(2, -2, 0, 0), {2.01, -2.0}) == beckon::Reward::kBad);
+  CHECK(visible.Judge(beckon::Gesture::kGoAway, At(2, -2, 0, 0), {2.2, -2.0}) == beckon::Reward::kGood);
   bh::TeacherConfig blunt = Teacher(bh::TeacherKind::kVisible);
   blunt.margin = 0.5;
   bh::SimulatedTeacher coarse(blunt, 1);
-  CHECK(coarse.Judge(beckon::Gesture::kGoAway, At(1, -1, 0, 0), {1.0, -1.0}) == 1);  // 1.41 closer than the spawn
-  CHECK(coarse.Judge(beckon::Gesture::kGoAway, At(1.3F, -1.3F, 0, 0), {1.3, -1.3}) == -1);  // 0.42 closer: not seen
+  CHECK(coarse.Judge(beckon::Gesture::kGoAway, At(1, -1, 0, 0), {1.0, -1.0}) == beckon::Reward::kGood);  // 1.41 closer than the spawn
+  CHECK(coarse.Judge(beckon::Gesture::kGoAway, At(1.3F, -1.3F, 0, 0), {1.3, -1.3}) == beckon::Reward::kBad);  // 0.42 closer: not seen
   blunt.margin = -0.1;
   CHECK_THROWS_AS(blunt.Validate(), std::invalid_argument);
 }
@@ -90,17 +90,17 @@ TEST_CASE("simulated teachers: noisy is silent, flips and leans positive at its 
     // Alternate a worse and a better outcome: (1, 1), (2, 2), (1, 1), ...
     const bool better = i % 2 == 1;
     const float p = better ? 2.0F : 1.0F;
-    const std::optional<int> r = noisy.Judge(beckon::Gesture::kComeCloser, At(p, p, 0, 0), {p, p});
+    const std::optional<beckon::Reward> r = noisy.Judge(beckon::Gesture::kComeCloser, At(p, p, 0, 0), {p, p});
     if (!r) {
       ++silent;
       continue;
     }
     if (better) {
       ++given_good;
-      good_called_bad += *r == -1 ? 1 : 0;
+      good_called_bad += *r == beckon::Reward::kBad ? 1 : 0;
     } else {
       ++given_bad;
-      bad_called_good += *r == 1 ? 1 : 0;
+      bad_called_good += *r == beckon::Reward::kGood ? 1 : 0;
     }
   }
   // Binomial: 5 standard deviations either side.

@@ -89,7 +89,12 @@ __attribute__((noinline)) int beckon_entry_decide_on() {
   return static_cast<int>(engine.DecideOn(VolatileDescriptor(), &decision));
 }
 
-__attribute__((noinline)) int beckon_entry_reward() { return static_cast<int>(engine.Reward(input_reward)); }
+// The reward arrives as a number (a button, a serial byte): RewardFromInt is the firmware's path.
+__attribute__((noinline)) int beckon_entry_reward() {
+  beckon::Reward r = beckon::Reward::kUnset;
+  const beckon::Status s = beckon::RewardFromInt(input_reward, &r);
+  return static_cast<int>(beckon::Ok(s) ? engine.Reward(r) : s);
+}
 
 __attribute__((noinline)) int beckon_entry_teacher() {
   const auto g = static_cast<std::size_t>(input_gesture % beckon::kGestureCount);

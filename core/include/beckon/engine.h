@@ -105,12 +105,13 @@ class Engine {
     return Pend(xi, d, out);
   }
 
-  /// Rewards the pending decision: -1 bad, 0 done, +1 good. Then the model adapts.
-  Status Reward(int r) {
+  /// Rewards the pending decision (kBad, kDone, kGood). Then the model adapts. kUnset, or a
+  /// value cast from outside the enum, is kRewardOutOfRange (integers: RewardFromInt).
+  Status Reward(beckon::Reward r) {
     if (!has_pending_) return Status::kNoPendingDecision;
-    if (r < -1 || r > 1) return Status::kRewardOutOfRange;
+    if (!IsGivenReward(r)) return Status::kRewardOutOfRange;
     has_pending_ = false;
-    model_.Commit(pending_xi_, pending_, static_cast<beckon::Reward>(r), config_.learner, rng_);
+    model_.Commit(pending_xi_, pending_, r, config_.learner, rng_);
     return Status::kOk;
   }
 

@@ -99,7 +99,7 @@ int main() {
     const std::uint64_t e = beckon_board_ticks();
     const Reward r = GoalReward(d, kTableIGoals[static_cast<std::size_t>(example::kTakes[t].gesture)],
                                 engine.config().learner.step_len);
-    if (!Ok(engine.Reward(static_cast<int>(r)))) return 2;
+    if (!Ok(engine.Reward(r))) return 2;
     const std::uint64_t f = beckon_board_ticks();
     sink = scaled[0];
     push.Add(b - a - overhead);

@@ -41,7 +41,7 @@ Status Step(GngEngine& engine, const LoopConfig& config, std::uint32_t step, std
   BECKON_TRY(engine.Decide(&d));
   const Gesture gesture = kTakes[t].gesture;
   const Reward r = GoalReward(d, kTableIGoals[static_cast<std::size_t>(gesture)], kGoalTolerance);
-  BECKON_TRY(engine.Reward(static_cast<int>(r)));
+  BECKON_TRY(engine.Reward(r));
   *reward = r;
   if (config.print_steps) {
     TextLine line;

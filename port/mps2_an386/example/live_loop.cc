@@ -170,7 +170,7 @@ LiveResult RunLiveLoop(GngEngine& engine, Spotter& spotter, const LiveLoopConfig
       if (tag < kLiveTagCount) {
         const Reward r = GoalReward(d, kTableIGoals[static_cast<std::size_t>(kLiveTags[tag].gesture)],
                                     engine.config().learner.step_len);
-        s = engine.Reward(static_cast<int>(r));
+        s = engine.Reward(r);
         if (!Ok(s)) return fail(s);
         ++result.rewards[static_cast<int>(r) + 1];
         line.Text(" reward=").Signed(static_cast<int>(r));

@@ -68,9 +68,9 @@ double GoalDistance(const Reached& r, const Goal& goal);
 class SimulatedTeacher {
  public:
   SimulatedTeacher(const TeacherConfig& config, std::uint64_t seed);
-  /// The reward for decision d of gesture g whose robot ended at `reached`: -1, 0 or +1, or
-  /// nullopt when the teacher stays silent.
-  std::optional<int> Judge(Gesture g, const Decision& d, const Reached& reached);
+  /// The reward for decision d of gesture g whose robot ended at `reached` (bad, done or
+  /// good), or nullopt when the teacher stays silent.
+  std::optional<Reward> Judge(Gesture g, const Decision& d, const Reached& reached);
   const TeacherConfig& config() const { return config_; }
 
  private:
