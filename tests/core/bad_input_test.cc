@@ -218,15 +218,19 @@ TEST_CASE("bad input: a full window whose descriptor scales to Inf or beyond the
     REQUIRE(e.PushFrame(Vec3(0.2F * u, 0.1F + 0.05F * u * u, 2.0F)) == Status::kOk);
   }
   Watch<GngEngine>& w = g_gng_watch;
-  w.Take();
   Decision d;
+  REQUIRE(e.DecideOn(Descriptor::Constant(0.4F), &d) == Status::kOk);  // pending: a refusal keeps it
+  w.Take();
   CHECK(e.Decide(&d) == Status::kNonFiniteInput);  // 2 m / 1e-39 m = Inf
+  CHECK(e.PretrainOnWindow() == Status::kNonFiniteInput);
   CHECK(w.SameState());
+  CHECK(e.has_pending());
   c.descriptor.ranges.coord_max[0] = c.descriptor.ranges.coord_max[1] = c.descriptor.ranges.coord_max[2] = 1e-3F;
   REQUIRE(e.Init(c, 4) == Status::kOk);
   for (int t = 0; t < 150; ++t) REQUIRE(e.PushFrame(Vec3(0.01F * static_cast<float>(t % 7), 0.1F, 2.0F)) == Status::kOk);
   w.Take();
   CHECK(e.Decide(&d) == Status::kInputOutOfRange);  // 2000 > max_abs_descriptor
+  CHECK(e.PretrainOnWindow() == Status::kInputOutOfRange);
   CHECK(w.SameState());
   CHECK_FALSE(e.has_pending());
 }

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "beckon/engine.h"
+#include "beckon/model_image.h"
 #include "beckon/teacher.h"
 #include "test_support.h"
 
@@ -131,6 +132,50 @@ TEST_CASE("engine: every bad input returns its own error and leaves every byte a
   snapshot();
   CHECK(e.Reward(Reward::kGood) == Status::kNoPendingDecision);
   CHECK(unchanged());
+}
+
+TEST_CASE("engine: PretrainOnWindow is Describe then Pretrain through the engine's own window; a short window changes nothing") {
+  GngEngine& a = g_engine_a;
+  GngEngine& b = g_engine_b;
+  REQUIRE(a.Init(GestureConfig(), 77) == Status::kOk);
+  REQUIRE(b.Init(GestureConfig(), 77) == Status::kOk);
+  Rng data_a(5);
+  Rng data_b(5);
+  Descriptor raw;
+  int unscaled_differs = 0;
+  for (int i = 0; i < 240; ++i) {  // past two lambda = 100 insertions
+    const auto g = static_cast<std::size_t>(i % 3);
+    for (int t = 0; t < 150; ++t) {
+      REQUIRE(a.PushFrame(GestureFrame(g, t, data_a)) == Status::kOk);
+      REQUIRE(b.PushFrame(GestureFrame(g, t, data_b)) == Status::kOk);
+    }
+    REQUIRE(a.PretrainOnWindow() == Status::kOk);
+    Descriptor xi;
+    REQUIRE(b.DescribeUnscaled(&raw) == Status::kOk);
+    REQUIRE(b.Describe(&xi) == Status::kOk);
+    unscaled_differs += xi == ScaleDescriptor(raw, b.config().descriptor) ? 0 : 1;
+    REQUIRE(b.Pretrain(xi) == Status::kOk);
+  }
+  CHECK(unscaled_differs == 0);
+  CHECK(a.model().size() >= 3);
+  // The learned state (model image: GNG, PRNG, ...) is identical. Not the engines' bytes: the
+  // descriptor scratch keeps leftovers of the earlier test cases, which differ between a and b.
+  static std::uint8_t image_a[ModelImageCapacity<GngModel<kMaxNodes>>()];
+  static std::uint8_t image_b[sizeof image_a];
+  std::size_t size_a = 0;
+  std::size_t size_b = 0;
+  REQUIRE(SaveModelImage(a, image_a, sizeof image_a, &size_a) == Status::kOk);
+  REQUIRE(SaveModelImage(b, image_b, sizeof image_b, &size_b) == Status::kOk);
+  CHECK(size_a == size_b);
+  CHECK(std::memcmp(image_a, image_b, size_a) == 0);
+
+  // One frame short of a window: both refuse, and not a byte changes (not even the scratch).
+  REQUIRE(a.Init(GestureConfig(), 77) == Status::kOk);
+  for (int t = 0; t < 149; ++t) REQUIRE(a.PushFrame(GestureFrame(0, t, data_a)) == Status::kOk);
+  std::memcpy(g_snapshot, &a, sizeof(GngEngine));
+  CHECK(a.PretrainOnWindow() == Status::kWindowNotFull);
+  CHECK(a.DescribeUnscaled(&raw) == Status::kWindowNotFull);
+  CHECK(std::memcmp(g_snapshot, &a, sizeof(GngEngine)) == 0);
 }
 
 TEST_CASE("RewardFromInt: -1, 0 and +1 are bad, done and good; any other number is refused and writes nothing") {

@@ -80,11 +80,20 @@ class Engine {
   /// first: an unknown movement must not consume randomness or touch the model). Same errors
   /// and the same scratch use as Decide; writes *out only on success.
   Status Describe(Descriptor* out) {
-    if (!window_.full()) return Status::kWindowNotFull;
     Descriptor raw;
-    BECKON_TRY(ExtractInstants(window_, config_.descriptor, scratch_, &raw));
+    BECKON_TRY(DescribeUnscaled(&raw));
     *out = ScaleDescriptor(raw, config_.descriptor);
     return Status::kOk;
+  }
+
+  /// The current window's descriptor before scaling (metres and frames): what the ideal
+  /// dataset adds its noise to (spec §1) before ScaleDescriptor. Firmware computes the
+  /// descriptors of recorded takes with it, through the engine's own window and scratch
+  /// (PushFrame x 150, then this). kWindowNotFull changes nothing; writes *out only on
+  /// success; uses the scratch as Describe does.
+  Status DescribeUnscaled(Descriptor* out) {
+    if (!window_.full()) return Status::kWindowNotFull;
+    return ExtractInstants(window_, config_.descriptor, scratch_, out);
   }
 
   /// Decides on an already scaled descriptor (the harness path: datasets are descriptors).
@@ -122,6 +131,16 @@ class Engine {
     BECKON_TRY(model_.Pretrain(xi, config_.learner, rng_));
     has_pending_ = false;
     return Status::kOk;
+  }
+
+  /// Pretrain on the current window (a stream of frames pushed with PushFrame): Describe,
+  /// then Pretrain, with the engine's own window and scratch, so firmware needs no second
+  /// window to pretrain from its sensor or a recording. Errors as Describe, then as Pretrain;
+  /// each leaves model, PRNG, window and pending decision as they were (the scratch aside).
+  Status PretrainOnWindow() {
+    Descriptor xi;
+    BECKON_TRY(Describe(&xi));
+    return Pretrain(xi);
   }
 
   /// Rejection (issue 10): a descriptor whose nearest node is farther than this (scaled

@@ -26,7 +26,6 @@ using beckon::example::TextLine;
 
 beckon::GngEngine engine;
 beckon::Spotter spotter;
-beckon::DescriptorScratch scratch;
 volatile float sink;  // keeps the separately measured descriptor live
 
 constexpr std::uint32_t kCycles = 300;  // 100 per gesture
@@ -81,7 +80,7 @@ int main() {
   Rng rng(example::kTraceConfig.stream_seed);
   Descriptor raw[example::kTakeCount];
   if (!Ok(engine.Init(example::ExampleEngineConfig(), example::kTraceConfig.engine_seed))) return 2;
-  if (!Ok(example::TakeDescriptors(engine.config(), raw))) return 2;
+  if (!Ok(example::TakeDescriptors(engine, raw))) return 2;
   if (!Ok(example::PretrainIdeal(engine, raw, example::kTraceConfig.pretrain_inputs, rng))) return 2;
 
   Stat push, decide, reward, cycle, descriptor;
@@ -90,9 +89,8 @@ int main() {
     const std::uint64_t a = beckon_board_ticks();
     if (!Ok(example::FeedTake(engine, t, example::kTraceConfig.frame_noise_m, rng))) return 2;
     const std::uint64_t b = beckon_board_ticks();
-    Descriptor scratch_raw;
-    if (!Ok(ExtractInstants(engine.window(), engine.config().descriptor, scratch, &scratch_raw))) return 2;
-    const Descriptor scaled = ScaleDescriptor(scratch_raw, engine.config().descriptor);
+    Descriptor scaled;
+    if (!Ok(engine.Describe(&scaled))) return 2;  // what Decide computes first, measured alone
     const std::uint64_t c = beckon_board_ticks();
     Decision d;
     if (!Ok(engine.Decide(&d))) return 2;

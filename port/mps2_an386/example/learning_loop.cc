@@ -28,11 +28,6 @@ class Fnv1a {
   std::uint32_t hash_ = 2166136261U;
 };
 
-// The window and scratch for computing the takes' descriptors outside the engine (static
-// storage: 4 KiB is too much for a firmware stack).
-Window take_window;
-DescriptorScratch take_scratch;
-
 // One decision on take t: stream it, decide, goal reward, commit. Prints the decision line.
 Status Step(GngEngine& engine, const LoopConfig& config, std::uint32_t step, std::size_t t, Rng& rng,
             const LineSink& sink, Reward* reward) {
@@ -69,13 +64,11 @@ EngineConfig ExampleEngineConfig(bool few_rewards) {
   return config;
 }
 
-Status TakeDescriptors(const EngineConfig& config, Descriptor raw[kTakeCount]) {
+Status TakeDescriptors(GngEngine& engine, Descriptor raw[kTakeCount]) {
+  Rng unused(0);  // no noise: FeedTake draws nothing
   for (std::size_t t = 0; t < kTakeCount; ++t) {
-    take_window.Clear();
-    for (std::size_t f = 0; f < kTakeFrames; ++f) {
-      take_window.Push(Vec3(kTakes[t].xyz[f][0], kTakes[t].xyz[f][1], kTakes[t].xyz[f][2]));
-    }
-    BECKON_TRY(ExtractInstants(take_window, config.descriptor, take_scratch, &raw[t]));
+    BECKON_TRY(FeedTake(engine, t, 0.0F, unused));
+    BECKON_TRY(engine.DescribeUnscaled(&raw[t]));
   }
   return Status::kOk;
 }
@@ -125,7 +118,7 @@ LoopResult RunLearningLoop(GngEngine& engine, const LoopConfig& config, const Li
   Rng rng(config.stream_seed);
   Descriptor raw[kTakeCount];
   result.status = engine.Init(ExampleEngineConfig(config.few_rewards), config.engine_seed);
-  if (Ok(result.status)) result.status = TakeDescriptors(engine.config(), raw);
+  if (Ok(result.status)) result.status = TakeDescriptors(engine, raw);
   if (Ok(result.status)) result.status = PretrainIdeal(engine, raw, config.pretrain_inputs, rng);
   {
     TextLine line;

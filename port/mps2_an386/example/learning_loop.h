@@ -62,8 +62,9 @@ struct LoopResult {
 /// generated scaling ranges.
 EngineConfig ExampleEngineConfig(bool few_rewards = false);
 
-/// Raw (unscaled) descriptors of the three takes, in kTakes order.
-Status TakeDescriptors(const EngineConfig& config, Descriptor raw[kTakeCount]);
+/// Raw (unscaled) descriptors of the three takes, in kTakes order, through the engine's own
+/// window and scratch (Engine::DescribeUnscaled); the window then holds the last take.
+Status TakeDescriptors(GngEngine& engine, Descriptor raw[kTakeCount]);
 
 /// Pretrains engine's GNG with inputs samples of the ideal dataset: a take drawn uniformly,
 /// each raw field times (1 + u), u ~ U[-0.05, 0.05], then scaled.
