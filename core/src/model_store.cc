@@ -1,5 +1,7 @@
 #include "beckon/model_store.h"
 
+#include "beckon/port/port.h"
+
 namespace beckon {
 namespace {
 
@@ -17,9 +19,17 @@ std::uint32_t Get32(const std::uint8_t* p) {
   return v;
 }
 
-Status Read(const port::StorageDevice& d, std::uint32_t addr, std::uint8_t* out, std::uint32_t size) {
-  return d.read(d, addr, out, size) == 0 ? Status::kOk : Status::kStorageError;
+// Every storage failure is one Status; the port's log says which step it was.
+Status Failed(const char* what) {
+  port::Log(what);
+  return Status::kStorageError;
 }
+
+Status Read(const port::StorageDevice& d, std::uint32_t addr, std::uint8_t* out, std::uint32_t size) {
+  return d.read(d, addr, out, size) == 0 ? Status::kOk : Failed("model store: device read failed");
+}
+
+constexpr const char* kProgramFailed = "model store: device program failed";
 
 // Programs data[0, size) at addr (program-aligned), splitting at page ends and padding the
 // last unit with 0xFF (which programs nothing).
@@ -31,12 +41,12 @@ Status Program(const port::StorageDevice& d, std::uint32_t addr, const std::uint
     if (n > page_end - addr) n = page_end - addr;
     n -= n % d.program_size;
     if (n > 0U) {
-      if (d.program(d, addr, data + done, static_cast<std::uint32_t>(n)) != 0) return Status::kStorageError;
+      if (d.program(d, addr, data + done, static_cast<std::uint32_t>(n)) != 0) return Failed(kProgramFailed);
     } else {  // fewer than program_size bytes left
       std::uint8_t unit[kMaxProgramSize];
       n = size - done;
       for (std::uint32_t k = 0; k < d.program_size; ++k) unit[k] = k < n ? data[done + k] : 0xFFU;
-      if (d.program(d, addr, unit, d.program_size) != 0) return Status::kStorageError;
+      if (d.program(d, addr, unit, d.program_size) != 0) return Failed(kProgramFailed);
     }
     done += n;
     addr += static_cast<std::uint32_t>(n);
@@ -117,7 +127,7 @@ Status ModelStore::Save(const std::uint8_t* image, std::size_t size) {
   // 1. Erase what the new image needs. 2. The payload. 3. The header, last.
   const std::uint32_t pages = (static_cast<std::uint32_t>(kSlotHeaderBytes) + length + d.page_size - 1U) / d.page_size;
   for (std::uint32_t p = 0; p < pages; ++p) {
-    if (d.erase(d, base / d.page_size + p) != 0) return Status::kStorageError;
+    if (d.erase(d, base / d.page_size + p) != 0) return Failed("model store: page erase failed");
   }
   BECKON_TRY(Program(d, base + static_cast<std::uint32_t>(kSlotHeaderBytes), image, size));
   std::uint8_t header[kSlotHeaderBytes];
@@ -132,13 +142,15 @@ Status ModelStore::Save(const std::uint8_t* image, std::size_t size) {
   // 4. Read back: the slot must now be the newest valid one and hold exactly the image.
   SlotInfo written;
   BECKON_TRY(Inspect(target, &written));
-  if (!written.valid || written.sequence != sequence || written.length != length) return Status::kStorageError;
+  if (!written.valid || written.sequence != sequence || written.length != length) {
+    return Failed("model store: the written slot does not read back valid");
+  }
   std::uint8_t chunk[kChunkBytes];
   for (std::uint32_t done = 0; done < length;) {
     const std::uint32_t n = length - done < kChunkBytes ? length - done : kChunkBytes;
     BECKON_TRY(Read(d, base + static_cast<std::uint32_t>(kSlotHeaderBytes) + done, chunk, n));
     for (std::uint32_t k = 0; k < n; ++k) {
-      if (chunk[k] != image[done + k]) return Status::kStorageError;
+      if (chunk[k] != image[done + k]) return Failed("model store: the written image reads back different");
     }
     done += n;
   }
@@ -150,7 +162,7 @@ Status ModelStore::ReadSlot(std::size_t slot, const SlotInfo& info, std::uint8_t
   if (buffer == nullptr || info.length > capacity) return Status::kBufferTooSmall;
   BECKON_TRY(Read(*device_, slot_base(slot) + static_cast<std::uint32_t>(kSlotHeaderBytes), buffer, info.length));
   // Inspect checked the slot; check the copy too (a device read may be flaky).
-  if (Crc32(buffer, info.length) != info.crc) return Status::kStorageError;
+  if (Crc32(buffer, info.length) != info.crc) return Failed("model store: the copy read fails its CRC");
   *size = info.length;
   return Status::kOk;
 }

@@ -4,6 +4,7 @@
 add_library(beckon_port_host STATIC port_host.cc emulated_flash.cc)
 add_library(beckon::port ALIAS beckon_port_host)
 target_include_directories(beckon_port_host PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-# Static libraries, so the core link creates no cycle. (The model-file store lives in host/:
-# beckon/host/model_file.h.)
-target_link_libraries(beckon_port_host PUBLIC beckon_port_interface PRIVATE beckon_core beckon_warnings)
+# The backend needs nothing of the core (the model-file store lives in host/:
+# beckon/host/model_file.h). It must not link it: the core calls the hooks (port::Log from
+# the model store), so a link line lists the core first and the backend after it.
+target_link_libraries(beckon_port_host PUBLIC beckon_port_interface PRIVATE beckon_warnings)
