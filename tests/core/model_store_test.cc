@@ -177,7 +177,7 @@ TEST_CASE("model store: the default region holds two production images; bad geom
   std::uint8_t byte = 1;
   CHECK(store.Save(&byte, 1) == Status::kInvalidConfig);  // not bound
   REQUIRE(store.Init(&Region()) == Status::kOk);
-  CHECK(store.slot_capacity() >= ModelImageCapacity<KnnModel<kKnnCapacity>>());
+  CHECK(store.slot_capacity() == kDefaultSlotCapacity);
   CHECK(store.slot_capacity() >= ModelImageCapacity<GngModel<kMaxNodes>>());
   CHECK(store.Save(&byte, 0) == Status::kInvalidConfig);
   CHECK(ModelStore::Newer(SlotInfo{true, 0U, 1U, 0U}, SlotInfo{true, 0xFFFFFFFFU, 1U, 0U}));  // wrap-around

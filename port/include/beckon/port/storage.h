@@ -16,13 +16,16 @@
 #include <cstddef>
 #include <cstdint>
 
-// Geometry of each backend's default region (DefaultStorage below). Two slots of the largest
-// production image (KnnEngine, 512 entries: 47.7 KB) must fit; beckon/model_store.h checks it.
+// Geometry of each backend's default region (DefaultStorage below): two slots of the
+// production GNG engine's image (16,013 B with 100 nodes: 4 pages a slot, 32 KiB in all);
+// beckon/model_store.h checks that it fits. A firmware that stores KnnEngine images (53,407 B
+// with 512 entries: 14 pages a slot) defines BECKON_STORAGE_PAGES=28 or more; a GNG-only one
+// reserves nothing for them.
 #ifndef BECKON_STORAGE_PAGE_BYTES
 #define BECKON_STORAGE_PAGE_BYTES 4096
 #endif
 #ifndef BECKON_STORAGE_PAGES
-#define BECKON_STORAGE_PAGES 32
+#define BECKON_STORAGE_PAGES 8
 #endif
 
 namespace beckon::port {
