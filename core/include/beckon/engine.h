@@ -168,7 +168,7 @@ class Engine {
   const Descriptor& pending_descriptor() const { return pending_xi_; }
 
  private:
-  friend struct image::Access;  // the model image (model_image.h) saves and restores state
+  friend struct image::Access;  // the model image (internal/model_access.h) saves and restores state
 
   Status Pend(const Descriptor& xi, const Decision& d, Decision* out) {
     pending_xi_ = xi;

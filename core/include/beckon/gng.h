@@ -10,9 +10,9 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <type_traits>
 
 #include "beckon/config.h"
+#include "beckon/internal/gng_view.h"
 #include "beckon/status.h"
 #include "beckon/types.h"
 
@@ -59,86 +59,10 @@ struct GngStepResult {
   std::uint16_t removed = 0;      ///< number of isolated nodes removed this step
 };
 
-inline constexpr std::uint8_t kNoEdge = 0xFF;
-
-/// Number of bytes of the triangular age matrix of a capacity.
-constexpr std::size_t EdgeSlots(std::size_t capacity) { return capacity * (capacity - 1U) / 2U; }
-
-/// Nodes per vector operation of the nearest-node search. x86-64 hosts compute 16 nodes at
-/// once (gng.cc picks AVX-512, AVX2 or SSE2 at run time); elsewhere one node at a time.
-#if defined(__x86_64__) && !defined(BECKON_SCALAR_DISTANCE)
-inline constexpr std::size_t kNodeLanes = 16;
-#else
-inline constexpr std::size_t kNodeLanes = 1;
-#endif
-
-/// Slots rounded up to whole blocks of kNodeLanes (the padding slots are never alive).
-constexpr std::size_t NodeStride(std::size_t capacity) { return (capacity + kNodeLanes - 1U) / kNodeLanes * kNodeLanes; }
-
-/// 32-bit words per row of the adjacency bit matrix.
-constexpr std::size_t AdjacencyWords(std::size_t capacity) { return (capacity + 31U) / 32U; }
-
-/// Capacity-erased view of a Gng's storage, built per call; never stored. GngView writes,
-/// ConstGngView (what a const Gng gives) only reads; a GngView converts to a ConstGngView.
-template <bool kConst>
-struct BasicGngView {
-  template <class T>
-  using Ptr = std::conditional_t<kConst, const T*, T*>;
-  Ptr<float> weight;              ///< blocks of kNodeLanes nodes, component-major inside: see Column
-  Ptr<float> error;               ///< capacity entries; 0 in free slots
-  Ptr<std::uint8_t> alive;        ///< stride entries; the padding lanes stay 0
-  Ptr<std::uint8_t> age;          ///< EdgeSlots(capacity) bytes, EdgeIndex order, kNoEdge = no edge
-  Ptr<std::uint32_t> adjacency;   ///< capacity rows of AdjacencyWords(capacity): bit j of row i = edge (i, j)
-  std::size_t capacity;
-  std::size_t stride;             ///< NodeStride(capacity)
-  Ptr<std::uint16_t> count;
-  Ptr<std::uint32_t> num_inputs;
-  const GngConfig* config;
-
-  template <bool kC = kConst, std::enable_if_t<!kC, int> = 0>
-  operator BasicGngView<true>() const {  // implicit by design: writable -> read-only
-    return {weight, error, alive, age, adjacency, capacity, stride, count, num_inputs, config};
-  }
-};
-using GngView = BasicGngView<false>;
-using ConstGngView = BasicGngView<true>;
-
 namespace gng {
-/// Component 0 of node i's weight; component k is k * kNodeLanes floats further. Within a
-/// block of kNodeLanes nodes the weights are stored component by component, so one vector
-/// load takes one component of kNodeLanes nodes; with one lane this is plain node-by-node.
-inline std::size_t ColumnOffset(std::size_t i) { return (i / kNodeLanes) * kNodeLanes * kDescriptorDim + i % kNodeLanes; }
-inline float* Column(const GngView& v, std::size_t i) { return v.weight + ColumnOffset(i); }
-inline const float* Column(const ConstGngView& v, std::size_t i) { return v.weight + ColumnOffset(i); }
-
-/// Calls f(j) for every neighbour j of node i, ascending j. O(degree + capacity / 32).
-template <class F>
-void ForEachNeighbour(const ConstGngView& v, std::size_t i, F&& f) {
-  const std::size_t words = AdjacencyWords(v.capacity);
-  const std::uint32_t* row = v.adjacency + i * words;
-  for (std::size_t w = 0; w < words; ++w) {
-    for (std::uint32_t bits = row[w]; bits != 0U; bits &= bits - 1U) {
-      f(static_cast<NodeIndex>(w * 32U + static_cast<std::size_t>(__builtin_ctz(bits))));
-    }
-  }
-}
-
-void Clear(const GngView& v);
-NodeIndex Seed(const GngView& v, const Descriptor& w);
-/// `scratch`: NodeStride(capacity) floats when kNodeLanes > 1 (unused otherwise).
-Nearest FindNearest(const ConstGngView& v, const Descriptor& xi, float* scratch);
-/// One node at a time with the exact early exit (distance.h): the Cortex-M search, and the
-/// reference the node-parallel kernels are tested against. Same result as FindNearest.
-Nearest FindNearestScalar(const ConstGngView& v, const Descriptor& xi);
 /// Nodes per vector operation of FindNearest on this CPU: 16 (AVX-512), 8 (AVX2), 4 (SSE2),
 /// 1 (no vector kernel).
 std::size_t NearestLanes();
-GngStepResult Step(const GngView& v, const Descriptor& xi, const Nearest& nearest);
-std::size_t EdgeIndex(std::size_t a, std::size_t b);
-Descriptor Weight(const ConstGngView& v, std::size_t i);
-void SetWeight(const GngView& v, std::size_t i, const Descriptor& w);
-/// Rebuilds the adjacency bits from the ages (after the ages were written directly).
-void RebuildAdjacency(const GngView& v);
 }  // namespace gng
 
 template <std::size_t kCapacity>

@@ -63,6 +63,7 @@
 #include "beckon/config.h"
 #include "beckon/engine.h"
 #include "beckon/gng.h"
+#include "beckon/internal/model_access.h"
 #include "beckon/models.h"
 #include "beckon/status.h"
 
@@ -78,8 +79,6 @@ inline constexpr std::size_t kModelImageCrcBytes = 4;
 /// Header, config and PRNG: the bytes before the model section.
 inline constexpr std::size_t kModelImagePreambleBytes =
     kModelImageHeaderBytes + kModelImageConfigBytes + kModelImageRngBytes;
-
-enum class ModelKind : std::uint8_t { kGng = 1, kKnn = 2 };
 
 namespace image {
 inline constexpr std::size_t kGngSlotBytes = 1 + 1 + kDescriptorDim * 4 + 4 + 12 + 11;
@@ -113,77 +112,6 @@ static_assert(kLayout.preamble() == kModelImagePreambleBytes, "one preamble");
 constexpr std::size_t GngImageBytes(std::size_t capacity) { return kLayout.gng_bytes(capacity); }
 /// Exact size of a kNN image holding count entries.
 constexpr std::size_t KnnImageBytes(std::size_t count) { return kLayout.knn_bytes(count); }
-
-
-/// Capacity-erased view of everything an image reads or writes; built per call, never stored.
-struct ModelView {
-  ModelKind kind;
-  std::size_t capacity;
-  const EngineConfig* config;
-  Rng* rng;
-  Pose* pose;
-  Reward* reward;
-  float* step;
-  std::uint8_t* search;
-  std::uint32_t* stamp;
-  std::uint16_t* tried;
-  std::uint32_t* clock;
-  // GNG (null for kNN)
-  GngView gng;
-  Nearest* nearest;
-  // kNN (null for GNG)
-  Descriptor* memory;
-  std::size_t* knn_count;
-  // engine
-  bool* has_pending;
-  float* rejection;  ///< the engine's rejection threshold (< 0: none)
-};
-
-Status Save(const ModelView& v, std::uint8_t* buffer, std::size_t capacity, std::size_t* size);
-Status Load(const ModelView& v, const std::uint8_t* buffer, std::size_t size);
-
-/// Reaches the private state of Engine, GngModel and KnnModel (they befriend it). Internal.
-struct Access {
-  static void SetActions(const ActionView& a, ModelView* v) {
-    v->pose = a.pose;
-    v->reward = a.reward;
-    v->step = a.step;
-    v->search = a.search;
-    v->stamp = a.stamp;
-    v->tried = a.tried;
-    v->clock = a.clock;
-  }
-  template <std::size_t kCap>
-  static ModelView View(Engine<GngModel<kCap>>& e) {
-    GngModel<kCap>& m = e.model_;
-    ModelView v{};
-    v.kind = ModelKind::kGng;
-    v.capacity = kCap;
-    v.config = &e.config_;
-    v.rng = &e.rng_;
-    SetActions(m.actions_.view(), &v);
-    v.gng = m.gng_.view();
-    v.nearest = &m.nearest_;
-    v.has_pending = &e.has_pending_;
-    v.rejection = &e.rejection_;
-    return v;
-  }
-  template <std::size_t kCap>
-  static ModelView View(Engine<KnnModel<kCap>>& e) {
-    KnnModel<kCap>& m = e.model_;
-    ModelView v{};
-    v.kind = ModelKind::kKnn;
-    v.capacity = kCap;
-    v.config = &e.config_;
-    v.rng = &e.rng_;
-    SetActions(m.actions_.view(), &v);
-    v.memory = m.memory_;
-    v.knn_count = &m.count_;
-    v.has_pending = &e.has_pending_;
-    v.rejection = &e.rejection_;
-    return v;
-  }
-};
 
 template <class Model>
 struct Traits;

@@ -24,8 +24,11 @@
 
 namespace beckon {
 
+/// The two model kinds (a model image names its kind).
+enum class ModelKind : std::uint8_t { kGng = 1, kKnn = 2 };
+
 namespace image {
-struct Access;  // model_image.h: saves and restores the private state below
+struct Access;  // internal/model_access.h: saves and restores the private state below
 }  // namespace image
 
 namespace models {

@@ -1,0 +1,56 @@
+#pragma once
+// Internal: the capacity-erased view of an action table and the learner's steps compiled once
+// over it (actions.cc). Only the core's own sources and white-box tests use these; the public
+// API is ActionTable and the models (beckon/actions.h, beckon/models.h).
+
+#include <cstddef>
+#include <cstdint>
+
+#include "beckon/rng.h"
+#include "beckon/types.h"
+
+namespace beckon {
+
+struct LearnerConfig;
+struct Decision;
+
+/// Capacity-erased view of an action table.
+struct ActionView {
+  Pose* pose;
+  Reward* reward;
+  float* step;          ///< length of the entry's last step (step_len when fresh)
+  std::uint8_t* search;  ///< kRejectionMask | kAdoptionRefused
+  std::uint32_t* stamp;  ///< clock value of the entry's last +1 or 0 (0: never)
+  std::uint32_t* clock;  ///< the table's count of +1 and 0 rewards
+  std::uint16_t* tried;  ///< kTaught: the world cells (TaughtCell) whose taught action s tried
+  std::size_t capacity;
+};
+
+namespace actions {
+/// kTaught: the cell of the world an action lies in, 0..15 (a 4 x 4 grid over the square of
+/// world_half_extent, 8 units when unbounded); two taught actions in one cell count as one.
+unsigned TaughtCell(const Pose& action, const LearnerConfig& config);
+
+/// Resets entry i to the Algorithm 2 start: (0, 0, theta0), reward unset.
+void ResetEntry(const ActionView& v, std::size_t i, const LearnerConfig& config, Rng& rng);
+
+/// Whether entry s would adopt a trained action now (spread on, s fresh or last rewarded +1,
+/// no adoption refused): the model then looks for one in s's cluster.
+bool WantsAdoption(const ActionView& v, NodeIndex s, const LearnerConfig& config);
+
+/// What the model found in s's cluster for spread (kNoNode: nothing).
+struct ClusterHint {
+  NodeIndex adopt = kNoNode;   ///< the trained entry s should try as it is (if WantsAdoption)
+  NodeIndex follow = kNoNode;  ///< the untrained entry with the newest stamp, if newer than s's
+};
+
+/// The decision for reference s over the neighbourhood members[0..count) (s included).
+/// Draws from rng only on the negative branch with kRandom search.
+Decision Propose(const ActionView& v, NodeIndex s, const NodeIndex* members, std::size_t count,
+                 const ClusterHint& hint, const LearnerConfig& config, Rng& rng);
+
+/// Records reward r for decision d ("observe and record the reward").
+void Commit(const ActionView& v, const Decision& d, Reward r, const LearnerConfig& config);
+}  // namespace actions
+
+}  // namespace beckon
