@@ -718,7 +718,7 @@ void StrokeTrace(cairo_t* cr, const TrajectoryTrace& t) {
     cairo_set_dash(cr, dashes, 2, 0.0);
   }
   bool pen_down = false;
-  for (const Pose& p : t.poses) {
+  for (const TurtlePose& p : t.poses) {
     if (!Finite(p.x) || !Finite(p.y)) {
       pen_down = false;
       continue;
@@ -770,7 +770,7 @@ void DrawScene(cairo_t* cr, const TrajectoryScene& scene, const TrajectoryPlotOp
   for (const TrajectoryTrace& t : scene.traces) StrokeTrace(cr, t);
   for (const TrajectoryTrace& t : scene.traces) {
     if (!t.draw_turtle || t.poses.empty()) continue;
-    const Pose& p = t.poses.back();
+    const TurtlePose& p = t.poses.back();
     if (Finite(p.x) && Finite(p.y) && Finite(p.theta)) {
       DrawTurtle(cr, CanvasX(p.x), CanvasY(p.y), p.theta, t.color);
     }
@@ -826,7 +826,7 @@ void DrawScene(cairo_t* cr, const TrajectoryScene& scene, const TrajectoryPlotOp
       const double h = 2.0 * kLegendPad + row * static_cast<double>(entries.size());
       std::vector<std::pair<double, double>> pts;
       for (const TrajectoryTrace& t : scene.traces) {
-        for (const Pose& p : t.poses) pts.emplace_back(CanvasX(p.x), CanvasY(p.y));
+        for (const TurtlePose& p : t.poses) pts.emplace_back(CanvasX(p.x), CanvasY(p.y));
       }
       for (const GoalMarker& g : scene.goals) {
         // A goal's glyph and label occupy a neighbourhood; weight it heavily.

@@ -48,7 +48,7 @@ std::string Fixed2(float v) { return Fixed2(static_cast<double>(v)); }
 nlohmann::json PoseJson(const beckon::Pose& p) {
   return {{"x", R4(p.x)}, {"y", R4(p.y)}, {"theta", R4(p.theta)}};
 }
-nlohmann::json PoseJson(const host::Pose& p) {
+nlohmann::json PoseJson(const host::TurtlePose& p) {
   return {{"x", R4(p.x)}, {"y", R4(p.y)}, {"theta", R4(p.theta)}};
 }
 
@@ -332,13 +332,13 @@ nlohmann::json TeachSession::EpisodeLocked(const Decision& d, const std::vector<
   const RelativePose action{d.action.x, d.action.y, d.action.theta};
   const MoveResult move = MoveFromSpawn(sim_, kDefaultTurtle, action);
   nlohmann::json path = nlohmann::json::array();
-  for (const host::Pose& p : move.path) path.push_back({R4(p.x), R4(p.y), R4(p.theta)});
+  for (const host::TurtlePose& p : move.path) path.push_back({R4(p.x), R4(p.y), R4(p.theta)});
   nlohmann::json phases = nlohmann::json::object();
   for (std::size_t i = 0; i < move.phases.size(); ++i) {
     const char* name = ToString(move.phases[i]);
     if (!phases.contains(name)) phases[name] = i;
   }
-  const host::Pose end = move.path.empty() ? host::Pose{kSpawnX, kSpawnY, 0.0, 0.0, 0.0} : move.path.back();
+  const host::TurtlePose end = move.path.empty() ? host::TurtlePose{kSpawnX, kSpawnY, 0.0, 0.0, 0.0} : move.path.back();
   ep->reached = Reached{end.x - kSpawnX, end.y - kSpawnY};
   ep->hit_wall = move.hit_wall || move.goal_clamped;
 
@@ -754,8 +754,8 @@ nlohmann::json TeachSession::StateLocked() const {
                     {"tolerance", R4(cfg.learner.step_len)},
                     {"goals", goals}};
 
-  const std::optional<host::Pose> pose = sim_.GetPose(kDefaultTurtle);
-  state["robot"] = {{"pose", pose ? PoseJson(*pose) : PoseJson(host::Pose{kSpawnX, kSpawnY, 0.0, 0.0, 0.0})}};
+  const std::optional<host::TurtlePose> pose = sim_.GetPose(kDefaultTurtle);
+  state["robot"] = {{"pose", pose ? PoseJson(*pose) : PoseJson(host::TurtlePose{kSpawnX, kSpawnY, 0.0, 0.0, 0.0})}};
 
   const bool pending = engine_->has_pending() && last_ && !last_->rewarded;
   state["pending"] = pending;

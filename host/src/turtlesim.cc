@@ -119,7 +119,7 @@ TickReport TurtleSim::Tick() {
   TickReport report;
   report.time_s = time_s();
   for (Turtle& t : turtles_) {
-    Pose& p = t.pose;
+    TurtlePose& p = t.pose;
     const double start_x = p.x;
     const double start_y = p.y;
 
@@ -175,13 +175,13 @@ bool TurtleSim::Run(int ticks) {
   return hit;
 }
 
-std::optional<Pose> TurtleSim::GetPose(const std::string& name) const {
+std::optional<TurtlePose> TurtleSim::GetPose(const std::string& name) const {
   const Turtle* t = Find(name);
   if (t == nullptr) return std::nullopt;
   return t->pose;
 }
 
-std::optional<Pose> TurtleSim::GetSpawnPose(const std::string& name) const {
+std::optional<TurtlePose> TurtleSim::GetSpawnPose(const std::string& name) const {
   const Turtle* t = Find(name);
   if (t == nullptr) return std::nullopt;
   return t->spawn;
@@ -272,7 +272,7 @@ bool ActionController::ConfigValid() const {
          c.heading_hold_distance >= 0.0 && c.max_ticks > 0;
 }
 
-bool ActionController::Start(const Pose& from, double goal_x, double goal_y, double goal_theta) {
+bool ActionController::Start(const TurtlePose& from, double goal_x, double goal_y, double goal_theta) {
   goal_x_ = std::clamp(goal_x, 0.0, kWorldSize);
   goal_y_ = std::clamp(goal_y, 0.0, kWorldSize);
   goal_theta_ = WrapAngle(goal_theta);
@@ -281,7 +281,7 @@ bool ActionController::Start(const Pose& from, double goal_x, double goal_y, dou
   return goal_x_ != goal_x || goal_y_ != goal_y;
 }
 
-Twist ActionController::Update(const Pose& pose) {
+Twist ActionController::Update(const TurtlePose& pose) {
   // Each phase may end without a tick; three transitions at most reach kDone.
   for (int transitions = 0; transitions < 4; ++transitions) {
     const double dx = goal_x_ - pose.x;
@@ -330,10 +330,10 @@ Twist ActionController::Update(const Pose& pose) {
   return Twist{};
 }
 
-Pose ComposeAction(const Pose& spawn, const RelativePose& action) {
+TurtlePose ComposeAction(const TurtlePose& spawn, const RelativePose& action) {
   const double c = std::cos(spawn.theta);
   const double s = std::sin(spawn.theta);
-  Pose goal;
+  TurtlePose goal;
   goal.x = spawn.x + c * action.x - s * action.y;
   goal.y = spawn.y + s * action.x + c * action.y;
   goal.theta = WrapAngle(spawn.theta + action.theta);
@@ -343,8 +343,8 @@ Pose ComposeAction(const Pose& spawn, const RelativePose& action) {
 MoveResult MoveToAction(TurtleSim& sim, const std::string& name, const RelativePose& action,
                         const ControllerConfig& config) {
   MoveResult result;
-  const std::optional<Pose> spawn = sim.GetSpawnPose(name);
-  const std::optional<Pose> start = sim.GetPose(name);
+  const std::optional<TurtlePose> spawn = sim.GetSpawnPose(name);
+  const std::optional<TurtlePose> start = sim.GetPose(name);
   if (!spawn || !start) {
     result.status = MoveStatus::kNoSuchTurtle;
     return result;
@@ -356,13 +356,13 @@ MoveResult MoveToAction(TurtleSim& sim, const std::string& name, const RelativeP
     return result;
   }
 
-  const Pose goal = ComposeAction(*spawn, action);
+  const TurtlePose goal = ComposeAction(*spawn, action);
   result.goal_clamped = controller.Start(*start, goal.x, goal.y, goal.theta);
   result.goal_x = controller.goal_x();
   result.goal_y = controller.goal_y();
   result.goal_theta = controller.goal_theta();
 
-  Pose pose = *start;
+  TurtlePose pose = *start;
   Twist cmd = controller.Update(pose);
   result.path.push_back(pose);
   result.phases.push_back(controller.phase());
@@ -391,7 +391,7 @@ MoveResult MoveToAction(TurtleSim& sim, const std::string& name, const RelativeP
 
 MoveResult MoveFromSpawn(TurtleSim& sim, const std::string& name, const RelativePose& action,
                          const ControllerConfig& config) {
-  const std::optional<Pose> spawn = sim.GetSpawnPose(name);
+  const std::optional<TurtlePose> spawn = sim.GetSpawnPose(name);
   const std::optional<Pen> pen = sim.GetPen(name);
   if (!spawn || !pen) {
     MoveResult result;

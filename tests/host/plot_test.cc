@@ -131,8 +131,8 @@ bh::Series CurveSeries(const std::string& label, std::size_t color, double rate,
 }
 
 // World pose of an action relative to turtle1's spawn.
-bh::Pose Abs(double x, double y, double theta) {
-  return bh::Pose{bh::kSpawnX + x, bh::kSpawnY + y, theta, 0.0, 0.0};
+bh::TurtlePose Abs(double x, double y, double theta) {
+  return bh::TurtlePose{bh::kSpawnX + x, bh::kSpawnY + y, theta, 0.0, 0.0};
 }
 
 // A straight spawn-to-goal trace, as MoveToAction records (without the rotations).

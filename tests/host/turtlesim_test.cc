@@ -14,7 +14,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDt = bh::kTickDt_s;
 
-bh::Pose PoseOf(const bh::TurtleSim& sim, const std::string& name = "turtle1") {
+bh::TurtlePose PoseOf(const bh::TurtleSim& sim, const std::string& name = "turtle1") {
   const auto pose = sim.GetPose(name);
   REQUIRE(pose.has_value());
   return *pose;
@@ -35,7 +35,7 @@ TEST_CASE("turtlesim: world constants and spawn pose") {
   const std::vector<std::string> names = sim.TurtleNames();
   REQUIRE(names.size() == 1);
   CHECK(names[0] == "turtle1");
-  const bh::Pose p = PoseOf(sim);
+  const bh::TurtlePose p = PoseOf(sim);
   CHECK(p.x == 5.544445);
   CHECK(p.y == 5.544445);
   CHECK(p.theta == 0.0);
@@ -150,7 +150,7 @@ TEST_CASE("turtlesim: velocity commands time out after 1 s of simulated time") {
   sim.Tick();  // 1.008 s since the command: dropped
   CHECK(PoseOf(sim).linear_velocity == 0.0);
   CHECK(PoseOf(sim).angular_velocity == 0.0);
-  const bh::Pose after = PoseOf(sim);
+  const bh::TurtlePose after = PoseOf(sim);
   sim.Run(200);
   CHECK(PoseOf(sim).x == after.x);
   CHECK(PoseOf(sim).y == after.y);
@@ -185,7 +185,7 @@ TEST_CASE("turtlesim: straight drive known answer") {
     REQUIRE(sim.SetVelocity("turtle1", {1.0, 0.0, 0.0}));
     sim.Tick();
   }
-  const bh::Pose p = PoseOf(sim);
+  const bh::TurtlePose p = PoseOf(sim);
   CHECK(std::fabs((p.x - 5.544445) - 0.5) <= kDt * 1.0);
   CHECK(p.x - 5.544445 == doctest::Approx(31 * kDt));
   CHECK(p.y == 5.544445);
@@ -207,7 +207,7 @@ TEST_CASE("turtlesim: teleports are queued, applied in order, relative rotates f
     REQUIRE(sim.TeleportRelative("turtle1", 1.0, kPi / 2.0));
     CHECK(PoseOf(sim).x == 5.544445);  // not before the next tick
     sim.Tick();
-    const bh::Pose p = PoseOf(sim);
+    const bh::TurtlePose p = PoseOf(sim);
     CHECK(p.x == doctest::Approx(5.544445));  // moving first would give x + 1
     CHECK(p.y == doctest::Approx(6.544445));
     CHECK(p.theta == doctest::Approx(kPi / 2.0));
@@ -324,7 +324,7 @@ TEST_CASE("turtlesim: reset respawns turtle1 at the centre and clears") {
   const std::vector<std::string> names = sim.TurtleNames();
   REQUIRE(names.size() == 1);
   CHECK(names[0] == "turtle1");
-  const bh::Pose p = PoseOf(sim);
+  const bh::TurtlePose p = PoseOf(sim);
   CHECK(p.x == 5.544445);
   CHECK(p.y == 5.544445);
   CHECK(p.theta == 0.0);
@@ -346,14 +346,14 @@ namespace {
 void CheckMotionShape(const bh::MoveResult& r, bool expect_face, bool expect_turn) {
   REQUIRE(r.path.size() == r.phases.size());
   REQUIRE(r.path.size() == static_cast<std::size_t>(r.ticks) + 1);
-  const bh::Pose start = r.path.front();
+  const bh::TurtlePose start = r.path.front();
   int face = 0;
   int drive = 0;
   int turn = 0;
   for (std::size_t i = 1; i < r.path.size(); ++i) {
     CHECK(static_cast<int>(r.phases[i]) >= static_cast<int>(r.phases[i - 1]));
-    const bh::Pose& p = r.path[i];
-    const bh::Pose& q = r.path[i - 1];
+    const bh::TurtlePose& p = r.path[i];
+    const bh::TurtlePose& q = r.path[i - 1];
     switch (r.phases[i]) {
       case bh::MotionPhase::kFace:
         ++face;
@@ -394,7 +394,7 @@ TEST_CASE("turtlesim controller: rotate, drive, rotate to the paper's come-close
   REQUIRE(r.status == bh::MoveStatus::kReached);
   CHECK_FALSE(r.goal_clamped);
   CHECK_FALSE(r.hit_wall);
-  const bh::Pose end = PoseOf(sim);
+  const bh::TurtlePose end = PoseOf(sim);
   CHECK(std::hypot(end.x - (5.544445 + 3.95), end.y - (5.544445 + 3.95)) <= 0.01);
   CHECK(std::fabs(bh::WrapAngle(end.theta - kPi / 4.0)) <= 0.01);
   CHECK(r.position_error <= 0.01);
@@ -417,7 +417,7 @@ TEST_CASE("turtlesim controller: stop goal (-3.95, -3.95, -3pi/4)") {
   bh::TurtleSim sim;
   const bh::MoveResult r = bh::MoveToAction(sim, "turtle1", {-3.95, -3.95, -3.0 * kPi / 4.0});
   REQUIRE(r.ok());
-  const bh::Pose end = PoseOf(sim);
+  const bh::TurtlePose end = PoseOf(sim);
   CHECK(std::hypot(end.x - (5.544445 - 3.95), end.y - (5.544445 - 3.95)) <= 0.01);
   CHECK(std::fabs(bh::WrapAngle(end.theta + 3.0 * kPi / 4.0)) <= 0.01);
   // Turning to -3pi/4 goes clockwise (the short way).
@@ -443,7 +443,7 @@ TEST_CASE("turtlesim controller: zero-length action is only a rotation") {
   bh::TurtleSim sim;
   const bh::MoveResult r = bh::MoveToAction(sim, "turtle1", {0.0, 0.0, -kPi / 2.0});
   REQUIRE(r.ok());
-  for (const bh::Pose& p : r.path) {
+  for (const bh::TurtlePose& p : r.path) {
     CHECK(p.x == 5.544445);
     CHECK(p.y == 5.544445);
   }
@@ -487,7 +487,7 @@ TEST_CASE("turtlesim controller: bounded ticks, bad input") {
   CHECK(r.ticks == 10);
   CHECK(r.path.size() == 11);
   // Left stopped after a timeout, too.
-  const bh::Pose stopped = PoseOf(sim);
+  const bh::TurtlePose stopped = PoseOf(sim);
   sim.Run(10);
   CHECK(PoseOf(sim).theta == stopped.theta);
 
@@ -502,7 +502,7 @@ TEST_CASE("turtlesim controller: bounded ticks, bad input") {
 }
 
 TEST_CASE("turtlesim controller: actions are relative to the spawn pose") {
-  const bh::Pose goal = bh::ComposeAction({2.0, 2.0, kPi / 2.0, 0.0, 0.0}, {1.0, 0.0, 0.5});
+  const bh::TurtlePose goal = bh::ComposeAction({2.0, 2.0, kPi / 2.0, 0.0, 0.0}, {1.0, 0.0, 0.5});
   CHECK(goal.x == doctest::Approx(2.0));
   CHECK(goal.y == doctest::Approx(3.0));
   CHECK(goal.theta == doctest::Approx(kPi / 2.0 + 0.5));
@@ -560,7 +560,7 @@ TEST_CASE("turtlesim controller: MoveFromSpawn starts each trial at the spawn po
   CHECK_FALSE(sim.GetPen("turtle1")->off);  // pen restored
   CHECK(std::hypot(PoseOf(sim).x - (5.544445 + 3.95), PoseOf(sim).y - (5.544445 - 3.95)) <= 0.01);
   // Bad input moves nothing.
-  const bh::Pose before = PoseOf(sim);
+  const bh::TurtlePose before = PoseOf(sim);
   CHECK(bh::MoveFromSpawn(sim, "turtle1", {std::nan(""), 0.0, 0.0}).status ==
         bh::MoveStatus::kInvalidArgument);
   CHECK(PoseOf(sim).x == before.x);

@@ -108,7 +108,7 @@ struct TrajectoryTrace {
   std::string label;
   Rgb color{255, 255, 255};
   double width_px = 2.0;  ///< 0 draws no line (e.g. when the pen trail already shows it)
-  std::vector<Pose> poses;
+  std::vector<TurtlePose> poses;
   bool dashed = false;
   bool draw_turtle = true;
 };

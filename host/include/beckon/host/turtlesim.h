@@ -46,7 +46,7 @@ inline constexpr int kDefaultPenWidth_px = 3;
 
 /// turtleX/pose: position in units (origin bottom-left, y up), heading in rad (0 faces +x,
 /// wrapped to [-pi, pi) by every tick), and the velocities in force during the last tick.
-struct Pose {
+struct TurtlePose {
   double x = 0.0;
   double y = 0.0;
   double theta = 0.0;
@@ -146,9 +146,9 @@ class TurtleSim {
   bool Run(int ticks);
 
   /// turtleX/pose, as of the last tick (or the spawn).
-  [[nodiscard]] std::optional<Pose> GetPose(const std::string& name) const;
+  [[nodiscard]] std::optional<TurtlePose> GetPose(const std::string& name) const;
   /// The pose a turtle was spawned with (x, y, theta; velocities 0).
-  [[nodiscard]] std::optional<Pose> GetSpawnPose(const std::string& name) const;
+  [[nodiscard]] std::optional<TurtlePose> GetSpawnPose(const std::string& name) const;
   [[nodiscard]] std::optional<Pen> GetPen(const std::string& name) const;
   /// True if the turtle was clamped at a wall in the last tick.
   [[nodiscard]] bool HitWall(const std::string& name) const;
@@ -174,8 +174,8 @@ class TurtleSim {
   };
   struct Turtle {
     std::string name;
-    Pose pose;
-    Pose spawn;
+    TurtlePose pose;
+    TurtlePose spawn;
     Twist cmd;
     std::uint64_t cmd_tick = 0;  // ticks_ when the command was given
     Pen pen;
@@ -234,11 +234,11 @@ class ActionController {
   [[nodiscard]] bool ConfigValid() const;
   /// Starts a motion from `from` to the absolute goal (x, y, theta). The goal position is
   /// clamped into the world; returns true if it had to be.
-  bool Start(const Pose& from, double goal_x, double goal_y, double goal_theta);
+  bool Start(const TurtlePose& from, double goal_x, double goal_y, double goal_theta);
   /// The command for the next tick given the current pose. Advances the phase when the
   /// current one is finished (a phase can finish without a tick). Returns a zero twist once
   /// done.
-  Twist Update(const Pose& pose);
+  Twist Update(const TurtlePose& pose);
   [[nodiscard]] MotionPhase phase() const { return phase_; }
   [[nodiscard]] bool done() const { return phase_ == MotionPhase::kDone; }
   [[nodiscard]] double goal_x() const { return goal_x_; }
@@ -274,7 +274,7 @@ struct MoveResult {
   double angle_error = 0.0;     ///< final |wrap(theta - goal_theta)|, rad
   /// path[0] is the start pose; path[i] the pose after tick i. phases[i] is the motion
   /// tick i belonged to (phases[0] is the phase at the start).
-  std::vector<Pose> path;
+  std::vector<TurtlePose> path;
   std::vector<MotionPhase> phases;
   /// commands[i] is the velocity command sent for tick i + 1 (what a real turtle's cmd_vel
   /// would receive, one per kTickDt_s).
@@ -286,7 +286,7 @@ struct MoveResult {
 /// Absolute goal for an action relative to a spawn pose: the spawn frame composed with the
 /// action (x, y rotated by the spawn heading, headings added, wrapped). For turtle1
 /// (heading 0) this is (kSpawnX + x, kSpawnY + y, theta).
-[[nodiscard]] Pose ComposeAction(const Pose& spawn, const RelativePose& action);
+[[nodiscard]] TurtlePose ComposeAction(const TurtlePose& spawn, const RelativePose& action);
 
 /// Drives `name` from wherever it is now to ComposeAction(spawn pose, action): rotate to
 /// face the goal position, drive straight to it, rotate to the goal heading, re-sending
