@@ -56,6 +56,18 @@ bool SameBytes(const E& a, const E& b) {
   return std::memcmp(&a, &b, sizeof(E)) == 0;
 }
 
+// The same learned state (the model image: config, PRNG, GNG, actions, clock). Not the bytes:
+// the descriptor scratch keeps leftovers of earlier calls.
+bool SameImage(const GngEngine& a, const GngEngine& b) {
+  static std::uint8_t image_a[ModelImageCapacity<GngModel<kMaxNodes>>()];
+  static std::uint8_t image_b[sizeof image_a];
+  std::size_t size_a = 0;
+  std::size_t size_b = 0;
+  REQUIRE(SaveModelImage(a, image_a, sizeof image_a, &size_a) == Status::kOk);
+  REQUIRE(SaveModelImage(b, image_b, sizeof image_b, &size_b) == Status::kOk);
+  return size_a == size_b && std::memcmp(image_a, image_b, size_a) == 0;
+}
+
 static GngEngine g_engine_a;
 static GngEngine g_engine_b;
 static unsigned char g_snapshot[sizeof(GngEngine)];
@@ -76,6 +88,19 @@ TEST_CASE("engine: the same seed and input give byte-identical state, another se
   Rng data_c(99);
   for (int i = 0; i < 300; ++i) (void)PerformAndTeach(g_engine_b, static_cast<std::size_t>(i % 3), data_c);
   CHECK_FALSE(SameBytes(g_engine_a, g_engine_b));
+}
+
+TEST_CASE("engine: Init after learning leaves what a fresh engine's Init leaves, the reward clock too") {
+  static GngEngine fresh;
+  GngEngine& e = g_engine_a;
+  REQUIRE(e.Init(GestureConfig(), 9) == Status::kOk);
+  Rng data(4);
+  for (int i = 0; i < 30; ++i) (void)PerformAndTeach(e, static_cast<std::size_t>(i % 3), data);
+  REQUIRE(e.model().actions().clock() > 0U);
+  REQUIRE(e.Init(GestureConfig(), 9) == Status::kOk);
+  REQUIRE(fresh.Init(GestureConfig(), 9) == Status::kOk);
+  CHECK(e.model().actions().clock() == 0U);
+  CHECK(SameImage(e, fresh));
 }
 
 TEST_CASE("engine: every bad input returns its own error and leaves every byte as it was") {
@@ -158,16 +183,7 @@ TEST_CASE("engine: PretrainOnWindow is Describe then Pretrain through the engine
   }
   CHECK(unscaled_differs == 0);
   CHECK(a.model().size() >= 3);
-  // The learned state (model image: GNG, PRNG, ...) is identical. Not the engines' bytes: the
-  // descriptor scratch keeps leftovers of the earlier test cases, which differ between a and b.
-  static std::uint8_t image_a[ModelImageCapacity<GngModel<kMaxNodes>>()];
-  static std::uint8_t image_b[sizeof image_a];
-  std::size_t size_a = 0;
-  std::size_t size_b = 0;
-  REQUIRE(SaveModelImage(a, image_a, sizeof image_a, &size_a) == Status::kOk);
-  REQUIRE(SaveModelImage(b, image_b, sizeof image_b, &size_b) == Status::kOk);
-  CHECK(size_a == size_b);
-  CHECK(std::memcmp(image_a, image_b, size_a) == 0);
+  CHECK(SameImage(a, b));
 
   // One frame short of a window: both refuse, and not a byte changes (not even the scratch).
   REQUIRE(a.Init(GestureConfig(), 77) == Status::kOk);

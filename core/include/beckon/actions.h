@@ -172,6 +172,12 @@ class ActionTable {
  public:
   static constexpr std::size_t capacity() { return kCapacity; }
   ActionView view() { return {pose_, reward_, step_, search_, stamp_, &clock_, tried_, kCapacity}; }
+  /// Every entry back to the Algorithm 2 start, and the clock to 0: an Init'ed model keeps
+  /// nothing of what it learned before.
+  void Reset(const LearnerConfig& config, Rng& rng) {
+    for (std::size_t i = 0; i < kCapacity; ++i) actions::ResetEntry(view(), i, config, rng);
+    clock_ = 0;
+  }
   const Pose& pose(std::size_t i) const { return pose_[i]; }
   Reward reward(std::size_t i) const { return reward_[i]; }
   float step(std::size_t i) const { return step_[i]; }

@@ -46,7 +46,7 @@ class GngModel {
 
   Status Init(const GngConfig& gng, const LearnerConfig& learner, Rng& rng) {
     BECKON_TRY(gng_.Init(gng));
-    for (std::size_t i = 0; i < kCapacity; ++i) actions::ResetEntry(actions_.view(), i, learner, rng);
+    actions_.Reset(learner, rng);
     nearest_ = Nearest{};
     return Status::kOk;
   }
@@ -186,10 +186,8 @@ class KnnModel {
 
   Status Init(const GngConfig& /*unused*/, const LearnerConfig& learner, Rng& rng) {
     count_ = 0;
-    for (std::size_t i = 0; i < kCapacity; ++i) {
-      memory_[i].setZero();
-      actions::ResetEntry(actions_.view(), i, learner, rng);
-    }
+    for (std::size_t i = 0; i < kCapacity; ++i) memory_[i].setZero();
+    actions_.Reset(learner, rng);  // the same draws in the same order as entry by entry
     return Status::kOk;
   }
 
