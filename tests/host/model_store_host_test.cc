@@ -22,6 +22,7 @@
 #include "beckon/model_image.h"
 #include "beckon/model_store.h"
 #include "beckon/port/host/emulated_flash.h"
+#include "beckon/port/host/log.h"
 #include "beckon/host/model_file.h"
 #include "beckon/teacher.h"
 
@@ -240,6 +241,40 @@ TEST_CASE("model store on emulated flash: a bit flip or a cut at every byte of t
   DamageEverywhere<GngModel<4>>(1);
   DamageEverywhere<KnnModel<16>>(1);
   DamageEverywhere<GngModel<100>>(11);
+}
+
+TEST_CASE("model store: a storage failure is reported through the port's Log, naming the step") {
+  namespace ph = beckon::port::host;
+  EmulatedFlash flash(256, 4, 4);
+  ModelStore store;
+  REQUIRE(store.Init(&flash.device()) == Status::kOk);
+  std::vector<std::uint8_t> image(300);
+  for (std::size_t k = 0; k < image.size(); ++k) image[k] = static_cast<std::uint8_t>(k * 7U + 1U);
+  const auto pages = static_cast<std::uint64_t>((300U + kSlotHeaderBytes + 255U) / 256U);  // 2: the erases of one save
+
+  ph::ClearLog();
+  flash.CutPowerAfter(0);  // the first erase fails
+  CHECK(store.Save(image.data(), image.size()) == Status::kStorageError);
+  CHECK(ph::LoggedMessages() == std::vector<std::string>{"model store: page erase failed"});
+
+  flash.RestorePower();
+  ph::ClearLog();
+  flash.CutPowerAfter(pages);  // both erases work, the first program fails
+  CHECK(store.Save(image.data(), image.size()) == Status::kStorageError);
+  CHECK(ph::LoggedMessages() == std::vector<std::string>{"model store: device program failed"});
+
+  flash.RestorePower();
+  ph::ClearLog();
+  REQUIRE(store.Save(image.data(), image.size()) == Status::kOk);
+  CHECK(ph::LoggedMessages().empty());  // a good save logs nothing
+  flash.CutPowerAfter(0);
+  REQUIRE(store.Save(image.data(), image.size()) == Status::kStorageError);  // loses power: reads fail too
+  ph::ClearLog();
+  std::vector<std::uint8_t> back(image.size());
+  std::size_t size = 0;
+  CHECK(store.Load(back.data(), back.size(), &size) == Status::kStorageError);
+  CHECK(ph::LoggedMessages() == std::vector<std::string>{"model store: device read failed"});
+  flash.RestorePower();
 }
 
 TEST_CASE("model store: the host's DefaultStorage is an emulated flash of the documented geometry") {
