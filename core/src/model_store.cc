@@ -26,10 +26,11 @@ Status Failed(const char* what) {
 }
 
 Status Read(const port::StorageDevice& d, std::uint32_t addr, std::uint8_t* out, std::uint32_t size) {
-  return d.read(d, addr, out, size) == 0 ? Status::kOk : Failed("model store: device read failed");
+  return d.read(d, addr, out, size) == 0 ? Status::kOk : Failed("store: read failed");
 }
 
-constexpr const char* kProgramFailed = "model store: device program failed";
+constexpr const char* kProgramFailed = "store: program failed";
+constexpr const char* kReadBackDiffers = "store: read-back differs";
 
 // Programs data[0, size) at addr (program-aligned), splitting at page ends and padding the
 // last unit with 0xFF (which programs nothing).
@@ -127,7 +128,7 @@ Status ModelStore::Save(const std::uint8_t* image, std::size_t size) {
   // 1. Erase what the new image needs. 2. The payload. 3. The header, last.
   const std::uint32_t pages = (static_cast<std::uint32_t>(kSlotHeaderBytes) + length + d.page_size - 1U) / d.page_size;
   for (std::uint32_t p = 0; p < pages; ++p) {
-    if (d.erase(d, base / d.page_size + p) != 0) return Failed("model store: page erase failed");
+    if (d.erase(d, base / d.page_size + p) != 0) return Failed("store: erase failed");
   }
   BECKON_TRY(Program(d, base + static_cast<std::uint32_t>(kSlotHeaderBytes), image, size));
   std::uint8_t header[kSlotHeaderBytes];
@@ -142,15 +143,13 @@ Status ModelStore::Save(const std::uint8_t* image, std::size_t size) {
   // 4. Read back: the slot must now be the newest valid one and hold exactly the image.
   SlotInfo written;
   BECKON_TRY(Inspect(target, &written));
-  if (!written.valid || written.sequence != sequence || written.length != length) {
-    return Failed("model store: the written slot does not read back valid");
-  }
+  if (!written.valid || written.sequence != sequence || written.length != length) return Failed(kReadBackDiffers);
   std::uint8_t chunk[kChunkBytes];
   for (std::uint32_t done = 0; done < length;) {
     const std::uint32_t n = length - done < kChunkBytes ? length - done : kChunkBytes;
     BECKON_TRY(Read(d, base + static_cast<std::uint32_t>(kSlotHeaderBytes) + done, chunk, n));
     for (std::uint32_t k = 0; k < n; ++k) {
-      if (chunk[k] != image[done + k]) return Failed("model store: the written image reads back different");
+      if (chunk[k] != image[done + k]) return Failed(kReadBackDiffers);
     }
     done += n;
   }
@@ -162,7 +161,7 @@ Status ModelStore::ReadSlot(std::size_t slot, const SlotInfo& info, std::uint8_t
   if (buffer == nullptr || info.length > capacity) return Status::kBufferTooSmall;
   BECKON_TRY(Read(*device_, slot_base(slot) + static_cast<std::uint32_t>(kSlotHeaderBytes), buffer, info.length));
   // Inspect checked the slot; check the copy too (a device read may be flaky).
-  if (Crc32(buffer, info.length) != info.crc) return Failed("model store: the copy read fails its CRC");
+  if (Crc32(buffer, info.length) != info.crc) return Failed("store: copy fails its CRC");
   *size = info.length;
   return Status::kOk;
 }

@@ -28,6 +28,9 @@ add_library(beckon_mps2_an386_runtime OBJECT
   src/board.c
   src/port_mps2_an386.cc)
 target_sources(beckon_mps2_an386_runtime PRIVATE flash_storage.cc)  # DefaultStorage(): model-image region
+# The hooks' text-length loop stays a loop: GCC otherwise turns it into a call to newlib's
+# strlen, 220 B of flash in every image that logs (port::Log: the model store's failures).
+set_source_files_properties(src/port_mps2_an386.cc PROPERTIES COMPILE_OPTIONS -fno-tree-loop-distribute-patterns)
 target_include_directories(beckon_mps2_an386_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(beckon_mps2_an386_runtime

@@ -255,13 +255,13 @@ TEST_CASE("model store: a storage failure is reported through the port's Log, na
   ph::ClearLog();
   flash.CutPowerAfter(0);  // the first erase fails
   CHECK(store.Save(image.data(), image.size()) == Status::kStorageError);
-  CHECK(ph::LoggedMessages() == std::vector<std::string>{"model store: page erase failed"});
+  CHECK(ph::LoggedMessages() == std::vector<std::string>{"store: erase failed"});
 
   flash.RestorePower();
   ph::ClearLog();
   flash.CutPowerAfter(pages);  // both erases work, the first program fails
   CHECK(store.Save(image.data(), image.size()) == Status::kStorageError);
-  CHECK(ph::LoggedMessages() == std::vector<std::string>{"model store: device program failed"});
+  CHECK(ph::LoggedMessages() == std::vector<std::string>{"store: program failed"});
 
   flash.RestorePower();
   ph::ClearLog();
@@ -273,7 +273,7 @@ TEST_CASE("model store: a storage failure is reported through the port's Log, na
   std::vector<std::uint8_t> back(image.size());
   std::size_t size = 0;
   CHECK(store.Load(back.data(), back.size(), &size) == Status::kStorageError);
-  CHECK(ph::LoggedMessages() == std::vector<std::string>{"model store: device read failed"});
+  CHECK(ph::LoggedMessages() == std::vector<std::string>{"store: read failed"});
   flash.RestorePower();
 }
 
