@@ -162,7 +162,6 @@ inline constexpr Spread kSpreads[] = {Spread::kNone, Spread::kNeighbours, Spread
 inline constexpr std::uint8_t kRejectionMask = 0x7FU;
 inline constexpr std::uint8_t kAdoptionRefused = 0x80U;
 
-
 /// Q of a pose: the length of its (x, y) vector.
 float QValue(const Pose& p);
 
