@@ -66,7 +66,7 @@ void AppendNumber(std::string& out, Integer v) {
 nlohmann::json PoseJson(const beckon::Pose& p) {
   return {{"x", R4(p.x)}, {"y", R4(p.y)}, {"theta", R4(p.theta)}};
 }
-nlohmann::json PoseJson(const host::Pose& p) {
+nlohmann::json PoseJson(const host::TurtlePose& p) {
   return {{"x", R4(p.x)}, {"y", R4(p.y)}, {"theta", R4(p.theta)}};
 }
 
@@ -352,13 +352,13 @@ nlohmann::json TeachSession::EpisodeLocked(const Decision& d, const std::vector<
   const RelativePose action{d.action.x, d.action.y, d.action.theta};
   const MoveResult move = MoveFromSpawn(sim_, kDefaultTurtle, action);
   nlohmann::json path = nlohmann::json::array();
-  for (const host::Pose& p : move.path) path.push_back({R4(p.x), R4(p.y), R4(p.theta)});
+  for (const host::TurtlePose& p : move.path) path.push_back({R4(p.x), R4(p.y), R4(p.theta)});
   nlohmann::json phases = nlohmann::json::object();
   for (std::size_t i = 0; i < move.phases.size(); ++i) {
     const char* name = ToString(move.phases[i]);
     if (!phases.contains(name)) phases[name] = i;
   }
-  const host::Pose end = move.path.empty() ? host::Pose{kSpawnX, kSpawnY, 0.0, 0.0, 0.0} : move.path.back();
+  const host::TurtlePose end = move.path.empty() ? host::TurtlePose{kSpawnX, kSpawnY, 0.0, 0.0, 0.0} : move.path.back();
   ep->reached = Reached{end.x - kSpawnX, end.y - kSpawnY};
   ep->hit_wall = move.hit_wall || move.goal_clamped;
 
@@ -477,7 +477,8 @@ TeachAnswer TeachSession::Reward(int r) {
 }
 
 nlohmann::json TeachSession::RewardLocked(int r, const std::string& by) {
-  if (r < -1 || r > 1) throw TeachError(400, "bad-reward", "a reward is -1 (bad), 0 (done) or 1 (good)");
+  beckon::Reward reward = beckon::Reward::kUnset;
+  if (!Ok(RewardFromInt(r, &reward))) throw TeachError(400, "bad-reward", "a reward is -1 (bad), 0 (done) or 1 (good)");
   if (!engine_->has_pending() || !last_ || last_->rewarded) {
     throw TeachError(409, "no-pending-decision", "there is nothing to reward: perform a gesture first");
   }
@@ -487,7 +488,7 @@ nlohmann::json TeachSession::RewardLocked(int r, const std::string& by) {
   snap.last = *last_;
   snap.last_json = last_json_;
   snap.counts = counts_;
-  const Status st = engine_->Reward(r);
+  const Status st = engine_->Reward(reward);
   if (st != Status::kOk) throw TeachError(409, "no-pending-decision", std::string("the engine refused the reward: ") + StatusName(st));
   last_->rewarded = true;
   const std::size_t row = last_->gesture ? static_cast<std::size_t>(*last_->gesture) : kUnlabelled;
@@ -809,8 +810,8 @@ nlohmann::json TeachSession::StateLocked() const {
                     {"tolerance", R4(cfg.learner.step_len)},
                     {"goals", goals}};
 
-  const std::optional<host::Pose> pose = sim_.GetPose(kDefaultTurtle);
-  state["robot"] = {{"pose", pose ? PoseJson(*pose) : PoseJson(host::Pose{kSpawnX, kSpawnY, 0.0, 0.0, 0.0})}};
+  const std::optional<host::TurtlePose> pose = sim_.GetPose(kDefaultTurtle);
+  state["robot"] = {{"pose", pose ? PoseJson(*pose) : PoseJson(host::TurtlePose{kSpawnX, kSpawnY, 0.0, 0.0, 0.0})}};
 
   const bool pending = engine_->has_pending() && last_ && !last_->rewarded;
   state["pending"] = pending;

@@ -2,11 +2,13 @@
 // changes nothing.
 #include <doctest/doctest.h>
 
+#include <climits>
 #include <cmath>
 #include <cstring>
 #include <limits>
 
 #include "beckon/engine.h"
+#include "beckon/model_image.h"
 #include "beckon/teacher.h"
 #include "test_support.h"
 
@@ -45,13 +47,25 @@ Decision PerformAndTeach(E& engine, std::size_t g, Rng& data_rng) {
   Decision d;
   CHECK(engine.Decide(&d) == Status::kOk);
   const Reward r = GoalReward(d, kTableIGoals[g], engine.config().learner.step_len);
-  CHECK(engine.Reward(static_cast<int>(r)) == Status::kOk);
+  CHECK(engine.Reward(r) == Status::kOk);
   return d;
 }
 
 template <class E>
 bool SameBytes(const E& a, const E& b) {
   return std::memcmp(&a, &b, sizeof(E)) == 0;
+}
+
+// The same learned state (the model image: config, PRNG, GNG, actions, clock). Not the bytes:
+// the descriptor scratch keeps leftovers of earlier calls.
+bool SameImage(const GngEngine& a, const GngEngine& b) {
+  static std::uint8_t image_a[ModelImageCapacity<GngModel<kMaxNodes>>()];
+  static std::uint8_t image_b[sizeof image_a];
+  std::size_t size_a = 0;
+  std::size_t size_b = 0;
+  REQUIRE(SaveModelImage(a, image_a, sizeof image_a, &size_a) == Status::kOk);
+  REQUIRE(SaveModelImage(b, image_b, sizeof image_b, &size_b) == Status::kOk);
+  return size_a == size_b && std::memcmp(image_a, image_b, size_a) == 0;
 }
 
 static GngEngine g_engine_a;
@@ -76,6 +90,19 @@ TEST_CASE("engine: the same seed and input give byte-identical state, another se
   CHECK_FALSE(SameBytes(g_engine_a, g_engine_b));
 }
 
+TEST_CASE("engine: Init after learning leaves what a fresh engine's Init leaves, the reward clock too") {
+  static GngEngine fresh;
+  GngEngine& e = g_engine_a;
+  REQUIRE(e.Init(GestureConfig(), 9) == Status::kOk);
+  Rng data(4);
+  for (int i = 0; i < 30; ++i) (void)PerformAndTeach(e, static_cast<std::size_t>(i % 3), data);
+  REQUIRE(e.model().actions().clock() > 0U);
+  REQUIRE(e.Init(GestureConfig(), 9) == Status::kOk);
+  REQUIRE(fresh.Init(GestureConfig(), 9) == Status::kOk);
+  CHECK(e.model().actions().clock() == 0U);
+  CHECK(SameImage(e, fresh));
+}
+
 TEST_CASE("engine: every bad input returns its own error and leaves every byte as it was") {
   GngEngine& e = g_engine_a;
   REQUIRE(e.Init(GestureConfig(), 5) == Status::kOk);
@@ -89,7 +116,7 @@ TEST_CASE("engine: every bad input returns its own error and leaves every byte a
   snapshot();
   CHECK(e.Decide(&d) == Status::kWindowNotFull);
   CHECK(unchanged());
-  CHECK(e.Reward(1) == Status::kNoPendingDecision);
+  CHECK(e.Reward(Reward::kGood) == Status::kNoPendingDecision);
   CHECK(unchanged());
 
   // A partly filled window, then a learned model with a pending decision.
@@ -104,9 +131,9 @@ TEST_CASE("engine: every bad input returns its own error and leaves every byte a
   CHECK(e.PushFrame(Vec3(0.0F, 0.0F, -inf)) == Status::kNonFiniteInput);
   CHECK(e.PushFrame(Vec3(1e9F, 0.0F, 2.0F)) == Status::kInputOutOfRange);
   CHECK(e.PushFrame(Vec3(0.0F, -21.0F, 2.0F)) == Status::kInputOutOfRange);
-  CHECK(e.Reward(2) == Status::kRewardOutOfRange);
-  CHECK(e.Reward(-2) == Status::kRewardOutOfRange);
-  CHECK(e.Reward(100) == Status::kRewardOutOfRange);
+  CHECK(e.Reward(Reward::kUnset) == Status::kRewardOutOfRange);
+  CHECK(e.Reward(static_cast<Reward>(5)) == Status::kRewardOutOfRange);  // a byte cast from outside
+  CHECK(e.Reward(static_cast<Reward>(-2)) == Status::kRewardOutOfRange);
   Descriptor bad = Descriptor::Constant(0.5F);
   bad[7] = nan;
   CHECK(e.DecideOn(bad, &d) == Status::kNonFiniteInput);
@@ -126,10 +153,60 @@ TEST_CASE("engine: every bad input returns its own error and leaves every byte a
   CHECK(e.has_pending());
 
   // The pending decision is still there to reward; afterwards a second reward is refused.
-  CHECK(e.Reward(0) == Status::kOk);
+  CHECK(e.Reward(Reward::kDone) == Status::kOk);
   snapshot();
-  CHECK(e.Reward(1) == Status::kNoPendingDecision);
+  CHECK(e.Reward(Reward::kGood) == Status::kNoPendingDecision);
   CHECK(unchanged());
+}
+
+TEST_CASE("engine: PretrainOnWindow is Describe then Pretrain through the engine's own window; a short window changes nothing") {
+  GngEngine& a = g_engine_a;
+  GngEngine& b = g_engine_b;
+  REQUIRE(a.Init(GestureConfig(), 77) == Status::kOk);
+  REQUIRE(b.Init(GestureConfig(), 77) == Status::kOk);
+  Rng data_a(5);
+  Rng data_b(5);
+  Descriptor raw;
+  int unscaled_differs = 0;
+  for (int i = 0; i < 240; ++i) {  // past two lambda = 100 insertions
+    const auto g = static_cast<std::size_t>(i % 3);
+    for (int t = 0; t < 150; ++t) {
+      REQUIRE(a.PushFrame(GestureFrame(g, t, data_a)) == Status::kOk);
+      REQUIRE(b.PushFrame(GestureFrame(g, t, data_b)) == Status::kOk);
+    }
+    REQUIRE(a.PretrainOnWindow() == Status::kOk);
+    Descriptor xi;
+    REQUIRE(b.DescribeUnscaled(&raw) == Status::kOk);
+    REQUIRE(b.Describe(&xi) == Status::kOk);
+    unscaled_differs += xi == ScaleDescriptor(raw, b.config().descriptor) ? 0 : 1;
+    REQUIRE(b.Pretrain(xi) == Status::kOk);
+  }
+  CHECK(unscaled_differs == 0);
+  CHECK(a.model().size() >= 3);
+  CHECK(SameImage(a, b));
+
+  // One frame short of a window: both refuse, and not a byte changes (not even the scratch).
+  REQUIRE(a.Init(GestureConfig(), 77) == Status::kOk);
+  for (int t = 0; t < 149; ++t) REQUIRE(a.PushFrame(GestureFrame(0, t, data_a)) == Status::kOk);
+  std::memcpy(g_snapshot, &a, sizeof(GngEngine));
+  CHECK(a.PretrainOnWindow() == Status::kWindowNotFull);
+  CHECK(a.DescribeUnscaled(&raw) == Status::kWindowNotFull);
+  CHECK(std::memcmp(g_snapshot, &a, sizeof(GngEngine)) == 0);
+}
+
+TEST_CASE("RewardFromInt: -1, 0 and +1 are bad, done and good; any other number is refused and writes nothing") {
+  Reward r = Reward::kUnset;
+  CHECK(RewardFromInt(-1, &r) == Status::kOk);
+  CHECK(r == Reward::kBad);
+  CHECK(RewardFromInt(0, &r) == Status::kOk);
+  CHECK(r == Reward::kDone);
+  CHECK(RewardFromInt(1, &r) == Status::kOk);
+  CHECK(r == Reward::kGood);
+  for (int bad : {2, -2, 100, INT_MAX, INT_MIN}) {
+    r = Reward::kUnset;
+    CHECK(RewardFromInt(bad, &r) == Status::kRewardOutOfRange);
+    CHECK(r == Reward::kUnset);
+  }
 }
 
 TEST_CASE("engine: decide returns the reference node and an action one step from its base") {
@@ -208,8 +285,8 @@ TEST_CASE("engine: kNN decisions with a kept neighbourhood are identical to full
       REQUIRE(searched.DecideOn(samples[i], &a) == Status::kOk);
       REQUIRE(kept.DecideOnNeighbourhood(samples[i], nb[i], nb_count[i], &b) == Status::kOk);
       mismatches += std::memcmp(&a, &b, sizeof a) == 0 ? 0 : 1;
-      REQUIRE(searched.Reward(static_cast<int>(GoalReward(a, goal, 0.1F))) == Status::kOk);
-      REQUIRE(kept.Reward(static_cast<int>(GoalReward(b, goal, 0.1F))) == Status::kOk);
+      REQUIRE(searched.Reward(GoalReward(a, goal, 0.1F)) == Status::kOk);
+      REQUIRE(kept.Reward(GoalReward(b, goal, 0.1F)) == Status::kOk);
     }
   }
   CHECK(mismatches == 0);
@@ -236,7 +313,7 @@ TEST_CASE("engine: a pending decision is replaced by the next decide and dropped
   CHECK(d.node == 1);
   REQUIRE(e.Pretrain(Descriptor::Constant(0.5F)) == Status::kOk);
   CHECK_FALSE(e.has_pending());
-  CHECK(e.Reward(1) == Status::kNoPendingDecision);
+  CHECK(e.Reward(Reward::kGood) == Status::kNoPendingDecision);
 }
 
 }  // namespace

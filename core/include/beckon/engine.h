@@ -80,11 +80,20 @@ class Engine {
   /// first: an unknown movement must not consume randomness or touch the model). Same errors
   /// and the same scratch use as Decide; writes *out only on success.
   Status Describe(Descriptor* out) {
-    if (!window_.full()) return Status::kWindowNotFull;
     Descriptor raw;
-    BECKON_TRY(ExtractInstants(window_, config_.descriptor, scratch_, &raw));
+    BECKON_TRY(DescribeUnscaled(&raw));
     *out = ScaleDescriptor(raw, config_.descriptor);
     return Status::kOk;
+  }
+
+  /// The current window's descriptor before scaling (metres and frames): what the ideal
+  /// dataset adds its noise to (spec §1) before ScaleDescriptor. Firmware computes the
+  /// descriptors of recorded takes with it, through the engine's own window and scratch
+  /// (PushFrame x 150, then this). kWindowNotFull changes nothing; writes *out only on
+  /// success; uses the scratch as Describe does.
+  Status DescribeUnscaled(Descriptor* out) {
+    if (!window_.full()) return Status::kWindowNotFull;
+    return ExtractInstants(window_, config_.descriptor, scratch_, out);
   }
 
   /// Decides on an already scaled descriptor (the harness path: datasets are descriptors).
@@ -105,12 +114,13 @@ class Engine {
     return Pend(xi, d, out);
   }
 
-  /// Rewards the pending decision: -1 bad, 0 done, +1 good. Then the model adapts.
-  Status Reward(int r) {
+  /// Rewards the pending decision (kBad, kDone, kGood). Then the model adapts. kUnset, or a
+  /// value cast from outside the enum, is kRewardOutOfRange (integers: RewardFromInt).
+  Status Reward(beckon::Reward r) {
     if (!has_pending_) return Status::kNoPendingDecision;
-    if (r < -1 || r > 1) return Status::kRewardOutOfRange;
+    if (!IsGivenReward(r)) return Status::kRewardOutOfRange;
     has_pending_ = false;
-    model_.Commit(pending_xi_, pending_, static_cast<beckon::Reward>(r), config_.learner, rng_);
+    model_.Commit(pending_xi_, pending_, r, config_.learner, rng_);
     return Status::kOk;
   }
 
@@ -121,6 +131,16 @@ class Engine {
     BECKON_TRY(model_.Pretrain(xi, config_.learner, rng_));
     has_pending_ = false;
     return Status::kOk;
+  }
+
+  /// Pretrain on the current window (a stream of frames pushed with PushFrame): Describe,
+  /// then Pretrain, with the engine's own window and scratch, so firmware needs no second
+  /// window to pretrain from its sensor or a recording. Errors as Describe, then as Pretrain;
+  /// each leaves model, PRNG, window and pending decision as they were (the scratch aside).
+  Status PretrainOnWindow() {
+    Descriptor xi;
+    BECKON_TRY(Describe(&xi));
+    return Pretrain(xi);
   }
 
   /// Rejection (issue 10): a descriptor whose nearest node is farther than this (scaled
@@ -148,7 +168,7 @@ class Engine {
   const Descriptor& pending_descriptor() const { return pending_xi_; }
 
  private:
-  friend struct image::Access;  // the model image (model_image.h) saves and restores state
+  friend struct image::Access;  // the model image (internal/model_access.h) saves and restores state
 
   Status Pend(const Descriptor& xi, const Decision& d, Decision* out) {
     pending_xi_ = xi;

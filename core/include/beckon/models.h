@@ -24,8 +24,11 @@
 
 namespace beckon {
 
+/// The two model kinds (a model image names its kind).
+enum class ModelKind : std::uint8_t { kGng = 1, kKnn = 2 };
+
 namespace image {
-struct Access;  // model_image.h: saves and restores the private state below
+struct Access;  // internal/model_access.h: saves and restores the private state below
 }  // namespace image
 
 namespace models {
@@ -43,7 +46,7 @@ class GngModel {
 
   Status Init(const GngConfig& gng, const LearnerConfig& learner, Rng& rng) {
     BECKON_TRY(gng_.Init(gng));
-    for (std::size_t i = 0; i < kCapacity; ++i) actions::ResetEntry(actions_.view(), i, learner, rng);
+    actions_.Reset(learner, rng);
     nearest_ = Nearest{};
     return Status::kOk;
   }
@@ -183,10 +186,8 @@ class KnnModel {
 
   Status Init(const GngConfig& /*unused*/, const LearnerConfig& learner, Rng& rng) {
     count_ = 0;
-    for (std::size_t i = 0; i < kCapacity; ++i) {
-      memory_[i].setZero();
-      actions::ResetEntry(actions_.view(), i, learner, rng);
-    }
+    for (std::size_t i = 0; i < kCapacity; ++i) memory_[i].setZero();
+    actions_.Reset(learner, rng);  // the same draws in the same order as entry by entry
     return Status::kOk;
   }
 
