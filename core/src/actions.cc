@@ -20,6 +20,9 @@ Status LearnerConfig::Validate() const {
     return Status::kInvalidConfig;
   }
   if (search != HeadingSearch::kRandom && search != HeadingSearch::kAlternate) return Status::kInvalidConfig;
+  if (medium != MediumRule::kLinkedMean && medium != MediumRule::kEdgeMean && medium != MediumRule::kAllWithin) {
+    return Status::kInvalidConfig;
+  }
   if (!(step_growth >= 1.0F && step_growth <= 4.0F)) return Status::kInvalidConfig;
   if (!(step_shrink >= 0.05F && step_shrink <= 1.0F)) return Status::kInvalidConfig;
   if (!(step_min > 0.0F && step_min <= step_len && step_len <= step_max && step_max <= 10.0F)) {
@@ -47,6 +50,15 @@ const char* SpreadName(Spread s) {
     case Spread::kNeighbours: return "neighbours";
     case Spread::kComponent: return "component";
     case Spread::kTaught: return "taught";
+  }
+  return "?";
+}
+
+const char* MediumRuleName(MediumRule m) {
+  switch (m) {
+    case MediumRule::kLinkedMean: return "linked-mean";
+    case MediumRule::kEdgeMean: return "edge-mean";
+    case MediumRule::kAllWithin: return "all-within";
   }
   return "?";
 }

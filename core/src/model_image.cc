@@ -141,8 +141,11 @@ void EncodeConfig(const EngineConfig& c, Writer& w, const image::Layout& layout 
   if (layout.has_step) {
     BECKON_CONFIG_FIELDS_V2(BECKON_PUT)
   }
-  if (layout.config_bytes == image::kLayout.config_bytes) {
+  if (layout.config_bytes >= image::kLayoutV3.config_bytes) {
     BECKON_CONFIG_FIELDS_V3(BECKON_PUT)
+  }
+  if (layout.config_bytes == image::kLayout.config_bytes) {
+    BECKON_CONFIG_FIELDS_V4(BECKON_PUT)
   }
 #undef BECKON_PUT
 }
@@ -159,8 +162,11 @@ Status DecodeConfig(Reader& r, EngineConfig* out, const image::Layout& layout) {
   } else {
     c.learner = WithVersion1Defaults(c.learner);
   }
-  if (layout.config_bytes == image::kLayout.config_bytes) {
+  if (layout.config_bytes >= image::kLayoutV3.config_bytes) {
     BECKON_CONFIG_FIELDS_V3(BECKON_GET)
+  }
+  if (layout.config_bytes == image::kLayout.config_bytes) {
+    BECKON_CONFIG_FIELDS_V4(BECKON_GET)
   }
 #undef BECKON_GET
   if (!ok || c.Validate() != Status::kOk) return Status::kCorruptImage;
@@ -200,7 +206,10 @@ Status CheckHeader(const std::uint8_t* b, std::size_t size, Header* h) {
   Reader r(b, kOffsetVersion);
   const std::uint16_t version = r.U16();
   if (version < kModelImageOldestVersion || version > kModelImageVersion) return Status::kBadVersion;
-  const image::Layout& layout = version == 1U ? image::kLayoutV1 : version == 2U ? image::kLayoutV2 : image::kLayout;
+  const image::Layout& layout = version == 1U   ? image::kLayoutV1
+                               : version == 2U ? image::kLayoutV2
+                               : version == 3U ? image::kLayoutV3
+                                               : image::kLayout;
   const std::uint32_t declared = Load32(b + kOffsetSize);
   if (declared < layout.knn_bytes(0)) return Status::kCorruptImage;
   if (size < declared) return Status::kTruncatedImage;
@@ -339,8 +348,8 @@ Status ValidateKnn(const image::ModelView& v, const std::uint8_t* b, const Heade
   return Status::kOk;
 }
 
-// The engine's config must be the image's: the same bytes in the image's layout, and for a
-// version 1 image the new learner fields as version 1 decodes them.
+// The engine's config must be the image's: the same bytes in the image's layout, and for an
+// older image the fields it lacks as it decodes them.
 Status CheckConfig(const EngineConfig& engine, const std::uint8_t* b, const Header& h) {
   std::uint8_t config[kModelImageConfigBytes];
   Writer w(config);
@@ -348,8 +357,11 @@ Status CheckConfig(const EngineConfig& engine, const std::uint8_t* b, const Head
   const std::size_t n = h.layout->config_bytes;
   if (Load32(b + kOffsetHash) != Crc32(config, n)) return Status::kConfigMismatch;
   if (std::memcmp(config, b + kOffsetConfig, n) != 0) return Status::kConfigMismatch;
-  if (h.layout->config_bytes != image::kLayout.config_bytes && engine.descriptor.frame != DescriptorFrame::kSensor) {
-    return Status::kConfigMismatch;  // older images describe in the sensor frame
+  if (h.layout->config_bytes < image::kLayoutV3.config_bytes && engine.descriptor.frame != DescriptorFrame::kSensor) {
+    return Status::kConfigMismatch;  // versions 1 and 2 describe in the sensor frame
+  }
+  if (h.layout->config_bytes < image::kLayout.config_bytes && engine.learner.medium != MediumRule::kLinkedMean) {
+    return Status::kConfigMismatch;  // versions 1 to 3 knew one medium rule
   }
   if (!h.layout->has_step) {
     EngineConfig as_v1 = engine;
@@ -426,7 +438,7 @@ void ReadPose(Reader& r, Pose& p) {
   p.theta = r.F32();
 }
 
-// Step, search, stamp and tried record of entry i: stored (versions 2 and 3), or what an
+// Step, search, stamp and tried record of entry i: stored (versions 2 to 4), or what an
 // older version implies: every step was step_len, a node whose last reward was -1 has been
 // rejected once, no stamps, nothing tried.
 void ReadStep(Reader& r, const image::ModelView& v, const Header& h, std::size_t i) {

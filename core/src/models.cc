@@ -16,7 +16,7 @@ float NodeDistance(const ConstGngView& g, std::size_t a, std::size_t b) {
 
 }  // namespace
 
-std::size_t GngNeighbourhood(const ConstGngView& g, NodeIndex s, Radius radius, NodeIndex* out) {
+std::size_t GngNeighbourhood(const ConstGngView& g, NodeIndex s, Radius radius, MediumRule medium, NodeIndex* out) {
   std::size_t n = 0;
   out[n++] = s;
   if (radius == Radius::kSmall) return n;
@@ -24,7 +24,8 @@ std::size_t GngNeighbourhood(const ConstGngView& g, NodeIndex s, Radius radius, 
     gng::ForEachNeighbour(g, s, [&](NodeIndex j) { out[n++] = j; });
     return n;
   }
-  // INTERPRETED (spec §4): mu = mean feature distance of s's linked neighbours from s.
+  // Spec §4: mu = mean feature distance of s's linked neighbours from s (INTERPRETED), or
+  // the mean length of every edge of the network (kEdgeMean). No links: {s} under every rule.
   float sum = 0.0F;
   std::size_t links = 0;
   gng::ForEachNeighbour(g, s, [&](NodeIndex j) {
@@ -32,7 +33,26 @@ std::size_t GngNeighbourhood(const ConstGngView& g, NodeIndex s, Radius radius, 
     ++links;
   });
   if (links == 0) return n;
-  const float mean = sum / static_cast<float>(links);
+  float mean = sum / static_cast<float>(links);
+  if (medium == MediumRule::kEdgeMean) {
+    float total = 0.0F;
+    std::size_t edges = 0;
+    for (std::size_t i = 0; i < g.capacity; ++i) {
+      if (g.alive[i] == 0U) continue;
+      gng::ForEachNeighbour(g, i, [&](NodeIndex j) {
+        if (j <= i) return;  // each edge once
+        total += NodeDistance(g, i, j);
+        ++edges;
+      });
+    }
+    mean = total / static_cast<float>(edges);  // edges >= links > 0
+  }
+  if (medium == MediumRule::kAllWithin) {
+    for (std::size_t j = 0; j < g.capacity; ++j) {
+      if (j != s && g.alive[j] != 0U && !(NodeDistance(g, j, s) > mean)) out[n++] = static_cast<NodeIndex>(j);
+    }
+    return n;
+  }
   gng::ForEachNeighbour(g, s, [&](NodeIndex j) {
     if (!(NodeDistance(g, j, s) > mean)) out[n++] = j;
   });

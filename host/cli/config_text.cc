@@ -37,6 +37,7 @@ struct Setting {
 const std::vector<Setting>& Settings() {
   static const std::vector<Setting> settings = {
       BECKON_SETTING("--radius", learner.radius, RadiusText(c.learner.radius)),
+      BECKON_SETTING("--medium", learner.medium, MediumRuleName(c.learner.medium)),
       BECKON_SETTING("--delta-max-deg", learner.delta_max_rad,
                      Number(static_cast<double>(c.learner.delta_max_rad) * kDegreesPerRadian)),
       BECKON_SETTING("--step-len", learner.step_len, Number(static_cast<double>(c.learner.step_len))),

@@ -117,6 +117,7 @@ void AddExperiment(CLI::App& app) {
     std::string out = "beckon-out/experiment";
     int threads = 0;
     double tolerance = 0.0;
+    std::string knn_memory = "pretraining";
     bool verbose = false;
     std::string model;
     EngineOptions engine;
@@ -147,6 +148,9 @@ void AddExperiment(CLI::App& app) {
       ->check(CLI::Range(0, 256))->capture_default_str();
   cmd->add_option("--tolerance", args->tolerance, "goal teacher: done within this distance (default: the step length, the paper's 0.1)")
       ->check(CLI::Range(0.001, 5.0));
+  cmd->add_option("--knn-memory", args->knn_memory, "what the kNN baseline remembers (spec §5): the pretraining samples (A) "
+                  "or the learning samples themselves (B: each is its own nearest)")
+      ->check(CLI::IsMember({"pretraining", "learning"}))->capture_default_str();
   cmd->add_flag("--verbose", args->verbose, "list every skipped window");
   cmd->add_option("--model", args->model,
                   "also save the learned model of run 0 of GNG large (kNN k=5 when only knn runs) to this model image "
@@ -169,6 +173,7 @@ void AddExperiment(CLI::App& app) {
     opt.learners = SelectLearners(args->learners);
     opt.engine = MakeEngineConfig(args->engine);
     opt.tolerance = args->tolerance;
+    opt.knn_memory = args->knn_memory == "learning" ? host::KnnMemory::kLearning : host::KnnMemory::kPretraining;
     // --model: run 0 of GNG large (or kNN k=5), handed over by a worker thread.
     struct Saved {
       std::mutex mutex;

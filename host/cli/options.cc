@@ -20,6 +20,11 @@ std::vector<std::string> SpreadNames() {
   for (Spread s : kSpreads) names.emplace_back(SpreadName(s));
   return names;
 }
+std::vector<std::string> MediumRuleNames() {
+  std::vector<std::string> names;
+  for (MediumRule m : kMediumRules) names.emplace_back(MediumRuleName(m));
+  return names;
+}
 const char* SearchName(HeadingSearch s) { return s == HeadingSearch::kAlternate ? "alternate" : "random"; }
 
 void AddEngineOptions(CLI::App& app, EngineOptions& o, const std::string& preset) {
@@ -52,6 +57,9 @@ void AddEngineOptions(CLI::App& app, EngineOptions& o, const std::string& preset
       ->check(CLI::IsMember({"none", "turtlesim"}))->group(g);
   app.add_option("--init-heading", o.init_heading, "heading of a fresh node's first step")
       ->check(CLI::IsMember({"zero", "random"}))->capture_default_str()->group(g);
+  app.add_option("--medium", o.medium, "the GNG's medium radius (spec §4): linked neighbours within their mean distance (linked-mean), "
+                 "within the network's mean edge length (edge-mean), or every node within that mean, linked or not (all-within)")
+      ->check(CLI::IsMember(MediumRuleNames()))->capture_default_str()->group(g);
   const char* n = "GNG (spec §2; defaults are the paper's)";
   app.add_option("--eps-b", o.eps_b, "winner learning rate")->capture_default_str()->group(n);
   app.add_option("--eps-n", o.eps_n, "neighbour learning rate")->capture_default_str()->group(n);
@@ -61,7 +69,7 @@ void AddEngineOptions(CLI::App& app, EngineOptions& o, const std::string& preset
   app.add_option("--max-age", o.max_age, "edges older than this are removed")->check(CLI::Range(1, 253))->capture_default_str()->group(n);
   app.add_option("--error-decay", o.error_decay, "every-step (Fritzke, DemoGNG) or insertion (the paper's listing)")
       ->check(CLI::IsMember({"every-step", "insertion"}))->capture_default_str()->group(n);
-  app.add_option("--removal", o.removal, "isolated nodes: all (Fritzke) or one-per-step (DemoGNG)")
+  app.add_option("--removal", o.removal, "isolated nodes: one-per-step (DemoGNG, the spec) or all at once (Fritzke, Algorithm 1 line 12)")
       ->check(CLI::IsMember({"all", "one-per-step"}))->capture_default_str()->group(n);
 }
 
@@ -76,6 +84,8 @@ void AddDataOptions(CLI::App& app, DataOptions& o) {
       ->check(CLI::IsMember({"linear", "pm"}))->capture_default_str()->group(g);
   app.add_option("--evolution-steps", o.evolution_steps, "evolution steps after the first smoothing pass")
       ->check(CLI::Range(0, 64))->capture_default_str()->group(g);
+  app.add_option("--ideal-scaling", o.ideal_scaling, "ranges of an ideal dataset: the source's (spec §1, §9) or source-and-copies")
+      ->check(CLI::IsMember({"source", "source-and-copies"}))->capture_default_str()->group(g);
   app.add_option("--gestures", o.gestures_json, "JSON file mapping recorded labels to gestures: {\"gestures\": {\"G3\": \"go_away\"}}")
       ->check(CLI::ExistingFile)->group(g);
 }
@@ -104,6 +114,9 @@ EngineConfig MakeEngineConfig(const EngineOptions& o) {
   if (o.step_min <= 0.0 && c.learner.step_min > c.learner.step_len) c.learner.step_min = c.learner.step_len;
   if (o.step_max <= 0.0 && c.learner.step_max < c.learner.step_len) c.learner.step_max = c.learner.step_len;
   c.learner.init_heading = o.init_heading == "random" ? InitHeading::kRandom : InitHeading::kZero;
+  for (MediumRule m : kMediumRules) {
+    if (o.medium == MediumRuleName(m)) c.learner.medium = m;
+  }
   c.gng.eps_b = static_cast<float>(o.eps_b);
   c.gng.eps_n = static_cast<float>(o.eps_n);
   c.gng.lambda = static_cast<std::uint32_t>(o.lambda);
@@ -111,7 +124,7 @@ EngineConfig MakeEngineConfig(const EngineOptions& o) {
   c.gng.beta = static_cast<float>(o.beta);
   c.gng.max_age = static_cast<std::uint8_t>(o.max_age);
   c.gng.decay = o.error_decay == "insertion" ? ErrorDecay::kInsertionSteps : ErrorDecay::kEveryStep;
-  c.gng.removal = o.removal == "one-per-step" ? IsolatedRemoval::kOnePerStep : IsolatedRemoval::kAll;
+  c.gng.removal = o.removal == "all" ? IsolatedRemoval::kAll : IsolatedRemoval::kOnePerStep;
   if (c.gng.Validate() != Status::kOk) throw std::invalid_argument("the GNG settings are out of range (see --help)");
   if (c.learner.Validate() != Status::kOk) {
     throw std::invalid_argument("the learner settings are out of range: --step-min <= --step-len <= --step-max (see --help)");
@@ -126,6 +139,7 @@ host::DatasetOptions MakeDatasetOptions(const DataOptions& o) {
   d.scaling = o.scaling == "per-axis" ? Scaling::kPerAxis : Scaling::kPooled;
   d.descriptor.evolution = o.evolution == "pm" ? Evolution::kPeronaMalik : Evolution::kLinear;
   d.descriptor.evolution_steps = static_cast<std::uint8_t>(o.evolution_steps);
+  d.ideal_scaling = o.ideal_scaling == "source-and-copies" ? host::IdealScaling::kSourceAndCopies : host::IdealScaling::kSource;
   if (!o.gestures_json.empty()) d.gestures = host::GestureMap::FromJsonFile(o.gestures_json);
   return d;
 }
@@ -179,6 +193,7 @@ std::string ConfigDifference(const EngineConfig& model, const EngineConfig& opti
   BECKON_CONFIG_FIELDS_V1(BECKON_FIELD)
   BECKON_CONFIG_FIELDS_V2(BECKON_FIELD)
   BECKON_CONFIG_FIELDS_V3(BECKON_FIELD)
+  BECKON_CONFIG_FIELDS_V4(BECKON_FIELD)
 #undef BECKON_FIELD
   return out;
 }

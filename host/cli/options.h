@@ -27,8 +27,9 @@ struct EngineOptions {
   bool strict_q = false;
   bool retrain_on_miss = false;
   std::string init_heading = "zero";
+  std::string medium = "linked-mean";
   std::string error_decay = "every-step";
-  std::string removal = "all";
+  std::string removal = "one-per-step";
   double eps_b = 0.05;
   double eps_n = 0.0006;
   int lambda = 100;
@@ -57,6 +58,7 @@ struct DataOptions {
   std::string scaling = "pooled";
   std::string evolution = "linear";
   int evolution_steps = 7;
+  std::string ideal_scaling = "source";
   std::string gestures_json;
 };
 

@@ -118,10 +118,12 @@ Descriptor RawDescriptor(const std::vector<Point3>& frames, const DescriptorConf
   return raw;
 }
 
-void ScaleAll(Dataset& d, Scaling mode, const std::vector<Descriptor>& extra_raw = {}) {
-  ScalingAccumulator acc;
+void AddAll(ScalingAccumulator& acc, const Dataset& d) {
   for (const Sample& s : d.samples) acc.Add(s.raw);
-  for (const Descriptor& r : extra_raw) acc.Add(r);
+}
+
+// Scales every sample of d by the ranges `acc` collected.
+void ScaleAll(Dataset& d, Scaling mode, const ScalingAccumulator& acc) {
   if (acc.Ranges(mode, &d.descriptor.ranges) != Status::kOk) {
     throw std::runtime_error(d.name + ": the descriptors span no range to scale by");
   }
@@ -211,7 +213,9 @@ Dataset LoadRecorded(const std::string& path, const std::vector<std::string>& fi
     if (why.empty()) why = "; no recordings (.csv) found";
     throw std::runtime_error(path + ": no usable gesture windows" + why);
   }
-  ScaleAll(d, options.scaling);
+  ScalingAccumulator acc;
+  AddAll(acc, d);
+  ScaleAll(d, options.scaling, acc);
   return d;
 }
 
@@ -250,9 +254,11 @@ Dataset MakeIdeal(const Dataset& source, const DatasetOptions& options, std::uin
       d.samples.push_back(std::move(s));
     }
   }
-  std::vector<Descriptor> source_raw;
-  for (const Sample& s : source.samples) source_raw.push_back(s.raw);
-  ScaleAll(d, options.scaling, source_raw);
+  // Spec §1 / §9: the real data's scaling; copies beyond its ranges stay unclamped.
+  ScalingAccumulator acc;
+  AddAll(acc, source);
+  if (options.ideal_scaling == IdealScaling::kSourceAndCopies) AddAll(acc, d);
+  ScaleAll(d, options.scaling, acc);
   return d;
 }
 

@@ -90,7 +90,8 @@ RunOutput RunOne(const Dataset& data, const ExperimentOptions& opt, const Learne
       Mix(opt.seed + 0x1000ULL * static_cast<std::uint64_t>(run) + static_cast<std::uint64_t>(spec.kind));
   if (engine->Init(config, engine_seed) != Status::kOk) throw std::invalid_argument("invalid engine configuration");
 
-  std::vector<std::size_t> order = split.pretrain;
+  const bool memory_b = spec.kind == LearnerKind::kKnn && opt.knn_memory == KnnMemory::kLearning;
+  std::vector<std::size_t> order = memory_b ? split.learn : split.pretrain;
   const int pretrain_epochs = spec.kind == LearnerKind::kGng ? opt.pretrain_epochs : 1;
   for (int e = 0; e < pretrain_epochs; ++e) {
     if (spec.kind == LearnerKind::kGng) Shuffle(order, data_rng);
@@ -283,6 +284,8 @@ nlohmann::json SummaryJson(const ExperimentResult& r) {
                          {"init_heading", lc.init_heading == InitHeading::kZero ? "zero" : "random"},
                          {"rule", lc.rule == UpdateRule::kMonotone ? "monotone" : "paper"},
                          {"spread", SpreadName(lc.spread)},
+                         {"medium", MediumRuleName(lc.medium)},
+                         {"knn_memory", r.options.knn_memory == KnnMemory::kLearning ? "learning" : "pretraining"},
                          {"search", lc.search == HeadingSearch::kAlternate ? "alternate" : "random"},
                          {"step_growth", lc.step_growth},
                          {"step_shrink", lc.step_shrink},
@@ -434,6 +437,7 @@ std::vector<std::string> ExperimentWarnings(const Dataset& data, const Experimen
     const auto n = static_cast<double>(data.CountOf(static_cast<Gesture>(g)));
     memory += static_cast<std::size_t>(std::lround(options.pretrain_fraction * n));
   }
+  if (options.knn_memory == KnnMemory::kLearning) memory = data.samples.size() - memory;
   memory = std::min(memory, kKnnCapacity);
   std::vector<std::string> out;
   const std::vector<LearnerSpec> learners = options.learners.empty() ? AllLearners() : options.learners;

@@ -344,7 +344,7 @@ nlohmann::json TeachSession::EpisodeLocked(const Decision& d, const std::vector<
 
   const auto& model = engine_->model();
   NodeIndex members[kMaxNodes];
-  const std::size_t count = model.NeighbourhoodOf(d.node, engine_->config().learner.radius, members);
+  const std::size_t count = model.NeighbourhoodOf(d.node, engine_->config().learner, members);
   nlohmann::json nb = nlohmann::json::array();
   for (std::size_t i = 0; i < count; ++i) nb.push_back(members[i]);
 
@@ -783,7 +783,7 @@ nlohmann::json TeachSession::StateLocked() const {
   if (last_ && last_->decision.node != kNoNode && model.alive(last_->decision.node)) {
     const NodeIndex n = last_->decision.node;
     NodeIndex members[kMaxNodes];
-    const std::size_t count = model.NeighbourhoodOf(n, cfg.learner.radius, members);
+    const std::size_t count = model.NeighbourhoodOf(n, cfg.learner, members);
     nlohmann::json nb = nlohmann::json::array();
     for (std::size_t i = 0; i < count; ++i) {
       const NodeIndex m = members[i];

@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <set>
 
 #include "beckon/actions.h"
 #include "beckon/math.h"
@@ -163,9 +164,9 @@ TEST_CASE("neighbourhoods: small is {s}, large is s and its links, small <= medi
     NodeIndex small[100];
     NodeIndex medium[100];
     NodeIndex large[100];
-    const std::size_t sn = models::GngNeighbourhood(g.view(), static_cast<NodeIndex>(s), Radius::kSmall, small);
-    const std::size_t mn = models::GngNeighbourhood(g.view(), static_cast<NodeIndex>(s), Radius::kMedium, medium);
-    const std::size_t ln = models::GngNeighbourhood(g.view(), static_cast<NodeIndex>(s), Radius::kLarge, large);
+    const std::size_t sn = models::GngNeighbourhood(g.view(), static_cast<NodeIndex>(s), Radius::kSmall, MediumRule::kLinkedMean, small);
+    const std::size_t mn = models::GngNeighbourhood(g.view(), static_cast<NodeIndex>(s), Radius::kMedium, MediumRule::kLinkedMean, medium);
+    const std::size_t ln = models::GngNeighbourhood(g.view(), static_cast<NodeIndex>(s), Radius::kLarge, MediumRule::kLinkedMean, large);
     CHECK(sn == 1);
     CHECK(small[0] == s);
     CHECK(medium[0] == s);
@@ -185,6 +186,55 @@ TEST_CASE("neighbourhoods: small is {s}, large is s and its links, small <= medi
   }
   CHECK(checked == 100);
   CHECK(strict_medium > 0);  // medium is a real restriction somewhere
+}
+
+TEST_CASE("gng: the medium radius alternatives of spec section 4 against a double-precision oracle") {
+  static Gng<100> g;
+  REQUIRE(g.Init(GngConfig{}) == Status::kOk);
+  Rng rng(22);
+  Descriptor exemplars[3];
+  for (auto& e : exemplars) e = test::UniformDescriptor(rng);
+  for (int i = 0; i < 10000; ++i) {
+    const Descriptor xi = test::ClusteredDescriptor(rng, exemplars, rng.Below(3));
+    if (g.Seed(xi) == kNoNode) (void)g.Step(xi, g.FindNearest(xi));
+  }
+  auto dist = [&](std::size_t a, std::size_t b) { return (g.weight(a).cast<double>() - g.weight(b).cast<double>()).norm(); };
+  double edge_sum = 0.0;
+  int edges = 0;
+  for (std::size_t i = 0; i < 100; ++i) {
+    if (!g.alive(i)) continue;
+    g.ForEachNeighbour(i, [&](NodeIndex j) {
+      if (j > i) edge_sum += dist(i, j), ++edges;
+    });
+  }
+  REQUIRE(edges > 0);
+  const double edge_mean = edge_sum / edges;
+  int differs_from_default = 0;
+  for (std::size_t s = 0; s < 100; ++s) {
+    if (!g.alive(s)) continue;
+    std::set<std::size_t> linked;
+    double sum = 0.0;
+    g.ForEachNeighbour(s, [&](NodeIndex j) { linked.insert(j), sum += dist(s, j); });
+    const double mean = linked.empty() ? 0.0 : sum / static_cast<double>(linked.size());
+    std::set<std::size_t> want_edge{s};
+    std::set<std::size_t> want_all{s};
+    for (std::size_t j : linked) {
+      if (dist(s, j) <= edge_mean) want_edge.insert(j);
+    }
+    for (std::size_t j = 0; j < 100 && !linked.empty(); ++j) {
+      if (g.alive(j) && dist(s, j) <= mean) want_all.insert(j);
+    }
+    NodeIndex out[100];
+    const std::size_t ne = models::GngNeighbourhood(g.view(), static_cast<NodeIndex>(s), Radius::kMedium, MediumRule::kEdgeMean, out);
+    CHECK(out[0] == s);
+    CHECK(std::set<std::size_t>(out, out + ne) == want_edge);
+    const std::size_t na = models::GngNeighbourhood(g.view(), static_cast<NodeIndex>(s), Radius::kMedium, MediumRule::kAllWithin, out);
+    CHECK(out[0] == s);
+    CHECK(std::set<std::size_t>(out, out + na) == want_all);
+    const std::size_t nd = models::GngNeighbourhood(g.view(), static_cast<NodeIndex>(s), Radius::kMedium, MediumRule::kLinkedMean, out);
+    differs_from_default += (nd != ne || nd != na) ? 1 : 0;
+  }
+  CHECK(differs_from_default > 0);  // the rules are not the default under other names
 }
 
 TEST_CASE("knn: the k nearest, nearest first, for k = 1, 3, 5") {

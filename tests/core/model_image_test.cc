@@ -13,17 +13,18 @@
 #include "beckon/teacher.h"
 #include "data/model_image_v1.h"
 #include "data/model_image_v2.h"
+#include "data/model_image_v3.h"
 #include "test_support.h"
 
 namespace beckon {
 namespace {
 
-// Offsets of the version 3 layout (model_image.h), spelled out independently of the code:
-// header 20, config 108, PRNG 16; GNG: inputs 4, count 2, clock 4, slots of 2 + 80 + 4 + 12
+// Offsets of the version 4 layout (model_image.h), spelled out independently of the code:
+// header 20, config 109, PRNG 16; GNG: inputs 4, count 2, clock 4, slots of 2 + 80 + 4 + 12
 // + 4 (step) + 1 (search) + 4 (stamp); kNN: count 2, clock 4, entries of 1 + 80 + 12 + 9;
 // then the rejection section (flag 1, threshold 4) and the CRC (4).
-constexpr std::size_t kRngAt = 128;
-constexpr std::size_t kModelAt = 144;
+constexpr std::size_t kRngAt = 129;
+constexpr std::size_t kModelAt = 145;
 constexpr std::size_t kSlotBytes = 109;
 std::size_t SlotAt(std::size_t i) { return kModelAt + 10 + i * kSlotBytes; }
 template <std::size_t kCap>
@@ -259,7 +260,7 @@ TEST_CASE_TEMPLATE("model image: every flipped byte and every truncation is reje
   int tried = 0;
   const std::uint8_t masks[] = {0x01, 0x80, 0xFF};
   for (std::size_t at = 0; at < f.size; ++at) {
-    if (!exhaustive && at >= 128 && at % 53 != 0 && at + 8 < f.size) continue;
+    if (!exhaustive && at >= kRngAt && at % 53 != 0 && at + 8 < f.size) continue;
     for (std::uint8_t mask : masks) {
       std::memcpy(f.work, f.image, f.size);
       f.work[at] ^= mask;
@@ -269,7 +270,7 @@ TEST_CASE_TEMPLATE("model image: every flipped byte and every truncation is reje
     }
   }
   for (std::size_t n = 0; n < f.size; ++n) {
-    if (!exhaustive && n >= 128 && n % 61 != 0 && n + 8 < f.size) continue;
+    if (!exhaustive && n >= kRngAt && n % 61 != 0 && n + 8 < f.size) continue;
     ++tried;
     accepted += LoadModelImage(f.b, f.image, n) == Status::kOk ? 1 : 0;
     changed += f.Unchanged() ? 0 : 1;
@@ -299,7 +300,7 @@ TEST_CASE("model image: header errors name their check") {
   f.work[0] = 'X';
   CHECK(LoadModelImage(f.b, f.work, f.size) == Status::kBadMagic);
   std::memcpy(f.work, f.image, f.size);
-  f.work[4] = 4;  // a version after this one
+  f.work[4] = 5;  // a version after this one
   CHECK(LoadModelImage(f.b, f.work, f.size) == Status::kBadVersion);
   f.work[4] = 0;
   CHECK(LoadModelImage(f.b, f.work, f.size) == Status::kBadVersion);
@@ -495,6 +496,7 @@ EngineConfig V1Config() {
   EngineConfig c = test::UnitEngineConfig();
   c.gng.lambda = 10;
   c.gng.max_age = 20;
+  c.gng.removal = IsolatedRemoval::kAll;  // the default when the fixtures were written
   return c;
 }
 Descriptor V1Sample(Rng& data, int g) {
@@ -545,11 +547,11 @@ TEST_CASE("model image: a version 1 image (before the learner options) loads as 
   REQUIRE(e.Init(V1Config(), 1) == Status::kOk);
   REQUIRE(LoadModelImage(e, test::kModelImageV1, n) == Status::kOk);
   CHECK(DecisionsDifferingFromFixture(e, test::kExpectedAfterV1) == 0);
-  // Saved again, it is a current (version 3) image of the same model.
+  // Saved again, it is a current (version 4) image of the same model.
   static std::uint8_t again[ModelImageCapacity<GngModel<8>>()];
   std::size_t size = 0;
   REQUIRE(SaveModelImage(e, again, sizeof again, &size) == Status::kOk);
-  CHECK(again[4] == 3);
+  CHECK(again[4] == 4);
   CHECK(size == ModelImageCapacity<GngModel<8>>());
 }
 
@@ -666,28 +668,30 @@ TEST_CASE("model image: a version 2 image (before the rejection section) loads w
   REQUIRE(LoadModelImage(e, test::kModelImageV2, n) == Status::kOk);
   CHECK_FALSE(e.has_rejection_threshold());  // saved without one: nothing is rejected
   CHECK(DecisionsDifferingFromFixture(e, test::kExpectedAfterV2) == 0);
-  // Saved again, it is a version 3 image: the version 2 config and a sensor frame byte, the
-  // same PRNG and model, and an empty rejection section.
+  // Saved again, it is a version 4 image: the version 2 config, a sensor frame byte and the
+  // default medium rule byte, the same PRNG and model, and an empty rejection section.
   static std::uint8_t again[ModelImageCapacity<GngModel<8>>()];
   std::size_t size = 0;
   REQUIRE(LoadModelImage(e, test::kModelImageV2, n) == Status::kOk);
   REQUIRE(SaveModelImage(e, again, sizeof again, &size) == Status::kOk);
-  // Version 3 adds a frame byte, two tried bytes per slot (nothing tried) and the section.
+  // Version 3 adds a frame byte, two tried bytes per slot (nothing tried) and the section,
+  // version 4 the medium rule byte.
   constexpr std::size_t kSlots = 8;
   constexpr std::size_t kOldSlot = kSlotBytes - 2;
-  CHECK(size == n + 1 + 2 * kSlots + 5);
-  CHECK(again[4] == 3);
+  CHECK(size == n + 2 + 2 * kSlots + 5);
+  CHECK(again[4] == 4);
   CHECK(std::memcmp(again + 20, test::kModelImageV2 + 20, 107) == 0);
   CHECK(again[127] == 0);  // DescriptorFrame::kSensor
-  CHECK(std::memcmp(again + 128, test::kModelImageV2 + 127, 16 + 10) == 0);  // PRNG, counts, clock
+  CHECK(again[128] == 0);  // MediumRule::kLinkedMean
+  CHECK(std::memcmp(again + kRngAt, test::kModelImageV2 + 127, 16 + 10) == 0);  // PRNG, counts, clock
   for (std::size_t i = 0; i < kSlots; ++i) {
-    const std::uint8_t* now = again + 128 + 26 + i * kSlotBytes;
+    const std::uint8_t* now = again + kRngAt + 26 + i * kSlotBytes;
     CHECK(std::memcmp(now, test::kModelImageV2 + 127 + 26 + i * kOldSlot, kOldSlot) == 0);
     CHECK(now[kOldSlot] == 0);
     CHECK(now[kOldSlot + 1] == 0);
   }
   const std::size_t edges_old = 127 + 26 + kSlots * kOldSlot;
-  const std::size_t edges_now = 128 + 26 + kSlots * kSlotBytes;
+  const std::size_t edges_now = kRngAt + 26 + kSlots * kSlotBytes;
   CHECK(std::memcmp(again + edges_now, test::kModelImageV2 + edges_old, n - 4 - edges_old) == 0);
   const std::uint8_t none[] = {0, 0, 0, 0, 0};
   CHECK(std::memcmp(again + size - 4 - sizeof none, none, sizeof none) == 0);
@@ -711,11 +715,84 @@ TEST_CASE("model image: the descriptor frame is in the config, and a frame byte 
   // Frame byte 2 with a matching hash and CRC: a config no engine has.
   std::memcpy(f.work, f.image, f.size);
   f.work[127] = 2;
-  const std::uint32_t hash = Crc32(f.work + 20, 108);
+  const std::uint32_t hash = Crc32(f.work + 20, 109);
   for (int k = 0; k < 4; ++k) f.work[16 + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(hash >> (8 * k));
   FixCrc(f.work, f.size);
   CHECK(ReadModelImageConfig(f.work, f.size, &read) == Status::kCorruptImage);
   REQUIRE(f.b.Init(body, 2) == Status::kOk);
+  f.Snapshot();
+  CHECK(LoadModelImage(f.b, f.work, f.size) == Status::kConfigMismatch);
+  CHECK(f.Unchanged());
+  REQUIRE(LoadModelImage(f.b, f.image, f.size) == Status::kOk);
+}
+
+
+// The config the version 3 fixture (data/model_image_v3.h) was written with: V2Config() and
+// options of version 3 (spread of what was taught, the monotone rule, the body frame).
+EngineConfig V3Config() {
+  EngineConfig c = V2Config();
+  c.learner.rule = UpdateRule::kMonotone;
+  c.learner.spread = Spread::kTaught;
+  c.descriptor.frame = DescriptorFrame::kBody;
+  return c;
+}
+
+TEST_CASE("model image: a version 3 image (before the medium rules) loads with the default medium rule") {
+  static Engine<GngModel<8>> e;
+  const std::size_t n = sizeof test::kModelImageV3;
+  CHECK(test::kModelImageV3[4] == 3);
+  EngineConfig read;
+  REQUIRE(ReadModelImageConfig(test::kModelImageV3, n, &read) == Status::kOk);
+  CHECK(ConfigHash(read) == ConfigHash(V3Config()));
+  CHECK(read.learner.medium == MediumRule::kLinkedMean);
+  // Another medium rule is not the engine it was learned with.
+  EngineConfig edge = V3Config();
+  edge.learner.medium = MediumRule::kEdgeMean;
+  REQUIRE(e.Init(edge, 1) == Status::kOk);
+  CHECK(LoadModelImage(e, test::kModelImageV3, n) == Status::kConfigMismatch);
+  static std::uint8_t work[sizeof test::kModelImageV3];
+  std::memcpy(work, test::kModelImageV3, n);
+  work[n / 2] ^= 0x10U;  // every byte still matters
+  REQUIRE(e.Init(V3Config(), 1) == Status::kOk);
+  CHECK(LoadModelImage(e, work, n) == Status::kBadChecksum);
+  REQUIRE(LoadModelImage(e, test::kModelImageV3, n) == Status::kOk);
+  CHECK(e.rejection_threshold() == 0.7F);
+  CHECK(DecisionsDifferingFromFixture(e, test::kExpectedAfterV3) == 0);
+  // Saved again, it is a version 4 image: the version 3 config and the medium byte, the rest
+  // byte for byte.
+  REQUIRE(LoadModelImage(e, test::kModelImageV3, n) == Status::kOk);
+  static std::uint8_t again[ModelImageCapacity<GngModel<8>>()];
+  std::size_t size = 0;
+  REQUIRE(SaveModelImage(e, again, sizeof again, &size) == Status::kOk);
+  CHECK(size == n + 1);
+  CHECK(again[4] == 4);
+  CHECK(std::memcmp(again + 20, test::kModelImageV3 + 20, 108) == 0);
+  CHECK(again[128] == 0);  // MediumRule::kLinkedMean
+  CHECK(std::memcmp(again + kRngAt, test::kModelImageV3 + 128, n - 128 - 4) == 0);
+}
+
+TEST_CASE("model image: the medium rule is in the config, and a rule byte out of range is refused") {
+  auto& f = GetFixture<GngModel<4>>();
+  EngineConfig within = ImageConfig();
+  within.learner.medium = MediumRule::kAllWithin;
+  REQUIRE(f.a.Init(within, 11) == Status::kOk);
+  Train(f.a, 5, 100, 20);
+  REQUIRE(SaveModelImage(f.a, f.image, sizeof f.image, &f.size) == Status::kOk);
+  CHECK(f.image[128] == 2);
+  EngineConfig read;
+  REQUIRE(ReadModelImageConfig(f.image, f.size, &read) == Status::kOk);
+  CHECK(read.learner.medium == MediumRule::kAllWithin);
+  REQUIRE(f.b.Init(ImageConfig(), 2) == Status::kOk);
+  f.Snapshot();
+  CHECK(LoadModelImage(f.b, f.image, f.size) == Status::kConfigMismatch);
+  CHECK(f.Unchanged());
+  std::memcpy(f.work, f.image, f.size);
+  f.work[128] = 3;  // with a matching hash and CRC: a rule no engine has
+  const std::uint32_t hash = Crc32(f.work + 20, 109);
+  for (int k = 0; k < 4; ++k) f.work[16 + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(hash >> (8 * k));
+  FixCrc(f.work, f.size);
+  CHECK(ReadModelImageConfig(f.work, f.size, &read) == Status::kCorruptImage);
+  REQUIRE(f.b.Init(within, 2) == Status::kOk);
   f.Snapshot();
   CHECK(LoadModelImage(f.b, f.work, f.size) == Status::kConfigMismatch);
   CHECK(f.Unchanged());

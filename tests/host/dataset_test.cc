@@ -90,6 +90,32 @@ TEST_CASE("dataset: the ideal dataset is 250 noisy copies of each type's medoid"
   CHECK(MakeIdeal(takes, DatasetOptions{}, 8).samples[5].raw != ideal.samples[5].raw);
 }
 
+TEST_CASE("dataset: the ideal dataset is scaled by the source's ranges, or by the source's and the copies'") {
+  const Dataset takes = LoadRecorded(BundledLabanDir(), DatasetOptions{});
+  const ScalingRanges& real = takes.descriptor.ranges;
+  const Dataset spec = MakeIdeal(takes, DatasetOptions{}, 7);
+  CHECK(spec.descriptor.ranges.frame_min == real.frame_min);
+  CHECK(spec.descriptor.ranges.frame_max == real.frame_max);
+  for (int a = 0; a < 3; ++a) {
+    CHECK(spec.descriptor.ranges.coord_min[a] == real.coord_min[a]);
+    CHECK(spec.descriptor.ranges.coord_max[a] == real.coord_max[a]);
+  }
+  // The noise reaches beyond the three takes, so some scaled copy leaves [0, 1].
+  bool beyond = false;
+  for (const Sample& s : spec.samples) beyond = beyond || s.scaled.minCoeff() < 0.0F || s.scaled.maxCoeff() > 1.0F;
+  CHECK(beyond);
+
+  DatasetOptions wide;
+  wide.ideal_scaling = IdealScaling::kSourceAndCopies;
+  const Dataset both = MakeIdeal(takes, wide, 7);
+  CHECK(both.samples[5].raw == spec.samples[5].raw);  // the same copies, scaled otherwise
+  CHECK(both.descriptor.ranges.frame_max > real.frame_max);
+  for (const Sample& s : both.samples) {
+    CHECK(s.scaled.minCoeff() >= 0.0F);
+    CHECK(s.scaled.maxCoeff() <= 1.0F);
+  }
+}
+
 TEST_CASE("dataset: the stratified split takes 40 percent of every type, disjoint and complete") {
   const Dataset takes = LoadRecorded(BundledLabanDir(), DatasetOptions{});
   const Dataset ideal = MakeIdeal(takes, DatasetOptions{}, 1);

@@ -43,6 +43,13 @@ enum class Radius : std::uint8_t {
 };
 inline constexpr std::size_t kRadiusCount = 3;
 
+/// What the medium GNG radius adds to {s} (spec §4 and its alternatives; d = distance from s).
+enum class MediumRule : std::uint8_t {
+  kLinkedMean,  ///< default (INTERPRETED): linked neighbours with d <= their mean d
+  kEdgeMean,    ///< option: linked neighbours with d <= the network's mean edge length
+  kAllWithin,   ///< option: every node, linked or not, with d <= the linked neighbours' mean d
+};
+
 /// Heading of a fresh entry's first step (spec §3, INTERPRETED).
 enum class InitHeading : std::uint8_t {
   kZero,    ///< default: theta0 = 0 (Algorithm 2)
@@ -86,7 +93,8 @@ struct LearnerConfig {
   UpdateRule rule = UpdateRule::kPaper;
   Spread spread = Spread::kNone;
   HeadingSearch search = HeadingSearch::kRandom;
-  std::uint8_t reserved[2] = {};  ///< explicit padding
+  MediumRule medium = MediumRule::kLinkedMean;  ///< GNG only: kNN's medium is k = knn_k[1]
+  std::uint8_t reserved = 0;  ///< explicit padding
   /// Step factor after a +1, [1, 4] (1: fixed steps, the paper).
   float step_growth = 1.0F;
   /// Step factor after a -1, [0.05, 1] (1: fixed steps, the paper).
@@ -155,6 +163,9 @@ const char* BranchName(Branch b);
 /// "none", "neighbours", "component", "taught" (the names `--spread` takes).
 const char* SpreadName(Spread s);
 inline constexpr Spread kSpreads[] = {Spread::kNone, Spread::kNeighbours, Spread::kComponent, Spread::kTaught};
+/// "linked-mean", "edge-mean", "all-within" (the names `--medium` takes).
+const char* MediumRuleName(MediumRule m);
+inline constexpr MediumRule kMediumRules[] = {MediumRule::kLinkedMean, MediumRule::kEdgeMean, MediumRule::kAllWithin};
 
 /// Per-entry search state beside the pose: bits 0-6 count the consecutive rejections
 /// (saturating), bit 7 says an adoption was rejected (spread offers no second one).

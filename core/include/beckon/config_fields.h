@@ -52,3 +52,7 @@
 /// The fields version 3 added (issue 10: the descriptor frame).
 #define BECKON_CONFIG_FIELDS_V3(X)                       \
   X(descriptor.frame, DescriptorFrame::kBody)
+
+/// The fields version 4 added (spec §4's alternative medium rules).
+#define BECKON_CONFIG_FIELDS_V4(X)                       \
+  X(learner.medium, MediumRule::kAllWithin)

@@ -26,8 +26,8 @@ enum class ErrorDecay : std::uint8_t {
 
 /// Which nodes left without edges are removed (spec §2 step 6).
 enum class IsolatedRemoval : std::uint8_t {
-  kAll,         ///< default: Fritzke / paper Algorithm 1 line 12, all of them
-  kOnePerStep,  ///< option: DemoGNG, at most one per step and only while more than 2 nodes
+  kAll,         ///< option: Fritzke / paper Algorithm 1 line 12, all of them
+  kOnePerStep,  ///< default (spec §2 step 6): DemoGNG, at most one per step, only while more than 2 nodes
 };
 
 struct GngConfig {
@@ -38,7 +38,7 @@ struct GngConfig {
   float beta = 0.0005F;    ///< error decay per step, [0, 1)
   std::uint8_t max_age = 88;   ///< edges older than this are removed, 1..253
   ErrorDecay decay = ErrorDecay::kEveryStep;
-  IsolatedRemoval removal = IsolatedRemoval::kAll;
+  IsolatedRemoval removal = IsolatedRemoval::kOnePerStep;
   std::uint8_t reserved = 0;  ///< explicit padding
 
   Status Validate() const;

@@ -14,7 +14,7 @@
 // learned; Load leaves it as it is), the descriptor scratch, and a pending decision (Load
 // drops it: a decision taken before the load is never rewarded into the loaded model).
 //
-// Byte layout, format version 3. Every field is little endian, written byte by byte, so the
+// Byte layout, format version 4. Every field is little endian, written byte by byte, so the
 // host and a Cortex-M produce identical images; floats are their IEEE-754 bit patterns.
 //
 //   offset  size  field
@@ -25,9 +25,9 @@
 //   8       4     model capacity (GNG slots / kNN entries)
 //   12      4     image size in bytes, CRC included
 //   16      4     ConfigHash of the config below
-//   20      108   EngineConfig, field by field (kModelImageConfigBytes; model_image.cc)
-//   128     16    PRNG state (u64), PRNG increment (u64)
-//   144     ...   model section
+//   20      109   EngineConfig, field by field (kModelImageConfigBytes; model_image.cc)
+//   129     16    PRNG state (u64), PRNG increment (u64)
+//   145     ...   model section
 //     GNG:  u32 inputs, u16 count, u32 clock, then per slot: u8 alive, u8 reward,
 //           20 x f32 weight, f32 error, 3 x f32 pose (x, y, theta), f32 step, u8 search,
 //           u32 stamp, u16 tried; then EdgeSlots(capacity) age bytes in EdgeIndex order
@@ -49,6 +49,9 @@
 // engine it loads into has no threshold (rejection off, as the model was saved without one;
 // a host that still has the pretraining data derives the default again, docs/model-image.md).
 // Version 1 images load the same way.
+// Version 3 (before the medium rules of spec §4) still loads: its config is 108 bytes (no
+// medium rule: it loads into an engine with the default, kLinkedMean); the rest is as now.
+// Versions 1 and 2 have no medium rule either.
 // Save always writes the current version.
 //
 // Rewards are stored as the int8 value of beckon::Reward (FF = -1, 00, 01, 02 = unset).
@@ -69,10 +72,10 @@
 namespace beckon {
 
 inline constexpr std::uint32_t kModelImageMagic = 0x494D4B42U;  // "BKMI" as bytes
-inline constexpr std::uint16_t kModelImageVersion = 3;
+inline constexpr std::uint16_t kModelImageVersion = 4;
 inline constexpr std::uint16_t kModelImageOldestVersion = 1;  ///< the oldest version Load reads
 inline constexpr std::size_t kModelImageHeaderBytes = 20;
-inline constexpr std::size_t kModelImageConfigBytes = 108;
+inline constexpr std::size_t kModelImageConfigBytes = 109;
 inline constexpr std::size_t kModelImageRngBytes = 16;
 inline constexpr std::size_t kModelImageCrcBytes = 4;
 /// Header, config and PRNG: the bytes before the model section.
@@ -106,6 +109,7 @@ struct Layout {
 inline constexpr std::size_t kRejectionBytes = 1 + 4;
 inline constexpr Layout kLayoutV1{84, 1 + 1 + kDescriptorDim * 4 + 4 + 12, 1 + kDescriptorDim * 4 + 12, false, false, 0};
 inline constexpr Layout kLayoutV2{107, kGngSlotBytes - 2, kKnnEntryBytes - 2, true, false, 0};
+inline constexpr Layout kLayoutV3{108, kGngSlotBytes, kKnnEntryBytes, true, true, kRejectionBytes};
 inline constexpr Layout kLayout{kModelImageConfigBytes, kGngSlotBytes, kKnnEntryBytes, true, true, kRejectionBytes};
 static_assert(kLayout.preamble() == kModelImagePreambleBytes, "one preamble");
 

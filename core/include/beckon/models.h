@@ -30,7 +30,7 @@ struct Access;  // model_image.h: saves and restores the private state below
 
 namespace models {
 /// Medium / large / small neighbourhood of s in a GNG (spec §4). Writes s first.
-std::size_t GngNeighbourhood(const ConstGngView& g, NodeIndex s, Radius radius, NodeIndex* out);
+std::size_t GngNeighbourhood(const ConstGngView& g, NodeIndex s, Radius radius, MediumRule medium, NodeIndex* out);
 /// The k nearest of xi among memory[0..count), nearest first (ties: lower index).
 std::size_t KNearest(const Descriptor* memory, std::size_t count, const Descriptor& xi, std::size_t k,
                      NodeIndex* out);
@@ -59,7 +59,7 @@ class GngModel {
     (void)SeedIfNeeded(xi, learner, rng);
     nearest_ = gng_.FindNearest(xi);
     Neighbourhood<kCapacity> nb;
-    nb.count = models::GngNeighbourhood(gng_.view(), nearest_.s1, learner.radius, nb.member);
+    nb.count = models::GngNeighbourhood(gng_.view(), nearest_.s1, learner.radius, learner.medium, nb.member);
     *out = actions::Propose(actions_.view(), nearest_.s1, nb.member, nb.count, Hint(xi, nearest_.s1, learner), learner, rng);
     return Status::kOk;
   }
@@ -147,8 +147,8 @@ class GngModel {
   bool alive(std::size_t i) const { return gng_.alive(i); }
 
   /// The neighbourhood the learner would use for reference node s (for reports and UIs).
-  std::size_t NeighbourhoodOf(NodeIndex s, Radius radius, NodeIndex* out) const {
-    return models::GngNeighbourhood(gng_.view(), s, radius, out);
+  std::size_t NeighbourhoodOf(NodeIndex s, const LearnerConfig& learner, NodeIndex* out) const {
+    return models::GngNeighbourhood(gng_.view(), s, learner.radius, learner.medium, out);
   }
 
  private:

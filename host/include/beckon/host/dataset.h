@@ -63,6 +63,12 @@ struct Dataset {
   std::size_t CountOf(Gesture g) const;
 };
 
+/// The ranges that scale an ideal dataset (MakeIdeal).
+enum class IdealScaling : std::uint8_t {
+  kSource,           ///< default, spec §1 / §9: the real (source) dataset's ranges
+  kSourceAndCopies,  ///< option: ranges over the source and the noisy copies together
+};
+
 struct DatasetOptions {
   /// The joint followed. Unset: HAND_RIGHT for MSRC-12 (spec §9), active hand otherwise.
   std::optional<JointChoice> joint;
@@ -72,6 +78,7 @@ struct DatasetOptions {
   GestureMap gestures = GestureMap::Defaults();
   std::size_t ideal_per_type = 250;  ///< spec §1: 250 copies per type
   float ideal_noise = 0.05F;         ///< spec §1: u ~ U[-0.05, +0.05]
+  IdealScaling ideal_scaling = IdealScaling::kSource;
 };
 
 /// The recordings of a dataset path: a file, or every .csv in a folder (sorted). Throws
@@ -94,9 +101,9 @@ Dataset LoadRecorded(const std::string& path, const std::vector<std::string>& fi
 Descriptor Medoid(const Dataset& d, Gesture g);
 
 /// The ideal dataset (spec §1, §9): per type, ideal_per_type copies of the exemplar with each
-/// raw field multiplied by (1 + u), u ~ U[-noise, +noise], then scaled with ranges covering
-/// both the source dataset and the copies (INTERPRETED: the source's ranges when, as for
-/// recorded folders, they already cover the copies). Exemplar = the medoid of each type.
+/// raw field multiplied by (1 + u), u ~ U[-noise, +noise], then scaled with the source
+/// dataset's ranges (options.ideal_scaling: or ranges over the source and the copies; values
+/// beyond the ranges are not clamped). Exemplar = the medoid of each type.
 Dataset MakeIdeal(const Dataset& source, const DatasetOptions& options, std::uint64_t seed);
 
 /// The project's bundled Laban takes (host/data/kinect2-laban).

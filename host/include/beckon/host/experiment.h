@@ -30,6 +30,12 @@ struct LearnerSpec {
   std::string Slug() const;   // "gng_large", "knn_large"
 };
 
+/// What the kNN baseline remembers (spec §5).
+enum class KnnMemory : std::uint8_t {
+  kPretraining,  ///< default, memory A: the pretraining samples
+  kLearning,     ///< option, memory B: the learning samples themselves (each its own nearest)
+};
+
 struct ExperimentOptions {
   int runs = 100;
   int pretrain_epochs = 50;  ///< GNG pretraining epochs (spec §2, INTERPRETED default)
@@ -38,6 +44,7 @@ struct ExperimentOptions {
   std::vector<LearnerSpec> learners;  ///< empty: all six
   double pretrain_fraction = 0.4;     ///< 300 of 750 in the paper
   EngineConfig engine;                ///< GNG and learner settings (ranges come from the data)
+  KnnMemory knn_memory = KnnMemory::kPretraining;
   /// The goal teacher's done tolerance, turtlesim units; 0: the step length (spec §3, the
   /// paper's 0.1). Set it when the steps adapt (--preset few-rewards starts at 1 unit).
   double tolerance = 0.0;
