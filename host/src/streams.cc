@@ -11,6 +11,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
+#include <functional>
 #include <initializer_list>
 #include <limits>
 #include <sstream>
@@ -351,16 +353,23 @@ void ParseLabel(std::string_view label, Tag& tag) {
 
 constexpr std::size_t kMsrcFields = 1 + kKinect1JointCount * 4;
 
-void ReadMsrcTagstream(Recording& rec) {
-  namespace fs = std::filesystem;
-  const std::string tags_path = fs::path(rec.path).replace_extension(".tagstream").string();
-  std::error_code ec;
-  if (!fs::exists(tags_path, ec)) {
-    rec.warnings.push_back({rec.path, 0, "no tagstream beside it (" + tags_path + "): the recording has no tags"});
+// Where an MSRC-12 recording's tags come from. Asked only once the frames are read, so a
+// file's frame errors come before its tagstream's, as they always did.
+struct TagSource {
+  /// The tagstream's name and text, or nullopt (then `missing` is the warning).
+  std::function<std::optional<std::pair<std::string, std::string>>()> read;
+  std::string missing;
+};
+
+void ReadMsrcTagstream(Recording& rec, const TagSource& source) {
+  const std::optional<std::pair<std::string, std::string>> tags = source.read ? source.read() : std::nullopt;
+  if (!tags) {
+    rec.warnings.push_back({rec.path, 0, source.missing});
     return;
   }
+  const std::string& tags_path = tags->first;
+  const std::string& content = tags->second;
   rec.tags_path = tags_path;
-  const std::string content = ReadWholeFile(tags_path);
   const std::vector<Line> lines = SplitLines(tags_path, content, rec.warnings);
   const std::int64_t t_first = rec.timestamps_us.front();
   const std::int64_t t_last = rec.timestamps_us.back();
@@ -417,7 +426,7 @@ void ReadMsrcTagstream(Recording& rec) {
   if (!header_seen) rec.warnings.push_back({tags_path, 0, "tagstream is empty: the recording has no tags"});
 }
 
-void ReadMsrc(Recording& rec, const std::vector<Line>& lines) {
+void ReadMsrc(Recording& rec, const std::vector<Line>& lines, const TagSource& tags) {
   for (std::size_t j = 0; j < kKinect1JointCount; ++j) rec.joints.push_back(static_cast<Joint>(j));
   const std::vector<std::string> columns = FixedColumns("timestamp_us", kKinect1JointCount, {"x", "y", "z", "w"});
   FrameBuilder frames(rec);
@@ -442,7 +451,7 @@ void ReadMsrc(Recording& rec, const std::vector<Line>& lines) {
     }
   }
   RequireFrames(rec, last_line);
-  ReadMsrcTagstream(rec);
+  ReadMsrcTagstream(rec, tags);
 }
 
 // --- Kinect v2 (KinectReader CSV) ----------------------------------------------------------
@@ -595,14 +604,47 @@ StreamFormat DetectFromLines(const std::string& path, const std::vector<Line>& l
                       "numbers) nor an MSRC-12 row (space separated numbers)");
 }
 
-// The whole file; an empty one is an error, and so is UTF-16 (say so rather than "binary").
-std::string ReadText(const std::string& path) {
-  std::string content = ReadWholeFile(path);
-  if (content.empty()) throw ReadError(path, 0, "file is empty");
+// An empty text is an error, and so is UTF-16 (say so rather than "binary").
+void CheckText(const std::string& name, std::string_view content) {
+  if (content.empty()) throw ReadError(name, 0, "file is empty");
   if (content.rfind("\xFF\xFE", 0) == 0 || content.rfind("\xFE\xFF", 0) == 0) {
-    throw ReadError(path, 1, "UTF-16 text; save it as UTF-8 or ASCII");
+    throw ReadError(name, 1, "UTF-16 text; save it as UTF-8 or ASCII");
   }
-  return content;
+}
+
+// The file's tagstream: the .tagstream beside it, read when the frames are.
+TagSource TagstreamBeside(const std::string& path) {
+  const std::string tags_path = std::filesystem::path(path).replace_extension(".tagstream").string();
+  TagSource source;
+  source.missing = "no tagstream beside it (" + tags_path + "): the recording has no tags";
+  source.read = [tags_path]() -> std::optional<std::pair<std::string, std::string>> {
+    std::error_code ec;
+    if (!std::filesystem::exists(tags_path, ec)) return std::nullopt;
+    return std::make_pair(tags_path, ReadWholeFile(tags_path));
+  };
+  return source;
+}
+
+Recording Parse(const std::string& name, std::string_view content, StreamFormat format, const TagSource& tags) {
+  CheckText(name, content);
+  Recording rec;
+  rec.path = name;
+  const std::vector<Line> lines = SplitLines(name, content, rec.warnings);  // views into content
+  rec.format = format == StreamFormat::kAuto ? DetectFromLines(name, lines) : format;
+  switch (rec.format) {
+    case StreamFormat::kMsrc12:
+      ReadMsrc(rec, lines, tags);
+      break;
+    case StreamFormat::kKinect2:
+      ReadKinect2(rec, lines);
+      break;
+    case StreamFormat::kBeckonCsv:
+      ReadBeckonCsv(rec, lines);
+      break;
+    case StreamFormat::kAuto:
+      break;
+  }
+  return rec;
 }
 
 // "G3 Push right" for a tag with an MSRC-12 id, else the gesture name; ParseLabel inverts it.
@@ -685,36 +727,37 @@ std::optional<std::size_t> Recording::JointIndex(Joint joint) const {
 
 StreamFormat DetectFormat(const std::string& path) {
   std::vector<Diagnostic> ignored;
-  const std::string content = ReadText(path);
+  const std::string content = ReadWholeFile(path);
+  CheckText(path, content);
   return DetectFromLines(path, SplitLines(path, content, ignored));
 }
 
 Recording ReadRecording(const std::string& path, StreamFormat format) {
-  return ParseRecording(path, ReadText(path), format);
+  return Parse(path, ReadWholeFile(path), format, TagstreamBeside(path));
 }
 
-Recording ParseRecording(const std::string& path, std::string_view content, StreamFormat format) {
-  Recording rec;
-  rec.path = path;
-  const std::vector<Line> lines = SplitLines(path, content, rec.warnings);  // views into content
-  rec.format = format == StreamFormat::kAuto ? DetectFromLines(path, lines) : format;
-  switch (rec.format) {
-    case StreamFormat::kMsrc12:
-      ReadMsrc(rec, lines);
-      break;
-    case StreamFormat::kKinect2:
-      ReadKinect2(rec, lines);
-      break;
-    case StreamFormat::kBeckonCsv:
-      ReadBeckonCsv(rec, lines);
-      break;
-    case StreamFormat::kAuto:
-      break;
+Recording ParseRecording(const std::string& name, std::string_view content, StreamFormat format,
+                         const std::optional<TagstreamText>& tagstream) {
+  TagSource tags;
+  tags.missing = "no tagstream given: the recording has no tags";
+  if (tagstream) {
+    tags.read = [&tagstream]() {
+      return std::make_optional(std::make_pair(tagstream->name, std::string(tagstream->content)));
+    };
   }
-  return rec;
+  return Parse(name, content, format, tags);
 }
 
 void WriteBeckonCsv(const Recording& recording, const std::string& path) {
+  const std::string out = BeckonCsvText(recording, path);
+  std::ofstream file(path, std::ios::binary | std::ios::trunc);
+  if (!file) throw std::runtime_error(path + ": cannot open for writing: " + std::strerror(errno));
+  file.write(out.data(), static_cast<std::streamsize>(out.size()));
+  file.close();
+  if (!file) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
+}
+
+std::string BeckonCsvText(const Recording& recording, const std::string& path) {
   const std::size_t joints = recording.joint_count();
   if (recording.frame_count() == 0 || joints == 0) {
     throw std::invalid_argument(path + ": a beckon CSV needs at least one frame and one joint");
@@ -781,11 +824,7 @@ void WriteBeckonCsv(const Recording& recording, const std::string& path) {
     if (has_gesture) out += "," + row_label[f];
     out += '\n';
   }
-  std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  if (!file) throw std::runtime_error(path + ": cannot open for writing: " + std::strerror(errno));
-  file.write(out.data(), static_cast<std::streamsize>(out.size()));
-  file.close();
-  if (!file) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
+  return out;
 }
 
 }  // namespace beckon::host

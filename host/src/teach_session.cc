@@ -19,7 +19,6 @@
 #include "beckon/host/simulated_teacher.h"
 #include "beckon/host/model_file.h"
 #include "beckon/host/teach.h"
-#include "beckon/host/temp_dir.h"
 #include "beckon/model_image.h"
 #include "teach_live.h"
 
@@ -85,8 +84,8 @@ std::vector<std::uint8_t> ReadModelFile(const std::string& path) {
   return std::move(*bytes);
 }
 
-/// A file name safe to create in a private temp folder: its last path component, with
-/// anything but letters, digits, '.', '-' and '_' replaced.
+/// A file name safe to show: its last path component, with anything but letters, digits,
+/// '.', '-' and '_' replaced.
 std::string SafeFileName(const std::string& name) {
   std::string base = name.substr(name.find_last_of("/\\") == std::string::npos ? 0 : name.find_last_of("/\\") + 1);
   std::string out;
@@ -98,15 +97,6 @@ std::string SafeFileName(const std::string& name) {
   if (out.size() > 100) out.resize(100);
   if (out.empty() || out == "." || out == ".." || out.front() == '.') out = "upload" + out;
   return out;
-}
-
-/// The private folder an upload is read from (the readers take paths).
-std::unique_ptr<TempDir> UploadDir() {
-  try {
-    return std::make_unique<TempDir>("beckon-teach");
-  } catch (const std::runtime_error&) {
-    throw TeachError(500, "internal", "cannot create a temporary folder");
-  }
 }
 
 }  // namespace
@@ -393,16 +383,10 @@ nlohmann::json TeachSession::EpisodeLocked(const Decision& d, const std::vector<
 nlohmann::json TeachSession::PerformRecording(const std::string& bytes, const std::string& name, std::size_t window) {
   if (bytes.empty()) throw TeachError(400, "empty-body", "the upload is empty: send the bytes of a recorded stream file");
   // Read outside the lock: parsing a large recording must not stall the other requests.
-  const std::unique_ptr<TempDir> dir = UploadDir();
-  const std::string path = dir->Path(SafeFileName(name.empty() ? "upload.csv" : name));
-  {
-    std::ofstream out(path, std::ios::binary);
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    if (!out) throw TeachError(500, "internal", "cannot write the upload to a temporary file");
-  }
+  const std::string shown_name = SafeFileName(name.empty() ? "upload.csv" : name);
   Recording rec;
   try {
-    rec = ReadRecording(path, data_.options.format);
+    rec = ParseRecording(shown_name, bytes, data_.options.format);
   } catch (const ReadError& e) {
     std::string why = e.reason();
     if (e.line() > 0) why = "line " + std::to_string(e.line()) + ": " + why;
@@ -418,10 +402,8 @@ nlohmann::json TeachSession::PerformRecording(const std::string& bytes, const st
   }
   nlohmann::json listed = nlohmann::json::array();
   std::vector<const Window*> accepted;
-  const std::string shown_name = SafeFileName(name.empty() ? "upload.csv" : name);
   for (const Window& w : windows) {
-    std::string d = w.Describe();
-    if (d.rfind(path, 0) == 0) d = shown_name + d.substr(path.size());  // hide the temp folder
+    const std::string d = w.Describe();
     const std::optional<Gesture> g = data_.options.gestures.Classify(w);
     if (listed.size() < 50) {
       listed.push_back({{"accepted", w.accepted()},

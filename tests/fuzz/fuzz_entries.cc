@@ -2,12 +2,10 @@
 #include "fuzz_entries.h"
 
 #include <stdlib.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <limits>
 #include <optional>
 #include <stdexcept>
@@ -17,15 +15,12 @@
 
 #include "beckon/engine.h"
 #include "beckon/host/streams.h"
-#include "beckon/host/temp_dir.h"
 #include "beckon/math.h"
 #include "beckon/model_image.h"
 #include "beckon/teacher.h"
 
 namespace beckon::fuzz {
 namespace {
-
-namespace fs = std::filesystem;
 
 [[noreturn]] void Violated(const char* file, int line, const std::string& what) {
   throw InvariantViolation(std::string(file) + ":" + std::to_string(line) + ": invariant violated: " + what);
@@ -41,29 +36,6 @@ namespace fs = std::filesystem;
   } while (0)
 
 // --- the readers ---------------------------------------------------------------------------
-
-// A private folder for the input files (readers take paths), in /dev/shm when there is one.
-class Scratch {
- public:
-  static Scratch& Get() {
-    static Scratch s;
-    return s;
-  }
-  std::string Path(const std::string& name) const { return dir_.Path(name); }
-  std::string Write(const std::string& name, std::string_view bytes) const { return dir_.Write(name, bytes); }
-  void Remove(const std::string& name) const {
-    std::error_code ec;
-    fs::remove(Path(name), ec);
-  }
-
- private:
-  static fs::path Base() {
-    std::error_code ec;
-    return fs::is_directory("/dev/shm", ec) && ::access("/dev/shm", W_OK) == 0 ? fs::path("/dev/shm") : fs::path();
-  }
-  Scratch() : dir_("beckon-fuzz", Base()) {}
-  host::TempDir dir_;
-};
 
 void CheckRecording(const host::Recording& rec) {
   FUZZ_CHECK(rec.IsConsistent());
@@ -103,23 +75,26 @@ void CheckWindows(const host::Recording& rec) {
   }
 }
 
-// Reads path with a forced format; nullopt if the reader refuses the file (a handled input).
-std::optional<host::Recording> TryRead(const std::string& path, host::StreamFormat format) {
+// Parses text named `name` with a forced format; nullopt if the reader refuses it (a handled
+// input).
+std::optional<host::Recording> TryParse(const std::string& name, std::string_view text, host::StreamFormat format,
+                                        const std::optional<host::TagstreamText>& tags = std::nullopt) {
   try {
-    host::Recording rec = host::ReadRecording(path, format);
+    host::Recording rec = host::ParseRecording(name, text, format, tags);
     FUZZ_CHECK(format == host::StreamFormat::kAuto || rec.format == format);
     CheckRecording(rec);
     return rec;
   } catch (const host::ReadError& e) {
-    FUZZ_CHECK(e.file() == path || e.file().size() > 0);
+    FUZZ_CHECK(e.file() == name || (tags && e.file() == tags->name));
     FUZZ_CHECK(!e.reason().empty());
     return std::nullopt;
   }
 }
 
-void ReadAndCut(const std::string& path, host::StreamFormat format) {
+void ReadAndCut(const std::string& name, std::string_view text, host::StreamFormat format,
+                const std::optional<host::TagstreamText>& tags = std::nullopt) {
   for (host::StreamFormat f : {format, host::StreamFormat::kAuto}) {
-    const std::optional<host::Recording> rec = TryRead(path, f);
+    const std::optional<host::Recording> rec = TryParse(name, text, f, tags);
     if (rec) CheckWindows(*rec);
   }
 }
@@ -490,37 +465,30 @@ int Msrc12(const std::uint8_t* data, std::size_t size) {
   const std::string_view text = AsText(data, size);
   constexpr std::string_view kSeparator = "\n--tagstream--\n";
   const std::size_t split = text.find(kSeparator);
-  Scratch& scratch = Scratch::Get();
-  const std::string path = scratch.Write("in.csv", text.substr(0, split));
-  if (split == std::string_view::npos) {
-    scratch.Remove("in.tagstream");
-  } else {
-    scratch.Write("in.tagstream", text.substr(split + kSeparator.size()));
-  }
-  ReadAndCut(path, host::StreamFormat::kMsrc12);
+  std::optional<host::TagstreamText> tags;
+  if (split != std::string_view::npos) tags = host::TagstreamText{"in.tagstream", text.substr(split + kSeparator.size())};
+  ReadAndCut("in.csv", text.substr(0, split), host::StreamFormat::kMsrc12, tags);
   return 0;
 }
 
 int Kinect2(const std::uint8_t* data, std::size_t size) {
-  const std::string path = Scratch::Get().Write("k2.csv", AsText(data, size));
-  ReadAndCut(path, host::StreamFormat::kKinect2);
+  ReadAndCut("k2.csv", AsText(data, size), host::StreamFormat::kKinect2);
   return 0;
 }
 
 int BeckonCsv(const std::uint8_t* data, std::size_t size) {
-  Scratch& scratch = Scratch::Get();
-  const std::string path = scratch.Write("b.csv", AsText(data, size));
-  ReadAndCut(path, host::StreamFormat::kBeckonCsv);
-  const std::optional<host::Recording> rec = TryRead(path, host::StreamFormat::kBeckonCsv);
+  const std::string_view text = AsText(data, size);
+  ReadAndCut("b.csv", text, host::StreamFormat::kBeckonCsv);
+  const std::optional<host::Recording> rec = TryParse("b.csv", text, host::StreamFormat::kBeckonCsv);
   if (!rec) return 0;
   // What the reader accepts, the writer writes, and reading that gives the same recording.
-  const std::string out = scratch.Path("b2.csv");
+  std::string out;
   try {
-    host::WriteBeckonCsv(*rec, out);
+    out = host::BeckonCsvText(*rec, "b2.csv");
   } catch (const std::exception& e) {
-    Violated(__FILE__, __LINE__, std::string("WriteBeckonCsv refused what ReadRecording read: ") + e.what());
+    Violated(__FILE__, __LINE__, std::string("BeckonCsvText refused what ParseRecording read: ") + e.what());
   }
-  const std::optional<host::Recording> again = TryRead(out, host::StreamFormat::kBeckonCsv);
+  const std::optional<host::Recording> again = TryParse("b2.csv", out, host::StreamFormat::kBeckonCsv);
   FUZZ_CHECK(again.has_value());
   FUZZ_CHECK(again->joints == rec->joints);
   FUZZ_CHECK(again->timestamps_us == rec->timestamps_us);

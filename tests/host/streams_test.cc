@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <string>
 #include <vector>
@@ -24,11 +25,13 @@ using beckon::host::JointChoice;
 using beckon::host::kWindowFrames;
 using beckon::host::Point3;
 using beckon::host::ReadError;
+using beckon::host::ParseRecording;
 using beckon::host::ReadRecording;
 using beckon::host::Recording;
 using beckon::host::Resample;
 using beckon::host::StreamFormat;
 using beckon::host::Tag;
+using beckon::host::TagstreamText;
 using beckon::host::TagWindows;
 using beckon::host::TakeWindow;
 using beckon::host::Track;
@@ -335,6 +338,57 @@ TEST_CASE("streams: errors name the file, the line and the reason") {
                     "expected 5 comma separated fields as in the header (line 1), found 4");
     ExpectReadError(dir.Write("r2.csv", head + "\n0,1,,3\n"), 2, "field 3 (HAND_LEFT.y) is empty");
   }
+}
+
+TEST_CASE("streams: the memory reader gives what the file reader gives, and names its text in errors") {
+  const auto slurp = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  const std::string path = kFixtures + "/P2_2_3_p05.csv";
+  const std::string csv = slurp(path);
+  const std::string tags = slurp(kFixtures + "/P2_2_3_p05.tagstream");
+  REQUIRE_FALSE(csv.empty());
+  const Recording file = ReadRecording(path);
+  const Recording memory =
+      ParseRecording("upload.csv", csv, StreamFormat::kAuto, TagstreamText{"upload.tagstream", tags});
+  CHECK(memory.path == "upload.csv");
+  CHECK(memory.format == StreamFormat::kMsrc12);
+  CHECK(memory.warnings.empty());
+  CHECK(memory.timestamps_us == file.timestamps_us);
+  CHECK(memory.positions == file.positions);
+  CHECK(memory.tracked == file.tracked);
+  REQUIRE(memory.tags.size() == file.tags.size());
+  for (std::size_t i = 0; i < file.tags.size(); ++i) {
+    CHECK(memory.tags[i].timestamp_us == file.tags[i].timestamp_us);
+    CHECK(memory.tags[i].gesture == file.tags[i].gesture);
+    CHECK(memory.tags[i].line == file.tags[i].line);
+  }
+  CHECK(memory.tags_path == "upload.tagstream");
+  // Without a tagstream: no tags, and a warning that says why (no file is looked for).
+  const Recording untagged = ParseRecording(path, csv, StreamFormat::kMsrc12);
+  CHECK(untagged.tags.empty());
+  REQUIRE(untagged.warnings.size() == 1);
+  CHECK(untagged.warnings[0].reason.find("no tagstream given") != std::string::npos);
+
+  const auto expect = [](const std::string& text, std::size_t line, const std::string& reason) {
+    bool thrown = false;
+    try {
+      (void)ParseRecording("mem.csv", text, StreamFormat::kAuto);
+    } catch (const ReadError& e) {
+      thrown = true;
+      INFO("what(): ", std::string(e.what()));
+      CHECK(e.file() == "mem.csv");
+      CHECK(e.line() == line);
+      CHECK(e.reason().find(reason) != std::string::npos);
+      CHECK(std::string(e.what()) == (line == 0 ? "mem.csv: " : "mem.csv:" + std::to_string(line) + ": ") + e.reason());
+    }
+    CHECK(thrown);
+  };
+  expect("", 0, "file is empty");
+  expect(std::string("\xFF\xFEt\0i\0", 6), 1, "UTF-16 text");
+  expect(MsrcRows(2) + "\x7F" "ELF", 3, "binary data: control byte 0x7F at column 1");
+  expect("timestamp_us,HEAD.x,HEAD.y,HEAD.z\n", 1, "no frames");
 }
 
 TEST_CASE("streams: CRLF, LF and lone CR line ends read the same") {

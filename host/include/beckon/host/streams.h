@@ -194,9 +194,18 @@ StreamFormat DetectFormat(const std::string& path);
 /// is a warning (no tags). Throws ReadError on anything it cannot read. Cost: O(file size).
 Recording ReadRecording(const std::string& path, StreamFormat format = StreamFormat::kAuto);
 
-/// ReadRecording on text already in memory (a live stream's header and rows); `path` names
-/// it in diagnostics. Same checks, same errors.
-Recording ParseRecording(const std::string& path, std::string_view content, StreamFormat format);
+/// A tagstream already in memory: the name its diagnostics give it and its text.
+struct TagstreamText {
+  std::string name;
+  std::string_view content;
+};
+
+/// ReadRecording on text already in memory (an upload, a live stream's header and rows, a
+/// fuzzer's input); `name` names it in diagnostics (`name:line: reason`). Same checks, same
+/// errors. An MSRC-12 recording takes its tags from `tagstream`; without one it has no tags
+/// (a warning). Nothing touches the file system.
+Recording ParseRecording(const std::string& name, std::string_view content, StreamFormat format,
+                         const std::optional<TagstreamText>& tagstream = std::nullopt);
 
 /// Writes `recording` as beckon CSV (docs/formats.md): every joint of the recording, untracked
 /// joints as 0,0,0, and a `gesture` column when there are tags (each on the row of its
@@ -206,6 +215,8 @@ Recording ParseRecording(const std::string& path, std::string_view content, Stre
 /// comma, a control character other than tab, or surrounding spaces) and std::runtime_error if the file
 /// cannot be written.
 void WriteBeckonCsv(const Recording& recording, const std::string& path);
+/// The text WriteBeckonCsv writes, in memory; `name` names it in the same errors.
+std::string BeckonCsvText(const Recording& recording, const std::string& name);
 
 // ---------------------------------------------------------------------------------------------
 // Resampling (spec §9)
