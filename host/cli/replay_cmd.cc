@@ -73,11 +73,11 @@ void AddReplay(CLI::App& app) {
       }
       const host::Recording& rec = recordings.back();
       for (const host::Diagnostic& w : rec.warnings) std::fprintf(stderr, "warning: %s\n", w.ToString().c_str());
-      const std::vector<host::Window> windows = host::CutWindows(rec, host::JointFor(rec, dopt.joint));
+      const std::vector<host::RecordedWindow> windows = host::CutWindows(rec, host::JointFor(rec, dopt.joint));
       bool any = false;
-      for (const host::Window& w : windows) any = any || w.accepted();
+      for (const host::RecordedWindow& w : windows) any = any || w.accepted();
       if (!any) no_window += "; " + (windows.empty() ? f + ": no window" : windows.front().Describe());
-      for (const host::Window& w : windows) {
+      for (const host::RecordedWindow& w : windows) {
         if (!w.accepted()) continue;
         beckon::Window win;
         for (const auto& p : w.frames) win.Push(Vec3(p[0], p[1], p[2]));
@@ -124,7 +124,7 @@ void AddReplay(CLI::App& app) {
     for (const host::Recording& rec : recordings) {
       const host::JointChoice joint = host::JointFor(rec, dopt.joint);
       const std::string name = rec.path.substr(rec.path.find_last_of('/') + 1);
-      std::vector<host::Window> windows = host::CutWindows(rec, joint);
+      std::vector<host::RecordedWindow> windows = host::CutWindows(rec, joint);
       // Labelled: tags, or a take whose file name the gesture map knows (Ges04_comehere).
       const bool labelled = !rec.tags.empty() || (!windows.empty() && dopt.gestures.Classify(windows.front()));
       if (!labelled && !windows.empty() && windows.front().accepted()) {
@@ -141,7 +141,7 @@ void AddReplay(CLI::App& app) {
         }
         continue;
       }
-      for (const host::Window& w : windows) {
+      for (const host::RecordedWindow& w : windows) {
         if (!w.accepted()) {
           std::fprintf(stderr, "skipped: %s\n", w.Describe().c_str());
           continue;

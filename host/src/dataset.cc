@@ -88,7 +88,7 @@ std::optional<Gesture> GestureMap::Lookup(const std::string& label) const {
   return it->second;
 }
 
-std::optional<Gesture> GestureMap::Classify(const Window& window) const {
+std::optional<Gesture> GestureMap::Classify(const RecordedWindow& window) const {
   if (window.tag) return ClassifyTag(*window.tag);
   return Lookup(fs::path(window.file).stem().string());
 }
@@ -179,7 +179,7 @@ Dataset LoadRecorded(const std::string& path, const std::vector<std::string>& fi
       continue;
     }
     for (const Diagnostic& w : rec.warnings) d.skipped.push_back(w.ToString());
-    for (const Window& w : CutWindows(rec, JointFor(rec, options.joint))) {
+    for (const RecordedWindow& w : CutWindows(rec, JointFor(rec, options.joint))) {
       if (!w.accepted()) {
         d.skipped.push_back(w.Describe());
         if (rejected++ == 0) first_rejected = w.Describe();

@@ -63,9 +63,9 @@ int RewardValue(beckon::Reward r) {
 
 /// The windows a recording yields; a recording whose format cuts windows on tags but that has
 /// none (an MSRC-12 file without its tagstream) gives its centred take instead.
-std::vector<Window> WindowsOf(const Recording& rec, const DatasetOptions& options) {
+std::vector<RecordedWindow> WindowsOf(const Recording& rec, const DatasetOptions& options) {
   const JointChoice joint = JointFor(rec, options.joint);
-  std::vector<Window> windows = CutWindows(rec, joint);
+  std::vector<RecordedWindow> windows = CutWindows(rec, joint);
   if (windows.empty()) windows.push_back(TakeWindow(rec, joint));
   return windows;
 }
@@ -135,7 +135,7 @@ TeachData LoadTeachData(const std::string& spec, const DatasetOptions& options, 
     } catch (const ReadError&) {
       continue;  // LoadRecorded has listed it in dataset.skipped
     }
-    for (const Window& w : CutWindows(rec, JointFor(rec, options.joint))) {
+    for (const RecordedWindow& w : CutWindows(rec, JointFor(rec, options.joint))) {
       if (!w.accepted()) continue;
       const std::optional<Gesture> g = options.gestures.Classify(w);
       if (!g) continue;
@@ -394,15 +394,15 @@ nlohmann::json TeachSession::PerformRecording(const std::string& bytes, const st
   } catch (const std::exception& e) {
     throw TeachError(422, "unreadable-recording", std::string("cannot read the recording: ") + e.what());
   }
-  std::vector<Window> windows;
+  std::vector<RecordedWindow> windows;
   try {
     windows = WindowsOf(rec, data_.options);
   } catch (const std::exception& e) {
     throw TeachError(422, "no-usable-window", std::string("cannot cut windows: ") + e.what());
   }
   nlohmann::json listed = nlohmann::json::array();
-  std::vector<const Window*> accepted;
-  for (const Window& w : windows) {
+  std::vector<const RecordedWindow*> accepted;
+  for (const RecordedWindow& w : windows) {
     const std::string d = w.Describe();
     const std::optional<Gesture> g = data_.options.gestures.Classify(w);
     if (listed.size() < 50) {
@@ -421,7 +421,7 @@ nlohmann::json TeachSession::PerformRecording(const std::string& bytes, const st
     throw TeachError(400, "bad-window-index", "window " + std::to_string(window) + " does not exist: the recording has " +
                                                   std::to_string(accepted.size()) + " usable window(s)");
   }
-  const Window& w = *accepted[window];
+  const RecordedWindow& w = *accepted[window];
   std::string origin = w.Describe();
   if (origin.rfind(path, 0) == 0) origin = shown_name + origin.substr(path.size());
 

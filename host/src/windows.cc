@@ -63,7 +63,7 @@ ChoiceTracks TracksFor(const Recording& recording, const JointChoice& choice) {
   return out;
 }
 
-Window Reject(Window window, WindowStatus status, std::string reason) {
+RecordedWindow Reject(RecordedWindow window, WindowStatus status, std::string reason) {
   window.status = status;
   window.reason = std::move(reason);
   window.frames.clear();
@@ -71,9 +71,9 @@ Window Reject(Window window, WindowStatus status, std::string reason) {
 }
 
 // Cuts the window centred on `tag`, or for tag = nullopt the one centred in the track (a take).
-Window Cut(const Recording& recording, const ChoiceTracks& tracks, const JointChoice& choice,
+RecordedWindow Cut(const Recording& recording, const ChoiceTracks& tracks, const JointChoice& choice,
            const std::optional<Tag>& tag) {
-  Window window;
+  RecordedWindow window;
   window.file = recording.path;
   window.tag = tag;
   window.tags_path = tag ? recording.tags_path : std::string();
@@ -251,7 +251,7 @@ std::string_view WindowStatusName(WindowStatus status) {
   return "?";
 }
 
-std::string Window::Describe() const {
+std::string RecordedWindow::Describe() const {
   std::string out;
   if (tag) {
     out = tags_path + ":" + std::to_string(tag->line) + ": tag \"";
@@ -265,19 +265,19 @@ std::string Window::Describe() const {
   return out + reason;
 }
 
-std::vector<Window> TagWindows(const Recording& recording, const JointChoice& choice) {
+std::vector<RecordedWindow> TagWindows(const Recording& recording, const JointChoice& choice) {
   const ChoiceTracks tracks = TracksFor(recording, choice);
-  std::vector<Window> windows;
+  std::vector<RecordedWindow> windows;
   windows.reserve(recording.tags.size());
   for (const Tag& tag : recording.tags) windows.push_back(Cut(recording, tracks, choice, tag));
   return windows;
 }
 
-Window TakeWindow(const Recording& recording, const JointChoice& choice) {
+RecordedWindow TakeWindow(const Recording& recording, const JointChoice& choice) {
   return Cut(recording, TracksFor(recording, choice), choice, std::nullopt);
 }
 
-std::vector<Window> CutWindows(const Recording& recording, const JointChoice& choice) {
+std::vector<RecordedWindow> CutWindows(const Recording& recording, const JointChoice& choice) {
   const bool tagged = recording.format == StreamFormat::kMsrc12 ||
                       (recording.format == StreamFormat::kBeckonCsv && !recording.tags.empty());
   if (tagged) return TagWindows(recording, choice);

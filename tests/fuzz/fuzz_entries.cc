@@ -57,11 +57,11 @@ void CheckRecording(const host::Recording& rec) {
 void CheckWindows(const host::Recording& rec) {
   const host::JointChoice choices[] = {host::JointChoice::ActiveHand(), host::JointChoice::Named(host::Joint::kHandRight)};
   for (const host::JointChoice& choice : choices) {
-    const std::vector<host::Window> windows = host::CutWindows(rec, choice);
+    const std::vector<host::RecordedWindow> windows = host::CutWindows(rec, choice);
     // One window per tag (MSRC-12, tagged beckon CSV), else one for the take.
     const bool tagged = rec.format == host::StreamFormat::kMsrc12 || !rec.tags.empty();
     FUZZ_CHECK(windows.size() == (tagged ? rec.tags.size() : 1U));
-    for (const host::Window& w : windows) {
+    for (const host::RecordedWindow& w : windows) {
       (void)w.Describe();
       if (!w.accepted()) {
         FUZZ_CHECK(w.frames.empty());

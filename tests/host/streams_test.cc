@@ -35,7 +35,7 @@ using beckon::host::TagstreamText;
 using beckon::host::TagWindows;
 using beckon::host::TakeWindow;
 using beckon::host::Track;
-using beckon::host::Window;
+using beckon::host::RecordedWindow;
 using beckon::host::WindowStatus;
 
 namespace {
@@ -666,11 +666,11 @@ TEST_CASE("streams: tag windows are centred, shifted inward at both ends, and re
   rec.path = "take.csv";
   rec.tags_path = "take.csv";
   rec.tags = {TagAt(ts[120], 122), TagAt(ts[20], 22), TagAt(ts[290], 292), TagAt(ts[180], 182)};
-  const std::vector<Window> windows = TagWindows(rec, JointChoice::Named(Joint::kHandRight));
+  const std::vector<RecordedWindow> windows = TagWindows(rec, JointChoice::Named(Joint::kHandRight));
   REQUIRE(windows.size() == 4);
 
   const Track track = Resample(rec, Joint::kHandRight);
-  const auto same_frames = [&](const Window& w, std::size_t first) {
+  const auto same_frames = [&](const RecordedWindow& w, std::size_t first) {
     REQUIRE(w.frames.size() == kWindowFrames);
     for (std::size_t i = 0; i < kWindowFrames; ++i) REQUIRE(w.frames[i] == track.positions[first + i]);
   };
@@ -698,7 +698,7 @@ TEST_CASE("streams: tag windows are centred, shifted inward at both ends, and re
   Recording whole =
       Synthetic({Joint::kHandRight}, ts, [](std::size_t f, Joint) { return Ramp(static_cast<double>(f) / 30.0); });
   whole.tags = {TagAt(ts[290], 1)};
-  const std::vector<Window> end = TagWindows(whole, JointChoice::Named(Joint::kHandRight));
+  const std::vector<RecordedWindow> end = TagWindows(whole, JointChoice::Named(Joint::kHandRight));
   REQUIRE(end.size() == 1);
   CHECK(end[0].accepted());
   CHECK(end[0].first_frame == n - kWindowFrames);
@@ -709,7 +709,7 @@ TEST_CASE("streams: windows are rejected for a short track, a tag outside it, or
   const std::vector<std::int64_t> ts = Exact30Hz(149);
   Recording rec = Synthetic({Joint::kHandRight}, ts, [](std::size_t, Joint) { return Point3{1.0F, 1.0F, 1.0F}; });
   rec.tags = {TagAt(ts[70], 3)};
-  std::vector<Window> windows = TagWindows(rec, JointChoice::Named(Joint::kHandRight));
+  std::vector<RecordedWindow> windows = TagWindows(rec, JointChoice::Named(Joint::kHandRight));
   REQUIRE(windows.size() == 1);
   CHECK(windows[0].status == WindowStatus::kTrackTooShort);
   CHECK(windows[0].reason ==
@@ -740,7 +740,7 @@ TEST_CASE("streams: a single take yields its centred 150 frames") {
   const std::vector<std::int64_t> ts = Exact30Hz(200);
   const Recording rec =
       Synthetic({Joint::kHandRight}, ts, [](std::size_t f, Joint) { return Ramp(static_cast<double>(f) / 30.0); });
-  const Window w = TakeWindow(rec, JointChoice::Named(Joint::kHandRight));
+  const RecordedWindow w = TakeWindow(rec, JointChoice::Named(Joint::kHandRight));
   CHECK(w.accepted());
   CHECK_FALSE(w.tag);
   CHECK(w.first_frame == 25);
@@ -750,7 +750,7 @@ TEST_CASE("streams: a single take yields its centred 150 frames") {
 
   const Recording ges04 = ReadRecording(kShared + "/kinect2-laban/Ges04_comehere.csv");
   const Track track = Resample(ges04, Joint::kHandLeft);
-  const Window take = TakeWindow(ges04, JointChoice::Named(Joint::kHandLeft));
+  const RecordedWindow take = TakeWindow(ges04, JointChoice::Named(Joint::kHandLeft));
   REQUIRE(take.accepted());
   CHECK(take.first_frame == (track.size() - kWindowFrames) / 2);
 }
@@ -771,7 +771,7 @@ TEST_CASE("streams: active hand picks the hand with the longer smoothed path") {
           const double amplitude = j == mover ? 0.20 : 0.05;  // both hands move, one more
           return {static_cast<float>(0.3 + amplitude * std::sin(static_cast<double>(f) * 0.2)), 1.0F, 2.0F};
         });
-    const Window w = TakeWindow(rec, JointChoice::ActiveHand());
+    const RecordedWindow w = TakeWindow(rec, JointChoice::ActiveHand());
     REQUIRE(w.accepted());
     CHECK(w.joint == mover);
     const Track track = Resample(rec, mover);
@@ -785,7 +785,7 @@ TEST_CASE("streams: active hand picks the hand with the longer smoothed path") {
                                               {"Ges05_demopoint", Joint::kHandRight}};
   for (const auto& [name, hand] : takes) {
     INFO(name);
-    const std::vector<Window> w =
+    const std::vector<RecordedWindow> w =
         CutWindows(ReadRecording(kShared + "/kinect2-laban/" + name + ".csv"), JointChoice::ActiveHand());
     REQUIRE(w.size() == 1);
     INFO(w[0].Describe());
@@ -811,7 +811,7 @@ TEST_CASE("streams: MSRC-12 subset windows (HAND_RIGHT, gestures 3, 6, 11)") {
     const Recording rec = ReadRecording(file.string());
     warnings += rec.warnings.size();
     for (const auto& w : rec.warnings) MESSAGE(w.ToString());
-    for (const Window& w : CutWindows(rec, JointChoice::Named(Joint::kHandRight))) {
+    for (const RecordedWindow& w : CutWindows(rec, JointChoice::Named(Joint::kHandRight))) {
       ++tags_by_gesture[w.tag->msrc_gesture_id.value_or(0)];
       ++by_status[std::string(beckon::host::WindowStatusName(w.status))];
       if (w.accepted()) {

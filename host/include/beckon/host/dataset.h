@@ -40,7 +40,7 @@ class GestureMap {
   void Set(const std::string& label, Gesture g);
   std::optional<Gesture> Lookup(const std::string& label) const;
   /// The gesture of a window: its tag (id first, then label), else the file stem.
-  std::optional<Gesture> Classify(const Window& window) const;
+  std::optional<Gesture> Classify(const RecordedWindow& window) const;
   /// The gesture of a tag: its MSRC-12 id first, then its label. nullopt: out of vocabulary.
   std::optional<Gesture> ClassifyTag(const Tag& tag) const;
 

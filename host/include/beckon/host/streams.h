@@ -1,9 +1,9 @@
 #pragma once
 // Recorded joint streams for the host harness (issue 3 §1, algorithm spec §9):
 //
-//   file ─▶ Recording (every frame, every joint, timestamps in µs, tags)
-//        ─▶ Track     (one joint resampled to a uniform 30 Hz, gaps marked)
-//        ─▶ Window    (kWindowFrames frames per tag, or centred in a single take)
+//   file ─▶ Recording      (every frame, every joint, timestamps in µs, tags)
+//        ─▶ Track          (one joint resampled to a uniform 30 Hz, gaps marked)
+//        ─▶ RecordedWindow (kWindowFrames frames per tag, or centred in a single take)
 //
 // Three formats, detected from the content (docs/formats.md describes each exactly):
 //   - MSRC-12 `.csv` (+ its `.tagstream` beside it),
@@ -276,7 +276,7 @@ enum class WindowStatus : std::uint8_t {
 std::string_view WindowStatusName(WindowStatus status);
 
 /// One candidate sample: kWindowFrames resampled frames of one joint, or why not.
-struct Window {
+struct RecordedWindow {
   std::string file;                 ///< the recording's path
   std::optional<Tag> tag;           ///< the tag it is centred on; nullopt for a single take
   std::string tags_path;            ///< the file tag->line points into
@@ -298,15 +298,15 @@ struct Window {
 /// kWindowFrames / 2, shifted inward where the track ends. Rejected (with the reason) when
 /// the track is shorter than kWindowFrames, the tag lies outside the track, the joint is
 /// absent, or a frame of the window is invalid. O(frames + tags * kWindowFrames).
-std::vector<Window> TagWindows(const Recording& recording, const JointChoice& choice);
+std::vector<RecordedWindow> TagWindows(const Recording& recording, const JointChoice& choice);
 
 /// A single take: the kWindowFrames frames centred in the track (first frame
 /// (size - kWindowFrames) / 2), with the same rejections as TagWindows.
-Window TakeWindow(const Recording& recording, const JointChoice& choice);
+RecordedWindow TakeWindow(const Recording& recording, const JointChoice& choice);
 
 /// The windows a recording yields: MSRC-12 → TagWindows; Kinect v2 → {TakeWindow};
 /// beckon CSV → TagWindows if it has tags, else {TakeWindow}.
-std::vector<Window> CutWindows(const Recording& recording, const JointChoice& choice);
+std::vector<RecordedWindow> CutWindows(const Recording& recording, const JointChoice& choice);
 
 /// Length of the path through `frames` after one [1,4,6,4,1]/16 pass per axis with clamped
 /// ends (the active-hand measure). 0 for fewer than two frames. O(frames.size()).

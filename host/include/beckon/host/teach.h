@@ -55,7 +55,7 @@ class TeachError : public std::runtime_error {
 /// One recorded window of a known gesture: what a live sensor would deliver for one performance.
 struct GestureWindow {
   Gesture gesture = Gesture::kComeCloser;
-  std::string origin;             ///< Window::Describe() of where it was cut
+  std::string origin;             ///< RecordedWindow::Describe() of where it was cut
   std::vector<Point3> frames;     ///< kWindowFrames resampled frames, metres
   Descriptor raw = Descriptor::Zero();  ///< its unscaled descriptor
 };
