@@ -422,8 +422,7 @@ nlohmann::json TeachSession::PerformRecording(const std::string& bytes, const st
                                                   std::to_string(accepted.size()) + " usable window(s)");
   }
   const RecordedWindow& w = *accepted[window];
-  std::string origin = w.Describe();
-  if (origin.rfind(path, 0) == 0) origin = shown_name + origin.substr(path.size());
+  const std::string origin = w.Describe();
 
   const std::lock_guard<std::mutex> lock(mutex_);
   if (auto_on_) throw TeachError(409, "auto-on", "the automatic teacher is performing: turn it off first");
