@@ -147,16 +147,21 @@ TEST_CASE("learner: options - strict Q, retrain on miss, random initial heading"
   CHECK(distinct == 7);
 }
 
-TEST_CASE("neighbourhoods: small is {s}, large is s and its links, small <= medium <= large") {
-  static Gng<100> g;
+// A full network (100 nodes) grown from 10,000 inputs around three random exemplars.
+void GrowClustered(Gng<100>& g, std::uint64_t seed) {
   REQUIRE(g.Init(GngConfig{}) == Status::kOk);
-  Rng rng(21);
+  Rng rng(seed);
   Descriptor exemplars[3];
   for (auto& e : exemplars) e = test::UniformDescriptor(rng);
   for (int i = 0; i < 10000; ++i) {
     const Descriptor xi = test::ClusteredDescriptor(rng, exemplars, rng.Below(3));
     if (g.Seed(xi) == kNoNode) (void)g.Step(xi, g.FindNearest(xi));
   }
+}
+
+TEST_CASE("neighbourhoods: small is {s}, large is s and its links, small <= medium <= large") {
+  static Gng<100> g;
+  GrowClustered(g, 21);
   int checked = 0;
   int strict_medium = 0;
   for (std::size_t s = 0; s < 100; ++s) {
@@ -190,14 +195,7 @@ TEST_CASE("neighbourhoods: small is {s}, large is s and its links, small <= medi
 
 TEST_CASE("gng: the medium radius alternatives of spec section 4 against a double-precision oracle") {
   static Gng<100> g;
-  REQUIRE(g.Init(GngConfig{}) == Status::kOk);
-  Rng rng(22);
-  Descriptor exemplars[3];
-  for (auto& e : exemplars) e = test::UniformDescriptor(rng);
-  for (int i = 0; i < 10000; ++i) {
-    const Descriptor xi = test::ClusteredDescriptor(rng, exemplars, rng.Below(3));
-    if (g.Seed(xi) == kNoNode) (void)g.Step(xi, g.FindNearest(xi));
-  }
+  GrowClustered(g, 22);
   auto dist = [&](std::size_t a, std::size_t b) { return (g.weight(a).cast<double>() - g.weight(b).cast<double>()).norm(); };
   double edge_sum = 0.0;
   int edges = 0;

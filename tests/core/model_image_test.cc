@@ -697,35 +697,40 @@ TEST_CASE("model image: a version 2 image (before the rejection section) loads w
   CHECK(std::memcmp(again + size - 4 - sizeof none, none, sizeof none) == 0);
 }
 
-TEST_CASE("model image: the descriptor frame is in the config, and a frame byte out of range is refused") {
+// A config byte of the current layout (at `at`, written as `value` for `changed`): it is read
+// back, an engine without the change refuses the image, and the byte set to `bad` with a
+// matching hash and CRC is a config no engine has. The engine stays untouched throughout.
+void CheckConfigByte(const EngineConfig& changed, std::size_t at, std::uint8_t value, std::uint8_t bad) {
   auto& f = GetFixture<GngModel<4>>();
-  EngineConfig body = ImageConfig();
-  body.descriptor.frame = DescriptorFrame::kBody;
-  REQUIRE(f.a.Init(body, 11) == Status::kOk);
+  REQUIRE(f.a.Init(changed, 11) == Status::kOk);
   Train(f.a, 5, 100, 20);
   REQUIRE(SaveModelImage(f.a, f.image, sizeof f.image, &f.size) == Status::kOk);
-  CHECK(f.image[127] == 1);
+  CHECK(f.image[at] == value);
   EngineConfig read;
   REQUIRE(ReadModelImageConfig(f.image, f.size, &read) == Status::kOk);
-  CHECK(read.descriptor.frame == DescriptorFrame::kBody);
-  REQUIRE(f.b.Init(ImageConfig(), 2) == Status::kOk);  // the sensor frame: another engine
+  CHECK(ConfigHash(read) == ConfigHash(changed));
+  REQUIRE(f.b.Init(ImageConfig(), 2) == Status::kOk);  // without the change: another engine
   f.Snapshot();
   CHECK(LoadModelImage(f.b, f.image, f.size) == Status::kConfigMismatch);
   CHECK(f.Unchanged());
-  // Frame byte 2 with a matching hash and CRC: a config no engine has.
   std::memcpy(f.work, f.image, f.size);
-  f.work[127] = 2;
-  const std::uint32_t hash = Crc32(f.work + 20, 109);
+  f.work[at] = bad;
+  const std::uint32_t hash = Crc32(f.work + 20, kRngAt - 20);
   for (int k = 0; k < 4; ++k) f.work[16 + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(hash >> (8 * k));
   FixCrc(f.work, f.size);
   CHECK(ReadModelImageConfig(f.work, f.size, &read) == Status::kCorruptImage);
-  REQUIRE(f.b.Init(body, 2) == Status::kOk);
+  REQUIRE(f.b.Init(changed, 2) == Status::kOk);
   f.Snapshot();
   CHECK(LoadModelImage(f.b, f.work, f.size) == Status::kConfigMismatch);
   CHECK(f.Unchanged());
   REQUIRE(LoadModelImage(f.b, f.image, f.size) == Status::kOk);
 }
 
+TEST_CASE("model image: the descriptor frame is in the config, and a frame byte out of range is refused") {
+  EngineConfig body = ImageConfig();
+  body.descriptor.frame = DescriptorFrame::kBody;
+  CheckConfigByte(body, 127, 1, 2);
+}
 
 // The config the version 3 fixture (data/model_image_v3.h) was written with: V2Config() and
 // options of version 3 (spread of what was taught, the monotone rule, the body frame).
@@ -772,31 +777,12 @@ TEST_CASE("model image: a version 3 image (before the medium rules) loads with t
 }
 
 TEST_CASE("model image: the medium rule is in the config, and a rule byte out of range is refused") {
-  auto& f = GetFixture<GngModel<4>>();
   EngineConfig within = ImageConfig();
   within.learner.medium = MediumRule::kAllWithin;
-  REQUIRE(f.a.Init(within, 11) == Status::kOk);
-  Train(f.a, 5, 100, 20);
-  REQUIRE(SaveModelImage(f.a, f.image, sizeof f.image, &f.size) == Status::kOk);
-  CHECK(f.image[128] == 2);
-  EngineConfig read;
-  REQUIRE(ReadModelImageConfig(f.image, f.size, &read) == Status::kOk);
-  CHECK(read.learner.medium == MediumRule::kAllWithin);
-  REQUIRE(f.b.Init(ImageConfig(), 2) == Status::kOk);
-  f.Snapshot();
-  CHECK(LoadModelImage(f.b, f.image, f.size) == Status::kConfigMismatch);
-  CHECK(f.Unchanged());
-  std::memcpy(f.work, f.image, f.size);
-  f.work[128] = 3;  // with a matching hash and CRC: a rule no engine has
-  const std::uint32_t hash = Crc32(f.work + 20, 109);
-  for (int k = 0; k < 4; ++k) f.work[16 + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(hash >> (8 * k));
-  FixCrc(f.work, f.size);
-  CHECK(ReadModelImageConfig(f.work, f.size, &read) == Status::kCorruptImage);
-  REQUIRE(f.b.Init(within, 2) == Status::kOk);
-  f.Snapshot();
-  CHECK(LoadModelImage(f.b, f.work, f.size) == Status::kConfigMismatch);
-  CHECK(f.Unchanged());
-  REQUIRE(LoadModelImage(f.b, f.image, f.size) == Status::kOk);
+  CheckConfigByte(within, 128, 2, 3);
+  EngineConfig edge = ImageConfig();
+  edge.learner.medium = MediumRule::kEdgeMean;
+  CheckConfigByte(edge, 128, 1, 200);
 }
 
 }  // namespace
