@@ -141,7 +141,7 @@ TEST_CASE("model image: CRC-32 and the config hash") {
   EngineConfig c = base;
   c.descriptor.reserved[0] = 7;  // padding is not hashed
   c.gng.reserved = 9;
-  c.learner.reserved[0] = 3;
+  c.learner.reserved = 3;
   CHECK(ConfigHash(c) == ConfigHash(base));
   // Every field that shapes learning changes the hash.
   int unchanged = 0;
@@ -160,7 +160,7 @@ TEST_CASE("model image: CRC-32 and the config hash") {
   c = base; c.gng.beta = 0.001F; differs(c);
   c = base; c.gng.max_age = 21; differs(c);
   c = base; c.gng.decay = ErrorDecay::kInsertionSteps; differs(c);
-  c = base; c.gng.removal = IsolatedRemoval::kOnePerStep; differs(c);
+  c = base; c.gng.removal = IsolatedRemoval::kAll; differs(c);
   c = base; c.learner.step_len = 0.2F; differs(c);
   c = base; c.learner.delta_max_rad = 0.5F; differs(c);
   c = base; c.learner.radius = Radius::kMedium; differs(c);
@@ -171,6 +171,7 @@ TEST_CASE("model image: CRC-32 and the config hash") {
   c = base; c.learner.rule = UpdateRule::kMonotone; differs(c);
   c = base; c.learner.spread = Spread::kNeighbours; differs(c);
   c = base; c.learner.search = HeadingSearch::kAlternate; differs(c);
+  c = base; c.learner.medium = MediumRule::kEdgeMean; differs(c);
   c = base; c.learner.step_growth = 2.0F; differs(c);
   c = base; c.learner.step_shrink = 0.5F; differs(c);
   c = base; c.learner.step_min = 0.01F; differs(c);
@@ -186,7 +187,7 @@ TEST_CASE("model image: the header is little endian, byte by byte") {
   PrepareTrained(f, false);
   CHECK(f.size == ModelImageCapacity<GngModel<4>>());
   CHECK(f.size == kModelAt + 10 + 4 * kSlotBytes + 6 + 5 + 4);
-  const std::uint8_t head[] = {'B', 'K', 'M', 'I', 3, 0, 1, 20, 4, 0, 0, 0};
+  const std::uint8_t head[] = {'B', 'K', 'M', 'I', 4, 0, 1, 20, 4, 0, 0, 0};
   CHECK(std::memcmp(f.image, head, sizeof head) == 0);
   CHECK(f.image[12] == (f.size & 0xFFU));
   CHECK(f.image[13] == (f.size >> 8U));
