@@ -88,7 +88,7 @@ std::optional<Gesture> GestureMap::Lookup(const std::string& label) const {
   return it->second;
 }
 
-std::optional<Gesture> GestureMap::Classify(const Window& window) const {
+std::optional<Gesture> GestureMap::Classify(const RecordedWindow& window) const {
   if (window.tag) return ClassifyTag(*window.tag);
   return Lookup(fs::path(window.file).stem().string());
 }
@@ -118,10 +118,12 @@ Descriptor RawDescriptor(const std::vector<Point3>& frames, const DescriptorConf
   return raw;
 }
 
-void ScaleAll(Dataset& d, Scaling mode, const std::vector<Descriptor>& extra_raw = {}) {
-  ScalingAccumulator acc;
+void AddAll(ScalingAccumulator& acc, const Dataset& d) {
   for (const Sample& s : d.samples) acc.Add(s.raw);
-  for (const Descriptor& r : extra_raw) acc.Add(r);
+}
+
+// Scales every sample of d by the ranges `acc` collected.
+void ScaleAll(Dataset& d, Scaling mode, const ScalingAccumulator& acc) {
   if (acc.Ranges(mode, &d.descriptor.ranges) != Status::kOk) {
     throw std::runtime_error(d.name + ": the descriptors span no range to scale by");
   }
@@ -177,7 +179,7 @@ Dataset LoadRecorded(const std::string& path, const std::vector<std::string>& fi
       continue;
     }
     for (const Diagnostic& w : rec.warnings) d.skipped.push_back(w.ToString());
-    for (const Window& w : CutWindows(rec, JointFor(rec, options.joint))) {
+    for (const RecordedWindow& w : CutWindows(rec, JointFor(rec, options.joint))) {
       if (!w.accepted()) {
         d.skipped.push_back(w.Describe());
         if (rejected++ == 0) first_rejected = w.Describe();
@@ -211,7 +213,9 @@ Dataset LoadRecorded(const std::string& path, const std::vector<std::string>& fi
     if (why.empty()) why = "; no recordings (.csv) found";
     throw std::runtime_error(path + ": no usable gesture windows" + why);
   }
-  ScaleAll(d, options.scaling);
+  ScalingAccumulator acc;
+  AddAll(acc, d);
+  ScaleAll(d, options.scaling, acc);
   return d;
 }
 
@@ -250,9 +254,11 @@ Dataset MakeIdeal(const Dataset& source, const DatasetOptions& options, std::uin
       d.samples.push_back(std::move(s));
     }
   }
-  std::vector<Descriptor> source_raw;
-  for (const Sample& s : source.samples) source_raw.push_back(s.raw);
-  ScaleAll(d, options.scaling, source_raw);
+  // Spec §1 / §9: the real data's scaling; copies beyond its ranges stay unclamped.
+  ScalingAccumulator acc;
+  AddAll(acc, source);
+  if (options.ideal_scaling == IdealScaling::kSourceAndCopies) AddAll(acc, d);
+  ScaleAll(d, options.scaling, acc);
   return d;
 }
 

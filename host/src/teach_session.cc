@@ -21,7 +21,6 @@
 #include "beckon/host/simulated_teacher.h"
 #include "beckon/host/model_file.h"
 #include "beckon/host/teach.h"
-#include "beckon/host/temp_dir.h"
 #include "beckon/model_image.h"
 #include "teach_live.h"
 
@@ -82,9 +81,9 @@ int RewardValue(beckon::Reward r) {
 
 /// The windows a recording yields; a recording whose format cuts windows on tags but that has
 /// none (an MSRC-12 file without its tagstream) gives its centred take instead.
-std::vector<Window> WindowsOf(const Recording& rec, const DatasetOptions& options) {
+std::vector<RecordedWindow> WindowsOf(const Recording& rec, const DatasetOptions& options) {
   const JointChoice joint = JointFor(rec, options.joint);
-  std::vector<Window> windows = CutWindows(rec, joint);
+  std::vector<RecordedWindow> windows = CutWindows(rec, joint);
   if (windows.empty()) windows.push_back(TakeWindow(rec, joint));
   return windows;
 }
@@ -103,8 +102,8 @@ std::vector<std::uint8_t> ReadModelFile(const std::string& path) {
   return std::move(*bytes);
 }
 
-/// A file name safe to create in a private temp folder: its last path component, with
-/// anything but letters, digits, '.', '-' and '_' replaced.
+/// A file name safe to show: its last path component, with anything but letters, digits,
+/// '.', '-' and '_' replaced.
 std::string SafeFileName(const std::string& name) {
   std::string base = name.substr(name.find_last_of("/\\") == std::string::npos ? 0 : name.find_last_of("/\\") + 1);
   std::string out;
@@ -116,15 +115,6 @@ std::string SafeFileName(const std::string& name) {
   if (out.size() > 100) out.resize(100);
   if (out.empty() || out == "." || out == ".." || out.front() == '.') out = "upload" + out;
   return out;
-}
-
-/// The private folder an upload is read from (the readers take paths).
-std::unique_ptr<TempDir> UploadDir() {
-  try {
-    return std::make_unique<TempDir>("beckon-teach");
-  } catch (const std::runtime_error&) {
-    throw TeachError(500, "internal", "cannot create a temporary folder");
-  }
 }
 
 }  // namespace
@@ -163,7 +153,7 @@ TeachData LoadTeachData(const std::string& spec, const DatasetOptions& options, 
     } catch (const ReadError&) {
       continue;  // LoadRecorded has listed it in dataset.skipped
     }
-    for (const Window& w : CutWindows(rec, JointFor(rec, options.joint))) {
+    for (const RecordedWindow& w : CutWindows(rec, JointFor(rec, options.joint))) {
       if (!w.accepted()) continue;
       const std::optional<Gesture> g = options.gestures.Classify(w);
       if (!g) continue;
@@ -364,7 +354,7 @@ nlohmann::json TeachSession::EpisodeLocked(const Decision& d, const std::vector<
 
   const auto& model = engine_->model();
   NodeIndex members[kMaxNodes];
-  const std::size_t count = model.NeighbourhoodOf(d.node, engine_->config().learner.radius, members);
+  const std::size_t count = model.NeighbourhoodOf(d.node, engine_->config().learner, members);
   nlohmann::json nb = nlohmann::json::array();
   for (std::size_t i = 0; i < count; ++i) nb.push_back(members[i]);
 
@@ -413,16 +403,10 @@ nlohmann::json TeachSession::EpisodeLocked(const Decision& d, const std::vector<
 TeachAnswer TeachSession::PerformRecording(const std::string& bytes, const std::string& name, std::size_t window) {
   if (bytes.empty()) throw TeachError(400, "empty-body", "the upload is empty: send the bytes of a recorded stream file");
   // Read outside the lock: parsing a large recording must not stall the other requests.
-  const std::unique_ptr<TempDir> dir = UploadDir();
-  const std::string path = dir->Path(SafeFileName(name.empty() ? "upload.csv" : name));
-  {
-    std::ofstream out(path, std::ios::binary);
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    if (!out) throw TeachError(500, "internal", "cannot write the upload to a temporary file");
-  }
+  const std::string shown_name = SafeFileName(name.empty() ? "upload.csv" : name);
   Recording rec;
   try {
-    rec = ReadRecording(path, data_.options.format);
+    rec = ParseRecording(shown_name, bytes, data_.options.format);
   } catch (const ReadError& e) {
     std::string why = e.reason();
     if (e.line() > 0) why = "line " + std::to_string(e.line()) + ": " + why;
@@ -430,18 +414,16 @@ TeachAnswer TeachSession::PerformRecording(const std::string& bytes, const std::
   } catch (const std::exception& e) {
     throw TeachError(422, "unreadable-recording", std::string("cannot read the recording: ") + e.what());
   }
-  std::vector<Window> windows;
+  std::vector<RecordedWindow> windows;
   try {
     windows = WindowsOf(rec, data_.options);
   } catch (const std::exception& e) {
     throw TeachError(422, "no-usable-window", std::string("cannot cut windows: ") + e.what());
   }
   nlohmann::json listed = nlohmann::json::array();
-  std::vector<const Window*> accepted;
-  const std::string shown_name = SafeFileName(name.empty() ? "upload.csv" : name);
-  for (const Window& w : windows) {
-    std::string d = w.Describe();
-    if (d.rfind(path, 0) == 0) d = shown_name + d.substr(path.size());  // hide the temp folder
+  std::vector<const RecordedWindow*> accepted;
+  for (const RecordedWindow& w : windows) {
+    const std::string d = w.Describe();
     const std::optional<Gesture> g = data_.options.gestures.Classify(w);
     if (listed.size() < 50) {
       listed.push_back({{"accepted", w.accepted()},
@@ -459,9 +441,8 @@ TeachAnswer TeachSession::PerformRecording(const std::string& bytes, const std::
     throw TeachError(400, "bad-window-index", "window " + std::to_string(window) + " does not exist: the recording has " +
                                                   std::to_string(accepted.size()) + " usable window(s)");
   }
-  const Window& w = *accepted[window];
-  std::string origin = w.Describe();
-  if (origin.rfind(path, 0) == 0) origin = shown_name + origin.substr(path.size());
+  const RecordedWindow& w = *accepted[window];
+  const std::string origin = w.Describe();
 
   const std::lock_guard<std::mutex> lock(mutex_);
   if (auto_on_) throw TeachError(409, "auto-on", "the automatic teacher is performing: turn it off first");
@@ -839,7 +820,7 @@ nlohmann::json TeachSession::StateLocked() const {
   if (last_ && last_->decision.node != kNoNode && model.alive(last_->decision.node)) {
     const NodeIndex n = last_->decision.node;
     NodeIndex members[kMaxNodes];
-    const std::size_t count = model.NeighbourhoodOf(n, cfg.learner.radius, members);
+    const std::size_t count = model.NeighbourhoodOf(n, cfg.learner, members);
     nlohmann::json nb = nlohmann::json::array();
     for (std::size_t i = 0; i < count; ++i) {
       const NodeIndex m = members[i];

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <string>
 #include <vector>
@@ -24,15 +25,17 @@ using beckon::host::JointChoice;
 using beckon::host::kWindowFrames;
 using beckon::host::Point3;
 using beckon::host::ReadError;
+using beckon::host::ParseRecording;
 using beckon::host::ReadRecording;
 using beckon::host::Recording;
 using beckon::host::Resample;
 using beckon::host::StreamFormat;
 using beckon::host::Tag;
+using beckon::host::TagstreamText;
 using beckon::host::TagWindows;
 using beckon::host::TakeWindow;
 using beckon::host::Track;
-using beckon::host::Window;
+using beckon::host::RecordedWindow;
 using beckon::host::WindowStatus;
 
 namespace {
@@ -337,6 +340,57 @@ TEST_CASE("streams: errors name the file, the line and the reason") {
   }
 }
 
+TEST_CASE("streams: the memory reader gives what the file reader gives, and names its text in errors") {
+  const auto slurp = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  const std::string path = kFixtures + "/P2_2_3_p05.csv";
+  const std::string csv = slurp(path);
+  const std::string tags = slurp(kFixtures + "/P2_2_3_p05.tagstream");
+  REQUIRE_FALSE(csv.empty());
+  const Recording file = ReadRecording(path);
+  const Recording memory =
+      ParseRecording("upload.csv", csv, StreamFormat::kAuto, TagstreamText{"upload.tagstream", tags});
+  CHECK(memory.path == "upload.csv");
+  CHECK(memory.format == StreamFormat::kMsrc12);
+  CHECK(memory.warnings.empty());
+  CHECK(memory.timestamps_us == file.timestamps_us);
+  CHECK(memory.positions == file.positions);
+  CHECK(memory.tracked == file.tracked);
+  REQUIRE(memory.tags.size() == file.tags.size());
+  for (std::size_t i = 0; i < file.tags.size(); ++i) {
+    CHECK(memory.tags[i].timestamp_us == file.tags[i].timestamp_us);
+    CHECK(memory.tags[i].gesture == file.tags[i].gesture);
+    CHECK(memory.tags[i].line == file.tags[i].line);
+  }
+  CHECK(memory.tags_path == "upload.tagstream");
+  // Without a tagstream: no tags, and a warning that says why (no file is looked for).
+  const Recording untagged = ParseRecording(path, csv, StreamFormat::kMsrc12);
+  CHECK(untagged.tags.empty());
+  REQUIRE(untagged.warnings.size() == 1);
+  CHECK(untagged.warnings[0].reason.find("no tagstream given") != std::string::npos);
+
+  const auto expect = [](const std::string& text, std::size_t line, const std::string& reason) {
+    bool thrown = false;
+    try {
+      (void)ParseRecording("mem.csv", text, StreamFormat::kAuto);
+    } catch (const ReadError& e) {
+      thrown = true;
+      INFO("what(): ", std::string(e.what()));
+      CHECK(e.file() == "mem.csv");
+      CHECK(e.line() == line);
+      CHECK(e.reason().find(reason) != std::string::npos);
+      CHECK(std::string(e.what()) == (line == 0 ? "mem.csv: " : "mem.csv:" + std::to_string(line) + ": ") + e.reason());
+    }
+    CHECK(thrown);
+  };
+  expect("", 0, "file is empty");
+  expect(std::string("\xFF\xFEt\0i\0", 6), 1, "UTF-16 text");
+  expect(MsrcRows(2) + "\x7F" "ELF", 3, "binary data: control byte 0x7F at column 1");
+  expect("timestamp_us,HEAD.x,HEAD.y,HEAD.z\n", 1, "no frames");
+}
+
 TEST_CASE("streams: CRLF, LF and lone CR line ends read the same") {
   const TempDir dir;
   const std::string lf = "timestamp_us,HEAD.x,HEAD.y,HEAD.z,gesture\n0,1,2,3,\n33333,1,2,4,wave\n66667,1,2,5,\n";
@@ -612,11 +666,11 @@ TEST_CASE("streams: tag windows are centred, shifted inward at both ends, and re
   rec.path = "take.csv";
   rec.tags_path = "take.csv";
   rec.tags = {TagAt(ts[120], 122), TagAt(ts[20], 22), TagAt(ts[290], 292), TagAt(ts[180], 182)};
-  const std::vector<Window> windows = TagWindows(rec, JointChoice::Named(Joint::kHandRight));
+  const std::vector<RecordedWindow> windows = TagWindows(rec, JointChoice::Named(Joint::kHandRight));
   REQUIRE(windows.size() == 4);
 
   const Track track = Resample(rec, Joint::kHandRight);
-  const auto same_frames = [&](const Window& w, std::size_t first) {
+  const auto same_frames = [&](const RecordedWindow& w, std::size_t first) {
     REQUIRE(w.frames.size() == kWindowFrames);
     for (std::size_t i = 0; i < kWindowFrames; ++i) REQUIRE(w.frames[i] == track.positions[first + i]);
   };
@@ -644,7 +698,7 @@ TEST_CASE("streams: tag windows are centred, shifted inward at both ends, and re
   Recording whole =
       Synthetic({Joint::kHandRight}, ts, [](std::size_t f, Joint) { return Ramp(static_cast<double>(f) / 30.0); });
   whole.tags = {TagAt(ts[290], 1)};
-  const std::vector<Window> end = TagWindows(whole, JointChoice::Named(Joint::kHandRight));
+  const std::vector<RecordedWindow> end = TagWindows(whole, JointChoice::Named(Joint::kHandRight));
   REQUIRE(end.size() == 1);
   CHECK(end[0].accepted());
   CHECK(end[0].first_frame == n - kWindowFrames);
@@ -655,7 +709,7 @@ TEST_CASE("streams: windows are rejected for a short track, a tag outside it, or
   const std::vector<std::int64_t> ts = Exact30Hz(149);
   Recording rec = Synthetic({Joint::kHandRight}, ts, [](std::size_t, Joint) { return Point3{1.0F, 1.0F, 1.0F}; });
   rec.tags = {TagAt(ts[70], 3)};
-  std::vector<Window> windows = TagWindows(rec, JointChoice::Named(Joint::kHandRight));
+  std::vector<RecordedWindow> windows = TagWindows(rec, JointChoice::Named(Joint::kHandRight));
   REQUIRE(windows.size() == 1);
   CHECK(windows[0].status == WindowStatus::kTrackTooShort);
   CHECK(windows[0].reason ==
@@ -686,7 +740,7 @@ TEST_CASE("streams: a single take yields its centred 150 frames") {
   const std::vector<std::int64_t> ts = Exact30Hz(200);
   const Recording rec =
       Synthetic({Joint::kHandRight}, ts, [](std::size_t f, Joint) { return Ramp(static_cast<double>(f) / 30.0); });
-  const Window w = TakeWindow(rec, JointChoice::Named(Joint::kHandRight));
+  const RecordedWindow w = TakeWindow(rec, JointChoice::Named(Joint::kHandRight));
   CHECK(w.accepted());
   CHECK_FALSE(w.tag);
   CHECK(w.first_frame == 25);
@@ -696,7 +750,7 @@ TEST_CASE("streams: a single take yields its centred 150 frames") {
 
   const Recording ges04 = ReadRecording(kShared + "/kinect2-laban/Ges04_comehere.csv");
   const Track track = Resample(ges04, Joint::kHandLeft);
-  const Window take = TakeWindow(ges04, JointChoice::Named(Joint::kHandLeft));
+  const RecordedWindow take = TakeWindow(ges04, JointChoice::Named(Joint::kHandLeft));
   REQUIRE(take.accepted());
   CHECK(take.first_frame == (track.size() - kWindowFrames) / 2);
 }
@@ -717,7 +771,7 @@ TEST_CASE("streams: active hand picks the hand with the longer smoothed path") {
           const double amplitude = j == mover ? 0.20 : 0.05;  // both hands move, one more
           return {static_cast<float>(0.3 + amplitude * std::sin(static_cast<double>(f) * 0.2)), 1.0F, 2.0F};
         });
-    const Window w = TakeWindow(rec, JointChoice::ActiveHand());
+    const RecordedWindow w = TakeWindow(rec, JointChoice::ActiveHand());
     REQUIRE(w.accepted());
     CHECK(w.joint == mover);
     const Track track = Resample(rec, mover);
@@ -731,7 +785,7 @@ TEST_CASE("streams: active hand picks the hand with the longer smoothed path") {
                                               {"Ges05_demopoint", Joint::kHandRight}};
   for (const auto& [name, hand] : takes) {
     INFO(name);
-    const std::vector<Window> w =
+    const std::vector<RecordedWindow> w =
         CutWindows(ReadRecording(kShared + "/kinect2-laban/" + name + ".csv"), JointChoice::ActiveHand());
     REQUIRE(w.size() == 1);
     INFO(w[0].Describe());
@@ -757,7 +811,7 @@ TEST_CASE("streams: MSRC-12 subset windows (HAND_RIGHT, gestures 3, 6, 11)") {
     const Recording rec = ReadRecording(file.string());
     warnings += rec.warnings.size();
     for (const auto& w : rec.warnings) MESSAGE(w.ToString());
-    for (const Window& w : CutWindows(rec, JointChoice::Named(Joint::kHandRight))) {
+    for (const RecordedWindow& w : CutWindows(rec, JointChoice::Named(Joint::kHandRight))) {
       ++tags_by_gesture[w.tag->msrc_gesture_id.value_or(0)];
       ++by_status[std::string(beckon::host::WindowStatusName(w.status))];
       if (w.accepted()) {

@@ -1,9 +1,9 @@
 #pragma once
 // Recorded joint streams for the host harness (issue 3 §1, algorithm spec §9):
 //
-//   file ─▶ Recording (every frame, every joint, timestamps in µs, tags)
-//        ─▶ Track     (one joint resampled to a uniform 30 Hz, gaps marked)
-//        ─▶ Window    (kWindowFrames frames per tag, or centred in a single take)
+//   file ─▶ Recording      (every frame, every joint, timestamps in µs, tags)
+//        ─▶ Track          (one joint resampled to a uniform 30 Hz, gaps marked)
+//        ─▶ RecordedWindow (kWindowFrames frames per tag, or centred in a single take)
 //
 // Three formats, detected from the content (docs/formats.md describes each exactly):
 //   - MSRC-12 `.csv` (+ its `.tagstream` beside it),
@@ -194,9 +194,18 @@ StreamFormat DetectFormat(const std::string& path);
 /// is a warning (no tags). Throws ReadError on anything it cannot read. Cost: O(file size).
 Recording ReadRecording(const std::string& path, StreamFormat format = StreamFormat::kAuto);
 
-/// ReadRecording on text already in memory (a live stream's header and rows); `path` names
-/// it in diagnostics. Same checks, same errors.
-Recording ParseRecording(const std::string& path, std::string_view content, StreamFormat format);
+/// A tagstream already in memory: the name its diagnostics give it and its text.
+struct TagstreamText {
+  std::string name;
+  std::string_view content;
+};
+
+/// ReadRecording on text already in memory (an upload, a live stream's header and rows, a
+/// fuzzer's input); `name` names it in diagnostics (`name:line: reason`). Same checks, same
+/// errors. An MSRC-12 recording takes its tags from `tagstream`; without one it has no tags
+/// (a warning). Nothing touches the file system.
+Recording ParseRecording(const std::string& name, std::string_view content, StreamFormat format,
+                         const std::optional<TagstreamText>& tagstream = std::nullopt);
 
 /// Writes `recording` as beckon CSV (docs/formats.md): every joint of the recording, untracked
 /// joints as 0,0,0, and a `gesture` column when there are tags (each on the row of its
@@ -206,6 +215,8 @@ Recording ParseRecording(const std::string& path, std::string_view content, Stre
 /// comma, a control character other than tab, or surrounding spaces) and std::runtime_error if the file
 /// cannot be written.
 void WriteBeckonCsv(const Recording& recording, const std::string& path);
+/// The text WriteBeckonCsv writes, in memory; `name` names it in the same errors.
+std::string BeckonCsvText(const Recording& recording, const std::string& name);
 
 // ---------------------------------------------------------------------------------------------
 // Resampling (spec §9)
@@ -265,7 +276,7 @@ enum class WindowStatus : std::uint8_t {
 std::string_view WindowStatusName(WindowStatus status);
 
 /// One candidate sample: kWindowFrames resampled frames of one joint, or why not.
-struct Window {
+struct RecordedWindow {
   std::string file;                 ///< the recording's path
   std::optional<Tag> tag;           ///< the tag it is centred on; nullopt for a single take
   std::string tags_path;            ///< the file tag->line points into
@@ -287,15 +298,15 @@ struct Window {
 /// kWindowFrames / 2, shifted inward where the track ends. Rejected (with the reason) when
 /// the track is shorter than kWindowFrames, the tag lies outside the track, the joint is
 /// absent, or a frame of the window is invalid. O(frames + tags * kWindowFrames).
-std::vector<Window> TagWindows(const Recording& recording, const JointChoice& choice);
+std::vector<RecordedWindow> TagWindows(const Recording& recording, const JointChoice& choice);
 
 /// A single take: the kWindowFrames frames centred in the track (first frame
 /// (size - kWindowFrames) / 2), with the same rejections as TagWindows.
-Window TakeWindow(const Recording& recording, const JointChoice& choice);
+RecordedWindow TakeWindow(const Recording& recording, const JointChoice& choice);
 
 /// The windows a recording yields: MSRC-12 → TagWindows; Kinect v2 → {TakeWindow};
 /// beckon CSV → TagWindows if it has tags, else {TakeWindow}.
-std::vector<Window> CutWindows(const Recording& recording, const JointChoice& choice);
+std::vector<RecordedWindow> CutWindows(const Recording& recording, const JointChoice& choice);
 
 /// Length of the path through `frames` after one [1,4,6,4,1]/16 pass per axis with clamped
 /// ends (the active-hand measure). 0 for fewer than two frames. O(frames.size()).
