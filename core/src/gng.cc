@@ -131,19 +131,49 @@ struct Best2 {
 #if defined(__x86_64__) && !defined(BECKON_SCALAR_DISTANCE)
 static_assert(kNodeLanes == 16 && kDescriptorDim == 20, "gng_lanes.h: blocks of 16 nodes, 20 components");
 
-// The widest kernel this CPU runs, chosen once.
-lanes::Kernel PickKernel() {
+struct Kernels {
+  lanes::Kernel nearest;
+  lanes::MoveKernel move;
+  lanes::ScaleKernel scale;
+  std::size_t width;
+};
+
+// The widest kernels this CPU runs, chosen once.
+Kernels PickKernels() {
   __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f")) return lanes::Nearest16;
-  if (__builtin_cpu_supports("avx2")) return lanes::Nearest8;
-  return lanes::Nearest4;
+  if (__builtin_cpu_supports("avx512f")) return {lanes::Nearest16, lanes::Move16, lanes::Scale16, 16U};
+  if (__builtin_cpu_supports("avx2")) return {lanes::Nearest8, lanes::Move8, lanes::Scale8, 8U};
+  return {lanes::Nearest4, lanes::Move4, lanes::Scale4, 4U};
 }
 
-lanes::Kernel Kernel() {
-  static const lanes::Kernel kernel = PickKernel();
-  return kernel;
+const Kernels& Kernel() {
+  static const Kernels kernels = PickKernels();
+  return kernels;
 }
 #endif
+
+// Step 4: s1 moves by eps_b, its neighbours by eps_n. On the host one block of 16 nodes at a
+// time (the neighbours of a block are 16 bits of s1's adjacency row); on a Cortex-M the
+// neighbour walk of Step moves them instead.
+void MoveWinnerAndNeighbours(const GngView& v, std::size_t s1, const Descriptor& xi) {
+  const GngConfig& c = *v.config;
+#if defined(__x86_64__) && !defined(BECKON_SCALAR_DISTANCE)
+  const lanes::MoveKernel move = Kernel().move;
+  const std::uint32_t* row = Row(v, s1);
+  for (std::size_t b = 0; b < v.stride / kNodeLanes; ++b) {
+    const std::size_t first = b * kNodeLanes;
+    std::uint32_t nodes = first < v.capacity ? (row[first / 32U] >> (first % 32U)) & 0xFFFFU : 0U;
+    const bool has_winner = s1 / kNodeLanes == b;
+    if (has_winner) nodes |= 1U << (s1 % kNodeLanes);
+    if (nodes != 0U) {
+      move(v.weight + first * kDescriptorDim, xi.data(), nodes,
+           has_winner ? static_cast<std::int32_t>(s1 % kNodeLanes) : -1, c.eps_b, c.eps_n);
+    }
+  }
+#else
+  MoveToward(v, s1, xi, c.eps_b);
+#endif
+}
 
 }  // namespace
 
@@ -209,7 +239,7 @@ Nearest FindNearestScalar(const ConstGngView& v, const Descriptor& xi) {
 Nearest FindNearest(const ConstGngView& v, const Descriptor& xi, float* scratch) {
 #if defined(__x86_64__) && !defined(BECKON_SCALAR_DISTANCE)
   lanes::Result r{};
-  Kernel()(xi.data(), v.weight, v.alive, v.stride, scratch, &r);
+  Kernel().nearest(xi.data(), v.weight, v.alive, v.stride, scratch, &r);
   Nearest n;
   if (r.s1 >= 0) n = Nearest{static_cast<NodeIndex>(r.s1), kNoNode, r.d1, 0.0F};
   if (r.s2 >= 0) {
@@ -225,8 +255,7 @@ Nearest FindNearest(const ConstGngView& v, const Descriptor& xi, float* scratch)
 
 std::size_t NearestLanes() {
 #if defined(__x86_64__) && !defined(BECKON_SCALAR_DISTANCE)
-  const lanes::Kernel k = Kernel();
-  return k == lanes::Nearest16 ? 16U : k == lanes::Nearest8 ? 8U : 4U;
+  return Kernel().width;
 #else
   return 1U;
 #endif
@@ -251,9 +280,9 @@ GngStepResult Step(const GngView& v, const Descriptor& xi, const Nearest& neares
   // and under kAll remove a node its dropped edge left isolated: only s1's former neighbours
   // can become isolated (there are never isolated nodes otherwise), and whether one is
   // depends on its own edges only, which the rest of this walk does not touch.
-  MoveToward(v, s1, xi, c.eps_b);
+  MoveWinnerAndNeighbours(v, s1, xi);
   ForEachNeighbour(v, s1, [&](std::size_t j) {
-    MoveToward(v, j, xi, c.eps_n);
+    if (kNodeLanes == 1) MoveToward(v, j, xi, c.eps_n);  // the host moved them all above
     std::uint8_t& age = Age(v, s1, j);
     age = static_cast<std::uint8_t>(age + 1U);
     if (age <= c.max_age) return;
@@ -282,7 +311,11 @@ GngStepResult Step(const GngView& v, const Descriptor& xi, const Nearest& neares
   // Free slots hold 0, so the loop needs no alive test (and vectorises).
   if (c.decay == ErrorDecay::kEveryStep || insertion_step) {
     const float keep = 1.0F - c.beta;
+#if defined(__x86_64__) && !defined(BECKON_SCALAR_DISTANCE)
+    Kernel().scale(v.error, v.capacity, keep);
+#else
     for (std::size_t i = 0; i < v.capacity; ++i) v.error[i] *= keep;
+#endif
   }
   return result;
 }

@@ -33,4 +33,22 @@ void Nearest16(const float* x, const float* w, const std::uint8_t* alive, std::s
 void Nearest8(const float* x, const float* w, const std::uint8_t* alive, std::size_t stride, float* dist, Result* out);
 void Nearest4(const float* x, const float* w, const std::uint8_t* alive, std::size_t stride, float* dist, Result* out);
 
+/// GNG step 4 on one block of 16 nodes (`block`: 20 x 16 floats): every node l whose bit is
+/// set in `nodes` moves by w += rate * (x - w), rate = eps_b for lane `winner`, else eps_n;
+/// the other lanes keep their bits. Each lane does the scalar update's operations, so the
+/// result is the scalar loop's, node by node.
+using MoveKernel = void (*)(float* block, const float* x, std::uint32_t nodes, std::int32_t winner, float eps_b,
+                            float eps_n);
+
+void Move16(float* block, const float* x, std::uint32_t nodes, std::int32_t winner, float eps_b, float eps_n);
+void Move8(float* block, const float* x, std::uint32_t nodes, std::int32_t winner, float eps_b, float eps_n);
+void Move4(float* block, const float* x, std::uint32_t nodes, std::int32_t winner, float eps_b, float eps_n);
+
+/// GNG step 8: p[i] *= keep for i < n (the errors' decay), kW at a time.
+using ScaleKernel = void (*)(float* p, std::size_t n, float keep);
+
+void Scale16(float* p, std::size_t n, float keep);
+void Scale8(float* p, std::size_t n, float keep);
+void Scale4(float* p, std::size_t n, float keep);
+
 }  // namespace beckon::gng::lanes

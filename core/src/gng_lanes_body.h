@@ -167,6 +167,37 @@ BECKON_LANES_INLINE void NearestBody(const float* x, const float* w, const std::
   out->d2 = d2;
 }
 
+// The block in kW-lane parts; a part without a moving node is not touched.
+BECKON_LANES_INLINE void MoveBody(float* block, const float* x, std::uint32_t nodes, std::int32_t winner, float eps_b,
+                                  float eps_n) {
+  const I iota = BECKON_LANES_IOTA;
+  for (std::size_t part = 0; part < kBlock; part += kW) {
+    const std::uint32_t bits = (nodes >> part) & ((1U << kW) - 1U);
+    if (bits == 0U) continue;
+    const I moving = ((I{} + static_cast<std::int32_t>(bits)) >> iota & 1) != 0;
+    const F rate = (iota + static_cast<std::int32_t>(part)) == winner ? F{} + eps_b : F{} + eps_n;
+    for (std::size_t k = 0; k < kDim; ++k) {
+      float* p = block + k * kBlock + part;
+      F wk;
+      Load(&wk, p);
+      const F moved = wk + rate * (x[k] - wk);
+      wk = moving ? moved : wk;
+      __builtin_memcpy(p, &wk, sizeof wk);
+    }
+  }
+}
+
+BECKON_LANES_INLINE void ScaleBody(float* p, std::size_t n, float keep) {
+  std::size_t i = 0;
+  for (; i + kW <= n; i += kW) {
+    F v;
+    Load(&v, p + i);
+    v *= keep;
+    __builtin_memcpy(p + i, &v, sizeof v);
+  }
+  for (; i < n; ++i) p[i] *= keep;
+}
+
 #undef BECKON_LANES_INLINE
 #undef BECKON_LANES_IOTA
 #undef BECKON_LANES_XOR

@@ -179,6 +179,54 @@ TEST_CASE_TEMPLATE("gng: every nearest-node search gives the reference's nodes a
   CHECK(g.size() == kCap);
 }
 
+#ifdef BECKON_TEST_LANES
+// The host's step 4 and step 8 kernels against the scalar update, bit for bit: moving lanes
+// get w + rate * (x - w) (eps_b for the winner), the others keep their bits (-0 included).
+TEST_CASE("gng: every width's move and decay kernels give the scalar update's bits") {
+  const bool runs[3] = {__builtin_cpu_supports("avx512f") != 0, __builtin_cpu_supports("avx2") != 0, true};
+  const gng::lanes::MoveKernel moves[3] = {gng::lanes::Move16, gng::lanes::Move8, gng::lanes::Move4};
+  const gng::lanes::ScaleKernel scales[3] = {gng::lanes::Scale16, gng::lanes::Scale8, gng::lanes::Scale4};
+  Rng rng(5);
+  int bad = 0;
+  int moved = 0;
+  for (int round = 0; round < 200; ++round) {
+    float block[kDescriptorDim * 16];
+    for (float& w : block) w = rng.Uniform(-2.0F, 2.0F);
+    block[round % (kDescriptorDim * 16)] = -0.0F;
+    const Descriptor x = test::UniformDescriptor(rng);
+    const std::uint32_t nodes = round == 0 ? 0U : rng.Below(1U << 16U);
+    const std::int32_t winner = round % 3 == 0 ? -1 : static_cast<std::int32_t>(rng.Below(16U));
+    const float eps_b = 0.05F;
+    const float eps_n = round % 5 == 0 ? 0.0F : 0.0006F;
+    float want[kDescriptorDim * 16];
+    for (std::size_t l = 0; l < 16; ++l) {
+      const bool moving = ((nodes >> l) & 1U) != 0U;
+      moved += moving ? 1 : 0;
+      const float rate = static_cast<std::int32_t>(l) == winner ? eps_b : eps_n;
+      for (std::size_t k = 0; k < kDescriptorDim; ++k) {
+        const float w = block[k * 16 + l];
+        want[k * 16 + l] = moving ? w + rate * (x[static_cast<Eigen::Index>(k)] - w) : w;
+      }
+    }
+    const std::size_t n = 1U + rng.Below(kDescriptorDim * 16U);  // with and without a tail
+    float want_scaled[kDescriptorDim * 16];
+    for (std::size_t i = 0; i < kDescriptorDim * 16; ++i) want_scaled[i] = i < n ? block[i] * 0.9995F : block[i];
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (!runs[k]) continue;
+      float got[kDescriptorDim * 16];
+      std::memcpy(got, block, sizeof got);
+      moves[k](got, x.data(), nodes, winner, eps_b, eps_n);
+      bad += std::memcmp(got, want, sizeof got) == 0 ? 0 : 1;
+      std::memcpy(got, block, sizeof got);
+      scales[k](got, n, 0.9995F);
+      bad += std::memcmp(got, want_scaled, sizeof got) == 0 ? 0 : 1;
+    }
+  }
+  CHECK(moved > 1000);
+  CHECK(bad == 0);
+}
+#endif
+
 TEST_CASE("gng: a new node lies halfway between q and f and takes over their edge") {
   Gng<4> g;
   GngConfig config;
