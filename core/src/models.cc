@@ -25,17 +25,25 @@ std::size_t GngNeighbourhood(const ConstGngView& g, NodeIndex s, Radius radius, 
     return n;
   }
   // INTERPRETED (spec §4): mu = mean feature distance of s's linked neighbours from s.
+  // The neighbours go to out[1..] with their distances, which the filter then reuses (the
+  // first kKept of them: a node with more links computes the rest again, same bits).
+  constexpr std::size_t kKept = 16;
+  float kept[kKept];
   float sum = 0.0F;
   std::size_t links = 0;
   gng::ForEachNeighbour(g, s, [&](NodeIndex j) {
-    sum += NodeDistance(g, j, s);
-    ++links;
+    const float d = NodeDistance(g, j, s);
+    if (links < kKept) kept[links] = d;
+    sum += d;
+    out[1 + links++] = j;
   });
   if (links == 0) return n;
   const float mean = sum / static_cast<float>(links);
-  gng::ForEachNeighbour(g, s, [&](NodeIndex j) {
-    if (!(NodeDistance(g, j, s) > mean)) out[n++] = j;
-  });
+  for (std::size_t i = 0; i < links; ++i) {  // in place: n <= 1 + i
+    const NodeIndex j = out[1 + i];
+    const float d = i < kKept ? kept[i] : NodeDistance(g, j, s);
+    if (!(d > mean)) out[n++] = j;
+  }
   return n;
 }
 
