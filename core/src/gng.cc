@@ -153,23 +153,11 @@ const Kernels& Kernel() {
 #endif
 
 // Step 4: s1 moves by eps_b, its neighbours by eps_n. On the host one block of 16 nodes at a
-// time (the neighbours of a block are 16 bits of s1's adjacency row); on a Cortex-M the
-// neighbour walk of Step moves them instead.
+// time; on a Cortex-M the neighbour walk of Step moves the neighbours.
 void MoveWinnerAndNeighbours(const GngView& v, std::size_t s1, const Descriptor& xi) {
   const GngConfig& c = *v.config;
 #if defined(__x86_64__) && !defined(BECKON_SCALAR_DISTANCE)
-  const lanes::MoveKernel move = Kernel().move;
-  const std::uint32_t* row = Row(v, s1);
-  for (std::size_t b = 0; b < v.stride / kNodeLanes; ++b) {
-    const std::size_t first = b * kNodeLanes;
-    std::uint32_t nodes = first < v.capacity ? (row[first / 32U] >> (first % 32U)) & 0xFFFFU : 0U;
-    const bool has_winner = s1 / kNodeLanes == b;
-    if (has_winner) nodes |= 1U << (s1 % kNodeLanes);
-    if (nodes != 0U) {
-      move(v.weight + first * kDescriptorDim, xi.data(), nodes,
-           has_winner ? static_cast<std::int32_t>(s1 % kNodeLanes) : -1, c.eps_b, c.eps_n);
-    }
-  }
+  Kernel().move(v.weight, xi.data(), Row(v, s1), v.stride, s1, c.eps_b, c.eps_n);
 #else
   MoveToward(v, s1, xi, c.eps_b);
 #endif

@@ -33,16 +33,19 @@ void Nearest16(const float* x, const float* w, const std::uint8_t* alive, std::s
 void Nearest8(const float* x, const float* w, const std::uint8_t* alive, std::size_t stride, float* dist, Result* out);
 void Nearest4(const float* x, const float* w, const std::uint8_t* alive, std::size_t stride, float* dist, Result* out);
 
-/// GNG step 4 on one block of 16 nodes (`block`: 20 x 16 floats): every node l whose bit is
-/// set in `nodes` moves by w += rate * (x - w), rate = eps_b for lane `winner`, else eps_n;
-/// the other lanes keep their bits. Each lane does the scalar update's operations, so the
-/// result is the scalar loop's, node by node.
-using MoveKernel = void (*)(float* block, const float* x, std::uint32_t nodes, std::int32_t winner, float eps_b,
-                            float eps_n);
+/// GNG step 4: in w (stride / 16 blocks of 20 x 16 floats), node `winner` moves by
+/// w += eps_b * (x - w) and every node whose bit is set in `row` (the winner's adjacency row,
+/// 32 nodes a word) by w += eps_n * (x - w); the other nodes keep their bits. Each lane does
+/// the scalar update's operations, so the result is the scalar loop's, node by node.
+using MoveKernel = void (*)(float* w, const float* x, const std::uint32_t* row, std::size_t stride, std::size_t winner,
+                            float eps_b, float eps_n);
 
-void Move16(float* block, const float* x, std::uint32_t nodes, std::int32_t winner, float eps_b, float eps_n);
-void Move8(float* block, const float* x, std::uint32_t nodes, std::int32_t winner, float eps_b, float eps_n);
-void Move4(float* block, const float* x, std::uint32_t nodes, std::int32_t winner, float eps_b, float eps_n);
+void Move16(float* w, const float* x, const std::uint32_t* row, std::size_t stride, std::size_t winner, float eps_b,
+            float eps_n);
+void Move8(float* w, const float* x, const std::uint32_t* row, std::size_t stride, std::size_t winner, float eps_b,
+           float eps_n);
+void Move4(float* w, const float* x, const std::uint32_t* row, std::size_t stride, std::size_t winner, float eps_b,
+           float eps_n);
 
 /// GNG step 8: p[i] *= keep for i < n (the errors' decay), kW at a time.
 using ScaleKernel = void (*)(float* p, std::size_t n, float keep);

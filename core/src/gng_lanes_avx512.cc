@@ -6,8 +6,9 @@ namespace beckon::gng::lanes {
 void Nearest16(const float* x, const float* w, const std::uint8_t* alive, std::size_t stride, float* dist, Result* out) {
   NearestBody(x, w, alive, stride, dist, out);
 }
-void Move16(float* block, const float* x, std::uint32_t nodes, std::int32_t winner, float eps_b, float eps_n) {
-  MoveBody(block, x, nodes, winner, eps_b, eps_n);
+void Move16(float* w, const float* x, const std::uint32_t* row, std::size_t stride, std::size_t winner, float eps_b,
+           float eps_n) {
+  MoveBody(w, x, row, stride, winner, eps_b, eps_n);
 }
 void Scale16(float* p, std::size_t n, float keep) { ScaleBody(p, n, keep); }
 }  // namespace beckon::gng::lanes

@@ -167,22 +167,31 @@ BECKON_LANES_INLINE void NearestBody(const float* x, const float* w, const std::
   out->d2 = d2;
 }
 
-// The block in kW-lane parts; a part without a moving node is not touched.
-BECKON_LANES_INLINE void MoveBody(float* block, const float* x, std::uint32_t nodes, std::int32_t winner, float eps_b,
-                                  float eps_n) {
+// Block by block, in kW-lane parts; a part without a moving node is not touched. The input's
+// components are broadcast once for all blocks.
+BECKON_LANES_INLINE void MoveBody(float* w, const float* x, const std::uint32_t* row, std::size_t stride,
+                                  std::size_t winner, float eps_b, float eps_n) {
+  F xs[kDim];
+  for (std::size_t k = 0; k < kDim; ++k) xs[k] = F{} + x[k];
   const I iota = BECKON_LANES_IOTA;
-  for (std::size_t part = 0; part < kBlock; part += kW) {
-    const std::uint32_t bits = (nodes >> part) & ((1U << kW) - 1U);
-    if (bits == 0U) continue;
-    const I moving = ((I{} + static_cast<std::int32_t>(bits)) >> iota & 1) != 0;
-    const F rate = (iota + static_cast<std::int32_t>(part)) == winner ? F{} + eps_b : F{} + eps_n;
-    for (std::size_t k = 0; k < kDim; ++k) {
-      float* p = block + k * kBlock + part;
-      F wk;
-      Load(&wk, p);
-      const F moved = wk + rate * (x[k] - wk);
-      wk = moving ? moved : wk;
-      __builtin_memcpy(p, &wk, sizeof wk);
+  for (std::size_t first = 0; first < stride; first += kBlock) {
+    std::uint32_t nodes = (row[first / 32U] >> (first % 32U)) & 0xFFFFU;  // stride < capacity + 16
+    if (winner - first < kBlock) nodes |= 1U << (winner - first);
+    float* block = w + first * kDim;
+    for (std::size_t part = 0; part < kBlock; part += kW) {
+      const std::uint32_t bits = (nodes >> part) & ((1U << kW) - 1U);
+      if (bits == 0U) continue;
+      const I moving = ((I{} + static_cast<std::int32_t>(bits)) >> iota & 1) != 0;
+      const I index = iota + static_cast<std::int32_t>(first + part);
+      const F rate = index == static_cast<std::int32_t>(winner) ? F{} + eps_b : F{} + eps_n;
+      for (std::size_t k = 0; k < kDim; ++k) {
+        float* p = block + k * kBlock + part;
+        F wk;
+        Load(&wk, p);
+        const F moved = wk + rate * (xs[k] - wk);
+        wk = moving ? moved : wk;
+        __builtin_memcpy(p, &wk, sizeof wk);
+      }
     }
   }
 }

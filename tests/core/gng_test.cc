@@ -180,49 +180,57 @@ TEST_CASE_TEMPLATE("gng: every nearest-node search gives the reference's nodes a
 }
 
 #ifdef BECKON_TEST_LANES
-// The host's step 4 and step 8 kernels against the scalar update, bit for bit: moving lanes
-// get w + rate * (x - w) (eps_b for the winner), the others keep their bits (-0 included).
+// The host's step 4 and step 8 kernels against the scalar update, bit for bit, on three
+// blocks (48 nodes): the winner gets w + eps_b * (x - w), the nodes of its row
+// w + eps_n * (x - w), the others keep their bits (-0 included).
 TEST_CASE("gng: every width's move and decay kernels give the scalar update's bits") {
   const bool runs[3] = {__builtin_cpu_supports("avx512f") != 0, __builtin_cpu_supports("avx2") != 0, true};
   const gng::lanes::MoveKernel moves[3] = {gng::lanes::Move16, gng::lanes::Move8, gng::lanes::Move4};
   const gng::lanes::ScaleKernel scales[3] = {gng::lanes::Scale16, gng::lanes::Scale8, gng::lanes::Scale4};
+  constexpr std::size_t kNodes = 48;
+  constexpr std::size_t kFloats = kDescriptorDim * kNodes;
   Rng rng(5);
   int bad = 0;
   int moved = 0;
   for (int round = 0; round < 200; ++round) {
-    float block[kDescriptorDim * 16];
-    for (float& w : block) w = rng.Uniform(-2.0F, 2.0F);
-    block[round % (kDescriptorDim * 16)] = -0.0F;
+    float w[kFloats];
+    for (float& f : w) f = rng.Uniform(-2.0F, 2.0F);
+    w[static_cast<std::size_t>(round) % kFloats] = -0.0F;
     const Descriptor x = test::UniformDescriptor(rng);
-    const std::uint32_t nodes = round == 0 ? 0U : rng.Below(1U << 16U);
-    const std::int32_t winner = round % 3 == 0 ? -1 : static_cast<std::int32_t>(rng.Below(16U));
+    // Sparse rows (a GNG node's degree), an empty one, and one block left without a node.
+    std::uint32_t row[2] = {0U, 0U};
+    for (int e = 0; e < round % 9; ++e) {
+      const std::uint32_t j = rng.Below(round % 4 == 0 ? 32U : static_cast<std::uint32_t>(kNodes));
+      row[j / 32U] |= 1U << (j % 32U);
+    }
+    const std::size_t winner = rng.Below(static_cast<std::uint32_t>(kNodes));
     const float eps_b = 0.05F;
     const float eps_n = round % 5 == 0 ? 0.0F : 0.0006F;
-    float want[kDescriptorDim * 16];
-    for (std::size_t l = 0; l < 16; ++l) {
-      const bool moving = ((nodes >> l) & 1U) != 0U;
+    float want[kFloats];
+    for (std::size_t i = 0; i < kNodes; ++i) {
+      const bool moving = i == winner || ((row[i / 32U] >> (i % 32U)) & 1U) != 0U;
       moved += moving ? 1 : 0;
-      const float rate = static_cast<std::int32_t>(l) == winner ? eps_b : eps_n;
+      const float rate = i == winner ? eps_b : eps_n;
       for (std::size_t k = 0; k < kDescriptorDim; ++k) {
-        const float w = block[k * 16 + l];
-        want[k * 16 + l] = moving ? w + rate * (x[static_cast<Eigen::Index>(k)] - w) : w;
+        const std::size_t at = gng::ColumnOffset(i) + k * 16U;
+        want[at] = moving ? w[at] + rate * (x[static_cast<Eigen::Index>(k)] - w[at]) : w[at];
       }
     }
-    const std::size_t n = 1U + rng.Below(kDescriptorDim * 16U);  // with and without a tail
-    float want_scaled[kDescriptorDim * 16];
-    for (std::size_t i = 0; i < kDescriptorDim * 16; ++i) want_scaled[i] = i < n ? block[i] * 0.9995F : block[i];
+    const std::size_t n = 1U + rng.Below(static_cast<std::uint32_t>(kFloats));  // with and without a tail
+    float want_scaled[kFloats];
+    for (std::size_t i = 0; i < kFloats; ++i) want_scaled[i] = i < n ? w[i] * 0.9995F : w[i];
     for (std::size_t k = 0; k < 3; ++k) {
       if (!runs[k]) continue;
-      float got[kDescriptorDim * 16];
-      std::memcpy(got, block, sizeof got);
-      moves[k](got, x.data(), nodes, winner, eps_b, eps_n);
+      float got[kFloats];
+      std::memcpy(got, w, sizeof got);
+      moves[k](got, x.data(), row, kNodes, winner, eps_b, eps_n);
       bad += std::memcmp(got, want, sizeof got) == 0 ? 0 : 1;
-      std::memcpy(got, block, sizeof got);
+      std::memcpy(got, w, sizeof got);
       scales[k](got, n, 0.9995F);
       bad += std::memcmp(got, want_scaled, sizeof got) == 0 ? 0 : 1;
     }
   }
-  CHECK(moved > 1000);
+  CHECK(moved > 500);
   CHECK(bad == 0);
 }
 #endif
