@@ -26,11 +26,17 @@ std::size_t GngNeighbourhood(const ConstGngView& g, NodeIndex s, Radius radius, 
   }
   // Spec §4: mu = mean feature distance of s's linked neighbours from s (INTERPRETED), or
   // the mean length of every edge of the network (kEdgeMean). No links: {s} under every rule.
+  // The neighbours go to out[1..] with their distances, which the filter then reuses (the
+  // first kKept of them: a node with more links computes the rest again, same bits).
+  constexpr std::size_t kKept = 16;
+  float kept[kKept];
   float sum = 0.0F;
   std::size_t links = 0;
   gng::ForEachNeighbour(g, s, [&](NodeIndex j) {
-    sum += NodeDistance(g, j, s);
-    ++links;
+    const float d = NodeDistance(g, j, s);
+    if (links < kKept) kept[links] = d;
+    sum += d;
+    out[1 + links++] = j;
   });
   if (links == 0) return n;
   float mean = sum / static_cast<float>(links);
@@ -47,15 +53,17 @@ std::size_t GngNeighbourhood(const ConstGngView& g, NodeIndex s, Radius radius, 
     }
     mean = total / static_cast<float>(edges);  // edges >= links > 0
   }
-  if (medium == MediumRule::kAllWithin) {
+  if (medium == MediumRule::kAllWithin) {  // overwrites the neighbour list in out[1..]
     for (std::size_t j = 0; j < g.capacity; ++j) {
       if (j != s && g.alive[j] != 0U && !(NodeDistance(g, j, s) > mean)) out[n++] = static_cast<NodeIndex>(j);
     }
     return n;
   }
-  gng::ForEachNeighbour(g, s, [&](NodeIndex j) {
-    if (!(NodeDistance(g, j, s) > mean)) out[n++] = j;
-  });
+  for (std::size_t i = 0; i < links; ++i) {  // in place: n <= 1 + i
+    const NodeIndex j = out[1 + i];
+    const float d = i < kKept ? kept[i] : NodeDistance(g, j, s);
+    if (!(d > mean)) out[n++] = j;
+  }
   return n;
 }
 

@@ -179,6 +179,62 @@ TEST_CASE_TEMPLATE("gng: every nearest-node search gives the reference's nodes a
   CHECK(g.size() == kCap);
 }
 
+#ifdef BECKON_TEST_LANES
+// The host's step 4 and step 8 kernels against the scalar update, bit for bit, on three
+// blocks (48 nodes): the winner gets w + eps_b * (x - w), the nodes of its row
+// w + eps_n * (x - w), the others keep their bits (-0 included).
+TEST_CASE("gng: every width's move and decay kernels give the scalar update's bits") {
+  const bool runs[3] = {__builtin_cpu_supports("avx512f") != 0, __builtin_cpu_supports("avx2") != 0, true};
+  const gng::lanes::MoveKernel moves[3] = {gng::lanes::Move16, gng::lanes::Move8, gng::lanes::Move4};
+  const gng::lanes::ScaleKernel scales[3] = {gng::lanes::Scale16, gng::lanes::Scale8, gng::lanes::Scale4};
+  constexpr std::size_t kNodes = 48;
+  constexpr std::size_t kFloats = kDescriptorDim * kNodes;
+  Rng rng(5);
+  int bad = 0;
+  int moved = 0;
+  for (int round = 0; round < 200; ++round) {
+    float w[kFloats];
+    for (float& f : w) f = rng.Uniform(-2.0F, 2.0F);
+    w[static_cast<std::size_t>(round) % kFloats] = -0.0F;
+    const Descriptor x = test::UniformDescriptor(rng);
+    // Sparse rows (a GNG node's degree), an empty one, and one block left without a node.
+    std::uint32_t row[2] = {0U, 0U};
+    for (int e = 0; e < round % 9; ++e) {
+      const std::uint32_t j = rng.Below(round % 4 == 0 ? 32U : static_cast<std::uint32_t>(kNodes));
+      row[j / 32U] |= 1U << (j % 32U);
+    }
+    const std::size_t winner = rng.Below(static_cast<std::uint32_t>(kNodes));
+    const float eps_b = 0.05F;
+    const float eps_n = round % 5 == 0 ? 0.0F : 0.0006F;
+    float want[kFloats];
+    for (std::size_t i = 0; i < kNodes; ++i) {
+      const bool moving = i == winner || ((row[i / 32U] >> (i % 32U)) & 1U) != 0U;
+      moved += moving ? 1 : 0;
+      const float rate = i == winner ? eps_b : eps_n;
+      for (std::size_t k = 0; k < kDescriptorDim; ++k) {
+        const std::size_t at = gng::ColumnOffset(i) + k * 16U;
+        want[at] = moving ? w[at] + rate * (x[static_cast<Eigen::Index>(k)] - w[at]) : w[at];
+      }
+    }
+    const std::size_t n = 1U + rng.Below(static_cast<std::uint32_t>(kFloats));  // with and without a tail
+    float want_scaled[kFloats];
+    for (std::size_t i = 0; i < kFloats; ++i) want_scaled[i] = i < n ? w[i] * 0.9995F : w[i];
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (!runs[k]) continue;
+      float got[kFloats];
+      std::memcpy(got, w, sizeof got);
+      moves[k](got, x.data(), row, kNodes, winner, eps_b, eps_n);
+      bad += std::memcmp(got, want, sizeof got) == 0 ? 0 : 1;
+      std::memcpy(got, w, sizeof got);
+      scales[k](got, n, 0.9995F);
+      bad += std::memcmp(got, want_scaled, sizeof got) == 0 ? 0 : 1;
+    }
+  }
+  CHECK(moved > 500);
+  CHECK(bad == 0);
+}
+#endif
+
 TEST_CASE("gng: a new node lies halfway between q and f and takes over their edge") {
   Gng<4> g;
   GngConfig config;
