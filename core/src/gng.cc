@@ -281,9 +281,17 @@ GngStepResult Step(const GngView& v, const Descriptor& xi, const Nearest& neares
     }
   });
   // kOnePerStep scans every node, as DemoGNG does: isolated nodes may outlive a step there.
+  // This runs every step, so the row walk is written out (the words per row and the row
+  // pointer hoisted): a Cortex-M spends a few instructions per node, not a call.
   if (c.removal == IsolatedRemoval::kOnePerStep && *v.count > 2U) {
-    for (std::size_t j = 0; j < v.capacity; ++j) {
-      if (v.alive[j] != 0U && Isolated(v, j)) {
+    const std::size_t words = AdjacencyWords(v.capacity);
+    const std::uint32_t* row = v.adjacency;
+    const std::uint8_t* alive = v.alive;
+    for (std::size_t j = 0; j < v.capacity; ++j, row += words) {
+      if (alive[j] == 0U) continue;
+      std::uint32_t any = row[0];
+      for (std::size_t w = 1; w < words; ++w) any |= row[w];
+      if (any == 0U) {
         Remove(v, j);
         ++result.removed;
         break;
