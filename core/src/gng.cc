@@ -40,6 +40,7 @@ void Unlink(const GngView& v, std::size_t a, std::size_t b) {
   Age(v, a, b) = kNoEdge;
   ClearBit(Row(v, a), b);
   ClearBit(Row(v, b), a);
+  *v.isolation_pending = 1U;  // a or b may have lost its last edge
 }
 
 bool Isolated(const GngView& v, std::size_t i) {
@@ -185,6 +186,7 @@ void SetWeight(const GngView& v, std::size_t i, const Descriptor& w) {
 }
 
 void RebuildAdjacency(const GngView& v) {
+  *v.isolation_pending = 1U;  // loaded edges: nothing is known about isolated nodes
   for (std::size_t k = 0; k < v.capacity * AdjacencyWords(v.capacity); ++k) v.adjacency[k] = 0U;
   for (std::size_t hi = 1; hi < v.capacity; ++hi) {
     for (std::size_t lo = 0; lo < hi; ++lo) {
@@ -201,6 +203,7 @@ void Clear(const GngView& v) {
   for (std::size_t k = 0; k < v.capacity * AdjacencyWords(v.capacity); ++k) v.adjacency[k] = 0U;
   *v.count = 0;
   *v.num_inputs = 0;
+  *v.isolation_pending = 1U;
 }
 
 NodeIndex Seed(const GngView& v, const Descriptor& w) {
@@ -213,6 +216,7 @@ NodeIndex Seed(const GngView& v, const Descriptor& w) {
   v.error[r] = 0.0F;
   v.alive[r] = 1U;
   ++*v.count;
+  *v.isolation_pending = 1U;  // a seed has no edge yet
   return static_cast<NodeIndex>(r);
 }
 
@@ -281,9 +285,10 @@ GngStepResult Step(const GngView& v, const Descriptor& xi, const Nearest& neares
     }
   });
   // kOnePerStep scans every node, as DemoGNG does: isolated nodes may outlive a step there.
-  // This runs every step, so the row walk is written out (the words per row and the row
-  // pointer hoisted): a Cortex-M spends a few instructions per node, not a call.
-  if (c.removal == IsolatedRemoval::kOnePerStep && *v.count > 2U) {
+  // Only an edge's death (or a seed, or a load) can isolate a node, so a scan that found none
+  // stays true until one of them: the scan is skipped then, with the same result.
+  if (c.removal == IsolatedRemoval::kOnePerStep && *v.count > 2U && *v.isolation_pending != 0U) {
+    bool found = false;
     const std::size_t words = AdjacencyWords(v.capacity);
     const std::uint32_t* row = v.adjacency;
     const std::uint8_t* alive = v.alive;
@@ -294,9 +299,11 @@ GngStepResult Step(const GngView& v, const Descriptor& xi, const Nearest& neares
       if (any == 0U) {
         Remove(v, j);
         ++result.removed;
+        found = true;
         break;
       }
     }
+    if (!found) *v.isolation_pending = 0U;  // a removal may leave another one: scan again next step
   }
 
   // 7. Every lambda inputs, insert a node unless the pool is full.

@@ -377,6 +377,40 @@ TEST_CASE("gng: DemoGNG removal option removes at most one isolated node per ste
   CHECK(g.size() >= 2);
 }
 
+TEST_CASE("gng: one-per-step removal skips its scan only when it would find nothing") {
+  // Twin networks on the same inputs; the second is told before every step that an isolated
+  // node may exist, so it scans every time. Any step whose skipped scan would have removed a
+  // node makes the twins differ.
+  static Gng<40> skipping;
+  static Gng<40> scanning;
+  GngConfig config;
+  config.lambda = 7;
+  config.max_age = 4;  // many edge deaths
+  config.removal = IsolatedRemoval::kOnePerStep;
+  REQUIRE(skipping.Init(config) == Status::kOk);
+  REQUIRE(scanning.Init(config) == Status::kOk);
+  Rng rng(11);
+  int removed = 0;
+  int skipped = 0;
+  int differ = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const Descriptor xi = test::UniformDescriptor(rng);
+    skipped += (*skipping.view().isolation_pending == 0U && skipping.size() > 2) ? 1 : 0;
+    *scanning.view().isolation_pending = 1U;
+    const GngStepResult a = Feed(skipping, xi);
+    const GngStepResult b = Feed(scanning, xi);
+    removed += a.removed;
+    differ += (a.removed != b.removed || skipping.size() != scanning.size()) ? 1 : 0;
+    for (std::size_t j = 0; j < 40; ++j) {
+      differ += skipping.alive(j) != scanning.alive(j) ? 1 : 0;
+      if (skipping.alive(j) && scanning.alive(j)) differ += skipping.weight(j) != scanning.weight(j) ? 1 : 0;
+    }
+  }
+  CHECK(differ == 0);
+  CHECK(removed > 0);   // the rule was exercised
+  CHECK(skipped > 100);  // and the scan was skipped often
+  CHECK(test::GngViolations(skipping) == 0);
+}
 
 // Builds a network by hand through the view: node i at Constant(w) with error e.
 template <std::size_t kCap>
@@ -457,6 +491,11 @@ TEST_CASE("gng: one step that kills several edges removes every node it isolates
       CHECK(g.size() == 3);
       CHECK_FALSE(g.alive(2));
       CHECK(g.alive(3));
+      // The next step kills no edge, and still removes the one that waited.
+      const GngStepResult next = g.Step(xi, g.FindNearest(xi));
+      CHECK(next.removed == 1);
+      CHECK_FALSE(g.alive(3));
+      CHECK(g.size() == 2);
     }
     CHECK(test::GngViolations(g) == 0);
   }

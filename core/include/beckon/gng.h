@@ -118,10 +118,10 @@ class Gng {
 
   /// The capacity-erased view the core algorithms work on (gng.cc, models.h).
   GngView view() {
-    return {weight_, error_, alive_, age_, adjacency_, kCapacity, kStride, &count_, &num_inputs_, &config_};
+    return {weight_, error_, alive_, age_, adjacency_, kCapacity, kStride, &count_, &num_inputs_, &isolation_pending_, &config_};
   }
   ConstGngView view() const {
-    return {weight_, error_, alive_, age_, adjacency_, kCapacity, kStride, &count_, &num_inputs_, &config_};
+    return {weight_, error_, alive_, age_, adjacency_, kCapacity, kStride, &count_, &num_inputs_, &isolation_pending_, &config_};
   }
 
   std::size_t edge_count() const {
@@ -140,6 +140,7 @@ class Gng {
   std::uint32_t adjacency_[kCapacity * kWords] = {};
   std::uint32_t num_inputs_ = 0;
   std::uint16_t count_ = 0;
+  std::uint8_t isolation_pending_ = 1;  ///< see GngView::isolation_pending
 };
 
 }  // namespace beckon

@@ -50,11 +50,14 @@ struct BasicGngView {
   std::size_t stride;             ///< NodeStride(capacity)
   Ptr<std::uint16_t> count;
   Ptr<std::uint32_t> num_inputs;
+  /// 1 when an alive node may be isolated: an edge died (or the edges were loaded) since the
+  /// last one-per-step scan that found none. A cache: not in the model image.
+  Ptr<std::uint8_t> isolation_pending;
   const GngConfig* config;
 
   template <bool kC = kConst, std::enable_if_t<!kC, int> = 0>
   operator BasicGngView<true>() const {  // implicit by design: writable -> read-only
-    return {weight, error, alive, age, adjacency, capacity, stride, count, num_inputs, config};
+    return {weight, error, alive, age, adjacency, capacity, stride, count, num_inputs, isolation_pending, config};
   }
 };
 using GngView = BasicGngView<false>;
