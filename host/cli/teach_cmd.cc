@@ -128,7 +128,7 @@ void RunTty(host::TeachSession& session) {
         case '1':
         case '2':
         case '3':
-          message = Describe(session.Perform(static_cast<Gesture>(key - '1')).body["performance"]);
+          message = Describe(session.Perform(static_cast<Gesture>(key - '1')).Json()["performance"]);
           break;
         case 'g':
         case 'b':

@@ -96,9 +96,9 @@ void TeachSession::PushLive(const TimedFrame& read, const std::vector<TimedFrame
       const std::vector<Point3> frames(L.window.begin(), L.window.end());
       char origin[64];
       std::snprintf(origin, sizeof origin, "live stream, spotted at %.2f s", e->decision_s - *L.origin_s);
-      const nlohmann::json perf = EpisodeLocked(e->decision, frames, gesture, origin, "live");
+      (void)EpisodeLocked(e->decision, frames, gesture, origin, "live");
       spot["node"] = e->node;
-      spot["seq"] = perf["seq"];
+      spot["seq"] = episodes_;  // the episode just performed
       L.episodes_seen = episodes_;
     } else {
       ++L.unknown;  // nothing moves, nothing is learned

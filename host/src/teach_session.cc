@@ -201,6 +201,7 @@ struct TeachSession::Episode {
   std::string by;
   std::uint64_t seq = 0;
   bool rewarded = false;
+  std::optional<int> reward;  ///< the reward given (a loaded model closes the episode without one)
   Reached reached;  ///< where the turtle really ended, relative to the spawn
   bool hit_wall = false;
 };
@@ -210,8 +211,8 @@ struct TeachSession::Episode {
 struct TeachSession::Snapshot {
   std::vector<unsigned char> engine;
   Episode last;
-  nlohmann::json last_json;
-  std::optional<nlohmann::json> dropped;  ///< the history's oldest entry, if the reward pushed it out
+  Text last_text;
+  std::optional<std::string> dropped;  ///< the history's oldest entry, if the reward pushed it out
   std::array<std::array<std::uint32_t, 4>, kGestureCount + 1> counts{};
 };
 
@@ -286,12 +287,11 @@ void TeachSession::InitEngineLocked() {
 TeachAnswer TeachSession::Perform(Gesture g) {
   const std::lock_guard<std::mutex> lock(mutex_);
   if (auto_on_) throw TeachError(409, "auto-on", "the automatic teacher is performing: turn it off first");
-  nlohmann::json body = nlohmann::json::object();
-  body["performance"] = PerformLocked(g, "teacher");  // moved in (a braced list would copy)
-  return AnswerLocked(std::move(body));
+  Text performance = PerformLocked(g, "teacher");
+  return AnswerLocked(nlohmann::json::object(), std::move(performance));
 }
 
-nlohmann::json TeachSession::PerformLocked(Gesture g, const std::string& by) {
+TeachSession::Text TeachSession::PerformLocked(Gesture g, const std::string& by) {
   std::vector<const GestureWindow*> of;
   for (const GestureWindow& w : data_.windows) {
     if (w.gesture == g) of.push_back(&w);
@@ -303,8 +303,8 @@ nlohmann::json TeachSession::PerformLocked(Gesture g, const std::string& by) {
   return DecideWindowLocked(w.frames, g, w.origin, by);
 }
 
-nlohmann::json TeachSession::DecideWindowLocked(const std::vector<Point3>& frames, std::optional<Gesture> g,
-                                                const std::string& origin, const std::string& by) {
+TeachSession::Text TeachSession::DecideWindowLocked(const std::vector<Point3>& frames, std::optional<Gesture> g,
+                                                    const std::string& origin, const std::string& by) {
   if (frames.size() != kWindowFrames) throw TeachError(422, "bad-window", "a window needs 150 frames");
   // The sensor's place: validate every frame first, so a refused window changes nothing.
   for (const Point3& p : frames) {
@@ -328,8 +328,9 @@ nlohmann::json TeachSession::DecideWindowLocked(const std::vector<Point3>& frame
   return EpisodeLocked(d, frames, g, origin, by);
 }
 
-nlohmann::json TeachSession::EpisodeLocked(const Decision& d, const std::vector<Point3>& frames, std::optional<Gesture> g,
-                                           const std::string& origin, const std::string& by) {
+TeachSession::Text TeachSession::EpisodeLocked(const Decision& d, const std::vector<Point3>& frames,
+                                               std::optional<Gesture> g, const std::string& origin,
+                                               const std::string& by) {
   auto ep = std::make_unique<Episode>();
   ep->gesture = g;
   ep->decision = d;
@@ -341,8 +342,6 @@ nlohmann::json TeachSession::EpisodeLocked(const Decision& d, const std::vector<
   sim_.Clear();
   const RelativePose action{d.action.x, d.action.y, d.action.theta};
   const MoveResult move = MoveFromSpawn(sim_, kDefaultTurtle, action);
-  nlohmann::json path = nlohmann::json::array();
-  for (const host::TurtlePose& p : move.path) path.push_back({R4(p.x), R4(p.y), R4(p.theta)});
   nlohmann::json phases = nlohmann::json::object();
   for (std::size_t i = 0; i < move.phases.size(); ++i) {
     const char* name = ToString(move.phases[i]);
@@ -380,24 +379,48 @@ nlohmann::json TeachSession::EpisodeLocked(const Decision& d, const std::vector<
         {"hit_wall", move.hit_wall},
         {"status", ToString(move.status)},
         {"dt_s", kTickDt_s},
-        {"phases", phases},
-        {"path", path}}},
+        {"phases", phases}}},
   };
   if (g) {
     const Goal& goal = kTableIGoals[static_cast<std::size_t>(*g)];
     perf["goal_teacher"] = {{"reward", RewardValue(GoalReward(d, goal, engine_->config().learner.step_len))},
                             {"error", R4(GoalError(d.action, goal))}};
   }
-  // The hand's path in the sensor's x-y plane, for the page's little gesture trace.
-  nlohmann::json hand = nlohmann::json::array();
-  for (std::size_t i = 0; i < frames.size(); i += 2) hand.push_back({R4(frames[i][0]), R4(frames[i][1])});
-  perf["hand"] = hand;
+  // The two long arrays are written as text, not built as a DOM (most of a performance's cost):
+  // the turtle's path, and the hand's path in the sensor's x-y plane for the page's trace.
+  std::string robot = perf["robot"].dump();
+  perf.erase("robot");
+  std::string text = perf.dump();
+  text.pop_back();
+  robot.pop_back();
+  text += ",\"robot\":";
+  text += robot;
+  text += ",\"path\":[";
+  for (std::size_t i = 0; i < move.path.size(); ++i) {
+    const host::TurtlePose& p = move.path[i];
+    text += i > 0 ? ",[" : "[";
+    AppendNumber(text, R4(p.x));
+    text += ',';
+    AppendNumber(text, R4(p.y));
+    text += ',';
+    AppendNumber(text, R4(p.theta));
+    text += ']';
+  }
+  text += "]},\"hand\":[";
+  for (std::size_t i = 0; i < frames.size(); i += 2) {
+    text += i > 0 ? ",[" : "[";
+    AppendNumber(text, R4(frames[i][0]));
+    text += ',';
+    AppendNumber(text, R4(frames[i][1]));
+    text += ']';
+  }
+  text += "]}";
 
   last_ = std::move(ep);
-  last_json_ = std::move(perf);
+  last_text_ = std::make_shared<const std::string>(std::move(text));
   if (config_.on_perform) config_.on_perform(d);
   Touch();
-  return last_json_;
+  return last_text_;
 }
 
 TeachAnswer TeachSession::PerformRecording(const std::string& bytes, const std::string& name, std::size_t window) {
@@ -446,8 +469,8 @@ TeachAnswer TeachSession::PerformRecording(const std::string& bytes, const std::
 
   const std::lock_guard<std::mutex> lock(mutex_);
   if (auto_on_) throw TeachError(409, "auto-on", "the automatic teacher is performing: turn it off first");
-  nlohmann::json perf = DecideWindowLocked(w.frames, data_.options.gestures.Classify(w), origin, "upload");
-  return AnswerLocked({{"performance", perf}, {"windows", listed}, {"usable_windows", accepted.size()}});
+  Text performance = DecideWindowLocked(w.frames, data_.options.gestures.Classify(w), origin, "upload");
+  return AnswerLocked({{"windows", listed}, {"usable_windows", accepted.size()}}, std::move(performance));
 }
 
 TeachAnswer TeachSession::Reward(int r) {
@@ -467,11 +490,12 @@ nlohmann::json TeachSession::RewardLocked(int r, const std::string& by) {
   snap.engine.resize(sizeof(GngEngine));
   std::memcpy(snap.engine.data(), static_cast<const void*>(engine_.get()), sizeof(GngEngine));
   snap.last = *last_;
-  snap.last_json = last_json_;
+  snap.last_text = last_text_;
   snap.counts = counts_;
   const Status st = engine_->Reward(reward);
   if (st != Status::kOk) throw TeachError(409, "no-pending-decision", std::string("the engine refused the reward: ") + StatusName(st));
   last_->rewarded = true;
+  last_->reward = r;
   const std::size_t row = last_->gesture ? static_cast<std::size_t>(*last_->gesture) : kUnlabelled;
   ++counts_[row][r == 1 ? 1U : r == -1 ? 2U : 3U];
   const NodeIndex n = last_->decision.node;
@@ -488,12 +512,11 @@ nlohmann::json TeachSession::RewardLocked(int r, const std::string& by) {
       {"q", R4(QValue(last_->decision.action))},
       {"trained", alive && actions.trained(n)},
   };
-  history_.push_back(entry);
+  history_.push_back(entry.dump());
   if (history_.size() > config_.history_limit) {
     snap.dropped = std::move(history_.front());
     history_.erase(history_.begin());
   }
-  last_json_["reward"] = r;
   undo_.push_back(std::move(snap));
   if (undo_.size() > kUndoDepth) undo_.erase(undo_.begin());
   Touch();
@@ -513,10 +536,10 @@ TeachAnswer TeachSession::Undo() {
   if (undo_.empty()) throw TeachError(409, "nothing-to-undo", "there is no reward to take back");
   Snapshot snap = std::move(undo_.back());
   undo_.pop_back();
-  const nlohmann::json undone = history_.empty() ? nlohmann::json(nullptr) : history_.back();
+  const nlohmann::json undone = history_.empty() ? nlohmann::json(nullptr) : nlohmann::json::parse(history_.back());
   std::memcpy(static_cast<void*>(engine_.get()), snap.engine.data(), sizeof(GngEngine));
   last_ = std::make_unique<Episode>(snap.last);
-  last_json_ = snap.last_json;
+  last_text_ = std::move(snap.last_text);
   if (!history_.empty()) history_.pop_back();  // the entry of the reward taken back
   if (snap.dropped) history_.insert(history_.begin(), std::move(*snap.dropped));
   counts_ = snap.counts;
@@ -681,7 +704,7 @@ TeachAnswer TeachSession::Reset() {
   sim_ = TurtleSim();
   undo_.clear();
   last_.reset();
-  last_json_ = nullptr;
+  last_text_ = nullptr;
   history_.clear();
   counts_ = {};
   episodes_ = 0;
@@ -707,6 +730,11 @@ std::string TeachSession::SaveOnExit() {
 std::string TeachAnswer::Text() const {
   std::string text = body.dump();  // an object: "{...}"
   text.pop_back();
+  if (performance) {
+    if (text.size() > 1) text += ',';
+    text += "\"performance\":";
+    text += *performance;
+  }
   if (text.size() > 1) text += ',';
   text += "\"state\":";
   text += *state;
@@ -732,12 +760,12 @@ std::shared_ptr<const std::string> TeachSession::StateTextLocked() const {
   std::string text = state.dump();
   text.pop_back();  // the object's '}'
   text += ",\"last\":";
-  text += last_json_.dump();
+  AppendLastLocked(text);
   text += ",\"history\":[";
   const std::size_t first = history_.size() > kShownHistory ? history_.size() - kShownHistory : 0;
   for (std::size_t i = first; i < history_.size(); ++i) {
     if (i > first) text += ',';
-    text += history_[i].dump();
+    text += history_[i];
   }
   text += "],\"gng\":";
   text += GngTextLocked();
@@ -745,6 +773,20 @@ std::shared_ptr<const std::string> TeachSession::StateTextLocked() const {
   state_text_ = std::make_shared<const std::string>(std::move(text));
   state_revision_ = revision;
   return state_text_;
+}
+
+void TeachSession::AppendLastLocked(std::string& out) const {
+  if (!last_text_) {
+    out += "null";
+    return;
+  }
+  out += *last_text_;
+  if (last_ && last_->reward) {  // the reward joins the performance's object
+    out.pop_back();
+    out += ",\"reward\":";
+    AppendNumber(out, *last_->reward);
+    out += '}';
+  }
 }
 
 nlohmann::json TeachSession::StateLocked() const {

@@ -388,11 +388,14 @@ TEST_CASE("teach: undo takes back a reward, a done too, and leaves the engine by
   json out = s.Perform(beckon::Gesture::kComeCloser).Json();
   const std::vector<unsigned char> before = s.EngineBytes();
   const json state_before = out["state"];
-  (void)s.Reward(1);
+  CHECK_FALSE(state_before["last"].contains("reward"));
+  CHECK(state_before["last"] == out["performance"]);
+  CHECK(s.Reward(1).Json()["state"]["last"]["reward"] == 1);
   CHECK(s.EngineBytes() != before);
   out = s.Undo().Json();
   CHECK(s.EngineBytes() == before);
   CHECK(out["state"]["pending"] == true);
+  CHECK(out["state"]["last"] == state_before["last"]);  // the reward is gone from the performance too
   CHECK(out["undone"]["reward"] == 1);
   CHECK(out["state"]["history"] == state_before["history"]);
   CHECK(out["state"]["rewards"] == state_before["rewards"]);
@@ -406,10 +409,11 @@ TEST_CASE("teach: undo takes back a reward, a done too, and leaves the engine by
   CHECK(done_state["last"]["decision"] == state_before["last"]["decision"]);
   // Several in a row, back to the first.
   (void)s.Reward(1);
-  (void)s.Perform(beckon::Gesture::kComeCloser);
+  const json second = s.Perform(beckon::Gesture::kComeCloser).Json()["performance"];
   (void)s.Reward(-1);
-  (void)s.Undo();
-  (void)s.Undo();
+  CHECK(s.Undo().Json()["state"]["last"] == second);
+  // Past a later performance: the page shows the first one again, waiting for its reward.
+  CHECK(s.Undo().Json()["state"]["last"] == state_before["last"]);
   CHECK(s.EngineBytes() == before);
   CHECK_THROWS_AS(s.Undo(), bh::TeachError);
 }

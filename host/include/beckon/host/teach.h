@@ -101,9 +101,10 @@ struct TeachLiveConfig {
 /// it as JSON text. The state is serialised once per revision and shared with GET /api/state
 /// (building it is most of a request's cost: a PCA and ~30 KB of JSON).
 struct TeachAnswer {
-  nlohmann::json body;                       ///< {"performance": ...}, {"reward": ...}, ...
+  nlohmann::json body;                       ///< {"reward": ...}, {"undone": ...}, ...
+  std::shared_ptr<const std::string> performance;  ///< a call that performed: the performance as JSON text
   std::shared_ptr<const std::string> state;  ///< the state (docs/teach.md) as JSON text
-  /// The body with "state" among its members: the HTTP answer.
+  /// The body with "performance" (if any) and "state" among its members: the HTTP answer.
   std::string Text() const;
   /// The same, parsed (tests, the terminal interface).
   nlohmann::json Json() const;
@@ -180,14 +181,20 @@ class TeachSession {
  private:
   struct Episode;
   struct Snapshot;
-  nlohmann::json PerformLocked(Gesture g, const std::string& by);
-  nlohmann::json DecideWindowLocked(const std::vector<Point3>& frames, std::optional<Gesture> g,
-                                    const std::string& origin, const std::string& by);
-  nlohmann::json EpisodeLocked(const Decision& d, const std::vector<Point3>& frames, std::optional<Gesture> g,
-                               const std::string& origin, const std::string& by);
+  // A performance is serialised once, when it happens; answers, the state and undo snapshots
+  // share that text (its reward, once given, is added where it is served).
+  using Text = std::shared_ptr<const std::string>;
+  Text PerformLocked(Gesture g, const std::string& by);
+  Text DecideWindowLocked(const std::vector<Point3>& frames, std::optional<Gesture> g, const std::string& origin,
+                          const std::string& by);
+  Text EpisodeLocked(const Decision& d, const std::vector<Point3>& frames, std::optional<Gesture> g,
+                     const std::string& origin, const std::string& by);
+  void AppendLastLocked(std::string& out) const;
   nlohmann::json LiveStateLocked() const;
   nlohmann::json RewardLocked(int r, const std::string& by);
-  TeachAnswer AnswerLocked(nlohmann::json body) const { return TeachAnswer{std::move(body), StateTextLocked()}; }
+  TeachAnswer AnswerLocked(nlohmann::json body, Text performance = nullptr) const {
+    return TeachAnswer{std::move(body), std::move(performance), StateTextLocked()};
+  }
   std::shared_ptr<const std::string> StateTextLocked() const;
   nlohmann::json StateLocked() const;  ///< all but the last performance, the history and the GNG picture
   const std::string& GngTextLocked() const;
@@ -208,8 +215,8 @@ class TeachSession {
   Rng pick_rng_;  ///< which recorded window a button performs
   TurtleSim sim_;
   std::unique_ptr<Episode> last_;
-  nlohmann::json last_json_;  ///< the last performance as served
-  std::vector<nlohmann::json> history_;
+  Text last_text_;  ///< the last performance as served, without its reward (last_->reward)
+  std::vector<std::string> history_;  ///< rewarded episodes as JSON text, oldest first
   std::vector<Snapshot> undo_;  ///< before each reward, newest last
   std::uint64_t episodes_ = 0;
   std::array<std::array<std::uint32_t, 4>, kGestureCount + 1> counts_{};  ///< performed, good, bad, done
