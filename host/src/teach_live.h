@@ -1,6 +1,6 @@
 #pragma once
-// The live input of a teaching session (teach --stream), private to teach_session.cc and
-// teach_live.cc.
+// The live input of a teaching session (teach --stream), private to the session's files
+// (teach_internal.h lists them).
 #include <array>
 #include <cstdint>
 #include <deque>
