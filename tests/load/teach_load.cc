@@ -19,10 +19,12 @@
 
 #include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -50,6 +52,18 @@ double Percentile(std::vector<double> v, double p) {
   return v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())))];
 }
 
+// The state's revision in an answer's text; nullopt unless "revision" occurs exactly once.
+std::optional<std::uint64_t> RevisionOf(const std::string& body) {
+  static const std::string kKey = "\"revision\":";
+  const std::size_t at = body.find(kKey);
+  if (at == std::string::npos || body.find(kKey, at + 1) != std::string::npos) return std::nullopt;
+  std::uint64_t value = 0;
+  const char* first = body.data() + at + kKey.size();
+  const auto [end, error] = std::from_chars(first, body.data() + body.size(), value);
+  if (error != std::errc() || end == first) return std::nullopt;
+  return value;
+}
+
 json StateOf(int port) {
   httplib::Client cli("127.0.0.1", port);
   auto r = cli.Get("/api/state");
@@ -63,7 +77,7 @@ int Load(int port, int pid, int clients, int seconds) {
   const long good0 = start.is_object() ? start["rewards"]["good"].get<long>() : 0;
   std::mutex m;
   std::vector<double> ms;
-  std::atomic<long> failures{0}, conflicts{0}, gestures{0}, rewards{0}, backwards{0};
+  std::atomic<long> failures{0}, conflicts{0}, gestures{0}, rewards{0}, backwards{0}, unreadable{0};
   const Clock::time_point end = Clock::now() + std::chrono::seconds(seconds);
   std::vector<std::thread> threads;
   for (int c = 0; c < clients; ++c) {
@@ -80,12 +94,15 @@ int Load(int port, int pid, int clients, int seconds) {
         httplib::Result r = call();
         mine.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
         if (r && r->status == 200) {
-          const json j = json::parse(r->body, nullptr, false);
-          const json& st = j.contains("state") ? j["state"] : j;
-          if (st.contains("revision")) {
-            const std::uint64_t rev = st["revision"];
-            if (rev < revision) ++backwards;
-            revision = rev;
+          // The revision by text, not by parsing ~25 KB per answer: a parse costs this
+          // machine's 2 cores more than the server's answer does. The key occurs once (the
+          // state's); anything else is counted as unreadable.
+          const std::optional<std::uint64_t> rev = RevisionOf(r->body);
+          if (!rev) {
+            ++unreadable;
+          } else {
+            if (*rev < revision) ++backwards;
+            revision = *rev;
           }
         }
         return r;
@@ -125,14 +142,14 @@ int Load(int port, int pid, int clients, int seconds) {
   std::printf("clients %d, %d s: %zu requests, %.0f requests/s, p50 %.2f ms, p99 %.2f ms, max %.2f ms\n", clients,
               seconds, ms.size(), static_cast<double>(ms.size()) / seconds, Percentile(ms, 0.5), Percentile(ms, 0.99),
               Percentile(ms, 1.0));
-  std::printf("failures %ld, reward conflicts (409) %ld, revision went backwards %ld\n", failures.load(), conflicts.load(),
-              backwards.load());
+  std::printf("failures %ld, reward conflicts (409) %ld, revision went backwards %ld, answers without one revision %ld\n",
+              failures.load(), conflicts.load(), backwards.load(), unreadable.load());
   std::printf("state: episodes %ld (gestures answered 200: %ld), good %ld (rewards answered 200: %ld): %s\n", episodes,
               gestures.load(), good, rewards.load(),
               episodes == gestures.load() && good == rewards.load() ? "consistent" : "INCONSISTENT");
   std::printf("server RSS: %ld kB before, %ld kB after, peak %ld kB\n", rss_before, RssKb(pid, "VmRSS:"),
               RssKb(pid, "VmHWM:"));
-  return failures == 0 && backwards == 0 && episodes == gestures.load() && good == rewards.load() ? 0 : 1;
+  return failures == 0 && backwards == 0 && unreadable == 0 && episodes == gestures.load() && good == rewards.load() ? 0 : 1;
 }
 
 int Connect(int port) {
