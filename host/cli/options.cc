@@ -86,6 +86,11 @@ void AddDataOptions(CLI::App& app, DataOptions& o) {
       ->check(CLI::Range(0, 64))->capture_default_str()->group(g);
   app.add_option("--ideal-scaling", o.ideal_scaling, "ranges of an ideal dataset: the source's (spec §1, §9) or source-and-copies")
       ->check(CLI::IsMember({"source", "source-and-copies"}))->capture_default_str()->group(g);
+  app.add_option("--descriptor-frame", o.descriptor_frame,
+                 "describe the hand in sensor space (the paper) or body-relative: from the hip centre, in torso lengths, "
+                 "so that a person standing elsewhere or of another size describes a gesture alike (needs HIP_CENTER and "
+                 "SHOULDER_CENTER; kept by a model; docs/results.md measures it)")
+      ->check(CLI::IsMember({"sensor", "body"}))->capture_default_str()->group(g);
   app.add_option("--gestures", o.gestures_json, "JSON file mapping recorded labels to gestures: {\"gestures\": {\"G3\": \"go_away\"}}")
       ->check(CLI::ExistingFile)->group(g);
 }
@@ -139,6 +144,7 @@ host::DatasetOptions MakeDatasetOptions(const DataOptions& o) {
   d.scaling = o.scaling == "per-axis" ? Scaling::kPerAxis : Scaling::kPooled;
   d.descriptor.evolution = o.evolution == "pm" ? Evolution::kPeronaMalik : Evolution::kLinear;
   d.descriptor.evolution_steps = static_cast<std::uint8_t>(o.evolution_steps);
+  d.descriptor.frame = o.descriptor_frame == "body" ? DescriptorFrame::kBody : DescriptorFrame::kSensor;
   d.ideal_scaling = o.ideal_scaling == "source-and-copies" ? host::IdealScaling::kSourceAndCopies : host::IdealScaling::kSource;
   if (!o.gestures_json.empty()) d.gestures = host::GestureMap::FromJsonFile(o.gestures_json);
   return d;

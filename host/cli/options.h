@@ -59,6 +59,7 @@ struct DataOptions {
   std::string evolution = "linear";
   int evolution_steps = 7;
   std::string ideal_scaling = "source";
+  std::string descriptor_frame = "sensor";
   std::string gestures_json;
 };
 

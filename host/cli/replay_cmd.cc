@@ -73,7 +73,8 @@ void AddReplay(CLI::App& app) {
       }
       const host::Recording& rec = recordings.back();
       for (const host::Diagnostic& w : rec.warnings) std::fprintf(stderr, "warning: %s\n", w.ToString().c_str());
-      const std::vector<host::RecordedWindow> windows = host::CutWindows(rec, host::JointFor(rec, dopt.joint));
+      const std::vector<host::RecordedWindow> windows =
+          host::CutWindows(rec, host::JointFor(rec, dopt.joint), dopt.descriptor.frame);
       bool any = false;
       for (const host::RecordedWindow& w : windows) any = any || w.accepted();
       if (!any) no_window += "; " + (windows.empty() ? f + ": no window" : windows.front().Describe());
@@ -124,12 +125,15 @@ void AddReplay(CLI::App& app) {
     for (const host::Recording& rec : recordings) {
       const host::JointChoice joint = host::JointFor(rec, dopt.joint);
       const std::string name = rec.path.substr(rec.path.find_last_of('/') + 1);
-      std::vector<host::RecordedWindow> windows = host::CutWindows(rec, joint);
+      // In the model's frame when it has one (its own settings win, as for every option).
+      const DescriptorFrame frame = config.descriptor.frame;
+      std::vector<host::RecordedWindow> windows = host::CutWindows(rec, joint, frame);
       // Labelled: tags, or a take whose file name the gesture map knows (Ges04_comehere).
       const bool labelled = !rec.tags.empty() || (!windows.empty() && dopt.gestures.Classify(windows.front()));
       if (!labelled && !windows.empty() && windows.front().accepted()) {
         // Unlabelled: slide over the take, a decision every hop frames once the window is full.
-        const host::Track track = host::Resample(rec, windows.front().joint);
+        host::Track track = host::Resample(rec, windows.front().joint);
+        if (frame == DescriptorFrame::kBody) track = host::BodyRelativeTrack(rec, track);
         for (std::size_t k = 0; k < track.size(); ++k) {
           if (!track.valid[k]) continue;
           const auto& p = track.positions[k];

@@ -121,7 +121,6 @@ void AddSpot(CLI::App& app) {
     int pretrain_epochs = 50;
     std::string radius = "large";
     std::string train_windows = "spotted";
-    std::string frame = "sensor";
     LiveOptions live;
     EngineOptions engine;
     DataOptions data_options;
@@ -168,12 +167,6 @@ void AddSpot(CLI::App& app) {
                   "pretrain on the windows the spotter cuts around each training tag's movement (spotted), or on "
                   "tag-centred windows as the datasets are (tags); rejection needs the windows aligned alike")
       ->check(CLI::IsMember({"spotted", "tags"}))->capture_default_str();
-  cmd->add_option("--descriptor-frame", args->frame,
-                  "describe the hand in sensor space (the paper) or body-relative: from the hip centre, in torso "
-                  "lengths, so that a person standing elsewhere or of another size describes a gesture alike; it "
-                  "rejects unknown movements far better than the sensor frame, best with --reject-scale 1.1 to "
-                  "1.3 (docs/results.md). Kept by --model. Needs --train-windows spotted")
-      ->check(CLI::IsMember({"sensor", "body"}))->capture_default_str()->group("Rejection");
   AddLiveOptions(*cmd, args->live);
   AddEngineOptions(*cmd, args->engine);
   AddDataOptions(*cmd, args->data_options);
@@ -182,10 +175,6 @@ void AddSpot(CLI::App& app) {
     host::DatasetOptions dopt = MakeDatasetOptions(args->data_options);
     const host::Joint hand = LiveHand(dopt);
     dopt.joint = host::JointChoice::Named(hand);
-    dopt.descriptor.frame = args->frame == "body" ? DescriptorFrame::kBody : DescriptorFrame::kSensor;
-    if (dopt.descriptor.frame == DescriptorFrame::kBody && args->train_windows == "tags") {
-      throw std::invalid_argument("--descriptor-frame body needs --train-windows spotted (tag windows are cut in sensor space)");
-    }
     const std::optional<host::Endpoint> robot_out = RobotOutEndpoint(args->live);
     const SpotterConfig spotter = MakeSpotterConfig(args->live);
     std::optional<std::vector<std::uint8_t>> image;

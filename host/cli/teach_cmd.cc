@@ -411,8 +411,10 @@ void AddTeach(CLI::App& app) {
       if (const auto image = host::ReadFileBytes(args->model)) {
         EngineConfig stored;
         if (ReadModelImageConfig(image->data(), image->size(), &stored) == Status::kOk) {
-          if (stored.descriptor.frame != DescriptorFrame::kSensor) {  // the buttons perform sensor-space windows
-            throw std::runtime_error(args->model + ": describes body-relative windows (spot --descriptor-frame body); teach needs a sensor-frame model");
+          if (stored.descriptor.frame != dopt.descriptor.frame) {  // the buttons perform windows cut in dopt's frame
+            const bool body = stored.descriptor.frame == DescriptorFrame::kBody;
+            throw std::runtime_error(args->model + ": describes " + (body ? "body-relative" : "sensor-space") +
+                                     " windows: add --descriptor-frame " + (body ? "body" : "sensor"));
           }
           EngineConfig asked = config.engine;
           asked.descriptor = dopt.descriptor;  // --evolution and --evolution-steps

@@ -179,7 +179,7 @@ Dataset LoadRecorded(const std::string& path, const std::vector<std::string>& fi
       continue;
     }
     for (const Diagnostic& w : rec.warnings) d.skipped.push_back(w.ToString());
-    for (const RecordedWindow& w : CutWindows(rec, JointFor(rec, options.joint))) {
+    for (const RecordedWindow& w : CutWindows(rec, JointFor(rec, options.joint), options.descriptor.frame)) {
       if (!w.accepted()) {
         d.skipped.push_back(w.Describe());
         if (rejected++ == 0) first_rejected = w.Describe();

@@ -23,8 +23,8 @@ namespace teach_detail {
 
 std::vector<RecordedWindow> WindowsOf(const Recording& rec, const DatasetOptions& options) {
   const JointChoice joint = JointFor(rec, options.joint);
-  std::vector<RecordedWindow> windows = CutWindows(rec, joint);
-  if (windows.empty()) windows.push_back(TakeWindow(rec, joint));
+  std::vector<RecordedWindow> windows = CutWindows(rec, joint, options.descriptor.frame);
+  if (windows.empty()) windows.push_back(TakeWindow(rec, joint, options.descriptor.frame));
   return windows;
 }
 
@@ -73,7 +73,7 @@ TeachData LoadTeachData(const std::string& spec, const DatasetOptions& options, 
     } catch (const ReadError&) {
       continue;  // LoadRecorded has listed it in dataset.skipped
     }
-    for (const RecordedWindow& w : CutWindows(rec, JointFor(rec, options.joint))) {
+    for (const RecordedWindow& w : CutWindows(rec, JointFor(rec, options.joint), options.descriptor.frame)) {
       if (!w.accepted()) continue;
       const std::optional<Gesture> g = options.gestures.Classify(w);
       if (!g) continue;

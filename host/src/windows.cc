@@ -9,6 +9,7 @@
 
 #include "beckon/descriptor.h"
 #include "beckon/host/streams.h"
+#include "beckon/spotter.h"
 
 namespace beckon::host {
 namespace {
@@ -47,7 +48,7 @@ struct ChoiceTracks {
   std::string error;  // why there are none
 };
 
-ChoiceTracks TracksFor(const Recording& recording, const JointChoice& choice) {
+ChoiceTracks TracksFor(const Recording& recording, const JointChoice& choice, DescriptorFrame frame) {
   ChoiceTracks out;
   try {
     if (choice.is_active_hand()) {
@@ -55,6 +56,9 @@ ChoiceTracks TracksFor(const Recording& recording, const JointChoice& choice) {
       out.tracks.push_back(Resample(recording, Joint::kHandRight));
     } else {
       out.tracks.push_back(Resample(recording, choice.joint()));
+    }
+    if (frame == DescriptorFrame::kBody) {
+      for (Track& t : out.tracks) t = BodyRelativeTrack(recording, t);
     }
   } catch (const std::invalid_argument& e) {
     out.tracks.clear();
@@ -165,6 +169,26 @@ std::optional<std::size_t> Track::NearestFrame(std::int64_t t_us) const {
   return static_cast<std::size_t>(std::clamp(k, 0.0, static_cast<double>(positions.size() - 1)));
 }
 
+Track BodyRelativeTrack(const Recording& recording, const Track& joint) {
+  const Track hip = Resample(recording, Joint::kHipCenter);
+  const Track shoulder = Resample(recording, Joint::kShoulderCenter);
+  if (hip.size() != joint.size() || shoulder.size() != joint.size()) {  // one time base per recording
+    throw std::invalid_argument(recording.path + ": the body joints resample to other frames than " + std::string(JointName(joint.joint)));
+  }
+  Track out = joint;
+  const float min_torso_m = SpotterConfig{}.min_torso_m;
+  const auto vec = [](const Point3& p) { return Vec3(p[0], p[1], p[2]); };
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const SpotterFrame f{vec(joint.positions[k]), vec(hip.positions[k]), vec(shoulder.positions[k])};
+    const bool torso = (f.shoulder_centre - f.hip_centre).norm() >= min_torso_m;
+    out.valid[k] = joint.valid[k] != 0 && hip.valid[k] != 0 && shoulder.valid[k] != 0 && torso ? 1U : 0U;
+    if (out.valid[k] == 0) continue;
+    const Vec3 b = BodyRelative(f);
+    out.positions[k] = {b.x(), b.y(), b.z()};
+  }
+  return out;
+}
+
 Track Resample(const Recording& recording, Joint joint) {
   const std::optional<std::size_t> column = recording.JointIndex(joint);
   if (!column) {
@@ -265,23 +289,23 @@ std::string RecordedWindow::Describe() const {
   return out + reason;
 }
 
-std::vector<RecordedWindow> TagWindows(const Recording& recording, const JointChoice& choice) {
-  const ChoiceTracks tracks = TracksFor(recording, choice);
+std::vector<RecordedWindow> TagWindows(const Recording& recording, const JointChoice& choice, DescriptorFrame frame) {
+  const ChoiceTracks tracks = TracksFor(recording, choice, frame);
   std::vector<RecordedWindow> windows;
   windows.reserve(recording.tags.size());
   for (const Tag& tag : recording.tags) windows.push_back(Cut(recording, tracks, choice, tag));
   return windows;
 }
 
-RecordedWindow TakeWindow(const Recording& recording, const JointChoice& choice) {
-  return Cut(recording, TracksFor(recording, choice), choice, std::nullopt);
+RecordedWindow TakeWindow(const Recording& recording, const JointChoice& choice, DescriptorFrame frame) {
+  return Cut(recording, TracksFor(recording, choice, frame), choice, std::nullopt);
 }
 
-std::vector<RecordedWindow> CutWindows(const Recording& recording, const JointChoice& choice) {
+std::vector<RecordedWindow> CutWindows(const Recording& recording, const JointChoice& choice, DescriptorFrame frame) {
   const bool tagged = recording.format == StreamFormat::kMsrc12 ||
                       (recording.format == StreamFormat::kBeckonCsv && !recording.tags.empty());
-  if (tagged) return TagWindows(recording, choice);
-  return {TakeWindow(recording, choice)};
+  if (tagged) return TagWindows(recording, choice, frame);
+  return {TakeWindow(recording, choice, frame)};
 }
 
 double SmoothedPathLength(const std::vector<Point3>& frames) {

@@ -170,7 +170,7 @@ TEST_CASE("cli: spot --model keeps the pretrained model and its rejection thresh
   CHECK(Read(dir.Path("err3.txt")).find("--train is needed") != std::string::npos);
 }
 
-TEST_CASE("cli: spot --descriptor-frame body is kept by the model, describes otherwise and needs spotted windows") {
+TEST_CASE("cli: spot --descriptor-frame body is kept by the model, describes otherwise, with spotted or tag windows") {
   const TempDir dir;
   const std::string model = dir.Path("body.bkmi");
   int status = -1;
@@ -194,8 +194,12 @@ TEST_CASE("cli: spot --descriptor-frame body is kept by the model, describes oth
            &status);
   CHECK(status != 0);
   CHECK(Read(dir.Path("err.txt")).find("--descriptor-frame body (model) vs sensor (options)") != std::string::npos);
-  (void)Sh(dir, kCli + " spot --descriptor-frame body --train-windows tags" + kTrain + " " + kTake + " 2>" + dir.Path("err2.txt"),
-           &status);
-  CHECK(status != 0);
-  CHECK(Read(dir.Path("err2.txt")).find("needs --train-windows spotted") != std::string::npos);
+  // Tag-centred training windows are cut body-relative too: the same spots, other distances.
+  const Spots tags = Parse(Sh(dir, kCli + " spot --json --no-learn --descriptor-frame body --train-windows tags" + kTrain +
+                                       " " + kTake + " 2>/dev/null", &status));
+  REQUIRE(status == 0);
+  REQUIRE(tags.spots.size() == body.spots.size());
+  int tags_same = 0;
+  for (std::size_t i = 0; i < tags.spots.size(); ++i) tags_same += tags.spots[i]["distance"] == body.spots[i]["distance"] ? 1 : 0;
+  CHECK(tags_same < static_cast<int>(tags.spots.size()));
 }

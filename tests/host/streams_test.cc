@@ -18,6 +18,7 @@
 #include <vector>
 
 namespace fs = std::filesystem;
+using beckon::DescriptorFrame;
 using beckon::host::CutWindows;
 using beckon::host::DetectFormat;
 using beckon::host::Joint;
@@ -753,6 +754,49 @@ TEST_CASE("streams: a single take yields its centred 150 frames") {
   const RecordedWindow take = TakeWindow(ges04, JointChoice::Named(Joint::kHandLeft));
   REQUIRE(take.accepted());
   CHECK(take.first_frame == (track.size() - kWindowFrames) / 2);
+}
+
+TEST_CASE("streams: body-relative windows: the same movement by a person elsewhere and twice as tall") {
+  // The hand circles 0.3 torso lengths around a point in front of the chest; person B stands
+  // 1.5 m to the side with a torso of 1 m instead of 0.5 m.
+  const std::vector<std::int64_t> ts = Exact30Hz(200);
+  const auto person = [](float dx, float torso) {
+    return [dx, torso](std::size_t f, Joint j) -> Point3 {
+      const float a = static_cast<float>(f) * 0.1F;
+      if (j == Joint::kHipCenter) return {dx, 1.0F, 2.0F};
+      if (j == Joint::kShoulderCenter) return {dx, 1.0F + torso, 2.0F};
+      return {dx + torso * 0.3F * std::cos(a), 1.0F + torso * (0.8F + 0.3F * std::sin(a)), 2.0F - torso * 0.4F};
+    };
+  };
+  const std::vector<Joint> joints = {Joint::kHipCenter, Joint::kShoulderCenter, Joint::kHandRight};
+  const Recording a = Synthetic(joints, ts, person(0.0F, 0.5F));
+  const Recording b = Synthetic(joints, ts, person(1.5F, 1.0F));
+  const JointChoice hand = JointChoice::Named(Joint::kHandRight);
+  const RecordedWindow sa = TakeWindow(a, hand);
+  const RecordedWindow sb = TakeWindow(b, hand);
+  const RecordedWindow ba = TakeWindow(a, hand, DescriptorFrame::kBody);
+  const RecordedWindow bb = TakeWindow(b, hand, DescriptorFrame::kBody);
+  REQUIRE((sa.accepted() && sb.accepted() && ba.accepted() && bb.accepted()));
+  CHECK(sa.frames[0][0] != doctest::Approx(sb.frames[0][0]));  // in the sensor frame they differ
+  for (std::size_t i = 0; i < kWindowFrames; i += 7) {
+    const float angle = static_cast<float>(ba.first_frame + i) * 0.1F;
+    CHECK(ba.frames[i][0] == doctest::Approx(0.3F * std::cos(angle)).epsilon(1e-5));
+    CHECK(ba.frames[i][1] == doctest::Approx(0.8F + 0.3F * std::sin(angle)).epsilon(1e-5));
+    CHECK(ba.frames[i][2] == doctest::Approx(-0.4F).epsilon(1e-5));
+    for (std::size_t k = 0; k < 3; ++k) CHECK(bb.frames[i][k] == doctest::Approx(ba.frames[i][k]).epsilon(1e-5));
+  }
+  // Without the body joints: no window, and the reason names the joint.
+  const Recording hand_only = Synthetic({Joint::kHandRight}, ts, person(0.0F, 0.5F));
+  const RecordedWindow none = TakeWindow(hand_only, hand, DescriptorFrame::kBody);
+  CHECK(none.status == beckon::host::WindowStatus::kNoJoint);
+  CHECK(none.reason.find("HIP_CENTER") != std::string::npos);
+  // A collapsed torso is no body: those frames are invalid, so the window is rejected for a gap.
+  const Recording collapsed = Synthetic(joints, ts, [&](std::size_t f, Joint j) -> Point3 {
+    if (j == Joint::kShoulderCenter && f >= 60 && f < 120) return {0.0F, 1.01F, 2.0F};
+    return person(0.0F, 0.5F)(f, j);
+  });
+  CHECK(TakeWindow(collapsed, hand, DescriptorFrame::kBody).status == beckon::host::WindowStatus::kGap);
+  CHECK(TakeWindow(collapsed, hand).accepted());
 }
 
 TEST_CASE("streams: active hand picks the hand with the longer smoothed path") {

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "beckon/config.h"
+#include "beckon/descriptor.h"
 
 namespace beckon::host {
 
@@ -261,6 +262,12 @@ struct Track {
 /// its tracked span exceeds 24 h (corrupt timestamps). O(frames).
 Track Resample(const Recording& recording, Joint joint);
 
+/// `joint` (a Resample of `recording`) relative to the body (DescriptorFrame::kBody): from the
+/// hip centre, in torso lengths (core's BodyRelative, as the spotter's windows are). A frame is
+/// valid where the joint, HIP_CENTER and SHOULDER_CENTER all are and the torso is at least
+/// SpotterConfig's min_torso_m. std::invalid_argument if the recording lacks either body joint.
+Track BodyRelativeTrack(const Recording& recording, const Track& joint);
+
 // ---------------------------------------------------------------------------------------------
 // Windowing (spec §9)
 // ---------------------------------------------------------------------------------------------
@@ -298,15 +305,20 @@ struct RecordedWindow {
 /// kWindowFrames / 2, shifted inward where the track ends. Rejected (with the reason) when
 /// the track is shorter than kWindowFrames, the tag lies outside the track, the joint is
 /// absent, or a frame of the window is invalid. O(frames + tags * kWindowFrames).
-std::vector<RecordedWindow> TagWindows(const Recording& recording, const JointChoice& choice);
+/// With DescriptorFrame::kBody every window's frames are body-relative (BodyRelativeTrack), and a
+/// recording without the body joints gives no-joint windows.
+std::vector<RecordedWindow> TagWindows(const Recording& recording, const JointChoice& choice,
+                                       DescriptorFrame frame = DescriptorFrame::kSensor);
 
 /// A single take: the kWindowFrames frames centred in the track (first frame
 /// (size - kWindowFrames) / 2), with the same rejections as TagWindows.
-RecordedWindow TakeWindow(const Recording& recording, const JointChoice& choice);
+RecordedWindow TakeWindow(const Recording& recording, const JointChoice& choice,
+                          DescriptorFrame frame = DescriptorFrame::kSensor);
 
 /// The windows a recording yields: MSRC-12 → TagWindows; Kinect v2 → {TakeWindow};
 /// beckon CSV → TagWindows if it has tags, else {TakeWindow}.
-std::vector<RecordedWindow> CutWindows(const Recording& recording, const JointChoice& choice);
+std::vector<RecordedWindow> CutWindows(const Recording& recording, const JointChoice& choice,
+                                       DescriptorFrame frame = DescriptorFrame::kSensor);
 
 /// Length of the path through `frames` after one [1,4,6,4,1]/16 pass per axis with clamped
 /// ends (the active-hand measure). 0 for fewer than two frames. O(frames.size()).
