@@ -4,8 +4,8 @@
 // perform) and teach_live.cc (teach --stream).
 #include <array>
 #include <charconv>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <initializer_list>
 #include <optional>
