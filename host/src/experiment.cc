@@ -15,7 +15,6 @@
 #include <stdexcept>
 #include <thread>
 #include <type_traits>
-#include <type_traits>
 
 #include <nlohmann/json.hpp>
 
@@ -68,6 +67,11 @@ std::uint64_t Mix(std::uint64_t x) {
   return x ^ (x >> 31U);
 }
 
+template <class T>
+struct TypeTag {  // a type passed to a generic lambda
+  using type = T;
+};
+
 struct RunOutput {
   std::vector<std::array<double, kGestureCount>> curve;  // E_g(t)
   double cumulative = 0.0;
@@ -75,37 +79,58 @@ struct RunOutput {
   std::size_t nodes = 0;
 };
 
+// What every learner of one kind shares within a run: the split, the pretrained engine and
+// the data order's generator as pretraining left it. The engine seed depends on (seed, run,
+// kind) and pretraining never reads the radius (Engine::SetRadius), so the learners of a
+// kind pretrain once and each starts from a copy: the same state as pretraining its own.
 template <class EngineT>
-RunOutput RunOne(const Dataset& data, const ExperimentOptions& opt, const LearnerSpec& spec, int run,
-                 const std::array<Descriptor, kGestureCount>& exemplars, bool want_snapshots) {
+struct Pretrained {
+  Split split;
+  Rng data_rng;
+  std::unique_ptr<EngineT> engine = std::make_unique<EngineT>();
+};
+
+template <class EngineT>
+Pretrained<EngineT> PretrainOne(const Dataset& data, const ExperimentOptions& opt, LearnerKind kind, int run) {
   // The split and the sample orders depend on (seed, run) only, so every learner of a run
   // sees the same data in the same order; the learner's own randomness is separate.
-  Rng data_rng(Mix(opt.seed ^ Mix(static_cast<std::uint64_t>(run))), 0xDA7A);
-  const Split split = StratifiedSplit(data, opt.pretrain_fraction, data_rng);
-  auto engine = std::make_unique<EngineT>();
+  Pretrained<EngineT> p;
+  p.data_rng = Rng(Mix(opt.seed ^ Mix(static_cast<std::uint64_t>(run))), 0xDA7A);
+  p.split = StratifiedSplit(data, opt.pretrain_fraction, p.data_rng);
   EngineConfig config = opt.engine;
   config.descriptor = data.descriptor;
-  config.learner.radius = spec.radius;
   const std::uint64_t engine_seed =
-      Mix(opt.seed + 0x1000ULL * static_cast<std::uint64_t>(run) + static_cast<std::uint64_t>(spec.kind));
-  if (engine->Init(config, engine_seed) != Status::kOk) throw std::invalid_argument("invalid engine configuration");
+      Mix(opt.seed + 0x1000ULL * static_cast<std::uint64_t>(run) + static_cast<std::uint64_t>(kind));
+  if (p.engine->Init(config, engine_seed) != Status::kOk) throw std::invalid_argument("invalid engine configuration");
 
-  const bool memory_b = spec.kind == LearnerKind::kKnn && opt.knn_memory == KnnMemory::kLearning;
-  std::vector<std::size_t> order = memory_b ? split.learn : split.pretrain;
-  const int pretrain_epochs = spec.kind == LearnerKind::kGng ? opt.pretrain_epochs : 1;
+  const bool memory_b = kind == LearnerKind::kKnn && opt.knn_memory == KnnMemory::kLearning;
+  std::vector<std::size_t> order = memory_b ? p.split.learn : p.split.pretrain;
+  const int pretrain_epochs = kind == LearnerKind::kGng ? opt.pretrain_epochs : 1;
   for (int e = 0; e < pretrain_epochs; ++e) {
-    if (spec.kind == LearnerKind::kGng) Shuffle(order, data_rng);
+    if (kind == LearnerKind::kGng) Shuffle(order, p.data_rng);
     for (std::size_t i : order) {
-      if (engine->Pretrain(data.samples[i].scaled) != Status::kOk) throw std::runtime_error("pretraining failed");
+      if (p.engine->Pretrain(data.samples[i].scaled) != Status::kOk) throw std::runtime_error("pretraining failed");
     }
   }
+  return p;
+}
+
+template <class EngineT>
+RunOutput LearnOne(const Dataset& data, const ExperimentOptions& opt, const LearnerSpec& spec, int run,
+                   const Pretrained<EngineT>& pretrained, const std::array<Descriptor, kGestureCount>& exemplars,
+                   bool want_snapshots) {
+  const Split& split = pretrained.split;
+  Rng data_rng = pretrained.data_rng;
+  auto engine = std::make_unique<EngineT>(*pretrained.engine);
+  if (engine->SetRadius(spec.radius) != Status::kOk) throw std::invalid_argument("invalid radius");
+  const LearnerConfig& learner = engine->config().learner;
 
   RunOutput out;
   out.curve.resize(static_cast<std::size_t>(opt.epochs));
   std::array<std::size_t, kGestureCount> count{};
   for (std::size_t i : split.learn) ++count[static_cast<std::size_t>(data.samples[i].type)];
-  order = split.learn;
-  const float tolerance = opt.tolerance > 0.0 ? static_cast<float>(opt.tolerance) : config.learner.step_len;
+  std::vector<std::size_t> order = split.learn;
+  const float tolerance = opt.tolerance > 0.0 ? static_cast<float>(opt.tolerance) : learner.step_len;
   // kNN: the memory is fixed from here on, so each sample's k nearest never change within the
   // run. They are computed once per sample instead of 250 times (identical decisions; the
   // engine checks the list).
@@ -123,7 +148,7 @@ RunOutput RunOne(const Dataset& data, const ExperimentOptions& opt, const Learne
       if constexpr (kKnn) {
         if (neighbour_count[i] == 0) {
           neighbour_count[i] = static_cast<std::uint8_t>(
-              engine->model().Neighbours(s.scaled, config.learner, neighbours[i].data()));
+              engine->model().Neighbours(s.scaled, learner, neighbours[i].data()));
         }
         decided = engine->DecideOnNeighbourhood(s.scaled, neighbours[i].data(), neighbour_count[i], &d);
       } else {
@@ -191,32 +216,53 @@ ExperimentResult RunExperiment(const Dataset& data, const ExperimentOptions& opt
     exemplars[g] = ScaleDescriptor(Medoid(data, static_cast<Gesture>(g)), data.descriptor);
   }
 
+  // A work unit is one run of one learner kind: it pretrains once and learns with each of
+  // the kind's learners. GNG first: its units are the long ones, the short kNN ones fill in.
+  std::vector<std::vector<std::size_t>> kinds;  // indices into learners, one list per kind
+  for (LearnerKind k : {LearnerKind::kGng, LearnerKind::kKnn}) {
+    std::vector<std::size_t> of_kind;
+    for (std::size_t l = 0; l < learners.size(); ++l) {
+      if (learners[l].kind == k) of_kind.push_back(l);
+    }
+    if (!of_kind.empty()) kinds.push_back(std::move(of_kind));
+  }
   const std::size_t runs = static_cast<std::size_t>(options.runs);
-  const std::size_t total = learners.size() * runs;
+  const std::size_t total = learners.size() * runs;  // progress counts learner runs
+  const std::size_t units = kinds.size() * runs;
   std::vector<RunOutput> outputs(total);
   std::atomic<std::size_t> next{0};
   std::atomic<std::size_t> done{0};
   std::exception_ptr failure;
   std::mutex failure_mutex;
   const double start = NowSeconds();
-  auto worker = [&] {
-    for (std::size_t item = next++; item < total; item = next++) {
-      const LearnerSpec& spec = learners[item / runs];
-      const int run = static_cast<int>(item % runs);
-      try {
-        outputs[item] = spec.kind == LearnerKind::kGng
-                            ? RunOne<GngEngine>(data, options, spec, run, exemplars, run == 0)
-                            : RunOne<KnnEngine>(data, options, spec, run, exemplars, run == 0);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-      }
+  auto run_unit = [&](const std::vector<std::size_t>& of_kind, int run, auto tag) {
+    using EngineT = typename decltype(tag)::type;
+    const Pretrained<EngineT> pretrained = PretrainOne<EngineT>(data, options, learners[of_kind[0]].kind, run);
+    for (std::size_t l : of_kind) {
+      outputs[l * runs + static_cast<std::size_t>(run)] =
+          LearnOne(data, options, learners[l], run, pretrained, exemplars, run == 0);
       const std::size_t finished = ++done;
       if (options.progress) options.progress(finished, total);
     }
   };
+  auto worker = [&] {
+    for (std::size_t item = next++; item < units; item = next++) {
+      const std::vector<std::size_t>& of_kind = kinds[item / runs];
+      const int run = static_cast<int>(item % runs);
+      try {
+        if (learners[of_kind[0]].kind == LearnerKind::kGng) {
+          run_unit(of_kind, run, TypeTag<GngEngine>{});
+        } else {
+          run_unit(of_kind, run, TypeTag<KnnEngine>{});
+        }
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  };
   unsigned threads = options.threads > 0 ? static_cast<unsigned>(options.threads) : std::thread::hardware_concurrency();
-  threads = std::max(1U, std::min<unsigned>(threads, static_cast<unsigned>(total)));
+  threads = std::max(1U, std::min<unsigned>(threads, static_cast<unsigned>(units)));
   std::vector<std::thread> pool;
   for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();

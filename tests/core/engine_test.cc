@@ -194,6 +194,51 @@ TEST_CASE("engine: PretrainOnWindow is Describe then Pretrain through the engine
   CHECK(std::memcmp(g_snapshot, &a, sizeof(GngEngine)) == 0);
 }
 
+TEST_CASE("engine: SetRadius after pretraining learns as an engine configured with that radius; a bad radius changes nothing") {
+  GngEngine& own = g_engine_a;   // Init with the radius
+  GngEngine& later = g_engine_b;  // Init with the default, SetRadius after pretraining
+  std::uint32_t decisions[kRadiusCount] = {};  // a digest of each radius's decisions
+  for (Radius radius : {Radius::kSmall, Radius::kMedium, Radius::kLarge}) {
+    EngineConfig config = GestureConfig();
+    config.learner.radius = radius;
+    REQUIRE(own.Init(config, 21) == Status::kOk);
+    REQUIRE(later.Init(GestureConfig(), 21) == Status::kOk);
+    Rng data_own(8);
+    Rng data_later(8);
+    for (int i = 0; i < 240; ++i) {  // past two lambda = 100 insertions
+      const auto g = static_cast<std::size_t>(i % 3);
+      for (int t = 0; t < 150; ++t) {
+        REQUIRE(own.PushFrame(GestureFrame(g, t, data_own)) == Status::kOk);
+        REQUIRE(later.PushFrame(GestureFrame(g, t, data_later)) == Status::kOk);
+      }
+      REQUIRE(own.PretrainOnWindow() == Status::kOk);
+      REQUIRE(later.PretrainOnWindow() == Status::kOk);
+    }
+    REQUIRE(later.SetRadius(radius) == Status::kOk);
+    CHECK(later.config().learner.radius == radius);
+    CHECK(SameImage(own, later));
+    int mismatches = 0;
+    auto& digest = decisions[static_cast<std::size_t>(radius)];
+    for (int i = 0; i < 60; ++i) {
+      const Decision a = PerformAndTeach(own, static_cast<std::size_t>(i % 3), data_own);
+      const Decision b = PerformAndTeach(later, static_cast<std::size_t>(i % 3), data_later);
+      mismatches += std::memcmp(&a, &b, sizeof a) == 0 ? 0 : 1;
+      std::uint32_t bits = 0;
+      std::memcpy(&bits, &a.action.x, sizeof bits);
+      digest = digest * 31U + bits + a.source;
+    }
+    CHECK(mismatches == 0);
+    CHECK(SameImage(own, later));
+  }
+  // The radius matters to these decisions, so the checks above would see one that was ignored.
+  CHECK(decisions[0] != decisions[2]);
+
+  std::memcpy(g_snapshot, &later, sizeof(GngEngine));
+  CHECK(later.SetRadius(static_cast<Radius>(kRadiusCount)) == Status::kInvalidConfig);
+  CHECK(later.SetRadius(static_cast<Radius>(255)) == Status::kInvalidConfig);
+  CHECK(std::memcmp(g_snapshot, &later, sizeof(GngEngine)) == 0);
+}
+
 TEST_CASE("RewardFromInt: -1, 0 and +1 are bad, done and good; any other number is refused and writes nothing") {
   Reward r = Reward::kUnset;
   CHECK(RewardFromInt(-1, &r) == Status::kOk);

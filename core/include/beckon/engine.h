@@ -155,6 +155,18 @@ class Engine {
     return Status::kOk;
   }
   void ClearRejectionThreshold() { rejection_ = kNoRejection; }
+
+  /// Changes the neighbourhood radius (config().learner.radius). Only a decision reads it:
+  /// Init, Pretrain and Reward never do, so one pretrained engine, copied, can learn with
+  /// each radius (the experiment protocol) as if each had been pretrained with its own.
+  /// A value outside the enum is kInvalidConfig and changes nothing.
+  Status SetRadius(Radius radius) {
+    LearnerConfig learner = config_.learner;
+    learner.radius = radius;
+    BECKON_TRY(learner.Validate());
+    config_.learner = learner;
+    return Status::kOk;
+  }
   bool has_rejection_threshold() const { return rejection_ >= 0.0F; }
   /// The threshold; meaningful when has_rejection_threshold().
   float rejection_threshold() const { return rejection_; }
