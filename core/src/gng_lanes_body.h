@@ -167,12 +167,12 @@ BECKON_LANES_INLINE void NearestBody(const float* x, const float* w, const std::
   out->d2 = d2;
 }
 
-// Block by block, in kW-lane parts; a part without a moving node is not touched. The input's
-// components are broadcast once for all blocks.
+// Block by block, in kW-lane parts; a part without a moving node is not touched. A touched
+// part is a read-modify-write of 20 vectors (the search only reads), so the loop is lean:
+// the input's component is broadcast from memory (20 broadcasts kept for all blocks went to
+// the stack, one more load of a whole vector each), and the loop is unrolled.
 BECKON_LANES_INLINE void MoveBody(float* w, const float* x, const std::uint32_t* row, std::size_t stride,
                                   std::size_t winner, float eps_b, float eps_n) {
-  F xs[kDim];
-  for (std::size_t k = 0; k < kDim; ++k) xs[k] = F{} + x[k];
   const I iota = BECKON_LANES_IOTA;
   for (std::size_t first = 0; first < stride; first += kBlock) {
     std::uint32_t nodes = (row[first / 32U] >> (first % 32U)) & 0xFFFFU;  // stride < capacity + 16
@@ -184,11 +184,12 @@ BECKON_LANES_INLINE void MoveBody(float* w, const float* x, const std::uint32_t*
       const I moving = ((I{} + static_cast<std::int32_t>(bits)) >> iota & 1) != 0;
       const I index = iota + static_cast<std::int32_t>(first + part);
       const F rate = index == static_cast<std::int32_t>(winner) ? F{} + eps_b : F{} + eps_n;
+#pragma GCC unroll 20
       for (std::size_t k = 0; k < kDim; ++k) {
         float* p = block + k * kBlock + part;
         F wk;
         Load(&wk, p);
-        const F moved = wk + rate * (xs[k] - wk);
+        const F moved = wk + rate * (x[k] - wk);
         wk = moving ? moved : wk;
         __builtin_memcpy(p, &wk, sizeof wk);
       }
