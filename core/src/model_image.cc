@@ -285,7 +285,7 @@ Status CheckStep(Reader& r, std::uint32_t clock, const image::Layout& layout) {
   return step > 0.0F && step <= 10.0F && stamp <= clock ? Status::kOk : Status::kCorruptImage;
 }
 
-Status ValidateGng(const image::ModelView& v, const std::uint8_t* b, const Header& h) {
+Status ValidateGng(const image::ConstModelView& v, const std::uint8_t* b, const Header& h) {
   const GngConfig& g = v.config->gng;
   const float bound = v.config->max_abs_descriptor;
   const std::size_t slot_bytes = h.layout->gng_slot_bytes;
@@ -335,7 +335,7 @@ Status ValidateGng(const image::ModelView& v, const std::uint8_t* b, const Heade
   return Status::kOk;
 }
 
-Status ValidateKnn(const image::ModelView& v, const std::uint8_t* b, const Header& h, std::size_t count) {
+Status ValidateKnn(const image::ConstModelView& v, const std::uint8_t* b, const Header& h, std::size_t count) {
   const float bound = v.config->max_abs_descriptor;
   Reader r(b, h.model_at() + 2U);
   const std::uint32_t clock = h.layout->has_step ? r.U32() : 0U;
@@ -403,7 +403,7 @@ void WriteRejection(Writer& w, float threshold) {
   w.F32(set ? threshold : 0.0F);
 }
 
-Status Validate(const image::ModelView& v, const std::uint8_t* b, std::size_t size, Header* header,
+Status Validate(const image::ConstModelView& v, const std::uint8_t* b, std::size_t size, Header* header,
                 std::size_t* knn_count) {
   Header& h = *header;
   BECKON_TRY(CheckHeader(b, size, &h));
@@ -442,21 +442,23 @@ void ReadPose(Reader& r, Pose& p) {
 // older version implies: every step was step_len, a node whose last reward was -1 has been
 // rejected once, no stamps, nothing tried.
 void ReadStep(Reader& r, const image::ModelView& v, const Header& h, std::size_t i) {
+  const ActionView& a = v.actions;
   if (h.layout->has_step) {
-    v.step[i] = r.F32();
-    v.search[i] = r.U8();
-    v.stamp[i] = r.U32();
+    a.step[i] = r.F32();
+    a.search[i] = r.U8();
+    a.stamp[i] = r.U32();
   } else {
-    v.step[i] = v.config->learner.step_len;
-    v.search[i] = v.reward[i] == Reward::kBad ? 1U : 0U;
-    v.stamp[i] = 0U;
+    a.step[i] = v.config->learner.step_len;
+    a.search[i] = a.reward[i] == Reward::kBad ? 1U : 0U;
+    a.stamp[i] = 0U;
   }
-  v.tried[i] = h.layout->has_tried ? r.U16() : 0U;
+  a.tried[i] = h.layout->has_tried ? r.U16() : 0U;
 }
 
 std::uint32_t ReadClock(Reader& r, const Header& h) { return h.layout->has_step ? r.U32() : 0U; }
 
 void Apply(const image::ModelView& v, const std::uint8_t* b, const Header& h, std::size_t knn_count) {
+  const ActionView& a = v.actions;
   Reader rng(b, h.rng_at());
   const std::uint64_t state = rng.U64();
   v.rng->Restore(state, rng.U64());
@@ -465,15 +467,15 @@ void Apply(const image::ModelView& v, const std::uint8_t* b, const Header& h, st
     const GngView& g = v.gng;
     *g.num_inputs = r.U32();
     *g.count = r.U16();
-    *v.clock = ReadClock(r, h);
+    *a.clock = ReadClock(r, h);
     for (std::size_t i = 0; i < v.capacity; ++i) {
       g.alive[i] = r.U8();
-      v.reward[i] = static_cast<Reward>(static_cast<std::int8_t>(r.U8()));
+      a.reward[i] = static_cast<Reward>(static_cast<std::int8_t>(r.U8()));
       Descriptor w;
       ReadDescriptor(r, w);
       gng::SetWeight(g, i, w);
       g.error[i] = r.F32();
-      ReadPose(r, v.pose[i]);
+      ReadPose(r, a.pose[i]);
       ReadStep(r, v, h, i);
     }
     for (std::size_t k = 0; k < EdgeSlots(v.capacity); ++k) g.age[k] = r.U8();
@@ -481,22 +483,22 @@ void Apply(const image::ModelView& v, const std::uint8_t* b, const Header& h, st
     *v.nearest = Nearest{};
   } else {
     r.Skip(2U);
-    *v.clock = ReadClock(r, h);
+    *a.clock = ReadClock(r, h);
     *v.knn_count = knn_count;
     for (std::size_t i = 0; i < v.capacity; ++i) {
       if (i < knn_count) {
-        v.reward[i] = static_cast<Reward>(static_cast<std::int8_t>(r.U8()));
+        a.reward[i] = static_cast<Reward>(static_cast<std::int8_t>(r.U8()));
         ReadDescriptor(r, v.memory[i]);
-        ReadPose(r, v.pose[i]);
+        ReadPose(r, a.pose[i]);
         ReadStep(r, v, h, i);
       } else {  // not part of the model: the state Init leaves behind, theta0 = 0
-        v.reward[i] = Reward::kUnset;
+        a.reward[i] = Reward::kUnset;
         v.memory[i].setZero();
-        v.pose[i] = Pose{};
-        v.step[i] = v.config->learner.step_len;
-        v.search[i] = 0U;
-        v.stamp[i] = 0U;
-        v.tried[i] = 0U;
+        a.pose[i] = Pose{};
+        a.step[i] = v.config->learner.step_len;
+        a.search[i] = 0U;
+        a.stamp[i] = 0U;
+        a.tried[i] = 0U;
       }
     }
   }
@@ -514,11 +516,12 @@ void WritePose(Writer& w, const Pose& p) {
   w.F32(p.theta);
 }
 
-void WriteStep(Writer& w, const image::ModelView& v, std::size_t i) {
-  w.F32(v.step[i]);
-  w.U8(v.search[i]);
-  w.U32(v.stamp[i]);
-  w.U16(v.tried[i]);
+void WriteStep(Writer& w, const image::ConstModelView& v, std::size_t i) {
+  const ConstActionView& a = v.actions;
+  w.F32(a.step[i]);
+  w.U8(a.search[i]);
+  w.U32(a.stamp[i]);
+  w.U16(a.tried[i]);
 }
 
 }  // namespace
@@ -560,7 +563,8 @@ Status ReadModelImageConfig(const std::uint8_t* buffer, std::size_t size, Engine
 
 namespace image {
 
-Status Save(const ModelView& v, std::uint8_t* buffer, std::size_t capacity, std::size_t* size) {
+Status Save(const ConstModelView& v, std::uint8_t* buffer, std::size_t capacity, std::size_t* size) {
+  const ConstActionView& a = v.actions;
   const std::size_t count = v.kind == ModelKind::kGng ? *v.gng.count : *v.knn_count;
   const std::size_t bytes = v.kind == ModelKind::kGng ? GngImageBytes(v.capacity) : KnnImageBytes(count);
   if (buffer == nullptr || capacity < bytes) return Status::kBufferTooSmall;
@@ -578,26 +582,26 @@ Status Save(const ModelView& v, std::uint8_t* buffer, std::size_t capacity, std:
   w.U64(v.rng->state());
   w.U64(v.rng->increment());
   if (v.kind == ModelKind::kGng) {
-    const GngView& g = v.gng;
+    const ConstGngView& g = v.gng;
     w.U32(*g.num_inputs);
     w.U16(*g.count);
-    w.U32(*v.clock);
+    w.U32(*a.clock);
     for (std::size_t i = 0; i < v.capacity; ++i) {
       w.U8(g.alive[i]);
-      w.U8(static_cast<std::uint8_t>(static_cast<std::int8_t>(v.reward[i])));
+      w.U8(static_cast<std::uint8_t>(static_cast<std::int8_t>(a.reward[i])));
       WriteDescriptor(w, gng::Weight(g, i));
       w.F32(g.error[i]);
-      WritePose(w, v.pose[i]);
+      WritePose(w, a.pose[i]);
       WriteStep(w, v, i);
     }
     for (std::size_t k = 0; k < EdgeSlots(v.capacity); ++k) w.U8(g.age[k]);
   } else {
     w.U16(static_cast<std::uint16_t>(count));
-    w.U32(*v.clock);
+    w.U32(*a.clock);
     for (std::size_t i = 0; i < count; ++i) {
-      w.U8(static_cast<std::uint8_t>(static_cast<std::int8_t>(v.reward[i])));
+      w.U8(static_cast<std::uint8_t>(static_cast<std::int8_t>(a.reward[i])));
       WriteDescriptor(w, v.memory[i]);
-      WritePose(w, v.pose[i]);
+      WritePose(w, a.pose[i]);
       WriteStep(w, v, i);
     }
   }

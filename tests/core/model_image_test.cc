@@ -7,6 +7,7 @@
 #include <cstring>
 #include <limits>
 #include <type_traits>
+#include <utility>
 
 #include "beckon/engine.h"
 #include "beckon/model_image.h"
@@ -241,6 +242,61 @@ TEST_CASE_TEMPLATE("model image: round trip is bit-exact and decisions continue 
   REQUIRE(SaveModelImage(f.b, f.again, sizeof f.again, &size2) == Status::kOk);
   CHECK(size2 == f.size);
   CHECK(std::memcmp(f.image, f.again, f.size) == 0);
+}
+
+// Save reads a const engine through a read-only view (no const_cast): a const engine gives
+// only pointers to const; a writable view converts to a read-only one, never back.
+static_assert(std::is_same<decltype(image::Access::View(std::declval<const GngEngine&>())), image::ConstModelView>::value,
+              "a const engine gives a read-only view");
+static_assert(std::is_same<decltype(image::Access::View(std::declval<KnnEngine&>())), image::ModelView>::value,
+              "a writable engine gives a writable view");
+static_assert(std::is_same<decltype(image::ConstModelView::rng), const Rng*>::value &&
+                  std::is_same<decltype(image::ConstModelView::memory), const Descriptor*>::value &&
+                  std::is_same<decltype(ConstActionView::pose), const Pose*>::value &&
+                  std::is_same<decltype(ConstGngView::weight), const float*>::value,
+              "the read-only view writes nothing");
+static_assert(std::is_convertible<image::ModelView, image::ConstModelView>::value &&
+                  !std::is_convertible<image::ConstModelView, image::ModelView>::value,
+              "writable -> read-only only");
+
+TEST_CASE_TEMPLATE("model image: the view of a const engine is the engine's own state, and Save changes nothing", Model,
+                   GngModel<4>, KnnModel<4>) {
+  static Engine<Model> e;
+  static std::uint8_t buffer[ModelImageCapacity<Model>()];
+  static unsigned char before[sizeof(Engine<Model>)];
+  REQUIRE(e.Init(ImageConfig(), 3) == Status::kOk);
+  Train(e, 8, 40, 12);
+  const Engine<Model>& ce = e;
+  const image::ConstModelView c = image::Access::View(ce);
+  const image::ConstModelView w = image::Access::View(e);  // writable, converted
+  CHECK(c.kind == Model::kKind);
+  CHECK(c.capacity == Model::capacity());
+  CHECK(c.config == &ce.config());
+  CHECK(c.rng == &ce.rng());
+  CHECK(c.actions.pose == &ce.model().actions().pose(0));
+  CHECK(c.actions.capacity == Model::capacity());
+  CHECK(w.rng == c.rng);
+  CHECK(w.actions.pose == c.actions.pose);
+  CHECK(w.actions.clock == c.actions.clock);
+  CHECK(w.has_pending == c.has_pending);
+  CHECK(w.rejection == c.rejection);
+  if constexpr (IsKnn<Model>::value) {
+    CHECK(c.memory == &ce.model().entry(0));
+    CHECK(*c.knn_count == ce.model().size());
+    CHECK(w.knn_count == c.knn_count);
+    CHECK(c.nearest == nullptr);
+    CHECK(c.gng.weight == nullptr);
+  } else {
+    CHECK(*c.gng.count == ce.model().size());
+    CHECK(*c.gng.num_inputs == ce.model().gng().num_inputs());
+    CHECK(w.gng.weight == c.gng.weight);
+    CHECK(c.memory == nullptr);
+    CHECK(c.knn_count == nullptr);
+  }
+  std::memcpy(before, &e, sizeof e);
+  std::size_t size = 0;
+  REQUIRE(SaveModelImage(ce, buffer, sizeof buffer, &size) == Status::kOk);
+  CHECK(std::memcmp(before, &e, sizeof e) == 0);
 }
 
 TEST_CASE_TEMPLATE("model image: every flipped byte and every truncation is rejected, the engine untouched", Model,

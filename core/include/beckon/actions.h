@@ -182,6 +182,7 @@ class ActionTable {
  public:
   static constexpr std::size_t capacity() { return kCapacity; }
   ActionView view() { return {pose_, reward_, step_, search_, stamp_, &clock_, tried_, kCapacity}; }
+  ConstActionView view() const { return {pose_, reward_, step_, search_, stamp_, &clock_, tried_, kCapacity}; }
   /// Every entry back to the Algorithm 2 start, and the clock to 0: an Init'ed model keeps
   /// nothing of what it learned before.
   void Reset(const LearnerConfig& config, Rng& rng) {

@@ -142,7 +142,7 @@ constexpr std::size_t ModelImageCapacity() {
 /// Precondition: the engine was Init()ed. O(image size).
 template <class Model>
 Status SaveModelImage(const Engine<Model>& e, std::uint8_t* buffer, std::size_t capacity, std::size_t* size) {
-  return image::Save(image::Access::View(const_cast<Engine<Model>&>(e)), buffer, capacity, size);
+  return image::Save(image::Access::View(e), buffer, capacity, size);
 }
 
 /// Replaces the engine's learned state with the image in buffer[0, size). Init the engine

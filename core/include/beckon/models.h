@@ -43,6 +43,7 @@ template <std::size_t kCapacity = kMaxNodes>
 class GngModel {
  public:
   static constexpr std::size_t capacity() { return kCapacity; }
+  static constexpr ModelKind kKind = ModelKind::kGng;
 
   Status Init(const GngConfig& gng, const LearnerConfig& learner, Rng& rng) {
     BECKON_TRY(gng_.Init(gng));
@@ -183,6 +184,7 @@ template <std::size_t kCapacity = kKnnCapacity>
 class KnnModel {
  public:
   static constexpr std::size_t capacity() { return kCapacity; }
+  static constexpr ModelKind kKind = ModelKind::kKnn;
 
   Status Init(const GngConfig& /*unused*/, const LearnerConfig& learner, Rng& rng) {
     count_ = 0;

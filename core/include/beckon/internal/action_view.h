@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include "beckon/rng.h"
 #include "beckon/types.h"
@@ -14,17 +15,28 @@ namespace beckon {
 struct LearnerConfig;
 struct Decision;
 
-/// Capacity-erased view of an action table.
-struct ActionView {
-  Pose* pose;
-  Reward* reward;
-  float* step;          ///< length of the entry's last step (step_len when fresh)
-  std::uint8_t* search;  ///< kRejectionMask | kAdoptionRefused
-  std::uint32_t* stamp;  ///< clock value of the entry's last +1 or 0 (0: never)
-  std::uint32_t* clock;  ///< the table's count of +1 and 0 rewards
-  std::uint16_t* tried;  ///< kTaught: the world cells (TaughtCell) whose taught action s tried
+/// Capacity-erased view of an action table, built per call; never stored. ActionView writes,
+/// ConstActionView (what a const table gives) only reads; an ActionView converts to one.
+template <bool kConst>
+struct BasicActionView {
+  template <class T>
+  using Ptr = std::conditional_t<kConst, const T*, T*>;
+  Ptr<Pose> pose;
+  Ptr<Reward> reward;
+  Ptr<float> step;            ///< length of the entry's last step (step_len when fresh)
+  Ptr<std::uint8_t> search;   ///< kRejectionMask | kAdoptionRefused
+  Ptr<std::uint32_t> stamp;   ///< clock value of the entry's last +1 or 0 (0: never)
+  Ptr<std::uint32_t> clock;   ///< the table's count of +1 and 0 rewards
+  Ptr<std::uint16_t> tried;   ///< kTaught: the world cells (TaughtCell) whose taught action s tried
   std::size_t capacity;
+
+  template <bool kC = kConst, std::enable_if_t<!kC, int> = 0>
+  operator BasicActionView<true>() const {  // implicit by design: writable -> read-only
+    return {pose, reward, step, search, stamp, clock, tried, capacity};
+  }
 };
+using ActionView = BasicActionView<false>;
+using ConstActionView = BasicActionView<true>;
 
 namespace actions {
 /// kTaught: the cell of the world an action lies in, 0..15 (a 4 x 4 grid over the square of

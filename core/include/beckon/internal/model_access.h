@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include "beckon/engine.h"
 #include "beckon/internal/action_view.h"
@@ -17,69 +18,58 @@ namespace beckon {
 namespace image {
 
 /// Capacity-erased view of everything an image reads or writes; built per call, never stored.
-struct ModelView {
+/// ModelView writes (Load), ConstModelView (what a const engine gives) only reads (Save); a
+/// ModelView converts to a ConstModelView.
+template <bool kConst>
+struct BasicModelView {
+  template <class T>
+  using Ptr = std::conditional_t<kConst, const T*, T*>;
   ModelKind kind;
   std::size_t capacity;
   const EngineConfig* config;
-  Rng* rng;
-  Pose* pose;
-  Reward* reward;
-  float* step;
-  std::uint8_t* search;
-  std::uint32_t* stamp;
-  std::uint16_t* tried;
-  std::uint32_t* clock;
+  Ptr<Rng> rng;
+  BasicActionView<kConst> actions;
   // GNG (null for kNN)
-  GngView gng;
-  Nearest* nearest;
+  BasicGngView<kConst> gng;
+  Ptr<Nearest> nearest;
   // kNN (null for GNG)
-  Descriptor* memory;
-  std::size_t* knn_count;
+  Ptr<Descriptor> memory;
+  Ptr<std::size_t> knn_count;
   // engine
-  bool* has_pending;
-  float* rejection;  ///< the engine's rejection threshold (< 0: none)
-};
+  Ptr<bool> has_pending;
+  Ptr<float> rejection;  ///< the engine's rejection threshold (< 0: none)
 
-Status Save(const ModelView& v, std::uint8_t* buffer, std::size_t capacity, std::size_t* size);
+  template <bool kC = kConst, std::enable_if_t<!kC, int> = 0>
+  operator BasicModelView<true>() const {  // implicit by design: writable -> read-only
+    return {kind, capacity, config, rng, actions, gng, nearest, memory, knn_count, has_pending, rejection};
+  }
+};
+using ModelView = BasicModelView<false>;
+using ConstModelView = BasicModelView<true>;
+
+Status Save(const ConstModelView& v, std::uint8_t* buffer, std::size_t capacity, std::size_t* size);
 Status Load(const ModelView& v, const std::uint8_t* buffer, std::size_t size);
 
 /// Reaches the private state of Engine, GngModel and KnnModel (they befriend it). Internal.
 struct Access {
-  static void SetActions(const ActionView& a, ModelView* v) {
-    v->pose = a.pose;
-    v->reward = a.reward;
-    v->step = a.step;
-    v->search = a.search;
-    v->stamp = a.stamp;
-    v->tried = a.tried;
-    v->clock = a.clock;
-  }
-  template <std::size_t kCap>
-  static ModelView View(Engine<GngModel<kCap>>& e) {
-    GngModel<kCap>& m = e.model_;
-    ModelView v{};
-    v.kind = ModelKind::kGng;
-    v.capacity = kCap;
+  /// The view of an engine: a ModelView of an Engine<Model>, a ConstModelView of a const one.
+  template <class E>
+  static BasicModelView<std::is_const<E>::value> View(E& e) {
+    using Model = std::remove_const_t<decltype(e.model_)>;
+    auto& m = e.model_;  // const when e is
+    BasicModelView<std::is_const<E>::value> v{};
+    v.kind = Model::kKind;
+    v.capacity = Model::capacity();
     v.config = &e.config_;
     v.rng = &e.rng_;
-    SetActions(m.actions_.view(), &v);
-    v.gng = m.gng_.view();
-    v.nearest = &m.nearest_;
-    v.has_pending = &e.has_pending_;
-    v.rejection = &e.rejection_;
-    return v;
-  }
-  template <std::size_t kCap>
-  static ModelView View(Engine<KnnModel<kCap>>& e) {
-    KnnModel<kCap>& m = e.model_;
-    ModelView v{};
-    v.kind = ModelKind::kKnn;
-    v.capacity = kCap;
-    v.config = &e.config_;
-    v.rng = &e.rng_;
-    SetActions(m.actions_.view(), &v);
-    v.memory = m.memory_;
-    v.knn_count = &m.count_;
+    v.actions = m.actions_.view();
+    if constexpr (Model::kKind == ModelKind::kGng) {
+      v.gng = m.gng_.view();
+      v.nearest = &m.nearest_;
+    } else {
+      v.memory = m.memory_;
+      v.knn_count = &m.count_;
+    }
     v.has_pending = &e.has_pending_;
     v.rejection = &e.rejection_;
     return v;
