@@ -9,9 +9,8 @@ namespace {
 constexpr std::uint32_t kHalf = static_cast<std::uint32_t>(kWindowFrames / 2U);
 constexpr std::uint32_t kMatchFrames = 90;  // beyond-the-paper §3: within 3 s (30 Hz) after the tag
 
-// Static: 2.4 KiB of scratch and 3.2 KiB of descriptors are too much for a firmware stack.
-Window tag_window;
-DescriptorScratch tag_scratch;
+// Static: 3.2 KiB of descriptors are too much for a firmware stack. The windows they are
+// described from are the engine's own (PushFrame, DescribeUnscaled): no second window or scratch.
 Descriptor tag_raw[kLiveTagCount];
 Descriptor tag_xi[kLiveTagCount];
 float tag_d_sq[kLiveTagCount];
@@ -30,11 +29,13 @@ std::uint32_t TagWindowStart(std::size_t t) {
   return first;
 }
 
-Status TagDescriptor(std::size_t t, const DescriptorConfig& config, Descriptor* raw) {
-  tag_window.Clear();
+// The raw descriptor of the window centred on tag t, through the engine's window: the
+// kWindowFrames pushes replace all it held. An untracked frame (all zero) or one out of range
+// is an error here, not a gap: a tag window is a training window, and the recording has none.
+Status TagDescriptor(GngEngine& engine, std::size_t t, Descriptor* raw) {
   const std::uint32_t first = TagWindowStart(t);
-  for (std::uint32_t k = 0; k < kWindowFrames; ++k) tag_window.Push(LiveFrame(first + k).hand);
-  return ExtractInstants(tag_window, config, tag_scratch, raw);
+  for (std::uint32_t k = 0; k < kWindowFrames; ++k) BECKON_TRY(engine.PushFrame(LiveFrame(first + k).hand));
+  return engine.DescribeUnscaled(raw);
 }
 
 // The tag a spot's window belongs to: the one nearest its centre inside [due - 149, due], if
@@ -71,16 +72,20 @@ LiveResult RunLiveLoop(GngEngine& engine, Spotter& spotter, const LiveLoopConfig
     result.status = s;
     return result;
   };
-  // Scaling ranges from the tag windows, as the harness computes them from a dataset.
+  // Scaling ranges from the tag windows, as the harness computes them from a dataset. The
+  // windows are described by the engine, which needs an Init first and takes the ranges only
+  // at Init: so it is initialised twice, first with the default ranges (DescribeUnscaled does
+  // not read them), then with the tag windows' own (Init resets everything the first left).
   EngineConfig engine_config;
+  Status s = engine.Init(engine_config, config.engine_seed);
+  if (!Ok(s)) return fail(s);
   ScalingAccumulator acc;
   for (std::size_t t = 0; t < kLiveTagCount; ++t) {
-    Descriptor raw;
-    const Status s = TagDescriptor(t, engine_config.descriptor, &raw);
+    s = TagDescriptor(engine, t, &tag_raw[t]);
     if (!Ok(s)) return fail(s);
-    acc.Add(raw);
+    acc.Add(tag_raw[t]);
   }
-  Status s = acc.Ranges(Scaling::kPooled, &engine_config.descriptor.ranges);
+  s = acc.Ranges(Scaling::kPooled, &engine_config.descriptor.ranges);
   if (Ok(s)) s = engine.Init(engine_config, config.engine_seed);
   if (Ok(s)) s = spotter.Init(SpotterConfig{});
   if (!Ok(s)) return fail(s);
@@ -88,10 +93,6 @@ LiveResult RunLiveLoop(GngEngine& engine, Spotter& spotter, const LiveLoopConfig
   // each tag's window is the one of the spot that matches it; the tag-centred one if none),
   // since a spot's window is centred on the movement's peak, not on the tag, and the
   // descriptor's frame fields see the difference.
-  for (std::size_t t = 0; t < kLiveTagCount; ++t) {
-    s = TagDescriptor(t, engine_config.descriptor, &tag_raw[t]);
-    if (!Ok(s)) return fail(s);
-  }
   for (std::size_t k = 0; k < kLiveFrames; ++k) {
     Spot spot;
     bool due = false;
@@ -100,7 +101,7 @@ LiveResult RunLiveLoop(GngEngine& engine, Spotter& spotter, const LiveLoopConfig
     if (!Ok(s)) return fail(s);
     const std::size_t tag = due ? TagOf(spot.centre, spot.due, 0U) : kLiveTagCount;
     if (tag == kLiveTagCount) continue;
-    s = ExtractInstants(engine.window(), engine_config.descriptor, tag_scratch, &tag_raw[tag]);
+    s = engine.DescribeUnscaled(&tag_raw[tag]);
     if (!Ok(s)) return fail(s);
   }
   for (std::size_t t = 0; t < kLiveTagCount; ++t) tag_xi[t] = ScaleDescriptor(tag_raw[t], engine_config.descriptor);
