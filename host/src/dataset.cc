@@ -154,6 +154,17 @@ JointChoice JointFor(const Recording& recording, const std::optional<JointChoice
   return recording.format == StreamFormat::kMsrc12 ? JointChoice::Named(Joint::kHandRight) : JointChoice::ActiveHand();
 }
 
+std::optional<Recording> ReadOrSkip(const std::string& file, StreamFormat format, std::vector<std::string>* skipped,
+                                    std::string* reason) {
+  try {
+    return ReadRecording(file, format);
+  } catch (const ReadError& e) {
+    skipped->push_back(std::string(e.what()) + " (file skipped)");
+    if (reason != nullptr) *reason = e.what();
+    return std::nullopt;
+  }
+}
+
 Dataset LoadRecorded(const std::string& path, const DatasetOptions& options) {
   return LoadRecorded(path, RecordingFiles(path), options);
 }
@@ -170,16 +181,14 @@ Dataset LoadRecorded(const std::string& path, const std::vector<std::string>& fi
   std::string first_rejected;
   std::map<std::string, std::size_t> unknown;
   for (const std::string& file : files) {
-    Recording rec;
-    try {
-      rec = ReadRecording(file, options.format);
-    } catch (const ReadError& e) {
-      d.skipped.push_back(std::string(e.what()) + " (file skipped)");
-      if (unreadable++ == 0) first_unreadable = e.what();
+    std::string reason;
+    const std::optional<Recording> rec = ReadOrSkip(file, options.format, &d.skipped, &reason);
+    if (!rec) {
+      if (unreadable++ == 0) first_unreadable = reason;
       continue;
     }
-    for (const Diagnostic& w : rec.warnings) d.skipped.push_back(w.ToString());
-    for (const RecordedWindow& w : CutWindows(rec, JointFor(rec, options.joint))) {
+    for (const Diagnostic& w : rec->warnings) d.skipped.push_back(w.ToString());
+    for (const RecordedWindow& w : CutWindows(*rec, JointFor(*rec, options.joint))) {
       if (!w.accepted()) {
         d.skipped.push_back(w.Describe());
         if (rejected++ == 0) first_rejected = w.Describe();

@@ -299,13 +299,9 @@ Dataset SpottedDataset(const std::string& name, const std::vector<std::string>& 
   DescriptorScratch scratch{};
   ScalingAccumulator acc;
   for (const std::string& file : files) {
-    Recording rec;
-    try {
-      rec = ReadRecording(file, options.format);
-    } catch (const ReadError& e) {
-      d.skipped.push_back(std::string(e.what()) + " (file skipped)");
-      continue;
-    }
+    const std::optional<Recording> read = ReadOrSkip(file, options.format, &d.skipped);
+    if (!read) continue;
+    const Recording& rec = *read;
     std::vector<EvalTag> tags;  // the vocabulary's only
     std::vector<Gesture> gesture;
     for (const Tag& t : rec.tags) {

@@ -109,6 +109,14 @@ void SetColor(cairo_t* cr, Rgb c, double alpha = 1.0) {
   cairo_set_source_rgba(cr, c.r / 255.0, c.g / 255.0, c.b / 255.0, alpha);
 }
 
+// Fills the current path in `fill`, then outlines it in `line` (the turtle's body parts).
+void FillAndStroke(cairo_t* cr, Rgb fill, Rgb line) {
+  SetColor(cr, fill);
+  cairo_fill_preserve(cr);
+  SetColor(cr, line);
+  cairo_stroke(cr);
+}
+
 enum class HAlign { kLeft, kCenter, kRight };
 enum class VAlign { kTop, kMiddle, kBaseline, kBottom };
 
@@ -605,25 +613,16 @@ void DrawTurtle(cairo_t* cr, double cx, double cy, double theta, Rgb outline) {
     cairo_scale(cr, 4.2, 3.0);
     cairo_arc(cr, 0.0, 0.0, 1.0, 0.0, 2.0 * kPi);
     cairo_restore(cr);
-    SetColor(cr, skin);
-    cairo_fill_preserve(cr);
-    SetColor(cr, dark);
-    cairo_stroke(cr);
+    FillAndStroke(cr, skin, dark);
   }
   cairo_move_to(cr, -11.0, 2.5);
   cairo_line_to(cr, -17.0, 0.0);
   cairo_line_to(cr, -11.0, -2.5);
   cairo_close_path(cr);
-  SetColor(cr, skin);
-  cairo_fill_preserve(cr);
-  SetColor(cr, dark);
-  cairo_stroke(cr);
+  FillAndStroke(cr, skin, dark);
   // Head with eyes.
   cairo_arc(cr, 15.0, 0.0, 5.0, 0.0, 2.0 * kPi);
-  SetColor(cr, skin);
-  cairo_fill_preserve(cr);
-  SetColor(cr, dark);
-  cairo_stroke(cr);
+  FillAndStroke(cr, skin, dark);
   for (const double ey : {2.2, -2.2}) {
     cairo_arc(cr, 17.0, ey, 1.0, 0.0, 2.0 * kPi);
     cairo_fill(cr);
@@ -633,11 +632,8 @@ void DrawTurtle(cairo_t* cr, double cx, double cy, double theta, Rgb outline) {
   cairo_scale(cr, 12.0, 10.0);
   cairo_arc(cr, 0.0, 0.0, 1.0, 0.0, 2.0 * kPi);
   cairo_restore(cr);
-  SetColor(cr, shell);
-  cairo_fill_preserve(cr);
-  SetColor(cr, outline);
   cairo_set_line_width(cr, 2.0);
-  cairo_stroke(cr);
+  FillAndStroke(cr, shell, outline);
   SetColor(cr, dark, 0.8);
   cairo_set_line_width(cr, 1.0);
   for (int k = 0; k < 6; ++k) {

@@ -89,6 +89,12 @@ std::vector<std::string> RecordingFiles(const std::string& path);
 /// (HAND_RIGHT for MSRC-12, the active hand for everything else).
 JointChoice JointFor(const Recording& recording, const std::optional<JointChoice>& chosen);
 
+/// ReadRecording for a dataset of many files: one that cannot be read is listed in *skipped
+/// ("<reason> (file skipped)") and gives nothing, so it never stops the others; *reason, if
+/// given, gets the reason alone.
+std::optional<Recording> ReadOrSkip(const std::string& file, StreamFormat format, std::vector<std::string>* skipped,
+                                    std::string* reason = nullptr);
+
 /// Reads every recording under `path` (a folder, or one file), cuts windows, computes the
 /// raw descriptors, the scaling ranges over all of them, and the scaled descriptors.
 /// Windows without a known gesture, rejected windows and unreadable files are listed in

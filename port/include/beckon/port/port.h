@@ -17,7 +17,11 @@ void Log(const char* message);
 }  // namespace beckon::port
 
 // BECKON_ASSERT checks invariants in every build; BECKON_DCHECK only when
-// BECKON_ENABLE_DCHECK is 1 (debug builds).
+// BECKON_ENABLE_DCHECK is 1 (the host-dcheck preset, which tools/test runs).
+// DECIDED (issue 13): the core itself uses only BECKON_DCHECK. Bad input returns a Status, so
+// what is left to check is a caller's precondition or an internal invariant, and a shipped
+// firmware should not pay flash and a trap for those; BECKON_ASSERT is the DCHECK's body and
+// is there for applications and ports.
 #define BECKON_ASSERT(expr) \
   ((expr) ? static_cast<void>(0) : ::beckon::port::AssertFailed(__FILE__, __LINE__, #expr))
 
