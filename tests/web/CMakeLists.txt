@@ -1,6 +1,7 @@
 # Tests of the teaching UIs (issue 6); where their tools are missing they report themselves skipped:
 #   teach_web  the page in Debian's chromium, headless, driven by playwright-core (node);
-#              needs `chromium`, `nodejs` + `npm`, and `npm ci` in tests/web;
+#              needs `chromium`, `nodejs` + `npm`, and `npm ci` in tests/web (without it the
+#              three browser tests say SKIPPED at run time: tools/test runs it first);
 #              writes ${CMAKE_BINARY_DIR}/artifacts/teach.png
 #   teach_web_stream  beckon play into teach --stream, the page spotting (issue 10)
 #   teach_tty  `beckon teach --tty` in a detached tmux session; needs `tmux`.
@@ -16,21 +17,21 @@ if(BECKON_NODE AND BECKON_CHROMIUM)
             --beckon $<TARGET_FILE:beckon> --artifacts ${CMAKE_BINARY_DIR}/artifacts
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(teach_web PROPERTIES TIMEOUT 600 LABELS "teach;browser"
-    ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}")
+    ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}" SKIP_REGULAR_EXPRESSION "SKIPPED: ")
   # Issue 9: all three gestures taught through the page as the `visible` teacher would.
   add_test(NAME teach_web_visible
     COMMAND ${BECKON_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/teach_visible.test.mjs
             --beckon $<TARGET_FILE:beckon> --artifacts ${CMAKE_BINARY_DIR}/artifacts
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(teach_web_visible PROPERTIES TIMEOUT 600 LABELS "teach;browser"
-    ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}")
+    ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}" SKIP_REGULAR_EXPRESSION "SKIPPED: ")
   # Issue 10: beckon play -> teach --stream over loopback TCP, spotted and rewarded on the page.
   add_test(NAME teach_web_stream
     COMMAND ${BECKON_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/teach_stream.test.mjs
             --beckon $<TARGET_FILE:beckon> --artifacts ${CMAKE_BINARY_DIR}/artifacts
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(teach_web_stream PROPERTIES TIMEOUT 600 LABELS "teach;live;browser"
-    ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}")
+    ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}" SKIP_REGULAR_EXPRESSION "SKIPPED: ")
 else()
   foreach(name IN ITEMS teach_web teach_web_visible teach_web_stream)
     beckon_skipped_test(${name} "needs node and chromium (and npm ci in tests/web)")

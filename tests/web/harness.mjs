@@ -105,8 +105,10 @@ export async function setup(name, url) {
   try {
     ({ chromium } = await import('playwright-core'));
   } catch (e) {
-    console.error(`${name}: playwright-core is not installed: run \`npm ci\` in ${dir}`);
-    process.exit(1);
+    // A missing dependency is a missing tool: skipped with the reason (ctest's
+    // SKIP_REGULAR_EXPRESSION), not a failure; tools/test runs `npm ci` first.
+    console.log(`SKIPPED: ${name}: playwright-core is not installed: run \`npm ci\` in ${dir}`);
+    process.exit(0);
   }
   return { dir, beckon, artifacts, chromium, chromiumPath };
 }
