@@ -236,19 +236,9 @@ TEST_CASE("engine: the kNN learner behind the same engine API") {
     REQUIRE(knn.Pretrain(test::ClusteredDescriptor(rng, exemplars, static_cast<std::size_t>(i % 3))) == Status::kOk);
   }
   CHECK(knn.model().size() == 300);
-  float first = 0.0F;
-  float last = 0.0F;
-  for (int epoch = 0; epoch < 60; ++epoch) {
-    float sum = 0.0F;
-    for (int i = 0; i < 90; ++i) {
-      const auto g = static_cast<std::size_t>(i % 3);
-      sum += test::TeachOnce(knn, test::ClusteredDescriptor(rng, exemplars, g), kTableIGoals[g]);
-    }
-    if (epoch == 0) first = sum / 90.0F;
-    last = sum / 90.0F;
-  }
-  CHECK(first > 5.0F);        // starts about |(3.95, 3.95)| = 5.59 from every goal
-  CHECK(last < first - 0.5F);  // and learns
+  const test::EpochErrors e = test::TeachEpochs(knn, rng, exemplars, 60, 90);
+  CHECK(e.first > 5.0F);          // starts about |(3.95, 3.95)| = 5.59 from every goal
+  CHECK(e.last < e.first - 0.5F);  // and learns
   // Full memory: Pretrain is refused and nothing changes.
   static KnnModel<2> tiny;
   LearnerConfig lc;

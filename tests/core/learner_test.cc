@@ -311,18 +311,8 @@ TEST_CASE_TEMPLATE("models: the GNG and kNN learners at capacity 4 and 100 from 
   }
   CHECK(engine.model().size() <= T::kCapacity);
   CHECK(engine.model().size() >= 2);
-  float first = 0.0F;
-  float last = 0.0F;
-  for (int epoch = 0; epoch < 80; ++epoch) {
-    float sum = 0.0F;
-    for (int i = 0; i < 30; ++i) {
-      const auto g = static_cast<std::size_t>(i % 3);
-      sum += test::TeachOnce(engine, test::ClusteredDescriptor(rng, exemplars, g), kTableIGoals[g]);
-    }
-    if (epoch == 0) first = sum / 30.0F;
-    last = sum / 30.0F;
-  }
-  CHECK(last < first);  // both learners learn at both capacities
+  const test::EpochErrors e = test::TeachEpochs(engine, rng, exemplars, 80, 30);
+  CHECK(e.last < e.first);  // both learners learn at both capacities
   for (std::size_t i = 0; i < T::kCapacity; ++i) {
     if (!engine.model().alive(i)) continue;
     CHECK(std::isfinite(engine.model().actions().pose(i).x));

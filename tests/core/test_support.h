@@ -93,4 +93,26 @@ float TeachOnce(E& engine, const Descriptor& xi, const Goal& goal) {
   return GoalError(d.action, goal);
 }
 
+/// Mean TeachOnce error of the first and of the last epoch.
+struct EpochErrors {
+  float first = 0.0F;
+  float last = 0.0F;
+};
+/// `epochs` epochs of `per_epoch` taught samples, cycling the three clusters of `exemplars`
+/// (gesture i % 3 with Table I's goals).
+template <class E>
+EpochErrors TeachEpochs(E& engine, Rng& rng, const Descriptor* exemplars, int epochs, int per_epoch) {
+  EpochErrors e;
+  for (int epoch = 0; epoch < epochs; ++epoch) {
+    float sum = 0.0F;
+    for (int i = 0; i < per_epoch; ++i) {
+      const auto g = static_cast<std::size_t>(i % 3);
+      sum += TeachOnce(engine, ClusteredDescriptor(rng, exemplars, g), kTableIGoals[g]);
+    }
+    if (epoch == 0) e.first = sum / static_cast<float>(per_epoch);
+    e.last = sum / static_cast<float>(per_epoch);
+  }
+  return e;
+}
+
 }  // namespace beckon::test
