@@ -128,7 +128,7 @@ void RunTty(host::TeachSession& session) {
         case '1':
         case '2':
         case '3':
-          message = Describe(session.Perform(static_cast<Gesture>(key - '1')).body["performance"]);
+          message = Describe(session.Perform(static_cast<Gesture>(key - '1')).Json()["performance"]);
           break;
         case 'g':
         case 'b':
@@ -411,8 +411,10 @@ void AddTeach(CLI::App& app) {
       if (const auto image = host::ReadFileBytes(args->model)) {
         EngineConfig stored;
         if (ReadModelImageConfig(image->data(), image->size(), &stored) == Status::kOk) {
-          if (stored.descriptor.frame != DescriptorFrame::kSensor) {  // the buttons perform sensor-space windows
-            throw std::runtime_error(args->model + ": describes body-relative windows (spot --descriptor-frame body); teach needs a sensor-frame model");
+          if (stored.descriptor.frame != dopt.descriptor.frame) {  // the buttons perform windows cut in dopt's frame
+            const bool body = stored.descriptor.frame == DescriptorFrame::kBody;
+            throw std::runtime_error(args->model + ": describes " + (body ? "body-relative" : "sensor-space") +
+                                     " windows: add --descriptor-frame " + (body ? "body" : "sensor"));
           }
           EngineConfig asked = config.engine;
           asked.descriptor = dopt.descriptor;  // --evolution and --evolution-steps
