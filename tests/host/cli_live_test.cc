@@ -98,6 +98,32 @@ TEST_CASE("cli: play | spot --stream - spots what spot FILE spots, and counts th
   CHECK(Read(err).find("malformed: stdin:") != std::string::npos);
 }
 
+TEST_CASE("cli: spot --stream - reports a stall, keeps waiting, and spots the stream as if it had not stalled") {
+  const TempDir dir;
+  int status = -1;
+  const Spots file = Parse(Sh(dir, kCli + " spot --json" + kTrain + " " + kTake + " 2>/dev/null", &status));
+  REQUIRE(status == 0);
+  REQUIRE(file.spots.size() >= 5U);
+  const std::string wire = dir.Path("take.csv");
+  (void)Sh(dir, kCli + " play --speed 0 --to - " + kTake + " > " + wire + " 2>/dev/null", &status);
+  REQUIRE(status == 0);
+  // The sensor goes quiet for a second in the middle of the take, then sends the rest.
+  const std::string err = dir.Path("err.txt");
+  const Spots stream = Parse(Sh(dir, "(head -n 1500 " + wire + "; sleep 1; tail -n +1501 " + wire + ") | " + kCli +
+                                         " spot --json --stall-ms 200 --stream -" + kTrain + " 2>" + err,
+                                     &status));
+  const std::string log = Read(err);
+  INFO(log);
+  REQUIRE(status == 0);
+  CHECK(log.find("nothing for 200 ms (stalled; still waiting)") != std::string::npos);
+  CHECK(StreamReport(log)["malformed"] == 0U);
+  REQUIRE(stream.spots.size() == file.spots.size());
+  for (std::size_t i = 0; i < file.spots.size(); ++i) {
+    CHECK(stream.spots[i]["distance"] == file.spots[i]["distance"]);
+    CHECK(stream.spots[i]["node"] == file.spots[i]["node"]);
+  }
+}
+
 TEST_CASE("cli: spot --stream tcp:// takes a player, reports a disconnect mid-line, and takes the next") {
   const TempDir dir;
   const int port = 20000 + static_cast<int>(::getpid() % 20000);
