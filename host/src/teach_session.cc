@@ -212,15 +212,16 @@ TeachSession::Text TeachSession::EpisodeLocked(const Decision& d, const std::vec
         {"branch", BranchName(d.branch)},
         {"q", R4(QValue(d.action))}}},
       {"neighbourhood", nb},
-      {"robot",
-       {{"start", PoseJson(move.path.empty() ? end : move.path.front())},
-        {"end", PoseJson(end)},
-        {"goal", {{"x", R4(move.goal_x)}, {"y", R4(move.goal_y)}, {"theta", R4(move.goal_theta)}}},
-        {"goal_clamped", move.goal_clamped},
-        {"hit_wall", move.hit_wall},
-        {"status", ToString(move.status)},
-        {"dt_s", kTickDt_s},
-        {"phases", phases}}},
+  };
+  const nlohmann::json robot = {
+      {"start", PoseJson(move.path.empty() ? end : move.path.front())},
+      {"end", PoseJson(end)},
+      {"goal", {{"x", R4(move.goal_x)}, {"y", R4(move.goal_y)}, {"theta", R4(move.goal_theta)}}},
+      {"goal_clamped", move.goal_clamped},
+      {"hit_wall", move.hit_wall},
+      {"status", ToString(move.status)},
+      {"dt_s", kTickDt_s},
+      {"phases", phases},
   };
   if (g) {
     const Goal& goal = kTableIGoals[static_cast<std::size_t>(*g)];
@@ -229,13 +230,11 @@ TeachSession::Text TeachSession::EpisodeLocked(const Decision& d, const std::vec
   }
   // The two long arrays are written as text, not built as a DOM (most of a performance's cost):
   // the turtle's path, and the hand's path in the sensor's x-y plane for the page's trace.
-  std::string robot = perf["robot"].dump();
-  perf.erase("robot");
   std::string text = perf.dump();
   text.pop_back();
-  robot.pop_back();
   text += ",\"robot\":";
-  text += robot;
+  text += robot.dump();
+  text.pop_back();
   text += ",\"path\":[";
   for (std::size_t i = 0; i < move.path.size(); ++i) {
     if (i > 0) text += ',';

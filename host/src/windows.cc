@@ -48,6 +48,8 @@ struct ChoiceTracks {
   std::string error;  // why there are none
 };
 
+Track BodyRelativeTrack(const Recording& recording, const Track& joint, const Track& hip, const Track& shoulder);
+
 ChoiceTracks TracksFor(const Recording& recording, const JointChoice& choice, DescriptorFrame frame) {
   ChoiceTracks out;
   try {
@@ -58,7 +60,9 @@ ChoiceTracks TracksFor(const Recording& recording, const JointChoice& choice, De
       out.tracks.push_back(Resample(recording, choice.joint()));
     }
     if (frame == DescriptorFrame::kBody) {
-      for (Track& t : out.tracks) t = BodyRelativeTrack(recording, t);
+      const Track hip = Resample(recording, Joint::kHipCenter);
+      const Track shoulder = Resample(recording, Joint::kShoulderCenter);
+      for (Track& t : out.tracks) t = BodyRelativeTrack(recording, t, hip, shoulder);
     }
   } catch (const std::invalid_argument& e) {
     out.tracks.clear();
@@ -169,9 +173,10 @@ std::optional<std::size_t> Track::NearestFrame(std::int64_t t_us) const {
   return static_cast<std::size_t>(std::clamp(k, 0.0, static_cast<double>(positions.size() - 1)));
 }
 
-Track BodyRelativeTrack(const Recording& recording, const Track& joint) {
-  const Track hip = Resample(recording, Joint::kHipCenter);
-  const Track shoulder = Resample(recording, Joint::kShoulderCenter);
+namespace {
+
+// BodyRelativeTrack with the body joints already resampled (once per recording).
+Track BodyRelativeTrack(const Recording& recording, const Track& joint, const Track& hip, const Track& shoulder) {
   if (hip.size() != joint.size() || shoulder.size() != joint.size()) {  // one time base per recording
     throw std::invalid_argument(recording.path + ": the body joints resample to other frames than " + std::string(JointName(joint.joint)));
   }
@@ -187,6 +192,13 @@ Track BodyRelativeTrack(const Recording& recording, const Track& joint) {
     out.positions[k] = {b.x(), b.y(), b.z()};
   }
   return out;
+}
+
+}  // namespace
+
+Track BodyRelativeTrack(const Recording& recording, const Track& joint) {
+  return BodyRelativeTrack(recording, joint, Resample(recording, Joint::kHipCenter),
+                           Resample(recording, Joint::kShoulderCenter));
 }
 
 Track Resample(const Recording& recording, Joint joint) {

@@ -70,12 +70,29 @@ nlohmann::json StreamReport(const std::string& err) {
   return nlohmann::json::parse(err.substr(at, err.find('\n', at) - at))["stream"];
 }
 
-TEST_CASE("cli: play | spot --stream - spots what spot FILE spots, and counts the hostile lines") {
-  const TempDir dir;
+// The take spotted from its file: what a stream of it must spot too (at least five spots).
+Spots SpotTakeFile(const TempDir& dir) {
   int status = -1;
-  const Spots file = Parse(Sh(dir, kCli + " spot --json" + kTrain + " " + kTake + " 2>/dev/null", &status));
+  Spots file = Parse(Sh(dir, kCli + " spot --json" + kTrain + " " + kTake + " 2>/dev/null", &status));
   REQUIRE(status == 0);
   REQUIRE(file.spots.size() >= 5U);
+  return file;
+}
+
+// The same spots, one by one: node and nearest distance.
+void CheckSameSpots(const Spots& stream, const Spots& file) {
+  REQUIRE(stream.spots.size() == file.spots.size());
+  for (std::size_t i = 0; i < file.spots.size(); ++i) {
+    CHECK(stream.spots[i]["accepted"] == file.spots[i]["accepted"]);
+    CHECK(stream.spots[i]["distance"] == file.spots[i]["distance"]);
+    CHECK(stream.spots[i]["node"] == file.spots[i]["node"]);
+  }
+}
+
+TEST_CASE("cli: play | spot --stream - spots what spot FILE spots, and counts the hostile lines") {
+  const TempDir dir;
+  const Spots file = SpotTakeFile(dir);
+  int status = -1;
   // The same take played as fast as possible, with hostile lines after every 100th frame.
   const std::string hostile = "awk '{print} NR % 100 == 0 {print \"garbage\"; print \"1,nan,2\"; printf \"%0100000d\\n\", 7}'";
   const std::string err = dir.Path("err.txt");
@@ -84,12 +101,7 @@ TEST_CASE("cli: play | spot --stream - spots what spot FILE spots, and counts th
                                 &status));
   INFO(Read(err));
   REQUIRE(status == 0);
-  REQUIRE(stream.spots.size() == file.spots.size());
-  for (std::size_t i = 0; i < file.spots.size(); ++i) {
-    CHECK(stream.spots[i]["accepted"] == file.spots[i]["accepted"]);
-    CHECK(stream.spots[i]["distance"] == file.spots[i]["distance"]);
-    CHECK(stream.spots[i]["node"] == file.spots[i]["node"]);
-  }
+  CheckSameSpots(stream, file);
   CHECK(stream.summary["tags"] == file.summary["tags"]);
   CHECK(stream.summary["f1"] == file.summary["f1"]);
   const nlohmann::json report = StreamReport(Read(err));
@@ -100,10 +112,8 @@ TEST_CASE("cli: play | spot --stream - spots what spot FILE spots, and counts th
 
 TEST_CASE("cli: spot --stream - reports a stall, keeps waiting, and spots the stream as if it had not stalled") {
   const TempDir dir;
+  const Spots file = SpotTakeFile(dir);
   int status = -1;
-  const Spots file = Parse(Sh(dir, kCli + " spot --json" + kTrain + " " + kTake + " 2>/dev/null", &status));
-  REQUIRE(status == 0);
-  REQUIRE(file.spots.size() >= 5U);
   const std::string wire = dir.Path("take.csv");
   (void)Sh(dir, kCli + " play --speed 0 --to - " + kTake + " > " + wire + " 2>/dev/null", &status);
   REQUIRE(status == 0);
@@ -117,11 +127,7 @@ TEST_CASE("cli: spot --stream - reports a stall, keeps waiting, and spots the st
   REQUIRE(status == 0);
   CHECK(log.find("nothing for 200 ms (stalled; still waiting)") != std::string::npos);
   CHECK(StreamReport(log)["malformed"] == 0U);
-  REQUIRE(stream.spots.size() == file.spots.size());
-  for (std::size_t i = 0; i < file.spots.size(); ++i) {
-    CHECK(stream.spots[i]["distance"] == file.spots[i]["distance"]);
-    CHECK(stream.spots[i]["node"] == file.spots[i]["node"]);
-  }
+  CheckSameSpots(stream, file);
 }
 
 TEST_CASE("cli: spot --stream tcp:// takes a player, reports a disconnect mid-line, and takes the next") {
