@@ -19,7 +19,9 @@ Status LearnerConfig::Validate() const {
       spread != Spread::kTaught) {
     return Status::kInvalidConfig;
   }
-  if (search != HeadingSearch::kRandom && search != HeadingSearch::kAlternate) return Status::kInvalidConfig;
+  if (search != HeadingSearch::kRandom && search != HeadingSearch::kAlternate && search != HeadingSearch::kRegion) {
+    return Status::kInvalidConfig;
+  }
   if (medium != MediumRule::kLinkedMean && medium != MediumRule::kEdgeMean && medium != MediumRule::kAllWithin) {
     return Status::kInvalidConfig;
   }
@@ -29,6 +31,9 @@ Status LearnerConfig::Validate() const {
     return Status::kInvalidConfig;
   }
   if (!(world_half_extent >= 0.0F && world_half_extent <= 1000.0F)) return Status::kInvalidConfig;
+  if (!(region_settle >= 0.01F && region_settle <= 10.0F)) return Status::kInvalidConfig;
+  if (!(region_widen >= 1.0F && region_widen <= 64.0F)) return Status::kInvalidConfig;
+  if (search == HeadingSearch::kRegion && !(world_half_extent > 0.0F)) return Status::kInvalidConfig;  // a box needs a world
   return Status::kOk;
 }
 
@@ -50,6 +55,15 @@ const char* SpreadName(Spread s) {
     case Spread::kNeighbours: return "neighbours";
     case Spread::kComponent: return "component";
     case Spread::kTaught: return "taught";
+  }
+  return "?";
+}
+
+const char* HeadingSearchName(HeadingSearch s) {
+  switch (s) {
+    case HeadingSearch::kRandom: return "random";
+    case HeadingSearch::kAlternate: return "alternate";
+    case HeadingSearch::kRegion: return "region";
   }
   return "?";
 }
@@ -114,6 +128,139 @@ float Correction(const ActionView& v, NodeIndex s, const LearnerConfig& config, 
   return (k & 1U) != 0U ? turn : -turn;
 }
 
+// --- kRegion: the box the goal can lie in --------------------------------------------------
+
+// A Region in turtlesim units.
+struct Box {
+  float x_lo, x_hi, y_lo, y_hi;
+};
+
+float Unit(const LearnerConfig& config) { return config.world_half_extent / static_cast<float>(kRegionUnits); }
+
+Box ToBox(const Region& r, const LearnerConfig& config) {
+  const float u = Unit(config);
+  return {static_cast<float>(r.x_lo) * u, static_cast<float>(r.x_hi) * u, static_cast<float>(r.y_lo) * u,
+          static_cast<float>(r.y_hi) * u};
+}
+
+// Rounded outwards (lo down, hi up) and clamped to the world, so the stored box holds the box.
+std::int16_t UnitsDown(float v, const LearnerConfig& config) {
+  const float q = std::floor(v / Unit(config));
+  return static_cast<std::int16_t>(Clamp(q, -static_cast<float>(kRegionUnits), static_cast<float>(kRegionUnits)));
+}
+std::int16_t UnitsUp(float v, const LearnerConfig& config) {
+  const float q = std::ceil(v / Unit(config));
+  return static_cast<std::int16_t>(Clamp(q, -static_cast<float>(kRegionUnits), static_cast<float>(kRegionUnits)));
+}
+
+Region ToRegion(const Box& b, const LearnerConfig& config) {
+  return {UnitsDown(b.x_lo, config), UnitsUp(b.x_hi, config), UnitsDown(b.y_lo, config), UnitsUp(b.y_hi, config)};
+}
+
+float LongerSide(const Box& b) {
+  const float wx = b.x_hi - b.x_lo;
+  const float wy = b.y_hi - b.y_lo;
+  return wx >= wy ? wx : wy;
+}
+
+bool Settled(const Region& r, const LearnerConfig& config) { return LongerSide(ToBox(r, config)) <= config.region_settle; }
+
+// The box cut to the side of the bisector of base and action that the answer names: +1, the
+// goal is closer to the action; -1, it is not. Clipped as a polygon (the box's four corners
+// against one line: at most five), then bounded again. An empty cut (answers that contradict
+// each other: a person erred) gives the whole world back.
+Region Cut(const Region& region, const Pose& base, const Pose& action, bool good, const LearnerConfig& config) {
+  const Box b = ToBox(region, config);
+  float nx = action.x - base.x;
+  float ny = action.y - base.y;
+  float k = 0.5F * ((action.x * action.x + action.y * action.y) - (base.x * base.x + base.y * base.y));
+  if (!good) {
+    nx = -nx;
+    ny = -ny;
+    k = -k;
+  }
+  const float cx[4] = {b.x_lo, b.x_hi, b.x_hi, b.x_lo};
+  const float cy[4] = {b.y_lo, b.y_lo, b.y_hi, b.y_hi};
+  bool any = false;
+  Box out{0.0F, 0.0F, 0.0F, 0.0F};
+  auto keep = [&](float x, float y) {
+    if (!any) {
+      out = Box{x, x, y, y};
+      any = true;
+      return;
+    }
+    out.x_lo = x < out.x_lo ? x : out.x_lo;
+    out.x_hi = x > out.x_hi ? x : out.x_hi;
+    out.y_lo = y < out.y_lo ? y : out.y_lo;
+    out.y_hi = y > out.y_hi ? y : out.y_hi;
+  };
+  for (unsigned i = 0; i < 4U; ++i) {
+    const unsigned j = (i + 1U) & 3U;
+    const float fi = nx * cx[i] + ny * cy[i] - k;  // >= 0: on the named side
+    const float fj = nx * cx[j] + ny * cy[j] - k;
+    if (fi >= 0.0F) keep(cx[i], cy[i]);
+    if ((fi >= 0.0F) != (fj >= 0.0F)) {
+      const float t = fi / (fi - fj);
+      keep(cx[i] + t * (cx[j] - cx[i]), cy[i] + t * (cy[j] - cy[i]));
+    }
+  }
+  if (!any) return kWholeWorld;
+  return ToRegion(out, config);
+}
+
+// The next action of a kRegion entry from base (its own pose): a settled box's centre, else
+// the base mirrored across a line that halves the box's longer side (so the bisector of base
+// and action is that line), the other coordinate kept inside the box. A base too far outside
+// the box to be mirrored into it goes to the box's centre. A base at the middle moves by
+// step_len (at most half the box, at least 2 step_min).
+// The heading stays the base's.
+Pose RegionAction(const Region& region, const Pose& base, const LearnerConfig& config) {
+  const Box b = ToBox(region, config);
+  const float centre_x = 0.5F * (b.x_lo + b.x_hi);
+  const float centre_y = 0.5F * (b.y_lo + b.y_hi);
+  float x = centre_x;
+  float y = centre_y;
+  if (LongerSide(b) > config.region_settle) {
+    const bool along_x = b.x_hi - b.x_lo >= b.y_hi - b.y_lo;
+    const float lo = along_x ? b.x_lo : b.y_lo;
+    const float hi = along_x ? b.x_hi : b.y_hi;
+    const float from = along_x ? base.x : base.y;
+    const float reach_lo = 0.5F * (lo + from) > lo ? 0.5F * (lo + from) : lo;  // the cut keeps the action inside
+    const float reach_hi = 0.5F * (hi + from) < hi ? 0.5F * (hi + from) : hi;
+    if (reach_lo <= reach_hi) {
+      // A base in the middle cannot be mirrored across it: the cut moves half a step off it
+      // (a visible first move, an almost even split of a large box), less in a small box.
+      float least = 0.5F * config.step_len;
+      if (least > 0.25F * (hi - lo)) least = 0.25F * (hi - lo);
+      if (least < config.step_min) least = config.step_min;
+      float cut = Clamp(0.5F * (lo + hi), reach_lo, reach_hi);
+      if (std::fabs(cut - from) < least) cut = hi - from > from - lo ? from + least : from - least;
+      const float to = 2.0F * cut - from;
+      if (along_x) {
+        x = to;
+        y = Clamp(base.y, b.y_lo, b.y_hi);
+      } else {
+        y = to;
+        x = Clamp(base.x, b.x_lo, b.x_hi);
+      }
+    }
+  }
+  const float h = config.world_half_extent;
+  x = Clamp(x, -h, h);
+  y = Clamp(y, -h, h);
+  return Pose{x, y, base.theta};  // the heading is not searched: a teacher judges where the robot ends
+}
+
+// After the answer r to a kRegion decision from `region`: the cut box, or, when the box was
+// settled and its centre not done, region_widen x region_settle around that centre.
+Region Answered(const Region& region, const Decision& d, Reward r, const LearnerConfig& config) {
+  if (d.branch != Branch::kAdopt && Settled(region, config)) {
+    const float half = 0.5F * config.region_widen * config.region_settle;
+    return ToRegion(Box{d.action.x - half, d.action.x + half, d.action.y - half, d.action.y + half}, config);
+  }
+  return Cut(region, d.base, d.action, r == Reward::kGood, config);
+}
+
 }  // namespace
 
 unsigned TaughtCell(const Pose& action, const LearnerConfig& config) {
@@ -135,6 +282,7 @@ void ResetEntry(const ActionView& v, std::size_t i, const LearnerConfig& config,
   v.search[i] = 0U;
   v.stamp[i] = 0U;
   v.tried[i] = 0U;
+  v.region[i] = kWholeWorld;
 }
 
 bool WantsAdoption(const ActionView& v, NodeIndex s, const LearnerConfig& config) {
@@ -153,6 +301,13 @@ Decision Step(const ActionView& v, NodeIndex s, const NodeIndex* members, std::s
   d.node = s;
   d.source = s;
   const Pose& own = v.pose[s];
+  if (config.search == HeadingSearch::kRegion) {  // the box decides, not the neighbours
+    d.branch = v.reward[s] == Reward::kBad ? Branch::kCorrect : Branch::kExtend;
+    d.base = own;
+    d.action = RegionAction(v.region[s], own, config);
+    d.step = Clamp(Hypot(d.action.x - own.x, d.action.y - own.y), config.step_min, config.step_max);  // as recorded
+    return d;
+  }
   // Candidates: positively rewarded members; trained ones (r == 0) are thereby excluded.
   const float q_own = QValue(own);
   NodeIndex best = kNoNode;
@@ -262,16 +417,20 @@ void Commit(const ActionView& v, const Decision& performed, Reward r, const Lear
     rejections = 0U;
   }
   const bool taught = config.spread == Spread::kTaught;
+  const bool region = config.search == HeadingSearch::kRegion;
+  const bool answered = r == Reward::kGood || r == Reward::kBad;
   if (r == Reward::kDone) v.tried[s] = 0U;
   if (d.branch == Branch::kTrained) {
     // A "bad" (the goal teacher's miss) retrains; a "good" agrees with the trained action.
     if (config.retrain_on_miss && r == Reward::kBad) {
+      if (region) v.region[s] = kWholeWorld;  // the goal moved, or was never where it was done
       v.reward[s] = Reward::kBad;
       v.search[s] = static_cast<std::uint8_t>(refused | rejections);
       if (taught) v.tried[s] = static_cast<std::uint16_t>(1U << TaughtCell(d.action, config));
     }
     return;
   }
+  if (region && answered && d.branch == Branch::kAdopt) v.region[s] = Answered(v.region[s], d, r, config);
   if (d.branch == Branch::kAdopt && taught) {
     if (r == Reward::kDone) {
       v.pose[s] = d.action;
@@ -298,6 +457,7 @@ void Commit(const ActionView& v, const Decision& performed, Reward r, const Lear
     v.search[s] = refused;
     return;
   }
+  if (region && answered) v.region[s] = Answered(v.region[performed.source], d, r, config);
   v.search[s] = static_cast<std::uint8_t>(refused | rejections);
   v.step[s] = d.step;
   v.reward[s] = r;

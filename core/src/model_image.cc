@@ -144,8 +144,11 @@ void EncodeConfig(const EngineConfig& c, Writer& w, const image::Layout& layout 
   if (layout.config_bytes >= image::kLayoutV3.config_bytes) {
     BECKON_CONFIG_FIELDS_V3(BECKON_PUT)
   }
-  if (layout.config_bytes == image::kLayout.config_bytes) {
+  if (layout.config_bytes >= image::kLayoutV4.config_bytes) {
     BECKON_CONFIG_FIELDS_V4(BECKON_PUT)
+  }
+  if (layout.has_region) {
+    BECKON_CONFIG_FIELDS_V5(BECKON_PUT)
   }
 #undef BECKON_PUT
 }
@@ -165,8 +168,11 @@ Status DecodeConfig(Reader& r, EngineConfig* out, const image::Layout& layout) {
   if (layout.config_bytes >= image::kLayoutV3.config_bytes) {
     BECKON_CONFIG_FIELDS_V3(BECKON_GET)
   }
-  if (layout.config_bytes == image::kLayout.config_bytes) {
+  if (layout.config_bytes >= image::kLayoutV4.config_bytes) {
     BECKON_CONFIG_FIELDS_V4(BECKON_GET)
+  }
+  if (layout.has_region) {
+    BECKON_CONFIG_FIELDS_V5(BECKON_GET)
   }
 #undef BECKON_GET
   if (!ok || c.Validate() != Status::kOk) return Status::kCorruptImage;
@@ -209,6 +215,7 @@ Status CheckHeader(const std::uint8_t* b, std::size_t size, Header* h) {
   const image::Layout& layout = version == 1U   ? image::kLayoutV1
                                : version == 2U ? image::kLayoutV2
                                : version == 3U ? image::kLayoutV3
+                               : version == 4U ? image::kLayoutV4
                                                : image::kLayout;
   const std::uint32_t declared = Load32(b + kOffsetSize);
   if (declared < layout.knn_bytes(0)) return Status::kCorruptImage;
@@ -276,13 +283,22 @@ Status CheckDescriptor(Reader& r, bool bounded, float bound) {
 // A stored step length: finite (kImageNonFinite) and in (0, 10] (kCorruptImage). The search
 // byte that follows it takes any value (7-bit count, adoption flag); the stamp must not be
 // beyond the clock (kCorruptImage); the tried record (version 3) is any set of the 16 cells.
+// The region (version 5): lo <= hi on both axes, no bound below -kRegionUnits.
 Status CheckStep(Reader& r, std::uint32_t clock, const image::Layout& layout) {
   const float step = r.F32();
   (void)r.U8();
   const std::uint32_t stamp = r.U32();
   if (layout.has_tried) (void)r.U16();
+  bool region_ok = true;
+  if (layout.has_region) {
+    const auto x_lo = static_cast<std::int16_t>(r.U16());
+    const auto x_hi = static_cast<std::int16_t>(r.U16());
+    const auto y_lo = static_cast<std::int16_t>(r.U16());
+    const auto y_hi = static_cast<std::int16_t>(r.U16());
+    region_ok = x_lo >= -kRegionUnits && y_lo >= -kRegionUnits && x_lo <= x_hi && y_lo <= y_hi;
+  }
   if (!std::isfinite(step)) return Status::kImageNonFinite;
-  return step > 0.0F && step <= 10.0F && stamp <= clock ? Status::kOk : Status::kCorruptImage;
+  return step > 0.0F && step <= 10.0F && stamp <= clock && region_ok ? Status::kOk : Status::kCorruptImage;
 }
 
 Status ValidateGng(const image::ConstModelView& v, const std::uint8_t* b, const Header& h) {
@@ -360,8 +376,13 @@ Status CheckConfig(const EngineConfig& engine, const std::uint8_t* b, const Head
   if (h.layout->config_bytes < image::kLayoutV3.config_bytes && engine.descriptor.frame != DescriptorFrame::kSensor) {
     return Status::kConfigMismatch;  // versions 1 and 2 describe in the sensor frame
   }
-  if (h.layout->config_bytes < image::kLayout.config_bytes && engine.learner.medium != MediumRule::kLinkedMean) {
+  if (h.layout->config_bytes < image::kLayoutV4.config_bytes && engine.learner.medium != MediumRule::kLinkedMean) {
     return Status::kConfigMismatch;  // versions 1 to 3 knew one medium rule
+  }
+  const LearnerConfig defaults;
+  if (!h.layout->has_region && (engine.learner.region_settle != defaults.region_settle ||
+                                engine.learner.region_widen != defaults.region_widen)) {
+    return Status::kConfigMismatch;  // versions 1 to 4 knew no region search
   }
   if (!h.layout->has_step) {
     EngineConfig as_v1 = engine;
@@ -438,9 +459,9 @@ void ReadPose(Reader& r, Pose& p) {
   p.theta = r.F32();
 }
 
-// Step, search, stamp and tried record of entry i: stored (versions 2 to 4), or what an
+// Step, search, stamp, tried record and region of entry i: stored (versions 2 to 5), or what an
 // older version implies: every step was step_len, a node whose last reward was -1 has been
-// rejected once, no stamps, nothing tried.
+// rejected once, no stamps, nothing tried, the whole world as the region.
 void ReadStep(Reader& r, const image::ModelView& v, const Header& h, std::size_t i) {
   const ActionView& a = v.actions;
   if (h.layout->has_step) {
@@ -453,6 +474,15 @@ void ReadStep(Reader& r, const image::ModelView& v, const Header& h, std::size_t
     a.stamp[i] = 0U;
   }
   a.tried[i] = h.layout->has_tried ? r.U16() : 0U;
+  if (h.layout->has_region) {
+    Region& g = a.region[i];
+    g.x_lo = static_cast<std::int16_t>(r.U16());
+    g.x_hi = static_cast<std::int16_t>(r.U16());
+    g.y_lo = static_cast<std::int16_t>(r.U16());
+    g.y_hi = static_cast<std::int16_t>(r.U16());
+  } else {
+    a.region[i] = kWholeWorld;
+  }
 }
 
 std::uint32_t ReadClock(Reader& r, const Header& h) { return h.layout->has_step ? r.U32() : 0U; }
@@ -499,6 +529,7 @@ void Apply(const image::ModelView& v, const std::uint8_t* b, const Header& h, st
         a.search[i] = 0U;
         a.stamp[i] = 0U;
         a.tried[i] = 0U;
+        a.region[i] = kWholeWorld;
       }
     }
   }
@@ -522,6 +553,8 @@ void WriteStep(Writer& w, const image::ConstModelView& v, std::size_t i) {
   w.U8(a.search[i]);
   w.U32(a.stamp[i]);
   w.U16(a.tried[i]);
+  const Region& g = a.region[i];
+  for (std::int16_t q : {g.x_lo, g.x_hi, g.y_lo, g.y_hi}) w.U16(static_cast<std::uint16_t>(q));
 }
 
 }  // namespace

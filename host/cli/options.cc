@@ -25,16 +25,19 @@ std::vector<std::string> MediumRuleNames() {
   for (MediumRule m : kMediumRules) names.emplace_back(MediumRuleName(m));
   return names;
 }
-const char* SearchName(HeadingSearch s) { return s == HeadingSearch::kAlternate ? "alternate" : "random"; }
+std::vector<std::string> SearchNames() {
+  std::vector<std::string> names;
+  for (HeadingSearch s : kHeadingSearches) names.emplace_back(HeadingSearchName(s));
+  return names;
+}
 
 void AddEngineOptions(CLI::App& app, EngineOptions& o, const std::string& preset) {
   o.preset = preset;
   const char* g = "Learner (spec §3-§4; beyond the paper: docs/algorithm.md)";
   app.add_option("--preset", o.preset,
                  "learner preset: paper (the spec) or few-rewards (monotone rule, spread of what was taught, "
-                 "steps from 1 unit x1.5 / x0.5, alternating 90 deg heading search, actions inside the world, "
-                 "retrain on a miss); "
-                 "the options below override it")
+                 "region search inside the world, retrain on a miss; with --search alternate: steps from 1 unit "
+                 "x1.5 / x0.5 and a 90 deg heading search instead); the options below override it")
       ->check(CLI::IsMember({kPresetPaper, kPresetFewRewards}))->capture_default_str()->group(g);
   o.delta_option = app.add_option("--delta-max-deg", o.delta_max_deg, "half-width of the angular correction, degrees (INTERPRETED)")
       ->check(CLI::Range(0.0, 180.0))->capture_default_str()->group(g);
@@ -47,8 +50,14 @@ void AddEngineOptions(CLI::App& app, EngineOptions& o, const std::string& preset
   app.add_option("--spread", o.spread, "what a node tries before it walks: none (the paper), neighbours or component (a trained node's action "
                  "from its GNG cluster, once), taught (every taught action, nearest first, once per world cell)")
       ->check(CLI::IsMember(SpreadNames()))->group(g);
-  app.add_option("--search", o.search, "heading after a bad answer: random (theta + U(-d, d)) or alternate (+d, -d, +2d, -2d, ...)")
-      ->check(CLI::IsMember({"random", "alternate"}))->group(g);
+  app.add_option("--search", o.search, "how a node searches for its action: after a bad answer turn the heading by random "
+                 "(theta + U(-d, d)) or alternate (+d, -d, +2d, -2d, ...); or region: every answer cuts the box of the world "
+                 "the goal can lie in, and the next action halves it (needs --world turtlesim)")
+      ->check(CLI::IsMember(SearchNames()))->group(g);
+  app.add_option("--region-settle", o.region_settle, "region search: a box no longer than this on either side is settled and "
+                 "its centre tried, turtlesim units")->check(CLI::Range(0.01, 10.0))->group(g);
+  app.add_option("--region-widen", o.region_widen, "region search: a settled box whose centre is not done grows to this many "
+                 "times --region-settle around it (undoes a wrong answer)")->check(CLI::Range(1.0, 64.0))->group(g);
   app.add_option("--step-growth", o.step_growth, "step factor after a good answer (1: fixed steps)")->check(CLI::Range(1.0, 4.0))->group(g);
   app.add_option("--step-shrink", o.step_shrink, "step factor after a bad answer (1: fixed steps)")->check(CLI::Range(0.05, 1.0))->group(g);
   app.add_option("--step-min", o.step_min, "smallest adapted step, turtlesim units")->check(CLI::Range(0.001, 10.0))->group(g);
@@ -109,7 +118,11 @@ EngineConfig MakeEngineConfig(const EngineOptions& o) {
       if (o.spread == SpreadName(s)) c.learner.spread = s;
     }
   }
-  if (!o.search.empty()) c.learner.search = o.search == "alternate" ? HeadingSearch::kAlternate : HeadingSearch::kRandom;
+  for (HeadingSearch s : kHeadingSearches) {
+    if (o.search == HeadingSearchName(s)) c.learner.search = s;
+  }
+  if (o.region_settle > 0.0) c.learner.region_settle = static_cast<float>(o.region_settle);
+  if (o.region_widen > 0.0) c.learner.region_widen = static_cast<float>(o.region_widen);
   if (o.step_growth > 0.0) c.learner.step_growth = static_cast<float>(o.step_growth);
   if (o.step_shrink > 0.0) c.learner.step_shrink = static_cast<float>(o.step_shrink);
   if (o.step_min > 0.0) c.learner.step_min = static_cast<float>(o.step_min);
@@ -131,6 +144,9 @@ EngineConfig MakeEngineConfig(const EngineOptions& o) {
   c.gng.decay = o.error_decay == "insertion" ? ErrorDecay::kInsertionSteps : ErrorDecay::kEveryStep;
   c.gng.removal = o.removal == "all" ? IsolatedRemoval::kAll : IsolatedRemoval::kOnePerStep;
   if (c.gng.Validate() != Status::kOk) throw std::invalid_argument("the GNG settings are out of range (see --help)");
+  if (c.learner.search == HeadingSearch::kRegion && !(c.learner.world_half_extent > 0.0F)) {
+    throw std::invalid_argument("--search region needs a world to search: add --world turtlesim");
+  }
   if (c.learner.Validate() != Status::kOk) {
     throw std::invalid_argument("the learner settings are out of range: --step-min <= --step-len <= --step-max (see --help)");
   }

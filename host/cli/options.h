@@ -45,6 +45,8 @@ struct EngineOptions {
   double step_shrink = 0.0;
   double step_min = 0.0;
   double step_max = 0.0;
+  double region_settle = 0.0;
+  double region_widen = 0.0;
   /// The options AddEngineOptions registered, to tell given ones from the preset's.
   CLI::Option* step_len_option = nullptr;
   CLI::Option* delta_option = nullptr;
@@ -70,7 +72,7 @@ void AddDataOptions(CLI::App& app, DataOptions& o);
 EngineConfig MakeEngineConfig(const EngineOptions& o);
 /// "paper" / "monotone", and the other learner names as the options spell them.
 const char* RuleName(UpdateRule r);
-const char* SearchName(HeadingSearch s);
+std::vector<std::string> SearchNames();
 host::DatasetOptions MakeDatasetOptions(const DataOptions& o);
 
 /// `ideal` (the bundled Laban takes), `ideal:DIR` (medoids of a recorded folder) or a

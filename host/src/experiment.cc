@@ -332,10 +332,12 @@ nlohmann::json SummaryJson(const ExperimentResult& r) {
                          {"spread", SpreadName(lc.spread)},
                          {"medium", MediumRuleName(lc.medium)},
                          {"knn_memory", r.options.knn_memory == KnnMemory::kLearning ? "learning" : "pretraining"},
-                         {"search", lc.search == HeadingSearch::kAlternate ? "alternate" : "random"},
+                         {"search", HeadingSearchName(lc.search)},
                          {"step_growth", lc.step_growth},
                          {"step_shrink", lc.step_shrink},
                          {"world_half_extent", lc.world_half_extent},
+                         {"region_settle", lc.region_settle},
+                         {"region_widen", lc.region_widen},
                          {"tolerance", r.options.tolerance > 0.0 ? r.options.tolerance : static_cast<double>(lc.step_len)}};
   nlohmann::json results = nlohmann::json::array();
   for (const LearnerResult& lr : r.results) {

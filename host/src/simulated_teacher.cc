@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -50,8 +52,9 @@ double GoalDistance(const Reached& r, const Goal& goal) {
 std::optional<Reward> SimulatedTeacher::Judge(Gesture g, const Decision& d, const Reached& reached) {
   const Goal& goal = kTableIGoals[static_cast<std::size_t>(g)];
   const double tolerance = config_.Tolerance();
-  if (config_.kind == TeacherKind::kPerfect) {
-    return GoalReward(d, goal, static_cast<float>(tolerance));
+  if (config_.kind == TeacherKind::kPerfect) {  // spec §3's goal teacher; "done" where the robot ends
+    if (GoalDistance(reached, goal) <= tolerance) return Reward::kDone;
+    return GoalError(d.action, goal) < GoalError(d.base, goal) ? Reward::kGood : Reward::kBad;
   }
   Reached& before = previous_[static_cast<std::size_t>(g)];
   const double now_error = GoalDistance(reached, goal);
@@ -134,6 +137,7 @@ SessionResult RunTeachingSession(const TeachData& data, const SessionConfig& con
       if (engine->Reward(*r) != Status::kOk) throw std::runtime_error("the engine refused a reward");
       ++out.presses;
     }
+    if (std::getenv("BECKON_SIM_TRACE") && r) std::fprintf(stderr, "T %llu g%zu node %u src %u br %d f %d r %d\n", (unsigned long long)seed, g, (unsigned)d.node, (unsigned)d.source, (int)d.branch, (int)d.follows, (int)*r);
     streak[g] = GoalDistance(reached, goal) <= tolerance ? streak[g] + 1 : 0;
     if (streak[g] >= config.taught_streak) {
       out.taught = true;

@@ -326,6 +326,183 @@ TEST_CASE("taught: the GNG offers the trained node nearest to the input, anywher
   CHECK(d.branch != Branch::kAdopt);
 }
 
+LearnerConfig RegionSearch() {
+  LearnerConfig c = FewRewardsLearner();
+  c.search = HeadingSearch::kRegion;
+  return c;
+}
+
+// The box of entry i in turtlesim units.
+struct Box {
+  float x_lo, x_hi, y_lo, y_hi;
+};
+Box BoxOf(const ActionTable<4>& t, std::size_t i, const LearnerConfig& c) {
+  const Region& r = t.region(i);
+  const float u = c.world_half_extent / static_cast<float>(kRegionUnits);
+  return {static_cast<float>(r.x_lo) * u, static_cast<float>(r.x_hi) * u, static_cast<float>(r.y_lo) * u,
+          static_cast<float>(r.y_hi) * u};
+}
+bool Holds(const Box& b, float x, float y) { return x >= b.x_lo && x <= b.x_hi && y >= b.y_lo && y <= b.y_hi; }
+
+TEST_CASE("region: the first answers, worked out by hand") {
+  ActionTable<4> t;
+  const LearnerConfig c = RegionSearch();
+  Rng rng(1);
+  actions::ResetEntry(t.view(), 0, c, rng);
+  CHECK(t.region(0).x_lo == -kRegionUnits);
+  CHECK(t.region(0).y_hi == kRegionUnits);
+  // The base (0, 0) is the middle of the world's x range: the cut moves half a step (0.5) off
+  // it, to the lower side on a tie, so the action is the base mirrored across x = -0.5: one
+  // step, a move a person sees.
+  Decision d = ProposeAlone(t, 0, c, rng);
+  CHECK(d.action.x == doctest::Approx(-c.step_len));
+  CHECK(d.action.y == 0.0F);
+  CHECK(d.base.x == 0.0F);
+  // "Not closer": the goal lies at x >= -0.5, rounded outwards to whole units.
+  actions::Commit(t.view(), d, Reward::kBad, c);
+  const float u = c.world_half_extent / static_cast<float>(kRegionUnits);
+  CHECK(t.region(0).x_lo == static_cast<std::int16_t>(std::floor(-0.5F * c.step_len / u)));
+  CHECK(t.region(0).x_hi == kRegionUnits);
+  CHECK(t.pose(0).x == 0.0F);  // monotone: a rejected attempt is not stored
+  // Now y is the longer side: mirrored across y = -0.5; then x halves [-0.5, 5.54]: the base
+  // (0, 0) mirrored across its middle 2.522 lands at 5.044.
+  d = ProposeAlone(t, 0, c, rng);
+  CHECK(d.action.y == doctest::Approx(-c.step_len));
+  actions::Commit(t.view(), d, Reward::kBad, c);
+  d = ProposeAlone(t, 0, c, rng);
+  CHECK(d.action.x == doctest::Approx(c.world_half_extent - 0.5F * c.step_len).epsilon(0.001));
+  CHECK(d.action.y == 0.0F);
+  actions::Commit(t.view(), d, Reward::kGood, c);
+  CHECK(t.pose(0).x == d.action.x);  // a +1 is stored
+  CHECK(BoxOf(t, 0, c).x_lo == doctest::Approx(0.5F * (c.world_half_extent - 0.5F * c.step_len)).epsilon(0.001));
+}
+
+// Every goal of a grid over the world is reached, and the median goal within 14 answers: two
+// per halving of the box (one per axis) from the world's 11.09 units down to region_settle
+// (2 x 5.8), the centre, and one for the first cut, which cannot halve (the base sits in the
+// middle). A goal in the corner of a settled box is missed by its centre and searched again
+// from region_widen x region_settle: such goals take longer.
+TEST_CASE("region: with the goal teacher the goal never leaves the box, every goal is reached, the median in 14 answers") {
+  const LearnerConfig c = RegionSearch();
+  int counts[61] = {};
+  for (int gx = -5; gx <= 5; ++gx) {
+    for (int gy = -5; gy <= 5; ++gy) {
+      const Goal goal{static_cast<float>(gx) * 1.05F, static_cast<float>(gy) * 1.05F, 0.0F};
+      ActionTable<4> t;
+      Rng rng(2);
+      actions::ResetEntry(t.view(), 0, c, rng);
+      int answers = 0;
+      for (; answers < 60; ++answers) {
+        const Decision d = ProposeAlone(t, 0, c, rng);
+        CHECK(std::fabs(d.action.x) <= c.world_half_extent);
+        CHECK(std::fabs(d.action.y) <= c.world_half_extent);
+        const Reward r = GoalReward(d, goal, 0.1F);
+        actions::Commit(t.view(), d, r, c);
+        if (r == Reward::kDone) break;
+        CHECK(Holds(BoxOf(t, 0, c), goal.x, goal.y));
+      }
+      ++counts[answers];
+      CHECK(t.trained(0));
+    }
+  }
+  int seen = 0;
+  int median = 0;
+  while (seen + counts[median] <= 121 / 2) seen += counts[median++];
+  CHECK(median + 1 <= 14);  // answers = index + 1
+}
+
+TEST_CASE("region: a settled box whose centre is not done grows around it; contradicting answers give the world back") {
+  ActionTable<4> t;
+  const LearnerConfig c = RegionSearch();
+  Rng rng(3);
+  actions::ResetEntry(t.view(), 0, c, rng);
+  const Goal goal{2.0F, -1.0F, 0.0F};
+  Decision d;
+  for (int k = 0; k < 40; ++k) {  // the goal teacher with a tolerance too small to be met
+    d = ProposeAlone(t, 0, c, rng);
+    const Box before = BoxOf(t, 0, c);
+    const bool settled = before.x_hi - before.x_lo <= c.region_settle && before.y_hi - before.y_lo <= c.region_settle;
+    actions::Commit(t.view(), d, GoalReward(d, goal, 1e-6F), c);
+    if (settled) break;
+  }
+  // The centre was tried: the box is now region_widen x region_settle around it.
+  const Box widened = BoxOf(t, 0, c);
+  CHECK(widened.x_hi - widened.x_lo == doctest::Approx(c.region_widen * c.region_settle).epsilon(0.001));
+  CHECK(Holds(widened, goal.x, goal.y));
+  CHECK(Holds(widened, d.action.x, d.action.y));
+  // A person errs: "closer" for an action, then "closer" for the way back. The second answer
+  // leaves nothing of the box (both sides of one bisector): the whole world again.
+  ActionTable<4> u;
+  actions::ResetEntry(u.view(), 0, c, rng);
+  Decision out;
+  out.node = 0;
+  out.source = 0;
+  out.branch = Branch::kExtend;
+  out.base = Pose{};
+  out.action = Pose{4.0F, 0.0F, 0.0F};
+  out.step = 1.0F;
+  actions::Commit(u.view(), out, Reward::kBad, c);  // the goal is at x <= 2
+  Decision back = out;
+  back.base = Pose{};
+  back.action = Pose{5.0F, 0.0F, 0.0F};
+  actions::Commit(u.view(), back, Reward::kGood, c);  // ... and at x >= 2.5
+  CHECK(u.region(0).x_lo == kWholeWorld.x_lo);
+  CHECK(u.region(0).x_hi == kWholeWorld.x_hi);
+}
+
+TEST_CASE("region: any answers keep the box inside the world and the actions finite; it needs a world") {
+  const LearnerConfig c = RegionSearch();
+  ActionTable<4> t;
+  Rng rng(4);
+  Rng answers(5);
+  actions::ResetEntry(t.view(), 0, c, rng);
+  for (int k = 0; k < 2000; ++k) {
+    const Decision d = ProposeAlone(t, 0, c, rng);
+    CHECK(std::isfinite(d.action.x));
+    CHECK(std::fabs(d.action.x) <= c.world_half_extent);
+    CHECK(std::fabs(d.action.y) <= c.world_half_extent);
+    CHECK(d.step >= c.step_min);
+    CHECK(d.step <= c.step_max);
+    const Reward r = answers.Uniform01() < 0.5F ? Reward::kGood : Reward::kBad;
+    actions::Commit(t.view(), d, r, c);
+    const Region& g = t.region(0);
+    CHECK(g.x_lo <= g.x_hi);
+    CHECK(g.y_lo <= g.y_hi);
+    CHECK(g.x_lo >= -kRegionUnits);
+    CHECK(g.y_lo >= -kRegionUnits);
+  }
+  LearnerConfig unbounded = c;
+  unbounded.world_half_extent = 0.0F;
+  CHECK(unbounded.Validate() == Status::kInvalidConfig);
+  LearnerConfig odd = c;
+  odd.region_widen = 0.5F;
+  CHECK(odd.Validate() == Status::kInvalidConfig);
+  odd = c;
+  odd.region_settle = 0.0F;
+  CHECK(odd.Validate() == Status::kInvalidConfig);
+}
+
+TEST_CASE("region: a trained node that misses searches the whole world again; other searches never touch the box") {
+  const LearnerConfig c = RegionSearch();
+  Rng rng(6);
+  ActionTable<4> t = WithNodeOneTrained(c, rng);
+  Decision d = ProposeAlone(t, 1, c, rng);
+  REQUIRE(d.branch == Branch::kTrained);
+  actions::Commit(t.view(), d, Reward::kBad, c);  // retrain_on_miss (the preset)
+  CHECK(t.reward(1) == Reward::kBad);
+  CHECK(t.region(1).x_lo == kWholeWorld.x_lo);
+  CHECK(t.region(1).y_hi == kWholeWorld.y_hi);
+  LearnerConfig alternate = FewRewardsLearner();
+  ActionTable<4> a;
+  actions::ResetEntry(a.view(), 0, alternate, rng);
+  for (int k = 0; k < 10; ++k) {
+    d = ProposeAlone(a, 0, alternate, rng);
+    actions::Commit(a.view(), d, k % 2 == 0 ? Reward::kGood : Reward::kBad, alternate);
+    CHECK(a.region(0).x_lo == kWholeWorld.x_lo);
+    CHECK(a.region(0).x_hi == kWholeWorld.x_hi);
+  }
+}
+
 TEST_CASE("the default learner takes none of the new branches and no new state") {
   ActionTable<4> t;
   const LearnerConfig c;  // the paper

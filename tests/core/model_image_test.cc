@@ -15,24 +15,26 @@
 #include "data/model_image_v1.h"
 #include "data/model_image_v2.h"
 #include "data/model_image_v3.h"
+#include "data/model_image_v4.h"
 #include "test_support.h"
 
 namespace beckon {
 namespace {
 
-// Offsets of the version 4 layout (model_image.h), spelled out independently of the code:
-// header 20, config 109, PRNG 16; GNG: inputs 4, count 2, clock 4, slots of 2 + 80 + 4 + 12
-// + 4 (step) + 1 (search) + 4 (stamp); kNN: count 2, clock 4, entries of 1 + 80 + 12 + 9;
-// then the rejection section (flag 1, threshold 4) and the CRC (4).
-constexpr std::size_t kRngAt = 129;
-constexpr std::size_t kModelAt = 145;
-constexpr std::size_t kSlotBytes = 109;
+// Offsets of the version 5 layout (model_image.h), spelled out independently of the code:
+// header 20, config 117, PRNG 16; GNG: inputs 4, count 2, clock 4, slots of 2 + 80 + 4 + 12
+// + 4 (step) + 1 (search) + 4 (stamp) + 2 (tried) + 8 (region); kNN: count 2, clock 4,
+// entries of 1 + 80 + 12 + 19; then the rejection section (flag 1, threshold 4) and the CRC (4).
+constexpr std::size_t kRngAt = 137;
+constexpr std::size_t kModelAt = 153;
+constexpr std::size_t kSlotBytes = 117;
+constexpr std::uint8_t kWholeWorldBytes[8] = {0x01, 0x80, 0xFF, 0x7F, 0x01, 0x80, 0xFF, 0x7F};  // -32767, 32767 twice
 std::size_t SlotAt(std::size_t i) { return kModelAt + 10 + i * kSlotBytes; }
 template <std::size_t kCap>
 std::size_t AgesAt() {
   return kModelAt + 10 + kCap * kSlotBytes;
 }
-std::size_t KnnEntryAt(std::size_t i) { return kModelAt + 6 + i * 104; }
+std::size_t KnnEntryAt(std::size_t i) { return kModelAt + 6 + i * 112; }
 std::size_t RejectionAt(std::size_t size) { return size - 4 - 5; }
 
 template <class M>
@@ -172,6 +174,9 @@ TEST_CASE("model image: CRC-32 and the config hash") {
   c = base; c.learner.rule = UpdateRule::kMonotone; differs(c);
   c = base; c.learner.spread = Spread::kNeighbours; differs(c);
   c = base; c.learner.search = HeadingSearch::kAlternate; differs(c);
+  c = base; c.learner.search = HeadingSearch::kRegion; c.learner.world_half_extent = 1.0F; differs(c);
+  c = base; c.learner.region_settle = 0.3F; differs(c);
+  c = base; c.learner.region_widen = 8.0F; differs(c);
   c = base; c.learner.medium = MediumRule::kEdgeMean; differs(c);
   c = base; c.learner.step_growth = 2.0F; differs(c);
   c = base; c.learner.step_shrink = 0.5F; differs(c);
@@ -188,7 +193,7 @@ TEST_CASE("model image: the header is little endian, byte by byte") {
   PrepareTrained(f, false);
   CHECK(f.size == ModelImageCapacity<GngModel<4>>());
   CHECK(f.size == kModelAt + 10 + 4 * kSlotBytes + 6 + 5 + 4);
-  const std::uint8_t head[] = {'B', 'K', 'M', 'I', 4, 0, 1, 20, 4, 0, 0, 0};
+  const std::uint8_t head[] = {'B', 'K', 'M', 'I', 5, 0, 1, 20, 4, 0, 0, 0};
   CHECK(std::memcmp(f.image, head, sizeof head) == 0);
   CHECK(f.image[12] == (f.size & 0xFFU));
   CHECK(f.image[13] == (f.size >> 8U));
@@ -357,7 +362,7 @@ TEST_CASE("model image: header errors name their check") {
   f.work[0] = 'X';
   CHECK(LoadModelImage(f.b, f.work, f.size) == Status::kBadMagic);
   std::memcpy(f.work, f.image, f.size);
-  f.work[4] = 5;  // a version after this one
+  f.work[4] = 6;  // a version after this one
   CHECK(LoadModelImage(f.b, f.work, f.size) == Status::kBadVersion);
   f.work[4] = 0;
   CHECK(LoadModelImage(f.b, f.work, f.size) == Status::kBadVersion);
@@ -471,6 +476,18 @@ TEST_CASE("model image: hand-made images with a valid CRC and bad content are re
   REQUIRE(f.b.Init(ImageConfig(), 3) == Status::kOk);
   f.Snapshot();
   CHECK(load_patched([&](std::uint8_t* w) { w[SlotAt(alive) + 106] = 0x40; }) == Status::kCorruptImage);  // stamp > clock
+  // The region after the tried record: lo <= hi on each axis, no bound at -32768.
+  CHECK(load_patched([&](std::uint8_t* w) { w[SlotAt(alive) + 109] = 0x00; w[SlotAt(alive) + 110] = 0x80; }) ==
+        Status::kCorruptImage);  // x_lo = -32768
+  CHECK(load_patched([&](std::uint8_t* w) { w[SlotAt(alive) + 113] = 0xFF; w[SlotAt(alive) + 114] = 0x7F;
+                                            w[SlotAt(alive) + 115] = 0x00; w[SlotAt(alive) + 116] = 0x00; }) ==
+        Status::kCorruptImage);  // y_lo = 32767 > y_hi = 0
+  REQUIRE(f.b.Init(ImageConfig(), 3) == Status::kOk);
+  f.Snapshot();
+  CHECK(load_patched([&](std::uint8_t* w) { w[SlotAt(dead) + 109] = 0x00; w[SlotAt(dead) + 110] = 0x00; }) ==
+        Status::kOk);  // x_lo = 0 <= x_hi: any box of the world
+  REQUIRE(f.b.Init(ImageConfig(), 3) == Status::kOk);
+  f.Snapshot();
   CHECK(load_patched([&](std::uint8_t* w) { w[16] ^= 1U; }) == Status::kConfigMismatch);  // hash
   CHECK(load_patched([&](std::uint8_t* w) { w[40] ^= 1U; }) == Status::kConfigMismatch);  // a range
   CHECK(f.Unchanged());
@@ -604,11 +621,11 @@ TEST_CASE("model image: a version 1 image (before the learner options) loads as 
   REQUIRE(e.Init(V1Config(), 1) == Status::kOk);
   REQUIRE(LoadModelImage(e, test::kModelImageV1, n) == Status::kOk);
   CHECK(DecisionsDifferingFromFixture(e, test::kExpectedAfterV1) == 0);
-  // Saved again, it is a current (version 4) image of the same model.
+  // Saved again, it is a current (version 5) image of the same model.
   static std::uint8_t again[ModelImageCapacity<GngModel<8>>()];
   std::size_t size = 0;
   REQUIRE(SaveModelImage(e, again, sizeof again, &size) == Status::kOk);
-  CHECK(again[4] == 4);
+  CHECK(again[4] == 5);
   CHECK(size == ModelImageCapacity<GngModel<8>>());
 }
 
@@ -725,18 +742,20 @@ TEST_CASE("model image: a version 2 image (before the rejection section) loads w
   REQUIRE(LoadModelImage(e, test::kModelImageV2, n) == Status::kOk);
   CHECK_FALSE(e.has_rejection_threshold());  // saved without one: nothing is rejected
   CHECK(DecisionsDifferingFromFixture(e, test::kExpectedAfterV2) == 0);
-  // Saved again, it is a version 4 image: the version 2 config, a sensor frame byte and the
-  // default medium rule byte, the same PRNG and model, and an empty rejection section.
+  // Saved again, it is a version 5 image: the version 2 config, a sensor frame byte, the
+  // default medium rule byte and region settings, the same PRNG and model, and an empty
+  // rejection section.
   static std::uint8_t again[ModelImageCapacity<GngModel<8>>()];
   std::size_t size = 0;
   REQUIRE(LoadModelImage(e, test::kModelImageV2, n) == Status::kOk);
   REQUIRE(SaveModelImage(e, again, sizeof again, &size) == Status::kOk);
   // Version 3 adds a frame byte, two tried bytes per slot (nothing tried) and the section,
-  // version 4 the medium rule byte.
+  // version 4 the medium rule byte, version 5 the region settings (8 bytes) and a region per
+  // slot (the whole world: nothing searched).
   constexpr std::size_t kSlots = 8;
-  constexpr std::size_t kOldSlot = kSlotBytes - 2;
-  CHECK(size == n + 2 + 2 * kSlots + 5);
-  CHECK(again[4] == 4);
+  constexpr std::size_t kOldSlot = kSlotBytes - 10;
+  CHECK(size == n + 10 + 10 * kSlots + 5);
+  CHECK(again[4] == 5);
   CHECK(std::memcmp(again + 20, test::kModelImageV2 + 20, 107) == 0);
   CHECK(again[127] == 0);  // DescriptorFrame::kSensor
   CHECK(again[128] == 0);  // MediumRule::kLinkedMean
@@ -746,6 +765,7 @@ TEST_CASE("model image: a version 2 image (before the rejection section) loads w
     CHECK(std::memcmp(now, test::kModelImageV2 + 127 + 26 + i * kOldSlot, kOldSlot) == 0);
     CHECK(now[kOldSlot] == 0);
     CHECK(now[kOldSlot + 1] == 0);
+    CHECK(std::memcmp(now + kOldSlot + 2, kWholeWorldBytes, 8) == 0);
   }
   const std::size_t edges_old = 127 + 26 + kSlots * kOldSlot;
   const std::size_t edges_now = kRngAt + 26 + kSlots * kSlotBytes;
@@ -789,6 +809,23 @@ TEST_CASE("model image: the descriptor frame is in the config, and a frame byte 
   CheckConfigByte(body, 127, 1, 2);
 }
 
+// A version 5 image against the PRNG-and-model part of a version 3 or 4 image (old, old_n
+// bytes from its PRNG to its end): the same bytes, except that every GNG<8> slot carries the
+// whole world as its region (8 more bytes at its end).
+void CheckSameModelAsVersion4(const std::uint8_t* now, std::size_t size, const std::uint8_t* old, std::size_t old_n) {
+  constexpr std::size_t kSlots = 8;
+  constexpr std::size_t kOldSlot = kSlotBytes - 8;
+  CHECK(std::memcmp(now + kRngAt, old, 16 + 10) == 0);  // PRNG, inputs, count, clock
+  for (std::size_t i = 0; i < kSlots; ++i) {
+    const std::uint8_t* slot = now + kRngAt + 26 + i * kSlotBytes;
+    CHECK(std::memcmp(slot, old + 26 + i * kOldSlot, kOldSlot) == 0);
+    CHECK(std::memcmp(slot + kOldSlot, kWholeWorldBytes, 8) == 0);
+  }
+  const std::size_t rest_old = 26 + kSlots * kOldSlot;  // edges and the rejection section
+  CHECK(std::memcmp(now + kRngAt + 26 + kSlots * kSlotBytes, old + rest_old, old_n - rest_old - 4) == 0);
+  CHECK(size - 4 - (kRngAt + 26 + kSlots * kSlotBytes) == old_n - rest_old - 4);
+}
+
 // The config the version 3 fixture (data/model_image_v3.h) was written with: V2Config() and
 // options of version 3 (spread of what was taught, the monotone rule, the body frame).
 EngineConfig V3Config() {
@@ -820,17 +857,63 @@ TEST_CASE("model image: a version 3 image (before the medium rules) loads with t
   REQUIRE(LoadModelImage(e, test::kModelImageV3, n) == Status::kOk);
   CHECK(e.rejection_threshold() == 0.7F);
   CHECK(DecisionsDifferingFromFixture(e, test::kExpectedAfterV3) == 0);
-  // Saved again, it is a version 4 image: the version 3 config and the medium byte, the rest
-  // byte for byte.
+  // Saved again, it is a version 5 image: the version 3 config, the medium byte and the
+  // region settings, the slots with the whole world as their region, the rest byte for byte.
   REQUIRE(LoadModelImage(e, test::kModelImageV3, n) == Status::kOk);
   static std::uint8_t again[ModelImageCapacity<GngModel<8>>()];
   std::size_t size = 0;
   REQUIRE(SaveModelImage(e, again, sizeof again, &size) == Status::kOk);
-  CHECK(size == n + 1);
-  CHECK(again[4] == 4);
+  CHECK(size == n + 1 + 8 + 8 * 8);
+  CHECK(again[4] == 5);
   CHECK(std::memcmp(again + 20, test::kModelImageV3 + 20, 108) == 0);
   CHECK(again[128] == 0);  // MediumRule::kLinkedMean
-  CHECK(std::memcmp(again + kRngAt, test::kModelImageV3 + 128, n - 128 - 4) == 0);
+  CheckSameModelAsVersion4(again, size, test::kModelImageV3 + 128, n - 128);
+}
+
+// The config the version 4 fixture (data/model_image_v4.h) was written with: V3Config() and
+// the option of version 4 (the edge-mean medium rule).
+EngineConfig V4Config() {
+  EngineConfig c = V3Config();
+  c.learner.medium = MediumRule::kEdgeMean;
+  return c;
+}
+
+TEST_CASE("model image: a version 4 image (before the region search) loads with the whole world as every region") {
+  static Engine<GngModel<8>> e;
+  const std::size_t n = sizeof test::kModelImageV4;
+  CHECK(test::kModelImageV4[4] == 4);
+  EngineConfig read;
+  REQUIRE(ReadModelImageConfig(test::kModelImageV4, n, &read) == Status::kOk);
+  CHECK(ConfigHash(read) == ConfigHash(V4Config()));
+  CHECK(read.learner.region_settle == LearnerConfig{}.region_settle);
+  CHECK(read.learner.region_widen == LearnerConfig{}.region_widen);
+  // Region settings of their own are not the engine it was learned with.
+  EngineConfig settled = V4Config();
+  settled.learner.region_settle = 0.3F;
+  REQUIRE(e.Init(settled, 1) == Status::kOk);
+  CHECK(LoadModelImage(e, test::kModelImageV4, n) == Status::kConfigMismatch);
+  static std::uint8_t work[sizeof test::kModelImageV4];
+  std::memcpy(work, test::kModelImageV4, n);
+  work[n / 2] ^= 0x10U;  // every byte still matters
+  REQUIRE(e.Init(V4Config(), 1) == Status::kOk);
+  CHECK(LoadModelImage(e, work, n) == Status::kBadChecksum);
+  REQUIRE(LoadModelImage(e, test::kModelImageV4, n) == Status::kOk);
+  CHECK(e.rejection_threshold() == 0.7F);
+  for (std::size_t i = 0; i < 8; ++i) {
+    CHECK(e.model().actions().region(i).x_lo == kWholeWorld.x_lo);
+    CHECK(e.model().actions().region(i).y_hi == kWholeWorld.y_hi);
+  }
+  CHECK(DecisionsDifferingFromFixture(e, test::kExpectedAfterV4) == 0);
+  // Saved again, it is a version 5 image: the version 4 config and the region settings, the
+  // slots with the whole world as their region, the rest byte for byte.
+  REQUIRE(LoadModelImage(e, test::kModelImageV4, n) == Status::kOk);
+  static std::uint8_t again[ModelImageCapacity<GngModel<8>>()];
+  std::size_t size = 0;
+  REQUIRE(SaveModelImage(e, again, sizeof again, &size) == Status::kOk);
+  CHECK(size == n + 8 + 8 * 8);
+  CHECK(again[4] == 5);
+  CHECK(std::memcmp(again + 20, test::kModelImageV4 + 20, 109) == 0);
+  CheckSameModelAsVersion4(again, size, test::kModelImageV4 + 129, n - 129);
 }
 
 TEST_CASE("model image: the medium rule is in the config, and a rule byte out of range is refused") {

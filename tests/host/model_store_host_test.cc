@@ -190,8 +190,8 @@ void CutEverywhere(std::uint32_t page, std::uint32_t pages, std::uint32_t unit) 
 TEST_CASE("model store on emulated flash: a save cut off at every erase and program keeps the previous model") {
   CutEverywhere<GngModel<4>>(64, 40, 1);
   CutEverywhere<GngModel<4>>(256, 8, 16);
-  CutEverywhere<GngModel<100>>(256, 128, 4);
-  CutEverywhere<GngModel<100>>(4096, 8, 32);
+  CutEverywhere<GngModel<100>>(256, 140, 4);
+  CutEverywhere<GngModel<100>>(4096, 10, 32);
   CutEverywhere<KnnModel<kKnnCapacity>>(4096, 32, 4);
 }
 

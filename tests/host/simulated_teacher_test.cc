@@ -50,8 +50,17 @@ TEST_CASE("simulated teachers: perfect is the goal teacher, visible judges the p
   bh::SimulatedTeacher perfect(Teacher(bh::TeacherKind::kPerfect), 1);
   CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(1.0F, 1.0F, 0.0F, 0.0F), {1.0, 1.0}) == beckon::Reward::kGood);
   CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(0.0F, 0.0F, 1.0F, 1.0F), {0.0, 0.0}) == beckon::Reward::kBad);
-  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(goal.x + 0.05F, goal.y, 0.0F, 0.0F), {}) == beckon::Reward::kDone);
-  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(goal.x + 0.3F, goal.y, 0.0F, 0.0F), {}) == beckon::Reward::kGood);  // 0.1 tolerance
+  const double gx = static_cast<double>(goal.x);
+  const double gy = static_cast<double>(goal.y);
+  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(goal.x + 0.05F, goal.y, 0.0F, 0.0F), {gx + 0.05, gy}) == beckon::Reward::kDone);
+  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(goal.x + 0.3F, goal.y, 0.0F, 0.0F), {gx + 0.3, gy}) == beckon::Reward::kGood);  // 0.1 tolerance
+  // "Done" where the robot ends: an action 0.095 from the goal that turtlesim ends 0.103 from
+  // it is not done (the simulated session counts "taught" on the reached pose too), but closer
+  // than its base; good and bad compare the actions, as spec §3's teacher does.
+  const bh::Reached short_of = bh::ReachedPose(beckon::Pose{3.883F, 3.883F, 0.0F});
+  CHECK(std::hypot(short_of.x - gx, short_of.y - gy) > 0.1);
+  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(3.883F, 3.883F, 0.0F, 0.0F), short_of) == beckon::Reward::kGood);
+  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(40.0F, 40.0F, 30.0F, 30.0F), {5.5, 5.5}) == beckon::Reward::kBad);
 
   bh::SimulatedTeacher visible(Teacher(bh::TeacherKind::kVisible), 1);
   // Against the previous performance of the same gesture (the spawn before the first)...

@@ -149,11 +149,17 @@ try {
   const end = robot.path[robot.path.length - 1];
   const far = robot.path[Math.floor(((robot.phases.drive ?? 0) + (robot.phases.turn ?? robot.path.length - 1)) / 2)];
   const away = Math.hypot(far[0] - end[0], far[1] - end[1]);
+  // The pixel under the point and its eight neighbours: a slanted trail is antialiased, and the
+  // pixel the point rounds to may lie on its edge; one of the nine is on the line.
   const pen = await page.$eval('#world', (c, p) => {
     const k = c.width / 500;
     const px = Math.round(p[0] * 45 * k);
     const py = Math.round((11.0889 - p[1]) * 45 * k);
-    return Array.from(c.getContext('2d').getImageData(px, py, 1, 1).data).slice(0, 3);
+    const d = c.getContext('2d').getImageData(px - 1, py - 1, 3, 3).data;
+    for (let i = 0; i < 9; i += 1) {
+      if (d[4 * i] === 179 && d[4 * i + 1] === 184 && d[4 * i + 2] === 255) return [179, 184, 255];
+    }
+    return Array.from(d.slice(16, 19));  // the centre pixel, for the message
   }, far);
   check(away >= 0.6 && pen.join(',') === '179,184,255',
     `the pen trail is drawn in turtlesim's pen colour (${pen} at ${far[0]}, ${far[1]}, ${away.toFixed(2)} from the turtle)`);

@@ -37,8 +37,9 @@ try {
   await page.waitForSelector('#live:not([hidden])', { timeout: 20000 });
   check((await page.textContent('#live-source')).includes(String(streamPort)), 'the page names the stream it listens on');
 
-  // 46 s of recording at 2x: about 23 s.
-  const play = spawn(beckon, ['play', ...takes, '--to', stream, '--speed', '2'], { stdio: ['ignore', 'ignore', 'pipe'] });
+  // 46 s of recording in real time, as a sensor sends it (at 2x the spots came faster than the
+  // turtle plays the region search's long moves, and the page was never at rest).
+  const play = spawn(beckon, ['play', ...takes, '--to', stream, '--speed', '1'], { stdio: ['ignore', 'ignore', 'pipe'] });
   let playErr = '';
   play.stderr.on('data', (d) => { playErr += d; });
   let playing = true;

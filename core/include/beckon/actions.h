@@ -23,6 +23,11 @@
 //   step_shrink      [step_min, step_max];
 //   search kAlternate after a -1 the heading turns +d, -2d, +3d, ... (net +d, -d, +2d, ...)
 //                    instead of a random draw;
+//   search kRegion   no heading at all: every entry keeps the box of the world its goal can
+//                    still lie in; a +1 or -1 says on which side of the bisector of base and
+//                    action the goal lies, so the box is cut to that side, and the next action
+//                    halves the box along its longer side (a cutting-plane search: about two
+//                    answers per halving of the box's area instead of a walk);
 //   world_half_extent actions are clamped to the square the robot can reach.
 
 #include <cstddef>
@@ -75,6 +80,9 @@ enum class Spread : std::uint8_t {
 enum class HeadingSearch : std::uint8_t {
   kRandom,     ///< default: theta + U(-delta_max, delta_max) (the paper)
   kAlternate,  ///< option: the k-th rejection in a row turns by (-1)^(k+1) k delta_max
+  /// option: a cutting-plane search over the box the goal can lie in (region_settle,
+  /// region_widen); needs a world (world_half_extent > 0); the neighbourhood is not used.
+  kRegion,
 };
 
 struct LearnerConfig {
@@ -106,23 +114,31 @@ struct LearnerConfig {
   /// Actions are clamped to |x|, |y| <= this (turtlesim units; turtlesim's world seen from
   /// the spawn is 5.544445). 0: unbounded (the paper). [0, 1000].
   float world_half_extent = 0.0F;
+  /// kRegion: a box whose longer side is at most this is settled, and its centre is tried
+  /// (turtlesim units). [0.01, 10].
+  float region_settle = 0.2F;
+  /// kRegion: a settled box whose centre was not "done" grows to region_widen x region_settle
+  /// around that centre, so that a wrong answer that cut the goal off is undone. [1, 64].
+  float region_widen = 16.0F;
 
   Status Validate() const;
 };
-static_assert(sizeof(LearnerConfig) == 40, "LearnerConfig has no implicit padding");
+static_assert(sizeof(LearnerConfig) == 48, "LearnerConfig has no implicit padding");
 
 /// turtlesim's world seen from the spawn pose: (11.0889 - 5.544445) units to every wall.
 inline constexpr float kTurtlesimHalfExtent = 5.544445F;
 
 /// The few-rewards preset (`beckon teach`'s default; docs/results.md measures it): the monotone
-/// rule, spread of what was taught (kTaught) and of the walks of GNG neighbours, steps from 1 unit x1.5 after a +1 / x0.5 after a -1 within
-/// [0.05, 4], the alternating heading search in 90 degree turns, actions inside turtlesim's world,
-/// and a trained node that misses learns again. Radius and knn_k are the defaults.
+/// rule, spread of what was taught (kTaught) and of the walks of GNG neighbours, the region
+/// search (kRegion, no move shorter than 2 x 0.05) inside turtlesim's world, and a trained node
+/// that misses learns again. The step and heading fields are those of the walk it replaced
+/// (steps from 1 unit x1.5 / x0.5 within [0.05, 4], the alternating search in 90 degree
+/// turns: `--search alternate` gives that preset back). Radius and knn_k are the defaults.
 constexpr LearnerConfig FewRewardsLearner() {
   LearnerConfig l;
   l.rule = UpdateRule::kMonotone;
   l.spread = Spread::kTaught;
-  l.search = HeadingSearch::kAlternate;
+  l.search = HeadingSearch::kRegion;
   l.delta_max_rad = 1.5707964F;
   l.step_len = 1.0F;
   l.step_growth = 1.5F;
@@ -164,9 +180,25 @@ const char* BranchName(Branch b);
 /// "none", "neighbours", "component", "taught" (the names `--spread` takes).
 const char* SpreadName(Spread s);
 inline constexpr Spread kSpreads[] = {Spread::kNone, Spread::kNeighbours, Spread::kComponent, Spread::kTaught};
+/// "random", "alternate", "region" (the names `--search` takes).
+const char* HeadingSearchName(HeadingSearch s);
+inline constexpr HeadingSearch kHeadingSearches[] = {HeadingSearch::kRandom, HeadingSearch::kAlternate, HeadingSearch::kRegion};
 /// "linked-mean", "edge-mean", "all-within" (the names `--medium` takes).
 const char* MediumRuleName(MediumRule m);
 inline constexpr MediumRule kMediumRules[] = {MediumRule::kLinkedMean, MediumRule::kEdgeMean, MediumRule::kAllWithin};
+
+/// kRegion: the box of the world an entry's goal can still lie in, in units of
+/// world_half_extent / kRegionUnits (so the whole world is -kRegionUnits..kRegionUnits on
+/// both axes). Stored rounded outwards: the box never loses a point of the true region.
+struct Region {
+  std::int16_t x_lo = 0;
+  std::int16_t x_hi = 0;
+  std::int16_t y_lo = 0;
+  std::int16_t y_hi = 0;
+};
+static_assert(sizeof(Region) == 8, "Region has no padding");
+inline constexpr std::int16_t kRegionUnits = 32767;
+inline constexpr Region kWholeWorld{-kRegionUnits, kRegionUnits, -kRegionUnits, kRegionUnits};
 
 /// Per-entry search state beside the pose: bits 0-6 count the consecutive rejections
 /// (saturating), bit 7 says an adoption was rejected (spread offers no second one).
@@ -181,8 +213,8 @@ template <std::size_t kCapacity>
 class ActionTable {
  public:
   static constexpr std::size_t capacity() { return kCapacity; }
-  ActionView view() { return {pose_, reward_, step_, search_, stamp_, &clock_, tried_, kCapacity}; }
-  ConstActionView view() const { return {pose_, reward_, step_, search_, stamp_, &clock_, tried_, kCapacity}; }
+  ActionView view() { return {pose_, reward_, step_, search_, stamp_, &clock_, tried_, region_, kCapacity}; }
+  ConstActionView view() const { return {pose_, reward_, step_, search_, stamp_, &clock_, tried_, region_, kCapacity}; }
   /// Every entry back to the Algorithm 2 start, and the clock to 0: an Init'ed model keeps
   /// nothing of what it learned before.
   void Reset(const LearnerConfig& config, Rng& rng) {
@@ -197,6 +229,7 @@ class ActionTable {
   std::uint32_t stamp(std::size_t i) const { return stamp_[i]; }
   std::uint32_t clock() const { return clock_; }
   std::uint16_t tried(std::size_t i) const { return tried_[i]; }
+  const Region& region(std::size_t i) const { return region_[i]; }
   float q(std::size_t i) const { return QValue(pose_[i]); }
   bool trained(std::size_t i) const { return reward_[i] == Reward::kDone; }
 
@@ -208,6 +241,7 @@ class ActionTable {
   std::uint32_t stamp_[kCapacity] = {};
   std::uint32_t clock_ = 0;
   std::uint16_t tried_[kCapacity] = {};
+  Region region_[kCapacity] = {};
 };
 
 /// A neighbourhood: the reference entry first, then the other members in ascending order.

@@ -42,7 +42,7 @@
 #define BECKON_CONFIG_FIELDS_V2(X)                       \
   X(learner.rule, UpdateRule::kMonotone)                 \
   X(learner.spread, Spread::kTaught)                     \
-  X(learner.search, HeadingSearch::kAlternate)           \
+  X(learner.search, HeadingSearch::kRegion)              \
   X(learner.step_growth, 0)                              \
   X(learner.step_shrink, 0)                              \
   X(learner.step_min, 0)                                 \
@@ -56,3 +56,8 @@
 /// The fields version 4 added (spec §4's alternative medium rules).
 #define BECKON_CONFIG_FIELDS_V4(X)                       \
   X(learner.medium, MediumRule::kAllWithin)
+
+/// The fields version 5 added (the region search, HeadingSearch::kRegion).
+#define BECKON_CONFIG_FIELDS_V5(X)                       \
+  X(learner.region_settle, 0)                            \
+  X(learner.region_widen, 0)

@@ -34,7 +34,7 @@ struct EngineConfig {
 
   Status Validate() const;
 };
-static_assert(sizeof(EngineConfig) == 112, "EngineConfig has no implicit padding");
+static_assert(sizeof(EngineConfig) == 120, "EngineConfig has no implicit padding");
 
 /// The largest rejection threshold an engine holds (far beyond any distance between scaled
 /// descriptors bounded by max_abs_descriptor; squared, it stays finite).

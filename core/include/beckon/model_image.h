@@ -14,7 +14,7 @@
 // learned; Load leaves it as it is), the descriptor scratch, and a pending decision (Load
 // drops it: a decision taken before the load is never rewarded into the loaded model).
 //
-// Byte layout, format version 4. Every field is little endian, written byte by byte, so the
+// Byte layout, format version 5. Every field is little endian, written byte by byte, so the
 // host and a Cortex-M produce identical images; floats are their IEEE-754 bit patterns.
 //
 //   offset  size  field
@@ -25,15 +25,15 @@
 //   8       4     model capacity (GNG slots / kNN entries)
 //   12      4     image size in bytes, CRC included
 //   16      4     ConfigHash of the config below
-//   20      109   EngineConfig, field by field (kModelImageConfigBytes; model_image.cc)
-//   129     16    PRNG state (u64), PRNG increment (u64)
-//   145     ...   model section
+//   20      117   EngineConfig, field by field (kModelImageConfigBytes; model_image.cc)
+//   137     16    PRNG state (u64), PRNG increment (u64)
+//   153     ...   model section
 //     GNG:  u32 inputs, u16 count, u32 clock, then per slot: u8 alive, u8 reward,
 //           20 x f32 weight, f32 error, 3 x f32 pose (x, y, theta), f32 step, u8 search,
-//           u32 stamp, u16 tried; then EdgeSlots(capacity) age bytes in EdgeIndex order
-//           (0xFF = no edge)
+//           u32 stamp, u16 tried, 4 x i16 region (x_lo, x_hi, y_lo, y_hi); then
+//           EdgeSlots(capacity) age bytes in EdgeIndex order (0xFF = no edge)
 //     kNN:  u16 count, u32 clock, then per entry i < count: u8 reward, 20 x f32 descriptor,
-//           3 x f32 pose, f32 step, u8 search, u32 stamp, u16 tried
+//           3 x f32 pose, f32 step, u8 search, u32 stamp, u16 tried, 4 x i16 region
 //   end-9   1     rejection (issue 10): 1 = a threshold is set, 0 = none (rejection off)
 //   end-8   4     f32 rejection threshold, scaled descriptor units (all bits 0 when none)
 //   end-4   4     CRC-32 (IEEE 802.3) of every byte before it
@@ -52,6 +52,10 @@
 // Version 3 (before the medium rules of spec §4) still loads: its config is 108 bytes (no
 // medium rule: it loads into an engine with the default, kLinkedMean); the rest is as now.
 // Versions 1 and 2 have no medium rule either.
+// Version 4 (before the region search) still loads: its config is 109 bytes (no region_settle
+// and region_widen: it loads into an engine with their defaults, which no older learner
+// uses), its slots have no region (every entry's region is the whole world). Older versions
+// load the same way.
 // Save always writes the current version.
 //
 // Rewards are stored as the int8 value of beckon::Reward (FF = -1, 00, 01, 02 = unset).
@@ -73,10 +77,10 @@
 namespace beckon {
 
 inline constexpr std::uint32_t kModelImageMagic = 0x494D4B42U;  // "BKMI" as bytes
-inline constexpr std::uint16_t kModelImageVersion = 4;
+inline constexpr std::uint16_t kModelImageVersion = 5;
 inline constexpr std::uint16_t kModelImageOldestVersion = 1;  ///< the oldest version Load reads
 inline constexpr std::size_t kModelImageHeaderBytes = 20;
-inline constexpr std::size_t kModelImageConfigBytes = 109;
+inline constexpr std::size_t kModelImageConfigBytes = 117;
 inline constexpr std::size_t kModelImageRngBytes = 16;
 inline constexpr std::size_t kModelImageCrcBytes = 4;
 /// Header, config and PRNG: the bytes before the model section.
@@ -84,8 +88,8 @@ inline constexpr std::size_t kModelImagePreambleBytes =
     kModelImageHeaderBytes + kModelImageConfigBytes + kModelImageRngBytes;
 
 namespace image {
-inline constexpr std::size_t kGngSlotBytes = 1 + 1 + kDescriptorDim * 4 + 4 + 12 + 11;
-inline constexpr std::size_t kKnnEntryBytes = 1 + kDescriptorDim * 4 + 12 + 11;
+inline constexpr std::size_t kGngSlotBytes = 1 + 1 + kDescriptorDim * 4 + 4 + 12 + 11 + 8;
+inline constexpr std::size_t kKnnEntryBytes = 1 + kDescriptorDim * 4 + 12 + 11 + 8;
 
 /// The sizes that differ between format versions (kModelImageOldestVersion..kModelImageVersion).
 struct Layout {
@@ -95,6 +99,7 @@ struct Layout {
   bool has_step;  ///< a u32 clock after the counts; slots carry f32 step, u8 search, u32 stamp
   bool has_tried;  ///< slots carry a u16 tried record after the stamp
   std::size_t rejection_bytes;  ///< the rejection section before the CRC (0: none)
+  bool has_region;  ///< slots carry 4 x i16 region after the tried record
   constexpr std::size_t preamble() const { return kModelImageHeaderBytes + config_bytes + kModelImageRngBytes; }
   constexpr std::size_t clock_bytes() const { return has_step ? 4U : 0U; }
   constexpr std::size_t gng_bytes(std::size_t capacity) const {
@@ -106,10 +111,11 @@ struct Layout {
   }
 };
 inline constexpr std::size_t kRejectionBytes = 1 + 4;
-inline constexpr Layout kLayoutV1{84, 1 + 1 + kDescriptorDim * 4 + 4 + 12, 1 + kDescriptorDim * 4 + 12, false, false, 0};
-inline constexpr Layout kLayoutV2{107, kGngSlotBytes - 2, kKnnEntryBytes - 2, true, false, 0};
-inline constexpr Layout kLayoutV3{108, kGngSlotBytes, kKnnEntryBytes, true, true, kRejectionBytes};
-inline constexpr Layout kLayout{kModelImageConfigBytes, kGngSlotBytes, kKnnEntryBytes, true, true, kRejectionBytes};
+inline constexpr Layout kLayoutV1{84, 1 + 1 + kDescriptorDim * 4 + 4 + 12, 1 + kDescriptorDim * 4 + 12, false, false, 0, false};
+inline constexpr Layout kLayoutV2{107, kGngSlotBytes - 10, kKnnEntryBytes - 10, true, false, 0, false};
+inline constexpr Layout kLayoutV3{108, kGngSlotBytes - 8, kKnnEntryBytes - 8, true, true, kRejectionBytes, false};
+inline constexpr Layout kLayoutV4{109, kGngSlotBytes - 8, kKnnEntryBytes - 8, true, true, kRejectionBytes, false};
+inline constexpr Layout kLayout{kModelImageConfigBytes, kGngSlotBytes, kKnnEntryBytes, true, true, kRejectionBytes, true};
 static_assert(kLayout.preamble() == kModelImagePreambleBytes, "one preamble");
 
 /// Exact size of a GNG image of a capacity.
@@ -161,6 +167,7 @@ Status SaveModelImage(const Engine<Model>& e, std::uint8_t* buffer, std::size_t 
 /// later), kImageBadCount
 /// (node count != alive slots), kImageBadEdge (an age above max_age but not 0xFF, or an
 /// edge with a dead end; the triangular matrix makes edges symmetric by construction), then
+/// a region (version 5) with lo > hi or a bound at -32768 gives kCorruptImage; then
 /// the rejection section: kImageNonFinite (a NaN / Inf threshold), kCorruptImage (a flag not
 /// 0 / 1, a negative threshold or one above kMaxRejectionThreshold, a non-zero threshold
 /// without the flag). O(image size).

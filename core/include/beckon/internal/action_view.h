@@ -14,6 +14,7 @@ namespace beckon {
 
 struct LearnerConfig;
 struct Decision;
+struct Region;
 
 /// Capacity-erased view of an action table, built per call; never stored. ActionView writes,
 /// ConstActionView (what a const table gives) only reads; an ActionView converts to one.
@@ -28,11 +29,12 @@ struct BasicActionView {
   Ptr<std::uint32_t> stamp;   ///< clock value of the entry's last +1 or 0 (0: never)
   Ptr<std::uint32_t> clock;   ///< the table's count of +1 and 0 rewards
   Ptr<std::uint16_t> tried;   ///< kTaught: the world cells (TaughtCell) whose taught action s tried
+  Ptr<Region> region;         ///< kRegion: the box the entry's goal can still lie in
   std::size_t capacity;
 
   template <bool kC = kConst, std::enable_if_t<!kC, int> = 0>
   operator BasicActionView<true>() const {  // implicit by design: writable -> read-only
-    return {pose, reward, step, search, stamp, clock, tried, capacity};
+    return {pose, reward, step, search, stamp, clock, tried, region, capacity};
   }
 };
 using ActionView = BasicActionView<false>;

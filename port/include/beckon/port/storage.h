@@ -17,15 +17,15 @@
 #include <cstdint>
 
 // Geometry of each backend's default region (DefaultStorage below): two slots of the
-// production GNG engine's image (16,013 B with 100 nodes: 4 pages a slot, 32 KiB in all);
-// beckon/model_store.h checks that it fits. A firmware that stores KnnEngine images (53,407 B
-// with 512 entries: 14 pages a slot) defines BECKON_STORAGE_PAGES=28 or more; a GNG-only one
+// production GNG engine's image (16,821 B with 100 nodes: 5 pages a slot, 40 KiB in all);
+// beckon/model_store.h checks that it fits. A firmware that stores KnnEngine images (57,511 B
+// with 512 entries: 15 pages a slot) defines BECKON_STORAGE_PAGES=30 or more; a GNG-only one
 // reserves nothing for them.
 #ifndef BECKON_STORAGE_PAGE_BYTES
 #define BECKON_STORAGE_PAGE_BYTES 4096
 #endif
 #ifndef BECKON_STORAGE_PAGES
-#define BECKON_STORAGE_PAGES 8
+#define BECKON_STORAGE_PAGES 10
 #endif
 
 namespace beckon::port {
