@@ -159,7 +159,7 @@ TEST_CASE("engine: every bad input returns its own error and leaves every byte a
   CHECK(unchanged());
 }
 
-TEST_CASE("engine: PretrainOnWindow is Describe then Pretrain through the engine's own window; a short window changes nothing") {
+TEST_CASE("engine: PretrainOnWindow is Describe then Pretrain through the engine's own window, a short window changes nothing") {
   GngEngine& a = g_engine_a;
   GngEngine& b = g_engine_b;
   REQUIRE(a.Init(GestureConfig(), 77) == Status::kOk);
@@ -194,7 +194,7 @@ TEST_CASE("engine: PretrainOnWindow is Describe then Pretrain through the engine
   CHECK(std::memcmp(g_snapshot, &a, sizeof(GngEngine)) == 0);
 }
 
-TEST_CASE("engine: SetRadius after pretraining learns as an engine configured with that radius; a bad radius changes nothing") {
+TEST_CASE("engine: SetRadius after pretraining learns as an engine configured with that radius, a bad radius changes nothing") {
   GngEngine& own = g_engine_a;   // Init with the radius
   GngEngine& later = g_engine_b;  // Init with the default, SetRadius after pretraining
   std::uint32_t decisions[kRadiusCount] = {};  // a digest of each radius's decisions
@@ -239,7 +239,7 @@ TEST_CASE("engine: SetRadius after pretraining learns as an engine configured wi
   CHECK(std::memcmp(g_snapshot, &later, sizeof(GngEngine)) == 0);
 }
 
-TEST_CASE("RewardFromInt: -1, 0 and +1 are bad, done and good; any other number is refused and writes nothing") {
+TEST_CASE("RewardFromInt: -1, 0 and +1 are bad, done and good, any other number is refused and writes nothing") {
   Reward r = Reward::kUnset;
   CHECK(RewardFromInt(-1, &r) == Status::kOk);
   CHECK(r == Reward::kBad);

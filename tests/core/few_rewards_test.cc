@@ -197,7 +197,7 @@ TEST_CASE("spread: a fresh node tries a trained node's action as it is, once") {
   CHECK(ProposeAlone(t, 3, off, rng, hint).branch == Branch::kExtend);
 }
 
-TEST_CASE("spread: an untrained node continues its cluster's newest walk; a -1 is that walk's") {
+TEST_CASE("spread: an untrained node continues its cluster's newest walk, a -1 is that walk's") {
   ActionTable<4> t;
   LearnerConfig c = Monotone();
   c.spread = Spread::kNeighbours;
@@ -247,7 +247,7 @@ TEST_CASE("taught: the world's 4 x 4 cells, worked out by hand") {
   CHECK(actions::TaughtCell(Pose{0.0F, 0.0F, 0.0F}, c) == 2U + 4U * 2U);
 }
 
-TEST_CASE("taught: a node tries each taught action once per cell, a walking node too; done clears the record") {
+TEST_CASE("taught: a node tries each taught action once per cell, a walking node too, done clears the record") {
   LearnerConfig c = FewRewardsLearner();
   c.spread = Spread::kTaught;
   Rng rng(1);
@@ -411,7 +411,7 @@ TEST_CASE("region: with the goal teacher the goal never leaves the box, every go
   CHECK(median + 1 <= 14);  // answers = index + 1
 }
 
-TEST_CASE("region: a settled box whose centre is not done grows around it; contradicting answers give the world back") {
+TEST_CASE("region: a settled box whose centre is not done grows around it, contradicting answers give the world back") {
   ActionTable<4> t;
   const LearnerConfig c = RegionSearch();
   Rng rng(3);
@@ -450,7 +450,7 @@ TEST_CASE("region: a settled box whose centre is not done grows around it; contr
   CHECK(u.region(0).x_hi == kWholeWorld.x_hi);
 }
 
-TEST_CASE("region: any answers keep the box inside the world and the actions finite; it needs a world") {
+TEST_CASE("region: any answers keep the box inside the world and the actions finite, it needs a world") {
   const LearnerConfig c = RegionSearch();
   ActionTable<4> t;
   Rng rng(4);
@@ -482,7 +482,7 @@ TEST_CASE("region: any answers keep the box inside the world and the actions fin
   CHECK(odd.Validate() == Status::kInvalidConfig);
 }
 
-TEST_CASE("region: a trained node that misses searches the whole world again; other searches never touch the box") {
+TEST_CASE("region: a trained node that misses searches the whole world again, other searches never touch the box") {
   const LearnerConfig c = RegionSearch();
   Rng rng(6);
   ActionTable<4> t = WithNodeOneTrained(c, rng);
@@ -493,6 +493,7 @@ TEST_CASE("region: a trained node that misses searches the whole world again; ot
   CHECK(t.region(1).x_lo == kWholeWorld.x_lo);
   CHECK(t.region(1).y_hi == kWholeWorld.y_hi);
   LearnerConfig alternate = FewRewardsLearner();
+  alternate.search = HeadingSearch::kAlternate;
   ActionTable<4> a;
   actions::ResetEntry(a.view(), 0, alternate, rng);
   for (int k = 0; k < 10; ++k) {

@@ -391,7 +391,7 @@ TEST_CASE("model image: header errors name their check") {
   CHECK(LoadModelImage(big, f.image, f.size) == Status::kCapacityMismatch);
 }
 
-TEST_CASE("model image: a config mismatch is refused; a too small buffer fails cleanly") {
+TEST_CASE("model image: a config mismatch is refused, a too small buffer fails cleanly") {
   auto& f = GetFixture<GngModel<4>>();
   PrepareTrained(f, false);
   EngineConfig other = ImageConfig();

@@ -161,7 +161,7 @@ StoreFixture<kCap>& GetStore() {
   return f;
 }
 
-TEST_CASE("model store: the default region holds two production images; bad geometry is refused") {
+TEST_CASE("model store: the default region holds two production images, bad geometry is refused") {
   ModelStore store;
   CHECK(store.slot_capacity() == 0);
   CHECK(store.Init(nullptr) == Status::kInvalidConfig);
@@ -228,7 +228,7 @@ TEST_CASE("model store: saves alternate slots, load takes the newest, engines ro
   CHECK(store.SaveEngine(f.engine, f.scratch, 10) == Status::kBufferTooSmall);
 }
 
-TEST_CASE("model store: the newest slot damaged or refused falls back to the other; none leaves the engine as is") {
+TEST_CASE("model store: the newest slot damaged or refused falls back to the other, none leaves the engine as is") {
   auto& f = GetStore<4>();
   f.Prepare();
   port::StorageDevice& d = Region();

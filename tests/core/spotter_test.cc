@@ -124,7 +124,7 @@ TEST_CASE("spotter: the midpoint option centres on the segment's middle") {
   CHECK(p[0].spot.centre <= 214U);
 }
 
-TEST_CASE("spotter: fidgeting below min_frames is dropped; a long hold is split") {
+TEST_CASE("spotter: fidgeting below min_frames is dropped, a long hold is split") {
   Spotter s;
   REQUIRE(s.Init(SpotterConfig{}) == Status::kOk);
   Due due[8];
@@ -308,7 +308,7 @@ TEST_CASE("PushLive, body frame: the window holds the hand from the hip in torso
   CHECK(config.Validate() == Status::kInvalidConfig);
 }
 
-TEST_CASE("RejectionThreshold: the nearest-rank quantile, scaled; bad input writes nothing") {
+TEST_CASE("RejectionThreshold: the nearest-rank quantile, scaled, bad input writes nothing") {
   float d_sq[10] = {81, 1, 64, 4, 49, 9, 36, 16, 25, 100};  // distances 1..10, shuffled
   float t = -1.0F;
   REQUIRE(RejectionThreshold(d_sq, 10, 0.9F, 1.0F, &t) == Status::kOk);

@@ -37,7 +37,7 @@ const std::string kTake = std::string(BECKON_SOURCE_DIR) + "/host/data/kinect2-l
 
 }  // namespace
 
-TEST_CASE("cli: experiment --model saves run 0 of GNG large; replay --model continues from it and saves back") {
+TEST_CASE("cli: experiment --model saves run 0 of GNG large, replay --model continues from it and saves back") {
   const TempDir dir;
   const std::string model = dir.Path("robot.bkm");
   Result r = Run("experiment --runs 1 --epochs 3 --out " + dir.Path("x") + " --model " + model, dir);

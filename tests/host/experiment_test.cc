@@ -92,7 +92,7 @@ TEST_CASE("experiment: a smoke run writes every file, and summary.json follows t
   fs::remove_all(dir);
 }
 
-TEST_CASE("experiment: the same seed reproduces every figure; results do not depend on threads") {
+TEST_CASE("experiment: the same seed reproduces every figure, results do not depend on threads") {
   ExperimentOptions opt;
   opt.runs = 3;
   opt.epochs = 10;

@@ -142,7 +142,7 @@ std::vector<SpotEvent> RunLines(GngEngine& engine, const std::vector<std::string
   return events;
 }
 
-TEST_CASE("live: a stream with hostile lines spots and learns exactly as the clean stream; the model is byte-identical") {
+TEST_CASE("live: a stream with hostile lines spots and learns exactly as the clean stream, the model is byte-identical") {
   const test::TempDir dir;
   const Recording rec = ReadRecording(kData + "P3_2_3_p02.csv");
   const std::vector<std::string> clean = WireLines(rec, dir);
@@ -309,7 +309,7 @@ TEST_CASE("teach --stream: the session's threshold is kept in its model file and
   CHECK(again.State()["live"]["threshold"].get<float>() == doctest::Approx(derived).epsilon(1e-3));
 }
 
-TEST_CASE("Evaluate: within 3 s after the tag and inside the window; one spot per tag; shares") {
+TEST_CASE("Evaluate: within 3 s after the tag and inside the window, one spot per tag, shares") {
   const std::int64_t s = 1000000;
   std::vector<EvalTag> tags = {
       {"a", 10 * s, "G3", true},  // matched by the spot deciding at 12.4 s

@@ -295,7 +295,7 @@ void WriteBytes(const std::string& path, const std::vector<std::uint8_t>& bytes,
   out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(n));
 }
 
-TEST_CASE("model file: atomic save and load; a crash before the rename keeps the old model") {
+TEST_CASE("model file: atomic save and load, a crash before the rename keeps the old model") {
   const TempDir dir;
   Images<GngModel<4>> im;
   const FileModelStore file(dir.Path("model.bkm"));
