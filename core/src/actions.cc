@@ -6,35 +6,27 @@
 
 namespace beckon {
 
+namespace {
+// v in [lo, hi] (false for NaN). Out of line: Validate's many ranges share one copy.
+__attribute__((noinline)) bool Within(float v, float lo, float hi) { return v >= lo && v <= hi; }
+template <class E>
+bool AtMost(E v, E last) {
+  return static_cast<unsigned>(v) <= static_cast<unsigned>(last);
+}
+}  // namespace
+
 Status LearnerConfig::Validate() const {
-  if (!(step_len > 0.0F && step_len <= 10.0F)) return Status::kInvalidConfig;
-  if (!(delta_max_rad >= 0.0F && delta_max_rad <= kPi)) return Status::kInvalidConfig;
-  if (radius != Radius::kSmall && radius != Radius::kMedium && radius != Radius::kLarge) return Status::kInvalidConfig;
-  if (init_heading != InitHeading::kZero && init_heading != InitHeading::kRandom) return Status::kInvalidConfig;
-  for (std::uint8_t k : knn_k) {
-    if (k < 1U || k > kMaxK) return Status::kInvalidConfig;
-  }
-  if (rule != UpdateRule::kPaper && rule != UpdateRule::kMonotone) return Status::kInvalidConfig;
-  if (spread != Spread::kNone && spread != Spread::kNeighbours && spread != Spread::kComponent &&
-      spread != Spread::kTaught) {
-    return Status::kInvalidConfig;
-  }
-  if (search != HeadingSearch::kRandom && search != HeadingSearch::kAlternate && search != HeadingSearch::kRegion) {
-    return Status::kInvalidConfig;
-  }
-  if (medium != MediumRule::kLinkedMean && medium != MediumRule::kEdgeMean && medium != MediumRule::kAllWithin) {
-    return Status::kInvalidConfig;
-  }
-  if (!(step_growth >= 1.0F && step_growth <= 4.0F)) return Status::kInvalidConfig;
-  if (!(step_shrink >= 0.05F && step_shrink <= 1.0F)) return Status::kInvalidConfig;
-  if (!(step_min > 0.0F && step_min <= step_len && step_len <= step_max && step_max <= 10.0F)) {
-    return Status::kInvalidConfig;
-  }
-  if (!(world_half_extent >= 0.0F && world_half_extent <= 1000.0F)) return Status::kInvalidConfig;
-  if (!(region_settle >= 0.01F && region_settle <= 10.0F)) return Status::kInvalidConfig;
-  if (!(region_widen >= 1.0F && region_widen <= 64.0F)) return Status::kInvalidConfig;
-  if (search == HeadingSearch::kRegion && !(world_half_extent > 0.0F)) return Status::kInvalidConfig;  // a box needs a world
-  return Status::kOk;
+  bool ok = step_len > 0.0F && Within(step_len, 0.0F, 10.0F) && Within(delta_max_rad, 0.0F, kPi);
+  ok = ok && AtMost(radius, Radius::kLarge) && AtMost(init_heading, InitHeading::kRandom);
+  for (std::uint8_t k : knn_k) ok = ok && k >= 1U && k <= kMaxK;
+  ok = ok && AtMost(rule, UpdateRule::kMonotone) && AtMost(spread, Spread::kTaught) &&
+       AtMost(search, HeadingSearch::kRegion) && AtMost(medium, MediumRule::kAllWithin);
+  ok = ok && Within(step_growth, 1.0F, 4.0F) && Within(step_shrink, 0.05F, 1.0F);
+  ok = ok && step_min > 0.0F && step_min <= step_len && Within(step_max, step_len, 10.0F);
+  ok = ok && Within(world_half_extent, 0.0F, 1000.0F) && Within(region_settle, 0.01F, 10.0F) &&
+       Within(region_widen, 1.0F, 64.0F);
+  ok = ok && (search != HeadingSearch::kRegion || world_half_extent > 0.0F);  // a box needs a world
+  return ok ? Status::kOk : Status::kInvalidConfig;
 }
 
 float QValue(const Pose& p) { return Hypot(p.x, p.y); }
@@ -80,7 +72,7 @@ const char* MediumRuleName(MediumRule m) {
 namespace actions {
 namespace {
 
-float Clamp(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
+__attribute__((noinline)) float Clamp(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }  // one copy: flash
 
 // The headings one kAlternate sweep tries besides the last accepted one: h + j d for
 // j = 1, -1, 2, -2, ... while |j d| <= pi, pi itself once (d = 40 deg: 8, 90 deg: 3), at most
@@ -130,47 +122,46 @@ float Correction(const ActionView& v, NodeIndex s, const LearnerConfig& config, 
 
 // --- kRegion: the box the goal can lie in --------------------------------------------------
 
-// A Region in turtlesim units.
+// A Region in turtlesim units, by axis (0: x, 1: y).
 struct Box {
-  float x_lo, x_hi, y_lo, y_hi;
+  float lo[2];
+  float hi[2];
 };
 
 float Unit(const LearnerConfig& config) { return config.world_half_extent / static_cast<float>(kRegionUnits); }
 
-Box ToBox(const Region& r, const LearnerConfig& config) {
+__attribute__((noinline)) Box ToBox(const Region& r, const LearnerConfig& config) {  // one copy: flash
   const float u = Unit(config);
-  return {static_cast<float>(r.x_lo) * u, static_cast<float>(r.x_hi) * u, static_cast<float>(r.y_lo) * u,
-          static_cast<float>(r.y_hi) * u};
+  return {{static_cast<float>(r.x_lo) * u, static_cast<float>(r.y_lo) * u},
+          {static_cast<float>(r.x_hi) * u, static_cast<float>(r.y_hi) * u}};
 }
 
-// Rounded outwards (lo down, hi up) and clamped to the world, so the stored box holds the box.
-std::int16_t UnitsDown(float v, const LearnerConfig& config) {
-  const float q = std::floor(v / Unit(config));
-  return static_cast<std::int16_t>(Clamp(q, -static_cast<float>(kRegionUnits), static_cast<float>(kRegionUnits)));
-}
-std::int16_t UnitsUp(float v, const LearnerConfig& config) {
-  const float q = std::ceil(v / Unit(config));
-  return static_cast<std::int16_t>(Clamp(q, -static_cast<float>(kRegionUnits), static_cast<float>(kRegionUnits)));
+// Whole units, rounded outwards (up: towards +inf, else towards -inf) and clamped to the
+// world, so the stored box holds the box. Truncation, then one unit more where it cut off a
+// fraction: no libm on the target.
+std::int16_t Units(float v, bool up, const LearnerConfig& config) {
+  const float q = Clamp(v / Unit(config), -static_cast<float>(kRegionUnits), static_cast<float>(kRegionUnits));
+  auto n = static_cast<std::int16_t>(q);
+  if (up ? static_cast<float>(n) < q : static_cast<float>(n) > q) n = static_cast<std::int16_t>(up ? n + 1 : n - 1);
+  return n;
 }
 
 Region ToRegion(const Box& b, const LearnerConfig& config) {
-  return {UnitsDown(b.x_lo, config), UnitsUp(b.x_hi, config), UnitsDown(b.y_lo, config), UnitsUp(b.y_hi, config)};
+  return {Units(b.lo[0], false, config), Units(b.hi[0], true, config), Units(b.lo[1], false, config),
+          Units(b.hi[1], true, config)};
 }
 
 float LongerSide(const Box& b) {
-  const float wx = b.x_hi - b.x_lo;
-  const float wy = b.y_hi - b.y_lo;
+  const float wx = b.hi[0] - b.lo[0];
+  const float wy = b.hi[1] - b.lo[1];
   return wx >= wy ? wx : wy;
 }
 
-bool Settled(const Region& r, const LearnerConfig& config) { return LongerSide(ToBox(r, config)) <= config.region_settle; }
-
-// The box cut to the side of the bisector of base and action that the answer names: +1, the
+// The box b cut to the side of the bisector of base and action that the answer names: +1, the
 // goal is closer to the action; -1, it is not. Clipped as a polygon (the box's four corners
 // against one line: at most five), then bounded again. An empty cut (answers that contradict
 // each other: a person erred) gives the whole world back.
-Region Cut(const Region& region, const Pose& base, const Pose& action, bool good, const LearnerConfig& config) {
-  const Box b = ToBox(region, config);
+Region Cut(const Box& b, const Pose& base, const Pose& action, bool good, const LearnerConfig& config) {
   float nx = action.x - base.x;
   float ny = action.y - base.y;
   float k = 0.5F * ((action.x * action.x + action.y * action.y) - (base.x * base.x + base.y * base.y));
@@ -179,32 +170,32 @@ Region Cut(const Region& region, const Pose& base, const Pose& action, bool good
     ny = -ny;
     k = -k;
   }
-  const float cx[4] = {b.x_lo, b.x_hi, b.x_hi, b.x_lo};
-  const float cy[4] = {b.y_lo, b.y_lo, b.y_hi, b.y_hi};
-  bool any = false;
-  Box out{0.0F, 0.0F, 0.0F, 0.0F};
-  auto keep = [&](float x, float y) {
-    if (!any) {
-      out = Box{x, x, y, y};
-      any = true;
-      return;
-    }
-    out.x_lo = x < out.x_lo ? x : out.x_lo;
-    out.x_hi = x > out.x_hi ? x : out.x_hi;
-    out.y_lo = y < out.y_lo ? y : out.y_lo;
-    out.y_hi = y > out.y_hi ? y : out.y_hi;
-  };
+  const float cx[4] = {b.lo[0], b.hi[0], b.hi[0], b.lo[0]};
+  const float cy[4] = {b.lo[1], b.lo[1], b.hi[1], b.hi[1]};
+  float p[8][2];  // the clipped polygon: kept corners and crossings, at most 5
+  unsigned n = 0;
   for (unsigned i = 0; i < 4U; ++i) {
     const unsigned j = (i + 1U) & 3U;
     const float fi = nx * cx[i] + ny * cy[i] - k;  // >= 0: on the named side
     const float fj = nx * cx[j] + ny * cy[j] - k;
-    if (fi >= 0.0F) keep(cx[i], cy[i]);
+    if (fi >= 0.0F) {
+      p[n][0] = cx[i];
+      p[n++][1] = cy[i];
+    }
     if ((fi >= 0.0F) != (fj >= 0.0F)) {
       const float t = fi / (fi - fj);
-      keep(cx[i] + t * (cx[j] - cx[i]), cy[i] + t * (cy[j] - cy[i]));
+      p[n][0] = cx[i] + t * (cx[j] - cx[i]);
+      p[n++][1] = cy[i] + t * (cy[j] - cy[i]);
     }
   }
-  if (!any) return kWholeWorld;
+  if (n == 0U) return kWholeWorld;
+  Box out{{p[0][0], p[0][1]}, {p[0][0], p[0][1]}};
+  for (unsigned m = 1; m < n; ++m) {
+    for (unsigned a = 0; a < 2U; ++a) {
+      out.lo[a] = p[m][a] < out.lo[a] ? p[m][a] : out.lo[a];
+      out.hi[a] = p[m][a] > out.hi[a] ? p[m][a] : out.hi[a];
+    }
+  }
   return ToRegion(out, config);
 }
 
@@ -216,17 +207,15 @@ Region Cut(const Region& region, const Pose& base, const Pose& action, bool good
 // The heading stays the base's.
 Pose RegionAction(const Region& region, const Pose& base, const LearnerConfig& config) {
   const Box b = ToBox(region, config);
-  const float centre_x = 0.5F * (b.x_lo + b.x_hi);
-  const float centre_y = 0.5F * (b.y_lo + b.y_hi);
-  float x = centre_x;
-  float y = centre_y;
+  const float from[2] = {base.x, base.y};
+  float to[2] = {0.5F * (b.lo[0] + b.hi[0]), 0.5F * (b.lo[1] + b.hi[1])};  // the centre
   if (LongerSide(b) > config.region_settle) {
-    const bool along_x = b.x_hi - b.x_lo >= b.y_hi - b.y_lo;
-    const float lo = along_x ? b.x_lo : b.y_lo;
-    const float hi = along_x ? b.x_hi : b.y_hi;
-    const float from = along_x ? base.x : base.y;
-    const float reach_lo = 0.5F * (lo + from) > lo ? 0.5F * (lo + from) : lo;  // the cut keeps the action inside
-    const float reach_hi = 0.5F * (hi + from) < hi ? 0.5F * (hi + from) : hi;
+    const unsigned a = b.hi[0] - b.lo[0] >= b.hi[1] - b.lo[1] ? 0U : 1U;  // the longer side
+    const float lo = b.lo[a];
+    const float hi = b.hi[a];
+    const float f = from[a];
+    const float reach_lo = 0.5F * (lo + f) > lo ? 0.5F * (lo + f) : lo;  // the cut keeps the action inside
+    const float reach_hi = 0.5F * (hi + f) < hi ? 0.5F * (hi + f) : hi;
     if (reach_lo <= reach_hi) {
       // A base in the middle cannot be mirrored across it: the cut moves half a step off it
       // (a visible first move, an almost even split of a large box), less in a small box.
@@ -234,31 +223,25 @@ Pose RegionAction(const Region& region, const Pose& base, const LearnerConfig& c
       if (least > 0.25F * (hi - lo)) least = 0.25F * (hi - lo);
       if (least < config.step_min) least = config.step_min;
       float cut = Clamp(0.5F * (lo + hi), reach_lo, reach_hi);
-      if (std::fabs(cut - from) < least) cut = hi - from > from - lo ? from + least : from - least;
-      const float to = 2.0F * cut - from;
-      if (along_x) {
-        x = to;
-        y = Clamp(base.y, b.y_lo, b.y_hi);
-      } else {
-        y = to;
-        x = Clamp(base.x, b.x_lo, b.x_hi);
-      }
+      if (std::fabs(cut - f) < least) cut = hi - f > f - lo ? f + least : f - least;
+      const unsigned o = 1U - a;
+      to[a] = 2.0F * cut - f;
+      to[o] = Clamp(from[o], b.lo[o], b.hi[o]);
     }
   }
   const float h = config.world_half_extent;
-  x = Clamp(x, -h, h);
-  y = Clamp(y, -h, h);
-  return Pose{x, y, base.theta};  // the heading is not searched: a teacher judges where the robot ends
+  return Pose{Clamp(to[0], -h, h), Clamp(to[1], -h, h), base.theta};  // a teacher judges where the robot ends
 }
 
 // After the answer r to a kRegion decision from `region`: the cut box, or, when the box was
 // settled and its centre not done, region_widen x region_settle around that centre.
 Region Answered(const Region& region, const Decision& d, Reward r, const LearnerConfig& config) {
-  if (d.branch != Branch::kAdopt && Settled(region, config)) {
+  const Box b = ToBox(region, config);
+  if (d.branch != Branch::kAdopt && LongerSide(b) <= config.region_settle) {
     const float half = 0.5F * config.region_widen * config.region_settle;
-    return ToRegion(Box{d.action.x - half, d.action.x + half, d.action.y - half, d.action.y + half}, config);
+    return ToRegion(Box{{d.action.x - half, d.action.y - half}, {d.action.x + half, d.action.y + half}}, config);
   }
-  return Cut(region, d.base, d.action, r == Reward::kGood, config);
+  return Cut(b, d.base, d.action, r == Reward::kGood, config);
 }
 
 }  // namespace
@@ -305,7 +288,7 @@ Decision Step(const ActionView& v, NodeIndex s, const NodeIndex* members, std::s
     d.branch = v.reward[s] == Reward::kBad ? Branch::kCorrect : Branch::kExtend;
     d.base = own;
     d.action = RegionAction(v.region[s], own, config);
-    d.step = Clamp(Hypot(d.action.x - own.x, d.action.y - own.y), config.step_min, config.step_max);  // as recorded
+    d.step = config.step_len;  // recorded for the image; the region search has no step
     return d;
   }
   // Candidates: positively rewarded members; trained ones (r == 0) are thereby excluded.
@@ -430,7 +413,9 @@ void Commit(const ActionView& v, const Decision& performed, Reward r, const Lear
     }
     return;
   }
-  if (region && answered && d.branch == Branch::kAdopt) v.region[s] = Answered(v.region[s], d, r, config);
+  if (region && answered) {  // the box the decision came from, cut
+    v.region[s] = Answered(v.region[d.branch == Branch::kAdopt ? s : performed.source], d, r, config);
+  }
   if (d.branch == Branch::kAdopt && taught) {
     if (r == Reward::kDone) {
       v.pose[s] = d.action;
@@ -457,7 +442,6 @@ void Commit(const ActionView& v, const Decision& performed, Reward r, const Lear
     v.search[s] = refused;
     return;
   }
-  if (region && answered) v.region[s] = Answered(v.region[performed.source], d, r, config);
   v.search[s] = static_cast<std::uint8_t>(refused | rejections);
   v.step[s] = d.step;
   v.reward[s] = r;

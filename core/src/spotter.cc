@@ -19,6 +19,7 @@ Status SpotterConfig::Validate() const {
 Status Spotter::Init(const SpotterConfig& config) {
   BECKON_TRY(config.Validate());
   config_ = config;
+  configured_ = true;
   Reset();
   return Status::kOk;
 }
@@ -44,11 +45,12 @@ Status CheckJoint(const Vec3& p, float bound) {
 }  // namespace
 
 Status Spotter::Check(const SpotterFrame& frame) const {
-  const float bound = config_.max_abs_coordinate_m;
+  const SpotterConfig& c = config();
+  const float bound = c.max_abs_coordinate_m;
   BECKON_TRY(CheckJoint(frame.hand, bound));
   BECKON_TRY(CheckJoint(frame.hip_centre, bound));
   BECKON_TRY(CheckJoint(frame.shoulder_centre, bound));
-  if (!((frame.shoulder_centre - frame.hip_centre).norm() >= config_.min_torso_m)) return Status::kInputOutOfRange;
+  if (!((frame.shoulder_centre - frame.hip_centre).norm() >= c.min_torso_m)) return Status::kInputOutOfRange;
   return Status::kOk;
 }
 
@@ -78,12 +80,13 @@ float Spotter::TorsoMedian(float torso) {
 // Queues the open segment ending at `last` (closed at frame `now`) unless it is too short.
 void Spotter::Close(std::uint32_t last, std::uint32_t now) {
   open_ = false;
+  const SpotterConfig& c = config();
   const std::uint32_t length = last - first_ + 1U;
-  if (length < config_.min_frames) return;
+  if (length < c.min_frames) return;
   Spot s;
   s.first = first_;
   s.last = last;
-  s.centre = config_.centre == SpotCentre::kPeak ? peak_frame_ : first_ + (last - first_) / 2U;
+  s.centre = c.centre == SpotCentre::kPeak ? peak_frame_ : first_ + (last - first_) / 2U;
   s.peak = peak_;
   // Due when the window centred there has arrived; never before the first full window
   // (shifted inward, as a tag window is at the start of a track).
@@ -104,20 +107,21 @@ void Spotter::Close(std::uint32_t last, std::uint32_t now) {
 
 Status Spotter::Push(const SpotterFrame& frame, Spot* due, bool* is_due) {
   BECKON_TRY(Check(frame));
+  const SpotterConfig& c = config();
   const std::uint32_t now = frames_;
   ++frames_;
   const float torso = TorsoMedian((frame.shoulder_centre - frame.hip_centre).norm());
   extension_[extension_head_] = (frame.hand - frame.hip_centre).norm() / torso;
-  extension_head_ = static_cast<std::uint16_t>((extension_head_ + 1U) % config_.smooth_frames);
-  if (extension_count_ < config_.smooth_frames) ++extension_count_;
+  extension_head_ = static_cast<std::uint16_t>((extension_head_ + 1U) % c.smooth_frames);
+  if (extension_count_ < c.smooth_frames) ++extension_count_;
 
-  if (extension_count_ == config_.smooth_frames) {
+  if (extension_count_ == c.smooth_frames) {
     float sum = 0.0F;  // summed afresh each frame: no drift, same order on every platform
-    for (std::size_t i = 0; i < config_.smooth_frames; ++i) sum += extension_[i];
-    mean_ = sum / static_cast<float>(config_.smooth_frames);
+    for (std::size_t i = 0; i < c.smooth_frames; ++i) sum += extension_[i];
+    mean_ = sum / static_cast<float>(c.smooth_frames);
     // The mean covers the last smooth_frames frames: it describes their middle one.
-    const std::uint32_t at = now - (config_.smooth_frames - 1U) / 2U;
-    if (!open_ && mean_ > config_.open_ratio) {
+    const std::uint32_t at = now - (c.smooth_frames - 1U) / 2U;
+    if (!open_ && mean_ > c.open_ratio) {
       open_ = true;
       first_ = peak_frame_ = at;
       peak_ = mean_;
@@ -126,9 +130,9 @@ Status Spotter::Push(const SpotterFrame& frame, Spot* due, bool* is_due) {
         peak_ = mean_;
         peak_frame_ = at;
       }
-      if (mean_ < config_.close_ratio) {
+      if (mean_ < c.close_ratio) {
         Close(at - 1U, now);
-      } else if (at - first_ + 1U >= config_.max_frames) {
+      } else if (at - first_ + 1U >= c.max_frames) {
         Close(at, now);  // split: the movement goes on as a new segment from the next frame
         open_ = true;
         first_ = peak_frame_ = at + 1U;

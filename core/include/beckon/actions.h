@@ -190,11 +190,11 @@ inline constexpr MediumRule kMediumRules[] = {MediumRule::kLinkedMean, MediumRul
 /// kRegion: the box of the world an entry's goal can still lie in, in units of
 /// world_half_extent / kRegionUnits (so the whole world is -kRegionUnits..kRegionUnits on
 /// both axes). Stored rounded outwards: the box never loses a point of the true region.
-struct Region {
-  std::int16_t x_lo = 0;
-  std::int16_t x_hi = 0;
-  std::int16_t y_lo = 0;
-  std::int16_t y_hi = 0;
+struct Region {  // a plain aggregate: a table's regions start as zero bytes, like its other arrays
+  std::int16_t x_lo;
+  std::int16_t x_hi;
+  std::int16_t y_lo;
+  std::int16_t y_hi;
 };
 static_assert(sizeof(Region) == 8, "Region has no padding");
 inline constexpr std::int16_t kRegionUnits = 32767;

@@ -106,7 +106,8 @@ class Spotter {
   /// not counted. O(kSpotTorsoFrames + smooth_frames).
   Status Push(const SpotterFrame& frame, Spot* due, bool* is_due);
 
-  const SpotterConfig& config() const { return config_; }
+  /// The config Init took; SpotterConfig{} before any Init.
+  const SpotterConfig& config() const { return configured_ ? config_ : kDefaultConfig; }
   /// Frames accepted since Init or Reset.
   std::uint32_t frames() const { return frames_; }
   /// The current mean extension (0 until smooth_frames frames arrived).
@@ -120,7 +121,18 @@ class Spotter {
   float TorsoMedian(float torso);
   void Close(std::uint32_t last, std::uint32_t now);
 
-  SpotterConfig config_{};
+  // Every member starts all zero, so that a static Spotter lives in .bss rather than carrying a
+  // 984-byte initial image in flash (.data); until Init, config() is the default config.
+  static constexpr SpotterConfig kDefaultConfig{};
+  static constexpr SpotterConfig Zeroed() {
+    SpotterConfig c;
+    c.open_ratio = c.close_ratio = c.max_abs_coordinate_m = c.min_torso_m = 0.0F;
+    c.smooth_frames = c.min_frames = c.max_frames = 0U;
+    c.centre = static_cast<SpotCentre>(0);
+    return c;
+  }
+  SpotterConfig config_ = Zeroed();
+  bool configured_ = false;
   float torso_sorted_[kSpotTorsoFrames] = {};  // the last torso lengths, ascending
   float torso_ring_[kSpotTorsoFrames] = {};    // the same, in arrival order
   float extension_[kSpotMaxSmooth] = {};       // the last extensions, ring
