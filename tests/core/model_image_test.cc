@@ -533,17 +533,21 @@ TEST_CASE("model image: the rule, the few-reward options and the walk state roun
     for (auto& x : exemplars) x = test::UniformDescriptor(rng);
     for (int i = 0; i < 20; ++i) (void)test::TeachOnce(f.a, test::ClusteredDescriptor(rng, exemplars, 0), Goal{0.0F, -5.0F, 0.0F});
   }
-  // The walk state is not trivial: steps adapted, rejections counted, stamps set, taught
+  // The search state is not trivial: boxes cut (the preset's region search), stamps set, taught
   // actions tried.
-  int adapted = 0;
+  int searched = 0;
   int stamped = 0;
   int tried = 0;
   for (std::size_t i = 0; i < 100; ++i) {
-    adapted += f.a.model().actions().step(i) != 1.0F ? 1 : 0;
+    const Region& g = f.a.model().actions().region(i);
+    searched += g.x_lo != kWholeWorld.x_lo || g.x_hi != kWholeWorld.x_hi || g.y_lo != kWholeWorld.y_lo ||
+                        g.y_hi != kWholeWorld.y_hi
+                    ? 1
+                    : 0;
     stamped += f.a.model().actions().stamp(i) != 0U ? 1 : 0;
     tried += f.a.model().actions().tried(i) != 0U ? 1 : 0;
   }
-  CHECK(adapted > 0);
+  CHECK(searched > 0);
   CHECK(stamped > 0);
   CHECK(tried > 0);
   CHECK(f.a.model().actions().clock() > 0U);
