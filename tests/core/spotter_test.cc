@@ -50,6 +50,30 @@ int Run(Spotter& s, std::uint32_t n, Make make, Due* out, int max_out) {
   return count;
 }
 
+// A Spotter is all zero bytes before Init (a static one lives in .bss, not in flash), and
+// until Init it is the default config's spotter.
+TEST_CASE("spotter: never Init'ed, it is all zero bytes and spots as one Init'ed with the default config") {
+  static Spotter fresh;  // static storage: what the firmware declares
+  const auto* bytes = reinterpret_cast<const unsigned char*>(&fresh);
+  int nonzero = 0;
+  for (std::size_t i = 0; i < sizeof fresh; ++i) nonzero += bytes[i] != 0U ? 1 : 0;
+  CHECK(nonzero == 0);
+  CHECK(fresh.config().smooth_frames == SpotterConfig{}.smooth_frames);
+  CHECK(fresh.config().open_ratio == SpotterConfig{}.open_ratio);
+  Spotter configured;
+  REQUIRE(configured.Init(SpotterConfig{}) == Status::kOk);
+  Due a[4];
+  Due b[4];
+  auto bump = [](std::uint32_t k) { return Person(Profile(k, 40, 60, 1.6F)); };
+  const int na = Run(fresh, 400, bump, a, 4);
+  const int nb = Run(configured, 400, bump, b, 4);
+  REQUIRE(na == 1);
+  REQUIRE(nb == na);
+  CHECK(a[0].at == b[0].at);
+  CHECK(a[0].spot.centre == b[0].spot.centre);
+  CHECK(a[0].spot.first == b[0].spot.first);
+}
+
 TEST_CASE("spotter config: every field is checked, a bad config changes nothing") {
   Spotter s;
   REQUIRE(s.Init(SpotterConfig{}) == Status::kOk);
