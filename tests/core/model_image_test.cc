@@ -830,6 +830,34 @@ void CheckSameModelAsVersion4(const std::uint8_t* now, std::size_t size, const s
   CHECK(size - 4 - (kRngAt + 26 + kSlots * kSlotBytes) == old_n - rest_old - 4);
 }
 
+// A version 3 or 4 fixture (n bytes, written with `config`, whose config is `old_config`
+// bytes): every byte still matters, it loads with its threshold and repeats the writing
+// program's next decisions, and saved again it is a version 5 image of `grown` more bytes,
+// the old config first and the model with the whole world as every region. Returns the saved
+// image (a static buffer) for the version's own checks.
+const std::uint8_t* CheckOldFixture(Engine<GngModel<8>>& e, const std::uint8_t* image, std::size_t n,
+                                    const EngineConfig& config, std::size_t old_config,
+                                    const float (*expected)[4], std::size_t grown) {
+  static std::uint8_t work[ModelImageCapacity<GngModel<8>>()];
+  static std::uint8_t again[ModelImageCapacity<GngModel<8>>()];
+  REQUIRE(n <= sizeof work);
+  std::memcpy(work, image, n);
+  work[n / 2] ^= 0x10U;
+  REQUIRE(e.Init(config, 1) == Status::kOk);
+  CHECK(LoadModelImage(e, work, n) == Status::kBadChecksum);
+  REQUIRE(LoadModelImage(e, image, n) == Status::kOk);
+  CHECK(e.rejection_threshold() == 0.7F);
+  CHECK(DecisionsDifferingFromFixture(e, expected) == 0);
+  REQUIRE(LoadModelImage(e, image, n) == Status::kOk);
+  std::size_t size = 0;
+  REQUIRE(SaveModelImage(e, again, sizeof again, &size) == Status::kOk);
+  CHECK(size == n + grown);
+  CHECK(again[4] == 5);
+  CHECK(std::memcmp(again + 20, image + 20, old_config) == 0);
+  CheckSameModelAsVersion4(again, size, image + 20 + old_config, n - 20 - old_config);
+  return again;
+}
+
 // The config the version 3 fixture (data/model_image_v3.h) was written with: V2Config() and
 // options of version 3 (spread of what was taught, the monotone rule, the body frame).
 EngineConfig V3Config() {
@@ -853,25 +881,10 @@ TEST_CASE("model image: a version 3 image (before the medium rules) loads with t
   edge.learner.medium = MediumRule::kEdgeMean;
   REQUIRE(e.Init(edge, 1) == Status::kOk);
   CHECK(LoadModelImage(e, test::kModelImageV3, n) == Status::kConfigMismatch);
-  static std::uint8_t work[sizeof test::kModelImageV3];
-  std::memcpy(work, test::kModelImageV3, n);
-  work[n / 2] ^= 0x10U;  // every byte still matters
-  REQUIRE(e.Init(V3Config(), 1) == Status::kOk);
-  CHECK(LoadModelImage(e, work, n) == Status::kBadChecksum);
-  REQUIRE(LoadModelImage(e, test::kModelImageV3, n) == Status::kOk);
-  CHECK(e.rejection_threshold() == 0.7F);
-  CHECK(DecisionsDifferingFromFixture(e, test::kExpectedAfterV3) == 0);
-  // Saved again, it is a version 5 image: the version 3 config, the medium byte and the
-  // region settings, the slots with the whole world as their region, the rest byte for byte.
-  REQUIRE(LoadModelImage(e, test::kModelImageV3, n) == Status::kOk);
-  static std::uint8_t again[ModelImageCapacity<GngModel<8>>()];
-  std::size_t size = 0;
-  REQUIRE(SaveModelImage(e, again, sizeof again, &size) == Status::kOk);
-  CHECK(size == n + 1 + 8 + 8 * 8);
-  CHECK(again[4] == 5);
-  CHECK(std::memcmp(again + 20, test::kModelImageV3 + 20, 108) == 0);
+  // Saved again: the version 3 config, the medium byte and the region settings (1 + 8), a
+  // region per slot (8 x 8).
+  const std::uint8_t* again = CheckOldFixture(e, test::kModelImageV3, n, V3Config(), 108, test::kExpectedAfterV3, 1 + 8 + 8 * 8);
   CHECK(again[128] == 0);  // MediumRule::kLinkedMean
-  CheckSameModelAsVersion4(again, size, test::kModelImageV3 + 128, n - 128);
 }
 
 // The config the version 4 fixture (data/model_image_v4.h) was written with: V3Config() and
@@ -896,28 +909,13 @@ TEST_CASE("model image: a version 4 image (before the region search) loads with 
   settled.learner.region_settle = 0.3F;
   REQUIRE(e.Init(settled, 1) == Status::kOk);
   CHECK(LoadModelImage(e, test::kModelImageV4, n) == Status::kConfigMismatch);
-  static std::uint8_t work[sizeof test::kModelImageV4];
-  std::memcpy(work, test::kModelImageV4, n);
-  work[n / 2] ^= 0x10U;  // every byte still matters
-  REQUIRE(e.Init(V4Config(), 1) == Status::kOk);
-  CHECK(LoadModelImage(e, work, n) == Status::kBadChecksum);
+  // Saved again: the version 4 config and the region settings (8), a region per slot (8 x 8).
+  (void)CheckOldFixture(e, test::kModelImageV4, n, V4Config(), 109, test::kExpectedAfterV4, 8 + 8 * 8);
   REQUIRE(LoadModelImage(e, test::kModelImageV4, n) == Status::kOk);
-  CHECK(e.rejection_threshold() == 0.7F);
-  for (std::size_t i = 0; i < 8; ++i) {
+  for (std::size_t i = 0; i < 8; ++i) {  // loaded: the whole world as every region
     CHECK(e.model().actions().region(i).x_lo == kWholeWorld.x_lo);
     CHECK(e.model().actions().region(i).y_hi == kWholeWorld.y_hi);
   }
-  CHECK(DecisionsDifferingFromFixture(e, test::kExpectedAfterV4) == 0);
-  // Saved again, it is a version 5 image: the version 4 config and the region settings, the
-  // slots with the whole world as their region, the rest byte for byte.
-  REQUIRE(LoadModelImage(e, test::kModelImageV4, n) == Status::kOk);
-  static std::uint8_t again[ModelImageCapacity<GngModel<8>>()];
-  std::size_t size = 0;
-  REQUIRE(SaveModelImage(e, again, sizeof again, &size) == Status::kOk);
-  CHECK(size == n + 8 + 8 * 8);
-  CHECK(again[4] == 5);
-  CHECK(std::memcmp(again + 20, test::kModelImageV4 + 20, 109) == 0);
-  CheckSameModelAsVersion4(again, size, test::kModelImageV4 + 129, n - 129);
 }
 
 TEST_CASE("model image: the medium rule is in the config, and a rule byte out of range is refused") {
