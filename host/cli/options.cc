@@ -145,7 +145,7 @@ EngineConfig MakeEngineConfig(const EngineOptions& o) {
   c.gng.removal = o.removal == "all" ? IsolatedRemoval::kAll : IsolatedRemoval::kOnePerStep;
   if (c.gng.Validate() != Status::kOk) throw std::invalid_argument("the GNG settings are out of range (see --help)");
   if (c.learner.search == HeadingSearch::kRegion && !(c.learner.world_half_extent > 0.0F)) {
-    throw std::invalid_argument("--search region needs a world to search: add --world turtlesim");
+    throw std::invalid_argument("--search region (the few-rewards preset's search) needs a world to search in: add --world turtlesim, or choose --search alternate");
   }
   if (c.learner.Validate() != Status::kOk) {
     throw std::invalid_argument("the learner settings are out of range: --step-min <= --step-len <= --step-max (see --help)");

@@ -10,6 +10,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <thread>
@@ -233,6 +234,7 @@ struct SimulateArgs {
   int threads = 0;  ///< 0: one per core
   std::string out = "beckon-out";
   bool json = false;
+  bool trace = false;  ///< also write every performance to <out>/teaching_<teacher>.csv
   int max_presses = 2000;
   double tolerance = 0.0;  ///< 0: the teacher's default
   double silence = 0.3;
@@ -247,8 +249,12 @@ void RunSimulation(const host::TeachData& data, const host::SessionConfig& confi
                    const std::string& data_name, const std::string& preset, std::uint64_t seed) {
   const int threads = sim.threads > 0 ? sim.threads : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
   host::ProgressBar bar(std::string("teaching (") + host::TeacherName(config.teacher.kind) + ")");
-  const auto summary = host::RunTeachingSessions(data, config, sim.runs, seed, threads,
-                                                 [&](int done) { bar.Update(static_cast<std::size_t>(done), static_cast<std::size_t>(sim.runs)); });
+  host::SessionConfig run = config;
+  run.trace = sim.trace;
+  std::vector<host::SessionResult> sessions;
+  const auto summary = host::RunTeachingSessions(
+      data, run, sim.runs, seed, threads,
+      [&](int done) { bar.Update(static_cast<std::size_t>(done), static_cast<std::size_t>(sim.runs)); }, &sessions);
   bar.Finish();
 
   // The distribution: per gesture, the share of sessions taught within x presses.
@@ -277,6 +283,16 @@ void RunSimulation(const host::TeachData& data, const host::SessionConfig& confi
   plot.y_range = host::AxisRange{0.0, 1.0};
   const std::string stem = sim.out + "/teaching_" + host::TeacherName(config.teacher.kind);
   const std::vector<std::string> written = host::PlotLines(stem, series, plot);
+  std::string trace;
+  if (sim.trace) {
+    trace = stem + ".csv";
+    std::ofstream csv(trace, std::ios::binary | std::ios::trunc);
+    host::WriteTeachingTrace(csv, sessions, seed);
+    csv.flush();
+    if (!csv) throw std::runtime_error(trace + ": cannot write the trace");
+  } else if (std::filesystem::remove(stem + ".csv")) {  // an earlier run's trace would pass for this one's
+    std::fprintf(stderr, "beckon teach: removed %s.csv of an earlier run (this run has no --trace)\n", stem.c_str());
+  }
 
   const LearnerConfig& l = config.engine.learner;
   if (sim.json) {
@@ -289,6 +305,7 @@ void RunSimulation(const host::TeachData& data, const host::SessionConfig& confi
                         {"tolerance", config.teacher.Tolerance()},
                         {"max_presses", config.max_presses},
                         {"plots", written}};
+    if (!trace.empty()) j["trace"] = trace;
     for (std::size_t g = 0; g < kGestureCount; ++g) {
       j["gestures"][host::GestureKey(static_cast<Gesture>(g))] = {
           {"median", summary[g].median}, {"p90", summary[g].p90}, {"taught", summary[g].taught}};
@@ -307,6 +324,7 @@ void RunSimulation(const host::TeachData& data, const host::SessionConfig& confi
   std::printf("presses until taught (good + bad + done; a gesture not taught within %d presses counts as %d)\n",
               config.max_presses, config.max_presses);
   for (const std::string& f : written) std::printf("wrote %s\n", f.c_str());
+  if (!trace.empty()) std::printf("wrote %s (every performance)\n", trace.c_str());
 }
 
 }  // namespace
@@ -373,6 +391,9 @@ void AddTeach(CLI::App& app) {
   cmd->add_option("--threads", args->sim.threads, "sessions in parallel (0: one per core)")->check(CLI::Range(0, 256))->capture_default_str()->group(sg);
   cmd->add_option("--out", args->sim.out, "folder for the plot")->capture_default_str()->group(sg);
   cmd->add_flag("--json", args->sim.json, "print one JSON object instead of the table")->group(sg);
+  cmd->add_flag("--trace", args->sim.trace,
+                "also write every performance (gesture, node, branch, action, reward, where the turtle ended) to "
+                "teaching_<teacher>.csv in --out")->group(sg);
   cmd->add_option("--max-presses", args->sim.max_presses, "per gesture: not taught after this many presses")
       ->check(CLI::Range(1, 1000000))->capture_default_str()->group(sg);
   cmd->add_option("--tolerance", args->sim.tolerance, "done within this distance (default: perfect 0.1, visible and noisy 0.5)")

@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
+#include <iomanip>
 #include <mutex>
+#include <ostream>
 #include <stdexcept>
 #include <thread>
 
@@ -137,14 +137,15 @@ SessionResult RunTeachingSession(const TeachData& data, const SessionConfig& con
       if (engine->Reward(*r) != Status::kOk) throw std::runtime_error("the engine refused a reward");
       ++out.presses;
     }
-    if (std::getenv("BECKON_SIM_TRACE") && r) std::fprintf(stderr, "T %llu g%zu node %u src %u br %d f %d r %d\n", (unsigned long long)seed, g, (unsigned)d.node, (unsigned)d.source, (int)d.branch, (int)d.follows, (int)*r);
-    streak[g] = GoalDistance(reached, goal) <= tolerance ? streak[g] + 1 : 0;
+    const double distance = GoalDistance(reached, goal);
+    streak[g] = distance <= tolerance ? streak[g] + 1 : 0;
     if (streak[g] >= config.taught_streak) {
       out.taught = true;
       open[g] = false;
     } else if (out.presses >= config.max_presses) {
       open[g] = false;
     }
+    if (config.trace) result.trace.push_back({step, static_cast<Gesture>(g), d, r, reached, distance, out.presses, out.taught});
   }
   for (GestureOutcome& out : result.gestures) {
     if (!out.taught) out.presses = config.max_presses;
@@ -165,7 +166,8 @@ double Quantile(const std::vector<int>& sorted, double q) {
 
 std::array<GestureSummary, kGestureCount> RunTeachingSessions(const TeachData& data, const SessionConfig& config,
                                                               int runs, std::uint64_t seed, int threads,
-                                                              const std::function<void(int)>& progress) {
+                                                              const std::function<void(int)>& progress,
+                                                              std::vector<SessionResult>* sessions) {
   if (runs < 1) throw std::invalid_argument("runs must be at least 1");
   std::vector<SessionResult> results(static_cast<std::size_t>(runs));
   std::atomic<int> next{0};
@@ -207,7 +209,24 @@ std::array<GestureSummary, kGestureCount> RunTeachingSessions(const TeachData& d
     s.p90 = Quantile(s.presses, 0.9);
     s.taught = static_cast<double>(taught) / static_cast<double>(runs);
   }
+  if (sessions != nullptr) *sessions = std::move(results);
   return summary;
+}
+
+void WriteTeachingTrace(std::ostream& out, const std::vector<SessionResult>& sessions, std::uint64_t seed) {
+  out << "session_seed,step,gesture,node,source,branch,follows,action_x,action_y,action_theta,base_x,base_y,"
+         "reached_x,reached_y,goal_distance,reward,presses,taught\n";
+  out << std::setprecision(6);
+  for (std::size_t i = 0; i < sessions.size(); ++i) {
+    for (const TracedPerformance& p : sessions[i].trace) {
+      const Decision& d = p.decision;
+      out << seed + i << ',' << p.step << ',' << GestureKey(p.gesture) << ',' << d.node << ',' << d.source << ','
+          << BranchName(d.branch) << ',' << (d.follows ? 1 : 0) << ',' << d.action.x << ',' << d.action.y << ','
+          << d.action.theta << ',' << d.base.x << ',' << d.base.y << ',' << p.reached.x << ',' << p.reached.y << ','
+          << p.goal_distance << ',' << (p.reward ? RewardName(*p.reward) : "silent") << ',' << p.presses << ','
+          << (p.taught ? 1 : 0) << '\n';
+    }
+  }
 }
 
 }  // namespace beckon::host

@@ -23,6 +23,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <iosfwd>
 #include <optional>
 #include <string>
 #include <vector>
@@ -97,6 +98,7 @@ struct SessionConfig {
   double pretrain_fraction = 0.4;
   int max_presses = 2000;  ///< per gesture: a gesture not taught by then counts as not taught
   int taught_streak = 3;   ///< performances in a row within the tolerance
+  bool trace = false;      ///< keep every performance in SessionResult::trace
 };
 
 struct GestureOutcome {
@@ -105,8 +107,21 @@ struct GestureOutcome {
   bool taught = false;
 };
 
+/// One performance of a session, as it happened (SessionConfig::trace).
+struct TracedPerformance {
+  long step = 0;  ///< 0, 1, ... within the session
+  Gesture gesture = Gesture::kComeCloser;
+  Decision decision;              ///< what the engine decided (node, branch, action, base)
+  std::optional<Reward> reward;   ///< nullopt: the teacher stayed silent
+  Reached reached;                ///< where the turtle ended
+  double goal_distance = 0.0;     ///< |reached - goal|
+  int presses = 0;                ///< the gesture's presses so far, this one included
+  bool taught = false;            ///< the gesture is taught after this performance
+};
+
 struct SessionResult {
   std::array<GestureOutcome, kGestureCount> gestures{};
+  std::vector<TracedPerformance> trace;  ///< empty unless SessionConfig::trace
 };
 
 /// One seeded session over data.windows (the recorded windows of each gesture).
@@ -120,9 +135,16 @@ struct GestureSummary {
 };
 
 /// `runs` sessions with seeds seed, seed + 1, ... on `threads` threads (>= 1); progress(done)
-/// is called after each finished session, from the calling thread.
+/// is called after each finished session, from the calling thread. With `sessions`, every
+/// session's result is kept there too, in seed order.
 std::array<GestureSummary, kGestureCount> RunTeachingSessions(const TeachData& data, const SessionConfig& config,
                                                               int runs, std::uint64_t seed, int threads,
-                                                              const std::function<void(int)>& progress = {});
+                                                              const std::function<void(int)>& progress = {},
+                                                              std::vector<SessionResult>* sessions = nullptr);
+
+/// The sessions' traces as CSV, one row per performance: session seed, step, gesture, the
+/// decision (node, source, branch, follows, action, base), the reward ("silent" when none),
+/// where the turtle ended, its distance to the goal, the gesture's presses so far and taught.
+void WriteTeachingTrace(std::ostream& out, const std::vector<SessionResult>& sessions, std::uint64_t seed);
 
 }  // namespace beckon::host
