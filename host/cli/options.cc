@@ -15,19 +15,11 @@ LearnerConfig PresetLearner(const std::string& preset) {
 }
 
 const char* RuleName(UpdateRule r) { return r == UpdateRule::kMonotone ? "monotone" : "paper"; }
-std::vector<std::string> SpreadNames() {
+// The names an enum option takes: each enumerator of `all`, as `name` spells it.
+template <class E, std::size_t kN>
+std::vector<std::string> Names(const E (&all)[kN], const char* (*name)(E)) {
   std::vector<std::string> names;
-  for (Spread s : kSpreads) names.emplace_back(SpreadName(s));
-  return names;
-}
-std::vector<std::string> MediumRuleNames() {
-  std::vector<std::string> names;
-  for (MediumRule m : kMediumRules) names.emplace_back(MediumRuleName(m));
-  return names;
-}
-std::vector<std::string> SearchNames() {
-  std::vector<std::string> names;
-  for (HeadingSearch s : kHeadingSearches) names.emplace_back(HeadingSearchName(s));
+  for (E e : all) names.emplace_back(name(e));
   return names;
 }
 
@@ -49,11 +41,11 @@ void AddEngineOptions(CLI::App& app, EngineOptions& o, const std::string& preset
       ->check(CLI::IsMember({"paper", "monotone"}))->group(g);
   app.add_option("--spread", o.spread, "what a node tries before it walks: none (the paper), neighbours or component (a trained node's action "
                  "from its GNG cluster, once), taught (every taught action, nearest first, once per world cell)")
-      ->check(CLI::IsMember(SpreadNames()))->group(g);
+      ->check(CLI::IsMember(Names(kSpreads, SpreadName)))->group(g);
   app.add_option("--search", o.search, "how a node searches for its action: after a bad answer turn the heading by random "
                  "(theta + U(-d, d)) or alternate (+d, -d, +2d, -2d, ...); or region: every answer cuts the box of the world "
                  "the goal can lie in, and the next action halves it (needs --world turtlesim)")
-      ->check(CLI::IsMember(SearchNames()))->group(g);
+      ->check(CLI::IsMember(Names(kHeadingSearches, HeadingSearchName)))->group(g);
   app.add_option("--region-settle", o.region_settle, "region search: a box no longer than this on either side is settled and "
                  "its centre tried, turtlesim units")->check(CLI::Range(0.01, 10.0))->group(g);
   app.add_option("--region-widen", o.region_widen, "region search: a settled box whose centre is not done grows to this many "
@@ -68,7 +60,7 @@ void AddEngineOptions(CLI::App& app, EngineOptions& o, const std::string& preset
       ->check(CLI::IsMember({"zero", "random"}))->capture_default_str()->group(g);
   app.add_option("--medium", o.medium, "the GNG's medium radius (spec §4): linked neighbours within their mean distance (linked-mean), "
                  "within the network's mean edge length (edge-mean), or every node within that mean, linked or not (all-within)")
-      ->check(CLI::IsMember(MediumRuleNames()))->capture_default_str()->group(g);
+      ->check(CLI::IsMember(Names(kMediumRules, MediumRuleName)))->capture_default_str()->group(g);
   const char* n = "GNG (spec §2; defaults are the paper's)";
   app.add_option("--eps-b", o.eps_b, "winner learning rate")->capture_default_str()->group(n);
   app.add_option("--eps-n", o.eps_n, "neighbour learning rate")->capture_default_str()->group(n);

@@ -70,9 +70,8 @@ void AddEngineOptions(CLI::App& app, EngineOptions& o, const std::string& preset
 void AddDataOptions(CLI::App& app, DataOptions& o);
 /// The preset's config with every option given on the command line applied on top.
 EngineConfig MakeEngineConfig(const EngineOptions& o);
-/// "paper" / "monotone", and the other learner names as the options spell them.
+/// "paper" / "monotone", as --rule spells them.
 const char* RuleName(UpdateRule r);
-std::vector<std::string> SearchNames();
 host::DatasetOptions MakeDatasetOptions(const DataOptions& o);
 
 /// `ideal` (the bundled Laban takes), `ideal:DIR` (medoids of a recorded folder) or a
