@@ -1,8 +1,10 @@
 // `beckon teach --simulate` as a researcher runs it: one JSON object, the plots, and with
-// --trace every performance as CSV that adds up to the JSON's figures (issue 9, item 4).
+// --trace every performance as CSV that adds up to the JSON's figures and that
+// tools/teaching_report reads back (issue 9, item 4).
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -90,6 +92,32 @@ TEST_CASE("teach --simulate --trace: the trace adds up to the JSON, row by row")
     REQUIRE(p.size() == 3);
     CHECK(j["gestures"][gesture]["median"].get<double>() == p[1]);  // the middle of three
     CHECK(j["gestures"][gesture]["taught"].get<double>() == 1.0);
+  }
+
+  // tools/teaching_report reads the trace back: the same medians, every gesture taught after
+  // its first "done".
+  const std::string command = std::string(BECKON_SOURCE_DIR) + "/tools/teaching_report " + trace;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  std::string table;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, pipe) != nullptr) table += buf;
+  CHECK(::pclose(pipe) == 0);
+  for (const auto& [gesture, p] : presses) {
+    CAPTURE(table);
+    std::stringstream lines(table);
+    std::string row;
+    bool found = false;
+    while (std::getline(lines, row)) {
+      std::stringstream cells(row);
+      std::string name, sessions, median;
+      cells >> name >> sessions >> median;
+      if (name != gesture) continue;
+      found = true;
+      CHECK(sessions == "3");
+      CHECK(std::stod(median) == p[1]);
+    }
+    CHECK(found);
   }
 
   // A rerun without --trace leaves no trace of the earlier run behind, and says so.
