@@ -277,17 +277,17 @@ bool WantsAdoption(const ActionView& v, NodeIndex s, const LearnerConfig& config
 namespace {
 
 // The step rule for entry s over members[0..count): the positive branch (eq. 3) or the
-// negative one. s is not trained.
+// negative one. s is not trained. kRegion steps from `shown` when it is given (RefusedShown).
 Decision Step(const ActionView& v, NodeIndex s, const NodeIndex* members, std::size_t count, const LearnerConfig& config,
-              Rng& rng) {
+              Rng& rng, const Pose* shown) {
   Decision d;
   d.node = s;
   d.source = s;
   const Pose& own = v.pose[s];
   if (config.search == HeadingSearch::kRegion) {  // the box decides, not the neighbours
     d.branch = v.reward[s] == Reward::kBad ? Branch::kCorrect : Branch::kExtend;
-    d.base = own;
-    d.action = RegionAction(v.region[s], own, config);
+    d.base = shown != nullptr ? *shown : own;
+    d.action = RegionAction(v.region[s], d.base, config);
     d.step = config.step_len;  // recorded for the image; the region search has no step
     return d;
   }
@@ -365,12 +365,16 @@ Decision Propose(const ActionView& v, NodeIndex s, const NodeIndex* members, std
     d.base = own;
     return d;
   }
+  // The person compares with the refused end they saw last, if it was s's (RefusedShown).
+  const Pose* shown = config.search == HeadingSearch::kRegion && v.refused->set && v.refused->node == s
+                          ? &v.refused->action
+                          : nullptr;
   const NodeIndex adopt = hint.adopt;
   if (adopt != kNoNode && adopt != s && v.reward[adopt] == Reward::kDone && WantsAdoption(v, s, config)) {
     d.branch = Branch::kAdopt;  // what the cluster learned, tried as it is
     d.source = adopt;
     d.action = v.pose[adopt];
-    d.base = own;
+    d.base = shown != nullptr ? *shown : own;
     return d;
   }
   const NodeIndex follow = hint.follow;
@@ -378,16 +382,20 @@ Decision Propose(const ActionView& v, NodeIndex s, const NodeIndex* members, std
       v.reward[follow] != Reward::kUnset && v.stamp[follow] != 0U && v.stamp[follow] > v.stamp[s]) {
     // The cluster's newest walk goes on from its newest node, with that node's state.
     const NodeIndex self[1] = {follow};
-    d = Step(v, follow, self, 1, config, rng);
+    d = Step(v, follow, self, 1, config, rng, shown);
     d.node = s;
     d.source = follow;
     d.follows = true;
     return d;
   }
-  return Step(v, s, members, count, config, rng);
+  return Step(v, s, members, count, config, rng, shown);
 }
 
 void Commit(const ActionView& v, const Decision& performed, Reward r, const LearnerConfig& config) {
+  RefusedShown& shown = *v.refused;  // written whole every time: no branch, less flash
+  shown.action = performed.action;
+  shown.node = performed.node;
+  shown.set = performed.branch == Branch::kAdopt && r == Reward::kBad;
   Decision d = performed;
   if (d.follows && r == Reward::kBad) d.node = d.source;  // the walk's rejection: the followed node searches on
   if (r != Reward::kBad && d.branch != Branch::kTrained) v.stamp[d.node] = ++*v.clock;

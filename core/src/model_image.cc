@@ -535,6 +535,7 @@ void Apply(const image::ModelView& v, const std::uint8_t* b, const Header& h, st
   }
   *v.rejection = ReadRejection(b, h);
   *v.has_pending = false;
+  a.refused->set = false;  // transient: what the person saw before the image was saved
 }
 
 void WriteDescriptor(Writer& w, const Descriptor& d) {

@@ -504,6 +504,66 @@ TEST_CASE("region: a trained node that misses searches the whole world again, ot
   }
 }
 
+// A person judges a performance against the end they saw last. After a refused adoption that is
+// the refused taught action, far from the node's own pose: the node's next step must be read
+// against it, or a "closer" (than that far end) is taken for "closer than my pose" and the box
+// loses the goal.
+TEST_CASE("region: after a refused adoption the node's next step is based on the refused end, once") {
+  const LearnerConfig c = RegionSearch();
+  Rng rng(2);
+  ActionTable<4> t = WithNodeOneTrained(c, rng);  // node 1 taught at (3, 4)
+  CHECK_FALSE(t.refused().set);
+  const Goal goal{-3.95F, -3.95F, 0.0F};  // node 0's gesture is another one
+  actions::ClusterHint hint;
+  hint.adopt = 1;
+  Decision d = ProposeAlone(t, 0, c, rng, hint);
+  REQUIRE(d.branch == Branch::kAdopt);
+  CHECK(d.base.x == 0.0F);  // nothing was refused yet: the node's own pose
+  REQUIRE(GoalReward(d, goal, 0.1F) == Reward::kBad);
+  actions::Commit(t.view(), d, Reward::kBad, c);
+  REQUIRE(t.refused().set);
+  CHECK(t.refused().node == 0);
+  CHECK(t.refused().action.x == 3.0F);
+  CHECK(t.refused().action.y == 4.0F);
+  // Another node's step is its own: the person saw this end for node 0's gesture.
+  const Decision other = ProposeAlone(t, 2, c, rng);
+  CHECK(other.base.x == 0.0F);
+  CHECK(other.base.y == 0.0F);
+  // Node 0 steps from the refused end, inside its box; the goal teacher compares with that base
+  // as the person does, and the cut keeps the goal.
+  d = ProposeAlone(t, 0, c, rng);
+  CHECK(d.branch != Branch::kAdopt);
+  CHECK(d.base.x == 3.0F);
+  CHECK(d.base.y == 4.0F);
+  CHECK(Holds(BoxOf(t, 0, c), d.action.x, d.action.y));
+  const Reward r = GoalReward(d, goal, 0.1F);
+  CHECK(r == Reward::kGood);
+  actions::Commit(t.view(), d, r, c);
+  CHECK(Holds(BoxOf(t, 0, c), goal.x, goal.y));
+  CHECK_FALSE(t.refused().set);  // once: the next step is from the node's own pose again
+  d = ProposeAlone(t, 0, c, rng);
+  CHECK(d.base.x == t.pose(0).x);
+  CHECK(d.base.y == t.pose(0).y);
+  // Init clears it.
+  hint.adopt = 1;
+  ActionTable<4> u = WithNodeOneTrained(c, rng);
+  d = ProposeAlone(u, 0, c, rng, hint);
+  actions::Commit(u.view(), d, Reward::kBad, c);
+  REQUIRE(u.refused().set);
+  u.Reset(c, rng);
+  CHECK_FALSE(u.refused().set);
+  // The walk (--search alternate) keeps its base: only the region search reads the box's cuts
+  // against the base.
+  LearnerConfig walk = c;
+  walk.search = HeadingSearch::kAlternate;
+  ActionTable<4> w = WithNodeOneTrained(walk, rng);
+  d = ProposeAlone(w, 0, walk, rng, hint);
+  actions::Commit(w.view(), d, Reward::kBad, walk);
+  d = ProposeAlone(w, 0, walk, rng);
+  CHECK(d.base.x == 0.0F);
+  CHECK(d.base.y == 0.0F);
+}
+
 TEST_CASE("the default learner takes none of the new branches and no new state") {
   ActionTable<4> t;
   const LearnerConfig c;  // the paper

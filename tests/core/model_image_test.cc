@@ -304,6 +304,28 @@ TEST_CASE_TEMPLATE("model image: the view of a const engine is the engine's own 
   CHECK(std::memcmp(before, &e, sizeof e) == 0);
 }
 
+// The end a refused adoption showed (RefusedShown) is what the person saw, not what was learned:
+// the image does not keep it, and after a load (a restart) the next step is the node's own.
+TEST_CASE("model image: the refused end the robot last showed is not in the image, and a load clears it") {
+  Engine<GngModel<4>> e;
+  EngineConfig config = ImageConfig();
+  config.learner = FewRewardsLearner();
+  REQUIRE(e.Init(config, 5) == Status::kOk);
+  for (int k = 0; k < 3; ++k) REQUIRE(e.Pretrain(Descriptor::Constant(0.2F * static_cast<float>(k))) == Status::kOk);
+  static std::uint8_t clear[ModelImageCapacity<GngModel<4>>()];
+  static std::uint8_t set[ModelImageCapacity<GngModel<4>>()];
+  std::size_t clear_size = 0;
+  std::size_t set_size = 0;
+  REQUIRE(SaveModelImage(e, clear, sizeof clear, &clear_size) == Status::kOk);
+  *image::Access::View(e).actions.refused = RefusedShown{Pose{3.0F, 4.0F, 0.0F}, 1, true};
+  REQUIRE(e.model().actions().refused().set);
+  REQUIRE(SaveModelImage(e, set, sizeof set, &set_size) == Status::kOk);
+  CHECK(set_size == clear_size);
+  CHECK(std::memcmp(clear, set, clear_size) == 0);
+  REQUIRE(LoadModelImage(e, set, set_size) == Status::kOk);
+  CHECK_FALSE(e.model().actions().refused().set);
+}
+
 TEST_CASE_TEMPLATE("model image: every flipped byte and every truncation is rejected, the engine untouched", Model,
                    GngModel<4>, KnnModel<4>, GngModel<100>, KnnModel<100>) {
   auto& f = GetFixture<Model>();

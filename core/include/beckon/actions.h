@@ -200,6 +200,19 @@ static_assert(sizeof(Region) == 8, "Region has no padding");
 inline constexpr std::int16_t kRegionUnits = 32767;
 inline constexpr Region kWholeWorld{-kRegionUnits, kRegionUnits, -kRegionUnits, kRegionUnits};
 
+/// kRegion: the end the robot last showed, when it was an adoption the teacher refused. A person
+/// judges the next performance against the end they saw last, and a refused taught action ends
+/// far from the node's own pose: the node's next decision takes that end as its base, so an
+/// answer is read against what the person compared with. Transient, like a pending decision:
+/// Init and loading an image clear it, and the image does not keep it (after a restart the
+/// person has seen nothing). Zero bytes before the first reward, so a static table stays in
+/// .bss; action and node are the last decision's, meaningful only when set.
+struct RefusedShown {
+  Pose action;
+  NodeIndex node;  ///< whose adoption was refused
+  bool set;
+};
+
 /// Per-entry search state beside the pose: bits 0-6 count the consecutive rejections
 /// (saturating), bit 7 says an adoption was rejected (spread offers no second one).
 inline constexpr std::uint8_t kRejectionMask = 0x7FU;
@@ -213,13 +226,16 @@ template <std::size_t kCapacity>
 class ActionTable {
  public:
   static constexpr std::size_t capacity() { return kCapacity; }
-  ActionView view() { return {pose_, reward_, step_, search_, stamp_, &clock_, tried_, region_, kCapacity}; }
-  ConstActionView view() const { return {pose_, reward_, step_, search_, stamp_, &clock_, tried_, region_, kCapacity}; }
+  ActionView view() { return {pose_, reward_, step_, search_, stamp_, &clock_, tried_, region_, &refused_, kCapacity}; }
+  ConstActionView view() const {
+    return {pose_, reward_, step_, search_, stamp_, &clock_, tried_, region_, &refused_, kCapacity};
+  }
   /// Every entry back to the Algorithm 2 start, and the clock to 0: an Init'ed model keeps
   /// nothing of what it learned before.
   void Reset(const LearnerConfig& config, Rng& rng) {
     for (std::size_t i = 0; i < kCapacity; ++i) actions::ResetEntry(view(), i, config, rng);
     clock_ = 0;
+    refused_.set = false;
   }
   const Pose& pose(std::size_t i) const { return pose_[i]; }
   Reward reward(std::size_t i) const { return reward_[i]; }
@@ -230,6 +246,7 @@ class ActionTable {
   std::uint32_t clock() const { return clock_; }
   std::uint16_t tried(std::size_t i) const { return tried_[i]; }
   const Region& region(std::size_t i) const { return region_[i]; }
+  const RefusedShown& refused() const { return refused_; }
   float q(std::size_t i) const { return QValue(pose_[i]); }
   bool trained(std::size_t i) const { return reward_[i] == Reward::kDone; }
 
@@ -242,6 +259,7 @@ class ActionTable {
   std::uint32_t clock_ = 0;
   std::uint16_t tried_[kCapacity] = {};
   Region region_[kCapacity] = {};
+  RefusedShown refused_ = {};
 };
 
 /// A neighbourhood: the reference entry first, then the other members in ascending order.

@@ -15,6 +15,7 @@ namespace beckon {
 struct LearnerConfig;
 struct Decision;
 struct Region;
+struct RefusedShown;
 
 /// Capacity-erased view of an action table, built per call; never stored. ActionView writes,
 /// ConstActionView (what a const table gives) only reads; an ActionView converts to one.
@@ -30,11 +31,12 @@ struct BasicActionView {
   Ptr<std::uint32_t> clock;   ///< the table's count of +1 and 0 rewards
   Ptr<std::uint16_t> tried;   ///< kTaught: the world cells (TaughtCell) whose taught action s tried
   Ptr<Region> region;         ///< kRegion: the box the entry's goal can still lie in
+  Ptr<RefusedShown> refused;  ///< kRegion: the refused adoption the robot showed last (one per table)
   std::size_t capacity;
 
   template <bool kC = kConst, std::enable_if_t<!kC, int> = 0>
   operator BasicActionView<true>() const {  // implicit by design: writable -> read-only
-    return {pose, reward, step, search, stamp, clock, tried, region, capacity};
+    return {pose, reward, step, search, stamp, clock, tried, region, refused, capacity};
   }
 };
 using ActionView = BasicActionView<false>;
