@@ -389,7 +389,7 @@ void AddTeach(CLI::App& app) {
       ->check(CLI::IsMember({"perfect", "visible", "noisy"}))->group(sg);
   cmd->add_option("--runs", args->sim.runs, "sessions, seeds --seed, --seed + 1, ...")->check(CLI::Range(1, 100000))->capture_default_str()->group(sg);
   cmd->add_option("--threads", args->sim.threads, "sessions in parallel (0: one per core)")->check(CLI::Range(0, 256))->capture_default_str()->group(sg);
-  cmd->add_option("--out", args->sim.out, "folder for the plot")->capture_default_str()->group(sg);
+  cmd->add_option("--out", args->sim.out, "folder for the plot and the --trace CSV")->capture_default_str()->group(sg);
   cmd->add_flag("--json", args->sim.json, "print one JSON object instead of the table")->group(sg);
   cmd->add_flag("--trace", args->sim.trace,
                 "also write every performance (gesture, node, branch, action, reward, where the turtle ended) to "
