@@ -249,11 +249,9 @@ void RunSimulation(const host::TeachData& data, const host::SessionConfig& confi
                    const std::string& data_name, const std::string& preset, std::uint64_t seed) {
   const int threads = sim.threads > 0 ? sim.threads : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
   host::ProgressBar bar(std::string("teaching (") + host::TeacherName(config.teacher.kind) + ")");
-  host::SessionConfig run = config;
-  run.trace = sim.trace;
   std::vector<host::SessionResult> sessions;
   const auto summary = host::RunTeachingSessions(
-      data, run, sim.runs, seed, threads,
+      data, config, sim.runs, seed, threads,
       [&](int done) { bar.Update(static_cast<std::size_t>(done), static_cast<std::size_t>(sim.runs)); }, &sessions);
   bar.Finish();
 
@@ -284,7 +282,7 @@ void RunSimulation(const host::TeachData& data, const host::SessionConfig& confi
   const std::string stem = sim.out + "/teaching_" + host::TeacherName(config.teacher.kind);
   const std::vector<std::string> written = host::PlotLines(stem, series, plot);
   std::string trace;
-  if (sim.trace) {
+  if (config.trace) {
     trace = stem + ".csv";
     std::ofstream csv(trace, std::ios::binary | std::ios::trunc);
     host::WriteTeachingTrace(csv, sessions, seed);
@@ -457,6 +455,7 @@ void AddTeach(CLI::App& app) {
       sc.teacher.Validate();
       sc.pretrain_epochs = args->pretrain_epochs;
       sc.max_presses = args->sim.max_presses;
+      sc.trace = args->sim.trace;
       RunSimulation(data, sc, args->sim, args->data, args->engine.preset, args->seed);
       return;
     }
