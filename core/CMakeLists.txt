@@ -2,6 +2,7 @@
 # It sees Eigen and port/include only; nothing from host/ or a port backend.
 add_library(beckon_core STATIC
   src/descriptor.cc
+  src/statistics.cc
   src/gng.cc
   src/actions.cc
   src/models.cc

@@ -34,7 +34,13 @@ Status DescriptorConfig::Validate() const {
   if (evolution != Evolution::kLinear && evolution != Evolution::kPeronaMalik) return Status::kInvalidConfig;
   if (evolution_steps > 64) return Status::kInvalidConfig;
   if (frame != DescriptorFrame::kSensor && frame != DescriptorFrame::kBody) return Status::kInvalidConfig;
+  if (kind != DescriptorKind::kDynamicInstants && kind != DescriptorKind::kStatistics) return Status::kInvalidConfig;
   if (!(pm_lambda > 0.0F && pm_lambda <= 0.25F)) return Status::kInvalidConfig;
+  for (std::size_t k = 0; k < kDescriptorDim; ++k) {
+    if (!std::isfinite(features.offset[k]) || !std::isfinite(features.scale[k]) || !(features.scale[k] > 0.0F)) {
+      return Status::kInvalidConfig;
+    }
+  }
   for (std::size_t a = 0; a < 3; ++a) {
     if (!FiniteRange(ranges.coord_min[a], ranges.coord_max[a])) return Status::kInvalidConfig;
   }
@@ -216,8 +222,16 @@ Descriptor NoisyCopy(const Descriptor& exemplar, float margin, Rng& rng) {
 }
 
 Descriptor ScaleDescriptor(const Descriptor& raw, const DescriptorConfig& config) {
-  const ScalingRanges& r = config.ranges;
   Descriptor out;
+  if (config.kind == DescriptorKind::kStatistics) {
+    const FeatureScaling& f = config.features;
+    for (std::size_t k = 0; k < kDescriptorDim; ++k) {
+      const auto i = static_cast<Eigen::Index>(k);
+      out[i] = (raw[i] - f.offset[k]) / f.scale[k];
+    }
+    return out;
+  }
+  const ScalingRanges& r = config.ranges;
   for (std::size_t i = 0; i < kInstants; ++i) {
     for (std::size_t a = 0; a < 3; ++a) {
       const auto k = static_cast<Eigen::Index>(4 * i + a);

@@ -150,6 +150,9 @@ void EncodeConfig(const EngineConfig& c, Writer& w, const image::Layout& layout 
   if (layout.has_region) {
     BECKON_CONFIG_FIELDS_V5(BECKON_PUT)
   }
+  if (layout.has_statistics) {
+    BECKON_CONFIG_FIELDS_V6(BECKON_PUT)
+  }
 #undef BECKON_PUT
 }
 
@@ -173,6 +176,9 @@ Status DecodeConfig(Reader& r, EngineConfig* out, const image::Layout& layout) {
   }
   if (layout.has_region) {
     BECKON_CONFIG_FIELDS_V5(BECKON_GET)
+  }
+  if (layout.has_statistics) {
+    BECKON_CONFIG_FIELDS_V6(BECKON_GET)
   }
 #undef BECKON_GET
   if (!ok || c.Validate() != Status::kOk) return Status::kCorruptImage;
@@ -216,6 +222,7 @@ Status CheckHeader(const std::uint8_t* b, std::size_t size, Header* h) {
                                : version == 2U ? image::kLayoutV2
                                : version == 3U ? image::kLayoutV3
                                : version == 4U ? image::kLayoutV4
+                               : version == 5U ? image::kLayoutV5
                                                : image::kLayout;
   const std::uint32_t declared = Load32(b + kOffsetSize);
   if (declared < layout.knn_bytes(0)) return Status::kCorruptImage;
@@ -383,6 +390,15 @@ Status CheckConfig(const EngineConfig& engine, const std::uint8_t* b, const Head
   if (!h.layout->has_region && (engine.learner.region_settle != defaults.region_settle ||
                                 engine.learner.region_widen != defaults.region_widen)) {
     return Status::kConfigMismatch;  // versions 1 to 4 knew no region search
+  }
+  if (!h.layout->has_statistics) {
+    const DescriptorConfig plain;
+    bool same = engine.descriptor.kind == plain.kind;
+    for (std::size_t k = 0; k < kDescriptorDim; ++k) {
+      same = same && Bits(engine.descriptor.features.offset[k]) == Bits(plain.features.offset[k]) &&
+             Bits(engine.descriptor.features.scale[k]) == Bits(plain.features.scale[k]);
+    }
+    if (!same) return Status::kConfigMismatch;  // versions 1 to 5 knew the paper's descriptor only
   }
   if (!h.layout->has_step) {
     EngineConfig as_v1 = engine;

@@ -21,12 +21,12 @@
 namespace beckon {
 namespace {
 
-// Offsets of the version 5 layout (model_image.h), spelled out independently of the code:
-// header 20, config 117, PRNG 16; GNG: inputs 4, count 2, clock 4, slots of 2 + 80 + 4 + 12
+// Offsets of the version 6 layout (model_image.h), spelled out independently of the code:
+// header 20, config 278 (version 5's 117, the descriptor kind, 40 floats of feature scaling), PRNG 16; GNG: inputs 4, count 2, clock 4, slots of 2 + 80 + 4 + 12
 // + 4 (step) + 1 (search) + 4 (stamp) + 2 (tried) + 8 (region); kNN: count 2, clock 4,
 // entries of 1 + 80 + 12 + 19; then the rejection section (flag 1, threshold 4) and the CRC (4).
-constexpr std::size_t kRngAt = 137;
-constexpr std::size_t kModelAt = 153;
+constexpr std::size_t kRngAt = 298;
+constexpr std::size_t kModelAt = 314;
 constexpr std::size_t kSlotBytes = 117;
 constexpr std::uint8_t kWholeWorldBytes[8] = {0x01, 0x80, 0xFF, 0x7F, 0x01, 0x80, 0xFF, 0x7F};  // -32767, 32767 twice
 std::size_t SlotAt(std::size_t i) { return kModelAt + 10 + i * kSlotBytes; }
@@ -142,7 +142,6 @@ TEST_CASE("model image: CRC-32 and the config hash") {
   const EngineConfig base = ImageConfig();
   CHECK(ConfigHash(base) == ConfigHash(ImageConfig()));
   EngineConfig c = base;
-  c.descriptor.reserved[0] = 7;  // padding is not hashed
   c.gng.reserved = 9;
   c.learner.reserved = 3;
   CHECK(ConfigHash(c) == ConfigHash(base));
@@ -153,6 +152,9 @@ TEST_CASE("model image: CRC-32 and the config hash") {
   c = base; c.descriptor.evolution_steps = 3; differs(c);
   c = base; c.descriptor.frame = DescriptorFrame::kBody; differs(c);
   c = base; c.descriptor.pm_lambda = 0.2F; differs(c);
+  c = base; c.descriptor.kind = DescriptorKind::kStatistics; differs(c);
+  c = base; c.descriptor.features.offset[7] = 0.5F; differs(c);
+  c = base; c.descriptor.features.scale[19] = 2.0F; differs(c);
   c = base; c.descriptor.ranges.coord_min[1] = -0.5F; differs(c);
   c = base; c.descriptor.ranges.coord_max[2] = 2.0F; differs(c);
   c = base; c.descriptor.ranges.frame_max = 140.0F; differs(c);
@@ -193,7 +195,7 @@ TEST_CASE("model image: the header is little endian, byte by byte") {
   PrepareTrained(f, false);
   CHECK(f.size == ModelImageCapacity<GngModel<4>>());
   CHECK(f.size == kModelAt + 10 + 4 * kSlotBytes + 6 + 5 + 4);
-  const std::uint8_t head[] = {'B', 'K', 'M', 'I', 5, 0, 1, 20, 4, 0, 0, 0};
+  const std::uint8_t head[] = {'B', 'K', 'M', 'I', 6, 0, 1, 20, 4, 0, 0, 0};
   CHECK(std::memcmp(f.image, head, sizeof head) == 0);
   CHECK(f.image[12] == (f.size & 0xFFU));
   CHECK(f.image[13] == (f.size >> 8U));
@@ -384,7 +386,7 @@ TEST_CASE("model image: header errors name their check") {
   f.work[0] = 'X';
   CHECK(LoadModelImage(f.b, f.work, f.size) == Status::kBadMagic);
   std::memcpy(f.work, f.image, f.size);
-  f.work[4] = 6;  // a version after this one
+  f.work[4] = 7;  // a version after this one
   CHECK(LoadModelImage(f.b, f.work, f.size) == Status::kBadVersion);
   f.work[4] = 0;
   CHECK(LoadModelImage(f.b, f.work, f.size) == Status::kBadVersion);
@@ -647,11 +649,11 @@ TEST_CASE("model image: a version 1 image (before the learner options) loads as 
   REQUIRE(e.Init(V1Config(), 1) == Status::kOk);
   REQUIRE(LoadModelImage(e, test::kModelImageV1, n) == Status::kOk);
   CHECK(DecisionsDifferingFromFixture(e, test::kExpectedAfterV1) == 0);
-  // Saved again, it is a current (version 5) image of the same model.
+  // Saved again, it is a current (version 6) image of the same model.
   static std::uint8_t again[ModelImageCapacity<GngModel<8>>()];
   std::size_t size = 0;
   REQUIRE(SaveModelImage(e, again, sizeof again, &size) == Status::kOk);
-  CHECK(again[4] == 5);
+  CHECK(again[4] == 6);
   CHECK(size == ModelImageCapacity<GngModel<8>>());
 }
 
@@ -768,8 +770,8 @@ TEST_CASE("model image: a version 2 image (before the rejection section) loads w
   REQUIRE(LoadModelImage(e, test::kModelImageV2, n) == Status::kOk);
   CHECK_FALSE(e.has_rejection_threshold());  // saved without one: nothing is rejected
   CHECK(DecisionsDifferingFromFixture(e, test::kExpectedAfterV2) == 0);
-  // Saved again, it is a version 5 image: the version 2 config, a sensor frame byte, the
-  // default medium rule byte and region settings, the same PRNG and model, and an empty
+  // Saved again, it is a version 6 image: the version 2 config, a sensor frame byte, the
+  // default medium rule byte, region settings and the paper's descriptor with its scaling, the same PRNG and model, and an empty
   // rejection section.
   static std::uint8_t again[ModelImageCapacity<GngModel<8>>()];
   std::size_t size = 0;
@@ -777,11 +779,11 @@ TEST_CASE("model image: a version 2 image (before the rejection section) loads w
   REQUIRE(SaveModelImage(e, again, sizeof again, &size) == Status::kOk);
   // Version 3 adds a frame byte, two tried bytes per slot (nothing tried) and the section,
   // version 4 the medium rule byte, version 5 the region settings (8 bytes) and a region per
-  // slot (the whole world: nothing searched).
+  // slot (the whole world: nothing searched), version 6 the descriptor kind and its scaling (161).
   constexpr std::size_t kSlots = 8;
   constexpr std::size_t kOldSlot = kSlotBytes - 10;
-  CHECK(size == n + 10 + 10 * kSlots + 5);
-  CHECK(again[4] == 5);
+  CHECK(size == n + 10 + 10 * kSlots + 5 + 161);
+  CHECK(again[4] == 6);
   CHECK(std::memcmp(again + 20, test::kModelImageV2 + 20, 107) == 0);
   CHECK(again[127] == 0);  // DescriptorFrame::kSensor
   CHECK(again[128] == 0);  // MediumRule::kLinkedMean
@@ -835,7 +837,7 @@ TEST_CASE("model image: the descriptor frame is in the config, and a frame byte 
   CheckConfigByte(body, 127, 1, 2);
 }
 
-// A version 5 image against the PRNG-and-model part of a version 3 or 4 image (old, old_n
+// A version 6 image against the PRNG-and-model part of a version 3 or 4 image (old, old_n
 // bytes from its PRNG to its end): the same bytes, except that every GNG<8> slot carries the
 // whole world as its region (8 more bytes at its end).
 void CheckSameModelAsVersion4(const std::uint8_t* now, std::size_t size, const std::uint8_t* old, std::size_t old_n) {
@@ -854,7 +856,7 @@ void CheckSameModelAsVersion4(const std::uint8_t* now, std::size_t size, const s
 
 // A version 3 or 4 fixture (n bytes, written with `config`, whose config is `old_config`
 // bytes): every byte still matters, it loads with its threshold and repeats the writing
-// program's next decisions, and saved again it is a version 5 image of `grown` more bytes,
+// program's next decisions, and saved again it is a version 6 image of `grown` more bytes,
 // the old config first and the model with the whole world as every region. Returns the saved
 // image (a static buffer) for the version's own checks.
 const std::uint8_t* CheckOldFixture(Engine<GngModel<8>>& e, const std::uint8_t* image, std::size_t n,
@@ -874,7 +876,7 @@ const std::uint8_t* CheckOldFixture(Engine<GngModel<8>>& e, const std::uint8_t* 
   std::size_t size = 0;
   REQUIRE(SaveModelImage(e, again, sizeof again, &size) == Status::kOk);
   CHECK(size == n + grown);
-  CHECK(again[4] == 5);
+  CHECK(again[4] == 6);
   CHECK(std::memcmp(again + 20, image + 20, old_config) == 0);
   CheckSameModelAsVersion4(again, size, image + 20 + old_config, n - 20 - old_config);
   return again;
@@ -905,7 +907,7 @@ TEST_CASE("model image: a version 3 image (before the medium rules) loads with t
   CHECK(LoadModelImage(e, test::kModelImageV3, n) == Status::kConfigMismatch);
   // Saved again: the version 3 config, the medium byte and the region settings (1 + 8), a
   // region per slot (8 x 8).
-  const std::uint8_t* again = CheckOldFixture(e, test::kModelImageV3, n, V3Config(), 108, test::kExpectedAfterV3, 1 + 8 + 8 * 8);
+  const std::uint8_t* again = CheckOldFixture(e, test::kModelImageV3, n, V3Config(), 108, test::kExpectedAfterV3, 1 + 8 + 8 * 8 + 161);
   CHECK(again[128] == 0);  // MediumRule::kLinkedMean
 }
 
@@ -932,7 +934,7 @@ TEST_CASE("model image: a version 4 image (before the region search) loads with 
   REQUIRE(e.Init(settled, 1) == Status::kOk);
   CHECK(LoadModelImage(e, test::kModelImageV4, n) == Status::kConfigMismatch);
   // Saved again: the version 4 config and the region settings (8), a region per slot (8 x 8).
-  (void)CheckOldFixture(e, test::kModelImageV4, n, V4Config(), 109, test::kExpectedAfterV4, 8 + 8 * 8);
+  (void)CheckOldFixture(e, test::kModelImageV4, n, V4Config(), 109, test::kExpectedAfterV4, 8 + 8 * 8 + 161);
   REQUIRE(LoadModelImage(e, test::kModelImageV4, n) == Status::kOk);
   for (std::size_t i = 0; i < 8; ++i) {  // loaded: the whole world as every region
     CHECK(e.model().actions().region(i).x_lo == kWholeWorld.x_lo);
@@ -947,6 +949,47 @@ TEST_CASE("model image: the medium rule is in the config, and a rule byte out of
   EngineConfig edge = ImageConfig();
   edge.learner.medium = MediumRule::kEdgeMean;
   CheckConfigByte(edge, 128, 1, 200);
+}
+
+}  // namespace
+}  // namespace beckon
+
+namespace beckon {
+namespace {
+
+TEST_CASE("model image: the descriptor kind and its feature scaling are in the config (version 6)") {
+  EngineConfig stats = ImageConfig();
+  stats.descriptor.kind = DescriptorKind::kStatistics;
+  for (std::size_t k = 0; k < kDescriptorDim; ++k) {
+    stats.descriptor.features.offset[k] = 0.25F * static_cast<float>(k);
+    stats.descriptor.features.scale[k] = 1.0F + static_cast<float>(k);
+  }
+  CheckConfigByte(stats, 137, 1, 2);  // after version 5's 117 config bytes
+  // The scaling follows the kind byte: offsets, then scales, little-endian floats.
+  auto& f = GetFixture<GngModel<4>>();
+  REQUIRE(f.a.Init(stats, 11) == Status::kOk);
+  Train(f.a, 5, 100, 20);
+  REQUIRE(SaveModelImage(f.a, f.image, sizeof f.image, &f.size) == Status::kOk);
+  float scale19 = 0.0F;
+  std::memcpy(&scale19, f.image + 138 + 4 * 20 + 4 * 19, 4);
+  CHECK(scale19 == 20.0F);
+  EngineConfig read;
+  REQUIRE(ReadModelImageConfig(f.image, f.size, &read) == Status::kOk);
+  CHECK(read.descriptor.kind == DescriptorKind::kStatistics);
+  CHECK(read.descriptor.features.offset[3] == 0.75F);
+}
+
+TEST_CASE("model image: an image older than version 6 describes with the paper's instants") {
+  static Engine<GngModel<8>> e;
+  EngineConfig config = V4Config();
+  config.descriptor.kind = DescriptorKind::kStatistics;
+  REQUIRE(e.Init(config, 1) == Status::kOk);
+  CHECK(LoadModelImage(e, test::kModelImageV4, sizeof test::kModelImageV4) == Status::kConfigMismatch);
+  EngineConfig read;
+  REQUIRE(ReadModelImageConfig(test::kModelImageV4, sizeof test::kModelImageV4, &read) == Status::kOk);
+  CHECK(read.descriptor.kind == DescriptorKind::kDynamicInstants);
+  REQUIRE(e.Init(V4Config(), 1) == Status::kOk);
+  CHECK(LoadModelImage(e, test::kModelImageV4, sizeof test::kModelImageV4) == Status::kOk);
 }
 
 }  // namespace

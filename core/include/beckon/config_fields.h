@@ -61,3 +61,22 @@
 #define BECKON_CONFIG_FIELDS_V5(X)                       \
   X(learner.region_settle, 0)                            \
   X(learner.region_widen, 0)
+
+/// The fields version 6 added (the statistics descriptor, DescriptorKind::kStatistics).
+#define BECKON_CONFIG_FIELDS_V6(X)                       \
+  X(descriptor.kind, DescriptorKind::kStatistics)        \
+  BECKON_CONFIG_FIELDS_FEATURES(X, offset)               \
+  BECKON_CONFIG_FIELDS_FEATURES(X, scale)
+
+/// The 20 entries of one array of the statistics descriptor's scaling.
+#define BECKON_CONFIG_FIELDS_FEATURES(X, array)                                                 \
+  X(descriptor.features.array[0], 0) X(descriptor.features.array[1], 0)                          \
+  X(descriptor.features.array[2], 0) X(descriptor.features.array[3], 0)                          \
+  X(descriptor.features.array[4], 0) X(descriptor.features.array[5], 0)                          \
+  X(descriptor.features.array[6], 0) X(descriptor.features.array[7], 0)                          \
+  X(descriptor.features.array[8], 0) X(descriptor.features.array[9], 0)                          \
+  X(descriptor.features.array[10], 0) X(descriptor.features.array[11], 0)                        \
+  X(descriptor.features.array[12], 0) X(descriptor.features.array[13], 0)                        \
+  X(descriptor.features.array[14], 0) X(descriptor.features.array[15], 0)                        \
+  X(descriptor.features.array[16], 0) X(descriptor.features.array[17], 0)                        \
+  X(descriptor.features.array[18], 0) X(descriptor.features.array[19], 0)

@@ -14,6 +14,7 @@
 
 #include "beckon/config.h"
 #include "beckon/rng.h"
+#include "beckon/statistics.h"
 #include "beckon/status.h"
 #include "beckon/types.h"
 #include "beckon/window.h"
@@ -40,6 +41,12 @@ enum class DescriptorFrame : std::uint8_t {
             ///< Needs the two body joints: PushLive (spotter.h) makes these positions.
 };
 
+/// What a window is described by (`--descriptor`).
+enum class DescriptorKind : std::uint8_t {
+  kDynamicInstants,  ///< default (the paper, spec §1): five dynamic instants of one joint
+  kStatistics,  ///< option (beyond the paper): window statistics of both hands (statistics.h)
+};
+
 /// [0, 1] scaling ranges: v' = (v - min) / (max - min). Pooled ranges have three equal
 /// coordinate ranges. Every max must exceed its min.
 struct ScalingRanges {
@@ -54,15 +61,18 @@ struct DescriptorConfig {
   /// Evolution steps after the first smoothing pass, 0..64 (the paper: 7).
   std::uint8_t evolution_steps = 7;
   DescriptorFrame frame = DescriptorFrame::kSensor;
-  std::uint8_t reserved[1] = {};  ///< explicit padding
+  DescriptorKind kind = DescriptorKind::kDynamicInstants;
   /// Perona-Malik step size, (0, 0.25] (stable for <= 0.25).
   float pm_lambda = 0.25F;
-  /// Fixed by firmware; computed from a dataset by the harness (ScalingAccumulator).
+  /// kInstants: fixed by firmware; computed from a dataset by the harness (ScalingAccumulator).
   ScalingRanges ranges;
+  /// kStatistics: the z-scaling of each feature (finite offsets, finite scales > 0); fixed by
+  /// firmware, fitted on the pretraining windows by the harness.
+  FeatureScaling features;
 
   Status Validate() const;
 };
-static_assert(sizeof(DescriptorConfig) == 40, "DescriptorConfig has no implicit padding");
+static_assert(sizeof(DescriptorConfig) == 200, "DescriptorConfig has no implicit padding");
 
 /// Working memory of one extraction. It lives in the engine (static RAM), not on the stack:
 /// the stack budget of an engine call is 2 KiB.
@@ -102,8 +112,8 @@ InstantFrames SelectInstants(const float* accel, std::size_t count);
 Status ExtractInstants(const Window& window, const DescriptorConfig& config, DescriptorScratch& scratch,
                        Descriptor* raw, InstantFrames* frames = nullptr);
 
-/// Scales a raw descriptor to [0, 1] with the config's ranges. Values outside the ranges
-/// scale outside [0, 1]; they are not clamped.
+/// Scales a raw descriptor: kInstants to [0, 1] with the config's ranges (values outside the
+/// ranges scale outside [0, 1]; they are not clamped), kStatistics by its feature scaling.
 Descriptor ScaleDescriptor(const Descriptor& raw, const DescriptorConfig& config);
 
 /// The ideal dataset's copy of an exemplar (spec §1): every raw field times (1 + u),

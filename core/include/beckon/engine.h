@@ -16,6 +16,7 @@
 #include "beckon/gng.h"
 #include "beckon/models.h"
 #include "beckon/rng.h"
+#include "beckon/statistics.h"
 #include "beckon/status.h"
 #include "beckon/types.h"
 #include "beckon/window.h"
@@ -34,7 +35,7 @@ struct EngineConfig {
 
   Status Validate() const;
 };
-static_assert(sizeof(EngineConfig) == 120, "EngineConfig has no implicit padding");
+static_assert(sizeof(EngineConfig) == 280, "EngineConfig has no implicit padding");
 
 /// The largest rejection threshold an engine holds (far beyond any distance between scaled
 /// descriptors bounded by max_abs_descriptor; squared, it stays finite).
@@ -49,6 +50,7 @@ class Engine {
     config_ = config;
     rng_.Seed(seed);
     window_.Clear();
+    body_.Clear();
     has_pending_ = false;
     rejection_ = kNoRejection;
     return model_.Init(config_.gng, config_.learner, rng_);
@@ -63,6 +65,16 @@ class Engine {
     BECKON_TRY(CheckVector(position, config_.max_abs_coordinate_m));
     if (position[0] == 0.0F && position[1] == 0.0F && position[2] == 0.0F) return Status::kUntrackedFrame;
     window_.Push(position);
+    return Status::kOk;
+  }
+
+  /// Appends one frame of the body joints (metres) to the statistics descriptor's window
+  /// (DescriptorKind::kStatistics; an engine of the paper's descriptor keeps it too, unused).
+  /// Refused frames (CheckBodyFrame: non-finite, beyond max_abs_coordinate_m, a joint
+  /// untracked, a torso too short to scale by) change nothing.
+  Status PushBody(const BodyFrame& frame) {
+    BECKON_TRY(CheckBodyFrame(frame, config_.max_abs_coordinate_m));
+    body_.Push(frame);
     return Status::kOk;
   }
 
@@ -92,6 +104,10 @@ class Engine {
   /// (PushFrame x 150, then this). kWindowNotFull changes nothing; writes *out only on
   /// success; uses the scratch as Describe does.
   Status DescribeUnscaled(Descriptor* out) {
+    if (config_.descriptor.kind == DescriptorKind::kStatistics) {
+      if (!body_.full()) return Status::kWindowNotFull;
+      return ExtractStatistics(body_, kWindowFrames, stats_scratch_, out);
+    }
     if (!window_.full()) return Status::kWindowNotFull;
     return ExtractInstants(window_, config_.descriptor, scratch_, out);
   }
@@ -173,6 +189,7 @@ class Engine {
 
   const EngineConfig& config() const { return config_; }
   const Window& window() const { return window_; }
+  const BodyWindow& body_window() const { return body_; }
   const Model& model() const { return model_; }
   const Rng& rng() const { return rng_; }
   bool has_pending() const { return has_pending_; }
@@ -204,6 +221,8 @@ class Engine {
   EngineConfig config_{};
   Window window_;
   DescriptorScratch scratch_{};
+  BodyWindow body_;
+  StatisticsScratch stats_scratch_{};
   Model model_;
   Rng rng_;
   static constexpr float kNoRejection = -1.0F;

@@ -77,10 +77,10 @@
 namespace beckon {
 
 inline constexpr std::uint32_t kModelImageMagic = 0x494D4B42U;  // "BKMI" as bytes
-inline constexpr std::uint16_t kModelImageVersion = 5;
+inline constexpr std::uint16_t kModelImageVersion = 6;
 inline constexpr std::uint16_t kModelImageOldestVersion = 1;  ///< the oldest version Load reads
 inline constexpr std::size_t kModelImageHeaderBytes = 20;
-inline constexpr std::size_t kModelImageConfigBytes = 117;
+inline constexpr std::size_t kModelImageConfigBytes = 278;
 inline constexpr std::size_t kModelImageRngBytes = 16;
 inline constexpr std::size_t kModelImageCrcBytes = 4;
 /// Header, config and PRNG: the bytes before the model section.
@@ -100,6 +100,7 @@ struct Layout {
   bool has_tried;  ///< slots carry a u16 tried record after the stamp
   std::size_t rejection_bytes;  ///< the rejection section before the CRC (0: none)
   bool has_region;  ///< slots carry 4 x i16 region after the tried record
+  bool has_statistics = false;  ///< the config carries the descriptor kind and its feature scaling
   constexpr std::size_t preamble() const { return kModelImageHeaderBytes + config_bytes + kModelImageRngBytes; }
   constexpr std::size_t clock_bytes() const { return has_step ? 4U : 0U; }
   constexpr std::size_t gng_bytes(std::size_t capacity) const {
@@ -115,7 +116,8 @@ inline constexpr Layout kLayoutV1{84, 1 + 1 + kDescriptorDim * 4 + 4 + 12, 1 + k
 inline constexpr Layout kLayoutV2{107, kGngSlotBytes - 10, kKnnEntryBytes - 10, true, false, 0, false};
 inline constexpr Layout kLayoutV3{108, kGngSlotBytes - 8, kKnnEntryBytes - 8, true, true, kRejectionBytes, false};
 inline constexpr Layout kLayoutV4{109, kGngSlotBytes - 8, kKnnEntryBytes - 8, true, true, kRejectionBytes, false};
-inline constexpr Layout kLayout{kModelImageConfigBytes, kGngSlotBytes, kKnnEntryBytes, true, true, kRejectionBytes, true};
+inline constexpr Layout kLayoutV5{117, kGngSlotBytes, kKnnEntryBytes, true, true, kRejectionBytes, true};
+inline constexpr Layout kLayout{kModelImageConfigBytes, kGngSlotBytes, kKnnEntryBytes, true, true, kRejectionBytes, true, true};
 static_assert(kLayout.preamble() == kModelImagePreambleBytes, "one preamble");
 
 /// Exact size of a GNG image of a capacity.
