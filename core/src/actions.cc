@@ -19,7 +19,7 @@ Status LearnerConfig::Validate() const {
   bool ok = step_len > 0.0F && Within(step_len, 0.0F, 10.0F) && Within(delta_max_rad, 0.0F, kPi);
   ok = ok && AtMost(radius, Radius::kLarge) && AtMost(init_heading, InitHeading::kRandom);
   for (std::uint8_t k : knn_k) ok = ok && k >= 1U && k <= kMaxK;
-  ok = ok && AtMost(rule, UpdateRule::kMonotone) && AtMost(spread, Spread::kTaught) &&
+  ok = ok && AtMost(rule, UpdateRule::kMonotone) && AtMost(spread, Spread::kNearest) &&
        AtMost(search, HeadingSearch::kRegion) && AtMost(medium, MediumRule::kAllWithin);
   ok = ok && Within(step_growth, 1.0F, 4.0F) && Within(step_shrink, 0.05F, 1.0F);
   ok = ok && step_min > 0.0F && step_min <= step_len && Within(step_max, step_len, 10.0F);
@@ -47,6 +47,7 @@ const char* SpreadName(Spread s) {
     case Spread::kNeighbours: return "neighbours";
     case Spread::kComponent: return "component";
     case Spread::kTaught: return "taught";
+    case Spread::kNearest: return "nearest";
   }
   return "?";
 }
@@ -269,7 +270,7 @@ void ResetEntry(const ActionView& v, std::size_t i, const LearnerConfig& config,
 }
 
 bool WantsAdoption(const ActionView& v, NodeIndex s, const LearnerConfig& config) {
-  if (config.spread == Spread::kTaught) return v.reward[s] != Reward::kDone;  // the hint skips what s tried
+  if (AdoptsTaught(config.spread)) return v.reward[s] != Reward::kDone;  // the hint skips what s tried
   return config.spread != Spread::kNone && (v.search[s] & kAdoptionRefused) == 0U &&
          (v.reward[s] == Reward::kUnset || v.reward[s] == Reward::kGood);
 }
@@ -398,7 +399,10 @@ void Commit(const ActionView& v, const Decision& performed, Reward r, const Lear
   shown.set = performed.branch == Branch::kAdopt && r == Reward::kBad;
   Decision d = performed;
   if (d.follows && r == Reward::kBad) d.node = d.source;  // the walk's rejection: the followed node searches on
-  if (r != Reward::kBad && d.branch != Branch::kTrained) v.stamp[d.node] = ++*v.clock;
+  // A stamp marks the walk a cluster follows: an improvement, and under kNearest any answer
+  // (a "bad" cuts the region too; the next performance of the gesture goes on from it).
+  const bool stamps = r != Reward::kBad || config.spread == Spread::kNearest;
+  if (stamps && d.branch != Branch::kTrained) v.stamp[d.node] = ++*v.clock;
   const NodeIndex s = d.node;
   std::uint8_t rejections = v.search[s] & kRejectionMask;
   const std::uint8_t refused = v.search[s] & kAdoptionRefused;
@@ -407,7 +411,7 @@ void Commit(const ActionView& v, const Decision& performed, Reward r, const Lear
   } else {
     rejections = 0U;
   }
-  const bool taught = config.spread == Spread::kTaught;
+  const bool taught = AdoptsTaught(config.spread);
   const bool region = config.search == HeadingSearch::kRegion;
   const bool answered = r == Reward::kGood || r == Reward::kBad;
   if (r == Reward::kDone) v.tried[s] = 0U;

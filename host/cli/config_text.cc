@@ -67,6 +67,8 @@ const std::vector<Setting>& Settings() {
                      c.descriptor.evolution == Evolution::kPeronaMalik ? "pm" : "linear"),
       BECKON_SETTING("--evolution-steps", descriptor.evolution_steps, Number(c.descriptor.evolution_steps)),
       BECKON_SETTING("--descriptor-frame", descriptor.frame, c.descriptor.frame == DescriptorFrame::kBody ? "body" : "sensor"),
+      BECKON_SETTING("--descriptor", descriptor.kind,
+                     c.descriptor.kind == DescriptorKind::kStatistics ? "statistics" : "instants"),
   };
   return settings;
 }

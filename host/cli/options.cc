@@ -40,7 +40,10 @@ void AddEngineOptions(CLI::App& app, EngineOptions& o, const std::string& preset
   app.add_option("--rule", o.rule, "reward rule: paper (spec §3) or monotone (judged against the node's own pose; a rejected attempt is never stored)")
       ->check(CLI::IsMember({"paper", "monotone"}))->group(g);
   app.add_option("--spread", o.spread, "what a node tries before it walks: none (the paper), neighbours or component (a trained node's action "
-                 "from its GNG cluster, once), taught (every taught action, nearest first, once per world cell)")
+                 "from its GNG cluster, once), taught (every taught action, nearest first, once per world cell), nearest "
+                 "(taught's adoption, and a decision continues the newest search among the 8 nodes nearest to the "
+                 "performance rather than among the GNG neighbours: under --descriptor statistics a gesture's nodes "
+                 "search as one)")
       ->check(CLI::IsMember(Names(kSpreads, SpreadName)))->group(g);
   app.add_option("--search", o.search, "how a node searches for its action: after a bad answer turn the heading by random "
                  "(theta + U(-d, d)) or alternate (+d, -d, +2d, -2d, ...); or region: every answer cuts the box of the world "
@@ -74,8 +77,15 @@ void AddEngineOptions(CLI::App& app, EngineOptions& o, const std::string& preset
       ->check(CLI::IsMember({"all", "one-per-step"}))->capture_default_str()->group(n);
 }
 
-void AddDataOptions(CLI::App& app, DataOptions& o) {
+void AddDataOptions(CLI::App& app, DataOptions& o, const std::string& descriptor) {
   const char* g = "Data (spec §1, §9)";
+  o.descriptor = descriptor;
+  app.add_option("--descriptor", o.descriptor,
+                 "what a window is described by: instants (the paper: five dynamic instants of one joint) or statistics "
+                 "(beyond the paper: where both hands are, how far and how fast they move, relative to the body; "
+                 "needs both hands, both shoulders and the shoulder and hip centres; kept by a model; docs/results.md "
+                 "measures both)")
+      ->check(CLI::IsMember({"instants", "statistics"}))->capture_default_str()->group(g);
   app.add_option("--joint", o.joint, "joint to follow: a name such as HAND_LEFT, or active-hand (default: HAND_RIGHT for MSRC-12, active-hand otherwise)")->group(g);
   app.add_option("--format", o.format, "stream format, detected from the content by default")
       ->check(CLI::IsMember({"auto", "msrc12", "kinect2", "beckon-csv"}))->capture_default_str()->group(g);
@@ -153,6 +163,7 @@ host::DatasetOptions MakeDatasetOptions(const DataOptions& o) {
   d.descriptor.evolution = o.evolution == "pm" ? Evolution::kPeronaMalik : Evolution::kLinear;
   d.descriptor.evolution_steps = static_cast<std::uint8_t>(o.evolution_steps);
   d.descriptor.frame = o.descriptor_frame == "body" ? DescriptorFrame::kBody : DescriptorFrame::kSensor;
+  d.descriptor.kind = o.descriptor == "statistics" ? DescriptorKind::kStatistics : DescriptorKind::kDynamicInstants;
   d.ideal_scaling = o.ideal_scaling == "source-and-copies" ? host::IdealScaling::kSourceAndCopies : host::IdealScaling::kSource;
   if (!o.gestures_json.empty()) d.gestures = host::GestureMap::FromJsonFile(o.gestures_json);
   return d;
@@ -208,6 +219,8 @@ std::string ConfigDifference(const EngineConfig& model, const EngineConfig& opti
   BECKON_CONFIG_FIELDS_V2(BECKON_FIELD)
   BECKON_CONFIG_FIELDS_V3(BECKON_FIELD)
   BECKON_CONFIG_FIELDS_V4(BECKON_FIELD)
+  BECKON_CONFIG_FIELDS_V5(BECKON_FIELD)
+  BECKON_CONFIG_FIELDS_V6(BECKON_FIELD)
 #undef BECKON_FIELD
   return out;
 }

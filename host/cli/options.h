@@ -62,12 +62,15 @@ struct DataOptions {
   int evolution_steps = 7;
   std::string ideal_scaling = "source";
   std::string descriptor_frame = "sensor";
+  std::string descriptor = "instants";  ///< the command's default: AddDataOptions
   std::string gestures_json;
 };
 
 /// Adds the engine options; `preset` is the command's default preset.
 void AddEngineOptions(CLI::App& app, EngineOptions& o, const std::string& preset = kPresetPaper);
-void AddDataOptions(CLI::App& app, DataOptions& o);
+/// Adds the data options; `descriptor` is the command's default --descriptor (the paper's
+/// "instants" for experiment and replay, "statistics" for teach and spot).
+void AddDataOptions(CLI::App& app, DataOptions& o, const std::string& descriptor = "instants");
 /// The preset's config with every option given on the command line applied on top.
 EngineConfig MakeEngineConfig(const EngineOptions& o);
 /// "paper" / "monotone", as --rule spells them.

@@ -61,8 +61,7 @@ void AddReplay(CLI::App& app) {
     // Scaling ranges over every accepted window of the files. A file that cannot be read is
     // reported and skipped, as experiment does (docs/formats.md, "Several files").
     std::vector<host::Recording> recordings;
-    ScalingAccumulator acc;
-    DescriptorScratch scratch{};
+    std::vector<Descriptor> raws;  // of every accepted window, to fit the scaling on
     std::string no_window;  // per file, why it gave no accepted window
     for (const std::string& f : args->files) {
       try {
@@ -74,16 +73,14 @@ void AddReplay(CLI::App& app) {
       const host::Recording& rec = recordings.back();
       for (const host::Diagnostic& w : rec.warnings) std::fprintf(stderr, "warning: %s\n", w.ToString().c_str());
       const std::vector<host::RecordedWindow> windows =
-          host::CutWindows(rec, host::JointFor(rec, dopt.joint), dopt.descriptor.frame);
+          host::CutWindows(rec, host::JointFor(rec, dopt.joint), dopt.descriptor.frame, dopt.descriptor.kind);
       bool any = false;
       for (const host::RecordedWindow& w : windows) any = any || w.accepted();
       if (!any) no_window += "; " + (windows.empty() ? f + ": no window" : windows.front().Describe());
       for (const host::RecordedWindow& w : windows) {
         if (!w.accepted()) continue;
-        beckon::Window win;
-        for (const auto& p : w.frames) win.Push(Vec3(p[0], p[1], p[2]));
         Descriptor raw;
-        if (ExtractInstants(win, dopt.descriptor, scratch, &raw) == Status::kOk) acc.Add(raw);
+        if (host::RawDescriptorOf(w, dopt.descriptor, &raw)) raws.push_back(raw);
       }
     }
     EngineConfig config = MakeEngineConfig(args->engine);
@@ -99,13 +96,17 @@ void AddReplay(CLI::App& app) {
       const Status s = ReadModelImageConfig(model->data(), model->size(), &stored);
       if (s != Status::kOk) throw host::ModelFileError(args->model, s);
       config.descriptor.ranges = stored.descriptor.ranges;
+      config.descriptor.features = stored.descriptor.features;
       const std::vector<OptionDifference> taken = RequireExplicitOptionsMatch(*cmd, stored, config, args->model);
       if (!taken.empty()) {
         std::fprintf(stderr, "note: %s keeps its own settings: %s\n", args->model.c_str(), JoinDifferences(taken).c_str());
       }
       config = stored;
-    } else if (acc.Ranges(dopt.scaling, &config.descriptor.ranges) != Status::kOk) {
-      throw std::runtime_error("no accepted window in the given files to compute scaling ranges from" + no_window);
+    } else {
+      if (raws.empty()) throw std::runtime_error("no accepted window in the given files to compute scaling ranges from" + no_window);
+      std::vector<const Descriptor*> fit;
+      for (const Descriptor& r : raws) fit.push_back(&r);
+      host::FitScaling(fit, dopt.scaling, "the given files", &config.descriptor);
     }
     auto engine = std::make_unique<GngEngine>();
     if (engine->Init(config, args->seed) != Status::kOk) throw std::runtime_error("invalid engine configuration");
@@ -127,18 +128,26 @@ void AddReplay(CLI::App& app) {
       const std::string name = rec.path.substr(rec.path.find_last_of('/') + 1);
       // In the model's frame when it has one (its own settings win, as for every option).
       const DescriptorFrame frame = config.descriptor.frame;
-      std::vector<host::RecordedWindow> windows = host::CutWindows(rec, joint, frame);
+      std::vector<host::RecordedWindow> windows = host::CutWindows(rec, joint, frame, config.descriptor.kind);
       // Labelled: tags, or a take whose file name the gesture map knows (Ges04_comehere).
       const bool labelled = !rec.tags.empty() || (!windows.empty() && dopt.gestures.Classify(windows.front()));
       if (!labelled && !windows.empty() && windows.front().accepted()) {
         // Unlabelled: slide over the take, a decision every hop frames once the window is full.
         host::Track track = host::Resample(rec, windows.front().joint);
         if (frame == DescriptorFrame::kBody) track = host::BodyRelativeTrack(rec, track);
+        const bool statistics = config.descriptor.kind == DescriptorKind::kStatistics;
+        const std::vector<host::Track> body = statistics ? host::BodyTracks(rec) : std::vector<host::Track>{};
         for (std::size_t k = 0; k < track.size(); ++k) {
-          if (!track.valid[k]) continue;
-          const auto& p = track.positions[k];
-          if (engine->PushFrame(Vec3(p[0], p[1], p[2])) != Status::kOk) continue;
-          if (!engine->window().full() || (k + 1) % static_cast<std::size_t>(args->hop) != 0) continue;
+          if (statistics) {
+            BodyFrame f;
+            if (!host::BodyFrameAt(body, k, &f) || engine->PushBody(f) != Status::kOk) continue;
+            if (!engine->body_window().full() || (k + 1) % static_cast<std::size_t>(args->hop) != 0) continue;
+          } else {
+            if (!track.valid[k]) continue;
+            const auto& p = track.positions[k];
+            if (engine->PushFrame(Vec3(p[0], p[1], p[2])) != Status::kOk) continue;
+            if (!engine->window().full() || (k + 1) % static_cast<std::size_t>(args->hop) != 0) continue;
+          }
           Decision d;
           if (engine->Decide(&d) != Status::kOk) continue;
           print(name, static_cast<double>(track.TimeOfFrame(k) - track.t0_us) / 1e6, d, "-", "-");
@@ -150,7 +159,7 @@ void AddReplay(CLI::App& app) {
           std::fprintf(stderr, "skipped: %s\n", w.Describe().c_str());
           continue;
         }
-        for (const auto& p : w.frames) (void)engine->PushFrame(Vec3(p[0], p[1], p[2]));
+        (void)host::PushWindow(*engine, w.frames, w.body);
         Decision d;
         if (engine->Decide(&d) != Status::kOk) continue;
         const std::optional<Gesture> g = dopt.gestures.Classify(w);

@@ -169,7 +169,7 @@ void AddSpot(CLI::App& app) {
       ->check(CLI::IsMember({"spotted", "tags"}))->capture_default_str();
   AddLiveOptions(*cmd, args->live);
   AddEngineOptions(*cmd, args->engine);
-  AddDataOptions(*cmd, args->data_options);
+  AddDataOptions(*cmd, args->data_options, "statistics");
   cmd->callback([args, cmd] {
     if (args->files.empty() == args->stream.empty()) throw std::invalid_argument("give recordings to spot in, or --stream, not both");
     host::DatasetOptions dopt = MakeDatasetOptions(args->data_options);

@@ -241,6 +241,8 @@ struct SimulateArgs {
   double flip = 0.1;
   double lean = 0.1;
   double margin = 0.022;
+  std::string people = "all";
+  std::string order = "interleaved";
 };
 
 /// beckon teach --simulate: sessions with a simulated person; a table or one JSON object on
@@ -301,26 +303,31 @@ void RunSimulation(const host::TeachData& data, const host::SessionConfig& confi
                         {"rule", RuleName(l.rule)},
                         {"preset", preset},
                         {"tolerance", config.teacher.Tolerance()},
+                        {"people", host::PeopleName(config.people)},
+                        {"order", host::OrderName(config.order)},
+                        {"descriptor", data.dataset.descriptor.kind == DescriptorKind::kStatistics ? "statistics" : "instants"},
                         {"max_presses", config.max_presses},
                         {"plots", written}};
     if (!trace.empty()) j["trace"] = trace;
     for (std::size_t g = 0; g < kGestureCount; ++g) {
       j["gestures"][host::GestureKey(static_cast<Gesture>(g))] = {
-          {"median", summary[g].median}, {"p90", summary[g].p90}, {"taught", summary[g].taught}};
+          {"median", summary[g].median}, {"p90", summary[g].p90}, {"taught", summary[g].taught}, {"after", summary[g].after}};
     }
     std::printf("%s\n", j.dump().c_str());
     return;
   }
-  std::printf("teaching with the %s teacher on %s: %d sessions, rule %s, preset %s, done within %.2f units\n",
-              host::TeacherName(config.teacher.kind), data_name.c_str(), sim.runs, RuleName(l.rule), preset.c_str(),
-              config.teacher.Tolerance());
-  std::printf("  %-12s %8s %8s %8s\n", "gesture", "median", "p90", "taught");
+  std::printf("teaching with the %s teacher on %s: %d sessions, people %s, order %s, rule %s, preset %s, done within %.2f units\n",
+              host::TeacherName(config.teacher.kind), data_name.c_str(), sim.runs, host::PeopleName(config.people),
+              host::OrderName(config.order), RuleName(l.rule), preset.c_str(), config.teacher.Tolerance());
+  std::printf("  %-12s %8s %8s %8s %8s\n", "gesture", "median", "p90", "taught", "after");
   for (std::size_t g = 0; g < kGestureCount; ++g) {
-    std::printf("  %-12s %8.1f %8.1f %8.2f\n", host::GestureKey(static_cast<Gesture>(g)), summary[g].median, summary[g].p90,
-                summary[g].taught);
+    std::printf("  %-12s %8.1f %8.1f %8.2f %8.2f\n", host::GestureKey(static_cast<Gesture>(g)), summary[g].median,
+                summary[g].p90, summary[g].taught, summary[g].after);
   }
-  std::printf("presses until taught (good + bad + done; a gesture not taught within %d presses counts as %d)\n",
-              config.max_presses, config.max_presses);
+  std::printf("presses until taught (good + bad + done; a gesture not taught within %d presses counts as %d); after: the\n"
+              "share of performances held back from the session (%s) that end within the tolerance once it ends\n",
+              config.max_presses, config.max_presses,
+              config.people == host::People::kOne ? "a third of the person's repetitions" : "the windows it did not perform");
   for (const std::string& f : written) std::printf("wrote %s\n", f.c_str());
   if (!trace.empty()) std::printf("wrote %s (every performance)\n", trace.c_str());
 }
@@ -399,6 +406,13 @@ void AddTeach(CLI::App& app) {
   cmd->add_option("--silence", args->sim.silence, "noisy: share of performances without a reward")->check(CLI::Range(0.0, 1.0))->capture_default_str()->group(sg);
   cmd->add_option("--flip", args->sim.flip, "noisy: share of rewards given the wrong way round")->check(CLI::Range(0.0, 1.0))->capture_default_str()->group(sg);
   cmd->add_option("--lean", args->sim.lean, "noisy: extra share of bad outcomes called good")->check(CLI::Range(0.0, 1.0))->capture_default_str()->group(sg);
+  cmd->add_option("--people", args->sim.people,
+                  "one: each session is one person of --data (MSRC-12's subjects), the GNG pretrained on the other "
+                  "people, a third of the person's repetitions held back to measure 'after'; all: everyone's windows pooled")
+      ->check(CLI::IsMember({"all", "one"}))->capture_default_str()->group(sg);
+  cmd->add_option("--order", args->sim.order,
+                  "interleaved: a random gesture not yet taught each time; blocked: one gesture until it is taught, then the next")
+      ->check(CLI::IsMember({"interleaved", "blocked"}))->capture_default_str()->group(sg);
   cmd->add_option("--margin", args->sim.margin,
                   "visible, noisy: an end counts as closer only when closer by more than this (units; a person "
                   "does not see less)")->check(CLI::Range(0.0, 5.0))->capture_default_str()->group(sg);
@@ -408,7 +422,7 @@ void AddTeach(CLI::App& app) {
       ->group("Live stream");
   AddLiveOptions(*cmd, args->live);
   AddEngineOptions(*cmd, args->engine, kPresetFewRewards);
-  AddDataOptions(*cmd, args->data_options);
+  AddDataOptions(*cmd, args->data_options, "statistics");
   cmd->callback([args, cmd] {
     if (!args->model.empty()) {
       const std::filesystem::path parent = std::filesystem::absolute(args->model).parent_path();
@@ -435,6 +449,11 @@ void AddTeach(CLI::App& app) {
             throw std::runtime_error(args->model + ": describes " + (body ? "body-relative" : "sensor-space") +
                                      " windows: add --descriptor-frame " + (body ? "body" : "sensor"));
           }
+          if (stored.descriptor.kind != dopt.descriptor.kind) {  // the buttons perform windows described by dopt
+            const bool statistics = stored.descriptor.kind == DescriptorKind::kStatistics;
+            throw std::runtime_error(args->model + ": describes windows by " + (statistics ? "statistics" : "instants") +
+                                     ": add --descriptor " + (statistics ? "statistics" : "instants"));
+          }
           EngineConfig asked = config.engine;
           asked.descriptor = dopt.descriptor;  // --evolution and --evolution-steps
           (void)RequireExplicitOptionsMatch(*cmd, stored, asked, args->model);
@@ -454,6 +473,8 @@ void AddTeach(CLI::App& app) {
       sc.teacher.margin = args->sim.margin;
       sc.teacher.Validate();
       sc.pretrain_epochs = args->pretrain_epochs;
+      sc.people = *host::ParsePeople(args->sim.people);
+      sc.order = *host::ParseOrder(args->sim.order);
       sc.max_presses = args->sim.max_presses;
       sc.trace = args->sim.trace;
       RunSimulation(data, sc, args->sim, args->data, args->engine.preset, args->seed);

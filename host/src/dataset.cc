@@ -1,5 +1,7 @@
 #include "beckon/host/dataset.h"
 
+#include "beckon/engine.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -107,30 +109,50 @@ std::size_t Dataset::CountOf(Gesture g) const {
 
 namespace {
 
-Descriptor RawDescriptor(const std::vector<Point3>& frames, const DescriptorConfig& config) {
-  beckon::Window w;
-  for (const Point3& p : frames) w.Push(Vec3(p[0], p[1], p[2]));
-  static thread_local DescriptorScratch scratch;
-  Descriptor raw;
-  if (ExtractInstants(w, config, scratch, &raw) != Status::kOk) {
-    throw std::logic_error("descriptor of a window that is not full");
-  }
-  return raw;
+std::vector<const Descriptor*> RawsOf(const Dataset& d) {
+  std::vector<const Descriptor*> raws;
+  for (const Sample& s : d.samples) raws.push_back(&s.raw);
+  return raws;
 }
 
-void AddAll(ScalingAccumulator& acc, const Dataset& d) {
-  for (const Sample& s : d.samples) acc.Add(s.raw);
-}
-
-// Scales every sample of d by the ranges `acc` collected.
-void ScaleAll(Dataset& d, Scaling mode, const ScalingAccumulator& acc) {
-  if (acc.Ranges(mode, &d.descriptor.ranges) != Status::kOk) {
-    throw std::runtime_error(d.name + ": the descriptors span no range to scale by");
-  }
+void ScaleSamples(Dataset& d) {
   for (Sample& s : d.samples) s.scaled = ScaleDescriptor(s.raw, d.descriptor);
 }
 
 }  // namespace
+
+void FitScaling(const std::vector<const Descriptor*>& raws, Scaling mode, const std::string& name, DescriptorConfig* config) {
+  if (config->kind == DescriptorKind::kStatistics) {
+    if (raws.empty()) throw std::runtime_error(name + ": no descriptors to fit the scaling on");
+    for (std::size_t k = 0; k < kDescriptorDim; ++k) {
+      const auto i = static_cast<Eigen::Index>(k);
+      double sum = 0.0;
+      for (const Descriptor* r : raws) sum += static_cast<double>((*r)[i]);
+      const double mean = sum / static_cast<double>(raws.size());
+      double sq = 0.0;
+      for (const Descriptor* r : raws) sq += (static_cast<double>((*r)[i]) - mean) * (static_cast<double>((*r)[i]) - mean);
+      const auto sd = static_cast<float>(std::sqrt(sq / static_cast<double>(raws.size())));
+      config->features.offset[k] = static_cast<float>(mean);
+      config->features.scale[k] = sd > 1e-6F && std::isfinite(sd) ? sd : 1.0F;
+    }
+    return;
+  }
+  ScalingAccumulator acc;
+  for (const Descriptor* r : raws) acc.Add(*r);
+  if (acc.Ranges(mode, &config->ranges) != Status::kOk) {
+    throw std::runtime_error(name + ": the descriptors span no range to scale by");
+  }
+}
+
+std::string PersonOf(const std::string& path) {
+  const std::string stem = fs::path(path).stem().string();
+  const std::size_t at = stem.rfind("_p");
+  if (at != std::string::npos && at + 2 < stem.size() &&
+      std::all_of(stem.begin() + static_cast<std::ptrdiff_t>(at + 2), stem.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; })) {
+    return stem.substr(at + 1);
+  }
+  return stem;
+}
 
 std::vector<std::string> RecordingFiles(const std::string& path) {
   std::vector<std::string> files;
@@ -188,7 +210,7 @@ Dataset LoadRecorded(const std::string& path, const std::vector<std::string>& fi
       continue;
     }
     for (const Diagnostic& w : rec->warnings) d.skipped.push_back(w.ToString());
-    for (const RecordedWindow& w : CutWindows(*rec, JointFor(*rec, options.joint), options.descriptor.frame)) {
+    for (const RecordedWindow& w : CutWindows(*rec, JointFor(*rec, options.joint), options.descriptor.frame, options.descriptor.kind)) {
       if (!w.accepted()) {
         d.skipped.push_back(w.Describe());
         if (rejected++ == 0) first_rejected = w.Describe();
@@ -201,9 +223,10 @@ Dataset LoadRecorded(const std::string& path, const std::vector<std::string>& fi
         continue;
       }
       Sample s;
-      s.raw = RawDescriptor(w.frames, options.descriptor);
+      if (!RawDescriptorOf(w, options.descriptor, &s.raw)) throw std::logic_error("descriptor of a window that is not full");
       s.type = *g;
       s.origin = w.tag ? w.tags_path + ":" + std::to_string(w.tag->line) : w.file;
+      s.person = PersonOf(file);
       d.samples.push_back(std::move(s));
     }
   }
@@ -222,10 +245,35 @@ Dataset LoadRecorded(const std::string& path, const std::vector<std::string>& fi
     if (why.empty()) why = "; no recordings (.csv) found";
     throw std::runtime_error(path + ": no usable gesture windows" + why);
   }
-  ScalingAccumulator acc;
-  AddAll(acc, d);
-  ScaleAll(d, options.scaling, acc);
+  FitScaling(RawsOf(d), options.scaling, d.name, &d.descriptor);
+  ScaleSamples(d);
   return d;
+}
+
+bool RawDescriptorOf(const RecordedWindow& w, const DescriptorConfig& config, Descriptor* raw) {
+  if (config.kind == DescriptorKind::kStatistics) {
+    if (w.body.size() != kWindowFrames) return false;
+    static thread_local BodyWindow window;
+    static thread_local StatisticsScratch scratch;
+    window.Clear();
+    for (const BodyFrame& f : w.body) {
+      if (CheckBodyFrame(f, EngineConfig{}.max_abs_coordinate_m) != Status::kOk) return false;
+      window.Push(f);
+    }
+    return ExtractStatistics(window, kWindowFrames, scratch, raw) == Status::kOk;
+  }
+  if (w.frames.size() != kWindowFrames) return false;
+  beckon::Window window;
+  for (const Point3& p : w.frames) window.Push(Vec3(p[0], p[1], p[2]));
+  static thread_local DescriptorScratch scratch;
+  return ExtractInstants(window, config, scratch, raw) == Status::kOk;
+}
+
+void Rescale(Dataset& d, Scaling mode, const std::vector<std::size_t>& fit) {
+  std::vector<const Descriptor*> raws;
+  for (std::size_t i : fit) raws.push_back(&d.samples.at(i).raw);
+  FitScaling(raws, mode, d.name, &d.descriptor);
+  ScaleSamples(d);
 }
 
 Descriptor Medoid(const Dataset& d, Gesture g) {
@@ -264,10 +312,12 @@ Dataset MakeIdeal(const Dataset& source, const DatasetOptions& options, std::uin
     }
   }
   // Spec §1 / §9: the real data's scaling; copies beyond its ranges stay unclamped.
-  ScalingAccumulator acc;
-  AddAll(acc, source);
-  if (options.ideal_scaling == IdealScaling::kSourceAndCopies) AddAll(acc, d);
-  ScaleAll(d, options.scaling, acc);
+  std::vector<const Descriptor*> raws = RawsOf(source);
+  if (options.ideal_scaling == IdealScaling::kSourceAndCopies) {
+    for (const Descriptor* r : RawsOf(d)) raws.push_back(r);
+  }
+  FitScaling(raws, options.scaling, d.name, &d.descriptor);
+  ScaleSamples(d);
   return d;
 }
 

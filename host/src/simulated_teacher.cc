@@ -94,20 +94,84 @@ Reached ReachedPose(const beckon::Pose& action) {
   return {move.path.back().x - kSpawnX, move.path.back().y - kSpawnY};
 }
 
-SessionResult RunTeachingSession(const TeachData& data, const SessionConfig& config, std::uint64_t seed) {
-  std::array<std::vector<const GestureWindow*>, kGestureCount> windows;
-  for (const GestureWindow& w : data.windows) windows[static_cast<std::size_t>(w.gesture)].push_back(&w);
+std::optional<People> ParsePeople(const std::string& name) {
+  if (name == "all") return People::kAll;
+  if (name == "one") return People::kOne;
+  return std::nullopt;
+}
+std::optional<Order> ParseOrder(const std::string& name) {
+  if (name == "interleaved") return Order::kInterleaved;
+  if (name == "blocked") return Order::kBlocked;
+  return std::nullopt;
+}
+const char* PeopleName(People p) { return p == People::kOne ? "one" : "all"; }
+const char* OrderName(Order o) { return o == Order::kBlocked ? "blocked" : "interleaved"; }
+
+std::vector<std::string> PeopleOf(const TeachData& data) {
+  std::vector<std::string> people;
+  for (const GestureWindow& w : data.windows) people.push_back(w.person);
+  std::sort(people.begin(), people.end());
+  people.erase(std::unique(people.begin(), people.end()), people.end());
+  return people;
+}
+
+SessionResult RunTeachingSession(const TeachData& data, const SessionConfig& config, std::uint64_t seed,
+                                 const std::string& person) {
+  const bool one = config.people == People::kOne;
+  if (one && person.empty()) throw std::invalid_argument("--people one: a session needs a person");
+  // The windows (indices into data.windows) performed while teaching, and those held back.
+  std::array<std::vector<std::size_t>, kGestureCount> windows;
+  std::array<std::vector<std::size_t>, kGestureCount> held;
+  for (std::size_t i = 0; i < data.windows.size(); ++i) {
+    const GestureWindow& w = data.windows[i];
+    if (!one || w.person == person) windows[static_cast<std::size_t>(w.gesture)].push_back(i);
+  }
+  if (one) {  // split once, before the session: about a third of each gesture held back
+    Rng split(seed, 0x7EAC6);
+    for (std::size_t g = 0; g < kGestureCount; ++g) {
+      Shuffle(windows[g], split);
+      const std::size_t n = windows[g].size();
+      const std::size_t n_held = n >= 2 ? std::max<std::size_t>(1, n / 3) : 0;
+      held[g].assign(windows[g].end() - static_cast<std::ptrdiff_t>(n_held), windows[g].end());
+      windows[g].resize(n - n_held);
+    }
+  }
+  // The pretraining data: a stratified share of everyone, or everyone else (the scaling too).
+  Dataset others;
+  const Dataset* pretrain = &data.dataset;
+  double fraction = config.pretrain_fraction;
+  if (one) {
+    others.name = data.dataset.name + " without " + person;
+    others.descriptor = data.dataset.descriptor;
+    for (const Sample& smp : data.dataset.samples) {
+      if (smp.person != person) others.samples.push_back(smp);
+    }
+    if (others.samples.empty()) throw std::runtime_error(data.dataset.name + ": --people one needs other people to pretrain on than " + person);
+    std::vector<std::size_t> all(others.samples.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+    Rescale(others, data.options.scaling, all);
+    pretrain = &others;
+    fraction = 1.0;
+  }
 
   EngineConfig engine_config = config.engine;
-  engine_config.descriptor = data.dataset.descriptor;
+  engine_config.descriptor = pretrain->descriptor;
   auto engine = std::make_unique<GngEngine>();
   if (engine->Init(engine_config, seed) != Status::kOk) throw std::invalid_argument("invalid engine configuration");
-  PretrainForTeaching(*engine, data.dataset, config.pretrain_epochs, config.pretrain_fraction, seed);
+  PretrainForTeaching(*engine, *pretrain, config.pretrain_epochs, fraction, seed);
 
   SimulatedTeacher teacher(config.teacher, seed);
   Rng pick(seed, 0x7EAC4);  // which gesture, which window: as the page's buttons pick
+  std::array<std::size_t, kGestureCount> blocked_order{};
+  for (std::size_t g = 0; g < kGestureCount; ++g) blocked_order[g] = g;
+  if (config.order == Order::kBlocked) {
+    Rng order(seed, 0x7EAC7);
+    beckon::Shuffle(blocked_order.data(), blocked_order.size(), order);
+  }
   const double tolerance = config.teacher.Tolerance();
   SessionResult result;
+  result.person = person;
+  std::vector<bool> performed(data.windows.size(), false);
   std::array<int, kGestureCount> streak{};
   std::array<bool, kGestureCount> open{};
   for (std::size_t g = 0; g < kGestureCount; ++g) open[g] = !windows[g].empty();
@@ -120,12 +184,19 @@ SessionResult RunTeachingSession(const TeachData& data, const SessionConfig& con
       if (open[g]) candidates[n++] = g;
     }
     if (n == 0) break;
-    const std::size_t g = candidates[pick.Below(static_cast<std::uint32_t>(n))];
-    const auto& of = windows[g];
-    const GestureWindow& w = *of[of.size() == 1 ? 0 : pick.Below(static_cast<std::uint32_t>(of.size()))];
-    for (const Point3& p : w.frames) {
-      if (engine->PushFrame(Vec3(p[0], p[1], p[2])) != Status::kOk) throw std::runtime_error(w.origin + ": a frame was refused");
+    std::size_t g = 0;
+    if (config.order == Order::kBlocked) {
+      for (std::size_t k = kGestureCount; k-- > 0;) {
+        if (open[blocked_order[k]]) g = blocked_order[k];
+      }
+    } else {
+      g = candidates[pick.Below(static_cast<std::uint32_t>(n))];
     }
+    const auto& of = windows[g];
+    const std::size_t wi = of[of.size() == 1 ? 0 : pick.Below(static_cast<std::uint32_t>(of.size()))];
+    const GestureWindow& w = data.windows[wi];
+    performed[wi] = true;
+    if (PushWindow(*engine, w.frames, w.body) != Status::kOk) throw std::runtime_error(w.origin + ": a frame was refused");
     Decision d;
     if (engine->Decide(&d) != Status::kOk) throw std::runtime_error(w.origin + ": the engine cannot decide");
     const Reached reached = ReachedPose(d.action);
@@ -150,6 +221,25 @@ SessionResult RunTeachingSession(const TeachData& data, const SessionConfig& con
   for (GestureOutcome& out : result.gestures) {
     if (!out.taught) out.presses = config.max_presses;
   }
+  // After: what the robot does on performances the session did not show it, unrewarded.
+  for (std::size_t g = 0; g < kGestureCount; ++g) {
+    std::vector<std::size_t> later = held[g];
+    if (!one) {
+      for (std::size_t wi : windows[g]) {
+        if (!performed[wi]) later.push_back(wi);
+      }
+    }
+    GestureOutcome& out = result.gestures[g];
+    for (std::size_t wi : later) {
+      const GestureWindow& w = data.windows[wi];
+      Decision d;
+      if (PushWindow(*engine, w.frames, w.body) != Status::kOk || engine->Decide(&d) != Status::kOk) {
+        throw std::runtime_error(w.origin + ": the engine cannot decide");
+      }
+      ++out.held_back;
+      out.after_right += GoalDistance(ReachedPose(d.action), kTableIGoals[g]) <= tolerance ? 1 : 0;
+    }
+  }
   return result;
 }
 
@@ -169,6 +259,11 @@ std::array<GestureSummary, kGestureCount> RunTeachingSessions(const TeachData& d
                                                               const std::function<void(int)>& progress,
                                                               std::vector<SessionResult>* sessions) {
   if (runs < 1) throw std::invalid_argument("runs must be at least 1");
+  const std::vector<std::string> people = config.people == People::kOne ? PeopleOf(data) : std::vector<std::string>{};
+  if (config.people == People::kOne && people.size() < 2) {
+    throw std::runtime_error(data.dataset.name + ": --people one needs recordings of at least two people (MSRC-12's _pNN files); found " +
+                             std::to_string(people.size()));
+  }
   std::vector<SessionResult> results(static_cast<std::size_t>(runs));
   std::atomic<int> next{0};
   std::atomic<int> finished{0};
@@ -179,7 +274,8 @@ std::array<GestureSummary, kGestureCount> RunTeachingSessions(const TeachData& d
   auto worker = [&](bool reporter) {
     for (int i = next++; i < runs; i = next++) {
       try {
-        results[static_cast<std::size_t>(i)] = RunTeachingSession(data, config, seed + static_cast<std::uint64_t>(i));
+        const std::string person = people.empty() ? std::string() : people[static_cast<std::size_t>(i) % people.size()];
+        results[static_cast<std::size_t>(i)] = RunTeachingSession(data, config, seed + static_cast<std::uint64_t>(i), person);
       } catch (const std::exception& e) {
         const std::lock_guard<std::mutex> lock(error_mutex);
         if (error.empty()) error = e.what();
@@ -200,10 +296,15 @@ std::array<GestureSummary, kGestureCount> RunTeachingSessions(const TeachData& d
   for (std::size_t g = 0; g < kGestureCount; ++g) {
     GestureSummary& s = summary[g];
     int taught = 0;
+    long held_back = 0;
+    long right = 0;
     for (const SessionResult& r : results) {
       s.presses.push_back(r.gestures[g].presses);
       taught += r.gestures[g].taught ? 1 : 0;
+      held_back += r.gestures[g].held_back;
+      right += r.gestures[g].after_right;
     }
+    s.after = held_back > 0 ? static_cast<double>(right) / static_cast<double>(held_back) : 0.0;
     std::sort(s.presses.begin(), s.presses.end());
     s.median = Quantile(s.presses, 0.5);
     s.p90 = Quantile(s.presses, 0.9);

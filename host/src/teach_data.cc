@@ -8,23 +8,12 @@
 
 namespace beckon::host {
 
-namespace {
-
-bool RawDescriptorOf(const std::vector<Point3>& frames, const DescriptorConfig& config, Descriptor* raw) {
-  beckon::Window w;
-  for (const Point3& p : frames) w.Push(Vec3(p[0], p[1], p[2]));
-  DescriptorScratch scratch{};
-  return ExtractInstants(w, config, scratch, raw) == Status::kOk;
-}
-
-}  // namespace
-
 namespace teach_detail {
 
 std::vector<RecordedWindow> WindowsOf(const Recording& rec, const DatasetOptions& options) {
   const JointChoice joint = JointFor(rec, options.joint);
-  std::vector<RecordedWindow> windows = CutWindows(rec, joint, options.descriptor.frame);
-  if (windows.empty()) windows.push_back(TakeWindow(rec, joint, options.descriptor.frame));
+  std::vector<RecordedWindow> windows = CutWindows(rec, joint, options.descriptor.frame, options.descriptor.kind);
+  if (windows.empty()) windows.push_back(TakeWindow(rec, joint, options.descriptor.frame, options.descriptor.kind));
   return windows;
 }
 
@@ -73,15 +62,17 @@ TeachData LoadTeachData(const std::string& spec, const DatasetOptions& options, 
     } catch (const ReadError&) {
       continue;  // LoadRecorded has listed it in dataset.skipped
     }
-    for (const RecordedWindow& w : CutWindows(rec, JointFor(rec, options.joint), options.descriptor.frame)) {
+    for (const RecordedWindow& w : CutWindows(rec, JointFor(rec, options.joint), options.descriptor.frame, options.descriptor.kind)) {
       if (!w.accepted()) continue;
       const std::optional<Gesture> g = options.gestures.Classify(w);
       if (!g) continue;
       GestureWindow gw;
       gw.gesture = *g;
       gw.origin = w.Describe();
+      if (!RawDescriptorOf(w, options.descriptor, &gw.raw)) continue;
       gw.frames = w.frames;
-      if (!RawDescriptorOf(gw.frames, options.descriptor, &gw.raw)) continue;
+      gw.body = w.body;
+      gw.person = PersonOf(file);
       t.windows.push_back(std::move(gw));
     }
   }

@@ -141,12 +141,22 @@ TeachSession::Text TeachSession::PerformLocked(Gesture g, const std::string& by)
     throw TeachError(422, "no-recording", std::string("the dataset has no recorded window of ") + GestureTitle(g));
   }
   const GestureWindow& w = *of[of.size() == 1 ? 0 : pick_rng_.Below(static_cast<std::uint32_t>(of.size()))];
-  return DecideWindowLocked(w.frames, g, w.origin, by);
+  return DecideWindowLocked(w.frames, w.body, g, w.origin, by);
 }
 
-TeachSession::Text TeachSession::DecideWindowLocked(const std::vector<Point3>& frames, std::optional<Gesture> g,
-                                                    const std::string& origin, const std::string& by) {
+TeachSession::Text TeachSession::DecideWindowLocked(const std::vector<Point3>& frames, const std::vector<BodyFrame>& body,
+                                                    std::optional<Gesture> g, const std::string& origin,
+                                                    const std::string& by) {
   if (frames.size() != kWindowFrames) throw TeachError(422, "bad-window", "a window needs 150 frames");
+  const bool statistics = engine_->config().descriptor.kind == DescriptorKind::kStatistics;
+  if (statistics && body.size() != kWindowFrames) {
+    throw TeachError(422, "bad-window", "the statistics descriptor needs both hands, both shoulders, the shoulder and hip centres in every frame");
+  }
+  for (const BodyFrame& f : statistics ? body : std::vector<BodyFrame>{}) {
+    if (CheckBodyFrame(f, engine_->config().max_abs_coordinate_m) != Status::kOk) {
+      throw TeachError(422, "bad-window", "the window holds a non-finite, out-of-range or untracked body joint");
+    }
+  }
   // The sensor's place: validate every frame first, so a refused window changes nothing.
   for (const Point3& p : frames) {
     for (float c : p) {
@@ -158,10 +168,8 @@ TeachSession::Text TeachSession::DecideWindowLocked(const std::vector<Point3>& f
       throw TeachError(422, "bad-window", "the window holds an untracked (all-zero) frame");
     }
   }
-  for (const Point3& p : frames) {
-    if (engine_->PushFrame(Vec3(p[0], p[1], p[2])) != Status::kOk) {
-      throw TeachError(500, "internal", "the engine refused a validated frame");
-    }
+  if (PushWindow(*engine_, frames, body) != Status::kOk) {
+    throw TeachError(500, "internal", "the engine refused a validated frame");
   }
   Decision d;
   const Status st = engine_->Decide(&d);
@@ -300,7 +308,7 @@ TeachAnswer TeachSession::PerformRecording(const std::string& bytes, const std::
 
   const std::lock_guard<std::mutex> lock(mutex_);
   if (auto_on_) throw TeachError(409, "auto-on", "the automatic teacher is performing: turn it off first");
-  Text performance = DecideWindowLocked(w.frames, data_.options.gestures.Classify(w), origin, "upload");
+  Text performance = DecideWindowLocked(w.frames, w.body, data_.options.gestures.Classify(w), origin, "upload");
   return AnswerLocked({{"windows", listed}, {"usable_windows", accepted.size()}}, std::move(performance));
 }
 

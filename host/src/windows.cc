@@ -45,14 +45,21 @@ std::vector<Point3> Smooth(const std::vector<Point3>& frames) {
 // The tracks a choice needs (one, or both hands), all on the recording's shared time base.
 struct ChoiceTracks {
   std::vector<Track> tracks;
+  std::vector<Track> body;  // DescriptorKind::kStatistics: the joints of a BodyFrame, in its order
   std::string error;  // why there are none
 };
 
+// The joints of a BodyFrame, in the order of its members.
+constexpr Joint kBodyJoints[] = {Joint::kHandLeft, Joint::kHandRight, Joint::kShoulderLeft,
+                                 Joint::kShoulderRight, Joint::kShoulderCenter, Joint::kHipCenter};
+
 Track BodyRelativeTrack(const Recording& recording, const Track& joint, const Track& hip, const Track& shoulder);
 
-ChoiceTracks TracksFor(const Recording& recording, const JointChoice& choice, DescriptorFrame frame) {
+ChoiceTracks TracksFor(const Recording& recording, const JointChoice& choice, DescriptorFrame frame,
+                       DescriptorKind kind) {
   ChoiceTracks out;
   try {
+    if (kind == DescriptorKind::kStatistics) out.body = BodyTracks(recording);
     if (choice.is_active_hand()) {
       out.tracks.push_back(Resample(recording, Joint::kHandLeft));
       out.tracks.push_back(Resample(recording, Joint::kHandRight));
@@ -66,6 +73,7 @@ ChoiceTracks TracksFor(const Recording& recording, const JointChoice& choice, De
     }
   } catch (const std::invalid_argument& e) {
     out.tracks.clear();
+    out.body.clear();
     out.error = e.what();
   }
   return out;
@@ -116,7 +124,16 @@ RecordedWindow Cut(const Recording& recording, const ChoiceTracks& tracks, const
   }
   window.first_frame = first;
 
-  for (const Track& track : tracks.tracks) {
+  std::vector<const Track*> checked;
+  for (const Track& track : tracks.tracks) checked.push_back(&track);
+  for (const Track& track : tracks.body) checked.push_back(&track);
+  for (const Track* each : checked) {
+    const Track& track = *each;
+    if (track.size() != n) {
+      window.joint = track.joint;
+      return Reject(window, WindowStatus::kNoJoint, std::string(JointName(track.joint)) + " resamples to other frames than " +
+                                                        std::string(JointName(base.joint)));
+    }
     std::optional<std::size_t> lo;
     std::size_t hi = 0;
     for (std::size_t i = 0; i < kWindowFrames; ++i) {
@@ -133,6 +150,7 @@ RecordedWindow Cut(const Recording& recording, const ChoiceTracks& tracks, const
                          std::to_string(*lo) + ".." + std::to_string(hi) + ", " + Seconds(offset_s(*lo)) + " to " +
                          Seconds(offset_s(hi)) + ")";
     if (choice.is_active_hand()) reason += "; active-hand needs both hands";
+    if (!tracks.body.empty()) reason += "; the statistics descriptor needs both hands, both shoulders, the shoulder and hip centres";
     window.joint = track.joint;
     return Reject(window, WindowStatus::kGap, reason);
   }
@@ -142,6 +160,10 @@ RecordedWindow Cut(const Recording& recording, const ChoiceTracks& tracks, const
     return std::vector<Point3>(begin, begin + static_cast<std::ptrdiff_t>(kWindowFrames));
   };
   window.frames = slice(tracks.tracks.back());  // the named joint, or HAND_RIGHT for active-hand
+  if (!tracks.body.empty()) {
+    window.body.resize(kWindowFrames);
+    for (std::size_t i = 0; i < kWindowFrames; ++i) (void)BodyFrameAt(tracks.body, first + i, &window.body[i]);
+  }
   window.joint = tracks.tracks.back().joint;
   if (choice.is_active_hand()) {
     std::vector<Point3> left = slice(tracks.tracks.front());
@@ -301,23 +323,44 @@ std::string RecordedWindow::Describe() const {
   return out + reason;
 }
 
-std::vector<RecordedWindow> TagWindows(const Recording& recording, const JointChoice& choice, DescriptorFrame frame) {
-  const ChoiceTracks tracks = TracksFor(recording, choice, frame);
+std::vector<Track> BodyTracks(const Recording& recording) {
+  std::vector<Track> out;
+  for (Joint j : kBodyJoints) out.push_back(Resample(recording, j));
+  return out;
+}
+
+bool BodyFrameAt(const std::vector<Track>& body, std::size_t k, BodyFrame* out) {
+  Vec3* joints[] = {&out->hand_left, &out->hand_right, &out->shoulder_left, &out->shoulder_right, &out->shoulder_centre,
+                    &out->hip_centre};
+  if (body.size() != 6) return false;
+  for (std::size_t j = 0; j < 6; ++j) {
+    if (k >= body[j].size() || body[j].valid[k] == 0) return false;
+    const Point3& p = body[j].positions[k];
+    *joints[j] = Vec3(p[0], p[1], p[2]);
+  }
+  return true;
+}
+
+std::vector<RecordedWindow> TagWindows(const Recording& recording, const JointChoice& choice, DescriptorFrame frame,
+                                       DescriptorKind kind) {
+  const ChoiceTracks tracks = TracksFor(recording, choice, frame, kind);
   std::vector<RecordedWindow> windows;
   windows.reserve(recording.tags.size());
   for (const Tag& tag : recording.tags) windows.push_back(Cut(recording, tracks, choice, tag));
   return windows;
 }
 
-RecordedWindow TakeWindow(const Recording& recording, const JointChoice& choice, DescriptorFrame frame) {
-  return Cut(recording, TracksFor(recording, choice, frame), choice, std::nullopt);
+RecordedWindow TakeWindow(const Recording& recording, const JointChoice& choice, DescriptorFrame frame,
+                          DescriptorKind kind) {
+  return Cut(recording, TracksFor(recording, choice, frame, kind), choice, std::nullopt);
 }
 
-std::vector<RecordedWindow> CutWindows(const Recording& recording, const JointChoice& choice, DescriptorFrame frame) {
+std::vector<RecordedWindow> CutWindows(const Recording& recording, const JointChoice& choice, DescriptorFrame frame,
+                                       DescriptorKind kind) {
   const bool tagged = recording.format == StreamFormat::kMsrc12 ||
                       (recording.format == StreamFormat::kBeckonCsv && !recording.tags.empty());
-  if (tagged) return TagWindows(recording, choice, frame);
-  return {TakeWindow(recording, choice, frame)};
+  if (tagged) return TagWindows(recording, choice, frame, kind);
+  return {TakeWindow(recording, choice, frame, kind)};
 }
 
 double SmoothedPathLength(const std::vector<Point3>& frames) {

@@ -74,7 +74,15 @@ enum class Spread : std::uint8_t {
   kNeighbours,  ///< its GNG neighbours (kNN: its k nearest)
   kComponent,   ///< its connected GNG component, nearest in hops first (kNN: its k nearest)
   kTaught,      ///< every taught action, nearest taught node to the input first, each tried once
+  /// kTaught's adoption, and the walk to follow is the newest among the kFollowNearest nodes
+  /// nearest to the input in descriptor space, not among the GNG neighbours of s: under a
+  /// descriptor that separates gestures, one gesture's nodes then search as one.
+  kNearest,
 };
+/// kNearest: how many of the nodes nearest to the input may carry the walk a decision follows.
+inline constexpr std::size_t kFollowNearest = 16;
+/// Whether spread s adopts taught actions, each cell once (kTaught and kNearest).
+constexpr bool AdoptsTaught(Spread s) { return s == Spread::kTaught || s == Spread::kNearest; }
 
 /// The heading of the negative branch.
 enum class HeadingSearch : std::uint8_t {
@@ -177,9 +185,10 @@ static_assert(sizeof(Decision) == 36, "Decision has no implicit padding");
 
 /// "trained", "extend", "correct", "adopt".
 const char* BranchName(Branch b);
-/// "none", "neighbours", "component", "taught" (the names `--spread` takes).
+/// "none", "neighbours", "component", "taught", "nearest" (the names `--spread` takes).
 const char* SpreadName(Spread s);
-inline constexpr Spread kSpreads[] = {Spread::kNone, Spread::kNeighbours, Spread::kComponent, Spread::kTaught};
+inline constexpr Spread kSpreads[] = {Spread::kNone, Spread::kNeighbours, Spread::kComponent, Spread::kTaught,
+                                      Spread::kNearest};
 /// "random", "alternate", "region" (the names `--search` takes).
 const char* HeadingSearchName(HeadingSearch s);
 inline constexpr HeadingSearch kHeadingSearches[] = {HeadingSearch::kRandom, HeadingSearch::kAlternate, HeadingSearch::kRegion};

@@ -77,7 +77,8 @@ class GngModel {
   actions::ClusterHint Hint(const Descriptor& xi, NodeIndex s, const LearnerConfig& learner) const {
     if (s == kNoNode || learner.spread == Spread::kNone) return {};
     actions::ClusterHint hint = Cluster(s, learner.spread == Spread::kComponent ? kCapacity : 1U);
-    if (learner.spread == Spread::kTaught) hint.adopt = NearestTaught(xi, s, learner);
+    if (learner.spread == Spread::kNearest) return Near(xi, s, learner);
+    if (AdoptsTaught(learner.spread)) hint.adopt = NearestTaught(xi, s, learner);
     return hint;
   }
 
@@ -115,6 +116,39 @@ class GngModel {
           }
         });
       }
+    }
+    return hint;
+  }
+
+  // kNearest: of the kFollowNearest alive nodes nearest to xi (ties: the lower slot), the
+  // nearest trained one whose action's cell s has not tried, and the untrained one with the
+  // newest stamp (none if no such node was ever answered).
+  actions::ClusterHint Near(const Descriptor& xi, NodeIndex s, const LearnerConfig& learner) const {
+    NodeIndex near[kFollowNearest];
+    float near_d[kFollowNearest];
+    std::size_t n = 0;
+    for (std::size_t j = 0; j < kCapacity; ++j) {
+      if (!gng_.alive(j)) continue;
+      const float d = (gng_.weight(j) - xi).squaredNorm();
+      if (n == kFollowNearest && !(d < near_d[n - 1])) continue;
+      std::size_t k = n < kFollowNearest ? n++ : n - 1;
+      for (; k > 0 && d < near_d[k - 1]; --k) {
+        near[k] = near[k - 1];
+        near_d[k] = near_d[k - 1];
+      }
+      near[k] = static_cast<NodeIndex>(j);
+      near_d[k] = d;
+    }
+    actions::ClusterHint hint;
+    for (std::size_t k = 0; k < n; ++k) {
+      const NodeIndex j = near[k];
+      if (actions_.trained(j)) {
+        const bool tried = (actions_.tried(s) >> actions::TaughtCell(actions_.pose(j), learner) & 1U) != 0U;
+        if (hint.adopt == kNoNode && j != s && !tried) hint.adopt = j;
+        continue;
+      }
+      if (actions_.stamp(j) == 0U) continue;
+      if (hint.follow == kNoNode || actions_.stamp(j) > actions_.stamp(hint.follow)) hint.follow = j;
     }
     return hint;
   }
@@ -231,7 +265,7 @@ class KnnModel {
       for (std::size_t i = 1; i < count; ++i) {
         const NodeIndex m = members[i];
         if (actions_.trained(m)) {
-          const bool tried = learner.spread == Spread::kTaught &&
+          const bool tried = AdoptsTaught(learner.spread) &&
                              (actions_.tried(members[0]) >> actions::TaughtCell(actions_.pose(m), learner) & 1U) != 0U;
           if (hint.adopt == kNoNode && !tried) hint.adopt = m;
         } else if (actions_.stamp(m) != 0U && (hint.follow == kNoNode || actions_.stamp(m) > actions_.stamp(hint.follow))) {

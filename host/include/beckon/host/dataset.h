@@ -53,7 +53,12 @@ struct Sample {
   Descriptor scaled = Descriptor::Zero();  ///< [0, 1] with the dataset's ranges
   Gesture type = Gesture::kComeCloser;
   std::string origin;  ///< where it came from (file:line, "ideal #n")
+  std::string person;  ///< who performed it (PersonOf its recording; "" for the ideal dataset)
 };
+
+/// Who performed a recording: an MSRC-12 file's subject ("P1_1_3_p06.csv" -> "p06"), else the
+/// file's stem (one take, one person).
+std::string PersonOf(const std::string& path);
 
 struct Dataset {
   std::string name;
@@ -102,6 +107,36 @@ std::optional<Recording> ReadOrSkip(const std::string& file, StreamFormat format
 Dataset LoadRecorded(const std::string& path, const DatasetOptions& options);
 /// The same over a chosen list of files (a split by subject); `path` names the dataset.
 Dataset LoadRecorded(const std::string& path, const std::vector<std::string>& files, const DatasetOptions& options);
+
+/// The raw descriptor of an accepted window in config's kind (its frames, or for
+/// DescriptorKind::kStatistics its body frames); false if the window lacks what it needs.
+bool RawDescriptorOf(const RecordedWindow& window, const DescriptorConfig& config, Descriptor* raw);
+
+/// Pushes a window into an engine's window for the engine's descriptor kind: the followed
+/// joint's frames (PushFrame), or for DescriptorKind::kStatistics the body frames (PushBody).
+/// kOk, or the first refusal (kWindowNotFull when the window lacks the frames the kind needs).
+template <class EngineT>
+Status PushWindow(EngineT& engine, const std::vector<Point3>& frames, const std::vector<BodyFrame>& body) {
+  if (engine.config().descriptor.kind == DescriptorKind::kStatistics) {
+    if (body.size() != kWindowFrames) return Status::kWindowNotFull;
+    for (const BodyFrame& f : body) BECKON_TRY(engine.PushBody(f));
+    return Status::kOk;
+  }
+  if (frames.size() != kWindowFrames) return Status::kWindowNotFull;
+  for (const Point3& p : frames) BECKON_TRY(engine.PushFrame(Vec3(p[0], p[1], p[2])));
+  return Status::kOk;
+}
+
+/// Fits config's scaling on raw descriptors: the instants' ranges (`mode`), or each statistics
+/// feature's mean and population standard deviation (a feature that never varies keeps scale 1).
+/// Throws, naming `name`, when there is nothing to fit or no range.
+void FitScaling(const std::vector<const Descriptor*>& raws, Scaling mode, const std::string& name, DescriptorConfig* config);
+
+/// Fits d's scaling (the instants' ranges in `mode`, or the statistics' feature scaling) on the
+/// samples `fit` (indices into d.samples) and scales every sample with it: a pretraining set
+/// fits the scaling a person's performances are then described in. Throws if `fit` is empty
+/// or spans no range.
+void Rescale(Dataset& d, Scaling mode, const std::vector<std::size_t>& fit);
 
 /// Medoid (in raw descriptor space) of the samples of type g; throws if there are none.
 Descriptor Medoid(const Dataset& d, Gesture g);

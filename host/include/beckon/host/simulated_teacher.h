@@ -91,6 +91,24 @@ void PretrainForTeaching(GngEngine& engine, const Dataset& dataset, int epochs, 
 /// the spawn (a wall stops the turtle short of an action outside the world).
 Reached ReachedPose(const beckon::Pose& action);
 
+/// Who a session's person is (`--people`).
+enum class People {
+  kAll,  ///< everyone's windows pooled, the GNG pretrained on a stratified share of them
+  kOne,  ///< one person of the data: the GNG pretrained on the others' windows (and the scaling
+         ///< fitted on them), the person's repetitions split once into those performed while
+         ///< teaching and about a third held back
+};
+/// In what order a session's person performs (`--order`).
+enum class Order {
+  kInterleaved,  ///< a random gesture not yet taught, each time
+  kBlocked,      ///< one gesture until it is taught, then the next (as the page invites)
+};
+/// "all" / "one", "interleaved" / "blocked"; nullopt for anything else.
+std::optional<People> ParsePeople(const std::string& name);
+std::optional<Order> ParseOrder(const std::string& name);
+const char* PeopleName(People p);
+const char* OrderName(Order o);
+
 struct SessionConfig {
   EngineConfig engine;  ///< learner and GNG; the descriptor ranges come from the data
   TeacherConfig teacher;
@@ -99,12 +117,19 @@ struct SessionConfig {
   int max_presses = 2000;  ///< per gesture: a gesture not taught by then counts as not taught
   int taught_streak = 3;   ///< performances in a row within the tolerance
   bool trace = false;      ///< keep every performance in SessionResult::trace
+  People people = People::kAll;
+  Order order = Order::kInterleaved;
 };
 
 struct GestureOutcome {
   int presses = 0;          ///< good + bad + done until taught (max_presses if not taught)
   int performances = 0;     ///< performances of it, silent ones included
   bool taught = false;
+  /// After the session: performances held back from it (People::kOne: the person's held-back
+  /// repetitions; kAll: every window of the gesture not performed in the session) and how many
+  /// of them end within the tolerance when performed once more, unrewarded.
+  int held_back = 0;
+  int after_right = 0;
 };
 
 /// One performance of a session, as it happened (SessionConfig::trace).
@@ -121,20 +146,29 @@ struct TracedPerformance {
 
 struct SessionResult {
   std::array<GestureOutcome, kGestureCount> gestures{};
+  std::string person;  ///< People::kOne: whose session it was
   std::vector<TracedPerformance> trace;  ///< empty unless SessionConfig::trace
 };
 
-/// One seeded session over data.windows (the recorded windows of each gesture).
-SessionResult RunTeachingSession(const TeachData& data, const SessionConfig& config, std::uint64_t seed);
+/// The people of a dataset's windows, sorted (People::kOne's sessions take them in turn).
+std::vector<std::string> PeopleOf(const TeachData& data);
+
+/// One seeded session over data.windows (the recorded windows of each gesture); with
+/// People::kOne, of `person` (one of PeopleOf(data)).
+SessionResult RunTeachingSession(const TeachData& data, const SessionConfig& config, std::uint64_t seed,
+                                 const std::string& person = "");
 
 struct GestureSummary {
   double median = 0.0;  ///< presses; a session that did not teach counts at max_presses
   double p90 = 0.0;
   double taught = 0.0;  ///< fraction of sessions in which it was taught
+  /// Over every session's held-back performances: the share that ends within the tolerance.
+  double after = 0.0;
   std::vector<int> presses;  ///< per session, sorted
 };
 
-/// `runs` sessions with seeds seed, seed + 1, ... on `threads` threads (>= 1); progress(done)
+/// `runs` sessions with seeds seed, seed + 1, ... (People::kOne: session i is person
+/// i mod the number of people) on `threads` threads (>= 1); progress(done)
 /// is called after each finished session, from the calling thread. With `sessions`, every
 /// session's result is kept there too, in seed order.
 std::array<GestureSummary, kGestureCount> RunTeachingSessions(const TeachData& data, const SessionConfig& config,

@@ -292,6 +292,9 @@ struct RecordedWindow {
                                     ///< chosen hand (or the hand with the gap when rejected for one)
   std::size_t first_frame = 0;      ///< track frame of window frame 0 (accepted windows)
   std::vector<Point3> frames;       ///< kWindowFrames frames if accepted, else empty
+  /// DescriptorKind::kStatistics: the body joints of the same kWindowFrames frames (metres,
+  /// sensor space), else empty.
+  std::vector<BodyFrame> body;
   WindowStatus status = WindowStatus::kAccepted;
   std::string reason;  ///< why it was rejected; for accepted windows, how it was cut
 
@@ -301,24 +304,35 @@ struct RecordedWindow {
   std::string Describe() const;
 };
 
+/// The six joints of a BodyFrame (hands, shoulders, shoulder and hip centre), each resampled
+/// (Resample) on the recording's one time base. Throws as Resample does.
+std::vector<Track> BodyTracks(const Recording& recording);
+/// Frame k of BodyTracks as a BodyFrame; false when a joint is invalid there.
+bool BodyFrameAt(const std::vector<Track>& body, std::size_t k, BodyFrame* out);
+
 /// One window per tag: the kWindowFrames frames with the tag's nearest frame at index
 /// kWindowFrames / 2, shifted inward where the track ends. Rejected (with the reason) when
 /// the track is shorter than kWindowFrames, the tag lies outside the track, the joint is
 /// absent, or a frame of the window is invalid. O(frames + tags * kWindowFrames).
 /// With DescriptorFrame::kBody every window's frames are body-relative (BodyRelativeTrack), and a
-/// recording without the body joints gives no-joint windows.
+/// recording without the body joints gives no-joint windows. With DescriptorKind::kStatistics
+/// a window also carries the six body joints (RecordedWindow::body), and a gap in any of them
+/// rejects it.
 std::vector<RecordedWindow> TagWindows(const Recording& recording, const JointChoice& choice,
-                                       DescriptorFrame frame = DescriptorFrame::kSensor);
+                                       DescriptorFrame frame = DescriptorFrame::kSensor,
+                                       DescriptorKind kind = DescriptorKind::kDynamicInstants);
 
 /// A single take: the kWindowFrames frames centred in the track (first frame
 /// (size - kWindowFrames) / 2), with the same rejections as TagWindows.
 RecordedWindow TakeWindow(const Recording& recording, const JointChoice& choice,
-                          DescriptorFrame frame = DescriptorFrame::kSensor);
+                          DescriptorFrame frame = DescriptorFrame::kSensor,
+                                       DescriptorKind kind = DescriptorKind::kDynamicInstants);
 
 /// The windows a recording yields: MSRC-12 → TagWindows; Kinect v2 → {TakeWindow};
 /// beckon CSV → TagWindows if it has tags, else {TakeWindow}.
 std::vector<RecordedWindow> CutWindows(const Recording& recording, const JointChoice& choice,
-                                       DescriptorFrame frame = DescriptorFrame::kSensor);
+                                       DescriptorFrame frame = DescriptorFrame::kSensor,
+                                       DescriptorKind kind = DescriptorKind::kDynamicInstants);
 
 /// Length of the path through `frames` after one [1,4,6,4,1]/16 pass per axis with clamped
 /// ends (the active-hand measure). 0 for fewer than two frames. O(frames.size()).

@@ -57,6 +57,8 @@ struct GestureWindow {
   Gesture gesture = Gesture::kComeCloser;
   std::string origin;             ///< RecordedWindow::Describe() of where it was cut
   std::vector<Point3> frames;     ///< kWindowFrames resampled frames, metres
+  std::vector<BodyFrame> body;    ///< the same frames' body joints (DescriptorKind::kStatistics)
+  std::string person;             ///< who performed it (PersonOf its recording)
   Descriptor raw = Descriptor::Zero();  ///< its unscaled descriptor
 };
 
@@ -185,7 +187,7 @@ class TeachSession {
   // share that text (its reward, once given, is added where it is served).
   using Text = std::shared_ptr<const std::string>;
   Text PerformLocked(Gesture g, const std::string& by);
-  Text DecideWindowLocked(const std::vector<Point3>& frames, std::optional<Gesture> g, const std::string& origin,
+  Text DecideWindowLocked(const std::vector<Point3>& frames, const std::vector<BodyFrame>& body, std::optional<Gesture> g, const std::string& origin,
                           const std::string& by);
   Text EpisodeLocked(const Decision& d, const std::vector<Point3>& frames, std::optional<Gesture> g,
                      const std::string& origin, const std::string& by);
