@@ -36,8 +36,23 @@ target_compile_features(beckon_core PUBLIC cxx_std_17)
 # and the application that links it can never disagree (config.h checks the values).
 set(BECKON_MAX_NODES 100 CACHE STRING "GNG pool size of the production engine (2..1000)")
 set(BECKON_KNN_CAPACITY 512 CACHE STRING "kNN memory entries of the production engine (1..65535)")
+# The statistics descriptor (DescriptorKind::kStatistics): its window (2.7 KB) and code are
+# compiled in on the host; the Cortex-M images keep the paper's descriptor until the learner
+# units make room in their budgets (an engine without it refuses a statistics config).
+if(BECKON_BARE_METAL)
+  set(BECKON_STATISTICS_DEFAULT OFF)
+else()
+  set(BECKON_STATISTICS_DEFAULT ON)
+endif()
+option(BECKON_WITH_STATISTICS "compile the statistics descriptor into the engine" ${BECKON_STATISTICS_DEFAULT})
+if(BECKON_WITH_STATISTICS)
+  set(BECKON_WITH_STATISTICS_VALUE 1)
+else()
+  set(BECKON_WITH_STATISTICS_VALUE 0)
+endif()
 target_compile_definitions(beckon_core PUBLIC
-  BECKON_MAX_NODES=${BECKON_MAX_NODES} BECKON_KNN_CAPACITY=${BECKON_KNN_CAPACITY})
+  BECKON_MAX_NODES=${BECKON_MAX_NODES} BECKON_KNN_CAPACITY=${BECKON_KNN_CAPACITY}
+  BECKON_WITH_STATISTICS=${BECKON_WITH_STATISTICS_VALUE})
 # Precondition checks (port.h BECKON_DCHECK): off in every shipped build, on in host-dcheck.
 if(BECKON_DCHECK)
   target_compile_definitions(beckon_core PUBLIC BECKON_ENABLE_DCHECK=1)

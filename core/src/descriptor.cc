@@ -36,10 +36,16 @@ Status DescriptorConfig::Validate() const {
   if (frame != DescriptorFrame::kSensor && frame != DescriptorFrame::kBody) return Status::kInvalidConfig;
   if (kind != DescriptorKind::kDynamicInstants && kind != DescriptorKind::kStatistics) return Status::kInvalidConfig;
   if (!(pm_lambda > 0.0F && pm_lambda <= 0.25F)) return Status::kInvalidConfig;
-  for (std::size_t k = 0; k < kDescriptorDim; ++k) {
-    if (!std::isfinite(features.offset[k]) || !std::isfinite(features.scale[k]) || !(features.scale[k] > 0.0F)) {
-      return Status::kInvalidConfig;
+  if (kind == DescriptorKind::kStatistics) {
+#if BECKON_WITH_STATISTICS
+    for (std::size_t k = 0; k < kDescriptorDim; ++k) {
+      if (!std::isfinite(features.offset[k]) || !std::isfinite(features.scale[k]) || !(features.scale[k] > 0.0F)) {
+        return Status::kInvalidConfig;
+      }
     }
+#else
+    return Status::kInvalidConfig;  // not compiled in (BECKON_WITH_STATISTICS)
+#endif
   }
   for (std::size_t a = 0; a < 3; ++a) {
     if (!FiniteRange(ranges.coord_min[a], ranges.coord_max[a])) return Status::kInvalidConfig;
@@ -223,6 +229,7 @@ Descriptor NoisyCopy(const Descriptor& exemplar, float margin, Rng& rng) {
 
 Descriptor ScaleDescriptor(const Descriptor& raw, const DescriptorConfig& config) {
   Descriptor out;
+#if BECKON_WITH_STATISTICS
   if (config.kind == DescriptorKind::kStatistics) {
     const FeatureScaling& f = config.features;
     for (std::size_t k = 0; k < kDescriptorDim; ++k) {
@@ -231,6 +238,7 @@ Descriptor ScaleDescriptor(const Descriptor& raw, const DescriptorConfig& config
     }
     return out;
   }
+#endif
   const ScalingRanges& r = config.ranges;
   for (std::size_t i = 0; i < kInstants; ++i) {
     for (std::size_t a = 0; a < 3; ++a) {

@@ -169,9 +169,13 @@ void AddSpot(CLI::App& app) {
       ->check(CLI::IsMember({"spotted", "tags"}))->capture_default_str();
   AddLiveOptions(*cmd, args->live);
   AddEngineOptions(*cmd, args->engine);
-  AddDataOptions(*cmd, args->data_options, "statistics");
+  AddDataOptions(*cmd, args->data_options);
   cmd->callback([args, cmd] {
     if (args->files.empty() == args->stream.empty()) throw std::invalid_argument("give recordings to spot in, or --stream, not both");
+    if (args->data_options.descriptor == "statistics") {
+      throw std::invalid_argument("--descriptor statistics cannot spot yet: a live frame carries the followed hand, the hip "
+                                  "and the shoulder centre only; use --descriptor instants");
+    }
     host::DatasetOptions dopt = MakeDatasetOptions(args->data_options);
     const host::Joint hand = LiveHand(dopt);
     dopt.joint = host::JointChoice::Named(hand);

@@ -431,6 +431,13 @@ void AddTeach(CLI::App& app) {
       }
       host::CheckWritable(args->model);  // a FIFO, a device, a write-protected file: now, not at exit
     }
+    if (!args->stream.empty() && args->data_options.descriptor == "statistics") {
+      // A live frame carries the followed hand, the hip and the shoulder centre only.
+      if (cmd->count("--descriptor") > 0) {
+        throw std::invalid_argument("--stream spots with the paper's descriptor: leave out --descriptor statistics");
+      }
+      args->data_options.descriptor = "instants";
+    }
     const host::DatasetOptions dopt = MakeDatasetOptions(args->data_options);
     host::TeachData data = host::LoadTeachData(args->data, dopt, args->seed);
     ReportSkipped(data.dataset, args->verbose);

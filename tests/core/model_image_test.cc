@@ -957,6 +957,7 @@ TEST_CASE("model image: the medium rule is in the config, and a rule byte out of
 namespace beckon {
 namespace {
 
+#if BECKON_WITH_STATISTICS
 TEST_CASE("model image: the descriptor kind and its feature scaling are in the config (version 6)") {
   EngineConfig stats = ImageConfig();
   stats.descriptor.kind = DescriptorKind::kStatistics;
@@ -983,6 +984,7 @@ TEST_CASE("model image: an image older than version 6 describes with the paper's
   static Engine<GngModel<8>> e;
   EngineConfig config = V4Config();
   config.descriptor.kind = DescriptorKind::kStatistics;
+  for (float& s : config.descriptor.features.scale) s = 1.0F;
   REQUIRE(e.Init(config, 1) == Status::kOk);
   CHECK(LoadModelImage(e, test::kModelImageV4, sizeof test::kModelImageV4) == Status::kConfigMismatch);
   EngineConfig read;
@@ -991,6 +993,7 @@ TEST_CASE("model image: an image older than version 6 describes with the paper's
   REQUIRE(e.Init(V4Config(), 1) == Status::kOk);
   CHECK(LoadModelImage(e, test::kModelImageV4, sizeof test::kModelImageV4) == Status::kOk);
 }
+#endif
 
 }  // namespace
 }  // namespace beckon

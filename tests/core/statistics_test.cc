@@ -139,6 +139,7 @@ TEST_CASE("statistics descriptor: too few frames, bad frames") {
   CHECK(CheckBodyFrame(f, 20.0F) == Status::kInputOutOfRange);
 }
 
+#if BECKON_WITH_STATISTICS
 TEST_CASE("statistics descriptor: through the engine, PushBody then Describe scales by the features") {
   static GngEngine e;
   EngineConfig config;
@@ -165,6 +166,14 @@ TEST_CASE("statistics descriptor: through the engine, PushBody then Describe sca
   config.descriptor.features.scale[4] = 0.0F;
   CHECK(config.Validate() == Status::kInvalidConfig);
 }
+#else
+TEST_CASE("statistics descriptor: an engine compiled without it refuses a statistics config") {
+  EngineConfig config;
+  config.descriptor.kind = DescriptorKind::kStatistics;
+  for (float& s : config.descriptor.features.scale) s = 1.0F;
+  CHECK(config.Validate() == Status::kInvalidConfig);
+}
+#endif
 
 }  // namespace
 }  // namespace beckon

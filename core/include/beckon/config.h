@@ -16,6 +16,10 @@
 #define BECKON_KNN_CAPACITY 512  // kNN memory entries (spec §5 memory A holds 300 vectors)
 #endif
 
+#ifndef BECKON_WITH_STATISTICS
+#define BECKON_WITH_STATISTICS 1  // the statistics descriptor in the engine (core/CMakeLists.txt)
+#endif
+
 namespace beckon {
 
 inline constexpr std::size_t kMaxNodes = BECKON_MAX_NODES;

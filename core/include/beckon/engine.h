@@ -50,7 +50,9 @@ class Engine {
     config_ = config;
     rng_.Seed(seed);
     window_.Clear();
+#if BECKON_WITH_STATISTICS
     body_.Clear();
+#endif
     has_pending_ = false;
     rejection_ = kNoRejection;
     return model_.Init(config_.gng, config_.learner, rng_);
@@ -72,11 +74,13 @@ class Engine {
   /// (DescriptorKind::kStatistics; an engine of the paper's descriptor keeps it too, unused).
   /// Refused frames (CheckBodyFrame: non-finite, beyond max_abs_coordinate_m, a joint
   /// untracked, a torso too short to scale by) change nothing.
+#if BECKON_WITH_STATISTICS
   Status PushBody(const BodyFrame& frame) {
     BECKON_TRY(CheckBodyFrame(frame, config_.max_abs_coordinate_m));
     body_.Push(frame);
     return Status::kOk;
   }
+#endif
 
   /// Decides on the current window: descriptor, nearest entry, neighbourhood, action.
   /// kWindowNotFull changes nothing; a descriptor refused by DecideOn (non-finite or out of
@@ -104,10 +108,12 @@ class Engine {
   /// (PushFrame x 150, then this). kWindowNotFull changes nothing; writes *out only on
   /// success; uses the scratch as Describe does.
   Status DescribeUnscaled(Descriptor* out) {
+#if BECKON_WITH_STATISTICS
     if (config_.descriptor.kind == DescriptorKind::kStatistics) {
       if (!body_.full()) return Status::kWindowNotFull;
       return ExtractStatistics(body_, kWindowFrames, stats_scratch_, out);
     }
+#endif
     if (!window_.full()) return Status::kWindowNotFull;
     return ExtractInstants(window_, config_.descriptor, scratch_, out);
   }
@@ -189,7 +195,9 @@ class Engine {
 
   const EngineConfig& config() const { return config_; }
   const Window& window() const { return window_; }
+#if BECKON_WITH_STATISTICS
   const BodyWindow& body_window() const { return body_; }
+#endif
   const Model& model() const { return model_; }
   const Rng& rng() const { return rng_; }
   bool has_pending() const { return has_pending_; }
@@ -221,8 +229,10 @@ class Engine {
   EngineConfig config_{};
   Window window_;
   DescriptorScratch scratch_{};
+#if BECKON_WITH_STATISTICS
   BodyWindow body_;
   StatisticsScratch stats_scratch_{};
+#endif
   Model model_;
   Rng rng_;
   static constexpr float kNoRejection = -1.0F;

@@ -101,11 +101,11 @@ struct StatisticsScratch {
 /// (kMinStatisticsFrames..size()); kWindowNotFull for fewer. Writes *raw only on success.
 Status ExtractStatistics(const BodyWindow& window, std::size_t frames, StatisticsScratch& scratch, Descriptor* raw);
 
-/// Per-feature z-scaling: scaled[k] = (raw[k] - offset[k]) / scale[k]; every scale > 0.
+/// Per-feature z-scaling: scaled[k] = (raw[k] - offset[k]) / scale[k]. Zero bytes until fitted
+/// (a static engine stays in .bss); a statistics config needs every scale > 0.
 struct FeatureScaling {
   float offset[kDescriptorDim] = {};
-  float scale[kDescriptorDim] = {1.0F, 1.0F, 1.0F, 1.0F, 1.0F, 1.0F, 1.0F, 1.0F, 1.0F, 1.0F,
-                                 1.0F, 1.0F, 1.0F, 1.0F, 1.0F, 1.0F, 1.0F, 1.0F, 1.0F, 1.0F};
+  float scale[kDescriptorDim] = {};
 };
 
 }  // namespace beckon
