@@ -311,7 +311,8 @@ void RunSimulation(const host::TeachData& data, const host::SessionConfig& confi
     if (!trace.empty()) j["trace"] = trace;
     for (std::size_t g = 0; g < kGestureCount; ++g) {
       j["gestures"][host::GestureKey(static_cast<Gesture>(g))] = {
-          {"median", summary[g].median}, {"p90", summary[g].p90}, {"taught", summary[g].taught}, {"after", summary[g].after}};
+          {"median", summary[g].median}, {"p90", summary[g].p90}, {"taught", summary[g].taught},
+          {"after", summary[g].after ? nlohmann::json(*summary[g].after) : nlohmann::json(nullptr)}};
     }
     std::printf("%s\n", j.dump().c_str());
     return;
@@ -321,11 +322,14 @@ void RunSimulation(const host::TeachData& data, const host::SessionConfig& confi
               host::OrderName(config.order), RuleName(l.rule), preset.c_str(), config.teacher.Tolerance());
   std::printf("  %-12s %8s %8s %8s %8s\n", "gesture", "median", "p90", "taught", "after");
   for (std::size_t g = 0; g < kGestureCount; ++g) {
-    std::printf("  %-12s %8.1f %8.1f %8.2f %8.2f\n", host::GestureKey(static_cast<Gesture>(g)), summary[g].median,
-                summary[g].p90, summary[g].taught, summary[g].after);
+    char after[16] = "       -";
+    if (summary[g].after) std::snprintf(after, sizeof after, "%8.2f", *summary[g].after);
+    std::printf("  %-12s %8.1f %8.1f %8.2f %s\n", host::GestureKey(static_cast<Gesture>(g)), summary[g].median,
+                summary[g].p90, summary[g].taught, after);
   }
   std::printf("presses until taught (good + bad + done; a gesture not taught within %d presses counts as %d); after: the\n"
-              "share of performances held back from the session (%s) that end within the tolerance once it ends\n",
+              "share of performances held back from the session (%s) that end within the tolerance once it ends\n"
+              "('-': none was held back)\n",
               config.max_presses, config.max_presses,
               config.people == host::People::kOne ? "a third of the person's repetitions" : "the windows it did not perform");
   for (const std::string& f : written) std::printf("wrote %s\n", f.c_str());
@@ -441,6 +445,12 @@ void AddTeach(CLI::App& app) {
     const host::DatasetOptions dopt = MakeDatasetOptions(args->data_options);
     host::TeachData data = host::LoadTeachData(args->data, dopt, args->seed);
     ReportSkipped(data.dataset, args->verbose);
+    // The page and the simulated stranger (--people one) pretrain on the data; the ideal
+    // dataset's copies are plenty.
+    if (const std::string warning = host::PretrainingWarning(data.dataset, host::SessionConfig{}.pretrain_fraction);
+        !warning.empty() && args->pretrain_epochs > 0) {
+      std::fprintf(stderr, "beckon teach: warning: %s\n", warning.c_str());
+    }
     host::TeachConfig config;
     config.engine = MakeEngineConfig(args->engine);
     config.engine.learner.radius = args->radius == "small"    ? Radius::kSmall

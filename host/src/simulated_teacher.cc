@@ -87,6 +87,20 @@ void PretrainForTeaching(GngEngine& engine, const Dataset& dataset, int epochs, 
   }
 }
 
+std::string PretrainingWarning(const Dataset& d, double fraction) {
+  std::string few;
+  std::size_t total = 0;
+  for (std::size_t g = 0; g < kGestureCount; ++g) {
+    const auto n = static_cast<std::size_t>(std::lround(fraction * static_cast<double>(d.CountOf(static_cast<Gesture>(g)))));
+    total += n;
+    if (n < kMinPretrainPerGesture) few += (few.empty() ? "" : ", ") + std::to_string(n) + " of " + GestureTitle(static_cast<Gesture>(g));
+  }
+  if (few.empty()) return "";
+  return "the GNG is pretrained on " + std::to_string(total) + " window(s) of " + d.name + " (" + few +
+         "): too few to separate the gestures, so a node may serve two of them and teaching one overwrites the other; "
+         "record at least " + std::to_string(kMinPretrainPerGesture) + " of each gesture";
+}
+
 Reached ReachedPose(const beckon::Pose& action) {
   TurtleSim sim;
   const MoveResult move = MoveFromSpawn(sim, kDefaultTurtle, RelativePose{action.x, action.y, action.theta});
@@ -115,6 +129,23 @@ std::vector<std::string> PeopleOf(const TeachData& data) {
   return people;
 }
 
+PersonSplit SplitPerson(const TeachData& data, const std::string& person, std::uint64_t seed) {
+  PersonSplit out;
+  for (std::size_t i = 0; i < data.windows.size(); ++i) {
+    if (data.windows[i].person == person) out.teach[static_cast<std::size_t>(data.windows[i].gesture)].push_back(i);
+  }
+  Rng split(seed, 0x7EAC6);
+  for (std::size_t g = 0; g < kGestureCount; ++g) {
+    std::vector<std::size_t>& of = out.teach[g];
+    Shuffle(of, split);
+    const std::size_t n = of.size();
+    const std::size_t n_held = n >= 2 ? std::max<std::size_t>(1, n / 3) : 0;
+    out.held[g].assign(of.end() - static_cast<std::ptrdiff_t>(n_held), of.end());
+    of.resize(n - n_held);
+  }
+  return out;
+}
+
 SessionResult RunTeachingSession(const TeachData& data, const SessionConfig& config, std::uint64_t seed,
                                  const std::string& person) {
   const bool one = config.people == People::kOne;
@@ -122,19 +153,12 @@ SessionResult RunTeachingSession(const TeachData& data, const SessionConfig& con
   // The windows (indices into data.windows) performed while teaching, and those held back.
   std::array<std::vector<std::size_t>, kGestureCount> windows;
   std::array<std::vector<std::size_t>, kGestureCount> held;
-  for (std::size_t i = 0; i < data.windows.size(); ++i) {
-    const GestureWindow& w = data.windows[i];
-    if (!one || w.person == person) windows[static_cast<std::size_t>(w.gesture)].push_back(i);
-  }
-  if (one) {  // split once, before the session: about a third of each gesture held back
-    Rng split(seed, 0x7EAC6);
-    for (std::size_t g = 0; g < kGestureCount; ++g) {
-      Shuffle(windows[g], split);
-      const std::size_t n = windows[g].size();
-      const std::size_t n_held = n >= 2 ? std::max<std::size_t>(1, n / 3) : 0;
-      held[g].assign(windows[g].end() - static_cast<std::ptrdiff_t>(n_held), windows[g].end());
-      windows[g].resize(n - n_held);
-    }
+  if (one) {
+    PersonSplit split = SplitPerson(data, person, seed);
+    windows = std::move(split.teach);
+    held = std::move(split.held);
+  } else {
+    for (std::size_t i = 0; i < data.windows.size(); ++i) windows[static_cast<std::size_t>(data.windows[i].gesture)].push_back(i);
   }
   // The pretraining data: a stratified share of everyone, or everyone else (the scaling too).
   Dataset others;
@@ -216,7 +240,7 @@ SessionResult RunTeachingSession(const TeachData& data, const SessionConfig& con
     } else if (out.presses >= config.max_presses) {
       open[g] = false;
     }
-    if (config.trace) result.trace.push_back({step, static_cast<Gesture>(g), d, r, reached, distance, out.presses, out.taught});
+    if (config.trace) result.trace.push_back({step, static_cast<Gesture>(g), wi, d, r, reached, distance, out.presses, out.taught});
   }
   for (GestureOutcome& out : result.gestures) {
     if (!out.taught) out.presses = config.max_presses;
@@ -304,7 +328,7 @@ std::array<GestureSummary, kGestureCount> RunTeachingSessions(const TeachData& d
       held_back += r.gestures[g].held_back;
       right += r.gestures[g].after_right;
     }
-    s.after = held_back > 0 ? static_cast<double>(right) / static_cast<double>(held_back) : 0.0;
+    if (held_back > 0) s.after = static_cast<double>(right) / static_cast<double>(held_back);
     std::sort(s.presses.begin(), s.presses.end());
     s.median = Quantile(s.presses, 0.5);
     s.p90 = Quantile(s.presses, 0.9);

@@ -7,6 +7,10 @@
 #include <cmath>
 
 #include "beckon/host/turtlesim.h"
+#include "shared_data.h"
+
+#include <algorithm>
+#include <iterator>
 
 namespace bh = beckon::host;
 
@@ -141,4 +145,68 @@ TEST_CASE("teaching sessions: seeded, and the few-rewards learner needs fewer pr
   const auto summary = bh::RunTeachingSessions(IdealData(), few, 4, 3, 2);
   CHECK(summary[0].presses.size() == 4);
   CHECK(summary[0].taught == 1.0);
+}
+
+TEST_CASE("simulated teacher: pretraining on nine windows warns, on enough of each gesture it does not") {
+  beckon::host::Dataset d;
+  d.name = "nine";
+  for (int i = 0; i < 9; ++i) {
+    beckon::host::Sample s;
+    s.type = static_cast<beckon::Gesture>(i % 3);
+    d.samples.push_back(s);
+  }
+  const std::string warning = beckon::host::PretrainingWarning(d, 1.0);
+  CHECK(warning.find("9 window(s) of nine") != std::string::npos);
+  CHECK(warning.find("3 of come closer") != std::string::npos);
+  CHECK(warning.find("too few to separate") != std::string::npos);
+  for (int i = 0; i < 81; ++i) {
+    beckon::host::Sample s;
+    s.type = static_cast<beckon::Gesture>(i % 3);
+    d.samples.push_back(s);
+  }
+  CHECK(beckon::host::PretrainingWarning(d, 1.0).empty());
+  CHECK_FALSE(beckon::host::PretrainingWarning(d, 0.2).empty());  // 6 of each in the teach split
+}
+
+TEST_CASE("simulated teacher: --people one holds back a third of the person's repetitions, never performed while teaching") {
+  BECKON_NEEDS_SHARED("msrc12");
+  bh::DatasetOptions options;
+  options.descriptor.kind = beckon::DescriptorKind::kStatistics;
+  static const bh::TeachData data = bh::LoadTeachData(beckon::test::SharedDataDir() + "/msrc12", options, 1);
+  const std::vector<std::string> people = bh::PeopleOf(data);
+  REQUIRE(people.size() == 10);
+  CHECK(people.front() == "p01");
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    for (const std::string& person : people) {
+      const bh::PersonSplit split = bh::SplitPerson(data, person, seed);
+      for (std::size_t g = 0; g < beckon::kGestureCount; ++g) {
+        std::vector<std::size_t> teach = split.teach[g];
+        std::vector<std::size_t> held = split.held[g];
+        std::sort(teach.begin(), teach.end());
+        std::sort(held.begin(), held.end());
+        std::vector<std::size_t> both;
+        std::set_intersection(teach.begin(), teach.end(), held.begin(), held.end(), std::back_inserter(both));
+        CHECK(both.empty());
+        const std::size_t n = teach.size() + held.size();
+        CHECK(n >= 2);
+        CHECK(held.size() == std::max<std::size_t>(1, n / 3));
+        for (std::size_t i : teach) CHECK(data.windows[i].person == person);
+        for (std::size_t i : held) CHECK(data.windows[i].person == person);
+      }
+    }
+  }
+  // A session performs only the person's teaching windows.
+  bh::SessionConfig config;
+  config.engine.learner = beckon::FewRewardsLearner();
+  config.people = bh::People::kOne;
+  config.trace = true;
+  config.pretrain_epochs = 5;
+  const bh::SessionResult r = bh::RunTeachingSession(data, config, 7, "p03");
+  const bh::PersonSplit split = bh::SplitPerson(data, "p03", 7);
+  REQUIRE_FALSE(r.trace.empty());
+  for (const bh::TracedPerformance& p : r.trace) {
+    const auto& teach = split.teach[static_cast<std::size_t>(p.gesture)];
+    CHECK(std::find(teach.begin(), teach.end(), p.window) != teach.end());
+  }
+  for (std::size_t g = 0; g < beckon::kGestureCount; ++g) CHECK(r.gestures[g].held_back == static_cast<int>(split.held[g].size()));
 }

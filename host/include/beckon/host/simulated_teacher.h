@@ -87,6 +87,14 @@ class SimulatedTeacher {
 /// stratified, `epochs` epochs in a fresh order each; no action learning).
 void PretrainForTeaching(GngEngine& engine, const Dataset& dataset, int epochs, double fraction, std::uint64_t seed);
 
+/// The fewest pretraining windows of one gesture with which a GNG separates it from the others
+/// (below it a few nodes serve two gestures, and teaching one overwrites the other).
+inline constexpr std::size_t kMinPretrainPerGesture = 10;
+
+/// A warning when pretraining on `fraction` of d (stratified, as PretrainForTeaching does)
+/// leaves a gesture fewer than kMinPretrainPerGesture windows; "" otherwise.
+std::string PretrainingWarning(const Dataset& d, double fraction);
+
 /// Where an action takes the turtle in turtlesim: the real simulator's end pose relative to
 /// the spawn (a wall stops the turtle short of an action outside the world).
 Reached ReachedPose(const beckon::Pose& action);
@@ -136,6 +144,7 @@ struct GestureOutcome {
 struct TracedPerformance {
   long step = 0;  ///< 0, 1, ... within the session
   Gesture gesture = Gesture::kComeCloser;
+  std::size_t window = 0;         ///< the window performed (index into TeachData::windows)
   Decision decision;              ///< what the engine decided (node, branch, action, base)
   std::optional<Reward> reward;   ///< nullopt: the teacher stayed silent
   Reached reached;                ///< where the turtle ended
@@ -150,6 +159,15 @@ struct SessionResult {
   std::vector<TracedPerformance> trace;  ///< empty unless SessionConfig::trace
 };
 
+/// People::kOne's split of a person's windows (indices into data.windows), per gesture: about
+/// a third of each gesture's repetitions held back (at least one of two or more), drawn with
+/// the session's seed; the rest are performed while teaching.
+struct PersonSplit {
+  std::array<std::vector<std::size_t>, kGestureCount> teach;
+  std::array<std::vector<std::size_t>, kGestureCount> held;
+};
+PersonSplit SplitPerson(const TeachData& data, const std::string& person, std::uint64_t seed);
+
 /// The people of a dataset's windows, sorted (People::kOne's sessions take them in turn).
 std::vector<std::string> PeopleOf(const TeachData& data);
 
@@ -162,8 +180,9 @@ struct GestureSummary {
   double median = 0.0;  ///< presses; a session that did not teach counts at max_presses
   double p90 = 0.0;
   double taught = 0.0;  ///< fraction of sessions in which it was taught
-  /// Over every session's held-back performances: the share that ends within the tolerance.
-  double after = 0.0;
+  /// Over every session's held-back performances: the share that ends within the tolerance;
+  /// nullopt when nothing was held back (the ideal dataset performs its one exemplar window).
+  std::optional<double> after;
   std::vector<int> presses;  ///< per session, sorted
 };
 
