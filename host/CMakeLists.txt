@@ -36,5 +36,15 @@ file(GLOB BECKON_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*
 add_executable(beckon ${BECKON_CLI_SOURCES})
 target_link_libraries(beckon PRIVATE beckon_host CLI11::CLI11 beckon_warnings beckon_sanitizers)
 set_target_properties(beckon PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-target_compile_definitions(beckon_host PRIVATE BECKON_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+# Where the binary finds its data (host::FindDataDir): <bin>/BECKON_DATA_RELATIVE in an install
+# (../share/beckon, wherever the prefix is copied), then $BECKON_DATA_DIR, then this source tree.
+include(GNUInstallDirs)
+file(RELATIVE_PATH BECKON_DATA_RELATIVE ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/beckon)
+target_compile_definitions(beckon_host PRIVATE BECKON_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  BECKON_DATA_RELATIVE="${BECKON_DATA_RELATIVE}")
 target_compile_definitions(beckon PRIVATE BECKON_VERSION="${PROJECT_VERSION}")
+
+# cmake --install: the CLI in bin/, its data in share/beckon/ (the bundled takes with their
+# licence). The teaching page is compiled into the binary.
+install(TARGETS beckon RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/beckon)

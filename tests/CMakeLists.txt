@@ -15,7 +15,7 @@ else()
     add_test(NAME consumer_${mode}
       COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DBECKON_BUILD_DIR=${PROJECT_BINARY_DIR}
               -DBECKON_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer
-              "-DGENERATOR=${CMAKE_GENERATOR}" -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+              "-DGENERATOR=${CMAKE_GENERATOR}" -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DWITH_CLI=${BECKON_BUILD_HOST}
               -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
     set_tests_properties(consumer_${mode} PROPERTIES TIMEOUT 600)
   endforeach()

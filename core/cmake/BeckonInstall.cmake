@@ -2,6 +2,8 @@
 #
 #   <prefix>/include/beckon/*.h, <prefix>/include/beckon/port/port.h
 #   <prefix>/lib/libbeckon_core.a
+#   <prefix>/lib/libbeckon_port_host.a, <prefix>/include/beckon/port/host/*.h (host builds)
+#   <prefix>/bin/beckon, <prefix>/share/beckon/kinect2-laban/ (host/CMakeLists.txt, with the CLI)
 #   <prefix>/lib/cmake/beckon/{beckonConfig,beckonConfigVersion,beckonTargets*}.cmake
 #
 # The flag sets core links privately (warnings, sanitizers) are exported too, because a
@@ -21,6 +23,15 @@ install(TARGETS beckon_core beckon_port_interface beckon_warnings beckon_sanitiz
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/core/include/ ${PROJECT_SOURCE_DIR}/port/include/
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
   FILES_MATCHING PATTERN "*.h")
+
+# The host backend (BECKON_PORT host): the hooks (assert, log to stderr) and DefaultStorage()
+# (an emulated flash), so that a host program can use beckon::ModelStore without writing a port.
+if(TARGET beckon_port_host)
+  set_target_properties(beckon_port_host PROPERTIES EXPORT_NAME port_host)
+  install(TARGETS beckon_port_host EXPORT beckonTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/port/host/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+    FILES_MATCHING PATTERN "*.h")
+endif()
 
 set(BECKON_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/beckon)
 install(EXPORT beckonTargets NAMESPACE beckon:: DESTINATION ${BECKON_CMAKE_DIR})

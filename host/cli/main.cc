@@ -5,6 +5,7 @@
 #include <exception>
 #include <string>
 
+#include "beckon/host/dataset.h"
 #include "commands.h"
 #include "usage.h"
 
@@ -15,7 +16,11 @@ int main(int argc, char** argv) {
       "Start with:   beckon demo\n"
       "Then try:     beckon experiment --data ../shared/data/msrc12 --runs 10\n"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "beckon " BECKON_VERSION);
+  // The version, and where this binary finds its data (an install: beside it; see README).
+  app.set_version_flag("--version", [] {
+    const beckon::host::DataDir data = beckon::host::FindDataDir();
+    return std::string("beckon " BECKON_VERSION "\ndata: ") + data.path + " (" + data.source + ")";
+  }, "print the version and the data folder in use, then exit");
   // Usage errors read like every other error: one line (--help still prints the full help),
   // with a hint for a near miss.
   app.failure_message([](const CLI::App* a, const CLI::Error& e) {

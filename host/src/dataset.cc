@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -271,9 +272,27 @@ Dataset MakeIdeal(const Dataset& source, const DatasetOptions& options, std::uin
   return d;
 }
 
+DataDir FindDataDir() {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path beside = (self.parent_path() / BECKON_DATA_RELATIVE).lexically_normal();
+    if (fs::is_directory(beside / "kinect2-laban", ec)) return {beside.string(), "beside the binary"};
+  }
+  if (const char* env = std::getenv("BECKON_DATA_DIR"); env != nullptr && *env != '\0') return {env, "BECKON_DATA_DIR"};
+  return {BECKON_DATA_DIR, "the source tree"};
+}
+
 std::string BundledLabanDir() {
-  if (const char* env = std::getenv("BECKON_DATA_DIR")) return std::string(env) + "/kinect2-laban";
-  return std::string(BECKON_DATA_DIR) + "/kinect2-laban";
+  const DataDir data = FindDataDir();
+  const std::string dir = data.path + "/kinect2-laban";
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    throw std::runtime_error(dir + ": no such folder (beckon's bundled takes; this folder comes from " + data.source +
+                             ": an installed beckon keeps them in <prefix>/share/beckon beside its bin/, "
+                             "BECKON_DATA_DIR names another folder that holds kinect2-laban/)");
+  }
+  return dir;
 }
 
 Split StratifiedSplit(const Dataset& d, double fraction, Rng& rng) {

@@ -12,5 +12,9 @@ else()
   add_subdirectory(${BECKON_SOURCE_DIR} beckon)
 endif()
 
+# The firmware loop with its own port (port.cc: the two hooks).
 add_executable(consumer main.cc port.cc)
 target_link_libraries(consumer PRIVATE beckon::core)
+# A host program with the packaged host backend (hooks and DefaultStorage) and the model store.
+add_executable(consumer_store store_main.cc)
+target_link_libraries(consumer_store PRIVATE beckon::core beckon::port_host)

@@ -112,7 +112,20 @@ Descriptor Medoid(const Dataset& d, Gesture g);
 /// beyond the ranges are not clamped). Exemplar = the medoid of each type.
 Dataset MakeIdeal(const Dataset& source, const DatasetOptions& options, std::uint64_t seed);
 
-/// The project's bundled Laban takes (host/data/kinect2-laban).
+/// Where beckon's data (the bundled takes, kinect2-laban/) is, and why that folder.
+struct DataDir {
+  std::string path;
+  /// "beside the binary" (<bin>/../share/beckon, an installed beckon), "BECKON_DATA_DIR" (the
+  /// environment variable), or "the source tree" (the path compiled into a build).
+  std::string source;
+};
+/// The first of: <folder of the running binary>/../share/beckon if it holds kinect2-laban/
+/// (the install layout, wherever the prefix was copied); $BECKON_DATA_DIR if set (used as
+/// given, so a wrong value is named by the error); the source tree's host/data.
+DataDir FindDataDir();
+
+/// The project's bundled Laban takes: FindDataDir().path + "/kinect2-laban". Throws
+/// std::runtime_error naming the folder and how it was chosen if it is missing.
 std::string BundledLabanDir();
 
 /// Indices of a per-run stratified split: `fraction` of every type (rounded) for
