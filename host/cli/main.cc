@@ -14,7 +14,8 @@ int main(int argc, char** argv) {
       "beckon - a gesture learning engine: recorded joint streams -> dynamic-instant descriptors ->\n"
       "Growing Neural Gas -> Q-Kohon action learning -> a turtlesim-compatible robot.\n\n"
       "Start with:   beckon demo\n"
-      "Then try:     beckon experiment --data ../shared/data/msrc12 --runs 10\n"};
+      "Then try:     beckon experiment --data ../shared/data/msrc12 --runs 10\n",
+      "beckon"};  // the usage lines say "beckon", not the path it was started by
   app.require_subcommand(1);
   // The version, and where this binary finds its data (an install: beside it; see README).
   app.set_version_flag("--version", [] {
@@ -25,7 +26,7 @@ int main(int argc, char** argv) {
   // with a hint for a near miss.
   app.failure_message([](const CLI::App* a, const CLI::Error& e) {
     const std::string hint = dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr ? beckon::cli::DidYouMean(*a, a->remaining(true)) : "";
-    return "beckon: error: " + std::string(e.what()) + hint + " (see --help)\n";
+    return "beckon: error: " + beckon::cli::ErrorText(*a, e) + hint + " (see --help)\n";
   });
   beckon::cli::AddDemo(app);
   beckon::cli::AddExperiment(app);
@@ -34,6 +35,7 @@ int main(int argc, char** argv) {
   beckon::cli::AddTeach(app);
   beckon::cli::AddSpot(app);
   beckon::cli::AddPlay(app);
+  beckon::cli::CheckNumbers(app);
   std::string known;
   bool found = false;
   for (const CLI::App* sub : app.get_subcommands({})) {

@@ -39,7 +39,7 @@ void AddReplay(CLI::App& app) {
       "learns from. Unlabelled recordings are decided every --hop frames. Scaling ranges come from the\n"
       "windows of the given files, or from the model with --model.\n\n"
       "Example:  beckon replay ../shared/data/msrc12/P1_1_3_p06.csv ../shared/data/msrc12/P1_1_6_p06.csv\n"
-      "          beckon replay --model robot.bkm take.csv   # continue learning from robot.bkm, save it back");
+      "          beckon replay --model robot.bkmi take.csv  # continue learning from robot.bkmi, save it back");
   cmd->add_option("files", args->files, "recordings (MSRC-12 .csv, Kinect v2 CSV, beckon CSV)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--seed", args->seed, "engine seed")->capture_default_str();
   cmd->add_option("--hop", args->hop, "frames between decisions on unlabelled recordings")->check(CLI::Range(1, 1000))->capture_default_str();

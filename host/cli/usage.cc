@@ -1,6 +1,9 @@
 #include "usage.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
 
 namespace beckon::cli {
 
@@ -21,7 +24,74 @@ std::size_t EditDistance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
+bool AllDigits(const std::string& s, std::size_t from) {
+  return s.size() > from && std::all_of(s.begin() + static_cast<std::ptrdiff_t>(from), s.end(),
+                                        [](char c) { return c >= '0' && c <= '9'; });
+}
+
+/// Drops leading zeros of the digits from `from` on (CLI11 would read "010" as octal 8).
+void DropLeadingZeros(std::string& s, std::size_t from) {
+  std::size_t first = from;
+  while (first + 1 < s.size() && s[first] == '0') ++first;
+  s.erase(from, first - from);
+}
+
+std::string CheckFloat(std::string& value) {
+  const char* begin = value.c_str();
+  char* end = nullptr;
+  const double v = std::strtod(begin, &end);
+  const bool whole = !value.empty() && end == begin + value.size() && value.find_first_of("xXpP") == std::string::npos;
+  if (!whole) return value + " is not a number";
+  if (!std::isfinite(v)) return value + " is not a finite number";
+  return "";
+}
+
+std::string CheckInt(std::string& value) {
+  const std::size_t from = !value.empty() && (value[0] == '-' || value[0] == '+') ? 1 : 0;
+  if (!AllDigits(value, from)) return value + " is not a " + (CheckFloat(value).empty() ? "whole number" : "number");
+  DropLeadingZeros(value, from);
+  return "";
+}
+
+std::string CheckUint(std::string& value) {
+  const std::size_t from = !value.empty() && value[0] == '+' ? 1 : 0;
+  if (!value.empty() && value[0] == '-' && AllDigits(value, 1)) return value + " is negative (a whole number >= 0 is needed)";
+  if (!AllDigits(value, from)) return value + " is not a " + (CheckFloat(value).empty() ? "whole number" : "number");
+  DropLeadingZeros(value, from);
+  errno = 0;
+  (void)std::strtoull(value.c_str(), nullptr, 10);
+  if (errno == ERANGE) return value + " is too large (at most 18446744073709551615)";
+  return "";
+}
+
+void CheckNumbersOf(CLI::App& app) {
+  for (CLI::Option* o : app.get_options()) {
+    // CLI11's type name, before the descriptions of the option's checks ("INT:INT in [1 - 10]").
+    const std::string full = o->get_type_name();
+    const std::string type = full.substr(0, full.find(':'));
+    if (type == "FLOAT") {
+      o->transform(CLI::Validator(CheckFloat, "", "finite number"));
+    } else if (type == "INT") {
+      o->transform(CLI::Validator(CheckInt, "", "whole number"));
+    } else if (type == "UINT") {
+      o->transform(CLI::Validator(CheckUint, "", "whole number >= 0"));
+    }
+  }
+  for (CLI::App* sub : app.get_subcommands({})) CheckNumbersOf(*sub);
+}
+
 }  // namespace
+
+void CheckNumbers(CLI::App& app) { CheckNumbersOf(app); }
+
+std::string ErrorText(const CLI::App& app, const CLI::Error& e) {
+  if (dynamic_cast<const CLI::ExtrasError*>(&e) == nullptr) return e.what();
+  const std::vector<std::string> extras = app.remaining(true);
+  if (extras.empty()) return e.what();
+  std::string text = extras.size() > 1 ? "The following arguments were not expected:" : "The following argument was not expected:";
+  for (const std::string& x : extras) text += " " + x;
+  return text;
+}
 
 std::string Nearest(const std::string& word, const std::vector<std::string>& known) {
   const std::size_t limit = word.size() >= 4 ? 2 : 1;  // a swapped pair ("dmeo") is two edits

@@ -20,4 +20,16 @@ std::string Nearest(const std::string& word, const std::vector<std::string>& kno
 /// of the subcommand being parsed (or of `app`); "" if nothing is close.
 std::string DidYouMean(const CLI::App& app, const std::vector<std::string>& unexpected);
 
+/// Checks every number option of `app` and its subcommands (CLI11's FLOAT, INT and UINT
+/// options) before CLI11's own conversion and range checks, which would wrap "-1" into an
+/// unsigned seed, saturate an overflowing one, read "010" as octal, take "nan" and call a
+/// word "not in range": FLOAT options take finite decimal numbers only; INT options whole
+/// numbers; UINT options whole numbers >= 0 that fit 64 bits. A bad value is a usage error
+/// naming the option: "--runs: two is not a number".
+void CheckNumbers(CLI::App& app);
+
+/// CLI11's "not expected" message with the arguments in the order given (CLI11 2.1 lists them
+/// in reverse); `e.what()` for any other error.
+std::string ErrorText(const CLI::App& app, const CLI::Error& e);
+
 }  // namespace beckon::cli
