@@ -394,7 +394,7 @@ void AddTeach(CLI::App& app) {
                 "teaching_<teacher>.csv in --out")->group(sg);
   cmd->add_option("--max-presses", args->sim.max_presses, "per gesture: not taught after this many presses")
       ->check(CLI::Range(1, 1000000))->capture_default_str()->group(sg);
-  cmd->add_option("--tolerance", args->sim.tolerance, "done within this distance (default: perfect 0.1, visible and noisy 0.5)")
+  cmd->add_option("--tolerance", args->sim.tolerance, "done within this distance (default: the learner's done tolerance, its step length: few-rewards 1, paper 0.1; the page's too)")
       ->check(CLI::Range(0.001, 5.0))->group(sg);
   cmd->add_option("--silence", args->sim.silence, "noisy: share of performances without a reward")->check(CLI::Range(0.0, 1.0))->capture_default_str()->group(sg);
   cmd->add_option("--flip", args->sim.flip, "noisy: share of rewards given the wrong way round")->check(CLI::Range(0.0, 1.0))->capture_default_str()->group(sg);
@@ -448,6 +448,7 @@ void AddTeach(CLI::App& app) {
       sc.engine = config.engine;
       sc.teacher.kind = *host::ParseTeacherKind(args->sim.teacher);
       if (args->sim.tolerance > 0.0) sc.teacher.tolerance = args->sim.tolerance;
+      sc.teacher = sc.teacher.For(sc.engine.learner);  // unset: the learner's, as the page's
       sc.teacher.silence = args->sim.silence;
       sc.teacher.flip = args->sim.flip;
       sc.teacher.lean = args->sim.lean;

@@ -130,7 +130,7 @@ RunOutput LearnOne(const Dataset& data, const ExperimentOptions& opt, const Lear
   std::array<std::size_t, kGestureCount> count{};
   for (std::size_t i : split.learn) ++count[static_cast<std::size_t>(data.samples[i].type)];
   std::vector<std::size_t> order = split.learn;
-  const float tolerance = opt.tolerance > 0.0 ? static_cast<float>(opt.tolerance) : learner.step_len;
+  const float tolerance = opt.tolerance > 0.0 ? static_cast<float>(opt.tolerance) : DoneTolerance(learner);
   // kNN: the memory is fixed from here on, so each sample's k nearest never change within the
   // run. They are computed once per sample instead of 250 times (identical decisions; the
   // engine checks the list).
@@ -338,7 +338,7 @@ nlohmann::json SummaryJson(const ExperimentResult& r) {
                          {"world_half_extent", lc.world_half_extent},
                          {"region_settle", lc.region_settle},
                          {"region_widen", lc.region_widen},
-                         {"tolerance", r.options.tolerance > 0.0 ? r.options.tolerance : static_cast<double>(lc.step_len)}};
+                         {"tolerance", r.options.tolerance > 0.0 ? r.options.tolerance : static_cast<double>(DoneTolerance(lc))}};
   nlohmann::json results = nlohmann::json::array();
   for (const LearnerResult& lr : r.results) {
     nlohmann::json e;

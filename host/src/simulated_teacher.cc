@@ -104,9 +104,10 @@ SessionResult RunTeachingSession(const TeachData& data, const SessionConfig& con
   if (engine->Init(engine_config, seed) != Status::kOk) throw std::invalid_argument("invalid engine configuration");
   PretrainForTeaching(*engine, data.dataset, config.pretrain_epochs, config.pretrain_fraction, seed);
 
-  SimulatedTeacher teacher(config.teacher, seed);
+  const TeacherConfig teacher_config = config.teacher.For(config.engine.learner);
+  SimulatedTeacher teacher(teacher_config, seed);
   Rng pick(seed, 0x7EAC4);  // which gesture, which window: as the page's buttons pick
-  const double tolerance = config.teacher.Tolerance();
+  const double tolerance = teacher_config.Tolerance();
   SessionResult result;
   std::array<int, kGestureCount> streak{};
   std::array<bool, kGestureCount> open{};

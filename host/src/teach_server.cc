@@ -365,7 +365,7 @@ TeachServer::TeachServer(TeachSession& session, const Limits& limits)
       });
   add("POST", "/api/undo", Body::kOptionalJson, "take back the last reward (a done too): the engine as it was before it",
       [sp](const Request&, Response& res) -> json { return SendAnswer(res, sp->Undo()); });
-  add("POST", "/api/auto", Body::kJson, "the automatic goal teacher: {\"on\": true, \"rate_hz\": 4, \"tolerance\": 0.1}",
+  add("POST", "/api/auto", Body::kJson, "the automatic goal teacher: {\"on\": true, \"rate_hz\": 4} (done within state world.tolerance)",
       [sp](const Request& req, Response& res) -> json {
         const json body = ParseJsonBody(req, false);
         if (!body.contains("on") || !body["on"].is_boolean()) throw TeachError(400, "bad-request", "\"on\" must be true or false");
@@ -376,7 +376,7 @@ TeachServer::TeachServer(TeachSession& session, const Limits& limits)
         }
         std::optional<double> tolerance;
         if (body.contains("tolerance")) {
-          if (!body["tolerance"].is_number()) throw TeachError(400, "bad-tolerance", "\"tolerance\" must be a number in [0.01, 2]");
+          if (!body["tolerance"].is_number()) throw TeachError(400, "bad-tolerance", "\"tolerance\" must be a number: the learner's (state world.tolerance)");
           tolerance = body["tolerance"].get<double>();
         }
         return SendAnswer(res, sp->SetAuto(body["on"].get<bool>(), rate, tolerance));

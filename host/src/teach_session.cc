@@ -71,7 +71,7 @@ TeachSession::TeachSession(TeachData data, const TeachConfig& config)
       config_(config),
       pick_rng_(config.seed, 0x7EAC4),
       auto_rate_hz_(config.auto_rate_hz),
-      auto_tolerance_(static_cast<double>(config.engine.learner.step_len)) {
+      auto_tolerance_(static_cast<double>(DoneTolerance(config.engine.learner))) {
   config_.engine.descriptor = data_.dataset.descriptor;
   if (config_.engine.Validate() != Status::kOk) throw std::invalid_argument("invalid engine configuration");
   if (!(config_.auto_rate_hz >= kMinAutoRate && config_.auto_rate_hz <= kMaxAutoRate)) {
@@ -225,7 +225,7 @@ TeachSession::Text TeachSession::EpisodeLocked(const Decision& d, const std::vec
   };
   if (g) {
     const Goal& goal = kTableIGoals[static_cast<std::size_t>(*g)];
-    perf["goal_teacher"] = {{"reward", RewardValue(GoalReward(d, goal, engine_->config().learner.step_len))},
+    perf["goal_teacher"] = {{"reward", RewardValue(GoalReward(d, goal, DoneTolerance(engine_->config().learner)))},
                             {"error", R4(GoalError(d.action, goal))}};
   }
   // The two long arrays are written as text, not built as a DOM (most of a performance's cost):
@@ -386,13 +386,13 @@ TeachAnswer TeachSession::SetAuto(bool on, std::optional<double> rate_hz, std::o
   if (rate_hz && !(*rate_hz >= kMinAutoRate && *rate_hz <= kMaxAutoRate)) {
     throw TeachError(400, "bad-rate", "rate_hz must lie in [0.2, 20] episodes per second");
   }
-  if (tolerance && !(*tolerance >= 0.01 && *tolerance <= 2.0)) {
-    throw TeachError(400, "bad-tolerance", "tolerance must lie in [0.01, 2] turtlesim units");
+  if (tolerance && std::fabs(*tolerance - auto_tolerance_) > 1e-6) {
+    throw TeachError(400, "bad-tolerance", "the automatic teacher says done within the learner's tolerance, " +
+                                               nlohmann::json(R4(auto_tolerance_)).dump() + " (state world.tolerance); it is not set here");
   }
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     if (rate_hz) auto_rate_hz_ = *rate_hz;
-    if (tolerance) auto_tolerance_ = *tolerance;
     if (on && !auto_on_) auto_finished_ = false;
     auto_on_ = on;
     if (on && !auto_thread_.joinable()) auto_thread_ = std::thread([this] { AutoLoop(); });

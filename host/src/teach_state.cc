@@ -136,7 +136,7 @@ nlohmann::json TeachSession::StateLocked() const {
                     {"background", {kBackground.r, kBackground.g, kBackground.b}},
                     {"pen", {kDefaultPenColor.r, kDefaultPenColor.g, kDefaultPenColor.b}},
                     {"pen_width", kDefaultPenWidth_px},
-                    {"tolerance", R4(cfg.learner.step_len)},
+                    {"tolerance", R4(DoneTolerance(cfg.learner))},
                     {"goals", goals}};
 
   const std::optional<host::TurtlePose> pose = sim_.GetPose(kDefaultTurtle);

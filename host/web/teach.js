@@ -754,16 +754,7 @@
       el('rate').value = String(a.rate_hz);
       el('rate-out').textContent = String(a.rate_hz);
     }
-    if (document.activeElement !== el('tolerance')) {
-      const t = String(a.tolerance);
-      if (![...el('tolerance').options].some((o) => o.value === t)) {
-        const o = document.createElement('option');
-        o.value = t;
-        o.textContent = t;
-        el('tolerance').append(o);
-      }
-      el('tolerance').value = t;
-    }
+    el('tolerance').textContent = String(state.world.tolerance);  // one value per learner
     el('auto-note').textContent = a.on
       ? `Teaching by itself: ${a.episodes} episodes so far. It rewards each answer by whether it got closer to the paper's goal for that gesture.`
       : a.finished
@@ -806,8 +797,7 @@
 
   async function setAuto(on) {
     const rate = Number(el('rate').value);
-    const tolerance = Number(el('tolerance').value);
-    const out = await act(() => api('POST', '/api/auto', { on, rate_hz: rate, tolerance }));
+    const out = await act(() => api('POST', '/api/auto', { on, rate_hz: rate }));
     if (out) status(on ? 'The automatic teacher is on.' : 'The automatic teacher is off.');
     else el('auto').checked = !on;
   }
@@ -818,7 +808,6 @@
   el('auto').addEventListener('change', (e) => setAuto(e.target.checked));
   el('rate').addEventListener('input', (e) => { el('rate-out').textContent = e.target.value; });
   el('rate').addEventListener('change', () => { if (state && state.auto.on) setAuto(true); });
-  el('tolerance').addEventListener('change', () => { if (state && state.auto.on) setAuto(true); });
   el('show-goals').addEventListener('change', () => drawWorld());
   el('clear-trails').addEventListener('click', () => { trails = []; drawWorld(); });
   el('save').addEventListener('click', async () => {

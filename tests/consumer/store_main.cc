@@ -39,7 +39,7 @@ int main() {
     FillWindow(taught, step);
     beckon::Decision d;
     if (!beckon::Ok(taught.Decide(&d))) return 2;
-    const beckon::Reward r = beckon::GoalReward(d, beckon::kTableIGoals[0], config.learner.step_len);
+    const beckon::Reward r = beckon::GoalReward(d, beckon::kTableIGoals[0], beckon::DoneTolerance(config.learner));
     if (!beckon::Ok(taught.Reward(r))) return 3;
     ++rewards;
   }

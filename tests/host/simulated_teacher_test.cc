@@ -62,7 +62,9 @@ TEST_CASE("simulated teachers: perfect is the goal teacher, visible judges the p
   CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(3.883F, 3.883F, 0.0F, 0.0F), short_of) == beckon::Reward::kGood);
   CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(40.0F, 40.0F, 30.0F, 30.0F), {5.5, 5.5}) == beckon::Reward::kBad);
 
-  bh::SimulatedTeacher visible(Teacher(bh::TeacherKind::kVisible), 1);
+  bh::TeacherConfig visible_config = Teacher(bh::TeacherKind::kVisible);
+  visible_config.tolerance = 0.5;
+  bh::SimulatedTeacher visible(visible_config, 1);
   // Against the previous performance of the same gesture (the spawn before the first)...
   CHECK(visible.Judge(beckon::Gesture::kComeCloser, At(2, 2, 0, 0), {2.0, 2.0}) == beckon::Reward::kGood);
   CHECK(visible.Judge(beckon::Gesture::kComeCloser, At(1, 1, 0, 0), {1.0, 1.0}) == beckon::Reward::kBad);
@@ -126,6 +128,7 @@ TEST_CASE("simulated teachers: noisy is silent, flips and leans positive at its 
 TEST_CASE("teaching sessions: seeded, and the few-rewards learner needs fewer presses than the paper's") {
   bh::SessionConfig paper;
   paper.max_presses = 3000;
+  paper.teacher.tolerance = 0.1;  // both judged alike (the default is each learner's own)
   bh::SessionConfig few = paper;
   few.engine.learner = beckon::FewRewardsLearner();
   const bh::SessionResult a = bh::RunTeachingSession(IdealData(), few, 3);

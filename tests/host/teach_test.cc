@@ -300,7 +300,7 @@ TEST_CASE("teach API: uploading a recorded stream performs its window") {
 
 TEST_CASE("teach API: the automatic teacher performs and rewards by itself") {
   Served s;
-  const json on = Body(s.Post("/api/auto", R"({"on": true, "rate_hz": 20, "tolerance": 0.5})"));
+  const json on = Body(s.Post("/api/auto", R"({"on": true, "rate_hz": 20})"));
   CHECK(on["auto"]["on"] == true);
   ExpectError(s, s.Post("/api/gesture", R"({"gesture": "stop"})"), 409, "auto-on");
   json state;

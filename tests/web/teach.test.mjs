@@ -129,7 +129,10 @@ try {
   check((await page.textContent('#learned tr:first-child .badge')) === 'trained', 'after a reload the table shows "trained"');
 
   // The automatic teacher: watch it learn for a few seconds.
-  await page.selectOption('#tolerance', '0.25');
+  // One done tolerance: the page shows the learner's, the one the automatic teacher uses.
+  state = await stateOf(page);
+  check(Number(await page.textContent('#tolerance')) === state.world.tolerance && state.auto.tolerance === state.world.tolerance,
+    `the page shows the learner's done tolerance (${state.world.tolerance}), the automatic teacher's too`);
   await page.$eval('#rate', (r) => { r.value = '12'; r.dispatchEvent(new Event('input')); r.dispatchEvent(new Event('change')); });
   await page.evaluate(() => document.activeElement && document.activeElement.blur());
   await page.keyboard.press('a');

@@ -32,6 +32,15 @@ inline constexpr Goal kTableIGoals[kGestureCount] = {
     {-3.95F, -3.95F, -2.3561945F},  // stop, 225 deg
 };
 
+/// A learner's "done" tolerance, turtlesim units: its fresh step length. Spec §3's teacher says
+/// done within one step of the goal (the paper's learner: 0.1); the few-rewards preset's first
+/// step is 1 unit, about the turtle's own length on the teaching page (45 px per unit), so
+/// "done" there is "the turtle covers the goal", what a person can judge by eye, and the region
+/// search settles boxes (region_settle 0.2) well inside it. One value per learner: the
+/// automatic teacher, the teaching page (state world.tolerance), goal_teacher, the simulated
+/// teachers and `beckon experiment` all use it unless a --tolerance says otherwise.
+constexpr float DoneTolerance(const LearnerConfig& learner) { return learner.step_len; }
+
 /// Distance in (x, y) from a pose to a goal (spec §6 per-sample error).
 float GoalError(const Pose& p, const Goal& goal);
 

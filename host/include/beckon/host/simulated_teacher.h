@@ -43,8 +43,9 @@ const char* TeacherName(TeacherKind kind);
 
 struct TeacherConfig {
   TeacherKind kind = TeacherKind::kPerfect;
-  /// "done" within this distance of the goal, turtlesim units; unset: 0.1 for perfect (the
-  /// paper's step length), 0.5 for visible and noisy.
+  /// "done" within this distance of the goal, turtlesim units; unset: the learner's
+  /// DoneTolerance (teacher.h), the value the page and its automatic teacher use (a session
+  /// sets it from its engine config; a teacher made alone takes the paper learner's 0.1).
   std::optional<double> tolerance;
   double silence = 0.3;  ///< noisy: share of performances that get no reward
   double flip = 0.1;     ///< noisy: share of good / bad rewards given the wrong way round
@@ -53,7 +54,13 @@ struct TeacherConfig {
   /// of turtlesim's 500 px window): a person calls an end they cannot tell from the last one
   /// "not better". [0, 5].
   double margin = 0.022;
-  double Tolerance() const { return tolerance ? *tolerance : (kind == TeacherKind::kPerfect ? 0.1 : 0.5); }
+  double Tolerance() const { return tolerance ? *tolerance : static_cast<double>(DoneTolerance(LearnerConfig{})); }
+  /// This teacher with the tolerance resolved for a learner: `tolerance`, else DoneTolerance(learner).
+  TeacherConfig For(const LearnerConfig& learner) const {
+    TeacherConfig c = *this;
+    if (!c.tolerance) c.tolerance = static_cast<double>(DoneTolerance(learner));
+    return c;
+  }
   /// Throws std::invalid_argument for a tolerance outside (0, 5], a margin outside [0, 5] or a
   /// share outside [0, 1].
   void Validate() const;

@@ -135,9 +135,10 @@ class TeachSession {
   /// before it, the decision pending again. Up to kUndoDepth rewards. {undone, state}.
   TeachAnswer Undo();
   static constexpr std::size_t kUndoDepth = 50;
-  /// Turns the automatic (goal) teacher on or off; rate_hz in [0.2, 20] and the tolerance
-  /// within which it says "done" in [0.01, 2] turtlesim units, when given (default: the step
-  /// length, the paper's 0.1). {auto, state}.
+  /// Turns the automatic (goal) teacher on or off; rate_hz in [0.2, 20] when given. It says
+  /// "done" within the learner's tolerance (DoneTolerance, state world.tolerance: one value for
+  /// the page, this teacher and goal_teacher); a tolerance given must be that one (400
+  /// bad-tolerance otherwise). {auto, state}.
   TeachAnswer SetAuto(bool on, std::optional<double> rate_hz, std::optional<double> tolerance = std::nullopt);
   /// Writes the model image to config.model_path (atomically). {saved, bytes, state}.
   TeachAnswer Save();
@@ -238,7 +239,7 @@ class TeachSession {
   bool auto_finished_ = false;
   bool quit_ = false;
   double auto_rate_hz_ = 4.0;
-  double auto_tolerance_ = 0.1;
+  double auto_tolerance_ = 0.1;  ///< DoneTolerance(config.engine.learner), fixed
   std::size_t auto_next_ = 0;
   std::uint64_t auto_episodes_ = 0;
   std::thread auto_thread_;
