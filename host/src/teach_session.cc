@@ -330,6 +330,11 @@ nlohmann::json TeachSession::RewardLocked(int r, const std::string& by) {
   const std::size_t row = last_->gesture ? static_cast<std::size_t>(*last_->gesture) : kUnlabelled;
   ++counts_[row][r == 1 ? 1U : r == -1 ? 2U : 3U];
   const NodeIndex n = last_->decision.node;
+  // The model's note says what the model is now (an earlier "took back the last reward" or
+  // "saved" is no longer true of it).
+  const std::string what = last_->gesture ? std::string("“") + GestureTitle(*last_->gesture) + "”" : "the recording";
+  model_note_ = r == 0 ? "taught " + what + ": node " + std::to_string(n) + " keeps this action"
+                       : std::string("learning ") + what + ": " + (r == 1 ? "good" : "bad") + " for node " + std::to_string(n);
   const auto& actions = engine_->model().actions();
   const bool alive = engine_->model().alive(n);
   nlohmann::json entry = {

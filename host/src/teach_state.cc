@@ -179,6 +179,22 @@ nlohmann::json TeachSession::StateLocked() const {
     const beckon::Pose& stored = actions.pose(n);
     const Reached& reached = last_->reached;
     const double gap = std::hypot(static_cast<double>(stored.x) - reached.x, static_cast<double>(stored.y) - reached.y);
+    // Only a rewarded trial can be compared with what the node stores: before its reward the
+    // trial is not stored at all (no warning then), and the reason must be the true one.
+    const bool differs = last_->rewarded && gap > 0.05;
+    const beckon::Pose& tried = last_->decision.action;
+    const bool stored_is_tried = std::hypot(static_cast<double>(stored.x - tried.x), static_cast<double>(stored.y - tried.y)) <= 0.05;
+    const bool has_action = std::hypot(static_cast<double>(stored.x), static_cast<double>(stored.y)) > 1e-6 || actions.trained(n);
+    std::string why;
+    if (stored_is_tried && last_->hit_wall) {
+      why = "a wall stopped the robot short of it";
+    } else if (!has_action) {
+      why = "the node has no good action yet (the start pose)";
+    } else if (stored_is_tried) {
+      why = "the turtle ends a little short of an action";
+    } else {
+      why = "the node kept its last good action";
+    }
     state["reference"] = {{"node", n},
                           {"q", R4(actions.q(n))},
                           {"reward", RewardName(actions.reward(n))},
@@ -186,12 +202,11 @@ nlohmann::json TeachSession::StateLocked() const {
                           {"action", PoseJson(actions.pose(n))},
                           {"stored", {{"x", R4(stored.x)}, {"y", R4(stored.y)}}},
                           {"reached", {{"x", R4(reached.x)}, {"y", R4(reached.y)}}},
-                          {"stored_differs", gap > 0.05},
-                          {"stored_note", gap > 0.05 ? "the stored action (" + Fixed2(stored.x) + ", " + Fixed2(stored.y) +
-                                                          ") is not where the robot ended (" + Fixed2(reached.x) + ", " +
-                                                          Fixed2(reached.y) + "): " +
-                                                          (last_->hit_wall ? "the wall stops the robot" : "the node kept its last good action")
-                                                    : std::string()},
+                          {"stored_differs", differs},
+                          {"stored_note", differs ? "the stored action (" + Fixed2(stored.x) + ", " + Fixed2(stored.y) +
+                                                        ") is not where the robot ended (" + Fixed2(reached.x) + ", " +
+                                                        Fixed2(reached.y) + "): " + why
+                                                  : std::string()},
                           {"neighbourhood", nb}};
   } else {
     state["reference"] = nullptr;

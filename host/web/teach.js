@@ -8,6 +8,7 @@
   const GESTURES = ['come_closer', 'go_away', 'stop'];
   const TITLES = { come_closer: 'come closer', go_away: 'go away', stop: 'stop' };
   const PLAYBACK = 1.6;      // motion plays this many times faster than turtlesim's real time
+  const FAST = 4;            // "fast motion": four times that
   const MAX_TRAILS = 10;     // earlier trials kept, fading
   const reduceMotion = window.matchMedia('(prefers-reduced-motion: reduce)').matches;
 
@@ -16,6 +17,7 @@
   let shownSeq = -1;         // the performance the world shows
   let current = null;        // {points, played, perf}
   let trails = [];
+  let autoWasOn = false;     // the automatic teacher was on at the last state (its end changes the status)
   let anim = null;           // {start, duration}
   let pose = { x: 5.544445, y: 5.544445, theta: 0 };
   let gngScreen = [];        // [{id, x, y, node}] for hovering
@@ -81,9 +83,10 @@
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     return ctx;
   }
+  const dprOf = (ctx) => ctx.getTransform().a;
   const worldCtx = setupCanvas(el('world'), 500, 500, false);  // sized by CSS (shrinks on narrow screens)
   const gngCanvas = el('gng');
-  let gngCtx = setupCanvas(gngCanvas, 420, 290);
+  let gngCtx = setupCanvas(gngCanvas, 420, 290, false);  // sized by CSS (shrinks on narrow screens)
   const handCtx = setupCanvas(el('hand'), 120, 96);
   const wheelCtx = setupCanvas(el('wheel'), 64, 64);
 
@@ -174,6 +177,7 @@
     const pen = state ? state.world.pen : [179, 184, 255];
     ctx.fillStyle = rgb(bg);
     ctx.fillRect(0, 0, PX, PX);
+    const labels = [];
     if (state && el('show-goals').checked) {
       const tol = Math.max(4, toPx(state.world.tolerance));
       GESTURES.forEach((key, i) => {
@@ -193,13 +197,29 @@
         ctx.beginPath();
         ctx.arc(gx, gy, tol, 0, Math.PI * 2);
         ctx.fill();
+        // The label on an opaque dark pill outside the disc: white text on it is 15:1 (AA needs
+        // 4.5), whatever lies under it (the disc, a trail, the blue world).
+        const text = `${i + 1} · ${TITLES[key]}`;
         ctx.font = '600 12px system-ui, sans-serif';
-        ctx.textAlign = 'center';
-        ctx.fillStyle = 'rgba(255, 255, 255, .85)';
+        const w = Math.ceil(ctx.measureText(text).width) + 12;
+        const h = 18;
         const below = g.abs_y > state.world.spawn.y;
-        ctx.fillText(`${i + 1} · ${TITLES[key]}`, gx, below ? gy + 32 : gy - 24);
+        const cy = below ? Math.min(PX - h / 2 - 1, gy + tol + 4 + h / 2) : Math.max(h / 2 + 1, gy - tol - 4 - h / 2);
+        const x0 = Math.round(Math.min(PX - w - 1, Math.max(1, gx - w / 2)));
+        const y0 = Math.round(cy - h / 2);
+        ctx.fillStyle = '#1d2233';
+        ctx.beginPath();
+        if (ctx.roundRect) ctx.roundRect(x0, y0, w, h, 9); else ctx.rect(x0, y0, w, h);
+        ctx.fill();
+        ctx.fillStyle = '#ffffff';
+        ctx.textAlign = 'center';
+        ctx.textBaseline = 'middle';
+        ctx.fillText(text, x0 + w / 2, y0 + h / 2 + 0.5);
+        ctx.textBaseline = 'alphabetic';
+        labels.push({ text, x: x0 * dprOf(worldCtx), y: y0 * dprOf(worldCtx), w: w * dprOf(worldCtx), h: h * dprOf(worldCtx) });
       });
     }
+    window.beckonGoalLabels = labels;  // where the labels are, in canvas pixels (the browser test reads their contrast)
     if (state) {  // the start pose
       const sx = toPx(state.world.spawn.x);
       const sy = toPy(state.world.spawn.y);
@@ -255,7 +275,7 @@
     current = { points: path, played: 0, perf };
     document.querySelectorAll('.gesture').forEach((b) => b.classList.toggle('playing', b.dataset.gesture === perf.gesture));
     const ticks = Math.max(0, path.length - 1);
-    let duration = ticks * perf.robot.dt_s * 1000 / PLAYBACK;
+    let duration = ticks * perf.robot.dt_s * 1000 / (PLAYBACK * (el('fast-motion').checked ? FAST : 1));
     if (state && state.auto.on) duration = Math.min(duration, 850 / state.auto.rate_hz);
     if (!animate || reduceMotion || ticks === 0) duration = 0;
     anim = { start: performance.now(), duration, token: (anim ? anim.token : 0) + 1 };
@@ -281,12 +301,17 @@
     const done = t >= 1;
     el('phase').textContent = done ? arrivedText() : PHASES[phaseAt(current.perf, i)];
     drawWorld();
-    showPose(!done);
     if (!done) {
+      showPose(true);
       requestAnimationFrame((next) => frame(next, token));
     } else {
       anim = null;
       document.querySelectorAll('.gesture').forEach((b) => b.classList.remove('playing'));
+      if (state) {  // the answer is shown: now it can be judged
+        renderDecision();
+        renderControls();
+      }
+      showPose(false);
     }
   }
 
@@ -397,7 +422,9 @@
       b.title = !n ? 'the dataset has no recording of this gesture' : auto ? 'the automatic teacher is performing' : '';
     });
     const pending = state && state.pending && !auto;
-    document.querySelectorAll('.reward[data-reward]').forEach((b) => { b.disabled = busy || !pending; });
+    // A reward judges what the person saw: the buttons wait until the turtle has shown its answer.
+    const shown = anim === null;
+    document.querySelectorAll('.reward[data-reward]').forEach((b) => { b.disabled = busy || !pending || !shown; });
     el('r-undo').disabled = busy || auto || !state || !state.undo || state.undo.available === 0;
     // What each button will do now (after "done" good and bad change meaning).
     const effects = state && state.buttons;
@@ -411,7 +438,7 @@
     el('load').disabled = busy || auto || !state || !state.session.model_file;
     el('save').disabled = busy || !state || !state.session.model_file;
     el('image-file').disabled = busy || auto || !state;
-    document.querySelector('.rewards').classList.toggle('waiting', !!pending);
+    document.querySelector('.rewards').classList.toggle('waiting', !!pending && shown);
   }
 
   function branchText(d) {
@@ -435,7 +462,7 @@
     const d = last.decision;
     el('d-gesture').textContent = `${last.title}${last.by === 'teacher' ? '' : ` (${last.by})`}`;
     el('d-node').textContent = `#${d.node}`;
-    el('d-branch').textContent = branchText(d);
+    el('d-branch').textContent = branchText(d) + (last.reward === 0 && d.branch !== 'trained' ? ' — then done: taught' : '');
     el('d-action').textContent = `(${fmt(d.action.x)}, ${fmt(d.action.y)}, ${deg(d.action.theta).toFixed(0)}°)`;
     el('d-q').textContent = fmt(d.q, 3);
     el('d-trained').textContent = ref ? (ref.trained ? 'yes' : 'no') : '–';
@@ -444,7 +471,9 @@
     el('d-reached').textContent = `(${fmt(end.x - s.world.spawn.x)}, ${fmt(end.y - s.world.spawn.y)})${last.robot.hit_wall ? ' — stopped at a wall' : ''}`;
     el('d-stored').textContent = ref ? `(${fmt(ref.stored.x)}, ${fmt(ref.stored.y)})${ref.stored_differs ? ` — ${ref.stored_note}` : ''}` : '–';
     el('d-stored').classList.toggle('warn', !!(ref && ref.stored_differs));
-    if (s.pending) {
+    if (s.pending && anim !== null) {
+      el('prompt').textContent = `The robot is answering “${last.title}”: watch where it ends.`;
+    } else if (s.pending) {
       el('prompt').textContent = `The robot answered “${last.title}” with node ${d.node}. Was that what you meant?`;
     } else if (last.reward !== undefined) {
       const word = last.reward === 1 ? 'good' : last.reward === -1 ? 'bad' : 'done';
@@ -749,6 +778,10 @@
   // --- auto, model -----------------------------------------------------------------------------------
   function renderAuto() {
     const a = state.auto;
+    if (autoWasOn && !a.on) {  // it ended: by itself (every gesture trained) or switched off
+      status(a.finished ? `The automatic teacher finished after ${a.episodes} episodes: every gesture is trained.` : 'The automatic teacher is off.');
+    }
+    autoWasOn = a.on;
     el('auto').checked = a.on;
     if (document.activeElement !== el('rate')) {
       el('rate').value = String(a.rate_hz);
@@ -798,7 +831,7 @@
   async function setAuto(on) {
     const rate = Number(el('rate').value);
     const out = await act(() => api('POST', '/api/auto', { on, rate_hz: rate }));
-    if (out) status(on ? 'The automatic teacher is on.' : 'The automatic teacher is off.');
+    if (out && on) status('The automatic teacher is on.');  // "off" and "finished": renderAuto
     else el('auto').checked = !on;
   }
 
@@ -809,6 +842,8 @@
   el('rate').addEventListener('input', (e) => { el('rate-out').textContent = e.target.value; });
   el('rate').addEventListener('change', () => { if (state && state.auto.on) setAuto(true); });
   el('show-goals').addEventListener('change', () => drawWorld());
+  el('fast-motion').checked = window.localStorage.getItem('beckon-fast-motion') === '1';
+  el('fast-motion').addEventListener('change', (e) => window.localStorage.setItem('beckon-fast-motion', e.target.checked ? '1' : '0'));
   el('clear-trails').addEventListener('click', () => { trails = []; drawWorld(); });
   el('save').addEventListener('click', async () => {
     const out = await act(() => api('POST', '/api/save', {}));

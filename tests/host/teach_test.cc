@@ -518,3 +518,24 @@ TEST_CASE("teach: the paper's rule stores an action beyond the wall, and the sta
   CHECK(after["reference"]["stored_note"].get<std::string>().find("wall") != std::string::npos);
   CHECK((st["last"]["robot"]["hit_wall"] == true || st["last"]["robot"]["goal_clamped"] == true));
 }
+
+TEST_CASE("teach: no stored/reached warning before the reward, and the note's reason is the true one") {
+  bh::TeachConfig config = QuickConfig();
+  config.engine.learner = beckon::FewRewardsLearner();
+  bh::TeachSession s(IdealData(), config);
+  const json st = s.Perform(beckon::Gesture::kComeCloser).Json()["state"];
+  // The fresh node stores the start pose, the robot ended a step away: only the unrewarded trial.
+  const double gap = std::hypot(st["reference"]["stored"]["x"].get<double>() - st["reference"]["reached"]["x"].get<double>(),
+                                st["reference"]["stored"]["y"].get<double>() - st["reference"]["reached"]["y"].get<double>());
+  REQUIRE(gap > 0.05);
+  CHECK(st["reference"]["stored_differs"] == false);
+  CHECK(st["reference"]["stored_note"] == "");
+  // "Bad" keeps the start pose: the note says the node has no good action, not that it kept one.
+  const json after = s.Reward(-1).Json()["state"];
+  CHECK(after["reference"]["stored_differs"] == true);
+  const std::string note = after["reference"]["stored_note"].get<std::string>();
+  CAPTURE(note);
+  CHECK(note.find("no good action yet") != std::string::npos);
+  CHECK(note.find("kept its last good action") == std::string::npos);
+  CHECK(note.find("wall") == std::string::npos);
+}

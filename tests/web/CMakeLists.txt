@@ -4,6 +4,8 @@
 #              three browser tests say SKIPPED at run time: tools/test runs it first);
 #              writes ${CMAKE_BINARY_DIR}/artifacts/teach.png
 #   teach_web_stream  beckon play into teach --stream, the page spotting (issue 10)
+#   teach_web_layout  the page at 360 ... 2560 px: widths, overlaps, buttons, axe-core, contrast (issue 23)
+#   teach_web_status  the page's statuses at every moment (issue 23)
 #   teach_tty  `beckon teach --tty` in a detached tmux session; needs `tmux`.
 # The API's error paths are doctest cases in tests/host/teach_test.cc (host_tests).
 find_program(BECKON_NODE node)
@@ -32,8 +34,22 @@ if(BECKON_NODE AND BECKON_CHROMIUM)
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(teach_web_stream PROPERTIES TIMEOUT 600 LABELS "teach;live;browser"
     ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}" SKIP_REGULAR_EXPRESSION "SKIPPED: ")
+  # Issue 23: the page at seven viewports (no overflow, no overlap, whole buttons, axe-core, the
+  # goal labels' contrast), and its statuses at every moment.
+  add_test(NAME teach_web_layout
+    COMMAND ${BECKON_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/teach_layout.test.mjs
+            --beckon $<TARGET_FILE:beckon> --artifacts ${CMAKE_BINARY_DIR}/artifacts
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(teach_web_layout PROPERTIES TIMEOUT 600 LABELS "teach;browser"
+    ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}" SKIP_REGULAR_EXPRESSION "SKIPPED: ")
+  add_test(NAME teach_web_status
+    COMMAND ${BECKON_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/teach_status.test.mjs
+            --beckon $<TARGET_FILE:beckon> --artifacts ${CMAKE_BINARY_DIR}/artifacts
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(teach_web_status PROPERTIES TIMEOUT 600 LABELS "teach;browser"
+    ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}" SKIP_REGULAR_EXPRESSION "SKIPPED: ")
 else()
-  foreach(name IN ITEMS teach_web teach_web_visible teach_web_stream)
+  foreach(name IN ITEMS teach_web teach_web_visible teach_web_stream teach_web_layout teach_web_status)
     beckon_skipped_test(${name} "needs node and chromium (and npm ci in tests/web)")
   endforeach()
 endif()
