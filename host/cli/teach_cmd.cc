@@ -141,6 +141,15 @@ void RunTty(host::TeachSession& session) {
                     (out["reward"]["trained"].get<bool>() ? " is trained." : ". Perform it again to see what it learned.");
           break;
         }
+        case 'u': {
+          const nlohmann::json out = session.Undo().body;
+          const nlohmann::json& e = out["undone"];
+          message = e.is_object() ? std::string("took back ") +
+                                        (e["reward"] == 1 ? "good" : e["reward"] == -1 ? "bad" : "done") + " for node " +
+                                        std::to_string(e["node"].get<int>()) + ": reward it again (g / b / d)"
+                                  : "took back the last reward";
+          break;
+        }
         case 'a': {
           const bool on = !session.State()["auto"]["on"].get<bool>();
           (void)session.SetAuto(on, std::nullopt);

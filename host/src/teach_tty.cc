@@ -17,6 +17,7 @@ using nlohmann::json;
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kMapCols = 44;
 constexpr int kMapRows = 22;
+constexpr int kStatusCols = 80;  ///< room the status wants beside the map
 
 std::string Format(const char* fmt, double a) {
   char buf[64];
@@ -83,6 +84,38 @@ std::vector<std::string> Map(const json& state) {
 
 std::string RewardSign(int r) { return r > 0 ? "+1" : r < 0 ? "-1" : "0"; }
 
+/// Who performed: a person's own press is "you" (the API says "teacher").
+std::string By(const std::string& by) { return by == "teacher" ? "you" : by; }
+
+/// `line` folded into lines of at most `width` characters: at spaces where it can, inside a
+/// word longer than a line where it must; continuation lines are indented by two spaces.
+/// Nothing is cut off, whatever the width (<= 0: the line as it is).
+std::vector<std::string> Wrap(const std::string& line, int width) {
+  if (width <= 0 || line.size() <= static_cast<std::size_t>(width)) return {line};
+  const std::size_t w = static_cast<std::size_t>(width);
+  const std::string indent = w > 8 ? "  " : "";
+  std::vector<std::string> out;
+  std::string rest = line;
+  bool first = true;
+  while (!rest.empty()) {
+    const std::string prefix = first ? "" : indent;
+    const std::size_t room = w - prefix.size();
+    if (rest.size() <= room) {
+      out.push_back(prefix + rest);
+      break;
+    }
+    std::size_t cut = rest.rfind(' ', room);
+    if (cut == std::string::npos || cut == 0 || rest.find_first_not_of(' ') >= cut) cut = room;  // a word longer than the line
+    std::string head = rest.substr(0, cut);
+    while (!head.empty() && head.back() == ' ') head.pop_back();
+    out.push_back(prefix + head);
+    const std::size_t next = rest.find_first_not_of(' ', cut);
+    rest = next == std::string::npos ? "" : rest.substr(next);
+    first = false;
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string RenderTty(const json& state, int width, const std::string& message) {
@@ -98,7 +131,7 @@ std::string RenderTty(const json& state, int width, const std::string& message) 
   const json& last = state["last"];
   if (last.is_object()) {
     const json& d = last["decision"];
-    text.push_back("last     #" + std::to_string(last.value("seq", 0)) + " " + Str(last, "title") + " (" + Str(last, "by") +
+    text.push_back("last     #" + std::to_string(last.value("seq", 0)) + " " + Str(last, "title") + " (" + By(Str(last, "by")) +
                    ") -> node " + std::to_string(d.value("node", 0)) + ", " + Str(d, "branch"));
     text.push_back("action   " + PoseText(d["action"]) + "   Q " + Format("%.3f", Num(d, "q")));
   } else {
@@ -161,23 +194,28 @@ std::string RenderTty(const json& state, int width, const std::string& message) 
   text.push_back("model    " + std::to_string(gng["nodes"].size()) + " nodes, " + std::to_string(gng.value("trained", 0)) +
                  " trained - file " + file);
   text.push_back("");
-  text.push_back("keys     1 2 3 perform - g good - b bad - d done - a auto - s save - q quit");
+  text.push_back("keys     1 2 3 perform - g good - b bad - d done - u undo - a auto - s save - q quit");
   text.push_back("> " + message);
 
+  // The map only where the status fits beside it unfolded (its widest line, the table, is 77
+  // columns: the map from 128 on); every line folded to the room it has: nothing is cut.
   std::string out;
-  if (width >= 100) {
+  const bool with_map = width >= kMapCols + 4 + kStatusCols;
+  const int room = with_map ? width - (kMapCols + 4) : width;
+  std::vector<std::string> folded;
+  for (const std::string& line : text) {
+    for (std::string& part : Wrap(line, room)) folded.push_back(std::move(part));
+  }
+  if (with_map) {
     const std::vector<std::string> map = Map(state);
-    const std::size_t rows = std::max(map.size(), text.size());
+    const std::size_t rows = std::max(map.size(), folded.size());
     for (std::size_t i = 0; i < rows; ++i) {
-      std::string line = Pad(i < map.size() ? map[i] : "", kMapCols + 4) + (i < text.size() ? text[i] : "");
-      if (line.size() > static_cast<std::size_t>(width)) line.resize(static_cast<std::size_t>(width));
+      std::string line = Pad(i < map.size() ? map[i] : "", kMapCols + 4) + (i < folded.size() ? folded[i] : "");
+      while (!line.empty() && line.back() == ' ') line.pop_back();
       out += line + "\n";
     }
   } else {
-    for (std::string line : text) {
-      if (width > 0 && line.size() > static_cast<std::size_t>(width)) line.resize(static_cast<std::size_t>(width));
-      out += line + "\n";
-    }
+    for (const std::string& line : folded) out += line + "\n";
   }
   return out;
 }

@@ -379,6 +379,48 @@ TEST_CASE("teach: the terminal view shows the pose and the status") {
   }
 }
 
+TEST_CASE("teach: the terminal view fits any width, cuts nothing, and says who pressed") {
+  bh::TeachSession s(IdealData(), QuickConfig());
+  (void)s.Perform(beckon::Gesture::kStop);
+  const json state = s.State();
+  // Every word the view writes at a width wide enough for every line, in order...
+  auto words = [](const std::string& text) {
+    std::vector<std::string> out;
+    std::size_t i = 0;
+    while (i < text.size()) {
+      const std::size_t start = text.find_first_not_of(" \n|+-", i);
+      if (start == std::string::npos) break;
+      const std::size_t end = text.find_first_of(" \n", start);
+      out.push_back(text.substr(start, end - start));
+      i = end == std::string::npos ? text.size() : end;
+    }
+    return out;
+  };
+  const std::string wide = bh::RenderTty(state, 99, "a message long enough to need folding on a narrow terminal, more than sixty columns");
+  CHECK(wide.find("(you)") != std::string::npos);  // a person's own press
+  CHECK(wide.find("(teacher)") == std::string::npos);
+  CHECK(wide.find("u undo") != std::string::npos);
+  CHECK(wide.find("s save - q quit") != std::string::npos);
+  const std::vector<std::string> all = words(wide);
+  for (int width : {24, 40, 60, 80, 99, 100, 120, 127, 128, 150, 200}) {
+    CAPTURE(width);
+    const std::string text =
+        bh::RenderTty(state, width, "a message long enough to need folding on a narrow terminal, more than sixty columns");
+    std::size_t longest = 0;
+    for (std::size_t start = 0; start < text.size();) {
+      const std::size_t end = text.find('\n', start);
+      longest = std::max(longest, end - start);
+      start = end + 1;
+    }
+    CHECK(longest <= static_cast<std::size_t>(width));
+    // ... is still there at every width (words longer than the width come in pieces).
+    if (width >= 40 && width < 128) CHECK(words(text) == all);  // no map below 128 columns
+    CHECK((text.find("+--------") == 0) == (width >= 128));
+    CHECK(text.find("quit") != std::string::npos);
+    CHECK(text.find("trained") != std::string::npos);
+  }
+}
+
 TEST_CASE("teach: undo takes back a reward, a done too, and leaves the engine byte for byte as before") {
   bh::TeachConfig config = QuickConfig();
   config.engine.learner.rule = beckon::UpdateRule::kMonotone;

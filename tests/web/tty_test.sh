@@ -43,7 +43,7 @@ start="$(turtle_line)"
 echo "ok   the terminal view starts at the spawn pose: $start"
 
 tm send-keys -t "$session" 1
-wait_for 'last     #1 come closer \(teacher\)'
+wait_for 'last     #1 come closer \(you\)'
 wait_for 'pending  yes'
 moved="$(turtle_line)"
 [[ "$moved" != "$start" ]] || fail "the pose did not change after performing come closer"
@@ -70,6 +70,27 @@ wait_for 'last     #3 go away'
 tm send-keys -t "$session" b
 wait_for 'rewards  good 1  bad 1  done 1'
 echo "ok   key 2 performs go away, b rewards bad"
+
+wait_for 'u undo - a auto - s save - q quit'
+tm send-keys -t "$session" u
+wait_for '> took back bad for node [0-9]+: reward it again'
+wait_for 'rewards  good 1  bad 0  done 1'
+wait_for 'pending  yes'
+echo "ok   key u takes the bad back (the keys line names it)"
+
+# Any width: at 120 and at 70 columns every line is whole (folded, not cut).
+for cols in 120 70; do
+  tm resize-window -t "$session" -x "$cols" -y 60
+  wait_for 'q quit' 10
+  wait_for 'u undo' 10
+  if [[ "$cols" -ge 80 ]]; then wait_for 'gesture +node +action \(x, y\) +Q +good +bad +done +trained' 10; fi
+  pane | grep -q 'trained' || fail "the word trained is gone at $cols columns"
+  too_long="$(pane | awk -v w="$cols" 'length($0) > w' | wc -l)"
+  [[ "$too_long" == 0 ]] || fail "$too_long line(s) wider than $cols columns"
+  pane | grep -q 'traine$' && fail "a word is cut at $cols columns"
+  echo "ok   at $cols columns nothing is cut (no line wider than the terminal; the keys line whole)"
+done
+tm resize-window -t "$session" -x 150 -y 45
 
 tm send-keys -t "$session" a
 wait_for 'auto     ON'
