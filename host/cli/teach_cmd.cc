@@ -264,19 +264,35 @@ void RunSimulation(const host::TeachData& data, const host::SessionConfig& confi
       [&](int done) { bar.Update(static_cast<std::size_t>(done), static_cast<std::size_t>(sim.runs)); }, &sessions);
   bar.Finish();
 
-  // The distribution: per gesture, the share of sessions taught within x presses.
+  // The distribution: per gesture, the share of sessions taught within x presses, a step
+  // function (an empirical CDF): 0 until the fewest presses, a rise at each session's count,
+  // flat in between, held to the widest count shown.
   std::vector<host::Series> series;
+  int widest = 0;
+  for (std::size_t g = 0; g < kGestureCount; ++g) {
+    for (int p : summary[g].presses) {
+      if (p < config.max_presses) widest = std::max(widest, p);
+    }
+  }
   for (std::size_t g = 0; g < kGestureCount; ++g) {
     host::Series s;
     s.label = host::GestureTitle(static_cast<Gesture>(g));
     s.color = host::SeriesColor(g);
-    const std::vector<int>& p = summary[g].presses;
+    const std::vector<int>& p = summary[g].presses;  // sorted
+    double share = 0.0;
+    s.x.push_back(0.0);
+    s.y.push_back(0.0);
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (p[i] >= config.max_presses) break;  // not taught: the curve stays below 1
+      s.x.push_back(p[i]);  // flat to here, then up
+      s.y.push_back(share);
+      share = static_cast<double>(i + 1) / static_cast<double>(p.size());
       s.x.push_back(p[i]);
-      s.y.push_back(static_cast<double>(i + 1) / static_cast<double>(p.size()));
+      s.y.push_back(share);
     }
-    if (!s.x.empty()) series.push_back(std::move(s));
+    s.x.push_back(widest);
+    s.y.push_back(share);
+    if (s.x.size() > 2) series.push_back(std::move(s));
   }
   std::filesystem::create_directories(sim.out);
   host::LinePlotOptions plot;

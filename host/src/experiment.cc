@@ -38,11 +38,17 @@ const char* RadiusName(Radius r) {
 
 std::string LearnerSpec::Label() const {
   if (kind == LearnerKind::kGng) return std::string("GNG ") + RadiusName(radius);
-  static const char* const kK[] = {"1", "3", "5"};
-  return std::string("kNN k=") + kK[static_cast<std::size_t>(radius)];
+  return std::string("kNN k=") + KnnK();
 }
 
-std::string LearnerSpec::Slug() const { return std::string(LearnerName(kind)) + "_" + RadiusName(radius); }
+const char* LearnerSpec::KnnK() const {
+  static const char* const kK[] = {"1", "3", "5"};
+  return kK[static_cast<std::size_t>(radius)];
+}
+
+std::string LearnerSpec::Slug() const {
+  return kind == LearnerKind::kGng ? std::string("gng_") + RadiusName(radius) : std::string("knn_k") + KnnK();
+}
 
 std::vector<LearnerSpec> AllLearners() {
   std::vector<LearnerSpec> all;
@@ -427,7 +433,7 @@ std::vector<std::string> WriteExperiment(const ExperimentResult& r, const std::s
   }
   PanelGridOptions grid;
   grid.title = "Average error per gesture type - " + DatasetDisplayName(r.dataset) + " (" + std::to_string(r.options.runs) +
-               " runs, mean +- 1 std)";
+               " runs, mean ± 1 std)";
   grid.y_label = "average error (turtlesim units)";
   grid.columns = 3;
   for (const std::string& f : PlotPanels(out_dir + "/learning_curves", panels, grid)) written.push_back(f);
@@ -439,7 +445,8 @@ std::vector<std::string> WriteExperiment(const ExperimentResult& r, const std::s
     std::vector<TrajectoryScene> scenes;
     for (std::size_t g = 0; g < kGestureCount; ++g) {
       TrajectoryScene scene;
-      scene.title = std::string(GestureTitle(static_cast<Gesture>(g))) + " - " + lr.spec.Label() + " (run 0)";
+      scene.title = std::string(GestureTitle(static_cast<Gesture>(g))) + " - " + lr.spec.Label() + " (run 0, " +
+                    DatasetDisplayName(r.dataset) + ")";
       const Goal& goal = kTableIGoals[g];
       scene.goals.push_back({kSpawnX + static_cast<double>(goal.x), kSpawnY + static_cast<double>(goal.y),
                              static_cast<double>(goal.theta), GestureTitle(static_cast<Gesture>(g))});
@@ -457,6 +464,13 @@ std::vector<std::string> WriteExperiment(const ExperimentResult& r, const std::s
         trace.draw_turtle = s + 1 == lr.snapshots.size();
         scene.traces.push_back(std::move(trace));
       }
+      // A panel with no path says why: every snapshot's action is the start pose.
+      bool moved = false;
+      for (const Snapshot& snap : lr.snapshots) {
+        const beckon::Pose& a = snap.action[g];
+        moved = moved || std::hypot(static_cast<double>(a.x), static_cast<double>(a.y)) > 1e-6;
+      }
+      if (!moved) scene.note = "no path: the learned action is still (0, 0), the start pose";
       scenes.push_back(std::move(scene));
     }
     for (const std::string& f : DrawTrajectoryPanels(out_dir + "/trajectories_" + lr.spec.Slug(), scenes)) {
@@ -540,7 +554,7 @@ std::string FormatTable(const ExperimentResult& r) {
     char ce[48];
     std::snprintf(ce, sizeof ce, "%.1f +- %.1f", lr.ce_mean, lr.ce_std);
     std::snprintf(line, sizeof line, "%-12s %-7s %20s %14s   %.3f / %.3f / %.3f\n", lr.spec.Label().c_str(),
-                  RadiusName(lr.spec.radius), ce, paper(lr).c_str(), lr.final_epoch[0], lr.final_epoch[1],
+                  lr.spec.kind == LearnerKind::kGng ? RadiusName(lr.spec.radius) : "-", ce, paper(lr).c_str(), lr.final_epoch[0], lr.final_epoch[1],
                   lr.final_epoch[2]);
     out << line;
   }

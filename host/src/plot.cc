@@ -776,7 +776,12 @@ void DrawScene(cairo_t* cr, const TrajectoryScene& scene, const TrajectoryPlotOp
     if (!t.draw_turtle || t.poses.empty()) continue;
     const TurtlePose& p = t.poses.back();
     if (Finite(p.x) && Finite(p.y) && Finite(p.theta)) {
-      DrawTurtle(cr, CanvasX(p.x), CanvasY(p.y), p.theta, t.color);
+      // At a wall the glyph (18 px from its centre to the head's tip) would be cut by the
+      // panel's edge: it is drawn whole, touching the edge (the path shows the true end).
+      constexpr double kReach = 19.0;
+      const double cx = std::clamp(CanvasX(p.x), kReach, size - kReach);
+      const double cy = std::clamp(CanvasY(p.y), kReach, size - kReach);
+      DrawTurtle(cr, cx, cy, p.theta, t.color);
     }
   }
   for (const GoalMarker& g : scene.goals) {
@@ -799,6 +804,40 @@ void DrawScene(cairo_t* cr, const TrajectoryScene& scene, const TrajectoryPlotOp
     DrawText(cr, tx + 1.0, ty + 1.0, g.label, h, VAlign::kMiddle);
     SetColor(cr, g.color);
     DrawText(cr, tx, ty, g.label, h, VAlign::kMiddle);
+  }
+
+  if (options.axes) {  // the scale: turtlesim units along the bottom and the left edge
+    SetFont(cr, 10.0);
+    cairo_set_line_width(cr, 1.0);
+    const int units = static_cast<int>(std::floor(kWorldSize));
+    for (int u = 0; u <= units; ++u) {
+      const double px = CanvasX(u);
+      const double py = CanvasY(u);
+      const double len = u % 2 == 0 ? 7.0 : 4.0;
+      cairo_set_source_rgba(cr, 1.0, 1.0, 1.0, 0.85);
+      cairo_move_to(cr, px, size);
+      cairo_line_to(cr, px, size - len);
+      cairo_move_to(cr, 0.0, py);
+      cairo_line_to(cr, len, py);
+      cairo_stroke(cr);
+      if (u % 2 == 0 && u > 0 && u < units) {
+        if (u <= 8) DrawText(cr, px, size - 9.0, std::to_string(u), HAlign::kCenter, VAlign::kBottom);  // 10: the caption's place
+        DrawText(cr, 10.0, py, std::to_string(u), HAlign::kLeft, VAlign::kMiddle);
+      }
+    }
+    cairo_set_source_rgba(cr, 1.0, 1.0, 1.0, 0.85);
+    DrawText(cr, size - 6.0, size - 9.0, "x (turtlesim units)", HAlign::kRight, VAlign::kBottom);
+    DrawText(cr, 10.0, CanvasY(units) + 2.0, "y", HAlign::kLeft, VAlign::kTop);
+  }
+
+  if (!scene.note.empty()) {
+    SetFont(cr, 13.0, true);
+    cairo_set_source_rgba(cr, 0.0, 0.0, 0.0, 0.45);
+    const double w = TextWidth(cr, scene.note) + 16.0;
+    cairo_rectangle(cr, 0.5 * (size - w), 0.5 * size + 40.0, w, 24.0);
+    cairo_fill(cr);
+    cairo_set_source_rgb(cr, 1.0, 1.0, 1.0);
+    DrawText(cr, 0.5 * size, 0.5 * size + 52.0, scene.note, HAlign::kCenter, VAlign::kMiddle);
   }
 
   if (!title.empty()) {

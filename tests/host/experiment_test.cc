@@ -46,7 +46,7 @@ TEST_CASE("experiment: a smoke run writes every file, and summary.json follows t
   const std::string dir = temp.path().string();
   const std::vector<std::string> files = WriteExperiment(r, dir);
   for (const char* f : {"summary.json", "curves.csv", "learning_curves.png", "learning_curves.svg",
-                        "trajectories_gng_large.png", "trajectories_knn_small.svg"}) {
+                        "trajectories_gng_large.png", "trajectories_knn_k1.svg"}) {
     CAPTURE(f);
     CHECK(fs::exists(dir + "/" + f));
     CHECK(fs::file_size(dir + "/" + f) > 100);

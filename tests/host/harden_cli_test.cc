@@ -210,14 +210,14 @@ TEST_CASE("experiment: a small kNN memory warns, and a rerun removes the plots i
   std::vector<std::string> removed;
   (void)beckon::host::WriteExperiment(beckon::host::RunExperiment(ideal, opt), out, &removed);
   CHECK_FALSE(fs::exists(out + "/trajectories_gng_large.png"));
-  CHECK(fs::exists(out + "/trajectories_knn_large.png"));
+  CHECK(fs::exists(out + "/trajectories_knn_k5.png"));
   CHECK(fs::exists(out + "/notes.txt"));
   REQUIRE(removed.size() == 1);
   CHECK(removed[0] == out + "/trajectories_gng_large.png");
 
   // Fig. 10: the earlier snapshot is drawn in a colour of its own (amber), not a near-white
   // shade of the last one.
-  cairo_surface_t* png = cairo_image_surface_create_from_png((out + "/trajectories_knn_large.png").c_str());
+  cairo_surface_t* png = cairo_image_surface_create_from_png((out + "/trajectories_knn_k5.png").c_str());
   REQUIRE(cairo_surface_status(png) == CAIRO_STATUS_SUCCESS);
   const unsigned char* data = cairo_image_surface_get_data(png);
   const int stride = cairo_image_surface_get_stride(png);

@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "beckon/host/dataset.h"
+#include "beckon/host/experiment.h"
 #include "beckon/host/temp_dir.h"
 #include "beckon/host/turtlesim.h"
 
@@ -421,4 +423,79 @@ TEST_CASE("plot: three trajectory panels side by side") {
   CHECK(png.At(10 + 250, 10 + 490) == bh::kBackground);        // first canvas
   CHECK(png.At(10 + 510 + 250, 10 + 490) == bh::kBackground);  // second canvas, bottom middle
   CheckSvg(files[1]);
+}
+
+TEST_CASE("plot: a trajectory picture has a scale in turtlesim units, a whole turtle at a wall, and says why it is empty") {
+  OutDir out;
+  const bh::Rgb shell{92, 164, 76};  // the turtle glyph's shell
+  auto turtle_at = [&](const std::string& name, double x, double y, bool axes) {
+    bh::TrajectoryScene scene;
+    bh::TrajectoryTrace t;
+    t.color = {255, 255, 255};
+    t.poses = {bh::TurtlePose{bh::kSpawnX, bh::kSpawnY, 0.0, 0.0, 0.0}, bh::TurtlePose{x, y, 0.0, 0.0, 0.0}};
+    t.draw_turtle = true;
+    scene.traces.push_back(t);
+    bh::TrajectoryPlotOptions o;
+    o.axes = axes;
+    o.legend = false;
+    o.formats = {bh::ImageFormat::kPng};
+    return bh::DrawTrajectories(out.Stem(name), scene, o).at(0);
+  };
+  // The turtle at the right wall is as whole as in the middle of the world.
+  const Png middle(turtle_at("middle", 8.0, 8.0, false));
+  const Png wall(turtle_at("wall", bh::kWorldSize, 3.0, false));
+  REQUIRE(middle.ok());
+  REQUIRE(wall.ok());
+  const int whole = middle.Count(shell);
+  CHECK(whole > 100);
+  CHECK(wall.Count(shell) >= whole * 9 / 10);
+  // The scale: a tick at every unit along the bottom edge, none without axes.
+  const Png scaled(turtle_at("scaled", 8.0, 8.0, true));
+  REQUIRE(scaled.ok());
+  int ticks = 0;
+  for (int u = 1; u <= 10; ++u) {
+    const int x = Px(static_cast<double>(u));
+    ticks += scaled.At(x, 497) != bh::kBackground ? 1 : 0;
+    CHECK(middle.At(x, 497) == bh::kBackground);
+  }
+  CHECK(ticks == 10);
+}
+
+TEST_CASE("plot: an empty trajectory panel carries its note") {
+  OutDir out;
+  bh::TrajectoryPlotOptions o;
+  o.formats = {bh::ImageFormat::kPng};
+  o.axes = false;
+  bh::TrajectoryScene bare;
+  bh::TrajectoryScene noted;
+  noted.note = "no path: the learned action is still (0, 0), the start pose";
+  const Png a(bh::DrawTrajectories(out.Stem("bare"), bare, o).at(0));
+  const Png b(bh::DrawTrajectories(out.Stem("noted"), noted, o).at(0));
+  REQUIRE(a.ok());
+  REQUIRE(b.ok());
+  int differ = 0;
+  for (int x = 100; x < 400; ++x) differ += b.At(x, 250 + 44) != a.At(x, 250 + 44) ? 1 : 0;
+  CHECK(differ > 150);  // the note's band under the middle of the world
+  CHECK(a.At(250, 294) == bh::kBackground);
+}
+
+TEST_CASE("plot: the experiment names kNN files by k and prints kNN rows without a radius") {
+  const bh::TempDir dir("beckon-plot");
+  bh::ExperimentOptions opt;
+  opt.runs = 1;
+  opt.epochs = 1;  // kNN k = 1 learns little in one epoch
+  opt.pretrain_epochs = 1;
+  const bh::Dataset data = bh::MakeIdeal(bh::LoadRecorded(bh::BundledLabanDir(), {}), {}, 1);
+  const bh::ExperimentResult r = bh::RunExperiment(data, opt);
+  const std::vector<std::string> files = bh::WriteExperiment(r, dir.Path("o"));
+  for (const char* k : {"k1", "k3", "k5"}) {
+    CAPTURE(k);
+    CHECK(fs::exists(dir.Path(std::string("o/trajectories_knn_") + k + ".png")));
+  }
+  CHECK_FALSE(fs::exists(dir.Path("o/trajectories_knn_small.png")));
+  CHECK(files.size() > 6);
+  const std::string table = bh::FormatTable(r);
+  CHECK(table.find("kNN k=1      -  ") != std::string::npos);
+  CHECK(table.find("kNN k=1      small") == std::string::npos);
+  CHECK(table.find("GNG small    small") != std::string::npos);
 }

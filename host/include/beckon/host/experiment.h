@@ -27,7 +27,8 @@ struct LearnerSpec {
   LearnerKind kind = LearnerKind::kGng;
   Radius radius = Radius::kLarge;
   std::string Label() const;  // "GNG large", "kNN k=5"
-  std::string Slug() const;   // "gng_large", "knn_large"
+  std::string Slug() const;   // "gng_large", "knn_k5" (file names: kNN by its k)
+  const char* KnnK() const;   // kNN: "1", "3", "5" for small, medium, large
 };
 
 /// What the kNN baseline remembers (spec §5).

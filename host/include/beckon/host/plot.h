@@ -132,6 +132,9 @@ struct GoalMarker {
 /// One 500 x 500 turtlesim canvas.
 struct TrajectoryScene {
   std::string title;                 ///< small text in the top-left corner (may be empty)
+  /// Written in the middle of the world when set: why a panel shows no path (e.g. the learned
+  /// action is the start pose), so an empty panel is explained, not a drawing error.
+  std::string note;
   std::vector<TrailSegment> trails;  ///< raw pen trails (e.g. TurtleSim::trails()), drawn first
   std::vector<TrajectoryTrace> traces;
   std::vector<GoalMarker> goals;
@@ -140,6 +143,9 @@ struct TrajectoryScene {
 struct TrajectoryPlotOptions {
   Rgb background = kBackground;
   bool legend = true;      ///< traces and goals with a label, in the emptiest corner
+  /// A scale along the bottom and left edges: world x and y in turtlesim units, a tick every
+  /// unit, numbered every two.
+  bool axes = true;
   double png_scale = 1.0;  ///< 1: the PNG is exactly 500 x 500 px, like the turtlesim window
   int columns = 3;         ///< DrawTrajectoryPanels only
   std::vector<ImageFormat> formats{ImageFormat::kPng, ImageFormat::kSvg};
