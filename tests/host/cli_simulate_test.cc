@@ -44,6 +44,8 @@ TEST_CASE("teach --simulate --trace: the trace adds up to the JSON, row by row")
   CHECK(j["runs"] == 3);
   CHECK(j["preset"] == "few-rewards");
   CHECK(j["rule"] == "monotone");
+  const double tolerance = j["tolerance"].get<double>();  // the learner's (few-rewards: its 1-unit step)
+  CHECK(tolerance == 1.0);
   for (const auto& p : j["plots"]) CHECK(fs::file_size(p.get<std::string>()) > 0);
   const std::string trace = j["trace"].get<std::string>();
   CHECK(trace == out + "/teaching_perfect.csv");
@@ -61,7 +63,7 @@ TEST_CASE("teach --simulate --trace: the trace adds up to the JSON, row by row")
                     presses_c = col("presses"), taught_c = col("taught"), distance_c = col("goal_distance");
   REQUIRE(taught_c < header.size());
   // Per (session, gesture): each row is one press (the perfect teacher is never silent), the
-  // count goes up by one, and the gesture ends taught with three ends in a row within 0.1.
+  // count goes up by one, and the gesture ends taught with three ends in a row within the tolerance.
   std::map<std::pair<std::string, std::string>, std::vector<std::vector<std::string>>> rows;
   long n = 0;
   while (std::getline(in, line)) {
@@ -82,7 +84,7 @@ TEST_CASE("teach --simulate --trace: the trace adds up to the JSON, row by row")
       CHECK(of[i][taught_c] == (i + 1 == of.size() ? "1" : "0"));
     }
     REQUIRE(of.size() >= 3);
-    for (std::size_t i = of.size() - 3; i < of.size(); ++i) CHECK(std::stod(of[i][distance_c]) <= 0.1);
+    for (std::size_t i = of.size() - 3; i < of.size(); ++i) CHECK(std::stod(of[i][distance_c]) <= tolerance);
     CHECK(of.back()[reward_c] == "done");
     presses[key.second].push_back(static_cast<int>(of.size()));
   }

@@ -367,8 +367,10 @@ TEST_CASE("plot: trajectories from the simulator, with its pen trails") {
   // A pixel well off the trail (upper left quadrant) is canvas.
   CHECK(png.At(Px(2.0), Py(8.0)) == bh::kBackground);
 
-  // Without trails and traces the canvas is uniformly the background.
-  const auto blank = bh::DrawTrajectories(out.Stem("blank"), bh::TrajectoryScene{}, opt);
+  // Without trails, traces and the scale the canvas is uniformly the background.
+  bh::TrajectoryPlotOptions bare = opt;
+  bare.axes = false;
+  const auto blank = bh::DrawTrajectories(out.Stem("blank"), bh::TrajectoryScene{}, bare);
   Png empty(blank[0]);
   REQUIRE(empty.ok());
   CHECK(empty.Count(bh::kBackground) == 500 * 500);
@@ -483,8 +485,9 @@ TEST_CASE("plot: the experiment names kNN files by k and prints kNN rows without
   const bh::TempDir dir("beckon-plot");
   bh::ExperimentOptions opt;
   opt.runs = 1;
-  opt.epochs = 1;  // kNN k = 1 learns little in one epoch
+  opt.epochs = 2;
   opt.pretrain_epochs = 1;
+  opt.snapshot_epochs = {1, 2};  // the trajectory pictures need snapshots within the epochs
   const bh::Dataset data = bh::MakeIdeal(bh::LoadRecorded(bh::BundledLabanDir(), {}), {}, 1);
   const bh::ExperimentResult r = bh::RunExperiment(data, opt);
   const std::vector<std::string> files = bh::WriteExperiment(r, dir.Path("o"));
