@@ -10,6 +10,7 @@
 # subdirectory: the same programs with add_subdirectory.
 set(consumer_build ${WORK}/${MODE}-build)
 file(REMOVE_RECURSE ${consumer_build})
+file(MAKE_DIRECTORY ${WORK})  # the commands run in it (either mode may run first, or alone)
 set(configure_args -S ${BECKON_SOURCE_DIR}/tests/consumer -B ${consumer_build} -G ${GENERATOR}
   -DCMAKE_BUILD_TYPE=${BUILD_TYPE} -DBECKON_CONSUMER_MODE=${MODE})
 if(MODE STREQUAL "package")

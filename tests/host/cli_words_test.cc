@@ -46,7 +46,7 @@ TEST_CASE("cli words: a word where a number goes is 'not a number', not 'not in 
   CHECK(Has(half.err, "--epochs: 1.5 is not a whole number"));
 }
 
-TEST_CASE("cli words: a seed below 0 or beyond 64 bits is refused, not wrapped; the largest one is taken") {
+TEST_CASE("cli words: a seed below 0 or beyond 64 bits is refused, not wrapped, and the largest one is taken") {
   const TempDir dir;
   for (const char* seed : {"-1", "99999999999999999999", "18446744073709551616"}) {
     CAPTURE(seed);
