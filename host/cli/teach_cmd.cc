@@ -141,6 +141,15 @@ void RunTty(host::TeachSession& session) {
                     (out["reward"]["trained"].get<bool>() ? " is trained." : ". Perform it again to see what it learned.");
           break;
         }
+        case 'u': {
+          const nlohmann::json out = session.Undo().body;
+          const nlohmann::json& e = out["undone"];
+          message = e.is_object() ? std::string("took back ") +
+                                        (e["reward"] == 1 ? "good" : e["reward"] == -1 ? "bad" : "done") + " for node " +
+                                        std::to_string(e["node"].get<int>()) + ": reward it again (g / b / d)"
+                                  : "took back the last reward";
+          break;
+        }
         case 'a': {
           const bool on = !session.State()["auto"]["on"].get<bool>();
           (void)session.SetAuto(on, std::nullopt);
@@ -257,19 +266,35 @@ void RunSimulation(const host::TeachData& data, const host::SessionConfig& confi
       [&](int done) { bar.Update(static_cast<std::size_t>(done), static_cast<std::size_t>(sim.runs)); }, &sessions);
   bar.Finish();
 
-  // The distribution: per gesture, the share of sessions taught within x presses.
+  // The distribution: per gesture, the share of sessions taught within x presses, a step
+  // function (an empirical CDF): 0 until the fewest presses, a rise at each session's count,
+  // flat in between, held to the widest count shown.
   std::vector<host::Series> series;
+  int widest = 0;
+  for (std::size_t g = 0; g < kGestureCount; ++g) {
+    for (int p : summary[g].presses) {
+      if (p < config.max_presses) widest = std::max(widest, p);
+    }
+  }
   for (std::size_t g = 0; g < kGestureCount; ++g) {
     host::Series s;
     s.label = host::GestureTitle(static_cast<Gesture>(g));
     s.color = host::SeriesColor(g);
-    const std::vector<int>& p = summary[g].presses;
+    const std::vector<int>& p = summary[g].presses;  // sorted
+    double share = 0.0;
+    s.x.push_back(0.0);
+    s.y.push_back(0.0);
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (p[i] >= config.max_presses) break;  // not taught: the curve stays below 1
+      s.x.push_back(p[i]);  // flat to here, then up
+      s.y.push_back(share);
+      share = static_cast<double>(i + 1) / static_cast<double>(p.size());
       s.x.push_back(p[i]);
-      s.y.push_back(static_cast<double>(i + 1) / static_cast<double>(p.size()));
+      s.y.push_back(share);
     }
-    if (!s.x.empty()) series.push_back(std::move(s));
+    s.x.push_back(widest);
+    s.y.push_back(share);
+    if (s.x.size() > 2) series.push_back(std::move(s));
   }
   std::filesystem::create_directories(sim.out);
   host::LinePlotOptions plot;
@@ -405,7 +430,7 @@ void AddTeach(CLI::App& app) {
                 "teaching_<teacher>.csv in --out")->group(sg);
   cmd->add_option("--max-presses", args->sim.max_presses, "per gesture: not taught after this many presses")
       ->check(CLI::Range(1, 1000000))->capture_default_str()->group(sg);
-  cmd->add_option("--tolerance", args->sim.tolerance, "done within this distance (default: perfect 0.1, visible and noisy 0.5)")
+  cmd->add_option("--tolerance", args->sim.tolerance, "done within this distance (default: the learner's done tolerance, its step length: few-rewards 1, paper 0.1; the page's too)")
       ->check(CLI::Range(0.001, 5.0))->group(sg);
   cmd->add_option("--silence", args->sim.silence, "noisy: share of performances without a reward")->check(CLI::Range(0.0, 1.0))->capture_default_str()->group(sg);
   cmd->add_option("--flip", args->sim.flip, "noisy: share of rewards given the wrong way round")->check(CLI::Range(0.0, 1.0))->capture_default_str()->group(sg);
@@ -484,6 +509,7 @@ void AddTeach(CLI::App& app) {
       sc.engine = config.engine;
       sc.teacher.kind = *host::ParseTeacherKind(args->sim.teacher);
       if (args->sim.tolerance > 0.0) sc.teacher.tolerance = args->sim.tolerance;
+      sc.teacher = sc.teacher.For(sc.engine.learner);  // unset: the learner's, as the page's
       sc.teacher.silence = args->sim.silence;
       sc.teacher.flip = args->sim.flip;
       sc.teacher.lean = args->sim.lean;

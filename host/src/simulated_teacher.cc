@@ -184,7 +184,8 @@ SessionResult RunTeachingSession(const TeachData& data, const SessionConfig& con
   if (engine->Init(engine_config, seed) != Status::kOk) throw std::invalid_argument("invalid engine configuration");
   PretrainForTeaching(*engine, *pretrain, config.pretrain_epochs, fraction, seed);
 
-  SimulatedTeacher teacher(config.teacher, seed);
+  const TeacherConfig teacher_config = config.teacher.For(config.engine.learner);
+  SimulatedTeacher teacher(teacher_config, seed);
   Rng pick(seed, 0x7EAC4);  // which gesture, which window: as the page's buttons pick
   std::array<std::size_t, kGestureCount> blocked_order{};
   for (std::size_t g = 0; g < kGestureCount; ++g) blocked_order[g] = g;
@@ -192,7 +193,7 @@ SessionResult RunTeachingSession(const TeachData& data, const SessionConfig& con
     Rng order(seed, 0x7EAC7);
     beckon::Shuffle(blocked_order.data(), blocked_order.size(), order);
   }
-  const double tolerance = config.teacher.Tolerance();
+  const double tolerance = teacher_config.Tolerance();
   SessionResult result;
   result.person = person;
   std::vector<bool> performed(data.windows.size(), false);

@@ -71,7 +71,7 @@ TeachSession::TeachSession(TeachData data, const TeachConfig& config)
       config_(config),
       pick_rng_(config.seed, 0x7EAC4),
       auto_rate_hz_(config.auto_rate_hz),
-      auto_tolerance_(static_cast<double>(config.engine.learner.step_len)) {
+      auto_tolerance_(static_cast<double>(DoneTolerance(config.engine.learner))) {
   config_.engine.descriptor = data_.dataset.descriptor;
   if (config_.engine.Validate() != Status::kOk) throw std::invalid_argument("invalid engine configuration");
   if (!(config_.auto_rate_hz >= kMinAutoRate && config_.auto_rate_hz <= kMaxAutoRate)) {
@@ -233,7 +233,7 @@ TeachSession::Text TeachSession::EpisodeLocked(const Decision& d, const std::vec
   };
   if (g) {
     const Goal& goal = kTableIGoals[static_cast<std::size_t>(*g)];
-    perf["goal_teacher"] = {{"reward", RewardValue(GoalReward(d, goal, engine_->config().learner.step_len))},
+    perf["goal_teacher"] = {{"reward", RewardValue(GoalReward(d, goal, DoneTolerance(engine_->config().learner)))},
                             {"error", R4(GoalError(d.action, goal))}};
   }
   // The two long arrays are written as text, not built as a DOM (most of a performance's cost):
@@ -338,6 +338,11 @@ nlohmann::json TeachSession::RewardLocked(int r, const std::string& by) {
   const std::size_t row = last_->gesture ? static_cast<std::size_t>(*last_->gesture) : kUnlabelled;
   ++counts_[row][r == 1 ? 1U : r == -1 ? 2U : 3U];
   const NodeIndex n = last_->decision.node;
+  // The model's note says what the model is now (an earlier "took back the last reward" or
+  // "saved" is no longer true of it).
+  const std::string what = last_->gesture ? std::string("“") + GestureTitle(*last_->gesture) + "”" : "the recording";
+  model_note_ = r == 0 ? "taught " + what + ": node " + std::to_string(n) + " keeps this action"
+                       : std::string("learning ") + what + ": " + (r == 1 ? "good" : "bad") + " for node " + std::to_string(n);
   const auto& actions = engine_->model().actions();
   const bool alive = engine_->model().alive(n);
   nlohmann::json entry = {
@@ -394,13 +399,13 @@ TeachAnswer TeachSession::SetAuto(bool on, std::optional<double> rate_hz, std::o
   if (rate_hz && !(*rate_hz >= kMinAutoRate && *rate_hz <= kMaxAutoRate)) {
     throw TeachError(400, "bad-rate", "rate_hz must lie in [0.2, 20] episodes per second");
   }
-  if (tolerance && !(*tolerance >= 0.01 && *tolerance <= 2.0)) {
-    throw TeachError(400, "bad-tolerance", "tolerance must lie in [0.01, 2] turtlesim units");
+  if (tolerance && std::fabs(*tolerance - auto_tolerance_) > 1e-6) {
+    throw TeachError(400, "bad-tolerance", "the automatic teacher says done within the learner's tolerance, " +
+                                               nlohmann::json(R4(auto_tolerance_)).dump() + " (state world.tolerance); it is not set here");
   }
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     if (rate_hz) auto_rate_hz_ = *rate_hz;
-    if (tolerance) auto_tolerance_ = *tolerance;
     if (on && !auto_on_) auto_finished_ = false;
     auto_on_ = on;
     if (on && !auto_thread_.joinable()) auto_thread_ = std::thread([this] { AutoLoop(); });

@@ -300,7 +300,7 @@ TEST_CASE("teach API: uploading a recorded stream performs its window") {
 
 TEST_CASE("teach API: the automatic teacher performs and rewards by itself") {
   Served s;
-  const json on = Body(s.Post("/api/auto", R"({"on": true, "rate_hz": 20, "tolerance": 0.5})"));
+  const json on = Body(s.Post("/api/auto", R"({"on": true, "rate_hz": 20})"));
   CHECK(on["auto"]["on"] == true);
   ExpectError(s, s.Post("/api/gesture", R"({"gesture": "stop"})"), 409, "auto-on");
   json state;
@@ -376,6 +376,48 @@ TEST_CASE("teach: the terminal view shows the pose and the status") {
     const std::size_t end = text.find('\n', start);
     CHECK(end - start <= 80);
     start = end + 1;
+  }
+}
+
+TEST_CASE("teach: the terminal view fits any width, cuts nothing, and says who pressed") {
+  bh::TeachSession s(IdealData(), QuickConfig());
+  (void)s.Perform(beckon::Gesture::kStop);
+  const json state = s.State();
+  // Every word the view writes at a width wide enough for every line, in order...
+  auto words = [](const std::string& text) {
+    std::vector<std::string> out;
+    std::size_t i = 0;
+    while (i < text.size()) {
+      const std::size_t start = text.find_first_not_of(" \n|+-", i);
+      if (start == std::string::npos) break;
+      const std::size_t end = text.find_first_of(" \n", start);
+      out.push_back(text.substr(start, end - start));
+      i = end == std::string::npos ? text.size() : end;
+    }
+    return out;
+  };
+  const std::string wide = bh::RenderTty(state, 99, "a message long enough to need folding on a narrow terminal, more than sixty columns");
+  CHECK(wide.find("(you)") != std::string::npos);  // a person's own press
+  CHECK(wide.find("(teacher)") == std::string::npos);
+  CHECK(wide.find("u undo") != std::string::npos);
+  CHECK(wide.find("s save - q quit") != std::string::npos);
+  const std::vector<std::string> all = words(wide);
+  for (int width : {24, 40, 60, 80, 99, 100, 120, 127, 128, 150, 200}) {
+    CAPTURE(width);
+    const std::string text =
+        bh::RenderTty(state, width, "a message long enough to need folding on a narrow terminal, more than sixty columns");
+    std::size_t longest = 0;
+    for (std::size_t start = 0; start < text.size();) {
+      const std::size_t end = text.find('\n', start);
+      longest = std::max(longest, end - start);
+      start = end + 1;
+    }
+    CHECK(longest <= static_cast<std::size_t>(width));
+    // ... is still there at every width (words longer than the width come in pieces).
+    if (width >= 40 && width < 128) CHECK(words(text) == all);  // no map below 128 columns
+    CHECK((text.find("+--------") == 0) == (width >= 128));
+    CHECK(text.find("quit") != std::string::npos);
+    CHECK(text.find("trained") != std::string::npos);
   }
 }
 
@@ -517,4 +559,25 @@ TEST_CASE("teach: the paper's rule stores an action beyond the wall, and the sta
   CHECK(after["reference"]["stored_differs"] == true);
   CHECK(after["reference"]["stored_note"].get<std::string>().find("wall") != std::string::npos);
   CHECK((st["last"]["robot"]["hit_wall"] == true || st["last"]["robot"]["goal_clamped"] == true));
+}
+
+TEST_CASE("teach: no stored/reached warning before the reward, and the note's reason is the true one") {
+  bh::TeachConfig config = QuickConfig();
+  config.engine.learner = beckon::FewRewardsLearner();
+  bh::TeachSession s(IdealData(), config);
+  const json st = s.Perform(beckon::Gesture::kComeCloser).Json()["state"];
+  // The fresh node stores the start pose, the robot ended a step away: only the unrewarded trial.
+  const double gap = std::hypot(st["reference"]["stored"]["x"].get<double>() - st["reference"]["reached"]["x"].get<double>(),
+                                st["reference"]["stored"]["y"].get<double>() - st["reference"]["reached"]["y"].get<double>());
+  REQUIRE(gap > 0.05);
+  CHECK(st["reference"]["stored_differs"] == false);
+  CHECK(st["reference"]["stored_note"] == "");
+  // "Bad" keeps the start pose: the note says the node has no good action, not that it kept one.
+  const json after = s.Reward(-1).Json()["state"];
+  CHECK(after["reference"]["stored_differs"] == true);
+  const std::string note = after["reference"]["stored_note"].get<std::string>();
+  CAPTURE(note);
+  CHECK(note.find("no good action yet") != std::string::npos);
+  CHECK(note.find("kept its last good action") == std::string::npos);
+  CHECK(note.find("wall") == std::string::npos);
 }
