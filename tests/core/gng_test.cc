@@ -1,6 +1,7 @@
 // Spec §2: GNG invariants, growth, insertion and removal, at capacity 4 and 100.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -79,29 +80,51 @@ TEST_CASE_TEMPLATE("gng: node count is 2 + floor(inputs / lambda) until the cap"
   CHECK(g.size() == kCap);
 }
 
-// The reference: every alive node's full distance (no early exit), scanned in slot order,
-// the first smallest winning a tie (the search before the node-parallel layout).
-template <std::size_t kCap>
-Nearest BruteNearest(const Gng<kCap>& g, const Descriptor& xi) {
-  Nearest n;
-  float d1 = std::numeric_limits<float>::infinity();
-  float d2 = d1;
-  for (std::size_t i = 0; i < kCap; ++i) {
-    if (!g.alive(i)) continue;
-    const float d = SquaredDistance(xi, g.weight(i));
-    if (d < d1) {
-      d2 = d1;
-      n.s2 = n.s1;
-      d1 = d;
-      n.s1 = static_cast<NodeIndex>(i);
-    } else if (d < d2) {
-      d2 = d;
-      n.s2 = static_cast<NodeIndex>(i);
-    }
+// The reference, written apart from the production searches (gng.cc's scan and the lane
+// kernels) so that a tie or distance bug in them cannot pass by being copied here:
+//  - the distance term by term, in the order distance.h fixes for every path: lane l sums
+//    the squared differences of components l, l + 4, l + 8, ..., then (lane 0 + lane 1) +
+//    (lane 2 + lane 3); always in full (the searches may stop a distance early);
+//  - the nodes ranked by the pair (distance, slot), lowest first: s1 and s2 are the first two
+//    ranks, so of equal distances the lower slot ranks first. A distance that is not below
+//    +inf (inf, NaN) is not ranked.
+float ReferenceSquaredDistance(const Descriptor& a, const Descriptor& b) {
+  float lane[4] = {0.0F, 0.0F, 0.0F, 0.0F};
+  for (std::size_t k = 0; k < kDescriptorDim; ++k) {
+    const float d = a(static_cast<Eigen::Index>(k)) - b(static_cast<Eigen::Index>(k));
+    lane[k % 4] += d * d;
   }
-  n.d1_sq = n.s1 != kNoNode ? d1 : 0.0F;
-  n.d2_sq = n.s2 != kNoNode ? d2 : 0.0F;
-  return n;
+  return (lane[0] + lane[1]) + (lane[2] + lane[3]);
+}
+
+struct Ranked {
+  float d;
+  std::size_t slot;
+};
+
+template <std::size_t kCap>
+Nearest ReferenceNearest(const Gng<kCap>& g, const Descriptor& xi) {
+  Ranked ranked[kCap];
+  std::size_t n = 0;
+  for (std::size_t slot = 0; slot < kCap; ++slot) {
+    if (!g.alive(slot)) continue;
+    const float d = ReferenceSquaredDistance(xi, g.weight(slot));
+    if (d < std::numeric_limits<float>::infinity()) ranked[n++] = Ranked{d, slot};
+  }
+  std::sort(ranked, ranked + n, [](const Ranked& a, const Ranked& b) {
+    if (a.d != b.d) return a.d < b.d;
+    return a.slot < b.slot;
+  });
+  Nearest want;
+  if (n >= 1) {
+    want.s1 = static_cast<NodeIndex>(ranked[0].slot);
+    want.d1_sq = ranked[0].d;
+  }
+  if (n >= 2) {
+    want.s2 = static_cast<NodeIndex>(ranked[1].slot);
+    want.d2_sq = ranked[1].d;
+  }
+  return want;
 }
 
 std::uint32_t Bits(float f) {
@@ -116,10 +139,9 @@ bool Same(const Nearest& a, const Nearest& b) {
 
 // Every search path: FindNearest (the kernel this CPU runs), the scalar Cortex-M search, and
 // on x86-64 each vector kernel this CPU can execute. Returns the number that differ from
-// the reference.
+// `want` (by default the reference's answer).
 template <std::size_t kCap>
-int SearchMismatches(const Gng<kCap>& g, const Descriptor& xi) {
-  const Nearest want = BruteNearest(g, xi);
+int SearchMismatches(const Gng<kCap>& g, const Descriptor& xi, const Nearest& want) {
   int bad = 0;
   bad += Same(g.FindNearest(xi), want) ? 0 : 1;
   bad += Same(gng::FindNearestScalar(g.view(), xi), want) ? 0 : 1;
@@ -142,6 +164,11 @@ int SearchMismatches(const Gng<kCap>& g, const Descriptor& xi) {
   }
 #endif
   return bad;
+}
+
+template <std::size_t kCap>
+int SearchMismatches(const Gng<kCap>& g, const Descriptor& xi) {
+  return SearchMismatches(g, xi, ReferenceNearest(g, xi));
 }
 
 TEST_CASE_TEMPLATE("gng: every nearest-node search gives the reference's nodes and bits, ties included", C, Cap4,
@@ -177,6 +204,81 @@ TEST_CASE_TEMPLATE("gng: every nearest-node search gives the reference's nodes a
   CHECK(checked > 1200);
   CHECK(bad == 0);
   CHECK(g.size() == kCap);
+}
+
+// Known answers, worked out by hand: the network grown to its cap, every node moved far away
+// (component 0 at 1000 + slot: distances about 10^6, all different), then a few nodes put
+// at small whole-number offsets from the query, so every distance is exact. Slots 1 and
+// kCap - 1 lie in different blocks of 16 at capacity 100.
+template <std::size_t kCap>
+void MoveAllFar(Gng<kCap>& g, float first) {
+  for (std::size_t i = 0; i < kCap; ++i) {
+    Descriptor w = Descriptor::Zero();
+    w(0) = first + static_cast<float>(i);
+    gng::SetWeight(g.view(), i, w);
+  }
+}
+
+template <std::size_t kCap>
+void MoveNode(Gng<kCap>& g, std::size_t slot, float c0, float c7) {
+  Descriptor w = Descriptor::Zero();
+  w(0) = c0;
+  w(7) = c7;
+  gng::SetWeight(g.view(), slot, w);
+}
+
+Nearest Want(std::size_t s1, float d1, std::size_t s2, float d2) {
+  return Nearest{static_cast<NodeIndex>(s1), static_cast<NodeIndex>(s2), d1, d2};
+}
+
+TEST_CASE_TEMPLATE("gng: known nearest nodes, ties to the lower slot, for the reference and every search", C, Cap4,
+                   Cap100) {
+  constexpr std::size_t kCap = C::value;
+  constexpr std::size_t kLast = kCap - 1;
+  static Gng<kCap> g;
+  Rng rng(29);
+  GngConfig config;
+  config.lambda = 10;
+  REQUIRE(g.Init(config) == Status::kOk);
+  for (int step = 0; step < 2000 && g.size() < kCap; ++step) (void)Feed(g, test::UniformDescriptor(rng));
+  REQUIRE(g.size() == kCap);
+  const Descriptor q = Descriptor::Zero();
+  int bad = 0;
+  int reference_bad = 0;
+  auto expect = [&](const char* what, const Nearest& want) {
+    CAPTURE(what);
+    const Nearest ref = ReferenceNearest(g, q);
+    const bool ref_ok = Same(ref, want);
+    CHECK_MESSAGE(ref_ok, "reference: s1 ", ref.s1, " d1 ", ref.d1_sq, " s2 ", ref.s2, " d2 ", ref.d2_sq);
+    reference_bad += ref_ok ? 0 : 1;
+    const int m = SearchMismatches(g, q, want);
+    CHECK(m == 0);
+    bad += m;
+  };
+  // Far nodes only: the two lowest slots are nearest (1000^2 = 10^6 and 1001^2, exact).
+  MoveAllFar(g, 1000.0F);
+  expect("far only", Want(0, 1.0e6F, 1, 1002001.0F));
+  // A unique nearest, then a tie for second place: the lower slot is s2.
+  MoveNode(g, kLast, 0.0F, 1.0F);  // 1
+  MoveNode(g, 1, 2.0F, 0.0F);      // 4
+  MoveNode(g, 2, 0.0F, -2.0F);     // 4
+  expect("tie for s2", Want(kLast, 1.0F, 1, 4.0F));
+  // A tie for first place between the last slot and slot 1: s1 is slot 1, s2 the last slot.
+  MoveNode(g, kLast, 0.0F, 2.0F);  // 4
+  MoveNode(g, 2, 3.0F, 0.0F);      // 9
+  expect("tie for s1", Want(1, 4.0F, kLast, 4.0F));
+  // Three at the query itself: the two lowest of them.
+  MoveNode(g, kLast, 0.0F, 0.0F);
+  MoveNode(g, 2, 0.0F, 0.0F);
+  MoveNode(g, 1, 0.0F, 0.0F);
+  expect("three at distance 0", Want(1, 0.0F, 2, 0.0F));
+  // Components in different lanes: (1^2 + 1^2) in lanes 0 and 3; 2 beats slot 1's 3^2.
+  MoveAllFar(g, 1000.0F);
+  MoveNode(g, kLast, 1.0F, 1.0F);  // 2
+  MoveNode(g, 1, 3.0F, 0.0F);      // 9
+  expect("lanes 0 and 3", Want(kLast, 2.0F, 1, 9.0F));
+  CHECK(reference_bad == 0);
+  CHECK(bad == 0);
 }
 
 #ifdef BECKON_TEST_LANES
