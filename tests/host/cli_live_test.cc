@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "temp_dir.h"
+#include "shared_data.h"
 
 namespace {
 
@@ -90,6 +91,7 @@ void CheckSameSpots(const Spots& stream, const Spots& file) {
 }
 
 TEST_CASE("cli: play | spot --stream - spots what spot FILE spots, and counts the hostile lines") {
+  BECKON_NEEDS_SHARED("msrc12");
   const TempDir dir;
   const Spots file = SpotTakeFile(dir);
   int status = -1;
@@ -111,6 +113,7 @@ TEST_CASE("cli: play | spot --stream - spots what spot FILE spots, and counts th
 }
 
 TEST_CASE("cli: spot --stream - reports a stall, keeps waiting, and spots the stream as if it had not stalled") {
+  BECKON_NEEDS_SHARED("msrc12");
   const TempDir dir;
   const Spots file = SpotTakeFile(dir);
   int status = -1;
@@ -131,6 +134,7 @@ TEST_CASE("cli: spot --stream - reports a stall, keeps waiting, and spots the st
 }
 
 TEST_CASE("cli: spot --stream tcp:// takes a player, reports a disconnect mid-line, and takes the next") {
+  BECKON_NEEDS_SHARED("msrc12");
   const TempDir dir;
   const int port = 20000 + static_cast<int>(::getpid() % 20000);
   const std::string url = "tcp://127.0.0.1:" + std::to_string(port);
@@ -167,6 +171,8 @@ TEST_CASE("cli: spot --stream tcp:// takes a player, reports a disconnect mid-li
 }  // namespace
 
 TEST_CASE("cli: spot --model keeps the pretrained model and its rejection threshold, and loaded it spots alike") {
+  BECKON_NEEDS_SHARED("msrc12");
+  BECKON_NEEDS_SHARED("msrc12-more");
   const TempDir dir;
   const std::string model = dir.Path("spot.bkmi");
   const std::string other = kData + "-more/P3_2_10_p02.csv";  // out-of-vocabulary movements
@@ -203,6 +209,7 @@ TEST_CASE("cli: spot --model keeps the pretrained model and its rejection thresh
 }
 
 TEST_CASE("cli: spot --descriptor-frame body is kept by the model, describes otherwise, with spotted or tag windows") {
+  BECKON_NEEDS_SHARED("msrc12");
   const TempDir dir;
   const std::string model = dir.Path("body.bkmi");
   int status = -1;

@@ -14,6 +14,7 @@
 #include "beckon/host/model_file.h"
 #include "beckon/host/teach.h"
 #include "beckon/model_image.h"
+#include "shared_data.h"
 #include "temp_dir.h"
 
 namespace beckon::host {
@@ -143,6 +144,7 @@ std::vector<SpotEvent> RunLines(GngEngine& engine, const std::vector<std::string
 }
 
 TEST_CASE("live: a stream with hostile lines spots and learns exactly as the clean stream, the model is byte-identical") {
+  BECKON_NEEDS_SHARED("msrc12");
   const test::TempDir dir;
   const Recording rec = ReadRecording(kData + "P3_2_3_p02.csv");
   const std::vector<std::string> clean = WireLines(rec, dir);
@@ -181,6 +183,7 @@ TEST_CASE("live: a stream with hostile lines spots and learns exactly as the cle
 }
 
 TEST_CASE("live: nothing but hostile input and rest leaves the model byte-identical") {
+  BECKON_NEEDS_SHARED("msrc12");
   Spotting s = Pretrained();
   const std::vector<std::uint8_t> before = Image(*s.engine);
   std::vector<std::string> lines = {"timestamp_us,HIP_CENTER.x,HIP_CENTER.y,HIP_CENTER.z,SHOULDER_CENTER.x,"
@@ -201,6 +204,7 @@ TEST_CASE("live: nothing but hostile input and rest leaves the model byte-identi
 }
 
 TEST_CASE("live: spotting a recording and its wire lines gives the same spots") {
+  BECKON_NEEDS_SHARED("msrc12");
   const test::TempDir dir;
   const Recording rec = ReadRecording(kData + "P2_1_11_p03.csv");
   Spotting a = Pretrained();
@@ -237,6 +241,7 @@ TEST_CASE("live: spotting a recording and its wire lines gives the same spots") 
 }
 
 TEST_CASE("live: the rejection threshold travels in the model image, and without one nothing is rejected") {
+  BECKON_NEEDS_SHARED("msrc12");
   Spotting a = Pretrained();
   REQUIRE(a.engine->has_rejection_threshold());
   CHECK(a.engine->rejection_threshold() == a.threshold);

@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include "temp_dir.h"
+#include "shared_data.h"
 #include <stdlib.h>
 
 #include <algorithm>
@@ -42,7 +43,9 @@ using beckon::host::WindowStatus;
 namespace {
 
 const std::string kFixtures = std::string(BECKON_SOURCE_DIR) + "/tests/data/streams";
-const std::string kShared = BECKON_SHARED_DATA_DIR;
+const std::string kShared = BECKON_SHARED_DATA_DIR;  // all six takes, MSRC-12 (BECKON_NEEDS_SHARED)
+// Three of the six kinect2-laban takes in the repository (byte for byte those of ../shared).
+const std::string kTakes = std::string(BECKON_SOURCE_DIR) + "/host/data/kinect2-laban";
 
 using beckon::test::TempDir;
 
@@ -178,7 +181,7 @@ TEST_CASE("streams: MSRC-12 fixture P2_2_11_p05 reads one-space gesture names") 
 }
 
 TEST_CASE("streams: kinect2-laban Ges04_comehere has 25 joints and 172 frames") {
-  const std::string path = kShared + "/kinect2-laban/Ges04_comehere.csv";
+  const std::string path = kTakes + "/Ges04_comehere.csv";
   CHECK(DetectFormat(path) == StreamFormat::kKinect2);
   const Recording rec = ReadRecording(path);
   CHECK(rec.format == StreamFormat::kKinect2);
@@ -196,6 +199,7 @@ TEST_CASE("streams: kinect2-laban Ges04_comehere has 25 joints and 172 frames") 
 }
 
 TEST_CASE("streams: every kinect2-laban take reads, including one without a final newline") {
+  BECKON_NEEDS_SHARED("kinect2-laban");
   const std::map<std::string, std::size_t> frames = {{"Ges01_wavehand", 154},  {"Ges02_balancinghands", 161},
                                                      {"Ges03_drawlines", 213}, {"Ges04_comehere", 172},
                                                      {"Ges05_demopoint", 190}, {"Ges06_chickenwing", 160}};
@@ -749,7 +753,7 @@ TEST_CASE("streams: a single take yields its centred 150 frames") {
   CHECK(w.frames[0][0] == doctest::Approx(Ramp(25.0 / 30.0)[0]));
   CHECK(CutWindows(rec, JointChoice::Named(Joint::kHandRight)).size() == 1);
 
-  const Recording ges04 = ReadRecording(kShared + "/kinect2-laban/Ges04_comehere.csv");
+  const Recording ges04 = ReadRecording(kTakes + "/Ges04_comehere.csv");
   const Track track = Resample(ges04, Joint::kHandLeft);
   const RecordedWindow take = TakeWindow(ges04, JointChoice::Named(Joint::kHandLeft));
   REQUIRE(take.accepted());
@@ -830,7 +834,7 @@ TEST_CASE("streams: active hand picks the hand with the longer smoothed path") {
   for (const auto& [name, hand] : takes) {
     INFO(name);
     const std::vector<RecordedWindow> w =
-        CutWindows(ReadRecording(kShared + "/kinect2-laban/" + name + ".csv"), JointChoice::ActiveHand());
+        CutWindows(ReadRecording(kTakes + "/" + name + ".csv"), JointChoice::ActiveHand());
     REQUIRE(w.size() == 1);
     INFO(w[0].Describe());
     CHECK(w[0].accepted());
@@ -840,7 +844,8 @@ TEST_CASE("streams: active hand picks the hand with the longer smoothed path") {
 
 // --- the MSRC-12 subset -----------------------------------------------------------------------
 
-TEST_CASE("streams: MSRC-12 subset windows (HAND_RIGHT, gestures 3, 6, 11)") {
+TEST_CASE("streams: MSRC-12 subset windows (HAND_RIGHT, gestures 3, 6, 11)" * doctest::test_suite("slow")) {
+  BECKON_NEEDS_SHARED("msrc12");
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(kShared + "/msrc12")) {
     if (entry.path().extension() == ".csv") files.push_back(entry.path());
