@@ -8,6 +8,19 @@ if(BECKON_BARE_METAL)
 else()
   find_package(doctest REQUIRED)
   include(doctest)
+  # Labels of a doctest binary's ctest tests, from its test cases after each link:
+  # `unit`, or `slow` for those in the doctest suite "slow" (tests/doctest_labels.cmake).
+  # Call after doctest_discover_tests(target): ctest reads this file after doctest's.
+  function(beckon_doctest_labels target)
+    set(labels ${CMAKE_CURRENT_BINARY_DIR}/${target}_labels.cmake)
+    add_custom_command(TARGET ${target} POST_BUILD
+      COMMAND ${CMAKE_COMMAND} -DEXECUTABLE=$<TARGET_FILE:${target}> -DOUT=${labels}
+              -P ${PROJECT_SOURCE_DIR}/tests/doctest_labels.cmake
+      BYPRODUCTS ${labels} VERBATIM)
+    set(include ${CMAKE_CURRENT_BINARY_DIR}/${target}_labels_include.cmake)
+    file(WRITE ${include} "if(EXISTS \"${labels}\")\n  include(\"${labels}\")\nendif()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${include})
+  endfunction()
   add_subdirectory(core)
   add_subdirectory(trace)
   # A separate project builds against the installed package and as a subdirectory.
@@ -17,7 +30,7 @@ else()
               -DBECKON_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer
               "-DGENERATOR=${CMAKE_GENERATOR}" -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
               -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
-    set_tests_properties(consumer_${mode} PROPERTIES TIMEOUT 600)
+    set_tests_properties(consumer_${mode} PROPERTIES TIMEOUT 600 LABELS package)
   endforeach()
   if(BECKON_BUILD_HOST)
     add_subdirectory(host)

@@ -5,6 +5,7 @@ add_executable(core_tests ${BECKON_CORE_TEST_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(core_tests PRIVATE beckon::core beckon::port doctest::doctest beckon_warnings beckon_sanitizers)
 target_compile_definitions(core_tests PRIVATE BECKON_TEST_HOST=1)
 doctest_discover_tests(core_tests)
+beckon_doctest_labels(core_tests)  # unit (or slow)
 # alloc_guard_test.cc counts the C allocation functions too: every object of core_tests
 # calls them through its __wrap_ versions.
 target_link_options(core_tests PRIVATE

@@ -65,7 +65,8 @@ void RunIdeal(std::uint64_t seed, Radius radius, float final_error[kGestureCount
   }
 }
 
-TEST_CASE("learning: ideal data, large neighbourhood - every type within 0.2 in at least 4 of 5 runs") {
+TEST_CASE("learning: ideal data, large neighbourhood - every type within 0.2 in at least 4 of 5 runs" *
+          doctest::test_suite("slow")) {
   int good_runs = 0;
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     float final_error[kGestureCount];

@@ -7,7 +7,10 @@ target_link_libraries(host_tests PRIVATE beckon_host doctest::doctest beckon_war
 target_compile_definitions(host_tests PRIVATE
   BECKON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   BECKON_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
-doctest_discover_tests(host_tests)
+# A test case that needs ../shared/data says "SKIPPED: needs ..." where it is missing
+# (shared_data.h): ctest reports it skipped.
+doctest_discover_tests(host_tests PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: ")
+beckon_doctest_labels(host_tests)  # unit, or slow (doctest::test_suite("slow"))
 # CLI tests run the real binary.
 add_dependencies(host_tests beckon)
 target_compile_definitions(host_tests PRIVATE BECKON_CLI="$<TARGET_FILE:beckon>")
@@ -20,13 +23,13 @@ if(BECKON_VALGRIND AND NOT BECKON_SANITIZE)
   add_test(NAME valgrind_experiment_smoke
     COMMAND ${BECKON_VALGRIND} --error-exitcode=1 --quiet
             $<TARGET_FILE:beckon> experiment --runs 1 --epochs 3 --out ${CMAKE_CURRENT_BINARY_DIR}/valgrind_experiment)
-  set_tests_properties(valgrind_experiment_smoke PROPERTIES LABELS valgrind TIMEOUT 120)
+  set_tests_properties(valgrind_experiment_smoke PROPERTIES LABELS "slow;valgrind" TIMEOUT 120)
 elseif(BECKON_SANITIZE)
   beckon_skipped_test(valgrind_experiment_smoke "valgrind cannot run ASan binaries (tools/test runs memcheck on host-release)")
-  set_tests_properties(valgrind_experiment_smoke PROPERTIES LABELS valgrind)
+  set_tests_properties(valgrind_experiment_smoke PROPERTIES LABELS "slow;valgrind")
 else()
   beckon_skipped_test(valgrind_experiment_smoke "needs valgrind")
-  set_tests_properties(valgrind_experiment_smoke PROPERTIES LABELS valgrind)
+  set_tests_properties(valgrind_experiment_smoke PROPERTIES LABELS "slow;valgrind")
 endif()
 # The loopback load and slow-client figures of beckon teach (docs/results.md): a measuring
 # tool, not a test (beckon_host brings httplib and nlohmann-json).

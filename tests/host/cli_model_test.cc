@@ -37,7 +37,8 @@ const std::string kTake = std::string(BECKON_SOURCE_DIR) + "/host/data/kinect2-l
 
 }  // namespace
 
-TEST_CASE("cli: experiment --model saves run 0 of GNG large, replay --model continues from it and saves back") {
+TEST_CASE("cli: experiment --model saves run 0 of GNG large, replay --model continues from it and saves back" *
+          doctest::test_suite("slow")) {
   const TempDir dir;
   const std::string model = dir.Path("robot.bkm");
   Result r = Run("experiment --runs 1 --epochs 3 --out " + dir.Path("x") + " --model " + model, dir);
@@ -80,7 +81,8 @@ TEST_CASE("cli: experiment --model saves run 0 of GNG large, replay --model cont
   CHECK(r.err.find("wrong-model-kind") != std::string::npos);
 }
 
-TEST_CASE("cli: a bad model file, option or recording is one error line and a non-zero exit") {
+TEST_CASE("cli: a bad model file, option or recording is one error line and a non-zero exit" *
+          doctest::test_suite("slow")) {
   const TempDir dir;
   const std::string model = dir.Path("m.bkm");
   REQUIRE(Run("experiment --runs 1 --epochs 2 --learners gng --out " + dir.Path("x") + " --model " + model, dir).status == 0);

@@ -108,7 +108,8 @@ TEST_CASE("experiment: the same seed reproduces every figure, results do not dep
   CHECK(c.results[0].cumulative != a.results[0].cumulative);
 }
 
-TEST_CASE("experiment: on ideal data over 10 runs, large beats small for GNG and GNG beats kNN at every radius") {
+TEST_CASE("experiment: on ideal data over 10 runs, large beats small for GNG and GNG beats kNN at every radius" *
+          doctest::test_suite("slow")) {
   ExperimentOptions opt;
   opt.runs = 10;
   opt.seed = 1;
@@ -131,7 +132,8 @@ TEST_CASE("experiment: on ideal data over 10 runs, large beats small for GNG and
   CHECK(ce(LearnerKind::kGng, Radius::kLarge) < 0.25 * 250 * 3 * 5.586);
 }
 
-TEST_CASE("cli: experiment smoke run, and every error is one readable line with a non-zero exit") {
+TEST_CASE("cli: experiment smoke run, and every error is one readable line with a non-zero exit" *
+          doctest::test_suite("slow")) {
   const std::string cli = BECKON_CLI;
   const beckon::test::TempDir temp;
   const std::string dir = temp.path().string();

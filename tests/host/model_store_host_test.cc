@@ -237,7 +237,8 @@ void DamageEverywhere(std::size_t stride) {
   CHECK(std::memcmp(before.data(), im.loader.get(), before.size()) == 0);
 }
 
-TEST_CASE("model store on emulated flash: a bit flip or a cut at every byte of the newest slot falls back") {
+TEST_CASE("model store on emulated flash: a bit flip or a cut at every byte of the newest slot falls back" *
+          doctest::test_suite("slow")) {
   DamageEverywhere<GngModel<4>>(1);
   DamageEverywhere<KnnModel<16>>(1);
   DamageEverywhere<GngModel<100>>(11);

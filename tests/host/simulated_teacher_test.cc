@@ -123,7 +123,8 @@ TEST_CASE("simulated teachers: noisy is silent, flips and leans positive at its 
   CHECK_THROWS_AS(bh::SimulatedTeacher(Teacher(bh::TeacherKind::kNoisy, 1.5), 1), std::invalid_argument);
 }
 
-TEST_CASE("teaching sessions: seeded, and the few-rewards learner needs fewer presses than the paper's") {
+TEST_CASE("teaching sessions: seeded, and the few-rewards learner needs fewer presses than the paper's" *
+          doctest::test_suite("slow")) {
   bh::SessionConfig paper;
   paper.max_presses = 3000;
   bh::SessionConfig few = paper;

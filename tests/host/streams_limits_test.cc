@@ -134,7 +134,8 @@ TEST_CASE("streams limits: a sparse 200 MB file and a file past 1 GiB fail fast 
   CHECK(big.reason() == "file is 1073741825 bytes; a recording may have at most 1073741824 (1 GiB): split it");
 }
 
-TEST_CASE("streams limits: a long valid recording (200 MB, 650k frames) reads completely") {
+TEST_CASE("streams limits: a long valid recording (200 MB, 650k frames) reads completely" *
+          doctest::test_suite("slow")) {
   const TempDir dir;
   const std::string path = dir.Path("long.csv");
   std::size_t rows = 0;

@@ -25,7 +25,7 @@ target_compile_definitions(core_tests_target PRIVATE
 target_link_options(core_tests_target PRIVATE -Wl,-u,_printf_float)
 target_link_libraries(core_tests_target PRIVATE beckon::core beckon_warnings)
 add_test(NAME core_tests_target COMMAND core_tests_target)
-set_tests_properties(core_tests_target PROPERTIES TIMEOUT 600)
+set_tests_properties(core_tests_target PROPERTIES TIMEOUT 600 LABELS qemu)
 
 # --- the heap guard fires ----------------------------------------------------------------------
 # Two images that must not link (EXCLUDE_FROM_ALL); each test builds one and expects the
@@ -43,4 +43,4 @@ add_test(NAME heap_guard_rejects_operator_new
           "-DEXPECT=beckon heap guard: operator new is linked" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_link_failure.cmake)
 # Both run ninja in this build tree: never at the same time.
 set_tests_properties(heap_guard_rejects_malloc heap_guard_rejects_operator_new PROPERTIES
-  RESOURCE_LOCK beckon_build_tree TIMEOUT 300)
+  RESOURCE_LOCK beckon_build_tree TIMEOUT 300 LABELS qemu)

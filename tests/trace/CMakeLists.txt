@@ -25,7 +25,7 @@ if(BECKON_BARE_METAL)
       -DMIN_STEPS=20000
       -DHOST_BUILD=${PROJECT_SOURCE_DIR}/build/host
       -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_traces.cmake)
-  set_tests_properties(trace_host_equals_target PROPERTIES TIMEOUT 900 SKIP_REGULAR_EXPRESSION "SKIPPED:")
+  set_tests_properties(trace_host_equals_target PROPERTIES TIMEOUT 900 SKIP_REGULAR_EXPRESSION "SKIPPED:" LABELS qemu)
 else()
   add_executable(beckon_trace_host trace_main.cc ${BECKON_EXAMPLE_DIR}/learning_loop.cc ${BECKON_EXAMPLE_DIR}/live_loop.cc)
   target_include_directories(beckon_trace_host PRIVATE ${BECKON_EXAMPLE_DIR})
@@ -34,5 +34,5 @@ else()
   # Host side only: the comparison itself needs the target (trace_host_equals_target above).
   add_test(NAME trace_host_side_only
     COMMAND ${CMAKE_COMMAND} -DHOST=$<TARGET_FILE:beckon_trace_host> -P ${CMAKE_CURRENT_SOURCE_DIR}/run_host_side.cmake)
-  set_tests_properties(trace_host_side_only PROPERTIES TIMEOUT 600)
+  set_tests_properties(trace_host_side_only PROPERTIES TIMEOUT 600 LABELS unit)
 endif()

@@ -16,31 +16,33 @@ if(BECKON_NODE AND BECKON_CHROMIUM)
     COMMAND ${BECKON_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/teach.test.mjs
             --beckon $<TARGET_FILE:beckon> --artifacts ${CMAKE_BINARY_DIR}/artifacts
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  set_tests_properties(teach_web PROPERTIES TIMEOUT 600 LABELS "teach;browser"
+  set_tests_properties(teach_web PROPERTIES TIMEOUT 600 LABELS "browser;teach"
     ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}" SKIP_REGULAR_EXPRESSION "SKIPPED: ")
   # Issue 9: all three gestures taught through the page as the `visible` teacher would.
   add_test(NAME teach_web_visible
     COMMAND ${BECKON_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/teach_visible.test.mjs
             --beckon $<TARGET_FILE:beckon> --artifacts ${CMAKE_BINARY_DIR}/artifacts
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  set_tests_properties(teach_web_visible PROPERTIES TIMEOUT 600 LABELS "teach;browser"
+  set_tests_properties(teach_web_visible PROPERTIES TIMEOUT 600 LABELS "browser;teach"
     ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}" SKIP_REGULAR_EXPRESSION "SKIPPED: ")
   # Issue 10: beckon play -> teach --stream over loopback TCP, spotted and rewarded on the page.
   add_test(NAME teach_web_stream
     COMMAND ${BECKON_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/teach_stream.test.mjs
             --beckon $<TARGET_FILE:beckon> --artifacts ${CMAKE_BINARY_DIR}/artifacts
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  set_tests_properties(teach_web_stream PROPERTIES TIMEOUT 600 LABELS "teach;live;browser"
+  set_tests_properties(teach_web_stream PROPERTIES TIMEOUT 600 LABELS "browser;teach;live"
     ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}" SKIP_REGULAR_EXPRESSION "SKIPPED: ")
 else()
   foreach(name IN ITEMS teach_web teach_web_visible teach_web_stream)
     beckon_skipped_test(${name} "needs node and chromium (and npm ci in tests/web)")
+    set_tests_properties(${name} PROPERTIES LABELS browser)
   endforeach()
 endif()
 
 if(BECKON_TMUX AND BECKON_BASH)
   add_test(NAME teach_tty COMMAND ${BECKON_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tty_test.sh $<TARGET_FILE:beckon>)
-  set_tests_properties(teach_tty PROPERTIES TIMEOUT 600 LABELS "teach;tty")
+  set_tests_properties(teach_tty PROPERTIES TIMEOUT 600 LABELS "slow;teach;tty")
 else()
   beckon_skipped_test(teach_tty "needs tmux and bash")
+  set_tests_properties(teach_tty PROPERTIES LABELS slow)
 endif()
