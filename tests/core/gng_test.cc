@@ -1,7 +1,6 @@
 // Spec §2: GNG invariants, growth, insertion and removal, at capacity 4 and 100.
 #include <doctest/doctest.h>
 
-#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -102,6 +101,9 @@ struct Ranked {
   std::size_t slot;
 };
 
+// a ranks ahead of b: nearer, or as near and in a lower slot.
+bool Before(const Ranked& a, const Ranked& b) { return a.d < b.d || (a.d == b.d && a.slot < b.slot); }
+
 template <std::size_t kCap>
 Nearest ReferenceNearest(const Gng<kCap>& g, const Descriptor& xi) {
   Ranked ranked[kCap];
@@ -111,10 +113,13 @@ Nearest ReferenceNearest(const Gng<kCap>& g, const Descriptor& xi) {
     const float d = ReferenceSquaredDistance(xi, g.weight(slot));
     if (d < std::numeric_limits<float>::infinity()) ranked[n++] = Ranked{d, slot};
   }
-  std::sort(ranked, ranked + n, [](const Ranked& a, const Ranked& b) {
-    if (a.d != b.d) return a.d < b.d;
-    return a.slot < b.slot;
-  });
+  for (std::size_t i = 1; i < n; ++i) {  // insertion sort by rank
+    for (std::size_t j = i; j > 0 && Before(ranked[j], ranked[j - 1]); --j) {
+      const Ranked t = ranked[j];
+      ranked[j] = ranked[j - 1];
+      ranked[j - 1] = t;
+    }
+  }
   Nearest want;
   if (n >= 1) {
     want.s1 = static_cast<NodeIndex>(ranked[0].slot);
