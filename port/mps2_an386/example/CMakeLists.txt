@@ -14,7 +14,7 @@ beckon_target_image(beckon_firmware)
 target_link_libraries(beckon_firmware PRIVATE beckon_example_loop beckon_warnings)
 # Exit 0 only when all three gestures were learned and a verification round gave reward 0.
 add_test(NAME firmware_learns_three_gestures COMMAND beckon_firmware)
-set_tests_properties(firmware_learns_three_gestures PROPERTIES TIMEOUT 300)
+set_tests_properties(firmware_learns_three_gestures PROPERTIES TIMEOUT 300 LABELS qemu)
 
 # Continuous mode: a 112 s recording (live_stream.h, tools/gen_live_stream) spotted, rejected
 # or decided, and learned on the target. Exit 0 only when the spots match the recording's
@@ -23,7 +23,7 @@ add_executable(beckon_firmware_live live_main.cc)
 beckon_target_image(beckon_firmware_live)
 target_link_libraries(beckon_firmware_live PRIVATE beckon_example_loop beckon_warnings)
 add_test(NAME firmware_spots_continuous_stream COMMAND beckon_firmware_live)
-set_tests_properties(firmware_spots_continuous_stream PROPERTIES TIMEOUT 600)
+set_tests_properties(firmware_spots_continuous_stream PROPERTIES TIMEOUT 600 LABELS qemu)
 
 # --- per-gesture cost: instruction counts under QEMU -icount shift=0 --------------------------
 set(BECKON_CYCLE_GOAL_INSTRUCTIONS 0 CACHE STRING
@@ -38,9 +38,12 @@ list(POP_BACK qemu kernel_flag)
 if(NOT kernel_flag STREQUAL "-kernel")
   message(FATAL_ERROR "CMAKE_CROSSCOMPILING_EMULATOR must end with -kernel")
 endif()
+# The test keeps the bench's output in bench_output.txt for tools/size_report (run_bench.cmake).
+string(JOIN " " qemu_command ${qemu})
 add_test(NAME bench_instructions_per_gesture
-  COMMAND ${qemu} -icount shift=0 -kernel $<TARGET_FILE:beckon_bench>)
-set_tests_properties(bench_instructions_per_gesture PROPERTIES TIMEOUT 300)
+  COMMAND ${CMAKE_COMMAND} "-DQEMU=${qemu_command}" -DIMAGE=$<TARGET_FILE:beckon_bench>
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_output.txt -P ${CMAKE_CURRENT_SOURCE_DIR}/run_bench.cmake)
+set_tests_properties(bench_instructions_per_gesture PROPERTIES TIMEOUT 300 LABELS qemu)
 
 # --- the generated tables are what the generators make today ---------------------------------
 if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/data/msrc12)
@@ -54,6 +57,7 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/data/msrc12)
 else()
   beckon_skipped_test(live_stream_table_up_to_date "needs ../shared/data/msrc12")
 endif()
+set_tests_properties(live_stream_table_up_to_date PROPERTIES LABELS unit)
 if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/data/kinect2-laban)
   add_test(NAME gesture_table_up_to_date
     COMMAND ${CMAKE_COMMAND}
@@ -65,3 +69,4 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/data/kinect2-laban)
 else()
   beckon_skipped_test(gesture_table_up_to_date "needs ../shared/data/kinect2-laban")
 endif()
+set_tests_properties(gesture_table_up_to_date PROPERTIES LABELS unit)
