@@ -8,6 +8,9 @@
   const GESTURES = ['come_closer', 'go_away', 'stop'];
   const TITLES = { come_closer: 'come closer', go_away: 'go away', stop: 'stop' };
   const PLAYBACK = 1.6;      // motion plays this many times faster than turtlesim's real time
+  // ?playback=N plays it N times faster instead (the browser tests: the same motion, shorter).
+  const playbackAsked = Number(new URLSearchParams(window.location.search).get('playback'));
+  const playback = Number.isFinite(playbackAsked) && playbackAsked > 0 ? playbackAsked : PLAYBACK;
   const MAX_TRAILS = 10;     // earlier trials kept, fading
   const reduceMotion = window.matchMedia('(prefers-reduced-motion: reduce)').matches;
 
@@ -255,7 +258,7 @@
     current = { points: path, played: 0, perf };
     document.querySelectorAll('.gesture').forEach((b) => b.classList.toggle('playing', b.dataset.gesture === perf.gesture));
     const ticks = Math.max(0, path.length - 1);
-    let duration = ticks * perf.robot.dt_s * 1000 / PLAYBACK;
+    let duration = ticks * perf.robot.dt_s * 1000 / playback;
     if (state && state.auto.on) duration = Math.min(duration, 850 / state.auto.rate_hz);
     if (!animate || reduceMotion || ticks === 0) duration = 0;
     anim = { start: performance.now(), duration, token: (anim ? anim.token : 0) + 1 };

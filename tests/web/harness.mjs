@@ -18,6 +18,12 @@ export function freePort() {
   });
 }
 
+/// The page as the tests open it: the turtle's motion plays PLAYBACK times faster than
+/// turtlesim's real time (teach.js ?playback=N; a person's page plays it 1.6 times faster): the
+/// same path and end pose, in a short animation.
+export const PLAYBACK = 40;
+export const pageUrl = (port) => `http://127.0.0.1:${port}/?playback=${PLAYBACK}`;
+
 /// Starts `beckon teach --port PORT ARGS...`; `ready` resolves once it serves.
 export function startBeckon(beckon, port, extra) {
   const child = spawn(beckon, ['teach', '--port', String(port), ...extra], { stdio: ['ignore', 'pipe', 'pipe'] });

@@ -10,7 +10,7 @@ import os from 'node:os';
 import path from 'node:path';
 import process from 'node:process';
 
-import { freePort, launchBrowser, poseOf, requireFiles, settled, setup, startBeckon as start } from './harness.mjs';
+import { freePort, launchBrowser, pageUrl, poseOf, requireFiles, settled, setup, startBeckon as start } from './harness.mjs';
 
 const { beckon, artifacts, chromium, chromiumPath } = await setup('teach.test', import.meta.url);
 requireFiles([['beckon', beckon], ['chromium', chromiumPath]], 'teach.test');
@@ -24,8 +24,6 @@ function check(ok, what) {
 function startBeckon(port, modelPath) {
   return start(beckon, port, ['--data', 'ideal', '--seed', '1', '--model', modelPath]);
 }
-
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
 async function stateOf(page) {
   return page.evaluate(async () => (await fetch('/api/state')).json());
@@ -50,7 +48,7 @@ try {
   const foreign = [];
   page.on('request', (r) => { if (!r.url().startsWith(url) && !r.url().startsWith('data:')) foreign.push(r.url()); });
 
-  await page.goto(url);
+  await page.goto(pageUrl(port));
   await page.waitForFunction(() => document.getElementById('s-dataset').textContent.startsWith('ideal'));
   const loaded = await stateOf(page);
   check((await page.textContent('#s-dataset')) === `${loaded.session.dataset} (${loaded.session.samples})` && loaded.session.samples > 0,
@@ -128,14 +126,18 @@ try {
     'after a reload the turtle is where it was');
   check((await page.textContent('#learned tr:first-child .badge')) === 'trained', 'after a reload the table shows "trained"');
 
-  // The automatic teacher: watch it learn for a few seconds.
+  // The automatic teacher: watch it learn until it has performed ten episodes (its note on the
+  // page counts them, running or finished).
   await page.selectOption('#tolerance', '0.25');
   await page.$eval('#rate', (r) => { r.value = '12'; r.dispatchEvent(new Event('input')); r.dispatchEvent(new Event('change')); });
   await page.evaluate(() => document.activeElement && document.activeElement.blur());
   await page.keyboard.press('a');
   await page.waitForFunction(() => document.getElementById('auto').checked);
   check(await page.isDisabled('#g-stop'), 'gestures are disabled while the automatic teacher runs');
-  await sleep(6000);
+  await page.waitForFunction(() => {
+    const m = /(\d+) episodes/.exec(document.getElementById('auto-note').textContent);
+    return m && Number(m[1]) >= 10;
+  }, null, { timeout: 60000 });
   await page.keyboard.press('a');
   await page.waitForFunction(() => !document.getElementById('auto').checked);
   state = await stateOf(page);
@@ -169,7 +171,6 @@ try {
   await page.waitForFunction(() => document.getElementById('status').textContent.startsWith('Saved'));
   check(fs.existsSync(modelPath) && fs.statSync(modelPath).size > 1000, `Save writes the model file (${modelPath})`);
 
-  await sleep(300);
   await page.screenshot({ path: path.join(artifacts, 'teach.png'), fullPage: true });
   console.log(`screenshots: ${path.join(artifacts, 'teach.png')}, teach-initial.png`);
 

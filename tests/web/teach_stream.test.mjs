@@ -11,7 +11,7 @@ import os from 'node:os';
 import path from 'node:path';
 import process from 'node:process';
 
-import { checker, freePort, launchBrowser, poseOf, requireFiles, setup, startBeckon } from './harness.mjs';
+import { checker, freePort, launchBrowser, pageUrl, poseOf, requireFiles, setup, startBeckon } from './harness.mjs';
 
 const { dir, beckon, artifacts, chromium, chromiumPath } = await setup('teach_stream.test', import.meta.url);
 const streams = path.join(dir, '../data/streams');
@@ -33,49 +33,53 @@ try {
   await server.ready;
   context = await launchBrowser(chromium, chromiumPath, path.join(work, 'profile'));
   const page = context.pages()[0] || await context.newPage();
-  await page.goto(`http://127.0.0.1:${port}/`);
+  await page.goto(pageUrl(port));
   await page.waitForSelector('#live:not([hidden])', { timeout: 20000 });
   check((await page.textContent('#live-source')).includes(String(streamPort)), 'the page names the stream it listens on');
 
-  // 46 s of recording in real time, as a sensor sends it (at 2x the spots came faster than the
-  // turtle plays the region search's long moves, and the page was never at rest).
-  const play = spawn(beckon, ['play', ...takes, '--to', stream, '--speed', '1'], { stdio: ['ignore', 'ignore', 'pipe'] });
+  // 46 s of recording at SPEED times real time, as a sensor sends it (the spotter reads the
+  // frames' own timestamps). The page's short animation (pageUrl) is at rest again long before
+  // the next spot; with the full-length one, 2x was already too fast for that.
+  const SPEED = 4;
+  const play = spawn(beckon, ['play', ...takes, '--to', stream, '--speed', String(SPEED)], { stdio: ['ignore', 'ignore', 'pipe'] });
   let playErr = '';
   play.stderr.on('data', (d) => { playErr += d; });
-  let playing = true;
-  const played = new Promise((resolve) => play.on('exit', (code) => { playing = false; resolve(code); }));
+  const played = new Promise((resolve) => play.on('exit', (code) => resolve(code)));
 
   const spawnPose = await poseOf(page);
   let rewarded = 0;
   let notLive = 0;
   let moved = 0;
   let seq = spawnPose.seq;
-  let idleSince = Date.now();
   const trailSeen = [];
-  while (playing || Date.now() - idleSince < 4000) {
-    const s = await poseOf(page);
+  for (;;) {
+    // The next performance the page shows, or the end: the page shows the server's note of the
+    // player's disconnect. The server spots each frame as it reads it, so a state with that
+    // note holds every spot (and its performance) there will be.
+    const next = await page.waitForFunction((n) => {
+      if (Number(document.getElementById('pose').dataset.seq) > n) return 'performance';
+      return document.getElementById('live-stream').textContent.includes('disconnected') ? 'end' : false;
+    }, seq, { timeout: 180000 });
+    const what = await next.jsonValue();
     trailSeen.push(await page.$eval('#live-stream', (p) => Number(p.dataset.frames)));
-    if (s.seq > seq) {
-      // Spots can come faster than the turtle plays: judge the newest one at rest.
-      await page.waitForFunction((n) => {
-        const p = document.getElementById('pose');
-        return Number(p.dataset.seq) >= n && p.dataset.animating === 'false';
-      }, s.seq, { timeout: 20000 });
-      const at = await poseOf(page);
-      seq = at.seq;
-      if (Math.hypot(at.x - spawnPose.x, at.y - spawnPose.y) > 1e-3 || at.theta !== spawnPose.theta) moved += 1;
-      const shown = await api(page, '/api/state');
-      if (shown.last.by !== 'live') notLive += 1;
-      const before = shown.history.length;
-      if (shown.pending && shown.last.seq === seq) {
-        await page.click('#r-good');
-        await page.waitForFunction(() => document.getElementById('r-good').disabled, null, { timeout: 10000 });
-        const after = (await api(page, '/api/state')).history.length;
-        if (after === before + 1) rewarded += 1;
-      }
-      idleSince = Date.now();
-    } else {
-      await page.waitForTimeout(100);
+    if (what === 'end') break;
+    const s = await poseOf(page);
+    // Spots can come faster than the turtle plays: judge the newest one at rest.
+    await page.waitForFunction((n) => {
+      const p = document.getElementById('pose');
+      return Number(p.dataset.seq) >= n && p.dataset.animating === 'false';
+    }, s.seq, { timeout: 20000 });
+    const at = await poseOf(page);
+    seq = at.seq;
+    if (Math.hypot(at.x - spawnPose.x, at.y - spawnPose.y) > 1e-3 || at.theta !== spawnPose.theta) moved += 1;
+    const shown = await api(page, '/api/state');
+    if (shown.last.by !== 'live') notLive += 1;
+    const before = shown.history.length;
+    if (shown.pending && shown.last.seq === seq) {
+      await page.click('#r-good');
+      await page.waitForFunction(() => document.getElementById('r-good').disabled, null, { timeout: 10000 });
+      const after = (await api(page, '/api/state')).history.length;
+      if (after === before + 1) rewarded += 1;
     }
   }
   const playCode = await played;
@@ -97,8 +101,8 @@ try {
   const imageBefore = await page.evaluate(async () => Array.from(new Uint8Array(await (await fetch('/api/model')).arrayBuffer())).join(','));
   await new Promise((resolve, reject) => {
     const sock = net.connect(streamPort, '127.0.0.1', () => {
-      sock.write('timestamp_us,HAND_RIGHT_x,HAND_RIGHT_y,HAND_RIGHT_z\nnot,a,frame\n1000,nan,0,1\n2000,0.1,0.');
-      setTimeout(() => sock.destroy(), 300);
+      // The last line has no end: the close cuts it (end() sends it all, then closes).
+      sock.end('timestamp_us,HAND_RIGHT_x,HAND_RIGHT_y,HAND_RIGHT_z\nnot,a,frame\n1000,nan,0,1\n2000,0.1,0.');
     });
     sock.on('close', resolve);
     sock.on('error', reject);

@@ -11,7 +11,7 @@ import os from 'node:os';
 import path from 'node:path';
 import process from 'node:process';
 
-import { checker, freePort, launchBrowser, requireFiles, settled, setup, startBeckon } from './harness.mjs';
+import { checker, freePort, launchBrowser, pageUrl, requireFiles, settled, setup, startBeckon } from './harness.mjs';
 
 const { beckon, artifacts, chromium, chromiumPath } = await setup('teach_visible.test', import.meta.url);
 requireFiles([['beckon', beckon], ['chromium', chromiumPath]], 'teach_visible.test');
@@ -29,7 +29,7 @@ try {
   await server.ready;
   context = await launchBrowser(chromium, chromiumPath, path.join(work, 'profile'));
   const page = context.pages()[0] || await context.newPage();
-  await page.goto(`http://127.0.0.1:${port}/`);
+  await page.goto(pageUrl(port));
   await page.waitForFunction(() => document.getElementById('s-dataset').textContent.startsWith('ideal'));
   const learner = await page.textContent('#s-learner');
   check(learner.includes('few-rewards') && learner.includes('monotone'), `the page shows the preset and its rule (“${learner}”)`);
