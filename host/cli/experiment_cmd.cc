@@ -120,6 +120,7 @@ void AddExperiment(CLI::App& app) {
     std::string knn_memory = "pretraining";
     bool verbose = false;
     std::string model;
+    bool force = false;
     EngineOptions engine;
     DataOptions data_options;
   };
@@ -155,12 +156,23 @@ void AddExperiment(CLI::App& app) {
   cmd->add_option("--model", args->model,
                   "also save the learned model of run 0 of GNG large (kNN k=5 when only knn runs) to this model image "
                   "file, for beckon replay --model and beckon teach (every run starts from scratch: nothing is loaded)");
+  cmd->add_flag("--force", args->force,
+                "let --model replace an existing file that is not a beckon model image (refused otherwise)");
   AddEngineOptions(*cmd, args->engine);
   AddDataOptions(*cmd, args->data_options);
   cmd->callback([args] {
+    // --model must not destroy someone's other data: a notes file given by mistake stays.
+    const auto check_foreign = [args] {
+      if (args->model.empty() || args->force) return;
+      const std::string why = host::ForeignFileReason(args->model);
+      if (!why.empty()) {
+        throw std::runtime_error("--model " + why + "; beckon does not overwrite it: choose another file, or add --force");
+      }
+    };
     // Fail before the work: the output folder and the model file.
     CheckOutputFolder(args->out);
     if (!args->model.empty()) host::CheckWritable(args->model);
+    check_foreign();
     const host::DatasetOptions dopt = MakeDatasetOptions(args->data_options);
     const host::Dataset data = LoadDataset(args->data, dopt, args->seed);
     ReportSkipped(data, args->verbose);
@@ -195,6 +207,7 @@ void AddExperiment(CLI::App& app) {
     RunAndReport(data, opt, args->out);
     if (!args->model.empty()) {
       if (saved->image.empty()) throw std::runtime_error("no model of " + keep.Label() + " to save");
+      check_foreign();  // again: the file may have appeared during the run
       host::WriteFileAtomically(args->model, saved->image.data(), saved->image.size());
       std::printf("wrote the model of %s, run 0 (%zu bytes) to %s\n", keep.Label().c_str(), saved->image.size(),
                   args->model.c_str());

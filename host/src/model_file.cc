@@ -71,38 +71,39 @@ const char* KindOf(mode_t mode) {
   return "a special file";
 }
 
-/// Where a save of `path` lands: the file itself, or what a symbolic link points to.
+/// What a save of `path` replaces: the file itself, never what a symbolic link points to.
 struct Target {
   std::string path;
   bool exists = false;
   mode_t mode = 0;
 };
 
+/// A link is refused, not followed (issue 24): in a shared folder (a sticky, world-writable one
+/// such as /tmp) another user can plant one, and a save through it would overwrite a file of
+/// the user running beckon. Replacing the link by a regular file would silently leave the file
+/// the user linked to stale; refusing says so and names where the link points.
 Target Resolve(const std::string& path) {
-  std::string at = path;
   struct stat st {};
-  for (int hops = 0;; ++hops) {
-    if (::lstat(at.c_str(), &st) != 0) {
-      if (errno == ENOENT) return Target{at, false, 0};
-      Fail(at, "cannot stat", errno);
-    }
-    if (!S_ISLNK(st.st_mode)) break;
-    if (hops == 40) Fail(path, "cannot resolve the link", ELOOP);
-    // Followed by hand so that a dangling link names the file to create.
+  if (::lstat(path.c_str(), &st) != 0) {
+    if (errno == ENOENT) return Target{path, false, 0};
+    Fail(path, "cannot stat", errno);
+  }
+  if (S_ISLNK(st.st_mode)) {
     std::error_code ec;
-    const std::filesystem::path to = std::filesystem::read_symlink(at, ec);
-    if (ec) Fail(at, "cannot read the link", ec.value());
-    at = (to.is_absolute() ? to : std::filesystem::path(at).parent_path() / to).string();
+    const std::filesystem::path to = std::filesystem::read_symlink(path, ec);
+    throw std::runtime_error(path + ": is a symbolic link" + (ec ? std::string() : " to " + to.string()) +
+                             "; beckon never saves through a link (someone else may have planted it): give the real "
+                             "file's path, or remove the link");
   }
   if (!S_ISREG(st.st_mode)) {
-    throw std::runtime_error(at + ": is " + std::string(KindOf(st.st_mode)) + ", not a model file beckon can replace");
+    throw std::runtime_error(path + ": is " + std::string(KindOf(st.st_mode)) + ", not a model file beckon can replace");
   }
   if ((st.st_mode & 0222) == 0) {
-    throw std::runtime_error(at + ": is write-protected (mode " + std::to_string((st.st_mode >> 6) & 7) +
+    throw std::runtime_error(path + ": is write-protected (mode " + std::to_string((st.st_mode >> 6) & 7) +
                              std::to_string((st.st_mode >> 3) & 7) + std::to_string(st.st_mode & 7) +
                              "); beckon does not replace it: chmod u+w it, or choose another file");
   }
-  return Target{at, true, st.st_mode};
+  return Target{path, true, st.st_mode};
 }
 
 }  // namespace
@@ -136,6 +137,8 @@ void WriteFileAtomically(const std::string& path, const std::uint8_t* data, std:
     ::unlink(tmp.c_str());
     Fail(tmp, "cannot close", error);
   }
+  // rename() replaces the name itself: a link planted after the check above is replaced, never
+  // written through (and in a sticky folder the kernel refuses to replace another user's entry).
   if (::rename(tmp.c_str(), target.path.c_str()) != 0) {
     const int error = errno;
     ::unlink(tmp.c_str());
@@ -151,6 +154,28 @@ void WriteFileAtomically(const std::string& path, const std::uint8_t* data, std:
     ::close(dir);
     if (rc != 0 && error != EINVAL && error != EROFS) Fail(folder, "cannot fsync the folder", error);
   }
+}
+
+std::string ForeignFileReason(const std::string& path) {
+  // O_NOFOLLOW | O_NONBLOCK: a link or a FIFO is not read here (CheckWritable refuses them).
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return "";  // absent (or not readable: CheckWritable and the save say why)
+  struct stat st {};
+  std::uint8_t head[4] = {};
+  ssize_t n = 0;
+  const bool regular = ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode);
+  if (regular && st.st_size > 0) {
+    do {
+      n = ::read(fd, head, sizeof head);
+    } while (n < 0 && errno == EINTR);
+  }
+  ::close(fd);
+  if (!regular || st.st_size == 0) return "";  // nothing to lose, or refused elsewhere
+  const std::uint32_t magic = static_cast<std::uint32_t>(head[0]) | (static_cast<std::uint32_t>(head[1]) << 8) |
+                              (static_cast<std::uint32_t>(head[2]) << 16) | (static_cast<std::uint32_t>(head[3]) << 24);
+  if (n == 4 && magic == kModelImageMagic) return "";
+  return path + ": the file exists and is not a beckon model image (" + std::to_string(st.st_size) +
+         " bytes, not starting with BKMI)";
 }
 
 std::optional<std::vector<std::uint8_t>> ReadFileBytes(const std::string& path, std::size_t max_bytes) {

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <memory>
+#include <system_error>
 
 #include "beckon/host/experiment.h"
 #include "beckon/host/simulated_teacher.h"
@@ -86,6 +87,10 @@ TeachSession::TeachSession(TeachData data, const TeachConfig& config)
     }
   }
 
+  // A link is neither loaded nor saved through (docs/model-image.md): refused now, by the store's
+  // own message, rather than at the first save.
+  std::error_code link_error;
+  if (!config_.model_path.empty() && fs::is_symlink(config_.model_path, link_error)) CheckWritable(config_.model_path);
   const std::lock_guard<std::mutex> lock(mutex_);
   if (!config_.model_path.empty() && fs::exists(config_.model_path)) {
     std::vector<std::uint8_t> bytes;

@@ -261,3 +261,45 @@ TEST_CASE("fail fast: a huge run says how long it will take before it starts") {
   CHECK(note.find("100000 runs x 6 learners x 100000 epochs is 2.7e+13 decisions: roughly") == 0);
   CHECK(note.find("days") != std::string::npos);
 }
+
+// --- issue 24 -------------------------------------------------------------------------------
+
+TEST_CASE("replay --model through a dangling link creates nothing, a link to a file is not written through (issue 24)") {
+  const TempDir dir;
+  const std::string link = dir.Path("robot.bkmi");
+  fs::create_symlink(dir.Path("elsewhere/planted.bkmi"), link);
+  Result r = Run("replay --model " + link + " " + kTake, dir);
+  CHECK(r.status == 1);
+  CHECK(r.err.find(link + ": is a symbolic link") != std::string::npos);
+  CHECK(r.out.empty());
+  CHECK_FALSE(fs::exists(dir.Path("elsewhere")));
+  fs::create_directory(dir.Path("elsewhere"));
+  r = Run("replay --model " + link + " " + kTake, dir);
+  CHECK(r.status == 1);
+  CHECK_FALSE(fs::exists(dir.Path("elsewhere/planted.bkmi")));
+  CHECK_FALSE(fs::exists(dir.Path("elsewhere/planted.bkmi.tmp")));
+}
+
+TEST_CASE("experiment --model refuses to overwrite a file that is not a model image, unless --force (issue 24)") {
+  const TempDir dir;
+  const std::string notes = dir.Write("notes.txt", "my notes: do not lose\n");
+  const std::string run = "experiment --runs 1 --epochs 1 --learners gng --out " + dir.Path("o") + " --model ";
+  Result r = Run(run + notes, dir);
+  CHECK(r.status == 1);
+  CHECK(r.err.find("--model " + notes + ": the file exists and is not a beckon model image") != std::string::npos);
+  CHECK(r.err.find("--force") != std::string::npos);
+  CHECK(r.out.empty());  // refused before the work
+  CHECK(Slurp(notes) == "my notes: do not lose\n");
+  // A model image is replaced as before; an empty file is nothing to lose.
+  const std::string model = dir.Path("m.bkmi");
+  REQUIRE(Run(run + model, dir).status == 0);
+  CHECK(Slurp(model).rfind("BKMI", 0) == 0);
+  CHECK(Run(run + model, dir).status == 0);
+  const std::string empty = dir.Write("empty.bkmi", "");
+  CHECK(Run(run + empty, dir).status == 0);
+  CHECK(Slurp(empty).rfind("BKMI", 0) == 0);
+  // --force: the user said so.
+  r = Run(run + notes + " --force", dir);
+  CHECK(r.status == 0);
+  CHECK(Slurp(notes).rfind("BKMI", 0) == 0);
+}

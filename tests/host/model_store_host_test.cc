@@ -407,23 +407,28 @@ TEST_CASE("model file: FIFOs, devices, links and write-protected files (docs/mod
     CHECK_THROWS_WITH_AS((void)FileModelStore("/dev/zero").Load(*im.loader), doctest::Contains("is a device"),
                          std::runtime_error);
   }
-  SUBCASE("a symbolic link is followed: its target is replaced, the link stays") {
-    fs::create_directory(dir.Path("models"));
-    const std::string target = dir.Path("models/real.bkm");
+  SUBCASE("a symbolic link is refused, never written through, and a dangling one creates nothing (issue 24)") {
+    // As another user would plant it in a shared folder: the link points at a file of ours.
+    const std::string victim = dir.Path("notes.txt");
+    std::ofstream(victim) << "my notes\n";
     const std::string link = dir.Path("link.bkm");
-    WriteBytes(target, im.image[0], im.image[0].size());
-    fs::create_symlink("models/real.bkm", link);
-    FileModelStore(link).Save(*im.engine);
+    fs::create_symlink(victim, link);
+    const std::string refusal = "link.bkm: is a symbolic link to " + victim;
+    CHECK_THROWS_WITH_AS(FileModelStore(link).Save(*im.engine), doctest::Contains(refusal.c_str()), std::runtime_error);
+    CHECK_THROWS_WITH_AS(beckon::host::CheckWritable(link), doctest::Contains("never saves through a link"),
+                         std::runtime_error);
     CHECK(fs::is_symlink(link));
-    CHECK(FileBytes(target) == im.image[2]);
-    CHECK_FALSE(fs::exists(target + ".tmp"));
+    const std::vector<std::uint8_t> notes = FileBytes(victim);
+    CHECK(std::string(notes.begin(), notes.end()) == "my notes\n");
     CHECK_FALSE(fs::exists(link + ".tmp"));
-    // A dangling link names the file to create.
+    CHECK_FALSE(fs::exists(victim + ".tmp"));
     const std::string dangling = dir.Path("dangling.bkm");
     fs::create_symlink("models/new.bkm", dangling);
-    FileModelStore(dangling).Save(*im.engine);
-    CHECK(fs::is_symlink(dangling));
-    CHECK(FileBytes(dir.Path("models/new.bkm")) == im.image[2]);
+    CHECK_THROWS_WITH_AS(FileModelStore(dangling).Save(*im.engine), doctest::Contains("is a symbolic link"),
+                         std::runtime_error);
+    CHECK_THROWS_AS(beckon::host::CheckWritable(dangling), std::runtime_error);
+    CHECK_FALSE(fs::exists(dir.Path("models/new.bkm")));
+    CHECK_FALSE(fs::exists(dir.Path("models")));
   }
   SUBCASE("a write-protected file is not replaced; an existing file keeps its mode") {
     const std::string ro = dir.Path("ro.bkm");

@@ -6,8 +6,9 @@
 //   fsyncs the folder. rename() is atomic on POSIX file systems, so after a crash PATH holds the
 //   old image or the new one, never a mix. A failed save (a full disk, EFBIG, EIO) removes its
 //   temporary and throws; PATH is untouched.
-// - A symbolic link is followed: the file it points to is replaced (in its own folder), the
-//   link stays a link. A write-protected file (no write bit in its mode) is refused, not
+// - A symbolic link is refused, never followed (another user may have planted it in a shared
+//   folder); rename() replaces a name, so a link planted during a save is not written through
+//   either. A write-protected file (no write bit in its mode) is refused, not
 //   replaced: the user protected it. An existing file keeps its permission bits.
 // - Reading opens without blocking (a FIFO never hangs), accepts only regular files, and
 //   refuses a file larger than kMaxModelFileBytes before reading a byte.
@@ -41,6 +42,12 @@ void WriteFileAtomically(const std::string& path, const std::uint8_t* data, std:
 /// known now: the folder does not exist or is not writable, the path is a folder, a FIFO or a
 /// device, or the file is write-protected. Commands call it before a long computation.
 void CheckWritable(const std::string& path);
+
+/// "" if a save to path would replace nothing of value: no file, an empty file, or a model image
+/// (it starts with the magic "BKMI"); otherwise why the file is someone's other data ("PATH:
+/// the file exists and is not a beckon model image (N bytes, ...)"). Commands that write a
+/// model without reading it first (experiment --model) refuse such a file unless --force.
+std::string ForeignFileReason(const std::string& path);
 
 /// The whole file, or nullopt if it does not exist. Throws std::runtime_error if it exists
 /// but cannot be read, is not a regular file, or is larger than max_bytes.
