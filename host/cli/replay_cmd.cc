@@ -17,6 +17,19 @@
 
 namespace beckon::cli {
 
+namespace {
+
+/// Why a recording gives no window at all: only an MSRC-12 recording (cut at its tags) can.
+std::string NoWindowReason(const host::Recording& rec) {
+  if (rec.tags_path.empty()) {
+    return rec.path + ": no window: an MSRC-12 recording is cut at its tags, and it has no tagstream beside it "
+                      "(the .tagstream of the same name)";
+  }
+  return rec.path + ": no window: its tagstream " + rec.tags_path + " holds no tag";
+}
+
+}  // namespace
+
 void AddReplay(CLI::App& app) {
   struct Args {
     std::vector<std::string> files;
@@ -77,7 +90,7 @@ void AddReplay(CLI::App& app) {
           host::CutWindows(rec, host::JointFor(rec, dopt.joint), dopt.descriptor.frame);
       bool any = false;
       for (const host::RecordedWindow& w : windows) any = any || w.accepted();
-      if (!any) no_window += "; " + (windows.empty() ? f + ": no window" : windows.front().Describe());
+      if (!any) no_window += "; " + (windows.empty() ? NoWindowReason(rec) : windows.front().Describe());
       for (const host::RecordedWindow& w : windows) {
         if (!w.accepted()) continue;
         beckon::Window win;
@@ -122,7 +135,10 @@ void AddReplay(CLI::App& app) {
                   static_cast<double>(d.action.x), static_cast<double>(d.action.y), static_cast<double>(d.action.theta),
                   gesture, reward);
     };
+    std::size_t decisions = 0;
+    std::string undecided;  // per file without a decision, why
     for (const host::Recording& rec : recordings) {
+      const std::size_t before = decisions;
       const host::JointChoice joint = host::JointFor(rec, dopt.joint);
       const std::string name = rec.path.substr(rec.path.find_last_of('/') + 1);
       // In the model's frame when it has one (its own settings win, as for every option).
@@ -142,7 +158,15 @@ void AddReplay(CLI::App& app) {
           Decision d;
           if (engine->Decide(&d) != Status::kOk) continue;
           print(name, static_cast<double>(track.TimeOfFrame(k) - track.t0_us) / 1e6, d, "-", "-");
+          ++decisions;
         }
+        if (decisions == before) undecided += "; " + rec.path + ": no decision: the take is shorter than a window";
+        continue;
+      }
+      if (windows.empty()) {
+        // Said, not silently skipped (before: only the header was printed, exit 0).
+        std::fprintf(stderr, "skipped: %s\n", NoWindowReason(rec).c_str());
+        undecided += "; " + NoWindowReason(rec);
         continue;
       }
       for (const host::RecordedWindow& w : windows) {
@@ -161,8 +185,13 @@ void AddReplay(CLI::App& app) {
           reward = r == Reward::kGood ? "+1" : r == Reward::kBad ? "-1" : "0";
         }
         print(name, w.centre_s, d, g ? host::GestureKey(*g) : "-", reward.c_str());
+        ++decisions;
+      }
+      if (decisions == before && !windows.empty()) {
+        undecided += "; " + (windows.front().accepted() ? rec.path + ": no decision" : windows.front().Describe());
       }
     }
+    if (decisions == 0) throw std::runtime_error("no decision in the given file(s)" + undecided);
     if (!args->model.empty() && !args->no_save) {
       host::FileModelStore(args->model).Save(*engine);
       std::fprintf(stderr, "saved model %s (%zu nodes)\n", args->model.c_str(), engine->model().size());

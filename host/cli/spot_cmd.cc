@@ -74,6 +74,7 @@ void PretrainSpotModel(const std::string& train, const std::vector<std::string>&
   std::fprintf(stderr, "pretraining on %zu recordings of %s ...\n", train_files.size(), train.c_str());
   const host::Dataset data = windows == "tags" ? host::LoadRecorded(train, train_files, dopt)
                                                : host::SpottedDataset(train, train_files, dopt, spotter, hand);
+  ReportSkipped(data, false);  // the files (and windows) left out, with the reason (issue 24)
   config.descriptor = data.descriptor;
   if (engine.Init(config, seed) != Status::kOk) throw std::runtime_error("invalid engine configuration");
   const float threshold = host::PretrainForSpotting(engine, data, epochs, seed, reject);
@@ -234,6 +235,7 @@ void AddSpot(CLI::App& app) {
     };
 
     if (args->stream.empty()) {
+      std::size_t unusable_files = 0;
       for (std::size_t fi = 0; fi < args->files.size(); ++fi) {
         const std::string& path = args->files[fi];
         const host::Recording rec = host::ReadRecording(path, dopt.format);
@@ -245,12 +247,24 @@ void AddSpot(CLI::App& app) {
         live.Reset(spotter);
         out.origin_s = rec.frame_count() > 0 ? static_cast<double>(rec.timestamps_us.front()) / 1e6 : 0.0;
         host::Resampler30 resampler;
-        for (const host::TimedFrame& f : host::LiveFrames(rec, hand)) {
+        const std::vector<host::TimedFrame> frames = host::LiveFrames(rec, hand);
+        for (const host::TimedFrame& f : frames) {
           if (!resampler.Push(f, &grid)) continue;
           for (const host::TimedFrame& g : grid) {
             if (auto e = live.Push(g)) handle(name, *e);
           }
         }
+        if (resampler.unusable() == frames.size()) {
+          // Nothing to spot in: said, not a silent success (issue 24).
+          std::fprintf(stderr, "warning: %s: none of its %zu frames is usable (%s, HIP_CENTER or SHOULDER_CENTER "
+                               "untracked or implausible in every frame): nothing spotted\n",
+                       path.c_str(), frames.size(), std::string(host::JointName(hand)).c_str());
+          ++unusable_files;
+        }
+      }
+      if (unusable_files == args->files.size()) {
+        throw std::runtime_error("none of the " + std::to_string(args->files.size()) +
+                                 " recording(s) has a usable frame: nothing was spotted");
       }
     } else {
       const host::Endpoint from = host::ParseEndpoint(args->stream, false, args->live.allow_remote);

@@ -246,13 +246,19 @@ void RunStream(LineSource& source, bool tcp, int stall_ms, int connections, Line
         break;
       case LineSource::Event::kTooLong:
         what = "line longer than " + std::to_string(LineStream::kMaxLineBytes) + " bytes refused";
-        lines.Report(what);
+        lines.SkipLine(what);
         break;
       case LineSource::Event::kStall:
         what = "nothing for " + std::to_string(stall_ms) + " ms (stalled; still waiting)";
         break;
       case LineSource::Event::kDisconnected:
-        if (!line.empty()) lines.Report("stream closed mid-line (" + std::to_string(line.size()) + " bytes dropped)");
+        if (source.partial_bytes() > 0) {
+          lines.SkipLine(source.partial_too_long()
+                             ? "line longer than " + std::to_string(LineStream::kMaxLineBytes) +
+                                   " bytes refused, cut off by the end of the stream (" +
+                                   std::to_string(source.partial_bytes()) + " bytes dropped)"
+                             : "stream closed mid-line (" + std::to_string(source.partial_bytes()) + " bytes dropped)");
+        }
         what = tcp ? "disconnected; waiting for a reconnect" : "disconnected";
         ++disconnects;
         done = !tcp || (connections > 0 && disconnects >= static_cast<std::size_t>(connections));
@@ -298,9 +304,18 @@ Dataset SpottedDataset(const std::string& name, const std::vector<std::string>& 
   window_config.descriptor.frame = options.descriptor.frame;  // what PushLive puts in the window
   DescriptorScratch scratch{};
   ScalingAccumulator acc;
+  // Why nothing was usable, said in the error (issue 24: it named no reason).
+  std::size_t unreadable = 0;
+  std::string first_unreadable;
+  std::size_t vocabulary_tags = 0;
+  std::size_t usable_frames = 0;
   for (const std::string& file : files) {
-    const std::optional<Recording> read = ReadOrSkip(file, options.format, &d.skipped);
-    if (!read) continue;
+    std::string reason;
+    const std::optional<Recording> read = ReadOrSkip(file, options.format, &d.skipped, &reason);
+    if (!read) {
+      if (unreadable++ == 0) first_unreadable = reason;
+      continue;
+    }
     const Recording& rec = *read;
     std::vector<EvalTag> tags;  // the vocabulary's only
     std::vector<Gesture> gesture;
@@ -310,6 +325,7 @@ Dataset SpottedDataset(const std::string& name, const std::vector<std::string>& 
         gesture.push_back(*g);
       }
     }
+    vocabulary_tags += tags.size();
     Spotter spotter;
     if (engine->Init(window_config, 1) != Status::kOk || spotter.Init(spotter_config) != Status::kOk) {
       throw std::invalid_argument("invalid spotter configuration");
@@ -317,7 +333,8 @@ Dataset SpottedDataset(const std::string& name, const std::vector<std::string>& 
     Resampler30 resampler;
     std::vector<TimedFrame> grid;
     std::vector<std::int64_t> times;
-    for (const TimedFrame& f : LiveFrames(rec, hand)) {
+    const std::vector<TimedFrame> frames = LiveFrames(rec, hand);
+    for (const TimedFrame& f : frames) {
       if (!resampler.Push(f, &grid)) continue;
       for (const TimedFrame& g : grid) {
         Spot spot;
@@ -335,9 +352,24 @@ Dataset SpottedDataset(const std::string& name, const std::vector<std::string>& 
         d.samples.push_back(std::move(s));
       }
     }
+    usable_frames += frames.size() - resampler.unusable();
   }
   if (d.samples.empty() || acc.Ranges(options.scaling, &d.descriptor.ranges) != Status::kOk) {
-    throw std::runtime_error(name + ": no spotted gesture windows to pretrain on");
+    const std::size_t readable = files.size() - unreadable;
+    std::string why;
+    if (readable == 0) {
+      why = "none of the " + std::to_string(files.size()) + " file(s) could be read (first: " + first_unreadable + ")";
+    } else if (usable_frames == 0) {
+      why = "no frame of the " + std::to_string(readable) + " readable file(s) is usable (every " + std::string(JointName(hand)) +
+            ", HIP_CENTER or SHOULDER_CENTER untracked or implausible)";
+    } else if (vocabulary_tags == 0) {
+      why = "the " + std::to_string(readable) + " readable file(s) hold no tag of a gesture the gesture map knows";
+    } else {
+      why = "no spotted movement matched any of the " + std::to_string(vocabulary_tags) + " tag(s) in the " +
+            std::to_string(readable) + " readable file(s)";
+    }
+    if (unreadable > 0 && readable > 0) why += "; " + std::to_string(unreadable) + " file(s) skipped (first: " + first_unreadable + ")";
+    throw std::runtime_error(name + ": no spotted gesture windows to pretrain on: " + why);
   }
   for (Sample& s : d.samples) s.scaled = ScaleDescriptor(s.raw, d.descriptor);
   return d;

@@ -104,11 +104,13 @@ LineSource::Event LineSource::Next(std::string* line) {
       if (!skipping_) *line = buf_.substr(0, nl);
       buf_.erase(0, nl + 1);
       skipping_ = false;
+      skipped_bytes_ = 0;
       if (skipped) return Event::kTooLong;
       if (!line->empty() && line->back() == '\r') line->pop_back();
       return Event::kLine;
     }
     if (buf_.size() > max_line_) {  // drop what we have and skip to the line's end
+      skipped_bytes_ += buf_.size();
       buf_.clear();
       if (!skipping_) {
         skipping_ = true;
@@ -132,11 +134,14 @@ LineSource::Event LineSource::Next(std::string* line) {
     if (r == 0) return Event::kStall;
     if (r < 0 && errno == EINTR) continue;
     if (r > 0 && Fill()) continue;
-    // End of this stream: a partial line is not a frame.
+    // End of this stream: a partial line is not a frame, but it is counted (partial_bytes).
     *line = skipping_ ? std::string() : buf_;
     const bool partial = !buf_.empty() || skipping_;
+    partial_bytes_ = skipped_bytes_ + buf_.size();
+    partial_too_long_ = skipping_;
     buf_.clear();
     skipping_ = false;
+    skipped_bytes_ = 0;
     if (!tcp_) {
       ended_ = true;
       if (partial) return Event::kDisconnected;

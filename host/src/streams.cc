@@ -2,6 +2,10 @@
 
 #include "beckon/host/streams.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -79,37 +83,59 @@ std::string_view Trim(std::string_view s) {
 constexpr std::uintmax_t kMaxFileBytes = std::uintmax_t{1} << 30;  // 1 GiB
 constexpr std::size_t kMaxLineBytes = std::size_t{1} << 20;        // 1 MiB
 
+/// "a FIFO", "a device", ... for a file that is not a regular one.
+const char* KindOf(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISCHR(mode) || S_ISBLK(mode)) return "a device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "a special file";
+}
+
+/// Only a regular file is read (issue 24): a device (/dev/zero, /dev/urandom) never ends and a
+/// FIFO blocks until someone writes. O_NONBLOCK so that opening a FIFO does not wait for a
+/// writer; the kind is then known from fstat before a byte is read.
 std::string ReadWholeFile(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw ReadError(path, 0, "cannot open: is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ReadError(path, 0, std::string("cannot open: ") + std::strerror(errno));
-  // One read into a string of the file's size (no second copy), then chunks for whatever is
-  // left (a file that grew, a pipe). Either way at most kMaxFileBytes.
-  std::uintmax_t size = 0;
-  if (std::filesystem::is_regular_file(path, ec)) {
-    size = std::filesystem::file_size(path, ec);
-    if (ec) size = 0;  // unknown: read in chunks
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) throw ReadError(path, 0, std::string("cannot open: ") + std::strerror(errno));
+  struct FdCloser {
+    int fd;
+    ~FdCloser() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) throw ReadError(path, 0, std::string("cannot stat: ") + std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) throw ReadError(path, 0, "cannot open: is a directory");
+  if (!S_ISREG(st.st_mode)) {
+    throw ReadError(path, 0,
+                    std::string("is ") + KindOf(st.st_mode) + ", not a regular file: a recording must be a file (copy it to one)");
   }
+  const auto size = static_cast<std::uintmax_t>(st.st_size);
   if (size > kMaxFileBytes) {
     throw ReadError(path, 0,
                     "file is " + std::to_string(size) + " bytes; a recording may have at most " +
                         std::to_string(kMaxFileBytes) + " (1 GiB): split it");
   }
+  // One read into a string of the file's size (no second copy), then chunks for whatever the
+  // file grew by meanwhile; at most kMaxFileBytes either way.
   std::string content(static_cast<std::size_t>(size), '\0');
-  if (size > 0) {
-    in.read(content.data(), static_cast<std::streamsize>(size));
-    content.resize(static_cast<std::size_t>(in.gcount()));
-  }
+  std::size_t done = 0;
   char chunk[65536];
-  while (in) {  // what is left: the file grew meanwhile, or it is not a regular file
-    in.read(chunk, sizeof chunk);
-    content.append(chunk, static_cast<std::size_t>(in.gcount()));
-    if (content.size() > kMaxFileBytes) {
-      throw ReadError(path, 0, "more than " + std::to_string(kMaxFileBytes) + " bytes (1 GiB); split it");
+  for (;;) {
+    char* into = done < content.size() ? content.data() + done : chunk;
+    const std::size_t room = done < content.size() ? content.size() - done : sizeof chunk;
+    const ssize_t n = ::read(fd, into, room);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw ReadError(path, 0, std::string("cannot read: ") + std::strerror(errno));
+    if (n == 0) break;
+    if (into == chunk) {
+      content.append(chunk, static_cast<std::size_t>(n));
+      if (content.size() > kMaxFileBytes) {
+        throw ReadError(path, 0, "more than " + std::to_string(kMaxFileBytes) + " bytes (1 GiB); split it");
+      }
     }
+    done += static_cast<std::size_t>(n);
   }
-  if (in.bad()) throw ReadError(path, 0, std::string("cannot read: ") + std::strerror(errno));
+  content.resize(done);
   return content;
 }
 

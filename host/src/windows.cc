@@ -290,9 +290,12 @@ std::string_view WindowStatusName(WindowStatus status) {
 std::string RecordedWindow::Describe() const {
   std::string out;
   if (tag) {
-    out = tags_path + ":" + std::to_string(tag->line) + ": tag \"";
+    // The recording first: with a tagstream beside it, the tag's line is in that other file.
+    const std::string at = tags_path + ":" + std::to_string(tag->line);
+    out = tags_path == file ? at + ": tag \"" : file + ": tag \"";
     if (tag->msrc_gesture_id) out += "G" + std::to_string(*tag->msrc_gesture_id) + " ";
     out += tag->gesture + "\" at " + Seconds(centre_s);
+    if (tags_path != file) out += " (" + at + ")";
   } else {
     out = file + ": take centred at " + Seconds(centre_s);
   }

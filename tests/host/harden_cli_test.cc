@@ -5,7 +5,13 @@
 #include <doctest/doctest.h>
 
 #include <cairo.h>
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -264,6 +270,44 @@ TEST_CASE("fail fast: a huge run says how long it will take before it starts") {
 
 // --- issue 24 -------------------------------------------------------------------------------
 
+namespace {
+
+/// `beckon ARGS` (no shell), its exit status, the seconds it took and its peak resident memory.
+struct Measured {
+  int status = -1;
+  double seconds = 0.0;
+  double max_rss_mb = 0.0;
+};
+
+Measured RunMeasured(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  std::string cli = BECKON_CLI;
+  argv.push_back(cli.data());
+  std::vector<std::string> copy = args;
+  for (std::string& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const auto start = std::chrono::steady_clock::now();
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  rusage usage{};
+  REQUIRE(::wait4(pid, &status, 0, &usage) == pid);
+  Measured m;
+  m.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  m.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  m.max_rss_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;  // KiB on Linux
+  return m;
+}
+
+}  // namespace
+
 TEST_CASE("replay --model through a dangling link creates nothing, a link to a file is not written through (issue 24)") {
   const TempDir dir;
   const std::string link = dir.Path("robot.bkmi");
@@ -302,4 +346,92 @@ TEST_CASE("experiment --model refuses to overwrite a file that is not a model im
   r = Run(run + notes + " --force", dir);
   CHECK(r.status == 0);
   CHECK(Slurp(notes).rfind("BKMI", 0) == 0);
+}
+
+TEST_CASE("replay refuses /dev/zero, /dev/urandom and a FIFO at once, in little memory (issue 24)") {
+  const TempDir dir;
+  const std::string fifo = dir.Path("take.csv");
+  REQUIRE(::mkfifo(fifo.c_str(), 0644) == 0);
+  // What the binary needs to refuse anything at all (an unknown format, one short line): under
+  // ASan alone that is about 75 MB, so the bound is on what the input adds to it.
+  const std::string tiny = dir.Write("tiny.csv", "not a recording\n");
+  const Measured baseline = RunMeasured({"replay", tiny});
+  REQUIRE(baseline.status == 1);
+  MESSAGE("replay of a one-line bad file: " << baseline.seconds << " s, peak RSS " << baseline.max_rss_mb << " MB");
+  for (const std::string& input : {std::string("/dev/zero"), std::string("/dev/urandom"), fifo}) {
+    CAPTURE(input);
+    const Measured m = RunMeasured({"replay", input});
+    MESSAGE("replay " << input << ": exit " << m.status << " after " << m.seconds << " s, peak RSS " << m.max_rss_mb << " MB");
+    CHECK(m.status == 1);
+    CHECK(m.seconds < 1.0);
+    CHECK(m.max_rss_mb < baseline.max_rss_mb + 10.0);  // before: 2.1 GB for /dev/zero
+#if !defined(__SANITIZE_ADDRESS__)
+    CHECK(m.max_rss_mb < 50.0);
+#endif
+  }
+  const Result r = Run("replay /dev/zero", dir);
+  CHECK(r.err.find("/dev/zero: is a device, not a regular file") != std::string::npos);
+  const Result f = Run("replay " + fifo, dir);
+  CHECK(f.err.find(fifo + ": is a FIFO, not a regular file") != std::string::npos);
+}
+
+TEST_CASE("bad recordings are named with the reason: all untracked, skipped training files, untagged (issue 24)") {
+  const TempDir dir;
+  const std::string msrc = std::string(BECKON_SHARED_DATA_DIR) + "/msrc12/P1_1_11_p06";
+  const std::string tags = Slurp(msrc + ".tagstream");
+  REQUIRE_FALSE(tags.empty());
+  // all_untracked.csv: the frames of a real take with every joint at 0 0 0 (untracked), and its tags.
+  std::string untracked;
+  {
+    std::ifstream in(msrc + ".csv");
+    std::string line;
+    while (std::getline(in, line)) {
+      untracked += line.substr(0, line.find(' '));
+      for (int i = 0; i < 80; ++i) untracked += " 0";
+      untracked += "\n";
+    }
+  }
+  fs::create_directory(dir.Path("train"));
+  const std::string all_untracked = dir.Write("train/all_untracked.csv", untracked);
+  (void)dir.Write("train/all_untracked.tagstream", tags);
+  const std::string bad = dir.Write("train/bad.csv", "not a recording\n");
+
+  // replay names the recording, not only its .tagstream.
+  Result r = Run("replay " + all_untracked, dir);
+  CHECK(r.status == 1);
+  CHECK(r.err.find(all_untracked + ": tag \"G11") != std::string::npos);
+  CHECK(r.err.find("all_untracked.tagstream:2)") != std::string::npos);
+
+  // spot --train: the skipped file is named, and with nothing usable the reason is given.
+  r = Run("spot --train " + dir.Path("train") + " --pretrain-epochs 2 " + all_untracked, dir);
+  CHECK(r.status == 1);
+  CHECK(r.err.find("bad.csv") != std::string::npos);
+  CHECK(r.err.find("no spotted gesture windows to pretrain on: no frame of the 1 readable file(s) is usable") !=
+        std::string::npos);
+  CHECK(r.err.find("1 file(s) skipped (first: " + bad) != std::string::npos);
+  fs::copy_file(msrc + ".csv", dir.Path("train/take.csv"));
+  (void)dir.Write("train/take.tagstream", tags);
+  const std::string model = dir.Path("spot.bkmi");
+  r = Run("spot --train " + dir.Path("train") + " --pretrain-epochs 2 --model " + model + " " + msrc + ".csv", dir);
+  REQUIRE(r.status == 0);
+  CHECK(r.err.find(bad + ":1: unknown format") != std::string::npos);  // skipped, and said so
+  CHECK(r.err.find("(file skipped)") != std::string::npos);
+
+  // spot on an all-untracked take: a warning and a failure, not a silent success.
+  r = Run("spot --model " + model + " --no-save " + all_untracked, dir);
+  CHECK(r.status == 1);
+  CHECK(r.err.find(all_untracked + ": none of its") != std::string::npos);
+  CHECK(r.err.find("frames is usable") != std::string::npos);
+
+  // An untagged MSRC-12 recording: the reason, in replay and in replay --model.
+  fs::copy_file(msrc + ".csv", dir.Path("untagged.csv"));
+  const std::string untagged = dir.Path("untagged.csv");
+  r = Run("replay " + untagged, dir);
+  CHECK(r.status == 1);
+  CHECK(r.err.find(untagged + ": no window: an MSRC-12 recording is cut at its tags, and it has no tagstream beside it") !=
+        std::string::npos);
+  r = Run("replay --model " + model + " --no-save " + untagged, dir);
+  CHECK(r.status == 1);
+  CHECK(r.err.find("skipped: " + untagged + ": no window: an MSRC-12 recording is cut at its tags") != std::string::npos);
+  CHECK(r.err.find("no decision in the given file(s)") != std::string::npos);
 }

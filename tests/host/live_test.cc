@@ -2,15 +2,23 @@
 // stream exactly as the file it came from, and the scoring of beyond-the-paper §3.
 #include <doctest/doctest.h>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "beckon/host/dataset.h"
 #include "beckon/host/live.h"
+#include "beckon/host/live_io.h"
 #include "beckon/host/model_file.h"
 #include "beckon/host/teach.h"
 #include "beckon/model_image.h"
@@ -95,6 +103,62 @@ TEST_CASE("LineStream: every hostile line is counted and reported, and none is a
   CHECK(s.errors().back().rfind("test:13: ", 0) == 0);  // the stream's own line number
   CHECK(s.errors()[2].find("not finite") != std::string::npos);
   CHECK(s.Feed("67666,0,0,2.5,0,0.5,2.5,0.3,0.2,2.3,"));  // and it goes on
+}
+
+TEST_CASE("live stream: an over-long or cut-off line is reported with its own number, a cut-off over-long last line too (issue 24)") {
+  LineSource source(ParseEndpoint("tcp://127.0.0.1:0", false, false), LineStream::kMaxLineBytes, std::chrono::milliseconds(5000));
+  const std::string header =
+      "timestamp_us,HIP_CENTER.x,HIP_CENTER.y,HIP_CENTER.z,SHOULDER_CENTER.x,SHOULDER_CENTER.y,SHOULDER_CENTER.z,"
+      "HAND_RIGHT.x,HAND_RIGHT.y,HAND_RIGHT.z";
+  // Three times the limit: the source must skip it (a line just over the limit can arrive whole
+  // and be refused by LineStream::Feed instead, with its own number as well).
+  const std::string too_long(3 * LineStream::kMaxLineBytes, '7');
+  // Line 1 header, 2 a frame, 3 over-long, 4 a frame, 5 over-long and cut off by the end.
+  const std::string wire = header + "\n1000,0,0,2.5,0,0.5,2.5,0.3,0.2,2.3\n" + too_long +
+                           "\n34333,0,0,2.5,0,0.5,2.5,0.3,0.2,2.3\n" + too_long;
+  std::thread peer([port = source.port(), &wire] {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<std::uint16_t>(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0) {
+      for (std::size_t done = 0; done < wire.size();) {
+        const ssize_t n = ::send(fd, wire.data() + done, wire.size() - done, MSG_NOSIGNAL);
+        if (n <= 0) break;
+        done += static_cast<std::size_t>(n);
+      }
+    }
+    ::close(fd);
+  });
+  LineStream lines("tcp", Joint::kHandRight);
+  Resampler30 resampler;
+  RunStream(source, true, 5000, 1, lines, resampler, StreamHooks{});
+  peer.join();
+  CHECK(lines.frames() == 2U);
+  CHECK(lines.lines() == 5U);
+  CHECK(lines.malformed() == 2U);
+  REQUIRE(lines.errors().size() == 2U);
+  CHECK(lines.errors()[0].rfind("tcp:3: line longer than 65536 bytes refused", 0) == 0);
+  CHECK(lines.errors()[1].rfind("tcp:5: line longer than 65536 bytes refused, cut off by the end of the stream (", 0) == 0);
+
+  // A cut-off line of ordinary length: its own number too.
+  LineSource again(ParseEndpoint("tcp://127.0.0.1:0", false, false), LineStream::kMaxLineBytes, std::chrono::milliseconds(5000));
+  const std::string cut = header + "\n1000,0,0,2.5,0,0.5,2.5,0.3,0.2,2.3\n34333,0,0,2.5";
+  std::thread second([port = again.port(), &cut] {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<std::uint16_t>(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0) (void)::send(fd, cut.data(), cut.size(), MSG_NOSIGNAL);
+    ::close(fd);
+  });
+  LineStream cut_lines("tcp", Joint::kHandRight);
+  RunStream(again, true, 5000, 1, cut_lines, resampler, StreamHooks{});
+  second.join();
+  REQUIRE(cut_lines.errors().size() == 1U);
+  CHECK(cut_lines.errors()[0] == "tcp:3: stream closed mid-line (13 bytes dropped)");
 }
 
 struct Spotting {

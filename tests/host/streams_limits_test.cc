@@ -6,6 +6,7 @@
 
 #include "temp_dir.h"
 #include <stdlib.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -155,4 +156,25 @@ TEST_CASE("streams limits: a long valid recording (200 MB, 650k frames) reads co
   MESSAGE("read ", fs::file_size(path) >> 20, " MB, ", rec.frame_count(), " frames in ", Seconds(start), " s");
   CHECK(rec.frame_count() == rows);
   CHECK(rec.joint_count() == 20);
+}
+
+TEST_CASE("streams limits: a device, a FIFO without a writer and a folder are refused at once, unread (issue 24)") {
+  const TempDir dir;
+  const std::string fifo = dir.Path("live.csv");
+  REQUIRE(::mkfifo(fifo.c_str(), 0644) == 0);
+  struct Case {
+    std::string path;
+    const char* kind;
+  };
+  for (const Case& c : {Case{"/dev/zero", "is a device"}, Case{"/dev/urandom", "is a device"}, Case{fifo, "is a FIFO"},
+                        Case{dir.path().string(), "is a directory"}}) {
+    CAPTURE(c.path);
+    const auto start = std::chrono::steady_clock::now();
+    const ReadError e = ErrorOf(c.path);
+    CHECK(Seconds(start) < 1.0);
+    CHECK(e.file() == c.path);
+    CHECK(e.line() == 0);
+    CHECK(e.reason().find(c.kind) != std::string::npos);
+  }
+  CHECK(ErrorOf("/dev/zero").reason() == "is a device, not a regular file: a recording must be a file (copy it to one)");
 }

@@ -81,8 +81,14 @@ class LineStream {
   std::size_t malformed() const { return malformed_; }
   /// The last few errors, "NAME:LINE: reason".
   const std::vector<std::string>& errors() const { return errors_; }
-  /// Records an error not tied to a line's content (too long, a stall, a disconnect).
+  /// Records an error not tied to a line's content, with the number of the last line fed.
   void Report(const std::string& reason);
+  /// A line that was not fed (too long, or cut off by the end of the stream) counts as a line:
+  /// the error carries its own number, and the lines after it keep theirs.
+  void SkipLine(const std::string& reason) {
+    ++line_;
+    Report(reason);
+  }
   /// A new peer: it sends a header again. The counts go on.
   void Restart() {
     header_.clear();

@@ -43,6 +43,10 @@ class LineSource {
   Event Next(std::string* line);
   /// The port actually listened on (for port 0).
   int port() const { return port_; }
+  /// After kDisconnected: the bytes of the partial line that was dropped (0: none), and
+  /// whether it was already longer than max_line (its bytes were skipped, not kept).
+  std::size_t partial_bytes() const { return partial_bytes_; }
+  bool partial_too_long() const { return partial_too_long_; }
 
  private:
   bool Fill();  // reads more bytes into buf_; false on EOF/error
@@ -52,6 +56,9 @@ class LineSource {
   bool tcp_ = false;
   bool skipping_ = false;
   bool ended_ = false;
+  std::size_t skipped_bytes_ = 0;  ///< of the over-long line being skipped
+  std::size_t partial_bytes_ = 0;
+  bool partial_too_long_ = false;
   std::size_t max_line_;
   std::chrono::milliseconds stall_;
   std::string buf_;
