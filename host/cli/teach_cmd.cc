@@ -218,8 +218,9 @@ void RunServer(host::TeachSession& session, const std::string& host, int port,
   StreamThread reader(session, stream, live, hand);
   server.Start();
   std::printf("beckon teach: %s\n", session.start_note().c_str());
+  const std::string shown = host.empty() ? server.address() : host;  // --host '' binds [::1]
   std::printf("beckon teach: serving http://%s:%d/ - open it in a browser; Ctrl-C stops%s\n",
-              host.find(':') != std::string::npos ? ("[" + host + "]").c_str() : host.c_str(), bound,
+              shown.find(':') != std::string::npos ? ("[" + shown + "]").c_str() : shown.c_str(), bound,
               session.model_path().empty() ? "" : (" and saves to " + session.model_path()).c_str());
   std::fflush(stdout);
   while (g_stop == 0) std::this_thread::sleep_for(std::chrono::milliseconds(100));

@@ -45,6 +45,19 @@ json SendAnswer(Response& res, const TeachAnswer& answer) {
 
 void SendError(Response& res, int status, const std::string& code, const std::string& message) {
   SendJson(res, status, {{"error", code}, {"message", message}, {"status", status}});
+  // After a malformed request the rest of the connection cannot be trusted to be framed as the
+  // client meant (one garbage request was answered 8 times): answer, then close (issue 24).
+  if (status == 400) {
+    if (http::ConnectionStream* conn = http::GuardedServer::Current()) conn->CloseAfterResponse();
+    if (!res.has_header("Connection")) res.set_header("Connection", "close");
+  }
+}
+
+/// At most 40 characters of something a client sent, for an error message.
+std::string Shown(std::string text) {
+  constexpr std::size_t kMax = 40;
+  if (text.size() > kMax) text = text.substr(0, kMax) + "...";
+  return text;
 }
 
 std::string Lower(std::string s) {
@@ -86,14 +99,6 @@ json ParseJsonBody(const Request& req, bool optional) {
   return body;
 }
 
-/// A loopback address to bind: localhost, ::1, or an IPv4 literal in 127.0.0.0/8 (not a name
-/// that merely starts with "127.").
-bool IsLoopbackAddress(const std::string& host) {
-  if (host == "localhost" || host == "::1" || host == "[::1]") return true;
-  in_addr v4{};
-  return ::inet_pton(AF_INET, host.c_str(), &v4) == 1 && (ntohl(v4.s_addr) >> 24) == 127;
-}
-
 /// "[::1]" for an IPv6 literal, the name otherwise: how a Host header writes it.
 std::string HostForm(const std::string& host) {
   return host.find(':') != std::string::npos && host.front() != '[' ? "[" + host + "]" : host;
@@ -116,6 +121,7 @@ struct TeachServer::Impl {
   http::GuardedServer server;
   std::thread thread;
   std::string host;
+  std::string address;  ///< the numeric address the socket is bound to
   int port = 0;
   bool loopback = true;
   bool bound = false;
@@ -126,11 +132,15 @@ struct TeachServer::Impl {
   json route_list = json::array();
 
   /// The Host values the DNS-rebinding guard answers: the exact loopback literals, the bound
-  /// address and the names allowed explicitly, each with the served port (bare on port 80).
+  /// address (as given and as bound) and the names allowed explicitly, each with the served port
+  /// (bare on port 80).
   void ListAllowedHosts() {
     allowed.clear();
-    std::vector<std::string> names = {"127.0.0.1", "localhost", "[::1]", HostForm(Lower(host))};
-    for (const std::string& n : extra_names) names.push_back(HostForm(Lower(n)));
+    std::vector<std::string> names = {"127.0.0.1", "localhost", "[::1]", HostForm(Lower(address))};
+    if (!host.empty()) names.push_back(HostForm(Lower(host)));
+    for (const std::string& n : extra_names) {
+      if (!n.empty()) names.push_back(HostForm(Lower(n)));
+    }
     for (const std::string& n : names) {
       allowed.push_back(n + ":" + std::to_string(port));
       if (port == 80) allowed.push_back(n);
@@ -144,6 +154,8 @@ struct TeachServer::Impl {
       if (req.version == "HTTP/1.1") throw TeachError(400, "bad-request", "an HTTP/1.1 request needs a Host header");
       return;
     }
+    // RFC 9112 §3.2: more than one Host field is answered 400 (which one would be checked?).
+    if (req.get_header_value_count("Host") > 1) throw TeachError(400, "bad-request", "the request has more than one Host header");
     if (!loopback) return;
     const std::string name = Lower(req.get_header_value("Host"));
     if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
@@ -157,10 +169,26 @@ struct TeachServer::Impl {
   void CheckDeclaredBody(const Request& req, Response& res) const {
     http::ConnectionStream* conn = http::GuardedServer::Current();
     if (!req.has_header("Content-Length")) {
-      if (conn != nullptr) conn->LimitBody(kMaxBodyBytes + kMaxChunkFraming);
+      if (conn != nullptr) {
+        // Neither Content-Length nor Transfer-Encoding: the body is empty (RFC 9112 §6.3), not
+        // "until the connection closes" (httplib waited for that, then answered 408).
+        if (req.has_header("Transfer-Encoding")) {
+          conn->LimitBody(kMaxBodyBytes + kMaxChunkFraming);
+        } else {
+          conn->NoBody();
+        }
+      }
       return;
     }
+    // Two different lengths: the framing is ambiguous (RFC 9112 §6.3 says to refuse it); httplib
+    // took the first. The same value repeated is one length.
     const std::string text = req.get_header_value("Content-Length");
+    for (std::size_t i = 1; i < req.get_header_value_count("Content-Length"); ++i) {
+      if (req.get_header_value("Content-Length", i) != text) {
+        if (conn != nullptr) conn->CloseAfterResponse();
+        throw TeachError(400, "bad-request", "the request has two different Content-Length headers");
+      }
+    }
     const bool digits = !text.empty() && text.size() <= 15 && text.find_first_not_of("0123456789") == std::string::npos;
     const std::size_t length = digits ? static_cast<std::size_t>(std::stoull(text)) : 0;
     if (!digits || length > kMaxBodyBytes) {
@@ -276,6 +304,20 @@ TeachServer::TeachServer(TeachSession& session, const Limits& limits)
   // Every answer, errors and assets included: never let a browser guess another type.
   svr.set_default_headers({{"X-Content-Type-Options", "nosniff"}});
   // Before routing, and before any body is read: the Host guard and the body limits.
+  // Expect: 100-continue is answered before routing: the same checks first, so that a refused
+  // request (a 1 GB body, a foreign Host) gets its error at once, not "100 Continue" first.
+  svr.set_expect_100_continue_handler([impl](const Request& req, Response& res) {
+    try {
+      impl->CheckHost(req);
+      impl->CheckDeclaredBody(req, res);
+    } catch (const TeachError& e) {
+      SendError(res, e.http_status(), e.code(), e.what());
+      if (http::ConnectionStream* conn = http::GuardedServer::Current()) conn->CloseAfterResponse();
+      if (!res.has_header("Connection")) res.set_header("Connection", "close");
+      return e.http_status();
+    }
+    return 100;
+  });
   svr.set_pre_routing_handler([impl](const Request& req, Response& res) {
     try {
       impl->CheckHost(req);
@@ -329,8 +371,9 @@ TeachServer::TeachServer(TeachSession& session, const Limits& limits)
         if (!body.contains("gesture")) throw TeachError(400, "bad-request", "missing \"gesture\": come_closer, go_away or stop");
         const std::optional<Gesture> g = GestureFromJson(body["gesture"]);
         if (!g) {
+          // Not the whole value: an answer never echoes kilobytes of what a client sent.
           throw TeachError(400, "unknown-gesture",
-                           "unknown gesture " + body["gesture"].dump() + ": use come_closer, go_away or stop");
+                           "unknown gesture " + Shown(body["gesture"].dump()) + ": use come_closer, go_away or stop");
         }
         return SendAnswer(res, sp->Perform(*g));
       });
@@ -360,11 +403,14 @@ TeachServer::TeachServer(TeachSession& session, const Limits& limits)
           const std::string t = v.get<std::string>();
           r = t == "good" ? 1 : t == "bad" ? -1 : t == "done" ? 0 : 2;
         }
-        if (r == 2) throw TeachError(400, "bad-reward", "reward " + v.dump() + " is not 1 (good), -1 (bad) or 0 (done)");
+        if (r == 2) throw TeachError(400, "bad-reward", "reward " + Shown(v.dump()) + " is not 1 (good), -1 (bad) or 0 (done)");
         return SendAnswer(res, sp->Reward(r));
       });
   add("POST", "/api/undo", Body::kOptionalJson, "take back the last reward (a done too): the engine as it was before it",
-      [sp](const Request&, Response& res) -> json { return SendAnswer(res, sp->Undo()); });
+      [sp](const Request& req, Response& res) -> json {
+        (void)ParseJsonBody(req, true);  // "{" is refused like everywhere else, and nothing is undone
+        return SendAnswer(res, sp->Undo());
+      });
   add("POST", "/api/auto", Body::kJson, "the automatic goal teacher: {\"on\": true, \"rate_hz\": 4, \"tolerance\": 0.1}",
       [sp](const Request& req, Response& res) -> json {
         const json body = ParseJsonBody(req, false);
@@ -410,7 +456,9 @@ TeachServer::TeachServer(TeachSession& session, const Limits& limits)
   impl_->Register(routes);
 
   svr.set_error_handler(httplib::Server::HandlerWithResponse([](const Request&, Response& res) {
-    if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+    // An answer with its own body is kept; "Handled" makes httplib frame it (Content-Length) on
+    // every path, the Expect: 100-continue refusal included (it sent no length there).
+    if (!res.body.empty()) return httplib::Server::HandlerResponse::Handled;
     switch (res.status) {
       case 404:
         // The path is not echoed: an answer never reflects what a foreign page put in a URL.
@@ -421,6 +469,9 @@ TeachServer::TeachServer(TeachSession& session, const Limits& limits)
         break;
       case 400:
         SendError(res, 400, "bad-request", "the request could not be parsed");
+        break;
+      case 414:
+        SendError(res, 414, "uri-too-long", "the request line exceeds 8 KiB");
         break;
       default:
         SendError(res, res.status, "error", "the request failed");
@@ -445,7 +496,6 @@ TeachServer::~TeachServer() { Stop(); }
 int TeachServer::Bind(const std::string& host, int port) {
   if (port < 0 || port > 65535) throw std::runtime_error("port " + std::to_string(port) + " is not in 0..65535");
   impl_->host = host;
-  impl_->loopback = IsLoopbackAddress(Lower(host));
   int bound = port;
   if (port == 0) {
     bound = impl_->server.bind_to_any_port(host);
@@ -457,6 +507,10 @@ int TeachServer::Bind(const std::string& host, int port) {
                              (port == 0 ? "" : " (in use? try --port 0 for any free port)"));
   }
   impl_->server.WidenBacklog();
+  // Decided from the socket, not the spelling (issue 24): 127.1, 2130706433, 0:0:0:0:0:0:0:1,
+  // "" and a name from /etc/hosts all bind loopback, and all keep the rebinding guard.
+  impl_->address = impl_->server.BoundAddress();
+  impl_->loopback = impl_->server.BoundToLoopback();
   impl_->port = bound;
   impl_->ListAllowedHosts();
   impl_->bound = true;
@@ -467,6 +521,8 @@ void TeachServer::AllowHost(const std::string& name) {
   impl_->extra_names.push_back(name);
   if (impl_->bound) impl_->ListAllowedHosts();
 }
+
+std::string TeachServer::address() const { return impl_->address; }
 
 std::string TeachServer::ExposureWarning() const {
   if (impl_->loopback) return "";

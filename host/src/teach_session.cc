@@ -267,17 +267,17 @@ TeachAnswer TeachSession::PerformRecording(const std::string& bytes, const std::
   try {
     rec = ParseRecording(shown_name, bytes, data_.options.format);
   } catch (const ReadError& e) {
-    std::string why = e.reason();
-    if (e.line() > 0) why = "line " + std::to_string(e.line()) + ": " + why;
-    throw TeachError(422, "unreadable-recording", "cannot read the recording: " + why);
+    // Named like every other reader error: FILE:LINE: reason (the upload's name, made safe).
+    const std::string where = shown_name + (e.line() > 0 ? ":" + std::to_string(e.line()) : std::string());
+    throw TeachError(422, "unreadable-recording", "cannot read the recording " + where + ": " + e.reason());
   } catch (const std::exception& e) {
-    throw TeachError(422, "unreadable-recording", std::string("cannot read the recording: ") + e.what());
+    throw TeachError(422, "unreadable-recording", "cannot read the recording " + shown_name + ": " + e.what());
   }
   std::vector<RecordedWindow> windows;
   try {
     windows = WindowsOf(rec, data_.options);
   } catch (const std::exception& e) {
-    throw TeachError(422, "no-usable-window", std::string("cannot cut windows: ") + e.what());
+    throw TeachError(422, "no-usable-window", shown_name + ": cannot cut windows: " + e.what());
   }
   nlohmann::json listed = nlohmann::json::array();
   std::vector<const RecordedWindow*> accepted;
@@ -294,10 +294,10 @@ TeachAnswer TeachSession::PerformRecording(const std::string& bytes, const std::
   }
   if (accepted.empty()) {
     const std::string why = listed.empty() ? std::string("no windows") : listed.front()["describe"].get<std::string>();
-    throw TeachError(422, "no-usable-window", "the recording has no usable 150-frame window: " + why);
+    throw TeachError(422, "no-usable-window", shown_name + ": the recording has no usable 150-frame window: " + why);
   }
   if (window >= accepted.size()) {
-    throw TeachError(400, "bad-window-index", "window " + std::to_string(window) + " does not exist: the recording has " +
+    throw TeachError(400, "bad-window-index", "window " + std::to_string(window) + " does not exist: " + shown_name + " has " +
                                                   std::to_string(accepted.size()) + " usable window(s)");
   }
   const RecordedWindow& w = *accepted[window];

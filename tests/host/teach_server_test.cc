@@ -6,14 +6,19 @@
 #include <doctest/doctest.h>
 
 #include <arpa/inet.h>
+#include <netdb.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -56,17 +61,26 @@ struct Server {
 /// test instead of hanging it.
 class Socket {
  public:
-  explicit Socket(int port) {
-    fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
+  explicit Socket(int port, const std::string& address = "127.0.0.1") {
+    const bool v6 = address.find(':') != std::string::npos;
+    fd_ = ::socket(v6 ? AF_INET6 : AF_INET, SOCK_STREAM, 0);
     REQUIRE(fd_ >= 0);
     timeval tv{30, 0};
     ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof(tv));
     ::setsockopt(fd_, SOL_SOCKET, SO_SNDTIMEO, &tv, sizeof(tv));
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(static_cast<std::uint16_t>(port));
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    REQUIRE(::connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof(a)) == 0);
+    if (v6) {
+      sockaddr_in6 a{};
+      a.sin6_family = AF_INET6;
+      a.sin6_port = htons(static_cast<std::uint16_t>(port));
+      REQUIRE(::inet_pton(AF_INET6, address.c_str(), &a.sin6_addr) == 1);
+      REQUIRE(::connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof(a)) == 0);
+    } else {
+      sockaddr_in a{};
+      a.sin_family = AF_INET;
+      a.sin_port = htons(static_cast<std::uint16_t>(port));
+      REQUIRE(::inet_pton(AF_INET, address.c_str(), &a.sin_addr) == 1);
+      REQUIRE(::connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof(a)) == 0);
+    }
   }
   ~Socket() { ::close(fd_); }
   Socket(const Socket&) = delete;
@@ -153,10 +167,16 @@ std::string Request(const std::string& method, const std::string& path, const st
 }
 
 /// One request on a fresh connection; its status.
-int Ask(int port, const std::string& request) {
-  Socket s(port);
+int Ask(int port, const std::string& request, const std::string& address = "127.0.0.1") {
+  Socket s(port, address);
   REQUIRE(s.Send(request));
   return StatusOf(s.Response());
+}
+
+/// The body of a response.
+std::string BodyOf(const std::string& response) {
+  const std::size_t end = response.find("\r\n\r\n");
+  return end == std::string::npos ? "" : response.substr(end + 4);
 }
 
 }  // namespace
@@ -356,4 +376,259 @@ TEST_CASE("teach: a save that fails says so (500 write-failed), and --model must
   const std::string fifo = dir.Path("fifo.bkmi");
   REQUIRE(::mkfifo(fifo.c_str(), 0644) == 0);
   CHECK_THROWS_WITH_AS(bh::TeachSession(Data(), Config(fifo)), doctest::Contains("is a FIFO"), std::runtime_error);
+}
+
+// --- issue 24 -------------------------------------------------------------------------------
+
+namespace {
+
+/// Names /etc/hosts maps to a loopback address, besides localhost (Debian: 127.0.1.1 HOSTNAME).
+std::vector<std::string> LoopbackNamesFromHosts() {
+  std::vector<std::string> names;
+  std::ifstream in("/etc/hosts");
+  std::string line;
+  while (std::getline(in, line) && names.size() < 2) {
+    std::istringstream fields(line.substr(0, line.find('#')));
+    std::string address;
+    std::string name;
+    if (!(fields >> address) || (address.rfind("127.", 0) != 0 && address != "::1")) continue;
+    while (fields >> name && names.size() < 2) {
+      if (name.find("localhost") == std::string::npos) names.push_back(name);
+    }
+  }
+  return names;
+}
+
+double SecondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::size_t Count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("teach server: the rebinding guard is decided from the bound socket, for every loopback spelling (issue 24)") {
+  std::vector<std::string> spellings = {"127.1", "2130706433", "0:0:0:0:0:0:0:1", ""};
+  for (const std::string& name : LoopbackNamesFromHosts()) spellings.push_back(name);
+  for (const std::string& spelling : spellings) {
+    CAPTURE(spelling);
+    bh::TeachSession session(Data(), Config());
+    bh::TeachServer server(session);
+    const int port = server.Bind(spelling, 0);
+    server.Start();
+    // Where the spelling binds, as httplib resolves it (the first address; "" is no name).
+    addrinfo hints{};
+    hints.ai_socktype = SOCK_STREAM;
+    addrinfo* found = nullptr;
+    REQUIRE(::getaddrinfo(spelling.empty() ? nullptr : spelling.c_str(), "80", &hints, &found) == 0);
+    char text[INET6_ADDRSTRLEN] = {};
+    if (found->ai_family == AF_INET6) {
+      ::inet_ntop(AF_INET6, &reinterpret_cast<sockaddr_in6*>(found->ai_addr)->sin6_addr, text, sizeof text);
+    } else {
+      ::inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(found->ai_addr)->sin_addr, text, sizeof text);
+    }
+    ::freeaddrinfo(found);
+    const std::string address = text;
+    CAPTURE(address);
+    REQUIRE((address.rfind("127.", 0) == 0 || address == "::1"));
+    CHECK(server.address() == address);
+    CHECK(server.ExposureWarning().empty());
+    const std::string p = ":" + std::to_string(port);
+    for (const std::string& host : {"rebind.attacker.example" + p, "attacker.example" + p}) {
+      CHECK(Ask(port, Request("POST", "/api/reset", host, "{}"), address) == 403);
+      CHECK(Ask(port, Request("POST", "/api/save", host, "{}"), address) == 403);
+      CHECK(Ask(port, Request("POST", "/api/load", host, "{}"), address) == 403);
+      CHECK(Ask(port, Request("POST", "/api/gesture", host, R"({"gesture": "stop"})"), address) == 403);
+      CHECK(Ask(port, Request("GET", "/api/model", host), address) == 403);
+      CHECK(Ask(port, Request("GET", "/api/state", host), address) == 403);
+      CHECK(Ask(port, Request("GET", "/", host), address) == 403);
+    }
+    CHECK(Ask(port, Request("GET", "/api/state", "localhost" + p), address) == 200);
+    server.Stop();
+  }
+}
+
+TEST_CASE("teach: a model path that becomes a symbolic link is never written through (issue 24)") {
+  beckon::test::TempDir dir;
+  const std::string path = dir.Path("robot.bkmi");
+  Server s(bh::TeachServer::Limits(), path);
+  const std::string host = "127.0.0.1:" + std::to_string(s.port);
+  REQUIRE(Ask(s.port, Request("POST", "/api/save", host, "{}")) == 200);
+  // Another user replaces the model by a link to a file of ours.
+  const std::string victim = dir.Path("notes.txt");
+  std::ofstream(victim) << "my notes\n";
+  std::filesystem::remove(path);
+  std::filesystem::create_symlink(victim, path);
+  Socket c(s.port);
+  REQUIRE(c.Send(Request("POST", "/api/save", host, "{}")));
+  const std::string answer = c.Response();
+  CHECK(StatusOf(answer) == 500);
+  CHECK(answer.find("\"write-failed\"") != std::string::npos);
+  CHECK(answer.find("is a symbolic link") != std::string::npos);
+  std::ifstream in(victim);
+  CHECK(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()) == "my notes\n");
+  CHECK(std::filesystem::is_symlink(path));
+  // A model path that is a link from the start is refused before serving.
+  CHECK_THROWS_WITH_AS(bh::TeachSession(Data(), Config(path)), doctest::Contains("symbolic link"), std::runtime_error);
+}
+
+TEST_CASE("teach server: 400 idle and half-sent connections do not delay a normal request (issue 24)") {
+  Server s;  // the default limits: 64 workers, idle 2 s, head 10 s
+  const std::string host = "127.0.0.1:" + std::to_string(s.port);
+  std::vector<std::unique_ptr<Socket>> held;
+  for (int i = 0; i < 100; ++i) {  // keep-alive connections between requests
+    held.push_back(std::make_unique<Socket>(s.port));
+    REQUIRE(held.back()->Send(Request("GET", "/api/state", host)));
+    REQUIRE(StatusOf(held.back()->Response()) == 200);
+  }
+  for (int i = 0; i < 150; ++i) held.push_back(std::make_unique<Socket>(s.port));  // connected, silent
+  for (int i = 0; i < 150; ++i) {                                                   // half a head
+    held.push_back(std::make_unique<Socket>(s.port));
+    REQUIRE(held.back()->Send("POST /api/reset HTTP/1.1\r\nHost: " + host + "\r\nContent-Ty"));
+  }
+  double worst = 0.0;
+  for (int i = 0; i < 10; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    CHECK(Ask(s.port, Request(i % 2 == 0 ? "GET" : "POST", i % 2 == 0 ? "/api/state" : "/api/gesture", host,
+                              R"({"gesture": "stop"})")) == 200);
+    worst = std::max(worst, SecondsSince(t0));
+  }
+  MESSAGE("slowest of 10 requests beside 400 idle and half-sent connections: " << worst * 1000.0 << " ms");
+  CHECK(worst < 1.0);
+  // The held ones are still served as before: a half-sent head, completed, is answered.
+  REQUIRE(held.back()->Send("pe: application/json\r\nContent-Length: 2\r\n\r\n{}"));
+  CHECK(StatusOf(held.back()->Response()) == 200);
+  REQUIRE(held.front()->Send(Request("GET", "/api/state", host)));  // keep-alive, within 2 s idle
+  CHECK(StatusOf(held.front()->Response()) == 200);
+}
+
+TEST_CASE("teach server: an empty POST is answered at once, /api/undo checks its body, an error does not echo 64 KiB (issue 24)") {
+  beckon::test::TempDir dir;
+  Server s(bh::TeachServer::Limits(), dir.Path("robot.bkmi"));
+  const std::string host = "127.0.0.1:" + std::to_string(s.port);
+  {
+    // No Content-Length, no Transfer-Encoding: the body has length 0 (RFC 9112 §6.3).
+    Socket c(s.port);
+    const auto t0 = std::chrono::steady_clock::now();
+    REQUIRE(c.Send("POST /api/save HTTP/1.1\r\nHost: " + host + "\r\nContent-Type: application/json\r\n\r\n"));
+    CHECK(StatusOf(c.Response()) == 200);
+    CHECK(SecondsSince(t0) < 1.0);
+    // The connection stays framed: the next request on it is answered too.
+    REQUIRE(c.Send("POST /api/reset HTTP/1.1\r\nHost: " + host + "\r\nContent-Type: application/json\r\n\r\n" +
+                   Request("GET", "/api/state", host)));
+    CHECK(StatusOf(c.Response()) == 200);
+    CHECK(StatusOf(c.Response()) == 200);
+  }
+  REQUIRE(Ask(s.port, Request("POST", "/api/gesture", host, R"({"gesture": "stop"})")) == 200);
+  REQUIRE(Ask(s.port, Request("POST", "/api/reward", host, R"({"reward": 1})")) == 200);
+  {
+    Socket c(s.port);
+    REQUIRE(c.Send(Request("POST", "/api/undo", host, "{")));
+    const std::string answer = c.Response();
+    CHECK(StatusOf(answer) == 400);
+    CHECK(answer.find("\"bad-json\"") != std::string::npos);
+  }
+  CHECK(Ask(s.port, Request("POST", "/api/undo", host, R"({"x": [1)")) == 400);
+  CHECK(Ask(s.port, Request("POST", "/api/undo", host, "{}")) == 200);  // the reward was still there to undo
+  CHECK(Ask(s.port, Request("POST", "/api/undo", host, "{}")) == 409);
+  CHECK(Ask(s.port, Request("POST", "/api/undo", host)) == 409);  // an empty body is allowed (and nothing is left)
+  {
+    Socket c(s.port);
+    REQUIRE(c.Send(Request("POST", "/api/gesture", host, R"({"gesture": ")" + std::string(60000, 'x') + "\"}")));
+    const std::string answer = c.Response();
+    CHECK(StatusOf(answer) == 400);
+    CHECK(answer.find("\"unknown-gesture\"") != std::string::npos);
+    CHECK(BodyOf(answer).size() < 300);
+  }
+}
+
+TEST_CASE("teach server: two Host headers, Expect with a huge body, a long header line, a long URL, upload errors (issue 24)") {
+  Server s;
+  const std::string host = "127.0.0.1:" + std::to_string(s.port);
+  SUBCASE("two Host headers are 400") {
+    Socket c(s.port);
+    REQUIRE(c.Send("GET /api/state HTTP/1.1\r\nHost: " + host + "\r\nHost: attacker.example\r\n\r\n"));
+    const std::string answer = c.Response();
+    CHECK(StatusOf(answer) == 400);
+    CHECK(answer.find("more than one Host") != std::string::npos);
+  }
+  SUBCASE("Expect: 100-continue with a 1 GB body is 413 at once, no 100 Continue first") {
+    Socket c(s.port);
+    REQUIRE(c.Send("POST /api/upload HTTP/1.1\r\nHost: " + host +
+                   "\r\nContent-Type: application/octet-stream\r\nContent-Length: 1073741824\r\nExpect: 100-continue\r\n\r\n"));
+    const std::string answer = c.Response();
+    CHECK(StatusOf(answer) == 413);
+    CHECK(answer.find("\"payload-too-large\"") != std::string::npos);
+    // A small body still gets its 100 Continue, and is then read.
+    Socket d(s.port);
+    REQUIRE(d.Send("POST /api/reset HTTP/1.1\r\nHost: " + host +
+                   "\r\nContent-Type: application/json\r\nContent-Length: 2\r\nExpect: 100-continue\r\n\r\n"));
+    CHECK(StatusOf(d.Response()) == 100);
+    REQUIRE(d.Send("{}"));
+    CHECK(StatusOf(d.Response()) == 200);
+  }
+  SUBCASE("a single 60 KiB header line is 431") {
+    Socket c(s.port);
+    (void)c.Send("GET /api/state HTTP/1.1\r\nHost: " + host + "\r\nX-Pad: " + std::string(60 << 10, 'a') + "\r\n\r\n");
+    c.Shut();
+    const std::string answer = c.Rest();
+    CHECK(StatusOf(answer) == 431);
+    CHECK(answer.find("\"headers-too-large\"") != std::string::npos);
+  }
+  SUBCASE("a 60 KB URL is 414 uri-too-long, as docs/teach.md lists it") {
+    Socket c(s.port);
+    (void)c.Send("GET /api/state?" + std::string(60000, 'q') + " HTTP/1.1\r\nHost: " + host + "\r\n\r\n");
+    c.Shut();
+    const std::string answer = c.Rest();
+    CHECK(StatusOf(answer) == 414);
+    CHECK(answer.find("\"uri-too-long\"") != std::string::npos);
+    std::ifstream doc(std::string(BECKON_SOURCE_DIR) + "/docs/teach.md");
+    const std::string text((std::istreambuf_iterator<char>(doc)), std::istreambuf_iterator<char>());
+    CHECK(text.find("| 414 | `uri-too-long` |") != std::string::npos);
+  }
+  SUBCASE("an upload error names the file") {
+    Socket c(s.port);
+    REQUIRE(c.Send(Request("POST", "/api/upload?name=walk.csv", host, "timestamp_us,HAND_RIGHT.x\n1,\x01\n",
+                           "application/octet-stream")));
+    const std::string answer = c.Response();
+    CHECK(StatusOf(answer) == 422);
+    CHECK(answer.find("walk.csv") != std::string::npos);
+  }
+  CHECK(Ask(s.port, Request("GET", "/api/state", host)) == 200);
+}
+
+TEST_CASE("teach server: two different Content-Lengths are 400, and a 400 closes the connection (issue 24)") {
+  Server s;
+  const std::string host = "127.0.0.1:" + std::to_string(s.port);
+  {
+    Socket c(s.port);
+    REQUIRE(c.Send("POST /api/reset HTTP/1.1\r\nHost: " + host +
+                   "\r\nContent-Type: application/json\r\nContent-Length: 2\r\nContent-Length: 40\r\n\r\n{}" +
+                   Request("GET", "/api/state", host)));
+    c.Shut();
+    const std::string rest = c.Rest();
+    CHECK(StatusOf(rest) == 400);
+    CHECK(rest.find("two different Content-Length") != std::string::npos);
+    CHECK(Count(rest, "HTTP/1.1 ") == 1);  // closed: the request behind it is not answered
+  }
+  {
+    // One garbage request, with what look like requests behind it: one answer, then closed.
+    Socket c(s.port);
+    std::string garbage = "GARBAGE\r\n";
+    for (int i = 0; i < 7; ++i) garbage += "GET /api/state HTTP/1.1\r\nHost: " + host + "\r\n\r\n";
+    REQUIRE(c.Send(garbage));
+    c.Shut();
+    const std::string rest = c.Rest();
+    CHECK(StatusOf(rest) == 400);
+    CHECK(Count(rest, "HTTP/1.1 ") == 1);
+  }
+  // The same length twice is one length.
+  Socket c(s.port);
+  REQUIRE(c.Send("POST /api/reset HTTP/1.1\r\nHost: " + host +
+                 "\r\nContent-Type: application/json\r\nContent-Length: 2\r\nContent-Length: 2\r\n\r\n{}"));
+  CHECK(StatusOf(c.Response()) == 200);
 }

@@ -278,7 +278,10 @@ class TeachServer {
   /// Another Host name the DNS-rebinding guard answers (with the served port), besides
   /// 127.0.0.1, localhost, [::1] and the bound address. Call before Start().
   void AllowHost(const std::string& name);
-  /// "" when bound to a loopback address; otherwise one sentence on what is exposed.
+  /// The numeric address the socket is bound to ("127.0.0.1", "::1"), once Bind() succeeded.
+  std::string address() const;
+  /// "" when bound to a loopback address (decided from the bound socket, however the address
+  /// was spelt); otherwise one sentence on what is exposed.
   std::string ExposureWarning() const;
   /// Serves on a background thread until Stop(). Precondition: Bind() succeeded.
   void Start();
