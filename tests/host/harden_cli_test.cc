@@ -363,8 +363,11 @@ TEST_CASE("replay refuses /dev/zero, /dev/urandom and a FIFO at once, in little 
     const Measured m = RunMeasured({"replay", input});
     MESSAGE("replay " << input << ": exit " << m.status << " after " << m.seconds << " s, peak RSS " << m.max_rss_mb << " MB");
     CHECK(m.status == 1);
-    CHECK(m.seconds < 1.0);
-    CHECK(m.max_rss_mb < baseline.max_rss_mb + 10.0);  // before: 2.1 GB for /dev/zero
+    // Under 1 s beyond the refusal of a one-line file (which alone takes about 0.3 s, more
+    // than 1 s on a loaded machine under ASan); before: 23 s and 2.4 GB for /dev/zero here,
+    // and a FIFO blocked for ever.
+    CHECK(m.seconds < baseline.seconds + 1.0);
+    CHECK(m.max_rss_mb < baseline.max_rss_mb + 10.0);
 #if !defined(__SANITIZE_ADDRESS__)
     CHECK(m.max_rss_mb < 50.0);
 #endif
