@@ -251,7 +251,7 @@ struct SimulateArgs {
   double flip = 0.1;
   double lean = 0.1;
   double margin = 0.022;
-  std::string people = "all";
+  std::string people;  ///< "" = one where the data holds two people or more, else all
   std::string order = "interleaved";
 };
 
@@ -438,8 +438,9 @@ void AddTeach(CLI::App& app) {
   cmd->add_option("--lean", args->sim.lean, "noisy: extra share of bad outcomes called good")->check(CLI::Range(0.0, 1.0))->capture_default_str()->group(sg);
   cmd->add_option("--people", args->sim.people,
                   "one: each session is one person of --data (MSRC-12's subjects), the GNG pretrained on the other "
-                  "people, a third of the person's repetitions held back to measure 'after'; all: everyone's windows pooled")
-      ->check(CLI::IsMember({"all", "one"}))->capture_default_str()->group(sg);
+                  "people, a third of the person's repetitions held back to measure 'after'; all: everyone's windows pooled "
+                  "(default: one where --data holds two people or more who each perform every gesture, as MSRC-12 does; else all)")
+      ->check(CLI::IsMember({"all", "one"}))->group(sg);
   cmd->add_option("--order", args->sim.order,
                   "interleaved: a random gesture not yet taught each time; blocked: one gesture until it is taught, then the next")
       ->check(CLI::IsMember({"interleaved", "blocked"}))->capture_default_str()->group(sg);
@@ -517,7 +518,10 @@ void AddTeach(CLI::App& app) {
       sc.teacher.margin = args->sim.margin;
       sc.teacher.Validate();
       sc.pretrain_epochs = args->pretrain_epochs;
-      sc.people = *host::ParsePeople(args->sim.people);
+      // A person teaches their own robot: one person where the data has people, else all pooled.
+      sc.people = !args->sim.people.empty()         ? *host::ParsePeople(args->sim.people)
+                  : host::PeopleWhoPerformEverything(data) ? host::People::kOne
+                                                           : host::People::kAll;
       sc.order = *host::ParseOrder(args->sim.order);
       sc.max_presses = args->sim.max_presses;
       sc.trace = args->sim.trace;

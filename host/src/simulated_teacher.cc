@@ -129,6 +129,19 @@ std::vector<std::string> PeopleOf(const TeachData& data) {
   return people;
 }
 
+bool PeopleWhoPerformEverything(const TeachData& data) {
+  const std::vector<std::string> people = PeopleOf(data);
+  if (people.size() < 2) return false;
+  for (const std::string& person : people) {
+    std::array<bool, kGestureCount> has{};
+    for (const GestureWindow& w : data.windows) {
+      if (w.person == person) has[static_cast<std::size_t>(w.gesture)] = true;
+    }
+    if (std::find(has.begin(), has.end(), false) != has.end()) return false;
+  }
+  return true;
+}
+
 PersonSplit SplitPerson(const TeachData& data, const std::string& person, std::uint64_t seed) {
   PersonSplit out;
   for (std::size_t i = 0; i < data.windows.size(); ++i) {
@@ -285,9 +298,9 @@ std::array<GestureSummary, kGestureCount> RunTeachingSessions(const TeachData& d
                                                               std::vector<SessionResult>* sessions) {
   if (runs < 1) throw std::invalid_argument("runs must be at least 1");
   const std::vector<std::string> people = config.people == People::kOne ? PeopleOf(data) : std::vector<std::string>{};
-  if (config.people == People::kOne && people.size() < 2) {
-    throw std::runtime_error(data.dataset.name + ": --people one needs recordings of at least two people (MSRC-12's _pNN files); found " +
-                             std::to_string(people.size()));
+  if (config.people == People::kOne && !PeopleWhoPerformEverything(data)) {
+    throw std::runtime_error(data.dataset.name + ": --people one needs recordings of two people or more (MSRC-12's _pNN files), "
+                             "each performing every gesture; found " + std::to_string(people.size()) + " people");
   }
   std::vector<SessionResult> results(static_cast<std::size_t>(runs));
   std::atomic<int> next{0};

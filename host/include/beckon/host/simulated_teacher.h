@@ -175,6 +175,10 @@ struct PersonSplit {
 };
 PersonSplit SplitPerson(const TeachData& data, const std::string& person, std::uint64_t seed);
 
+/// Whether the data holds two people or more and each performs every gesture (People::kOne's
+/// sessions need that; the ideal dataset's takes are one gesture each).
+bool PeopleWhoPerformEverything(const TeachData& data);
+
 /// The people of a dataset's windows, sorted (People::kOne's sessions take them in turn).
 std::vector<std::string> PeopleOf(const TeachData& data);
 
