@@ -462,6 +462,14 @@ void AddTeach(CLI::App& app) {
       }
       host::CheckWritable(args->model);  // a FIFO, a device, a write-protected file: now, not at exit
     }
+    // A model keeps its own settings: left out, --descriptor is the model's.
+    if (!args->model.empty() && cmd->count("--descriptor") == 0) {
+      EngineConfig stored;
+      const auto image = host::ReadFileBytes(args->model);
+      if (image && ReadModelImageConfig(image->data(), image->size(), &stored) == Status::kOk) {
+        args->data_options.descriptor = stored.descriptor.kind == DescriptorKind::kStatistics ? "statistics" : "instants";
+      }
+    }
     if (!args->stream.empty() && args->data_options.descriptor == "statistics") {
       // A live frame carries the followed hand, the hip and the shoulder centre only.
       if (cmd->count("--descriptor") > 0) {
