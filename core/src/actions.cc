@@ -19,7 +19,7 @@ Status LearnerConfig::Validate() const {
   bool ok = step_len > 0.0F && Within(step_len, 0.0F, 10.0F) && Within(delta_max_rad, 0.0F, kPi);
   ok = ok && AtMost(radius, Radius::kLarge) && AtMost(init_heading, InitHeading::kRandom);
   for (std::uint8_t k : knn_k) ok = ok && k >= 1U && k <= kMaxK;
-  ok = ok && AtMost(rule, UpdateRule::kMonotone) && AtMost(spread, Spread::kNearest) &&
+  ok = ok && AtMost(rule, UpdateRule::kMonotone) && AtMost(spread, kLastSpread) &&
        AtMost(search, HeadingSearch::kRegion) && AtMost(medium, MediumRule::kAllWithin);
   ok = ok && Within(step_growth, 1.0F, 4.0F) && Within(step_shrink, 0.05F, 1.0F);
   ok = ok && step_min > 0.0F && step_min <= step_len && Within(step_max, step_len, 10.0F);
@@ -401,7 +401,11 @@ void Commit(const ActionView& v, const Decision& performed, Reward r, const Lear
   if (d.follows && r == Reward::kBad) d.node = d.source;  // the walk's rejection: the followed node searches on
   // A stamp marks the walk a cluster follows: an improvement, and under kNearest any answer
   // (a "bad" cuts the region too; the next performance of the gesture goes on from it).
+#if BECKON_WITH_STATISTICS
   const bool stamps = r != Reward::kBad || config.spread == Spread::kNearest;
+#else
+  const bool stamps = r != Reward::kBad;
+#endif
   if (stamps && d.branch != Branch::kTrained) v.stamp[d.node] = ++*v.clock;
   const NodeIndex s = d.node;
   std::uint8_t rejections = v.search[s] & kRejectionMask;

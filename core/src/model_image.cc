@@ -151,7 +151,12 @@ void EncodeConfig(const EngineConfig& c, Writer& w, const image::Layout& layout 
     BECKON_CONFIG_FIELDS_V5(BECKON_PUT)
   }
   if (layout.has_statistics) {
+#if BECKON_WITH_STATISTICS
     BECKON_CONFIG_FIELDS_V6(BECKON_PUT)
+#else
+    Put(w, c.descriptor.kind);  // and the feature scaling this engine does not have: zeros
+    for (std::size_t k = 0; k < 2 * kDescriptorDim; ++k) w.F32(0.0F);
+#endif
   }
 #undef BECKON_PUT
 }
@@ -178,7 +183,15 @@ Status DecodeConfig(Reader& r, EngineConfig* out, const image::Layout& layout) {
     BECKON_CONFIG_FIELDS_V5(BECKON_GET)
   }
   if (layout.has_statistics) {
+#if BECKON_WITH_STATISTICS
     BECKON_CONFIG_FIELDS_V6(BECKON_GET)
+#else
+    Get(r, &c.descriptor.kind, DescriptorKind::kStatistics, &ok);
+    for (std::size_t k = 0; k < 2 * kDescriptorDim; ++k) {
+      const std::uint32_t bits = r.U32();  // read whatever ok is: the fields after must line up
+      ok = ok && bits == 0U;               // no scaling here
+    }
+#endif
   }
 #undef BECKON_GET
   if (!ok || c.Validate() != Status::kOk) return Status::kCorruptImage;
@@ -394,10 +407,12 @@ Status CheckConfig(const EngineConfig& engine, const std::uint8_t* b, const Head
   if (!h.layout->has_statistics) {
     const DescriptorConfig plain;
     bool same = engine.descriptor.kind == plain.kind;
+#if BECKON_WITH_STATISTICS
     for (std::size_t k = 0; k < kDescriptorDim; ++k) {
       same = same && Bits(engine.descriptor.features.offset[k]) == Bits(plain.features.offset[k]) &&
              Bits(engine.descriptor.features.scale[k]) == Bits(plain.features.scale[k]);
     }
+#endif
     if (!same) return Status::kConfigMismatch;  // versions 1 to 5 knew the paper's descriptor only
   }
   if (!h.layout->has_step) {

@@ -153,8 +153,10 @@ TEST_CASE("model image: CRC-32 and the config hash") {
   c = base; c.descriptor.frame = DescriptorFrame::kBody; differs(c);
   c = base; c.descriptor.pm_lambda = 0.2F; differs(c);
   c = base; c.descriptor.kind = DescriptorKind::kStatistics; differs(c);
+#if BECKON_WITH_STATISTICS
   c = base; c.descriptor.features.offset[7] = 0.5F; differs(c);
   c = base; c.descriptor.features.scale[19] = 2.0F; differs(c);
+#endif
   c = base; c.descriptor.ranges.coord_min[1] = -0.5F; differs(c);
   c = base; c.descriptor.ranges.coord_max[2] = 2.0F; differs(c);
   c = base; c.descriptor.ranges.frame_max = 140.0F; differs(c);

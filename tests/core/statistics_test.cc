@@ -170,7 +170,6 @@ TEST_CASE("statistics descriptor: through the engine, PushBody then Describe sca
 TEST_CASE("statistics descriptor: an engine compiled without it refuses a statistics config") {
   EngineConfig config;
   config.descriptor.kind = DescriptorKind::kStatistics;
-  for (float& s : config.descriptor.features.scale) s = 1.0F;
   CHECK(config.Validate() == Status::kInvalidConfig);
 }
 #endif

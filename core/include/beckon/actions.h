@@ -79,10 +79,18 @@ enum class Spread : std::uint8_t {
   /// descriptor that separates gestures, one gesture's nodes then search as one.
   kNearest,
 };
+/// The last spread the engine was compiled with: kNearest is designed for the statistics
+/// descriptor and compiled with it (BECKON_WITH_STATISTICS); without it a config asking for it
+/// is refused.
+#if BECKON_WITH_STATISTICS
+inline constexpr Spread kLastSpread = Spread::kNearest;
+#else
+inline constexpr Spread kLastSpread = Spread::kTaught;
+#endif
 /// kNearest: how many of the nodes nearest to the input may carry the walk a decision follows.
 inline constexpr std::size_t kFollowNearest = 16;
 /// Whether spread s adopts taught actions, each cell once (kTaught and kNearest).
-constexpr bool AdoptsTaught(Spread s) { return s == Spread::kTaught || s == Spread::kNearest; }
+constexpr bool AdoptsTaught(Spread s) { return s == Spread::kTaught || (BECKON_WITH_STATISTICS && s == Spread::kNearest); }
 
 /// The heading of the negative branch.
 enum class HeadingSearch : std::uint8_t {

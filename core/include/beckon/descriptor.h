@@ -66,13 +66,16 @@ struct DescriptorConfig {
   float pm_lambda = 0.25F;
   /// kInstants: fixed by firmware; computed from a dataset by the harness (ScalingAccumulator).
   ScalingRanges ranges;
+#if BECKON_WITH_STATISTICS
   /// kStatistics: the z-scaling of each feature (finite offsets, finite scales > 0); fixed by
-  /// firmware, fitted on the pretraining windows by the harness.
+  /// firmware, fitted on the pretraining windows by the harness. (Not compiled in without the
+  /// statistics descriptor: the model image then holds zeros in its place.)
   FeatureScaling features;
+#endif
 
   Status Validate() const;
 };
-static_assert(sizeof(DescriptorConfig) == 200, "DescriptorConfig has no implicit padding");
+static_assert(sizeof(DescriptorConfig) == (BECKON_WITH_STATISTICS ? 200 : 40), "DescriptorConfig has no implicit padding");
 
 /// Working memory of one extraction. It lives in the engine (static RAM), not on the stack:
 /// the stack budget of an engine call is 2 KiB.

@@ -35,7 +35,7 @@ struct EngineConfig {
 
   Status Validate() const;
 };
-static_assert(sizeof(EngineConfig) == 280, "EngineConfig has no implicit padding");
+static_assert(sizeof(EngineConfig) == (BECKON_WITH_STATISTICS ? 280 : 120), "EngineConfig has no implicit padding");
 
 /// The largest rejection threshold an engine holds (far beyond any distance between scaled
 /// descriptors bounded by max_abs_descriptor; squared, it stays finite).

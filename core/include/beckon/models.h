@@ -77,7 +77,9 @@ class GngModel {
   actions::ClusterHint Hint(const Descriptor& xi, NodeIndex s, const LearnerConfig& learner) const {
     if (s == kNoNode || learner.spread == Spread::kNone) return {};
     actions::ClusterHint hint = Cluster(s, learner.spread == Spread::kComponent ? kCapacity : 1U);
+#if BECKON_WITH_STATISTICS
     if (learner.spread == Spread::kNearest) return Near(xi, s, learner);
+#endif
     if (AdoptsTaught(learner.spread)) hint.adopt = NearestTaught(xi, s, learner);
     return hint;
   }
@@ -120,6 +122,7 @@ class GngModel {
     return hint;
   }
 
+#if BECKON_WITH_STATISTICS
   // kNearest: of the kFollowNearest alive nodes nearest to xi (ties: the lower slot), the
   // nearest trained one whose action's cell s has not tried, and the untrained one with the
   // newest stamp (none if no such node was ever answered).
@@ -152,6 +155,8 @@ class GngModel {
     }
     return hint;
   }
+
+#endif
 
   // kTaught: the alive trained node nearest to xi whose action's cell s has not tried.
   NodeIndex NearestTaught(const Descriptor& xi, NodeIndex s, const LearnerConfig& learner) const {
