@@ -76,10 +76,10 @@ class GngModel {
   /// cell s has not tried (O(capacity)); the walk to follow as with kNeighbours.
   actions::ClusterHint Hint(const Descriptor& xi, NodeIndex s, const LearnerConfig& learner) const {
     if (s == kNoNode || learner.spread == Spread::kNone) return {};
-    actions::ClusterHint hint = Cluster(s, learner.spread == Spread::kComponent ? kCapacity : 1U);
 #if BECKON_WITH_STATISTICS
-    if (learner.spread == Spread::kNearest) return Near(xi, s, learner);
+    if (learner.spread == Spread::kNearest) return Near(xi, s, learner);  // no walk over the edges
 #endif
+    actions::ClusterHint hint = Cluster(s, learner.spread == Spread::kComponent ? kCapacity : 1U);
     if (AdoptsTaught(learner.spread)) hint.adopt = NearestTaught(xi, s, learner);
     return hint;
   }
