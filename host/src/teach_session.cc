@@ -157,8 +157,8 @@ TeachSession::Text TeachSession::DecideWindowLocked(const std::vector<Point3>& f
   if (statistics && body.size() != kWindowFrames) {
     throw TeachError(422, "bad-window", "the statistics descriptor needs both hands, both shoulders, the shoulder and hip centres in every frame");
   }
-  for (const BodyFrame& f : statistics ? body : std::vector<BodyFrame>{}) {
-    if (CheckBodyFrame(f, engine_->config().max_abs_coordinate_m) != Status::kOk) {
+  for (std::size_t i = 0; statistics && i < body.size(); ++i) {  // no copy of the window
+    if (CheckBodyFrame(body[i], engine_->config().max_abs_coordinate_m) != Status::kOk) {
       throw TeachError(422, "bad-window", "the window holds a non-finite, out-of-range or untracked body joint");
     }
   }
