@@ -44,7 +44,7 @@ Status DescriptorConfig::Validate() const {
       }
     }
 #else
-    return Status::kInvalidConfig;  // not compiled in (BECKON_WITH_STATISTICS)
+    return Status::kUnsupportedFeature;  // not compiled in (BECKON_WITH_STATISTICS)
 #endif
   }
   for (std::size_t a = 0; a < 3; ++a) {

@@ -2,6 +2,12 @@
 
 namespace beckon {
 
+FeatureSet RequiredFeatures(const EngineConfig& config) {
+  FeatureSet f = RequiredFeatures(config.learner);
+  if (config.descriptor.kind == DescriptorKind::kStatistics) f = static_cast<FeatureSet>(f | Bit(Feature::kStatistics));
+  return f;
+}
+
 Status EngineConfig::Validate() const {
   BECKON_TRY(descriptor.Validate());
   BECKON_TRY(gng.Validate());

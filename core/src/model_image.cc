@@ -189,12 +189,20 @@ Status DecodeConfig(Reader& r, EngineConfig* out, const image::Layout& layout) {
     Get(r, &c.descriptor.kind, DescriptorKind::kStatistics, &ok);
     for (std::size_t k = 0; k < 2 * kDescriptorDim; ++k) {
       const std::uint32_t bits = r.U32();  // read whatever ok is: the fields after must line up
-      ok = ok && bits == 0U;               // no scaling here
+      // No scaling here: zeros, unless the image needs the statistics descriptor (Validate
+      // then says kUnsupportedFeature).
+      ok = ok && (bits == 0U || c.descriptor.kind == DescriptorKind::kStatistics);
     }
 #endif
   }
 #undef BECKON_GET
-  if (!ok || c.Validate() != Status::kOk) return Status::kCorruptImage;
+  if (!ok) return Status::kCorruptImage;
+  // Fields a unit does not use (the region search's heading and step factors, which images
+  // before the learner seam kept) are dropped: the model is the same without them.
+  c.learner = WithoutUnusedFields(c.learner);
+  const Status valid = c.Validate();
+  if (valid == Status::kUnsupportedFeature) return valid;  // a feature this build left out
+  if (valid != Status::kOk) return Status::kCorruptImage;
   *out = c;
   return Status::kOk;
 }
@@ -384,43 +392,24 @@ Status ValidateKnn(const image::ConstModelView& v, const std::uint8_t* b, const 
   return Status::kOk;
 }
 
-// The engine's config must be the image's: the same bytes in the image's layout, and for an
-// older image the fields it lacks as it decodes them.
+// The engine's config must be the image's, as the image decodes it: an older image's missing
+// fields take their defaults, and fields no unit of the config uses are dropped
+// (WithoutUnusedFields). kUnsupportedFeature when the image needs a feature this build lacks.
 Status CheckConfig(const EngineConfig& engine, const std::uint8_t* b, const Header& h) {
-  std::uint8_t config[kModelImageConfigBytes];
-  Writer w(config);
-  EncodeConfig(engine, w, *h.layout);
   const std::size_t n = h.layout->config_bytes;
-  if (Load32(b + kOffsetHash) != Crc32(config, n)) return Status::kConfigMismatch;
-  if (std::memcmp(config, b + kOffsetConfig, n) != 0) return Status::kConfigMismatch;
-  if (h.layout->config_bytes < image::kLayoutV3.config_bytes && engine.descriptor.frame != DescriptorFrame::kSensor) {
-    return Status::kConfigMismatch;  // versions 1 and 2 describe in the sensor frame
-  }
-  if (h.layout->config_bytes < image::kLayoutV4.config_bytes && engine.learner.medium != MediumRule::kLinkedMean) {
-    return Status::kConfigMismatch;  // versions 1 to 3 knew one medium rule
-  }
-  const LearnerConfig defaults;
-  if (!h.layout->has_region && (engine.learner.region_settle != defaults.region_settle ||
-                                engine.learner.region_widen != defaults.region_widen)) {
-    return Status::kConfigMismatch;  // versions 1 to 4 knew no region search
-  }
-  if (!h.layout->has_statistics) {
-    const DescriptorConfig plain;
-    bool same = engine.descriptor.kind == plain.kind;
-#if BECKON_WITH_STATISTICS
-    for (std::size_t k = 0; k < kDescriptorDim; ++k) {
-      same = same && Bits(engine.descriptor.features.offset[k]) == Bits(plain.features.offset[k]) &&
-             Bits(engine.descriptor.features.scale[k]) == Bits(plain.features.scale[k]);
-    }
-#endif
-    if (!same) return Status::kConfigMismatch;  // versions 1 to 5 knew the paper's descriptor only
-  }
-  if (!h.layout->has_step) {
-    EngineConfig as_v1 = engine;
-    as_v1.learner = WithVersion1Defaults(engine.learner);
-    if (ConfigHash(as_v1) != ConfigHash(engine)) return Status::kConfigMismatch;
-  }
-  return Status::kOk;
+  if (Load32(b + kOffsetHash) != Crc32(b + kOffsetConfig, n)) return Status::kConfigMismatch;
+  Reader r(b, kOffsetConfig);
+  EngineConfig stored;
+  const Status decoded = DecodeConfig(r, &stored, *h.layout);
+  if (decoded == Status::kUnsupportedFeature) return decoded;
+  if (decoded != Status::kOk) return Status::kConfigMismatch;  // no engine holds it
+  std::uint8_t mine[kModelImageConfigBytes];
+  std::uint8_t theirs[kModelImageConfigBytes];
+  Writer a(mine);
+  Writer c(theirs);
+  EncodeConfig(engine, a);
+  EncodeConfig(stored, c);
+  return std::memcmp(mine, theirs, sizeof mine) == 0 ? Status::kOk : Status::kConfigMismatch;
 }
 
 // --- the rejection section (version 3) --------------------------------------------------
@@ -493,30 +482,70 @@ void ReadPose(Reader& r, Pose& p) {
 // Step, search, stamp, tried record and region of entry i: stored (versions 2 to 5), or what an
 // older version implies: every step was step_len, a node whose last reward was -1 has been
 // rejected once, no stamps, nothing tried, the whole world as the region.
+// A unit this build left out has no state to read into: its fields are skipped (whatever an
+// image holds there, no unit of a config this build accepts reads it).
 void ReadStep(Reader& r, const image::ModelView& v, const Header& h, std::size_t i) {
   const ActionView& a = v.actions;
+  float step = v.config->learner.step_len;
+  std::uint8_t search = a.reward[i] == Reward::kBad ? 1U : 0U;
+  std::uint32_t stamp = 0U;
   if (h.layout->has_step) {
-    a.step[i] = r.F32();
-    a.search[i] = r.U8();
-    a.stamp[i] = r.U32();
-  } else {
-    a.step[i] = v.config->learner.step_len;
-    a.search[i] = a.reward[i] == Reward::kBad ? 1U : 0U;
-    a.stamp[i] = 0U;
+    step = r.F32();
+    search = r.U8();
+    stamp = r.U32();
   }
-  a.tried[i] = h.layout->has_tried ? r.U16() : 0U;
+  const std::uint16_t tried = h.layout->has_tried ? r.U16() : 0U;
+  Region g = kWholeWorld;
   if (h.layout->has_region) {
-    Region& g = a.region[i];
     g.x_lo = static_cast<std::int16_t>(r.U16());
     g.x_hi = static_cast<std::int16_t>(r.U16());
     g.y_lo = static_cast<std::int16_t>(r.U16());
     g.y_hi = static_cast<std::int16_t>(r.U16());
-  } else {
-    a.region[i] = kWholeWorld;
   }
+#if BECKON_WITH_STEPS
+  a.step[i] = step;
+#endif
+#if BECKON_WITH_ALTERNATE
+  a.rejections[i] = static_cast<std::uint8_t>(search & kRejectionMask);
+#endif
+#if BECKON_WITH_ADOPT
+  a.adoption_refused[i] = (search & kAdoptionRefused) != 0U ? 1U : 0U;
+#endif
+#if BECKON_WITH_WALK
+  a.stamp[i] = stamp;
+#endif
+#if BECKON_WITH_TAUGHT
+  a.tried[i] = tried;
+#endif
+#if BECKON_WITH_REGION
+  a.region[i] = g;
+#endif
+  (void)step;
+  (void)search;
+  (void)stamp;
+  (void)tried;
+  (void)g;
 }
 
 std::uint32_t ReadClock(Reader& r, const Header& h) { return h.layout->has_step ? r.U32() : 0U; }
+
+// [walk] The table's clock (a build without the walk keeps none: the image holds 0).
+void SetClock(const ActionView& a, std::uint32_t clock) {
+#if BECKON_WITH_WALK
+  *a.clock = clock;
+#else
+  (void)a;
+  (void)clock;
+#endif
+}
+std::uint32_t GetClock(const ConstActionView& a) {
+#if BECKON_WITH_WALK
+  return *a.clock;
+#else
+  (void)a;
+  return 0U;
+#endif
+}
 
 void Apply(const image::ModelView& v, const std::uint8_t* b, const Header& h, std::size_t knn_count) {
   const ActionView& a = v.actions;
@@ -528,7 +557,7 @@ void Apply(const image::ModelView& v, const std::uint8_t* b, const Header& h, st
     const GngView& g = v.gng;
     *g.num_inputs = r.U32();
     *g.count = r.U16();
-    *a.clock = ReadClock(r, h);
+    SetClock(a, ReadClock(r, h));
     for (std::size_t i = 0; i < v.capacity; ++i) {
       g.alive[i] = r.U8();
       a.reward[i] = static_cast<Reward>(static_cast<std::int8_t>(r.U8()));
@@ -544,7 +573,7 @@ void Apply(const image::ModelView& v, const std::uint8_t* b, const Header& h, st
     *v.nearest = Nearest{};
   } else {
     r.Skip(2U);
-    *a.clock = ReadClock(r, h);
+    SetClock(a, ReadClock(r, h));
     *v.knn_count = knn_count;
     for (std::size_t i = 0; i < v.capacity; ++i) {
       if (i < knn_count) {
@@ -553,20 +582,19 @@ void Apply(const image::ModelView& v, const std::uint8_t* b, const Header& h, st
         ReadPose(r, a.pose[i]);
         ReadStep(r, v, h, i);
       } else {  // not part of the model: the state Init leaves behind, theta0 = 0
-        a.reward[i] = Reward::kUnset;
         v.memory[i].setZero();
-        a.pose[i] = Pose{};
-        a.step[i] = v.config->learner.step_len;
-        a.search[i] = 0U;
-        a.stamp[i] = 0U;
-        a.tried[i] = 0U;
-        a.region[i] = kWholeWorld;
+        LearnerConfig zero_heading = v.config->learner;
+        zero_heading.init_heading = InitHeading::kZero;  // draws nothing
+        Rng unused;
+        actions::ResetEntry(a, i, zero_heading, unused);
       }
     }
   }
   *v.rejection = ReadRejection(b, h);
   *v.has_pending = false;
-  a.refused->set = false;  // transient: what the person saw before the image was saved
+#if BECKON_WITH_SHOWN
+  a.shown->set = false;  // transient: what the person saw before the image was saved
+#endif
 }
 
 void WriteDescriptor(Writer& w, const Descriptor& d) {
@@ -579,13 +607,38 @@ void WritePose(Writer& w, const Pose& p) {
   w.F32(p.theta);
 }
 
+// Each unit's state, or what the entry's state is without the unit: every step step_len, no
+// rejections counted, no adoption refused, no stamp, nothing tried, the whole world.
 void WriteStep(Writer& w, const image::ConstModelView& v, std::size_t i) {
   const ConstActionView& a = v.actions;
+#if BECKON_WITH_STEPS
   w.F32(a.step[i]);
-  w.U8(a.search[i]);
+#else
+  w.F32(v.config->learner.step_len);
+#endif
+  unsigned search = 0U;
+#if BECKON_WITH_ALTERNATE
+  search |= a.rejections[i];
+#endif
+#if BECKON_WITH_ADOPT
+  search |= a.adoption_refused[i] != 0U ? kAdoptionRefused : 0U;
+#endif
+  w.U8(static_cast<std::uint8_t>(search));
+#if BECKON_WITH_WALK
   w.U32(a.stamp[i]);
+#else
+  w.U32(0U);
+#endif
+#if BECKON_WITH_TAUGHT
   w.U16(a.tried[i]);
+#else
+  w.U16(0U);
+#endif
+#if BECKON_WITH_REGION
   const Region& g = a.region[i];
+#else
+  const Region g = kWholeWorld;
+#endif
   for (std::int16_t q : {g.x_lo, g.x_hi, g.y_lo, g.y_hi}) w.U16(static_cast<std::uint16_t>(q));
 }
 
@@ -650,7 +703,7 @@ Status Save(const ConstModelView& v, std::uint8_t* buffer, std::size_t capacity,
     const ConstGngView& g = v.gng;
     w.U32(*g.num_inputs);
     w.U16(*g.count);
-    w.U32(*a.clock);
+    w.U32(GetClock(a));
     for (std::size_t i = 0; i < v.capacity; ++i) {
       w.U8(g.alive[i]);
       w.U8(static_cast<std::uint8_t>(static_cast<std::int8_t>(a.reward[i])));
@@ -662,7 +715,7 @@ Status Save(const ConstModelView& v, std::uint8_t* buffer, std::size_t capacity,
     for (std::size_t k = 0; k < EdgeSlots(v.capacity); ++k) w.U8(g.age[k]);
   } else {
     w.U16(static_cast<std::uint16_t>(count));
-    w.U32(*a.clock);
+    w.U32(GetClock(a));
     for (std::size_t i = 0; i < count; ++i) {
       w.U8(static_cast<std::uint8_t>(static_cast<std::int8_t>(a.reward[i])));
       WriteDescriptor(w, v.memory[i]);

@@ -29,6 +29,7 @@ const char* StatusName(Status status) {
     case Status::kImageBadEdge: return "image-bad-edge";
     case Status::kStorageError: return "storage-error";
     case Status::kNoStoredModel: return "no-stored-model";
+    case Status::kUnsupportedFeature: return "unsupported-feature";
   }
   return "unknown-status";
 }

@@ -110,6 +110,12 @@ EngineConfig MakeEngineConfig(const EngineOptions& o) {
   EngineConfig c;
   c.learner = PresetLearner(o.preset);
   auto given = [](const CLI::Option* opt) { return opt == nullptr || opt->count() > 0; };
+  for (HeadingSearch s : kHeadingSearches) {
+    if (o.search == HeadingSearchName(s)) c.learner.search = s;
+  }
+  // The few-rewards preset with a heading search walks as the preset did before its region
+  // search: 90 degree turns, steps from 1 unit x1.5 / x0.5 within [0.05, 4].
+  if (o.preset == kPresetFewRewards && c.learner.search != HeadingSearch::kRegion) c.learner = WithFewRewardsWalk(c.learner);
   if (given(o.delta_option)) c.learner.delta_max_rad = static_cast<float>(o.delta_max_deg * 3.14159265358979323846 / 180.0);
   if (given(o.step_len_option)) c.learner.step_len = static_cast<float>(o.step_len);
   if (given(o.strict_option)) c.learner.strict_q = o.strict_q;
@@ -119,9 +125,6 @@ EngineConfig MakeEngineConfig(const EngineOptions& o) {
     for (Spread s : kSpreads) {
       if (o.spread == SpreadName(s)) c.learner.spread = s;
     }
-  }
-  for (HeadingSearch s : kHeadingSearches) {
-    if (o.search == HeadingSearchName(s)) c.learner.search = s;
   }
   if (o.region_settle > 0.0) c.learner.region_settle = static_cast<float>(o.region_settle);
   if (o.region_widen > 0.0) c.learner.region_widen = static_cast<float>(o.region_widen);
@@ -148,6 +151,13 @@ EngineConfig MakeEngineConfig(const EngineOptions& o) {
   if (c.gng.Validate() != Status::kOk) throw std::invalid_argument("the GNG settings are out of range (see --help)");
   if (c.learner.search == HeadingSearch::kRegion && !(c.learner.world_half_extent > 0.0F)) {
     throw std::invalid_argument("--search region (the few-rewards preset's search) needs a world to search in: add --world turtlesim, or choose --search alternate");
+  }
+  if (c.learner.Validate() != Status::kOk && WithoutUnusedFields(c.learner).Validate() == Status::kOk) {
+    throw std::invalid_argument(c.learner.search == HeadingSearch::kRegion
+                                    ? "--search region has no heading and no steps to adapt, and does not use the "
+                                      "neighbourhood's members: leave out --delta-max-deg, --step-growth, --step-shrink, "
+                                      "--step-max, --strict-q and --medium, or choose --search random or alternate"
+                                    : "--region-settle and --region-widen are the region search's: add --search region");
   }
   if (c.learner.Validate() != Status::kOk) {
     throw std::invalid_argument("the learner settings are out of range: --step-min <= --step-len <= --step-max (see --help)");

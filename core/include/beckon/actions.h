@@ -9,31 +9,37 @@
 //   negative branch: base = own pose minus the rejected step, heading = theta + U(-dmax, dmax).
 // A node rewarded 0 is trained: frozen, and no longer a candidate for its neighbours.
 //
-// Beyond the paper (each an option; the defaults are the spec's, beyond-the-paper.md §1-§2):
-//   rule kMonotone   the reward compares with the node's own pose, and a rejected attempt
-//                    is never stored as the pose (only r = -1 and the rejected heading);
-//   spread           a fresh node first tries the action of the nearest trained node of
-//                    its cluster (branch kAdopt); an untrained node continues the walk of
-//                    its cluster's most recently improved node (Decision::follows), so a
-//                    cluster learns as one walk instead of one walk per node; kTaught
-//                    offers every untrained node the taught actions of the whole network,
-//                    nearest taught node to the input first, each cell of the world once
-//                    (on real data the GNG's neighbours are often another gesture's);
-//   step_growth /    the step grows after a +1 and shrinks after a -1 (Rprop-style), within
-//   step_shrink      [step_min, step_max];
-//   search kAlternate after a -1 the heading turns +d, -2d, +3d, ... (net +d, -d, +2d, ...)
-//                    instead of a random draw;
-//   search kRegion   no heading at all: every entry keeps the box of the world its goal can
-//                    still lie in; a +1 or -1 says on which side of the bisector of base and
+// Beyond the paper, each its own unit (core/src/learner/, units.h), compiled in with its
+// switch (config.h: BECKON_WITH_<FEATURE>; features.h) and chosen by these config fields; the
+// defaults are the spec's:
+//   rule kMonotone   [monotone] the reward compares with the node's own pose, and a rejected
+//                    attempt is never stored as the pose (only r = -1 and the rejected heading);
+//   spread           [adopt, taught, nearest] a fresh node first tries the action of a trained
+//                    node (branch kAdopt): the nearest of its cluster (kNeighbours, kComponent),
+//                    or every taught action, nearest taught node to the input first, each cell
+//                    of the world once (kTaught; kNearest among the nodes nearest the input);
+//                    [walk] with any spread an untrained node continues the walk of its
+//                    cluster's most recently improved node (Decision::follows), so a cluster
+//                    learns as one walk instead of one walk per node;
+//   step_growth /    [steps] the step grows after a +1 and shrinks after a -1 (Rprop-style),
+//   step_shrink      within [step_min, step_max];
+//   search kAlternate [alternate] after a -1 the heading turns +d, -2d, +3d, ... (net +d, -d,
+//                    +2d, ...) instead of a random draw;
+//   search kRegion   [region] no heading at all: every entry keeps the box of the world its goal
+//                    can still lie in; a +1 or -1 says on which side of the bisector of base and
 //                    action the goal lies, so the box is cut to that side, and the next action
-//                    halves the box along its longer side (a cutting-plane search: about two
-//                    answers per halving of the box's area instead of a walk);
-//   world_half_extent actions are clamped to the square the robot can reach.
+//                    halves the box along its longer side (a cutting-plane search). It uses
+//                    neither the neighbourhood's members nor delta_max nor the step factors: a
+//                    config that sets them with it is refused (Validate);
+//                    [shown] with a spread, a refused adoption's end is the next answer's base;
+//   world_half_extent actions are clamped to the square the robot can reach;
+//   retrain_on_miss  a trained node whose action misses learns again.
 
 #include <cstddef>
 #include <cstdint>
 
 #include "beckon/config.h"
+#include "beckon/features.h"
 #include "beckon/internal/action_view.h"
 #include "beckon/rng.h"
 #include "beckon/status.h"
@@ -79,18 +85,10 @@ enum class Spread : std::uint8_t {
   /// descriptor that separates gestures, one gesture's nodes then search as one.
   kNearest,
 };
-/// The last spread the engine was compiled with: kNearest is designed for the statistics
-/// descriptor and compiled with it (BECKON_WITH_STATISTICS); without it a config asking for it
-/// is refused.
-#if BECKON_WITH_STATISTICS
-inline constexpr Spread kLastSpread = Spread::kNearest;
-#else
-inline constexpr Spread kLastSpread = Spread::kTaught;
-#endif
 /// kNearest: how many of the nodes nearest to the input may carry the walk a decision follows.
 inline constexpr std::size_t kFollowNearest = 16;
 /// Whether spread s adopts taught actions, each cell once (kTaught and kNearest).
-constexpr bool AdoptsTaught(Spread s) { return s == Spread::kTaught || (BECKON_WITH_STATISTICS && s == Spread::kNearest); }
+constexpr bool AdoptsTaught(Spread s) { return s == Spread::kTaught || (BECKON_WITH_NEAREST && s == Spread::kNearest); }
 
 /// The heading of the negative branch.
 enum class HeadingSearch : std::uint8_t {
@@ -101,68 +99,103 @@ enum class HeadingSearch : std::uint8_t {
   kRegion,
 };
 
+inline constexpr float kDefaultDeltaMaxRad = 0.6981317F;  ///< 40 degrees
+inline constexpr float kDefaultStepMax = 10.0F;
+inline constexpr float kDefaultRegionSettle = 0.2F;
+inline constexpr float kDefaultRegionWiden = 16.0F;
+
 struct LearnerConfig {
+  // --- the paper's learner (spec §3-§4) ---------------------------------------------------
   /// Length of a fresh entry's first step in turtlesim units; with step_growth and
   /// step_shrink 1 the length of every step (paper: 0.1). (0, 10].
   float step_len = 0.1F;
   /// Half-width of the angular correction in radians (INTERPRETED: 40 deg). [0, pi].
-  float delta_max_rad = 0.6981317F;
+  /// Not with the region search (which has no heading): the default there.
+  float delta_max_rad = kDefaultDeltaMaxRad;
   Radius radius = Radius::kLarge;
   /// Also require Q_b >= Q_s of a positive candidate (a strict reading of "higher valued").
+  /// Not with the region search.
   bool strict_q = false;
-  /// A trained entry whose performed action misses (reward != 0) resumes learning (r = -1).
+  /// Beyond the paper: a trained entry whose performed action misses (reward != 0) resumes
+  /// learning (r = -1).
   bool retrain_on_miss = false;
   InitHeading init_heading = InitHeading::kZero;
   /// k of the kNN learner for small, medium and large; each 1..kMaxK.
   std::uint8_t knn_k[kRadiusCount] = {1, 3, 5};
-  UpdateRule rule = UpdateRule::kPaper;
-  Spread spread = Spread::kNone;
-  HeadingSearch search = HeadingSearch::kRandom;
-  MediumRule medium = MediumRule::kLinkedMean;  ///< GNG only: kNN's medium is k = knn_k[1]
+  // --- the units beyond the paper (each needs its feature: features.h) --------------------
+  UpdateRule rule = UpdateRule::kPaper;  ///< [monotone]
+  Spread spread = Spread::kNone;         ///< [adopt, taught, nearest; walk]
+  HeadingSearch search = HeadingSearch::kRandom;  ///< [alternate, region]
+  /// GNG only: kNN's medium is k = knn_k[1]. Spec §4's alternatives; not with the region search.
+  MediumRule medium = MediumRule::kLinkedMean;
   std::uint8_t reserved = 0;  ///< explicit padding
-  /// Step factor after a +1, [1, 4] (1: fixed steps, the paper).
+  /// [steps] Step factor after a +1, [1, 4] (1: fixed steps, the paper). 1 with the region search.
   float step_growth = 1.0F;
-  /// Step factor after a -1, [0.05, 1] (1: fixed steps, the paper).
+  /// [steps] Step factor after a -1, [0.05, 1] (1: fixed steps, the paper). 1 with the region search.
   float step_shrink = 1.0F;
   /// Bounds of an adapted step, turtlesim units: 0 < step_min <= step_len <= step_max <= 10.
+  /// The region search moves at least 2 x step_min; its step_max is the default.
   float step_min = 0.001F;
-  float step_max = 10.0F;
+  float step_max = kDefaultStepMax;
   /// Actions are clamped to |x|, |y| <= this (turtlesim units; turtlesim's world seen from
   /// the spawn is 5.544445). 0: unbounded (the paper). [0, 1000].
   float world_half_extent = 0.0F;
-  /// kRegion: a box whose longer side is at most this is settled, and its centre is tried
-  /// (turtlesim units). [0.01, 10].
-  float region_settle = 0.2F;
-  /// kRegion: a settled box whose centre was not "done" grows to region_widen x region_settle
-  /// around that centre, so that a wrong answer that cut the goal off is undone. [1, 64].
-  float region_widen = 16.0F;
+  /// [region] A box whose longer side is at most this is settled, and its centre is tried
+  /// (turtlesim units). [0.01, 10]. The default without the region search.
+  float region_settle = kDefaultRegionSettle;
+  /// [region] A settled box whose centre was not "done" grows to region_widen x region_settle
+  /// around that centre, so that a wrong answer that cut the goal off is undone. [1, 64]. The
+  /// default without the region search.
+  float region_widen = kDefaultRegionWiden;
 
+  /// kOk; kInvalidConfig for a field out of its range or units combined meaninglessly (the
+  /// region search with a heading, step factors, medium rule or strict_q; region settings
+  /// without the region search; the region search without a world); kUnsupportedFeature for
+  /// a feature this build lacks (RequiredFeatures).
   Status Validate() const;
 };
 static_assert(sizeof(LearnerConfig) == 48, "LearnerConfig has no implicit padding");
+
+/// The features a learner config uses (features.h): what its rule, spread, search and step
+/// factors need. The paper's config needs none.
+FeatureSet RequiredFeatures(const LearnerConfig& learner);
+
+/// The region search ignores these fields; a region config keeps them at their defaults (what
+/// a model image of an older version held there is dropped: LearnerConfig::Validate refuses
+/// anything else). Returns l unchanged without the region search.
+LearnerConfig WithoutUnusedFields(LearnerConfig l);
 
 /// turtlesim's world seen from the spawn pose: (11.0889 - 5.544445) units to every wall.
 inline constexpr float kTurtlesimHalfExtent = 5.544445F;
 
 /// The few-rewards preset (`beckon teach`'s default; docs/results.md measures it): the monotone
 /// rule, spread of what was taught (kTaught) and of the walks of GNG neighbours, the region
-/// search (kRegion, no move shorter than 2 x 0.05) inside turtlesim's world, and a trained node
-/// that misses learns again. The step and heading fields are those of the walk it replaced
-/// (steps from 1 unit x1.5 / x0.5 within [0.05, 4], the alternating search in 90 degree
-/// turns: `--search alternate` gives that preset back). Radius and knn_k are the defaults.
+/// search (kRegion, first moves of half a 1-unit step, none shorter than 2 x 0.05) inside
+/// turtlesim's world, and a trained node that misses learns again. Radius and knn_k are the
+/// defaults. Features: monotone, taught, walk, region, shown.
 constexpr LearnerConfig FewRewardsLearner() {
   LearnerConfig l;
   l.rule = UpdateRule::kMonotone;
   l.spread = Spread::kTaught;
   l.search = HeadingSearch::kRegion;
+  l.step_len = 1.0F;
+  l.step_min = 0.05F;
+  l.world_half_extent = kTurtlesimHalfExtent;
+  l.retrain_on_miss = true;
+  return l;
+}
+
+/// The walk the few-rewards preset's region search replaced, for a heading search (`--preset
+/// few-rewards --search alternate`: the alternating search in 90 degree turns): steps from 1
+/// unit x1.5 after a +1 and x0.5 after a -1 within [0.05, 4], delta_max 90 degrees. Sets the
+/// walk's fields, not the search. Features: steps besides l's.
+constexpr LearnerConfig WithFewRewardsWalk(LearnerConfig l) {
   l.delta_max_rad = 1.5707964F;
   l.step_len = 1.0F;
   l.step_growth = 1.5F;
   l.step_shrink = 0.5F;
   l.step_min = 0.05F;
   l.step_max = 4.0F;
-  l.world_half_extent = kTurtlesimHalfExtent;
-  l.retrain_on_miss = true;
   return l;
 }
 
@@ -204,7 +237,7 @@ inline constexpr HeadingSearch kHeadingSearches[] = {HeadingSearch::kRandom, Hea
 const char* MediumRuleName(MediumRule m);
 inline constexpr MediumRule kMediumRules[] = {MediumRule::kLinkedMean, MediumRule::kEdgeMean, MediumRule::kAllWithin};
 
-/// kRegion: the box of the world an entry's goal can still lie in, in units of
+/// [region] The box of the world an entry's goal can still lie in, in units of
 /// world_half_extent / kRegionUnits (so the whole world is -kRegionUnits..kRegionUnits on
 /// both axes). Stored rounded outwards: the box never loses a point of the true region.
 struct Region {  // a plain aggregate: a table's regions start as zero bytes, like its other arrays
@@ -217,10 +250,10 @@ static_assert(sizeof(Region) == 8, "Region has no padding");
 inline constexpr std::int16_t kRegionUnits = 32767;
 inline constexpr Region kWholeWorld{-kRegionUnits, kRegionUnits, -kRegionUnits, kRegionUnits};
 
-/// kRegion: the end the robot last showed, when it was an adoption the teacher refused. A person
+/// [shown] The end the robot last showed, when it was an adoption the teacher refused. A person
 /// judges the next performance against the end they saw last, and a refused taught action ends
-/// far from the node's own pose: the node's next decision takes that end as its base, so an
-/// answer is read against what the person compared with. Transient, like a pending decision:
+/// far from the node's own pose: the node's next region decision takes that end as its base, so
+/// an answer is read against what the person compared with. Transient, like a pending decision:
 /// Init and loading an image clear it, and the image does not keep it (after a restart the
 /// person has seen nothing). Zero bytes before the first reward, so a static table stays in
 /// .bss; action and node are the last decision's, meaningful only when set.
@@ -230,53 +263,118 @@ struct RefusedShown {
   bool set;
 };
 
-/// Per-entry search state beside the pose: bits 0-6 count the consecutive rejections
-/// (saturating), bit 7 says an adoption was rejected (spread offers no second one).
+/// [alternate] Consecutive rejections are counted up to this (saturating); the model image
+/// keeps the count in bits 0-6 of an entry's search byte and [adopt]'s refusal in bit 7.
 inline constexpr std::uint8_t kRejectionMask = 0x7FU;
 inline constexpr std::uint8_t kAdoptionRefused = 0x80U;
 
 /// Q of a pose: the length of its (x, y) vector.
 float QValue(const Pose& p);
 
-/// Per-entry learner state for kCapacity entries.
+/// Per-entry learner state for kCapacity entries: the paper's (an action pose and the last
+/// reward per entry), and beside it the state of each unit this build compiled in, its own
+/// arrays (a unit compiled out has none, and no accessor).
 template <std::size_t kCapacity>
 class ActionTable {
  public:
   static constexpr std::size_t capacity() { return kCapacity; }
-  ActionView view() { return {pose_, reward_, step_, search_, stamp_, &clock_, tried_, region_, &refused_, kCapacity}; }
-  ConstActionView view() const {
-    return {pose_, reward_, step_, search_, stamp_, &clock_, tried_, region_, &refused_, kCapacity};
-  }
+  ActionView view() { return View<ActionView>(*this); }
+  ConstActionView view() const { return View<ConstActionView>(*this); }
   /// Every entry back to the Algorithm 2 start, and the clock to 0: an Init'ed model keeps
   /// nothing of what it learned before.
   void Reset(const LearnerConfig& config, Rng& rng) {
     for (std::size_t i = 0; i < kCapacity; ++i) actions::ResetEntry(view(), i, config, rng);
+#if BECKON_WITH_WALK
     clock_ = 0;
-    refused_.set = false;
+#endif
+#if BECKON_WITH_SHOWN
+    shown_.set = false;
+#endif
   }
   const Pose& pose(std::size_t i) const { return pose_[i]; }
   Reward reward(std::size_t i) const { return reward_[i]; }
-  float step(std::size_t i) const { return step_[i]; }
-  std::uint8_t rejections(std::size_t i) const { return search_[i] & kRejectionMask; }
-  bool adoption_refused(std::size_t i) const { return (search_[i] & kAdoptionRefused) != 0U; }
-  std::uint32_t stamp(std::size_t i) const { return stamp_[i]; }
-  std::uint32_t clock() const { return clock_; }
-  std::uint16_t tried(std::size_t i) const { return tried_[i]; }
-  const Region& region(std::size_t i) const { return region_[i]; }
-  const RefusedShown& refused() const { return refused_; }
   float q(std::size_t i) const { return QValue(pose_[i]); }
   bool trained(std::size_t i) const { return reward_[i] == Reward::kDone; }
+#if BECKON_WITH_STEPS
+  float step(std::size_t i) const { return step_[i]; }
+#endif
+#if BECKON_WITH_ALTERNATE
+  std::uint8_t rejections(std::size_t i) const { return rejections_[i]; }
+#endif
+#if BECKON_WITH_ADOPT
+  bool adoption_refused(std::size_t i) const { return adoption_refused_[i] != 0U; }
+#endif
+#if BECKON_WITH_WALK
+  std::uint32_t stamp(std::size_t i) const { return stamp_[i]; }
+  std::uint32_t clock() const { return clock_; }
+#endif
+#if BECKON_WITH_TAUGHT
+  std::uint16_t tried(std::size_t i) const { return tried_[i]; }
+#endif
+#if BECKON_WITH_REGION
+  const Region& region(std::size_t i) const { return region_[i]; }
+#endif
+#if BECKON_WITH_SHOWN
+  const RefusedShown& refused() const { return shown_; }
+#endif
 
  private:
+  template <class V, class T>
+  static V View(T& t) {
+    V v{};
+    v.pose = t.pose_;
+    v.reward = t.reward_;
+#if BECKON_WITH_STEPS
+    v.step = t.step_;
+#endif
+#if BECKON_WITH_ALTERNATE
+    v.rejections = t.rejections_;
+#endif
+#if BECKON_WITH_ADOPT
+    v.adoption_refused = t.adoption_refused_;
+#endif
+#if BECKON_WITH_WALK
+    v.stamp = t.stamp_;
+    v.clock = &t.clock_;
+#endif
+#if BECKON_WITH_TAUGHT
+    v.tried = t.tried_;
+#endif
+#if BECKON_WITH_REGION
+    v.region = t.region_;
+#endif
+#if BECKON_WITH_SHOWN
+    v.shown = &t.shown_;
+#endif
+    v.capacity = kCapacity;
+    return v;
+  }
+
+  // The paper's learner.
   Pose pose_[kCapacity] = {};
   Reward reward_[kCapacity] = {};
-  float step_[kCapacity] = {};
-  std::uint8_t search_[kCapacity] = {};
-  std::uint32_t stamp_[kCapacity] = {};
+#if BECKON_WITH_STEPS
+  float step_[kCapacity] = {};  // [steps] the length of the entry's last step
+#endif
+#if BECKON_WITH_ALTERNATE
+  std::uint8_t rejections_[kCapacity] = {};  // [alternate] rejections in a row, <= kRejectionMask
+#endif
+#if BECKON_WITH_ADOPT
+  std::uint8_t adoption_refused_[kCapacity] = {};  // [adopt] 1: an adoption was refused
+#endif
+#if BECKON_WITH_WALK
+  std::uint32_t stamp_[kCapacity] = {};  // [walk] the clock at the entry's last improvement (0: never)
   std::uint32_t clock_ = 0;
-  std::uint16_t tried_[kCapacity] = {};
-  Region region_[kCapacity] = {};
-  RefusedShown refused_ = {};
+#endif
+#if BECKON_WITH_TAUGHT
+  std::uint16_t tried_[kCapacity] = {};  // [taught] the cells (TaughtCell) whose taught action the entry tried
+#endif
+#if BECKON_WITH_REGION
+  Region region_[kCapacity] = {};  // [region] the box the entry's goal can still lie in
+#endif
+#if BECKON_WITH_SHOWN
+  RefusedShown shown_ = {};  // [shown] one per table
+#endif
 };
 
 /// A neighbourhood: the reference entry first, then the other members in ascending order.

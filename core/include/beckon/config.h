@@ -16,8 +16,42 @@
 #define BECKON_KNN_CAPACITY 512  // kNN memory entries (spec §5 memory A holds 300 vectors)
 #endif
 
+// Features beyond the paper, each compiled in with its switch (1) or left out (0), littlefs
+// style: the CMake options BECKON_WITH_<FEATURE> (core/CMakeLists.txt) export them with
+// beckon::core, so a library and the firmware that links it agree. The host compiles every
+// one and chooses at run time with the config; firmware compiles what it uses. A config or a
+// model image that needs a feature the build lacks is refused with Status::kUnsupportedFeature
+// (beckon/features.h names them). With every switch 0 the engine is the paper's: Q-Kohon on
+// the GNG neighbourhood (spec §3-§4) on the dynamic-instants descriptor (spec §1).
 #ifndef BECKON_WITH_STATISTICS
-#define BECKON_WITH_STATISTICS 1  // the statistics descriptor in the engine (core/CMakeLists.txt)
+#define BECKON_WITH_STATISTICS 1  // the statistics descriptor (DescriptorKind::kStatistics)
+#endif
+#ifndef BECKON_WITH_MONOTONE
+#define BECKON_WITH_MONOTONE 1  // the monotone rule (UpdateRule::kMonotone)
+#endif
+#ifndef BECKON_WITH_STEPS
+#define BECKON_WITH_STEPS 1  // step adaptation (step_growth, step_shrink != 1)
+#endif
+#ifndef BECKON_WITH_ALTERNATE
+#define BECKON_WITH_ALTERNATE 1  // the alternating heading search (HeadingSearch::kAlternate)
+#endif
+#ifndef BECKON_WITH_REGION
+#define BECKON_WITH_REGION 1  // the region search (HeadingSearch::kRegion)
+#endif
+#ifndef BECKON_WITH_SHOWN
+#define BECKON_WITH_SHOWN 1  // the refused-end base of the region search (RefusedShown)
+#endif
+#ifndef BECKON_WITH_WALK
+#define BECKON_WITH_WALK 1  // the walk a cluster follows (Decision::follows), on with any spread
+#endif
+#ifndef BECKON_WITH_ADOPT
+#define BECKON_WITH_ADOPT 1  // spread from the GNG cluster (Spread::kNeighbours, kComponent)
+#endif
+#ifndef BECKON_WITH_TAUGHT
+#define BECKON_WITH_TAUGHT 1  // spread of what was taught (Spread::kTaught)
+#endif
+#ifndef BECKON_WITH_NEAREST
+#define BECKON_WITH_NEAREST (BECKON_WITH_STATISTICS && BECKON_WITH_TAUGHT)  // Spread::kNearest
 #endif
 
 namespace beckon {
@@ -32,6 +66,12 @@ inline constexpr float kFrameRateHz = 30.0F;
 static_assert(kMaxNodes >= 2 && kMaxNodes <= 1000, "GNG needs 2..1000 nodes (uint16 indices, uint8 triangular ages)");
 static_assert(kKnnCapacity >= 1 && kKnnCapacity <= 65535, "kNN memory indices are uint16");
 static_assert(kDescriptorDim == 20, "the paper's descriptor is 20-D");
+// What a feature builds on.
+static_assert(!BECKON_WITH_SHOWN || BECKON_WITH_REGION, "the refused-end base (BECKON_WITH_SHOWN) is the region search's");
+static_assert(!(BECKON_WITH_ADOPT || BECKON_WITH_TAUGHT) || BECKON_WITH_WALK,
+              "every spread continues its cluster's walk: BECKON_WITH_ADOPT and BECKON_WITH_TAUGHT need BECKON_WITH_WALK");
+static_assert(!BECKON_WITH_NEAREST || (BECKON_WITH_TAUGHT && BECKON_WITH_STATISTICS),
+              "Spread::kNearest adopts as kTaught does, in the statistics descriptor's space: it needs both");
 static_assert(kWindowFrames >= 8, "the window must hold the smoothing kernel and peak margins");
 
 }  // namespace beckon

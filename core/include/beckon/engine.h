@@ -13,6 +13,7 @@
 
 #include "beckon/actions.h"
 #include "beckon/descriptor.h"
+#include "beckon/features.h"
 #include "beckon/gng.h"
 #include "beckon/models.h"
 #include "beckon/rng.h"
@@ -36,6 +37,11 @@ struct EngineConfig {
   Status Validate() const;
 };
 static_assert(sizeof(EngineConfig) == (BECKON_WITH_STATISTICS ? 280 : 120), "EngineConfig has no implicit padding");
+
+/// The features an engine config uses (features.h): its learner's and, with
+/// DescriptorKind::kStatistics, the statistics descriptor. Validate refuses a config whose
+/// features this build lacks (kUnsupportedFeature).
+FeatureSet RequiredFeatures(const EngineConfig& config);
 
 /// The largest rejection threshold an engine holds (far beyond any distance between scaled
 /// descriptors bounded by max_abs_descriptor; squared, it stays finite).

@@ -74,17 +74,28 @@ class GngModel {
   /// worst, only with spread on.
   /// kTaught: the adopt candidate is the alive trained node nearest to xi whose action's
   /// cell s has not tried (O(capacity)); the walk to follow as with kNeighbours.
+  /// Without the walk compiled in (BECKON_WITH_WALK) there is no spread: nothing.
   actions::ClusterHint Hint(const Descriptor& xi, NodeIndex s, const LearnerConfig& learner) const {
+#if BECKON_WITH_WALK
     if (s == kNoNode || learner.spread == Spread::kNone) return {};
-#if BECKON_WITH_STATISTICS
+#if BECKON_WITH_NEAREST
     if (learner.spread == Spread::kNearest) return Near(xi, s, learner);  // no walk over the edges
 #endif
     actions::ClusterHint hint = Cluster(s, learner.spread == Spread::kComponent ? kCapacity : 1U);
+#if BECKON_WITH_TAUGHT
     if (AdoptsTaught(learner.spread)) hint.adopt = NearestTaught(xi, s, learner);
+#endif
     return hint;
+#else
+    (void)xi;
+    (void)s;
+    (void)learner;
+    return {};
+#endif
   }
 
  private:
+#if BECKON_WITH_WALK
   // Breadth first over the edges from s, max_hops deep: the nearest trained node of the
   // nearest level that has one (in weight space, then the lowest slot), and the untrained node
   // with the newest stamp.
@@ -122,7 +133,9 @@ class GngModel {
     return hint;
   }
 
-#if BECKON_WITH_STATISTICS
+#endif  // BECKON_WITH_WALK
+
+#if BECKON_WITH_NEAREST
   // kNearest: of the kFollowNearest alive nodes nearest to xi (ties: the lower slot), the
   // nearest trained one whose action's cell s has not tried, and the untrained one with the
   // newest stamp (none if no such node was ever answered).
@@ -158,6 +171,7 @@ class GngModel {
 
 #endif
 
+#if BECKON_WITH_TAUGHT
   // kTaught: the alive trained node nearest to xi whose action's cell s has not tried.
   NodeIndex NearestTaught(const Descriptor& xi, NodeIndex s, const LearnerConfig& learner) const {
     NodeIndex best = kNoNode;
@@ -173,6 +187,7 @@ class GngModel {
     }
     return best;
   }
+#endif
 
  public:
   void Commit(const Descriptor& xi, const Decision& d, Reward r, const LearnerConfig& learner, Rng& rng) {
@@ -266,18 +281,24 @@ class KnnModel {
     }
     // Spread (kNN): the cluster is the k nearest; the nearest trained entry, the newest walk.
     actions::ClusterHint hint;
+#if BECKON_WITH_WALK
     if (learner.spread != Spread::kNone) {
       for (std::size_t i = 1; i < count; ++i) {
         const NodeIndex m = members[i];
         if (actions_.trained(m)) {
+#if BECKON_WITH_TAUGHT
           const bool tried = AdoptsTaught(learner.spread) &&
                              (actions_.tried(members[0]) >> actions::TaughtCell(actions_.pose(m), learner) & 1U) != 0U;
+#else
+          const bool tried = false;
+#endif
           if (hint.adopt == kNoNode && !tried) hint.adopt = m;
         } else if (actions_.stamp(m) != 0U && (hint.follow == kNoNode || actions_.stamp(m) > actions_.stamp(hint.follow))) {
           hint.follow = m;
         }
       }
     }
+#endif
     *out = actions::Propose(actions_.view(), members[0], members, count, hint, learner, rng);
     return Status::kOk;
   }

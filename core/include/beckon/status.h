@@ -32,6 +32,9 @@ enum class [[nodiscard]] Status : std::uint8_t {
   kImageBadEdge,        ///< model image: an edge age beyond max_age, or to a dead slot
   kStorageError,        ///< model store: the storage device reported an error
   kNoStoredModel,       ///< model store: no slot holds a valid image
+  /// a config (or a model image's) needs a feature this build left out (features.h,
+  /// config.h's BECKON_WITH_* switches)
+  kUnsupportedFeature,
 };
 
 /// A short, stable name for a status ("ok", "window-not-full", ...). Never null.
