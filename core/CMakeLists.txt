@@ -22,6 +22,7 @@ set(BECKON_CORE_SOURCES
   src/spotter.cc
   src/status.cc
 )
+set(BECKON_CORE_SOURCES ${BECKON_CORE_SOURCES} CACHE INTERNAL "the core's sources, for beckon_core_variant()")
 add_library(beckon_core STATIC ${BECKON_CORE_SOURCES})
 add_library(beckon::core ALIAS beckon_core)
 
@@ -40,7 +41,8 @@ endif()
 # engine is the paper's. A config or model image needing a feature left out is refused
 # (Status::kUnsupportedFeature). beckon_core_variant() below builds further libraries with
 # their own feature sets in the same build (tools/size: the "paper" and "teach" images).
-set(BECKON_FEATURES STATISTICS MONOTONE STEPS ALTERNATE REGION SHOWN WALK ADOPT TAUGHT NEAREST)
+set(BECKON_FEATURES STATISTICS MONOTONE STEPS ALTERNATE REGION SHOWN WALK ADOPT TAUGHT NEAREST
+  CACHE INTERNAL "the features beyond the paper, each a BECKON_WITH_<FEATURE> switch")
 set(BECKON_FEATURE_HELP_STATISTICS "the statistics descriptor (--descriptor statistics)")
 set(BECKON_FEATURE_HELP_MONOTONE "the monotone rule (--rule monotone)")
 set(BECKON_FEATURE_HELP_STEPS "step adaptation (--step-growth, --step-shrink)")

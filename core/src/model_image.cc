@@ -611,6 +611,8 @@ void WritePose(Writer& w, const Pose& p) {
 // rejections counted, no adoption refused, no stamp, nothing tried, the whole world.
 void WriteStep(Writer& w, const image::ConstModelView& v, std::size_t i) {
   const ConstActionView& a = v.actions;
+  (void)a;
+  (void)i;
 #if BECKON_WITH_STEPS
   w.F32(a.step[i]);
 #else

@@ -321,7 +321,7 @@ TEST_CASE("model image: the refused end the robot last showed is not in the imag
   std::size_t clear_size = 0;
   std::size_t set_size = 0;
   REQUIRE(SaveModelImage(e, clear, sizeof clear, &clear_size) == Status::kOk);
-  *image::Access::View(e).actions.refused = RefusedShown{Pose{3.0F, 4.0F, 0.0F}, 1, true};
+  *image::Access::View(e).actions.shown = RefusedShown{Pose{3.0F, 4.0F, 0.0F}, 1, true};
   REQUIRE(e.model().actions().refused().set);
   REQUIRE(SaveModelImage(e, set, sizeof set, &set_size) == Status::kOk);
   CHECK(set_size == clear_size);
@@ -930,11 +930,10 @@ TEST_CASE("model image: a version 4 image (before the region search) loads with 
   CHECK(ConfigHash(read) == ConfigHash(V4Config()));
   CHECK(read.learner.region_settle == LearnerConfig{}.region_settle);
   CHECK(read.learner.region_widen == LearnerConfig{}.region_widen);
-  // Region settings of their own are not the engine it was learned with.
+  // Region settings of their own without the region search mean nothing: no engine holds them.
   EngineConfig settled = V4Config();
   settled.learner.region_settle = 0.3F;
-  REQUIRE(e.Init(settled, 1) == Status::kOk);
-  CHECK(LoadModelImage(e, test::kModelImageV4, n) == Status::kConfigMismatch);
+  CHECK(e.Init(settled, 1) == Status::kInvalidConfig);
   // Saved again: the version 4 config and the region settings (8), a region per slot (8 x 8).
   (void)CheckOldFixture(e, test::kModelImageV4, n, V4Config(), 109, test::kExpectedAfterV4, 8 + 8 * 8 + 161);
   REQUIRE(LoadModelImage(e, test::kModelImageV4, n) == Status::kOk);

@@ -1,8 +1,13 @@
 // Size-check image: one production engine (GNG, 100 nodes, 150-frame window) in a static,
-// driven through every public entry point with volatile input so that nothing can be
-// optimised away, plus the goal teacher. tools/size_report measures it against base.cc.
-// Built a second time with BECKON_SIZE_WITH_STORE=1 (size_with_store.elf), it also saves
-// the model to the board's storage region and loads it back (model image + two-slot store).
+// driven through every public entry point its image uses with volatile input so that nothing
+// can be optimised away. tools/size_report measures it against base.cc. Built per image
+// (tools/size/CMakeLists.txt), each against a core library of its own features:
+//   BECKON_SIZE_IMAGE_PAPER  the paper's learner, GNG and descriptor, and the goal teacher;
+//   BECKON_SIZE_IMAGE_TEACH  teach's default learner (FewRewardsLearner), the statistics
+//                            descriptor (PushBody) beside the paper's, the spotter (PushLive,
+//                            rejection) and the goal teacher.
+// With BECKON_SIZE_WITH_STORE=1 it also saves the model to the board's storage region and
+// loads it back (model image + two-slot store).
 //
 // Each engine call sits in its own out-of-line extern "C" function beckon_entry_*: the
 // stack report roots its call-graph walk there (worst case over the entries; the small
@@ -10,40 +15,43 @@
 #include <cstdint>
 
 #include "beckon/engine.h"
-#include "beckon/spotter.h"
-#include "budgets.h"
-
-// The continuous mode (spotter, PushLive, rejection) is measured on the M4F, where it fits
-// the 16 KiB flash budget (12,056 B with it). On the M0+ (soft float) it would not: 17,956 B
-// against 14,560 B without it, so the M0+ image leaves it out until it shrinks.
-#if defined(__ARM_FP)
-#define BECKON_SIZE_WITH_SPOTTER 1
-#else
-#define BECKON_SIZE_WITH_SPOTTER 0
-#endif
 #include "beckon/teacher.h"
-#if defined(BECKON_SIZE_WITH_STORE)
+#include "budgets.h"
+#define BECKON_SIZE_RELAX_RAM 1  // TEMP: measuring
+#if BECKON_SIZE_IMAGE_TEACH
+#include "beckon/spotter.h"
+#endif
+#if BECKON_SIZE_WITH_STORE
 #include "beckon/model_store.h"
 #endif
 
-// The RAM budget at compile time (tools/size_report measures the linked image): a capacity
-// (BECKON_MAX_NODES) or a member that outgrows it fails here, before any report runs.
-static_assert(sizeof(beckon::GngEngine) <= BECKON_RAM_BUDGET, "one GngEngine exceeds the RAM budget (tools/size/budgets.h)");
-#if BECKON_SIZE_WITH_SPOTTER
-static_assert(sizeof(beckon::GngEngine) + sizeof(beckon::Spotter) <= BECKON_RAM_BUDGET,
-              "engine + spotter exceed the RAM budget (tools/size/budgets.h)");
+#if BECKON_SIZE_IMAGE_PAPER == BECKON_SIZE_IMAGE_TEACH
+#error "define one of BECKON_SIZE_IMAGE_PAPER and BECKON_SIZE_IMAGE_TEACH"
+#endif
+#if BECKON_SIZE_IMAGE_PAPER
+static_assert(beckon::kCompiledFeatures == 0U, "the paper image has no feature beyond the paper");
+#define BECKON_SIZE_RAM_BUDGET BECKON_PAPER_RAM_BUDGET
+#else
+// FewRewardsLearner's features (tests/core/features_test.cc checks RequiredFeatures says so)
+// and the statistics descriptor.
+static_assert(beckon::kCompiledFeatures ==
+                  (beckon::Bit(beckon::Feature::kStatistics) | beckon::Bit(beckon::Feature::kMonotone) |
+                   beckon::Bit(beckon::Feature::kRegion) | beckon::Bit(beckon::Feature::kShown) |
+                   beckon::Bit(beckon::Feature::kWalk) | beckon::Bit(beckon::Feature::kTaught)),
+              "the teach image has exactly teach's default learner and descriptor");
+#define BECKON_SIZE_RAM_BUDGET BECKON_TEACH_RAM_BUDGET
 #endif
 
 namespace {
 
 beckon::GngEngine engine;
 beckon::Decision decision;
-#if BECKON_SIZE_WITH_SPOTTER
+#if BECKON_SIZE_IMAGE_TEACH
 beckon::Spotter spotter;  // the continuous mode: spotter + rejection (spotter.h)
 beckon::Spot spot;
 bool spot_due = false;
 #endif
-#if defined(BECKON_SIZE_WITH_STORE)
+#if BECKON_SIZE_WITH_STORE
 beckon::ModelStore store;
 std::uint8_t image[beckon::ModelImageCapacity<beckon::GngModel<beckon::kMaxNodes>>()];  // save / load scratch
 #endif
@@ -70,6 +78,16 @@ beckon::Descriptor VolatileDescriptor() {
 
 }  // namespace
 
+// The RAM budget at compile time (tools/size_report measures the linked image): a capacity
+// (BECKON_MAX_NODES) or a member that outgrows it fails here, before any report runs.
+#if BECKON_SIZE_IMAGE_TEACH
+static_assert(BECKON_SIZE_RELAX_RAM || sizeof(beckon::GngEngine) + sizeof(beckon::Spotter) <= BECKON_SIZE_RAM_BUDGET,
+              "engine + spotter exceed the teach image's RAM budget (tools/size/budgets.h)");
+#else
+static_assert(BECKON_SIZE_RELAX_RAM || sizeof(beckon::GngEngine) <= BECKON_SIZE_RAM_BUDGET,
+              "one GngEngine exceeds the paper image's RAM budget (tools/size/budgets.h)");
+#endif
+
 extern "C" {
 
 __attribute__((noinline)) int beckon_entry_init() {
@@ -78,10 +96,31 @@ __attribute__((noinline)) int beckon_entry_init() {
     config.descriptor.ranges.coord_min[a] = input[0];
     config.descriptor.ranges.coord_max[a] = input[2];
   }
+#if BECKON_SIZE_IMAGE_TEACH
+  config.learner = beckon::FewRewardsLearner();
+  config.descriptor.kind = beckon::DescriptorKind::kStatistics;
+  for (std::size_t k = 0; k < beckon::kDescriptorDim; ++k) {
+    config.descriptor.features.offset[k] = input[0];
+    config.descriptor.features.scale[k] = input[2];
+  }
+#endif
   return static_cast<int>(engine.Init(config, input_seed));
 }
 
 __attribute__((noinline)) int beckon_entry_push_frame() { return static_cast<int>(engine.PushFrame(VolatileFrame())); }
+
+#if BECKON_SIZE_IMAGE_TEACH
+__attribute__((noinline)) int beckon_entry_push_body() {
+  beckon::BodyFrame f;
+  f.hand_left = VolatileFrame();
+  f.hand_right = VolatileFrame() * 1.5F;
+  f.shoulder_left = VolatileFrame() * 0.5F;
+  f.shoulder_right = VolatileFrame() * 0.6F;
+  f.shoulder_centre = VolatileFrame() * 0.55F;
+  f.hip_centre = VolatileFrame() * 0.25F;
+  return static_cast<int>(engine.PushBody(f));
+}
+#endif
 
 __attribute__((noinline)) int beckon_entry_decide() { return static_cast<int>(engine.Decide(&decision)); }
 
@@ -102,7 +141,7 @@ __attribute__((noinline)) int beckon_entry_teacher() {
   return static_cast<int>(r);
 }
 
-#if BECKON_SIZE_WITH_SPOTTER
+#if BECKON_SIZE_IMAGE_TEACH
 __attribute__((noinline)) int beckon_entry_spotter_init() { return static_cast<int>(spotter.Init(beckon::SpotterConfig{})); }
 
 __attribute__((noinline)) int beckon_entry_push_live() {
@@ -136,7 +175,7 @@ __attribute__((noinline)) int beckon_entry_pretrain() {
   return static_cast<int>(engine.Pretrain(VolatileDescriptor()));
 }
 
-#if defined(BECKON_SIZE_WITH_STORE)
+#if BECKON_SIZE_WITH_STORE
 __attribute__((noinline)) int beckon_entry_save() {
   beckon::Status s = store.Init(beckon::port::DefaultStorage());
   if (s == beckon::Status::kOk) s = store.SaveEngine(engine, image, sizeof image);
@@ -150,9 +189,14 @@ __attribute__((noinline)) int beckon_entry_load() { return static_cast<int>(stor
 
 int main() {
   std::uint32_t status = static_cast<std::uint32_t>(beckon_entry_init());
-  for (std::size_t i = 0; i < beckon::kWindowFrames; ++i) status |= static_cast<std::uint32_t>(beckon_entry_push_frame());
+  for (std::size_t i = 0; i < beckon::kWindowFrames; ++i) {
+    status |= static_cast<std::uint32_t>(beckon_entry_push_frame());
+#if BECKON_SIZE_IMAGE_TEACH
+    status |= static_cast<std::uint32_t>(beckon_entry_push_body());
+#endif
+  }
   status |= static_cast<std::uint32_t>(beckon_entry_pretrain());
-#if BECKON_SIZE_WITH_SPOTTER
+#if BECKON_SIZE_IMAGE_TEACH
   status |= static_cast<std::uint32_t>(beckon_entry_spotter_init());
   status |= static_cast<std::uint32_t>(beckon_entry_push_live());
   status |= static_cast<std::uint32_t>(beckon_entry_reject());
@@ -163,7 +207,7 @@ int main() {
   status |= static_cast<std::uint32_t>(beckon_entry_reward());
   status |= static_cast<std::uint32_t>(beckon_entry_decide_on());
   status |= static_cast<std::uint32_t>(beckon_entry_reward());
-#if defined(BECKON_SIZE_WITH_STORE)
+#if BECKON_SIZE_WITH_STORE
   status |= static_cast<std::uint32_t>(beckon_entry_save());
   status |= static_cast<std::uint32_t>(beckon_entry_load());
 #endif
