@@ -126,6 +126,7 @@ const char* FeatureName(Feature f) {
     case Feature::kAdopt: return "adopt";
     case Feature::kTaught: return "taught";
     case Feature::kNearest: return "nearest";
+    case Feature::kPeronaMalik: return "perona-malik";
   }
   return "?";
 }

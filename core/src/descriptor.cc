@@ -14,6 +14,7 @@ bool RanksAbove(float a, std::size_t ta, float b, std::size_t tb) { return a > b
 
 }  // namespace
 
+#if BECKON_WITH_PERONA_MALIK
 float MedianAbsGradient(const float* values, std::size_t count, std::size_t stride, float* buf) {
   if (count < 2) return 0.0F;
   const std::size_t n = count - 1;
@@ -29,9 +30,11 @@ float MedianAbsGradient(const float* values, std::size_t count, std::size_t stri
   }
   return buf[n / 2];
 }
+#endif  // BECKON_WITH_PERONA_MALIK
 
 Status DescriptorConfig::Validate() const {
   if (evolution != Evolution::kLinear && evolution != Evolution::kPeronaMalik) return Status::kInvalidConfig;
+  if (!BECKON_WITH_PERONA_MALIK && evolution == Evolution::kPeronaMalik) return Status::kUnsupportedFeature;
   if (evolution_steps > 64) return Status::kInvalidConfig;
   if (frame != DescriptorFrame::kSensor && frame != DescriptorFrame::kBody) return Status::kInvalidConfig;
   if (kind != DescriptorKind::kDynamicInstants && kind != DescriptorKind::kStatistics) return Status::kInvalidConfig;
@@ -110,6 +113,7 @@ void GaussianSmoothInPlace(float* values, std::size_t count, std::size_t stride)
   *out = (b + 4.0F * c + 6.0F * d + 4.0F * d + d) * 0.0625F;  // t = last: x[t+1], x[t+2] clamp
 }
 
+#if BECKON_WITH_PERONA_MALIK
 void PeronaMalikInPlace(float* values, std::size_t count, std::size_t stride, float lambda, float k) {
   if (count < 2 || !(k > 0.0F)) return;
   auto at = [&](std::size_t t) -> float& { return values[t * stride]; };
@@ -126,6 +130,7 @@ void PeronaMalikInPlace(float* values, std::size_t count, std::size_t stride, fl
     prev = cur;
   }
 }
+#endif  // BECKON_WITH_PERONA_MALIK
 
 InstantFrames SelectInstants(const float* accel, std::size_t count) {
   std::size_t chosen[kInstants] = {};
@@ -196,9 +201,11 @@ Status ExtractInstants(const Window& window, const DescriptorConfig& config, Des
     if (config.evolution == Evolution::kLinear) {
       for (std::size_t k = 0; k < config.evolution_steps; ++k) GaussianSmoothInPlace(axis, n, 3);
     } else {
+#if BECKON_WITH_PERONA_MALIK
       // INTERPRETED: K is the median |gradient| of this axis after the first pass.
       const float k_edge = MedianAbsGradient(axis, n, 3, scratch.accel);
       for (std::size_t k = 0; k < config.evolution_steps; ++k) PeronaMalikInPlace(axis, n, 3, config.pm_lambda, k_edge);
+#endif  // (without it, Validate refuses kPeronaMalik)
     }
   }
   scratch.accel[0] = 0.0F;

@@ -5,6 +5,7 @@ namespace beckon {
 FeatureSet RequiredFeatures(const EngineConfig& config) {
   FeatureSet f = RequiredFeatures(config.learner);
   if (config.descriptor.kind == DescriptorKind::kStatistics) f = static_cast<FeatureSet>(f | Bit(Feature::kStatistics));
+  if (config.descriptor.evolution == Evolution::kPeronaMalik) f = static_cast<FeatureSet>(f | Bit(Feature::kPeronaMalik));
   return f;
 }
 

@@ -134,30 +134,21 @@ void Get(Reader& r, E* v, E last, bool* ok) {
   *v = static_cast<E>(b);
 }
 
-// The fields of a layout, in order (config_fields.h). Version 1 stops after max_abs_descriptor.
-void EncodeConfig(const EngineConfig& c, Writer& w, const image::Layout& layout = image::kLayout) {
+// The fields, in order (config_fields.h): the current layout (Save, ConfigHash, CheckConfig;
+// an older image is compared as it decodes).
+void EncodeConfig(const EngineConfig& c, Writer& w) {
 #define BECKON_PUT(path, last) Put(w, c.path);
   BECKON_CONFIG_FIELDS_V1(BECKON_PUT)
-  if (layout.has_step) {
-    BECKON_CONFIG_FIELDS_V2(BECKON_PUT)
-  }
-  if (layout.config_bytes >= image::kLayoutV3.config_bytes) {
-    BECKON_CONFIG_FIELDS_V3(BECKON_PUT)
-  }
-  if (layout.config_bytes >= image::kLayoutV4.config_bytes) {
-    BECKON_CONFIG_FIELDS_V4(BECKON_PUT)
-  }
-  if (layout.has_region) {
-    BECKON_CONFIG_FIELDS_V5(BECKON_PUT)
-  }
-  if (layout.has_statistics) {
+  BECKON_CONFIG_FIELDS_V2(BECKON_PUT)
+  BECKON_CONFIG_FIELDS_V3(BECKON_PUT)
+  BECKON_CONFIG_FIELDS_V4(BECKON_PUT)
+  BECKON_CONFIG_FIELDS_V5(BECKON_PUT)
 #if BECKON_WITH_STATISTICS
-    BECKON_CONFIG_FIELDS_V6(BECKON_PUT)
+  BECKON_CONFIG_FIELDS_V6(BECKON_PUT)
 #else
-    Put(w, c.descriptor.kind);  // and the feature scaling this engine does not have: zeros
-    for (std::size_t k = 0; k < 2 * kDescriptorDim; ++k) w.F32(0.0F);
+  Put(w, c.descriptor.kind);  // and the feature scaling this engine does not have: zeros
+  for (std::size_t k = 0; k < 2 * kDescriptorDim; ++k) w.F32(0.0F);
 #endif
-  }
 #undef BECKON_PUT
 }
 

@@ -50,6 +50,9 @@
 #ifndef BECKON_WITH_TAUGHT
 #define BECKON_WITH_TAUGHT 1  // spread of what was taught (Spread::kTaught)
 #endif
+#ifndef BECKON_WITH_PERONA_MALIK
+#define BECKON_WITH_PERONA_MALIK 1  // the Perona-Malik evolution of the paper's descriptor (Evolution::kPeronaMalik)
+#endif
 #ifndef BECKON_WITH_NEAREST
 #define BECKON_WITH_NEAREST (BECKON_WITH_STATISTICS && BECKON_WITH_TAUGHT)  // Spread::kNearest
 #endif

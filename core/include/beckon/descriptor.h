@@ -94,14 +94,18 @@ struct InstantFrames {
 /// kWindowFrames; the harness smooths whole recordings with it too).
 void GaussianSmoothInPlace(float* values, std::size_t count, std::size_t stride);
 
+#if BECKON_WITH_PERONA_MALIK
 /// One Perona-Malik iteration in place (spec §1 option), conductance exp(-(g/K)^2),
 /// replicate ends. K <= 0 means no diffusion.
 void PeronaMalikInPlace(float* values, std::size_t count, std::size_t stride, float lambda, float k);
+#endif
 
+#if BECKON_WITH_PERONA_MALIK
 /// Median of |x[t+1] - x[t]| over count values spaced stride floats apart (the upper one of
 /// the two middle values when count - 1 is even; 0 for count < 2): the Perona-Malik K of an
 /// axis. buf: count - 1 floats of work space.
 float MedianAbsGradient(const float* values, std::size_t count, std::size_t stride, float* buf);
+#endif
 
 /// Picks the five DIs from A[0..count) (spec §1 steps 5-6): strict local maxima
 /// A[t] > A[t-1] and A[t] >= A[t+1] for t in [2, count-3], the five largest (ties: earlier

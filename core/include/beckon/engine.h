@@ -117,11 +117,11 @@ class Engine {
 #if BECKON_WITH_STATISTICS
     if (config_.descriptor.kind == DescriptorKind::kStatistics) {
       if (!body_.full()) return Status::kWindowNotFull;
-      return ExtractStatistics(body_, kWindowFrames, stats_scratch_, out);
+      return ExtractStatistics(body_, kWindowFrames, scratch_.statistics, out);
     }
 #endif
     if (!window_.full()) return Status::kWindowNotFull;
-    return ExtractInstants(window_, config_.descriptor, scratch_, out);
+    return ExtractInstants(window_, config_.descriptor, scratch_.instants, out);
   }
 
   /// Decides on an already scaled descriptor (the harness path: datasets are descriptors).
@@ -232,12 +232,20 @@ class Engine {
     return Status::kOk;
   }
 
+  // Working memory of one extraction, holding nothing between calls: one descriptor at a time
+  // uses it, so the two descriptors share it.
+  union Scratch {
+    DescriptorScratch instants;
+#if BECKON_WITH_STATISTICS
+    StatisticsScratch statistics;
+#endif
+  };
+
   EngineConfig config_{};
   Window window_;
-  DescriptorScratch scratch_{};
+  Scratch scratch_{};
 #if BECKON_WITH_STATISTICS
   BodyWindow body_;
-  StatisticsScratch stats_scratch_{};
 #endif
   Model model_;
   Rng rng_;
