@@ -1,6 +1,7 @@
 # Same decisions on host and target: the example's learning loop
 # (port/mps2_an386/example/learning_loop.cc) built for both, run with the same streams and
-# seeds for 2 x 10,000 decisions (the paper's learner, then the few-rewards learner); the traces must be identical, bit for bit (floats are
+# seeds for 2 x 10,000 decisions (the paper's learner, then the few-rewards learner), the continuous mode, and
+# 2,000 decisions on the statistics descriptor (statistics_loop.cc); the traces must be identical, bit for bit (floats are
 # printed from their bits). Host builds make beckon_trace_host; bare-metal builds make
 # beckon_trace_target and the comparison test, which runs the host program named by
 # BECKON_HOST_TRACE_PROGRAM (by default the host preset's build, which the test brings up to
@@ -27,7 +28,8 @@ if(BECKON_BARE_METAL)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_traces.cmake)
   set_tests_properties(trace_host_equals_target PROPERTIES TIMEOUT 900 SKIP_REGULAR_EXPRESSION "SKIPPED:" LABELS qemu)
 else()
-  add_executable(beckon_trace_host trace_main.cc ${BECKON_EXAMPLE_DIR}/learning_loop.cc ${BECKON_EXAMPLE_DIR}/live_loop.cc)
+  add_executable(beckon_trace_host trace_main.cc ${BECKON_EXAMPLE_DIR}/learning_loop.cc ${BECKON_EXAMPLE_DIR}/live_loop.cc
+    ${BECKON_EXAMPLE_DIR}/statistics_loop.cc)
   target_include_directories(beckon_trace_host PRIVATE ${BECKON_EXAMPLE_DIR})
   target_compile_definitions(beckon_trace_host PRIVATE BECKON_TRACE_ON_BOARD=0)
   target_link_libraries(beckon_trace_host PRIVATE beckon::core beckon::port beckon_warnings beckon_sanitizers)

@@ -2,12 +2,14 @@
 // kTraceFewRewardsConfig (2 x 10,000 decisions on noisy streams of the three takes). Built
 // twice from this file and learning_loop.cc:
 // for the host (beckon_trace_host) and for the board (beckon_trace_target, under QEMU).
-// Then the continuous mode (live_loop.cc): spotting decisions are compared too.
+// Then the continuous mode (live_loop.cc): spotting decisions are compared too; then the
+// statistics descriptor with teach's default learner (statistics_loop.cc).
 // tests/trace/compare_traces.cmake checks that both print exactly the same text.
 #include <cstddef>
 
 #include "learning_loop.h"
 #include "live_loop.h"
+#include "statistics_loop.h"
 
 #if BECKON_TRACE_ON_BOARD
 #include "beckon/board/board.h"
@@ -40,5 +42,9 @@ int main() {
   // The continuous mode too: every spot, rejection, decision and reward, and the digest.
   const beckon::example::LiveResult live =
       beckon::example::RunLiveLoop(engine, spotter, beckon::example::kLiveConfig, {nullptr, WriteStdout});
-  return beckon::Ok(live.status) ? 0 : 1;
+  if (!beckon::Ok(live.status)) return 1;
+  // The statistics descriptor (teach's default) with teach's default learner.
+  const beckon::example::LoopResult statistics =
+      beckon::example::RunStatisticsLoop(engine, beckon::example::kStatisticsTraceConfig, {nullptr, WriteStdout});
+  return beckon::Ok(statistics.status) ? 0 : 1;
 }

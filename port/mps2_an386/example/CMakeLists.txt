@@ -5,7 +5,7 @@
 # ../shared/data/kinect2-laban and kept in the source tree; the ctest gesture_table_up_to_date
 # regenerates it into the build tree and compares.
 
-add_library(beckon_example_loop STATIC learning_loop.cc live_loop.cc)
+add_library(beckon_example_loop STATIC learning_loop.cc live_loop.cc statistics_loop.cc)
 target_include_directories(beckon_example_loop PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(beckon_example_loop PUBLIC beckon::core PRIVATE beckon_warnings)
 
