@@ -10,3 +10,13 @@ beckon_doctest_labels(core_tests)  # unit (or slow)
 # calls them through its __wrap_ versions.
 target_link_options(core_tests PRIVATE
   -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=aligned_alloc,--wrap=posix_memalign)
+
+# A firmware-like build with no feature beyond the paper (its own core library): configs and
+# images that need a feature are refused with kUnsupportedFeature (paper_build/).
+beckon_core_variant(beckon_core_paper_build)
+add_executable(core_paper_build_tests ${CMAKE_CURRENT_SOURCE_DIR}/paper_build/feature_refusal_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/host_main.cc)
+target_link_libraries(core_paper_build_tests PRIVATE beckon_core_paper_build beckon::port doctest::doctest beckon_warnings
+  beckon_sanitizers)
+doctest_discover_tests(core_paper_build_tests)
+beckon_doctest_labels(core_paper_build_tests)
