@@ -12,7 +12,7 @@ void SinCos(float radians, float* sine, float* cosine) {
   constexpr float kTwoOverPi = 0.636619772367581343F;
   constexpr float kPio2Hi = 1.5707963705062866F;
   constexpr float kPio2Mid = -4.37113900018624283e-8F;
-  const float kf = std::floor(radians * kTwoOverPi + 0.5F);
+  const float kf = Floor(radians * kTwoOverPi + 0.5F);
   const float r = (radians - kf * kPio2Hi) - kf * kPio2Mid;
   const float r2 = r * r;
   // Minimax polynomials for |r| <= pi/4 (single precision).
