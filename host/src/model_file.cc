@@ -56,6 +56,9 @@ const char* ExplainImageStatus(Status status) {
     case Status::kImageBadEdge:
     case Status::kCorruptImage: return "the image has a valid checksum but impossible content";
     case Status::kBufferTooSmall: return "the image does not fit its buffer";
+    case Status::kUnsupportedFeature:
+      return "the model needs a feature this build of beckon left out (BECKON_WITH_* build options; "
+             "docs/porting.md, \"Picking features at compile time\")";
     default: return "the image was refused";
   }
 }

@@ -161,7 +161,10 @@ Status SaveModelImage(const Engine<Model>& e, std::uint8_t* buffer, std::size_t 
 /// than its size field), kBadMagic, kBadVersion, kCorruptImage (size field too small, or
 /// trailing bytes), kBadChecksum, kCorruptImage (kind or dimension byte), kWrongModelKind,
 /// kCapacityMismatch, kImageBadCount (kNN count beyond capacity), kCorruptImage (size field
-/// wrong for the kind), kConfigMismatch, kCorruptImage (PRNG increment even), then the model
+/// wrong for the kind), kUnsupportedFeature (the image's config needs a feature this build
+/// left out: features.h), kConfigMismatch (the engine's config is not the image's as it
+/// decodes: an older version's missing fields take their defaults, fields no unit of the
+/// config uses are dropped), kCorruptImage (PRNG increment even), then the model
 /// section: kImageNonFinite (NaN / Inf anywhere), kImageBadReward, kCorruptImage (an alive
 /// flag not 0 / 1, a dead GNG slot with a non-zero weight or error, a weight or kNN entry
 /// beyond max_abs_descriptor, an error outside [0, 1e30], a pose |x| or |y| above 1e15 or
@@ -180,6 +183,7 @@ Status LoadModelImage(Engine<Model>& e, const std::uint8_t* buffer, std::size_t 
 
 /// The config stored in a model image, validated (header, size, CRC, config fields), so a
 /// tool can Init an engine to load it into. Does not validate the model section.
+/// kUnsupportedFeature when it needs a feature this build left out (features.h).
 Status ReadModelImageConfig(const std::uint8_t* buffer, std::size_t size, EngineConfig* config,
                             ModelKind* kind = nullptr, std::uint32_t* capacity = nullptr);
 
