@@ -167,10 +167,10 @@ TEST_CASE("statistics descriptor: through the engine, PushBody then Describe sca
   CHECK(config.Validate() == Status::kInvalidConfig);
 }
 #else
-TEST_CASE("statistics descriptor: an engine compiled without it refuses a statistics config") {
+TEST_CASE("statistics descriptor: an engine compiled without it refuses a statistics config as unsupported") {
   EngineConfig config;
   config.descriptor.kind = DescriptorKind::kStatistics;
-  CHECK(config.Validate() == Status::kInvalidConfig);
+  CHECK(config.Validate() == Status::kUnsupportedFeature);
 }
 #endif
 
