@@ -8,29 +8,42 @@ find_package(Threads REQUIRED)
 # zlib, brotli) the library was built with, which the header's declarations must match.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
-file(GLOB BECKON_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
+# The rooms, in the order the data flows (README, "Layout"):
+#   formats/      reading recordings, live frames and model files; writing them
+#   datasets/     recordings -> labelled windows -> descriptors (ideal data, MSRC-12, splits)
+#   robot/        the turtlesim-compatible simulator
+#   experiments/  the paper's experiments, their plots and progress lines
+#   live/         spotting gestures in a live stream and answering them
+#   people/       the simulated people (perfect, noisy, visible) who teach in simulations
+#   teach/        a teaching session, its state on disk, the tty; teach/web/ the page and its server
+# Each room holds its headers beside its sources; includes name the room ("robot/turtlesim.h").
+set(BECKON_HOST_ROOMS formats datasets robot experiments live people teach teach/web)
+set(BECKON_HOST_SOURCES)
+foreach(room IN LISTS BECKON_HOST_ROOMS)
+  file(GLOB room_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/*.cc)
+  list(APPEND BECKON_HOST_SOURCES ${room_sources})
+endforeach()
 add_library(beckon_host STATIC ${BECKON_HOST_SOURCES})
 add_library(beckon::host ALIAS beckon_host)
-target_include_directories(beckon_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(beckon_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(beckon_host
   PUBLIC beckon::core beckon::port nlohmann_json::nlohmann_json PkgConfig::CAIRO PkgConfig::HTTPLIB Threads::Threads
   PRIVATE beckon_warnings beckon_sanitizers)
 
-# The teaching page (host/web/*) compiled into beckon_host as byte arrays: beckon teach
+# The teaching page (host/teach/web/*) compiled into beckon_host as byte arrays: beckon teach
 # serves it itself, with no files beside the binary and no network.
 set(BECKON_WEB_FILES
-  ${CMAKE_CURRENT_SOURCE_DIR}/web/index.html
-  ${CMAKE_CURRENT_SOURCE_DIR}/web/teach.css
-  ${CMAKE_CURRENT_SOURCE_DIR}/web/teach.js)
+  ${CMAKE_CURRENT_SOURCE_DIR}/teach/web/index.html
+  ${CMAKE_CURRENT_SOURCE_DIR}/teach/web/teach.css
+  ${CMAKE_CURRENT_SOURCE_DIR}/teach/web/teach.js)
 add_custom_command(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc
   COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc "-DFILES=${BECKON_WEB_FILES}"
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/web/embed.cmake
-  DEPENDS ${BECKON_WEB_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/web/embed.cmake
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/teach/web/embed.cmake
+  DEPENDS ${BECKON_WEB_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/teach/web/embed.cmake
   COMMENT "Embedding the teaching page"
   VERBATIM)
 target_sources(beckon_host PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc)
-target_include_directories(beckon_host PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 file(GLOB BECKON_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
 add_executable(beckon ${BECKON_CLI_SOURCES})

@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "beckon/engine.h"
-#include "beckon/host/experiment.h"
+#include "experiments/experiment.h"
 #include "commands.h"
 #include "options.h"
 

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "beckon/host/model_file.h"
+#include "formats/model_file.h"
 #include "commands.h"
 #include "options.h"
 

@@ -5,7 +5,7 @@
 #include <chrono>
 #include <stdexcept>
 
-#include "beckon/host/turtlesim.h"
+#include "robot/turtlesim.h"
 
 namespace beckon::cli {
 

@@ -8,9 +8,9 @@
 #include <string>
 
 #include "beckon/actions.h"
-#include "beckon/host/dataset.h"
-#include "beckon/host/live.h"
-#include "beckon/host/live_io.h"
+#include "datasets/dataset.h"
+#include "live/live.h"
+#include "formats/live_io.h"
 #include "beckon/spotter.h"
 
 namespace beckon::cli {

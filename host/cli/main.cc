@@ -5,7 +5,7 @@
 #include <exception>
 #include <string>
 
-#include "beckon/host/dataset.h"
+#include "datasets/dataset.h"
 #include "commands.h"
 #include "usage.h"
 

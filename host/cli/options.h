@@ -6,8 +6,8 @@
 #include <string>
 
 #include "beckon/engine.h"
-#include "beckon/host/dataset.h"
-#include "beckon/host/experiment.h"
+#include "datasets/dataset.h"
+#include "experiments/experiment.h"
 
 namespace beckon::cli {
 

@@ -9,8 +9,8 @@
 #include <unistd.h>
 #include <vector>
 
-#include "beckon/host/live_io.h"
-#include "beckon/host/streams.h"
+#include "formats/live_io.h"
+#include "formats/streams.h"
 #include "commands.h"
 #include "options.h"
 

@@ -6,10 +6,10 @@
 #include <vector>
 
 #include "beckon/engine.h"
-#include "beckon/host/dataset.h"
-#include "beckon/host/streams.h"
+#include "datasets/dataset.h"
+#include "formats/streams.h"
 #include "beckon/model_image.h"
-#include "beckon/host/model_file.h"
+#include "formats/model_file.h"
 #include "commands.h"
 #include "live_options.h"
 #include "config_text.h"

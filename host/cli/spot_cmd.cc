@@ -11,10 +11,10 @@
 #include <vector>
 
 #include "beckon/engine.h"
-#include "beckon/host/dataset.h"
-#include "beckon/host/model_file.h"
-#include "beckon/host/live.h"
-#include "beckon/host/live_io.h"
+#include "datasets/dataset.h"
+#include "formats/model_file.h"
+#include "live/live.h"
+#include "formats/live_io.h"
 #include "beckon/model_image.h"
 #include "beckon/spotter.h"
 #include "commands.h"

@@ -18,13 +18,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include "beckon/host/experiment.h"
-#include "beckon/host/live.h"
-#include "beckon/host/live_io.h"
-#include "beckon/host/plot.h"
-#include "beckon/host/simulated_teacher.h"
-#include "beckon/host/model_file.h"
-#include "beckon/host/teach.h"
+#include "experiments/experiment.h"
+#include "live/live.h"
+#include "formats/live_io.h"
+#include "experiments/plot.h"
+#include "people/simulated_teacher.h"
+#include "formats/model_file.h"
+#include "teach/teach.h"
 #include "beckon/model_image.h"
 #include "commands.h"
 #include "config_text.h"

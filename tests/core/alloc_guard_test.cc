@@ -73,8 +73,11 @@ namespace {
 TEST_CASE("allocation guard: the counters see new and malloc") {
   g_allocations = 0;
   g_counting = true;
-  delete new int(3);
-  void* volatile p = std::malloc(16);  // volatile: the compiler may not elide the pair
+  // volatile: the compiler may not elide either pair (an optimised build drops a bare
+  // `delete new int(3)`, which C++14 allows).
+  int* volatile q = new int(3);
+  delete q;
+  void* volatile p = std::malloc(16);
   std::free(p);
   g_counting = false;
   CHECK(g_allocations.load() == 2);

@@ -36,12 +36,12 @@ set_source_files_properties(${BECKON_ROOT}/core/src/gng_lanes_avx2.cc PROPERTIES
 add_library(fuzz_beckon STATIC
   ${BECKON_FUZZ_CORE_SOURCES}
   ${BECKON_ROOT}/port/host/port_host.cc
-  ${BECKON_ROOT}/host/src/streams.cc
-  ${BECKON_ROOT}/host/src/windows.cc
+  ${BECKON_ROOT}/host/formats/streams.cc
+  ${BECKON_ROOT}/host/datasets/windows.cc
   fuzz_entries.cc)
 target_include_directories(fuzz_beckon PUBLIC
   ${BECKON_ROOT}/core/include ${BECKON_ROOT}/port/include ${BECKON_ROOT}/port/host/include
-  ${BECKON_ROOT}/host/include)
+  ${BECKON_ROOT}/host)
 target_link_libraries(fuzz_beckon PUBLIC Eigen3::Eigen)
 # The core's numerics settings (core/CMakeLists.txt).
 target_compile_definitions(fuzz_beckon PUBLIC

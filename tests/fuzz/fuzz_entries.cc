@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "beckon/engine.h"
-#include "beckon/host/streams.h"
+#include "formats/streams.h"
 #include "beckon/math.h"
 #include "beckon/model_image.h"
 #include "beckon/teacher.h"

@@ -9,7 +9,7 @@
 #include <fstream>
 #include <set>
 
-#include "beckon/host/dataset.h"
+#include "datasets/dataset.h"
 #include "temp_dir.h"
 
 namespace beckon::host {

@@ -14,7 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "beckon/host/experiment.h"
+#include "experiments/experiment.h"
 #include "temp_dir.h"
 
 namespace beckon::host {

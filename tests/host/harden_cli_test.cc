@@ -23,9 +23,9 @@
 #include <string>
 #include <vector>
 
-#include "beckon/host/experiment.h"
-#include "beckon/host/progress.h"
-#include "beckon/host/streams.h"
+#include "experiments/experiment.h"
+#include "experiments/progress.h"
+#include "formats/streams.h"
 #include "run_cli.h"
 #include "temp_dir.h"
 

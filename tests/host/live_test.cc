@@ -16,11 +16,11 @@
 #include <thread>
 #include <vector>
 
-#include "beckon/host/dataset.h"
-#include "beckon/host/live.h"
-#include "beckon/host/live_io.h"
-#include "beckon/host/model_file.h"
-#include "beckon/host/teach.h"
+#include "datasets/dataset.h"
+#include "live/live.h"
+#include "formats/live_io.h"
+#include "formats/model_file.h"
+#include "teach/teach.h"
 #include "beckon/model_image.h"
 #include "shared_data.h"
 #include "temp_dir.h"

@@ -23,7 +23,7 @@
 #include "beckon/model_store.h"
 #include "beckon/port/host/emulated_flash.h"
 #include "beckon/port/host/log.h"
-#include "beckon/host/model_file.h"
+#include "formats/model_file.h"
 #include "beckon/teacher.h"
 
 namespace fs = std::filesystem;

@@ -1,7 +1,7 @@
 // Plots with cairo: learning curves (Fig. 9 style) and turtlesim trajectories (Fig. 10 style).
 // Outputs go to a fresh temporary directory, removed afterwards, unless
 // BECKON_TEST_OUTPUT_DIR names a directory to keep them in (to look at them).
-#include "beckon/host/plot.h"
+#include "experiments/plot.h"
 
 #include <cairo.h>
 #include <doctest/doctest.h>
@@ -20,10 +20,10 @@
 #include <string>
 #include <vector>
 
-#include "beckon/host/dataset.h"
-#include "beckon/host/experiment.h"
-#include "beckon/host/temp_dir.h"
-#include "beckon/host/turtlesim.h"
+#include "datasets/dataset.h"
+#include "experiments/experiment.h"
+#include "formats/temp_dir.h"
+#include "robot/turtlesim.h"
 
 namespace bh = beckon::host;
 namespace fs = std::filesystem;

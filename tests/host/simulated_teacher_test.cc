@@ -1,12 +1,12 @@
 // Simulated teachers and teaching sessions (issue 9): each teacher does what its definition in
 // beyond-the-paper.md §2 says, and the few-rewards preset teaches with fewer presses.
-#include "beckon/host/simulated_teacher.h"
+#include "people/simulated_teacher.h"
 
 #include <doctest/doctest.h>
 
 #include <cmath>
 
-#include "beckon/host/turtlesim.h"
+#include "robot/turtlesim.h"
 #include "shared_data.h"
 
 #include <algorithm>

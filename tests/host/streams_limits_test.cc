@@ -15,7 +15,7 @@
 #include <fstream>
 #include <string>
 
-#include "beckon/host/streams.h"
+#include "formats/streams.h"
 #include "beckon/rng.h"
 
 namespace fs = std::filesystem;

@@ -1,6 +1,6 @@
 // Recorded joint streams: readers, writer, resampling and windowing (host/streams.h).
 
-#include "beckon/host/streams.h"
+#include "formats/streams.h"
 
 #include <doctest/doctest.h>
 

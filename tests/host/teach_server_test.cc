@@ -1,7 +1,7 @@
 // beckon teach's server as an attacker and a careless client try it (issue 12): the Host
 // guard, a port in use, slow clients, oversized heads and bodies, keep-alive, shutdown, and the
 // headers of every answer. Raw sockets, so the requests are exactly the ones sent.
-#include "beckon/host/teach.h"
+#include "teach/teach.h"
 
 #include <doctest/doctest.h>
 
@@ -25,7 +25,7 @@
 #include <thread>
 #include <vector>
 
-#include "beckon/host/dataset.h"
+#include "datasets/dataset.h"
 #include "temp_dir.h"
 
 namespace bh = beckon::host;

@@ -1,6 +1,6 @@
 // beckon teach (issue 6): the session and its HTTP API, in process, through httplib's client.
 // Every error path answers 4xx with a JSON message, and the server keeps serving afterwards.
-#include "beckon/host/teach.h"
+#include "teach/teach.h"
 
 #include <doctest/doctest.h>
 
@@ -17,7 +17,7 @@
 #include <string>
 #include <thread>
 
-#include "beckon/host/dataset.h"
+#include "datasets/dataset.h"
 #include "temp_dir.h"
 
 // After every Eigen header: glibc's <resolv.h> (included by httplib.h) defines a macro `_res`.

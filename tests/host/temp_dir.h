@@ -1,6 +1,6 @@
 #pragma once
-// The host tests' temp folder: beckon::host::TempDir (beckon/host/temp_dir.h) named for tests.
-#include "beckon/host/temp_dir.h"
+// The host tests' temp folder: beckon::host::TempDir (formats/temp_dir.h) named for tests.
+#include "formats/temp_dir.h"
 
 namespace beckon::test {
 

@@ -10,8 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "beckon/host/simulated_teacher.h"
-#include "beckon/host/teach.h"
+#include "people/simulated_teacher.h"
+#include "teach/teach.h"
 #include "beckon/teacher.h"
 #include "run_cli.h"
 #include "temp_dir.h"

@@ -1,5 +1,5 @@
 // TurtleSim (docs/turtlesim.md) and the rotate-drive-rotate controller.
-#include "beckon/host/turtlesim.h"
+#include "robot/turtlesim.h"
 
 #include <doctest/doctest.h>
 

@@ -1,0 +1,423 @@
+#include "live/live.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+
+namespace beckon::host {
+
+namespace {
+constexpr std::int64_t kMatchWindowUs = 3000000;  // beyond-the-paper §3: within 3 s after the tag
+constexpr std::size_t kKeptErrors = 20;
+
+Vec3 JointAt(const Recording& rec, std::size_t frame, const std::optional<std::size_t>& column) {
+  if (!column || !rec.is_tracked(frame, *column)) return Vec3::Zero();
+  const Point3& p = rec.position(frame, *column);
+  return Vec3(p[0], p[1], p[2]);
+}
+
+// All three joints tracked, finite and within bound (an absurd value must not reach the
+// interpolation, where it would swamp its neighbours).
+bool Usable(const SpotterFrame& f, float bound) {
+  auto ok = [bound](const Vec3& p) {
+    if (p[0] == 0.0F && p[1] == 0.0F && p[2] == 0.0F) return false;
+    for (int i = 0; i < 3; ++i) {
+      if (!(std::fabs(p[i]) <= bound)) return false;
+    }
+    return true;
+  };
+  return ok(f.hand) && ok(f.hip_centre) && ok(f.shoulder_centre);
+}
+
+Vec3 Lerp(const Vec3& a, const Vec3& b, float t) { return (1.0F - t) * a + t * b; }  // exact at t = 0 and 1
+
+std::int64_t GridTime(std::int64_t t0, std::int64_t k) {
+  return t0 + (k * 2000000 + kResampleRateHz) / (2 * kResampleRateHz);  // as Track::TimeOfFrame
+}
+}  // namespace
+
+std::vector<TimedFrame> LiveFrames(const Recording& recording, Joint hand) {
+  const std::optional<std::size_t> h = recording.JointIndex(hand);
+  const std::optional<std::size_t> hip = recording.JointIndex(Joint::kHipCenter);
+  std::optional<std::size_t> shoulder = recording.JointIndex(Joint::kShoulderCenter);
+  if (!shoulder) shoulder = recording.JointIndex(Joint::kSpineShoulder);
+  if (!h || !hip || !shoulder) {
+    throw std::invalid_argument(recording.path + ": spotting needs " + std::string(JointName(hand)) +
+                                ", HIP_CENTER and SHOULDER_CENTER (or SPINE_SHOULDER)");
+  }
+  std::vector<TimedFrame> frames(recording.frame_count());
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    frames[k].t_us = recording.timestamps_us[k];
+    frames[k].joints = {JointAt(recording, k, h), JointAt(recording, k, hip), JointAt(recording, k, shoulder)};
+  }
+  for (const Tag& tag : recording.tags) {  // on the nearest frame, like a beckon-CSV cell
+    auto it = std::lower_bound(recording.timestamps_us.begin(), recording.timestamps_us.end(), tag.timestamp_us);
+    std::size_t k = static_cast<std::size_t>(it - recording.timestamps_us.begin());
+    if (k == frames.size() || (k > 0 && tag.timestamp_us - frames[k - 1].t_us <= frames[k].t_us - tag.timestamp_us)) {
+      if (k == 0) continue;
+      --k;
+    }
+    frames[k].tag = tag;
+  }
+  return frames;
+}
+
+bool Resampler30::Push(const TimedFrame& in, std::vector<TimedFrame>* out) {
+  out->clear();
+  if (!Usable(in.joints, max_abs_m_)) {
+    ++unusable_;
+    return false;
+  }
+  if (last_ && in.t_us <= last_->t_us) return false;
+  if (!last_) {
+    t0_us_ = in.t_us;
+    next_k_ = 1;
+    last_ = in;
+    out->push_back(in);
+    return true;
+  }
+  const double period = 1.0e6 / kResampleRateHz;
+  const auto missing = static_cast<std::int64_t>(std::llround(static_cast<double>(in.t_us - last_->t_us) / period)) - 1;
+  if (missing > kMaxGapFrames) {  // not bridged: the grid restarts here
+    ++gaps_;
+    t0_us_ = in.t_us;
+    next_k_ = 1;
+    last_ = in;
+    out->push_back(in);
+    return true;
+  }
+  for (;; ++next_k_) {
+    const std::int64_t t = GridTime(t0_us_, next_k_);
+    if (t > in.t_us) break;
+    const float a = static_cast<float>(static_cast<double>(t - last_->t_us) / static_cast<double>(in.t_us - last_->t_us));
+    TimedFrame f;
+    f.t_us = t;
+    f.joints.hand = Lerp(last_->joints.hand, in.joints.hand, a);
+    f.joints.hip_centre = Lerp(last_->joints.hip_centre, in.joints.hip_centre, a);
+    f.joints.shoulder_centre = Lerp(last_->joints.shoulder_centre, in.joints.shoulder_centre, a);
+    out->push_back(f);
+  }
+  // A tag rides on the next grid frame (evaluation uses the tag's own time).
+  if (in.tag) pending_tag_ = in.tag;
+  if (pending_tag_ && !out->empty()) {
+    out->front().tag = pending_tag_;
+    pending_tag_.reset();
+  }
+  last_ = in;
+  return true;
+}
+
+void LineStream::Report(const std::string& reason) {
+  ++malformed_;
+  if (errors_.size() >= kKeptErrors) errors_.erase(errors_.begin());
+  errors_.push_back(name_ + ":" + std::to_string(line_) + ": " + reason);
+}
+
+std::optional<TimedFrame> LineStream::Feed(const std::string& line) {
+  ++line_;
+  if (line.size() > kMaxLineBytes) {
+    Report("line of " + std::to_string(line.size()) + " bytes refused (at most " + std::to_string(kMaxLineBytes) + ")");
+    return std::nullopt;
+  }
+  std::string text = line;
+  if (!text.empty() && text.back() == '\r') text.pop_back();
+  if (text.find_first_not_of(" \t") == std::string::npos) return std::nullopt;  // blank
+  if (header_.empty()) {
+    try {  // a header alone is no recording; check it with one dummy row of zeros
+      const std::size_t cells = static_cast<std::size_t>(std::count(text.begin(), text.end(), ','));
+      std::string row = "0";
+      for (std::size_t c = 0; c < cells; ++c) row += ",0";
+      if (text.size() >= 8 && text.compare(text.size() - 8, 8, ",gesture") == 0) row.pop_back();
+      (void)ParseRecording(name_, text + "\n" + row + "\n", StreamFormat::kBeckonCsv);
+      header_ = text;
+    } catch (const std::exception& e) {
+      Report(std::string("not a beckon-CSV header (docs/formats.md): ") + e.what());
+    }
+    return std::nullopt;
+  }
+  try {
+    const Recording rec = ParseRecording(name_, header_ + "\n" + text + "\n", StreamFormat::kBeckonCsv);
+    const std::int64_t t = rec.timestamps_us.front();
+    if (last_t_us_ && t <= *last_t_us_) {
+      Report("timestamp " + std::to_string(t) + " us does not increase (previous " + std::to_string(*last_t_us_) + ")");
+      return std::nullopt;
+    }
+    std::vector<TimedFrame> frames = LiveFrames(rec, hand_);
+    last_t_us_ = t;
+    ++frames_;
+    return frames.front();
+  } catch (const ReadError& e) {
+    Report(e.reason());
+  } catch (const std::exception& e) {
+    Report(e.what());
+  }
+  return std::nullopt;
+}
+
+LiveSpotting::LiveSpotting(GngEngine& engine, const SpotterConfig& config, bool reject)
+    : engine_(engine), reject_(reject) {
+  Reset(config);
+}
+
+void LiveSpotting::Reset(const SpotterConfig& config) {
+  if (spotter_.Init(config) != Status::kOk) throw std::invalid_argument("invalid spotter configuration");
+  times_.clear();
+}
+
+std::optional<SpotEvent> LiveSpotting::Push(const TimedFrame& frame) {
+  Spot spot;
+  bool due = false;
+  if (PushLive(engine_, spotter_, frame.joints, &spot, &due) != Status::kOk) {
+    ++refused_;
+    return std::nullopt;
+  }
+  times_.push_back(frame.t_us);
+  if (!due) return std::nullopt;
+  SpotEvent e;
+  e.spot = spot;
+  e.start_s = static_cast<double>(times_[spot.first]) / 1e6;
+  e.centre_s = static_cast<double>(times_[spot.centre]) / 1e6;
+  e.decision_s = static_cast<double>(frame.t_us) / 1e6;
+  e.window_first_s = static_cast<double>(times_[spot.due + 1U - kWindowFrames]) / 1e6;
+  Descriptor xi;
+  e.status = engine_.Describe(&xi);
+  if (e.status != Status::kOk) return e;
+  const float d_sq = NearestDistanceSq(engine_.model(), xi);
+  e.distance = d_sq < 0.0F ? -1.0 : std::sqrt(static_cast<double>(d_sq));
+  if (threshold() >= 0.0F && IsUnknown(engine_.model(), xi, threshold())) return e;  // unknown: nothing moves
+  e.status = engine_.DecideOn(xi, &e.decision);
+  e.accepted = e.status == Status::kOk;
+  e.node = e.decision.node;
+  return e;
+}
+
+float PretrainForSpotting(GngEngine& engine, const Dataset& data, int epochs, std::uint64_t seed,
+                          const RejectOptions& reject) {
+  std::vector<std::size_t> order(data.samples.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  Rng data_rng(seed, 0x59A7);
+  for (int e = 0; e < epochs; ++e) {
+    Shuffle(order, data_rng);
+    for (std::size_t i : order) {
+      if (engine.Pretrain(data.samples[i].scaled) != Status::kOk) {
+        throw std::runtime_error(data.samples[i].origin + ": pretraining refused the window");
+      }
+    }
+  }
+  const float threshold = RejectionThresholdFor(engine, data, reject);
+  if (engine.SetRejectionThreshold(threshold) != Status::kOk) throw std::runtime_error("the rejection threshold is out of range");
+  return threshold;
+}
+
+float EnsureRejectionThreshold(GngEngine& engine, const Dataset& data, const RejectOptions& reject) {
+  if (engine.has_rejection_threshold()) return engine.rejection_threshold();
+  const float threshold = RejectionThresholdFor(engine, data, reject);
+  if (engine.SetRejectionThreshold(threshold) != Status::kOk) throw std::runtime_error("the rejection threshold is out of range");
+  return threshold;
+}
+
+float RejectionThresholdFor(const GngEngine& engine, const Dataset& data, const RejectOptions& reject) {
+  std::vector<float> d_sq;
+  for (const Sample& s : data.samples) d_sq.push_back(std::max(0.0F, NearestDistanceSq(engine.model(), s.scaled)));
+  float threshold = 0.0F;
+  if (d_sq.empty() || RejectionThreshold(d_sq.data(), d_sq.size(), static_cast<float>(reject.quantile),
+                                         static_cast<float>(reject.scale), &threshold) != Status::kOk) {
+    throw std::invalid_argument("cannot derive a rejection threshold (quantile in (0, 1], scale in (0, 100])");
+  }
+  return threshold;
+}
+
+void RunStream(LineSource& source, bool tcp, int stall_ms, int connections, LineStream& lines, Resampler30& resampler,
+               const StreamHooks& hooks) {
+  std::string line;
+  std::vector<TimedFrame> grid;
+  std::size_t reported = 0;
+  std::size_t disconnects = 0;
+  for (bool done = false; !done;) {
+    std::string what;
+    switch (source.Next(&line)) {
+      case LineSource::Event::kLine:
+        if (auto f = lines.Feed(line)) {
+          if (!resampler.Push(*f, &grid)) grid.clear();
+          if (hooks.frame) hooks.frame(*f, grid);
+        }
+        break;
+      case LineSource::Event::kTooLong:
+        what = "line longer than " + std::to_string(LineStream::kMaxLineBytes) + " bytes refused";
+        lines.SkipLine(what);
+        break;
+      case LineSource::Event::kStall:
+        what = "nothing for " + std::to_string(stall_ms) + " ms (stalled; still waiting)";
+        break;
+      case LineSource::Event::kDisconnected:
+        if (source.partial_bytes() > 0) {
+          lines.SkipLine(source.partial_too_long()
+                             ? "line longer than " + std::to_string(LineStream::kMaxLineBytes) +
+                                   " bytes refused, cut off by the end of the stream (" +
+                                   std::to_string(source.partial_bytes()) + " bytes dropped)"
+                             : "stream closed mid-line (" + std::to_string(source.partial_bytes()) + " bytes dropped)");
+        }
+        what = tcp ? "disconnected; waiting for a reconnect" : "disconnected";
+        ++disconnects;
+        done = !tcp || (connections > 0 && disconnects >= static_cast<std::size_t>(connections));
+        break;
+      case LineSource::Event::kConnected:
+        what = "connected";
+        lines.Restart();  // a new peer sends a new header
+        resampler = Resampler30();
+        if (hooks.connected) hooks.connected();
+        break;
+      case LineSource::Event::kEnd:
+        what = "ended";
+        done = true;
+        break;
+    }
+    if (!what.empty()) std::fprintf(stderr, "stream: %s\n", what.c_str());
+    for (; reported < lines.errors().size() && reported < 20; ++reported) {
+      std::fprintf(stderr, "malformed: %s\n", lines.errors()[reported].c_str());
+    }
+    if (hooks.status) hooks.status(what, lines, resampler);
+    if (hooks.stop && hooks.stop()) done = true;
+  }
+}
+
+std::optional<std::size_t> TagForSpot(const std::vector<EvalTag>& tags, const std::string& file,
+                                      std::int64_t window_first_us, std::int64_t centre_us, std::int64_t decision_us) {
+  std::optional<std::size_t> best;
+  for (std::size_t i = 0; i < tags.size(); ++i) {
+    const EvalTag& t = tags[i];
+    if (t.file != file || t.t_us < window_first_us || t.t_us > decision_us || decision_us - t.t_us > kMatchWindowUs) continue;
+    if (!best || std::llabs(t.t_us - centre_us) < std::llabs(tags[*best].t_us - centre_us)) best = i;
+  }
+  return best;
+}
+
+Dataset SpottedDataset(const std::string& name, const std::vector<std::string>& files, const DatasetOptions& options,
+                       const SpotterConfig& spotter_config, Joint hand) {
+  Dataset d;
+  d.name = name;
+  d.descriptor = options.descriptor;
+  auto engine = std::make_unique<GngEngine>();  // only its window: the spotter's frames
+  EngineConfig window_config;
+  window_config.descriptor.frame = options.descriptor.frame;  // what PushLive puts in the window
+  DescriptorScratch scratch{};
+  ScalingAccumulator acc;
+  // Why nothing was usable, said in the error (issue 24: it named no reason).
+  std::size_t unreadable = 0;
+  std::string first_unreadable;
+  std::size_t vocabulary_tags = 0;
+  std::size_t usable_frames = 0;
+  for (const std::string& file : files) {
+    std::string reason;
+    const std::optional<Recording> read = ReadOrSkip(file, options.format, &d.skipped, &reason);
+    if (!read) {
+      if (unreadable++ == 0) first_unreadable = reason;
+      continue;
+    }
+    const Recording& rec = *read;
+    std::vector<EvalTag> tags;  // the vocabulary's only
+    std::vector<Gesture> gesture;
+    for (const Tag& t : rec.tags) {
+      if (auto g = options.gestures.ClassifyTag(t)) {
+        tags.push_back({file, t.timestamp_us, t.gesture, true});
+        gesture.push_back(*g);
+      }
+    }
+    vocabulary_tags += tags.size();
+    Spotter spotter;
+    if (engine->Init(window_config, 1) != Status::kOk || spotter.Init(spotter_config) != Status::kOk) {
+      throw std::invalid_argument("invalid spotter configuration");
+    }
+    Resampler30 resampler;
+    std::vector<TimedFrame> grid;
+    std::vector<std::int64_t> times;
+    const std::vector<TimedFrame> frames = LiveFrames(rec, hand);
+    for (const TimedFrame& f : frames) {
+      if (!resampler.Push(f, &grid)) continue;
+      for (const TimedFrame& g : grid) {
+        Spot spot;
+        bool due = false;
+        if (PushLive(*engine, spotter, g.joints, &spot, &due) != Status::kOk) continue;
+        times.push_back(g.t_us);
+        if (!due) continue;
+        const std::optional<std::size_t> tag =
+            TagForSpot(tags, file, times[spot.due + 1U - kWindowFrames], times[spot.centre], g.t_us);
+        Sample s;
+        if (!tag || ExtractInstants(engine->window(), options.descriptor, scratch, &s.raw) != Status::kOk) continue;
+        s.type = gesture[*tag];
+        s.origin = file + " spot at " + std::to_string(static_cast<double>(g.t_us - rec.timestamps_us.front()) / 1e6) + " s";
+        acc.Add(s.raw);
+        d.samples.push_back(std::move(s));
+      }
+    }
+    usable_frames += frames.size() - resampler.unusable();
+  }
+  if (d.samples.empty() || acc.Ranges(options.scaling, &d.descriptor.ranges) != Status::kOk) {
+    const std::size_t readable = files.size() - unreadable;
+    std::string why;
+    if (readable == 0) {
+      why = "none of the " + std::to_string(files.size()) + " file(s) could be read (first: " + first_unreadable + ")";
+    } else if (usable_frames == 0) {
+      why = "no frame of the " + std::to_string(readable) + " readable file(s) is usable (every " + std::string(JointName(hand)) +
+            ", HIP_CENTER or SHOULDER_CENTER untracked or implausible)";
+    } else if (vocabulary_tags == 0) {
+      why = "the " + std::to_string(readable) + " readable file(s) hold no tag of a gesture the gesture map knows";
+    } else {
+      why = "no spotted movement matched any of the " + std::to_string(vocabulary_tags) + " tag(s) in the " +
+            std::to_string(readable) + " readable file(s)";
+    }
+    if (unreadable > 0 && readable > 0) why += "; " + std::to_string(unreadable) + " file(s) skipped (first: " + first_unreadable + ")";
+    throw std::runtime_error(name + ": no spotted gesture windows to pretrain on: " + why);
+  }
+  for (Sample& s : d.samples) s.scaled = ScaleDescriptor(s.raw, d.descriptor);
+  return d;
+}
+
+SpotScore Evaluate(const std::vector<EvalTag>& tags, const std::vector<EvalSpot>& spots) {
+  SpotScore s;
+  s.tags = tags.size();
+  s.spotted = spots.size();
+  std::vector<bool> used(spots.size(), false);
+  std::vector<double> latencies;
+  std::size_t accepted_in = 0;
+  std::size_t rejected_out = 0;
+  std::vector<std::size_t> order(tags.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return tags[a].t_us < tags[b].t_us; });
+  for (std::size_t ti : order) {
+    const EvalTag& tag = tags[ti];
+    (tag.in_vocabulary ? s.in_vocabulary : s.out_of_vocabulary)++;
+    std::optional<std::size_t> best;
+    for (std::size_t k = 0; k < spots.size(); ++k) {
+      const EvalSpot& p = spots[k];
+      if (used[k] || p.file != tag.file) continue;
+      if (p.decision_us < tag.t_us || p.decision_us - tag.t_us > kMatchWindowUs) continue;
+      if (tag.t_us < p.window_first_us || tag.t_us > p.window_last_us) continue;
+      if (!best || p.decision_us < spots[*best].decision_us) best = k;
+    }
+    const bool accepted = best && spots[*best].accepted;
+    if (best) {
+      used[*best] = true;
+      ++s.matched;
+      latencies.push_back(static_cast<double>(spots[*best].decision_us - tag.t_us) / 1e6);
+    }
+    if (tag.in_vocabulary && accepted) ++accepted_in;
+    if (!tag.in_vocabulary && !accepted) ++rejected_out;
+  }
+  auto share = [](std::size_t n, std::size_t of) { return of == 0 ? 0.0 : static_cast<double>(n) / static_cast<double>(of); };
+  s.precision = share(s.matched, s.spotted);
+  s.recall = share(s.matched, s.tags);
+  s.f1 = s.precision + s.recall > 0.0 ? 2.0 * s.precision * s.recall / (s.precision + s.recall) : 0.0;
+  if (!latencies.empty()) {
+    std::sort(latencies.begin(), latencies.end());
+    const std::size_t n = latencies.size();
+    s.latency_median_s = n % 2 == 1 ? latencies[n / 2] : 0.5 * (latencies[n / 2 - 1] + latencies[n / 2]);
+  }
+  s.accepted_in_vocabulary = share(accepted_in, s.in_vocabulary);
+  s.rejected_out_of_vocabulary = share(rejected_out, s.out_of_vocabulary);
+  return s;
+}
+
+}  // namespace beckon::host

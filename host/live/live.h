@@ -1,0 +1,233 @@
+#pragma once
+// Live input for the host: a continuous stream of frames (a recording replayed, or beckon-CSV
+// lines from a pipe or a loopback socket) -> 30 Hz frames -> the core spotter -> rejection
+// -> the engine's decision. The same path serves `beckon spot FILE` and `--stream`, so a file
+// and the same file played into a socket are spotted identically.
+//
+//   LineStream (beckon-CSV text, line by line, malformed lines counted)
+//     -> TimedFrame (timestamp, hand, hip centre, shoulder centre, tag)
+//     -> Resampler30 (onto t0 + round(k * 1e6 / 30), linear across gaps up to kMaxGapFrames)
+//     -> LiveSpotting (PushLive; a due spot is described, rejected or decided)
+//
+// Evaluation (beyond-the-paper §3): a tag is detected when a spotted gesture's decision comes
+// within 3 s after it and its window contains it; each spot matches at most one tag.
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "beckon/engine.h"
+#include "datasets/dataset.h"
+#include "formats/live_io.h"
+#include "formats/streams.h"
+#include "beckon/spotter.h"
+
+namespace beckon::host {
+
+/// One sensor frame as the spotter needs it. An absent or untracked joint is all zero.
+struct TimedFrame {
+  std::int64_t t_us = 0;
+  SpotterFrame joints;
+  std::optional<Tag> tag;  ///< a label on this frame (beckon-CSV gesture column)
+};
+
+/// The frames of a recording, in file order, with the hand `hand` (HIP_CENTER and
+/// SHOULDER_CENTER as the spotter's scale; SPINE_SHOULDER stands in for a missing
+/// SHOULDER_CENTER, as on a Kinect v2). Throws std::invalid_argument if the recording lacks
+/// the hand or the hip centre.
+std::vector<TimedFrame> LiveFrames(const Recording& recording, Joint hand);
+
+/// Online 30 Hz resampling of usable frames (all three joints tracked): every grid time after
+/// the previous usable frame up to this one is interpolated linearly; a gap of more than
+/// kMaxGapFrames missing frames is not bridged (the grid resumes at the next frame).
+class Resampler30 {
+ public:
+  /// max_abs_m: a frame with a coordinate beyond this (metres) is unusable (the engine's bound).
+  explicit Resampler30(float max_abs_m = EngineConfig{}.max_abs_coordinate_m) : max_abs_m_(max_abs_m) {}
+  /// Appends the grid frames `in` completes to *out (cleared first). Frames at or before the
+  /// previous one are ignored (returns false); so are unusable ones (counted).
+  bool Push(const TimedFrame& in, std::vector<TimedFrame>* out);
+  std::size_t gaps() const { return gaps_; }
+  /// Frames with an untracked, non-finite or out-of-range joint.
+  std::size_t unusable() const { return unusable_; }
+
+ private:
+  float max_abs_m_;
+  std::size_t unusable_ = 0;
+  std::optional<TimedFrame> last_;
+  std::optional<Tag> pending_tag_;
+  std::int64_t t0_us_ = 0;
+  std::int64_t next_k_ = 0;
+  std::size_t gaps_ = 0;
+};
+
+/// A beckon-CSV stream read line by line: the first non-blank line is the header; every
+/// other line is one frame or a counted, reported error. Nothing a line holds can throw
+/// out of Feed.
+class LineStream {
+ public:
+  explicit LineStream(std::string name, Joint hand) : name_(std::move(name)), hand_(hand) {}
+  /// One line without its line end. Returns the frame it held, if any.
+  std::optional<TimedFrame> Feed(const std::string& line);
+  /// A line longer than this is refused unread (kMaxLineBytes), and counted.
+  static constexpr std::size_t kMaxLineBytes = 64 * 1024;
+
+  bool has_header() const { return !header_.empty(); }
+  std::size_t lines() const { return line_; }
+  std::size_t frames() const { return frames_; }
+  std::size_t malformed() const { return malformed_; }
+  /// The last few errors, "NAME:LINE: reason".
+  const std::vector<std::string>& errors() const { return errors_; }
+  /// Records an error not tied to a line's content, with the number of the last line fed.
+  void Report(const std::string& reason);
+  /// A line that was not fed (too long, or cut off by the end of the stream) counts as a line:
+  /// the error carries its own number, and the lines after it keep theirs.
+  void SkipLine(const std::string& reason) {
+    ++line_;
+    Report(reason);
+  }
+  /// A new peer: it sends a header again. The counts go on.
+  void Restart() {
+    header_.clear();
+    last_t_us_.reset();
+  }
+
+ private:
+  std::string name_;
+  Joint hand_;
+  std::string header_;
+  std::size_t line_ = 0;
+  std::size_t frames_ = 0;
+  std::size_t malformed_ = 0;
+  std::optional<std::int64_t> last_t_us_;
+  std::vector<std::string> errors_;
+};
+
+struct RejectOptions {
+  bool enabled = true;
+  /// Threshold = this quantile of the pretraining windows' nearest-node distances ...
+  double quantile = 1.0;
+  /// ... times this.
+  double scale = 1.0;
+};
+
+/// One spotted gesture and what was done about it.
+struct SpotEvent {
+  Spot spot;
+  double start_s = 0.0;     ///< segment start, seconds on the stream's clock
+  double centre_s = 0.0;    ///< window centre
+  double decision_s = 0.0;  ///< when the window was complete and the decision taken
+  double window_first_s = 0.0;  ///< the window's first frame (its last is at decision_s)
+  double distance = -1.0;   ///< nearest-node distance (scaled descriptor units)
+  bool accepted = false;    ///< false: unknown, the robot does not move
+  NodeIndex node = kNoNode;
+  Decision decision{};      ///< meaningful when accepted
+  Status status = Status::kOk;  ///< the engine's answer (kOk, or why nothing was decided)
+};
+
+/// The engine, the spotter and rejection over one stream. The caller owns the engine;
+/// LiveSpotting never learns: a decision is pending in the engine until the caller rewards it
+/// (or the next one replaces it). With `reject`, a spot is unknown when the engine's
+/// rejection threshold (Engine::rejection_threshold, kept in the model image) says so; an
+/// engine without one rejects nothing.
+class LiveSpotting {
+ public:
+  LiveSpotting(GngEngine& engine, const SpotterConfig& config, bool reject);
+  /// A new stream: the spotter forgets (the engine's window fills again).
+  void Reset(const SpotterConfig& config);
+  /// One 30 Hz frame. Returns the spot it completed, if any.
+  std::optional<SpotEvent> Push(const TimedFrame& frame);
+  /// Frames the engine or spotter refused (untracked, out of range), by status name.
+  std::size_t refused() const { return refused_; }
+  /// The threshold spots are judged by; -1 when nothing is rejected.
+  float threshold() const { return reject_ && engine_.has_rejection_threshold() ? engine_.rejection_threshold() : -1.0F; }
+  const Spotter& spotter() const { return spotter_; }
+
+ private:
+  GngEngine& engine_;
+  Spotter spotter_;
+  bool reject_;
+  std::vector<std::int64_t> times_;  // time of every accepted frame, by spotter frame number
+  std::size_t refused_ = 0;
+};
+
+/// Pretrains `engine` (already Init'ed) on the dataset's samples, `epochs` shuffled passes,
+/// then sets the engine's rejection threshold from their nearest-node distances
+/// (RejectionThresholdFor) and returns it.
+float PretrainForSpotting(GngEngine& engine, const Dataset& data, int epochs, std::uint64_t seed,
+                          const RejectOptions& reject);
+
+/// The rejection threshold for `engine` as it is now: reject.quantile of the dataset's
+/// nearest-node distances, times reject.scale. Throws std::invalid_argument if it cannot.
+float RejectionThresholdFor(const GngEngine& engine, const Dataset& data, const RejectOptions& reject);
+
+/// The engine's own threshold if it has one (a model image keeps it); otherwise derives it
+/// from `data` (RejectionThresholdFor), sets it on the engine and returns it.
+float EnsureRejectionThreshold(GngEngine& engine, const Dataset& data, const RejectOptions& reject);
+
+/// What a live stream's reader tells its user (spot --stream, teach --stream). Every hook is
+/// optional.
+struct StreamHooks {
+  /// A frame as read (`read`: tags, the trail) and the 30 Hz frames it completed.
+  std::function<void(const TimedFrame& read, const std::vector<TimedFrame>& grid)> frame;
+  /// A (new) peer connected: the spotter forgets (LiveSpotting::Reset).
+  std::function<void()> connected;
+  /// After every event: what happened in words ("" for an ordinary line), with the counts.
+  std::function<void(const std::string& what, const LineStream& lines, const Resampler30& resampler)> status;
+  /// Checked after every event (a source reports a stall every stall time): true ends the loop.
+  std::function<bool()> stop;
+};
+
+/// The read loop of a live stream: lines -> frames -> 30 Hz frames, malformed lines, stalls
+/// and disconnects counted and reported on stderr (the first 20 errors). A TCP source waits
+/// for the next peer after a disconnect, until `connections` peers have gone (0: forever);
+/// stdin ends the loop at its end. `lines` and `resampler` hold the counts afterwards.
+void RunStream(LineSource& source, bool tcp, int stall_ms, int connections, LineStream& lines, Resampler30& resampler,
+               const StreamHooks& hooks);
+
+/// One tag of an evaluated stream.
+struct EvalTag {
+  std::string file;
+  std::int64_t t_us = 0;
+  std::string label;
+  bool in_vocabulary = false;
+};
+
+/// The tag a spot belongs to: of the tags of its file inside its window
+/// [window_first_us, decision_us] that its decision follows by at most 3 s, the nearest to
+/// its centre. nullopt if none.
+std::optional<std::size_t> TagForSpot(const std::vector<EvalTag>& tags, const std::string& file,
+                                      std::int64_t window_first_us, std::int64_t centre_us, std::int64_t decision_us);
+
+/// Pretraining windows aligned the way the spotter aligns them: the spotter runs over each
+/// recording, and every spot that belongs to a tag the gesture map knows yields its window
+/// (centred on the movement's peak, not on the tag), in options.descriptor.frame (PushLive).
+/// Scaled with ranges over these windows.
+/// Throws std::runtime_error if none.
+Dataset SpottedDataset(const std::string& name, const std::vector<std::string>& files, const DatasetOptions& options,
+                       const SpotterConfig& spotter, Joint hand);
+
+struct EvalSpot {
+  std::string file;
+  std::int64_t decision_us = 0;
+  std::int64_t window_first_us = 0;  ///< the window's first and last frame times
+  std::int64_t window_last_us = 0;
+  bool accepted = false;
+};
+
+struct SpotScore {
+  std::size_t tags = 0, in_vocabulary = 0, out_of_vocabulary = 0, spotted = 0, matched = 0;
+  double precision = 0.0, recall = 0.0, f1 = 0.0, latency_median_s = 0.0;
+  double accepted_in_vocabulary = 0.0;      ///< share of vocabulary tags matched by an accepted spot
+  double rejected_out_of_vocabulary = 0.0;  ///< share of other tags no accepted spot matches
+};
+
+/// Matches spots to tags (per file, each tag in time order takes the earliest free spot that
+/// qualifies) and scores them. Precision and recall count every tag (the spotter does not
+/// know the vocabulary); latency is decision time minus tag time over matched tags.
+SpotScore Evaluate(const std::vector<EvalTag>& tags, const std::vector<EvalSpot>& spots);
+
+}  // namespace beckon::host
