@@ -7,6 +7,6 @@ add_library(beckon::port_host ALIAS beckon_port_host)  # the installed package's
 target_include_directories(beckon_port_host PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 # The backend needs nothing of the core (the model-file store lives in host/:
-# beckon/host/model_file.h). It must not link it: the core calls the hooks (port::Log from
+# host/formats/model_file.h). It must not link it: the core calls the hooks (port::Log from
 # the model store), so a link line lists the core first and the backend after it.
 target_link_libraries(beckon_port_host PUBLIC beckon_port_interface PRIVATE beckon_warnings)
