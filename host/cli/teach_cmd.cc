@@ -378,6 +378,7 @@ void AddTeach(CLI::App& app) {
     double rate = 4.0;
     bool verbose = false;
     std::string stream;
+    std::string person;  // --person: the page as this one person of the data
     LiveOptions live;
     EngineOptions engine;
     DataOptions data_options;
@@ -441,6 +442,10 @@ void AddTeach(CLI::App& app) {
                   "people, a third of the person's repetitions held back to measure 'after'; all: everyone's windows pooled "
                   "(default: one where --data holds two people or more who each perform every gesture, as MSRC-12 does; else all)")
       ->check(CLI::IsMember({"all", "one"}))->group(sg);
+  cmd->add_option("--person", args->person,
+                  "the page (and --tty) as one person of --data (an MSRC-12 subject, e.g. p06): the buttons perform "
+                  "only that person's windows, and the GNG is pretrained on everyone else's; with --simulate (--people one) "
+                  "every session is that person");
   cmd->add_option("--order", args->sim.order,
                   "interleaved: a random gesture not yet taught each time; blocked: one gesture until it is taught, then the next")
       ->check(CLI::IsMember({"interleaved", "blocked"}))->capture_default_str()->group(sg);
@@ -531,10 +536,16 @@ void AddTeach(CLI::App& app) {
                   : host::PeopleWhoPerformEverything(data) ? host::People::kOne
                                                            : host::People::kAll;
       sc.order = *host::ParseOrder(args->sim.order);
+      sc.person = args->person;
       sc.max_presses = args->sim.max_presses;
       sc.trace = args->sim.trace;
       RunSimulation(data, sc, args->sim, args->data, args->engine.preset, args->seed);
       return;
+    }
+    if (!args->person.empty()) {
+      if (!args->stream.empty()) throw std::invalid_argument("--person picks recorded windows: leave it out with --stream");
+      data = host::AsPerson(std::move(data), args->person);
+      config.pretrain_fraction = 1.0;  // all of the others' samples, as --people one
     }
     const host::Joint hand = LiveHand(dopt);
     RobotOut robot(RobotOutEndpoint(args->live));

@@ -178,15 +178,7 @@ SessionResult RunTeachingSession(const TeachData& data, const SessionConfig& con
   const Dataset* pretrain = &data.dataset;
   double fraction = config.pretrain_fraction;
   if (one) {
-    others.name = data.dataset.name + " without " + person;
-    others.descriptor = data.dataset.descriptor;
-    for (const Sample& smp : data.dataset.samples) {
-      if (smp.person != person) others.samples.push_back(smp);
-    }
-    if (others.samples.empty()) throw std::runtime_error(data.dataset.name + ": --people one needs other people to pretrain on than " + person);
-    std::vector<std::size_t> all(others.samples.size());
-    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-    Rescale(others, data.options.scaling, all);
+    others = PretrainingWithout(data, person);
     pretrain = &others;
     fraction = 1.0;
   }
@@ -297,10 +289,17 @@ std::array<GestureSummary, kGestureCount> RunTeachingSessions(const TeachData& d
                                                               const std::function<void(int)>& progress,
                                                               std::vector<SessionResult>* sessions) {
   if (runs < 1) throw std::invalid_argument("runs must be at least 1");
-  const std::vector<std::string> people = config.people == People::kOne ? PeopleOf(data) : std::vector<std::string>{};
+  std::vector<std::string> people = config.people == People::kOne ? PeopleOf(data) : std::vector<std::string>{};
   if (config.people == People::kOne && !PeopleWhoPerformEverything(data)) {
     throw std::runtime_error(data.dataset.name + ": --people one needs recordings of two people or more (MSRC-12's _pNN files), "
                              "each performing every gesture; found " + std::to_string(people.size()) + " people");
+  }
+  if (!config.person.empty()) {  // every session is this person
+    if (config.people != People::kOne) throw std::invalid_argument("--person needs --people one");
+    if (std::find(people.begin(), people.end(), config.person) == people.end()) {
+      throw std::runtime_error(data.dataset.name + ": no window of person " + config.person);
+    }
+    people = {config.person};
   }
   std::vector<SessionResult> results(static_cast<std::size_t>(runs));
   std::atomic<int> next{0};

@@ -134,6 +134,8 @@ struct SessionConfig {
   bool trace = false;      ///< keep every performance in SessionResult::trace
   People people = People::kAll;
   Order order = Order::kInterleaved;
+  /// kOne: every session is this person ("" = each person in turn, session i the i-th).
+  std::string person;
 };
 
 struct GestureOutcome {

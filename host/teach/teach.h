@@ -69,6 +69,7 @@ struct TeachData {
   std::vector<GestureWindow> windows;
   DatasetOptions options;  ///< also reads uploads (joint, format, gesture labels)
   std::string recordings;  ///< the folder or file the windows were cut from
+  std::string person;      ///< AsPerson: whose windows the buttons perform ("" = everyone's)
 };
 
 /// `ideal` (the ideal dataset of the bundled Laban takes), `ideal:DIR` (the ideal dataset of a
@@ -77,6 +78,17 @@ struct TeachData {
 /// data every accepted window of a known gesture. Throws std::runtime_error when nothing usable
 /// is found.
 TeachData LoadTeachData(const std::string& spec, const DatasetOptions& options, std::uint64_t seed);
+
+/// Everyone's samples but the person's, the feature scaling refitted on them: what a person
+/// who comes to a robot pretrained on other people meets (`teach --person`, `--people one`).
+/// Throws std::runtime_error when nobody else has a sample.
+Dataset PretrainingWithout(const TeachData& data, const std::string& person);
+
+/// The page as one person of the data (`teach --person`): the buttons perform that person's
+/// windows only and the GNG is pretrained on all of everyone else's (PretrainingWithout), as
+/// `teach --simulate --people one` measures. Throws std::runtime_error naming the people there
+/// are when the person has no window.
+TeachData AsPerson(TeachData data, const std::string& person);
 
 struct TeachConfig {
   EngineConfig engine;  ///< learner and GNG settings; the descriptor ranges come from the data

@@ -1,5 +1,6 @@
 // What the teaching page's buttons perform: the recorded windows of a dataset's gestures.
 #include <limits>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -87,6 +88,40 @@ TeachData LoadTeachData(const std::string& spec, const DatasetOptions& options, 
     t.windows = std::move(exemplars);
   }
   return t;
+}
+
+Dataset PretrainingWithout(const TeachData& data, const std::string& person) {
+  Dataset others;
+  others.name = data.dataset.name + " without " + person;
+  others.descriptor = data.dataset.descriptor;
+  for (const Sample& smp : data.dataset.samples) {
+    if (smp.person != person) others.samples.push_back(smp);
+  }
+  if (others.samples.empty()) throw std::runtime_error(data.dataset.name + ": no other people to pretrain on than " + person);
+  std::vector<std::size_t> all(others.samples.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  Rescale(others, data.options.scaling, all);
+  return others;
+}
+
+TeachData AsPerson(TeachData data, const std::string& person) {
+  std::vector<GestureWindow> own;
+  std::set<std::string> people;
+  for (GestureWindow& w : data.windows) {
+    people.insert(w.person);
+    if (w.person == person) own.push_back(std::move(w));
+  }
+  if (own.empty()) {
+    std::string names;
+    for (const std::string& p : people) names += (names.empty() ? "" : ", ") + (p.empty() ? std::string("(none)") : p);
+    throw std::runtime_error(data.recordings + ": no window of person " + person + " (the people there: " + names + ")");
+  }
+  Dataset others = PretrainingWithout(data, person);
+  others.name = data.dataset.name + ", as " + person + " (pretrained on the others)";
+  data.dataset = std::move(others);
+  data.windows = std::move(own);
+  data.person = person;
+  return data;
 }
 
 }  // namespace beckon::host
