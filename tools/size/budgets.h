@@ -1,5 +1,5 @@
 #pragma once
-// The engine's budgets (docs/architecture.md "Budgets"), in one place, per size image
+// The engine's budgets (docs/porting.md "Budgets"), in one place, per size image
 // (tools/size/CMakeLists.txt): tools/size_report reads these lines, with_engine.cc
 // static_asserts on the RAM ones at compile time. Flash is the Cortex-M4F's.
 //   paper  the paper's learner, GNG and descriptor: flash of the engine
