@@ -192,7 +192,7 @@ Status ExtractInstants(const Window& window, const DescriptorConfig& config, Des
   if (!window.full()) return Status::kWindowNotFull;
   constexpr std::size_t n = kWindowFrames;
   for (std::size_t t = 0; t < n; ++t) {
-    const Vec3& p = window.at(t);
+    const Vec3 p = window.at(t);
     for (std::size_t a = 0; a < 3; ++a) scratch.position[t][a] = p[static_cast<Eigen::Index>(a)];
   }
   for (std::size_t a = 0; a < 3; ++a) {

@@ -30,6 +30,7 @@ const char* StatusName(Status status) {
     case Status::kStorageError: return "storage-error";
     case Status::kNoStoredModel: return "no-stored-model";
     case Status::kUnsupportedFeature: return "unsupported-feature";
+    case Status::kWrongDescriptor: return "wrong-descriptor";
   }
   return "unknown-status";
 }

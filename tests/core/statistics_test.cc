@@ -166,6 +166,34 @@ TEST_CASE("statistics descriptor: through the engine, PushBody then Describe sca
   config.descriptor.features.scale[4] = 0.0F;
   CHECK(config.Validate() == Status::kInvalidConfig);
 }
+TEST_CASE("statistics descriptor: an engine takes the frames of its own descriptor only (one window's storage)") {
+  static GngEngine e;
+  EngineConfig config;
+  config.descriptor.kind = DescriptorKind::kStatistics;
+  for (std::size_t k = 0; k < kDescriptorDim; ++k) config.descriptor.features.scale[k] = 1.0F;
+  REQUIRE(e.Init(config, 3) == Status::kOk);
+  for (std::size_t t = 0; t < 10; ++t) REQUIRE(e.PushBody(Person(t)) == Status::kOk);
+  CHECK(e.PushFrame(Vec3(0.1F, 0.2F, 2.0F)) == Status::kWrongDescriptor);  // nothing changes
+  CHECK(e.body_window().size() == 10);
+  BodyWindow one;
+  one.Push(Person(9));
+  CHECK(e.body_window().at(9).hand[0] == one.at(0).hand[0]);
+  CHECK(e.window().size() == 0);  // a statistics engine has no window of the paper's
+  // Init with the paper's descriptor: its window, empty; body frames refused.
+  REQUIRE(e.Init(EngineConfig{}, 3) == Status::kOk);
+  CHECK(e.window().size() == 0);
+  CHECK(e.body_window().size() == 0);
+  CHECK(e.PushBody(Person(0)) == Status::kWrongDescriptor);
+  CHECK(e.window().size() == 0);
+  REQUIRE(e.PushFrame(Vec3(0.1F, 0.2F, 2.0F)) == Status::kOk);
+  CHECK(e.window().size() == 1);
+  CHECK(e.window().at(0) == Vec3(0.1F, 0.2F, 2.0F));
+  // And back: the body window starts empty, not with the paper's frames reinterpreted.
+  REQUIRE(e.Init(config, 3) == Status::kOk);
+  CHECK(e.body_window().size() == 0);
+  Descriptor d;
+  CHECK(e.Describe(&d) == Status::kWindowNotFull);
+}
 #else
 TEST_CASE("statistics descriptor: an engine compiled without it refuses a statistics config as unsupported") {
   EngineConfig config;

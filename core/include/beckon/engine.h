@@ -55,9 +55,14 @@ class Engine {
     BECKON_TRY(config.Validate());
     config_ = config;
     rng_.Seed(seed);
-    window_.Clear();
 #if BECKON_WITH_STATISTICS
-    body_.Clear();
+    if (statistics()) {
+      frames_.body = BodyWindow{};  // the window of this engine's descriptor, empty
+    } else {
+      frames_.instants = Window{};
+    }
+#else
+    frames_.instants.Clear();
 #endif
     has_pending_ = false;
     rejection_ = kNoRejection;
@@ -69,21 +74,26 @@ class Engine {
   /// untracked frames are gaps): kUntrackedFrame, nothing changes. The engine does not bridge
   /// gaps (it has no clock); the caller decides: the harness resamples and interpolates gaps
   /// of up to 5 frames before pushing, firmware may repeat the last frame or clear the window.
+  /// An engine of the statistics descriptor takes body frames (PushBody) instead:
+  /// kWrongDescriptor, nothing changes.
   Status PushFrame(const Vec3& position) {
+    if (statistics()) return Status::kWrongDescriptor;
     BECKON_TRY(CheckVector(position, config_.max_abs_coordinate_m));
     if (position[0] == 0.0F && position[1] == 0.0F && position[2] == 0.0F) return Status::kUntrackedFrame;
-    window_.Push(position);
+    frames_.instants.Push(position);
     return Status::kOk;
   }
 
   /// Appends one frame of the body joints (metres) to the statistics descriptor's window
-  /// (DescriptorKind::kStatistics; an engine of the paper's descriptor keeps it too, unused).
-  /// Refused frames (CheckBodyFrame: non-finite, beyond max_abs_coordinate_m, a joint
-  /// untracked, a torso too short to scale by) change nothing.
+  /// (DescriptorKind::kStatistics; an engine of the paper's descriptor takes PushFrame's frames
+  /// instead: kWrongDescriptor. The two windows share their storage). Refused frames
+  /// (CheckBodyFrame: non-finite, beyond max_abs_coordinate_m, a joint untracked, a torso too
+  /// short to scale by) change nothing.
 #if BECKON_WITH_STATISTICS
   Status PushBody(const BodyFrame& frame) {
+    if (!statistics()) return Status::kWrongDescriptor;
     BECKON_TRY(CheckBodyFrame(frame, config_.max_abs_coordinate_m));
-    body_.Push(frame);
+    frames_.body.Push(frame);
     return Status::kOk;
   }
 #endif
@@ -115,13 +125,13 @@ class Engine {
   /// success; uses the scratch as Describe does.
   Status DescribeUnscaled(Descriptor* out) {
 #if BECKON_WITH_STATISTICS
-    if (config_.descriptor.kind == DescriptorKind::kStatistics) {
-      if (!body_.full()) return Status::kWindowNotFull;
-      return ExtractStatistics(body_, kWindowFrames, scratch_.statistics, out);
+    if (statistics()) {
+      if (!frames_.body.full()) return Status::kWindowNotFull;
+      return ExtractStatistics(frames_.body, kWindowFrames, scratch_.statistics, out);
     }
 #endif
-    if (!window_.full()) return Status::kWindowNotFull;
-    return ExtractInstants(window_, config_.descriptor, scratch_.instants, out);
+    if (!frames_.instants.full()) return Status::kWindowNotFull;
+    return ExtractInstants(frames_.instants, config_.descriptor, scratch_.instants, out);
   }
 
   /// Decides on an already scaled descriptor (the harness path: datasets are descriptors).
@@ -200,9 +210,12 @@ class Engine {
   float rejection_threshold() const { return rejection_; }
 
   const EngineConfig& config() const { return config_; }
-  const Window& window() const { return window_; }
+  /// The window of the paper's descriptor; an engine of the statistics descriptor has none
+  /// (an empty one).
+  const Window& window() const { return statistics() ? kNoWindow : frames_.instants; }
 #if BECKON_WITH_STATISTICS
-  const BodyWindow& body_window() const { return body_; }
+  /// The statistics descriptor's window; empty for an engine of the paper's descriptor.
+  const BodyWindow& body_window() const { return statistics() ? frames_.body : kNoBodyWindow; }
 #endif
   const Model& model() const { return model_; }
   const Rng& rng() const { return rng_; }
@@ -241,12 +254,31 @@ class Engine {
 #endif
   };
 
-  EngineConfig config_{};
-  Window window_;
-  Scratch scratch_{};
+  // The frames of the engine's descriptor: one window of the two at a time (Init picks it by
+  // descriptor.kind), so the statistics descriptor costs its window minus the paper's (900 B),
+  // not 2,704 B. Both are trivially copyable: an engine copies as before.
+  union Frames {
+    Frames() : instants() {}
+    Window instants;
 #if BECKON_WITH_STATISTICS
-  BodyWindow body_;
+    BodyWindow body;
 #endif
+  };
+  bool statistics() const {
+#if BECKON_WITH_STATISTICS
+    return config_.descriptor.kind == DescriptorKind::kStatistics;
+#else
+    return false;
+#endif
+  }
+  static constexpr Window kNoWindow{};
+#if BECKON_WITH_STATISTICS
+  static constexpr BodyWindow kNoBodyWindow{};
+#endif
+
+  EngineConfig config_{};
+  Frames frames_;
+  Scratch scratch_{};
   Model model_;
   Rng rng_;
   static constexpr float kNoRejection = -1.0F;

@@ -35,6 +35,9 @@ enum class [[nodiscard]] Status : std::uint8_t {
   /// a config (or a model image's) needs a feature this build left out (features.h,
   /// config.h's BECKON_WITH_* switches)
   kUnsupportedFeature,
+  /// frames of the other descriptor: PushFrame on an engine of the statistics descriptor,
+  /// PushBody on one of the paper's
+  kWrongDescriptor,
 };
 
 /// A short, stable name for a status ("ok", "window-not-full", ...). Never null.

@@ -1,5 +1,7 @@
 #pragma once
-// The sliding window of one joint: the last kWindowFrames positions, oldest first.
+// The sliding window of one joint: the last kWindowFrames positions, oldest first. Plain
+// floats (trivially copyable): an engine keeps it in the same storage as the statistics
+// descriptor's body window (engine.h).
 
 #include <cstddef>
 #include <cstdint>
@@ -13,7 +15,7 @@ class Window {
  public:
   /// Appends a frame, dropping the oldest once full. O(1). The caller validates the frame.
   void Push(const Vec3& position) {
-    frames_[head_] = position;
+    for (std::size_t a = 0; a < 3; ++a) frames_[head_][a] = position[static_cast<Eigen::Index>(a)];
     head_ = static_cast<std::uint16_t>((head_ + 1U) % kWindowFrames);
     if (count_ < kWindowFrames) ++count_;
   }
@@ -27,13 +29,14 @@ class Window {
   std::size_t size() const { return count_; }
 
   /// Frame i in chronological order, 0 = oldest. Precondition: i < size().
-  const Vec3& at(std::size_t i) const {
+  Vec3 at(std::size_t i) const {
     const std::size_t oldest = full() ? head_ : 0U;
-    return frames_[(oldest + i) % kWindowFrames];
+    const float* f = frames_[(oldest + i) % kWindowFrames];
+    return Vec3(f[0], f[1], f[2]);
   }
 
  private:
-  Vec3 frames_[kWindowFrames] = {};
+  float frames_[kWindowFrames][3] = {};
   std::uint16_t head_ = 0;
   std::uint16_t count_ = 0;
 };
