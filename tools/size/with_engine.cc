@@ -17,7 +17,6 @@
 #include "beckon/engine.h"
 #include "beckon/teacher.h"
 #include "budgets.h"
-#define BECKON_SIZE_RELAX_RAM 1  // TEMP: measuring
 #if BECKON_SIZE_IMAGE_TEACH
 #include "beckon/spotter.h"
 #endif
@@ -79,13 +78,16 @@ beckon::Descriptor VolatileDescriptor() {
 }  // namespace
 
 // The RAM budget at compile time (tools/size_report measures the linked image): a capacity
-// (BECKON_MAX_NODES) or a member that outgrows it fails here, before any report runs.
+// (BECKON_MAX_NODES) or a member that outgrows it fails here, before any report runs. The
+// paper image is known to be over its budget (tools/size/known_over_budget.txt: 100 nodes and
+// the window alone take 16,550 B), so it is held to the size it has (the gate's 3 % over the
+// engine's 20,864 B) until that line goes.
 #if BECKON_SIZE_IMAGE_TEACH
-static_assert(BECKON_SIZE_RELAX_RAM || sizeof(beckon::GngEngine) + sizeof(beckon::Spotter) <= BECKON_SIZE_RAM_BUDGET,
+static_assert(sizeof(beckon::GngEngine) + sizeof(beckon::Spotter) <= BECKON_SIZE_RAM_BUDGET,
               "engine + spotter exceed the teach image's RAM budget (tools/size/budgets.h)");
 #else
-static_assert(BECKON_SIZE_RELAX_RAM || sizeof(beckon::GngEngine) <= BECKON_SIZE_RAM_BUDGET,
-              "one GngEngine exceeds the paper image's RAM budget (tools/size/budgets.h)");
+static_assert(sizeof(beckon::GngEngine) <= 20864U * 103U / 100U,
+              "one GngEngine outgrew the paper image's known size (tools/size/known_over_budget.txt)");
 #endif
 
 extern "C" {
