@@ -18,20 +18,6 @@ bool AtMost(E v, E last) {
 }
 }  // namespace
 
-FeatureSet RequiredFeatures(const LearnerConfig& l) {
-  unsigned f = 0U;
-  if (l.rule == UpdateRule::kMonotone) f |= Bit(Feature::kMonotone);
-  if (l.step_growth != 1.0F || l.step_shrink != 1.0F) f |= Bit(Feature::kSteps);
-  if (l.search == HeadingSearch::kAlternate) f |= Bit(Feature::kAlternate);
-  if (l.search == HeadingSearch::kRegion) f |= Bit(Feature::kRegion);
-  if (l.spread != Spread::kNone) f |= Bit(Feature::kWalk);
-  if (l.spread == Spread::kNeighbours || l.spread == Spread::kComponent) f |= Bit(Feature::kAdopt);
-  if (l.spread == Spread::kTaught || l.spread == Spread::kNearest) f |= Bit(Feature::kTaught);
-  if (l.spread == Spread::kNearest) f |= Bit(Feature::kNearest) | Bit(Feature::kStatistics);
-  if (l.search == HeadingSearch::kRegion && l.spread != Spread::kNone) f |= Bit(Feature::kShown);
-  return static_cast<FeatureSet>(f);
-}
-
 LearnerConfig WithoutUnusedFields(LearnerConfig l) {
   const LearnerConfig defaults;
   if (l.search == HeadingSearch::kRegion) {
@@ -63,11 +49,12 @@ Status LearnerConfig::Validate() const {
   // Units combined meaninglessly: the region search has no heading, no step factors and no use
   // for the neighbourhood's members; the region settings belong to the region search alone.
   // Each such field must keep its default (exactly: a config is compared bit for bit).
-  const LearnerConfig used = WithoutUnusedFields(*this);
-  const bool meaningful = used.delta_max_rad == delta_max_rad && used.step_growth == step_growth &&
-                          used.step_shrink == step_shrink && used.step_max == step_max && used.strict_q == strict_q &&
-                          used.medium == medium && used.region_settle == region_settle &&
-                          used.region_widen == region_widen;
+  // (What WithoutUnusedFields resets; step_len <= 10, so a region config's step_max is 10.)
+  const LearnerConfig d;
+  const bool meaningful = search == HeadingSearch::kRegion
+                              ? delta_max_rad == d.delta_max_rad && step_growth == 1.0F && step_shrink == 1.0F &&
+                                    step_max == d.step_max && strict_q == d.strict_q && medium == d.medium
+                              : region_settle == d.region_settle && region_widen == d.region_widen;
   if (!meaningful) return Status::kInvalidConfig;
   if ((RequiredFeatures(*this) & ~kCompiledFeatures) != 0U) return Status::kUnsupportedFeature;
   return Status::kOk;

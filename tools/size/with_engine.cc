@@ -31,12 +31,8 @@
 static_assert(beckon::kCompiledFeatures == 0U, "the paper image has no feature beyond the paper");
 #define BECKON_SIZE_RAM_BUDGET BECKON_PAPER_RAM_BUDGET
 #else
-// FewRewardsLearner's features (tests/core/features_test.cc checks RequiredFeatures says so)
-// and the statistics descriptor.
-static_assert(beckon::kCompiledFeatures ==
-                  (beckon::Bit(beckon::Feature::kStatistics) | beckon::Bit(beckon::Feature::kMonotone) |
-                   beckon::Bit(beckon::Feature::kRegion) | beckon::Bit(beckon::Feature::kShown) |
-                   beckon::Bit(beckon::Feature::kWalk) | beckon::Bit(beckon::Feature::kTaught)),
+static_assert(beckon::kCompiledFeatures == (beckon::RequiredFeatures(beckon::FewRewardsLearner()) |
+                                            beckon::Bit(beckon::Feature::kStatistics)),
               "the teach image has exactly teach's default learner and descriptor");
 #define BECKON_SIZE_RAM_BUDGET BECKON_TEACH_RAM_BUDGET
 #endif

@@ -157,8 +157,21 @@ struct LearnerConfig {
 static_assert(sizeof(LearnerConfig) == 48, "LearnerConfig has no implicit padding");
 
 /// The features a learner config uses (features.h): what its rule, spread, search and step
-/// factors need. The paper's config needs none.
-FeatureSet RequiredFeatures(const LearnerConfig& learner);
+/// factors need. The paper's config needs none. Inline: a build's Validate keeps only the
+/// tests of the features it lacks.
+constexpr FeatureSet RequiredFeatures(const LearnerConfig& l) {
+  unsigned f = 0U;
+  if (l.rule == UpdateRule::kMonotone) f |= Bit(Feature::kMonotone);
+  if (l.step_growth != 1.0F || l.step_shrink != 1.0F) f |= Bit(Feature::kSteps);
+  if (l.search == HeadingSearch::kAlternate) f |= Bit(Feature::kAlternate);
+  if (l.search == HeadingSearch::kRegion) f |= Bit(Feature::kRegion);
+  if (l.spread != Spread::kNone) f |= Bit(Feature::kWalk);
+  if (l.spread == Spread::kNeighbours || l.spread == Spread::kComponent) f |= Bit(Feature::kAdopt);
+  if (l.spread == Spread::kTaught || l.spread == Spread::kNearest) f |= Bit(Feature::kTaught);
+  if (l.spread == Spread::kNearest) f |= Bit(Feature::kNearest) | Bit(Feature::kStatistics);
+  if (l.search == HeadingSearch::kRegion && l.spread != Spread::kNone) f |= Bit(Feature::kShown);
+  return static_cast<FeatureSet>(f);
+}
 
 /// The region search ignores these fields; a region config keeps them at their defaults (what
 /// a model image of an older version held there is dropped: LearnerConfig::Validate refuses
