@@ -25,6 +25,11 @@ foreach(room IN LISTS BECKON_HOST_ROOMS)
 endforeach()
 add_library(beckon_host STATIC ${BECKON_HOST_SOURCES})
 add_library(beckon::host ALIAS beckon_host)
+# Compiled a room or so at a time (nlohmann-json, httplib and Eigen parsed once per batch, not per
+# file): the build's cost is in the headers. Sources keep their file-local names distinct.
+set_target_properties(beckon_host PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
+# The server's Impl holds a type of its file's anonymous namespace: fine in its own unit only.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/teach/web/teach_server.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(beckon_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(beckon_host
   PUBLIC beckon::core beckon::port nlohmann_json::nlohmann_json PkgConfig::CAIRO PkgConfig::HTTPLIB Threads::Threads
@@ -48,7 +53,10 @@ target_sources(beckon_host PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc)
 file(GLOB BECKON_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
 add_executable(beckon ${BECKON_CLI_SOURCES})
 target_link_libraries(beckon PRIVATE beckon_host CLI11::CLI11 beckon_warnings beckon_sanitizers)
-set_target_properties(beckon PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set_target_properties(beckon PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
+  # One translation unit per two commands: every file includes CLI11 (header only), whose
+  # parsing and instantiation dominate the build; compiled as one it costs a fraction.
+  UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
 # Where the binary finds its data (host::FindDataDir): <bin>/BECKON_DATA_RELATIVE in an install
 # (../share/beckon, wherever the prefix is copied), then $BECKON_DATA_DIR, then this source tree.
 include(GNUInstallDirs)

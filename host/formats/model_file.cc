@@ -1,4 +1,5 @@
 #include "formats/model_file.h"
+#include "formats/file_kind.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -62,15 +63,6 @@ const char* ExplainImageStatus(Status status) {
 
 namespace {
 
-/// "a FIFO", "a folder", ... for a file that is not a regular one.
-const char* KindOf(mode_t mode) {
-  if (S_ISDIR(mode)) return "a folder";
-  if (S_ISFIFO(mode)) return "a FIFO";
-  if (S_ISCHR(mode) || S_ISBLK(mode)) return "a device";
-  if (S_ISSOCK(mode)) return "a socket";
-  return "a special file";
-}
-
 /// What a save of `path` replaces: the file itself, never what a symbolic link points to.
 struct Target {
   std::string path;
@@ -96,7 +88,7 @@ Target Resolve(const std::string& path) {
                              "file's path, or remove the link");
   }
   if (!S_ISREG(st.st_mode)) {
-    throw std::runtime_error(path + ": is " + std::string(KindOf(st.st_mode)) + ", not a model file beckon can replace");
+    throw std::runtime_error(path + ": is " + std::string(FileKindName(st.st_mode)) + ", not a model file beckon can replace");
   }
   if ((st.st_mode & 0222) == 0) {
     throw std::runtime_error(path + ": is write-protected (mode " + std::to_string((st.st_mode >> 6) & 7) +
@@ -193,7 +185,7 @@ std::optional<std::vector<std::uint8_t>> ReadFileBytes(const std::string& path, 
   }
   if (!S_ISREG(st.st_mode)) {
     ::close(fd);
-    throw std::runtime_error(path + ": is " + std::string(KindOf(st.st_mode)) + ", not a regular file");
+    throw std::runtime_error(path + ": is " + std::string(FileKindName(st.st_mode)) + ", not a regular file");
   }
   if (static_cast<std::uint64_t>(st.st_size) > max_bytes) {
     ::close(fd);

@@ -1,6 +1,7 @@
 // Readers and the writer for recorded joint streams (docs/formats.md).
 
 #include "formats/streams.h"
+#include "formats/file_kind.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -83,15 +84,6 @@ std::string_view Trim(std::string_view s) {
 constexpr std::uintmax_t kMaxFileBytes = std::uintmax_t{1} << 30;  // 1 GiB
 constexpr std::size_t kMaxLineBytes = std::size_t{1} << 20;        // 1 MiB
 
-/// "a FIFO", "a device", ... for a file that is not a regular one.
-const char* KindOf(mode_t mode) {
-  if (S_ISDIR(mode)) return "a directory";
-  if (S_ISFIFO(mode)) return "a FIFO";
-  if (S_ISCHR(mode) || S_ISBLK(mode)) return "a device";
-  if (S_ISSOCK(mode)) return "a socket";
-  return "a special file";
-}
-
 /// Only a regular file is read (issue 24): a device (/dev/zero, /dev/urandom) never ends and a
 /// FIFO blocks until someone writes. O_NONBLOCK so that opening a FIFO does not wait for a
 /// writer; the kind is then known from fstat before a byte is read.
@@ -107,7 +99,7 @@ std::string ReadWholeFile(const std::string& path) {
   if (S_ISDIR(st.st_mode)) throw ReadError(path, 0, "cannot open: is a directory");
   if (!S_ISREG(st.st_mode)) {
     throw ReadError(path, 0,
-                    std::string("is ") + KindOf(st.st_mode) + ", not a regular file: a recording must be a file (copy it to one)");
+                    std::string("is ") + FileKindName(st.st_mode) + ", not a regular file: a recording must be a file (copy it to one)");
   }
   const auto size = static_cast<std::uintmax_t>(st.st_size);
   if (size > kMaxFileBytes) {
