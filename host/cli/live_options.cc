@@ -29,6 +29,10 @@ void AddLiveOptions(CLI::App& app, LiveOptions& o) {
   const char* s = "Live stream";
   app.add_option("--stall-ms", o.stall_ms, "report a stream that sends nothing for this long")
       ->check(CLI::Range(50, 600000))->capture_default_str()->group(s);
+  app.add_option("--idle-s", o.idle_s,
+                 "TCP: a peer that sends no line for this many seconds is disconnected, so that the next one (the "
+                 "real sensor) gets the stream; a sensor sends 30 lines a second (0: never)")
+      ->check(CLI::Range(0.0, 86400.0))->capture_default_str()->group(s);
   app.add_option("--connections", o.connections,
                  "TCP: end after this many peers have come and gone (0: wait for the next one forever)")
       ->check(CLI::Range(0, 1000000))->capture_default_str()->group(s);
@@ -39,8 +43,8 @@ void AddLiveOptions(CLI::App& app, LiveOptions& o) {
 void AddRobotOutOption(CLI::App& app, std::string& robot_out) {
   app.add_option("--robot-out", robot_out,
                  "also send every performed action as turtlesim velocity commands, JSON lines "
-                 "{\"t\",\"linear_x\",\"angular_z\"} at the simulator's 16 ms rate: a FILE, '-' (stdout) or "
-                 "tcp://127.0.0.1:PORT (connects); see docs/formats.md")
+                 "{\"t\",\"linear_x\",\"angular_z\"} at the simulator's 16 ms rate: a FILE or "
+                 "tcp://127.0.0.1:PORT (connects); not '-': stdout carries the command's own lines; see docs/formats.md")
       ->group("Live stream");
 }
 
@@ -56,6 +60,11 @@ SpotterConfig MakeSpotterConfig(const LiveOptions& o) {
   return c;
 }
 
+std::unique_ptr<host::LineSource> MakeLineSource(const host::Endpoint& from, const LiveOptions& o) {
+  const auto idle = std::chrono::milliseconds(static_cast<std::int64_t>(o.idle_s * 1000.0 + 0.5));
+  return std::make_unique<host::LineSource>(from, host::LineStream::kMaxLineBytes, std::chrono::milliseconds(o.stall_ms), idle);
+}
+
 host::RejectOptions MakeRejectOptions(const LiveOptions& o) {
   host::RejectOptions r;
   r.enabled = !o.no_reject;
@@ -64,9 +73,15 @@ host::RejectOptions MakeRejectOptions(const LiveOptions& o) {
   return r;
 }
 
-std::optional<host::Endpoint> RobotOutEndpoint(const std::string& robot_out, bool allow_remote) {
+std::optional<host::Endpoint> RobotOutEndpoint(const std::string& robot_out, bool allow_remote, const std::string& own_lines) {
   if (robot_out.empty()) return std::nullopt;
-  return host::ParseEndpoint(robot_out, true, allow_remote);
+  const host::Endpoint to = host::ParseEndpoint(robot_out, true, allow_remote);
+  if (to.kind == host::Endpoint::Kind::kStdio) {
+    throw std::invalid_argument("--robot-out -: stdout carries " + own_lines +
+                                " already, and the robot's commands would be mixed into them; send the commands to a "
+                                "FILE or to tcp://127.0.0.1:PORT");
+  }
+  return to;
 }
 
 host::Joint LiveHand(const host::DatasetOptions& dopt) {

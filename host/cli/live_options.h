@@ -26,6 +26,7 @@ struct LiveOptions {
   double reject_scale = 1.0;
   bool no_reject = false;
   int stall_ms = 2000;
+  double idle_s = 10.0;
   int connections = 0;
   bool allow_remote = false;
   std::string robot_out;
@@ -35,9 +36,15 @@ void AddLiveOptions(CLI::App& app, LiveOptions& o);
 /// Adds only --robot-out (replay, teach).
 void AddRobotOutOption(CLI::App& app, std::string& robot_out);
 SpotterConfig MakeSpotterConfig(const LiveOptions& o);
+/// The stream of --stream (ParseEndpoint), listening or on stdin, with --stall-ms and --idle-s.
+std::unique_ptr<host::LineSource> MakeLineSource(const host::Endpoint& from, const LiveOptions& o);
 host::RejectOptions MakeRejectOptions(const LiveOptions& o);
-std::optional<host::Endpoint> RobotOutEndpoint(const std::string& robot_out, bool allow_remote);
-inline std::optional<host::Endpoint> RobotOutEndpoint(const LiveOptions& o) { return RobotOutEndpoint(o.robot_out, o.allow_remote); }
+/// The destination of --robot-out. `own_lines` names what the command itself prints on stdout
+/// ("the spot lines"): '-' would mix the robot's commands into them, and is refused.
+std::optional<host::Endpoint> RobotOutEndpoint(const std::string& robot_out, bool allow_remote, const std::string& own_lines);
+inline std::optional<host::Endpoint> RobotOutEndpoint(const LiveOptions& o, const std::string& own_lines) {
+  return RobotOutEndpoint(o.robot_out, o.allow_remote, own_lines);
+}
 /// The hand a live stream follows: the named joint of --joint, HAND_RIGHT by default (a live
 /// stream cannot pick the active hand of a window it has not seen yet).
 host::Joint LiveHand(const host::DatasetOptions& dopt);

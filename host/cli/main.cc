@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
   // Usage errors read like every other error: one line (--help still prints the full help),
   // with a hint for a near miss.
   app.failure_message([](const CLI::App* a, const CLI::Error& e) {
-    const std::string hint = dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr ? beckon::cli::DidYouMean(*a, a->remaining(true)) : "";
+    const std::string hint = dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr ? beckon::cli::DidYouMean(*a, a->remaining(true))
+                                                                               : beckon::cli::DidYouMean(*a, beckon::cli::UnknownOptions(*a));
     return "beckon: error: " + beckon::cli::ErrorText(*a, e) + hint + " (see --help)\n";
   });
   beckon::cli::AddDemo(app);

@@ -1,12 +1,11 @@
 // beckon play: send recordings frame by frame, in real time, as a live sensor bridge would.
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
-#include <unistd.h>
 #include <vector>
 
 #include "beckon/host/live_io.h"
@@ -17,31 +16,50 @@
 namespace beckon::cli {
 
 namespace {
-// The recordings as one: the later ones' clocks continue one 30 Hz period after the previous
-// one ends (a sensor's stream has one clock), with the first one's joints.
-host::Recording Concatenate(const std::vector<std::string>& files, host::StreamFormat format) {
-  host::Recording all;
+// What `play` sends: each file's beckon-CSV lines (the writer is the one definition of the wire
+// format), its header first, so that the receiver starts a new segment at each file and no
+// gesture is spotted across two recordings (issue 22). The later files' clocks continue one
+// 30 Hz period after the previous one ends (a sensor's stream has one clock).
+struct Wire {
+  std::vector<std::string> lines;
+  std::vector<std::int64_t> due_us;  ///< per line: its frame's time (a header: the next frame's)
+  std::size_t frames = 0;
+  std::size_t files = 0;
+};
+
+Wire WireOf(const std::vector<std::string>& files, host::StreamFormat format) {
+  Wire wire;
+  std::optional<std::int64_t> end_us;
   for (const std::string& f : files) {
-    host::Recording rec = host::ReadRecording(f, format);
-    for (const host::Diagnostic& w : rec.warnings) std::fprintf(stderr, "warning: %s\n", w.ToString().c_str());
-    if (rec.frame_count() == 0) continue;
-    if (all.joints.empty()) {
-      all = rec;
-      all.warnings.clear();
+    host::Recording rec;
+    try {
+      rec = host::ReadRecording(f, format);
+    } catch (const host::ReadError& e) {  // as replay and spot: said, and the others played
+      std::fprintf(stderr, "skipped: %s (file skipped)\n", e.what());
       continue;
     }
-    if (rec.joints != all.joints) throw std::runtime_error(f + ": its joints differ from " + files.front() + "'s; play them separately");
-    const std::int64_t shift = all.timestamps_us.back() + 33333 - rec.timestamps_us.front();
-    for (std::int64_t t : rec.timestamps_us) all.timestamps_us.push_back(t + shift);
-    all.positions.insert(all.positions.end(), rec.positions.begin(), rec.positions.end());
-    all.tracked.insert(all.tracked.end(), rec.tracked.begin(), rec.tracked.end());
-    for (host::Tag tag : rec.tags) {
-      tag.timestamp_us += shift;
-      all.tags.push_back(tag);
+    for (const host::Diagnostic& w : rec.warnings) std::fprintf(stderr, "warning: %s\n", w.ToString().c_str());
+    if (rec.frame_count() == 0) continue;
+    if (end_us) {
+      const std::int64_t shift = *end_us + 33333 - rec.timestamps_us.front();
+      for (std::int64_t& t : rec.timestamps_us) t += shift;
+      for (host::Tag& tag : rec.tags) tag.timestamp_us += shift;
     }
+    const std::string text = host::BeckonCsvText(rec, f);
+    std::size_t start = 0;
+    std::size_t row = 0;
+    for (std::size_t nl = text.find('\n'); nl != std::string::npos; nl = text.find('\n', start)) {
+      wire.lines.push_back(text.substr(start, nl - start));
+      wire.due_us.push_back(rec.timestamps_us[row == 0 ? 0 : row - 1]);
+      ++row;
+      start = nl + 1;
+    }
+    wire.frames += rec.frame_count();
+    ++wire.files;
+    end_us = rec.timestamps_us.back();
   }
-  if (all.frame_count() == 0) throw std::runtime_error("nothing to play: no frames");
-  return all;
+  if (wire.frames == 0) throw std::runtime_error("nothing to play: no frames");
+  return wire;
 }
 }  // namespace
 
@@ -59,7 +77,9 @@ void AddPlay(CLI::App& app) {
       "Send recordings as a live sensor bridge would: one beckon-CSV line per frame (the wire format of\n"
       "docs/formats.md: a header line, then timestamp_us and every joint; tags in the gesture column),\n"
       "each frame when its timestamp comes, real time by default. Several files play as one stream, one\n"
-      "after the other. --to tcp://... connects to a listening `beckon spot --stream` or `teach --stream`.\n\n"
+      "after the other on one clock, each after its own header line: the receiver starts a new segment\n"
+      "there, so no gesture is spotted across two recordings. A file no reader reads is skipped and said.\n"
+      "--to tcp://... connects to a listening `beckon spot --stream` or `teach --stream`.\n\n"
       "Example:  beckon play ../shared/data/msrc12/P1_1_3_p06.csv --to - | beckon spot --train DIR --stream -\n"
       "          beckon play take.csv --to tcp://127.0.0.1:7070 --speed 4");
   cmd->add_option("files", args->files, "recordings (MSRC-12 .csv, Kinect v2 CSV, beckon CSV)")->required()->check(CLI::ExistingFile);
@@ -71,35 +91,24 @@ void AddPlay(CLI::App& app) {
   cmd->add_flag("--allow-remote", args->allow_remote, "allow a TCP address other than 127.0.0.1");
   cmd->callback([args] {
     const host::Endpoint to = host::ParseEndpoint(args->to, false, args->allow_remote);
-    const host::Recording all = Concatenate(args->files, *host::ParseStreamFormat(args->format));
-    // The beckon-CSV writer is the one definition of the wire format: write, then send its lines.
-    char tmpl[] = "/tmp/beckon-play-XXXXXX";
-    const int fd = ::mkstemp(tmpl);
-    if (fd < 0) throw std::runtime_error("cannot create a temporary file");
-    ::close(fd);
-    std::vector<std::string> lines;
-    try {
-      host::WriteBeckonCsv(all, tmpl);
-      std::ifstream in(tmpl);
-      for (std::string line; std::getline(in, line);) lines.push_back(line);
-    } catch (...) {
-      std::filesystem::remove(tmpl);
-      throw;
-    }
-    std::filesystem::remove(tmpl);
+    const Wire wire = WireOf(args->files, *host::ParseStreamFormat(args->format));
     host::LineSink sink(to, std::chrono::milliseconds(10000));
-    std::fprintf(stderr, "playing %zu frames (%.1f s) to %s%s\n", all.frame_count(),
-                 static_cast<double>(all.timestamps_us.back() - all.timestamps_us.front()) / 1e6, args->to.c_str(),
+    const std::int64_t first_us = wire.due_us.front();
+    std::fprintf(stderr, "playing %zu frames (%.1f s) of %zu file(s) to %s%s\n", wire.frames,
+                 static_cast<double>(wire.due_us.back() - first_us) / 1e6, wire.files, args->to.c_str(),
                  args->speed > 0.0 ? "" : " as fast as possible");
     const auto start = std::chrono::steady_clock::now();
-    if (!sink.Write(lines.front() + "\n")) throw std::runtime_error(args->to + ": the receiver went away");
-    for (std::size_t k = 0; k + 1 < lines.size() && k < all.frame_count(); ++k) {
+    std::size_t sent = 0;
+    for (std::size_t k = 0; k < wire.lines.size(); ++k) {
       if (args->speed > 0.0) {
-        const double due_s = static_cast<double>(all.timestamps_us[k] - all.timestamps_us.front()) / 1e6 / args->speed;
+        const double due_s = static_cast<double>(wire.due_us[k] - first_us) / 1e6 / args->speed;
         std::this_thread::sleep_until(start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                                   std::chrono::duration<double>(due_s)));
       }
-      if (!sink.Write(lines[k + 1] + "\n")) throw std::runtime_error(args->to + ": the receiver went away after " + std::to_string(k) + " frames");
+      if (!sink.Write(wire.lines[k] + "\n")) {
+        throw std::runtime_error(args->to + ": the receiver went away" + (sent > 0 ? " after " + std::to_string(sent) + " frames" : ""));
+      }
+      if (wire.lines[k].rfind("timestamp_us", 0) != 0) ++sent;
     }
   });
 }

@@ -70,7 +70,7 @@ void AddReplay(CLI::App& app) {
     // Fail before the work: a model that cannot be saved is known now.
     if (!args->model.empty() && !args->no_save) host::CheckWritable(args->model);
     const host::DatasetOptions dopt = MakeDatasetOptions(args->data_options);
-    RobotOut robot(RobotOutEndpoint(args->robot_out, false));
+    RobotOut robot(RobotOutEndpoint(args->robot_out, false, "the decision lines"));
     // Scaling ranges over every accepted window of the files. A file that cannot be read is
     // reported and skipped, as experiment does (docs/formats.md, "Several files").
     std::vector<host::Recording> recordings;

@@ -106,6 +106,31 @@ void LoadSpotModel(const CLI::App& cmd, const std::string& path, const std::vect
   }
 }
 
+// With an existing --model nothing is pretrained: the options that only pretraining uses are
+// said to be left unused (before, --reject-scale was silently ignored), with the threshold the
+// model keeps.
+void NotePretrainingOptions(const CLI::App& cmd, const std::string& path, const GngEngine& engine) {
+  std::string unused;
+  for (const char* name : {"--train", "--train-subjects", "--train-windows", "--pretrain-epochs", "--reject-quantile", "--reject-scale"}) {
+    if (cmd.count(name) == 0) continue;
+    const CLI::Option* o = cmd.get_option(name);
+    std::string value;
+    for (const std::string& r : o->reduced_results()) value += (value.empty() ? "" : ",") + r;
+    unused += (unused.empty() ? "" : ", ") + std::string(name) + " " + value;
+  }
+  if (unused.empty()) return;
+  char kept[96];
+  if (engine.has_rejection_threshold()) {
+    std::snprintf(kept, sizeof kept, "its rejection threshold %.4f", static_cast<double>(engine.rejection_threshold()));
+  } else {
+    std::snprintf(kept, sizeof kept, "no rejection threshold");
+  }
+  std::fprintf(stderr,
+               "note: %s exists, so nothing is pretrained and these options are not used: %s (the model keeps %s; "
+               "to pretrain with them, give another --model or remove this one)\n",
+               path.c_str(), unused.c_str(), kept);
+}
+
 }  // namespace
 
 void AddSpot(CLI::App& app) {
@@ -180,7 +205,7 @@ void AddSpot(CLI::App& app) {
     host::DatasetOptions dopt = MakeDatasetOptions(args->data_options);
     const host::Joint hand = LiveHand(dopt);
     dopt.joint = host::JointChoice::Named(hand);
-    const std::optional<host::Endpoint> robot_out = RobotOutEndpoint(args->live);
+    const std::optional<host::Endpoint> robot_out = RobotOutEndpoint(args->live, "the spot lines");
     const SpotterConfig spotter = MakeSpotterConfig(args->live);
     std::optional<std::vector<std::uint8_t>> image;
     if (!args->model.empty()) {
@@ -193,6 +218,7 @@ void AddSpot(CLI::App& app) {
     auto engine = std::make_unique<GngEngine>();
     if (image) {
       LoadSpotModel(*cmd, args->model, *image, asked, args->seed, *engine);
+      NotePretrainingOptions(*cmd, args->model, *engine);
     } else {
       PretrainSpotModel(args->train, args->train_subjects, args->train_windows, args->pretrain_epochs, args->seed, asked,
                         dopt, spotter, MakeRejectOptions(args->live), hand, *engine);
@@ -238,20 +264,35 @@ void AddSpot(CLI::App& app) {
       return et;
     };
 
+    nlohmann::json stream_report;  // --stream: its counts, in the summary too
+    std::size_t skipped_files = 0;
     if (args->stream.empty()) {
       std::size_t unusable_files = 0;
       for (std::size_t fi = 0; fi < args->files.size(); ++fi) {
         const std::string& path = args->files[fi];
-        const host::Recording rec = host::ReadRecording(path, dopt.format);
         const std::string name = std::filesystem::path(path).filename().string();
         std::fprintf(stderr, "[%zu/%zu] %s\n", fi + 1, args->files.size(), name.c_str());
+        // A file no reader reads is skipped and said, as replay, experiment and teach do
+        // (docs/formats.md, "Several files"); so is one without the joints the spotter follows.
+        std::optional<host::Recording> read;
+        std::vector<host::TimedFrame> frames;
+        try {
+          read = host::ReadRecording(path, dopt.format);
+          frames = host::LiveFrames(*read, hand);
+        } catch (const std::exception& e) {
+          const std::string why = dynamic_cast<const host::ReadError*>(&e) != nullptr ? e.what() : path + ": " + e.what();
+          std::fprintf(stderr, "skipped: %s (file skipped)\n", why.c_str());
+          ++skipped_files;
+          continue;
+        }
+        const host::Recording& rec = *read;
+        for (const host::Diagnostic& w : rec.warnings) std::fprintf(stderr, "warning: %s\n", w.ToString().c_str());
         window_tags.clear();
         for (const host::Tag& t : rec.tags) window_tags.push_back(tag_of(name, t));
         tags.insert(tags.end(), window_tags.begin(), window_tags.end());
         live.Reset(spotter);
         out.origin_s = rec.frame_count() > 0 ? static_cast<double>(rec.timestamps_us.front()) / 1e6 : 0.0;
         host::Resampler30 resampler;
-        const std::vector<host::TimedFrame> frames = host::LiveFrames(rec, hand);
         for (const host::TimedFrame& f : frames) {
           if (!resampler.Push(f, &grid)) continue;
           for (const host::TimedFrame& g : grid) {
@@ -266,13 +307,23 @@ void AddSpot(CLI::App& app) {
           ++unusable_files;
         }
       }
-      if (unusable_files == args->files.size()) {
-        throw std::runtime_error("none of the " + std::to_string(args->files.size()) +
-                                 " recording(s) has a usable frame: nothing was spotted");
+      if (skipped_files == args->files.size()) {
+        throw std::runtime_error("all " + std::to_string(args->files.size()) +
+                                 " recording(s) were skipped (the reasons above): nothing was spotted");
+      }
+      if (unusable_files + skipped_files == args->files.size()) {
+        throw std::runtime_error("none of the " + std::to_string(args->files.size()) + " recording(s) has a usable frame" +
+                                 (skipped_files > 0 ? " (" + std::to_string(skipped_files) + " could not be read)" : "") +
+                                 ": nothing was spotted");
+      }
+      if (skipped_files > 0) {
+        std::fprintf(stderr, "%zu of %zu file(s) skipped (the reasons above); spotted in the other %zu\n", skipped_files,
+                     args->files.size(), args->files.size() - skipped_files);
       }
     } else {
       const host::Endpoint from = host::ParseEndpoint(args->stream, false, args->live.allow_remote);
-      host::LineSource source(from, host::LineStream::kMaxLineBytes, std::chrono::milliseconds(args->live.stall_ms));
+      const std::unique_ptr<host::LineSource> listening = MakeLineSource(from, args->live);
+      host::LineSource& source = *listening;
       if (from.kind == host::Endpoint::Kind::kTcp) std::fprintf(stderr, "listening on tcp://127.0.0.1:%d\n", source.port());
       const std::string name = from.kind == host::Endpoint::Kind::kTcp ? "tcp" : "stdin";
       host::LineStream lines(name, hand);
@@ -291,10 +342,11 @@ void AddSpot(CLI::App& app) {
       hooks.connected = [&] { live.Reset(spotter); };
       host::RunStream(source, from.kind == host::Endpoint::Kind::kTcp, args->live.stall_ms, args->live.connections, lines,
                       resampler, hooks);
-      const nlohmann::json report = {{"stream", {{"lines", lines.lines()}, {"frames", lines.frames()},
-                                                 {"malformed", lines.malformed()}, {"gaps", resampler.gaps()},
-                                                 {"unusable_frames", resampler.unusable()}, {"refused_frames", live.refused()}}}};
-      std::fprintf(stderr, "%s\n", report.dump().c_str());
+      stream_report = {{"lines", lines.lines()}, {"frames", lines.frames()}, {"malformed", lines.malformed()},
+                       {"off_clock_frames", lines.off_clock()}, {"clock_jumps", lines.clock_jumps()},
+                       {"segments", lines.segments()}, {"gaps", resampler.gaps()},
+                       {"unusable_frames", resampler.unusable()}, {"refused_frames", live.refused()}};
+      std::fprintf(stderr, "%s\n", nlohmann::json{{"stream", stream_report}}.dump().c_str());
     }
     if (!tags.empty()) {
       const host::SpotScore s = host::Evaluate(tags, spots);
@@ -305,7 +357,10 @@ void AddSpot(CLI::App& app) {
                                   {"latency_median_s", s.latency_median_s},
                                   {"accepted_in_vocabulary", s.accepted_in_vocabulary},
                                   {"rejected_out_of_vocabulary", s.rejected_out_of_vocabulary}}}};
-      std::printf("%s\n", j.dump().c_str());
+      nlohmann::json summary = j;
+      if (!stream_report.is_null()) summary["summary"]["stream"] = stream_report;  // every error counted
+      if (args->stream.empty()) summary["summary"]["skipped_files"] = skipped_files;
+      std::printf("%s\n", summary.dump().c_str());
     }
     if (!args->model.empty() && !args->no_save) {
       host::FileModelStore(args->model).Save(*engine);

@@ -182,7 +182,7 @@ class StreamThread {
     if (stream.empty()) return;
     const host::Endpoint from = host::ParseEndpoint(stream, false, o.allow_remote);
     const bool tcp = from.kind == host::Endpoint::Kind::kTcp;
-    source_ = std::make_unique<host::LineSource>(from, host::LineStream::kMaxLineBytes, std::chrono::milliseconds(o.stall_ms));
+    source_ = MakeLineSource(from, o);
     host::TeachLiveConfig live;
     live.spotter = MakeSpotterConfig(o);
     live.reject = MakeRejectOptions(o);
@@ -537,7 +537,7 @@ void AddTeach(CLI::App& app) {
       return;
     }
     const host::Joint hand = LiveHand(dopt);
-    RobotOut robot(RobotOutEndpoint(args->live));
+    RobotOut robot(RobotOutEndpoint(args->live, "the session's own lines"));
     const auto started = std::chrono::steady_clock::now();
     config.on_perform = [&robot, started](const Decision& d) {
       try {

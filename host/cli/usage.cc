@@ -84,8 +84,27 @@ void CheckNumbersOf(CLI::App& app) {
 
 void CheckNumbers(CLI::App& app) { CheckNumbersOf(app); }
 
+std::vector<std::string> UnknownOptions(const CLI::App& app) {
+  std::vector<std::string> unknown;
+  for (const std::string& x : app.remaining(true)) {
+    if (x.size() > 1 && x[0] == '-' && (x[1] < '0' || x[1] > '9') && x[1] != '.') unknown.push_back(x);
+  }
+  return unknown;
+}
+
 std::string ErrorText(const CLI::App& app, const CLI::Error& e) {
-  if (dynamic_cast<const CLI::ExtrasError*>(&e) == nullptr) return e.what();
+  if (dynamic_cast<const CLI::ExtrasError*>(&e) == nullptr) {
+    // An unknown option is the first thing wrong: CLI11 reads the word after it as the next
+    // positional ("spot --threads 2 x.csv" took 2 for a file and said "File does not exist:
+    // 2"), and checks that before it complains of the option.
+    const std::vector<std::string> unknown = UnknownOptions(app);
+    if (unknown.empty()) return e.what();
+    std::string command = app.get_name();
+    for (const CLI::App* sub : app.get_subcommands()) command = sub->get_name();  // the one being parsed
+    std::string text = command + " has no option";
+    for (std::size_t i = 0; i < unknown.size(); ++i) text += (i == 0 ? " " : ", ") + unknown[i].substr(0, unknown[i].find('='));
+    return text;
+  }
   const std::vector<std::string> extras = app.remaining(true);
   if (extras.empty()) return e.what();
   std::string text = extras.size() > 1 ? "The following arguments were not expected:" : "The following argument was not expected:";

@@ -29,7 +29,11 @@ std::string DidYouMean(const CLI::App& app, const std::vector<std::string>& unex
 void CheckNumbers(CLI::App& app);
 
 /// CLI11's "not expected" message with the arguments in the order given (CLI11 2.1 lists them
-/// in reverse); `e.what()` for any other error.
+/// in reverse); for any other error that comes with an unknown option, the unknown option first
+/// ("spot has no option --threads"); `e.what()`
+/// otherwise.
 std::string ErrorText(const CLI::App& app, const CLI::Error& e);
+/// The unparsed arguments of `app` and its subcommands that look like options ("--threads").
+std::vector<std::string> UnknownOptions(const CLI::App& app);
 
 }  // namespace beckon::cli

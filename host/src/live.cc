@@ -109,51 +109,128 @@ bool Resampler30::Push(const TimedFrame& in, std::vector<TimedFrame>* out) {
   return true;
 }
 
-void LineStream::Report(const std::string& reason) {
+void LineStream::Report(std::size_t line, const std::string& reason) {
   ++malformed_;
   if (errors_.size() >= kKeptErrors) errors_.erase(errors_.begin());
-  errors_.push_back(name_ + ":" + std::to_string(line_) + ": " + reason);
+  errors_.push_back(name_ + ":" + std::to_string(line) + ": " + reason);
 }
 
-std::optional<TimedFrame> LineStream::Feed(const std::string& line) {
+namespace {
+// "10.000 s after", "0.400 s before": how far `t` lies from the clock's `from`.
+std::string HowFar(std::int64_t t, std::int64_t from) {
+  const double s = (static_cast<double>(t) - static_cast<double>(from)) / 1e6;
+  char text[64];
+  std::snprintf(text, sizeof text, "%.3f s %s", std::fabs(s), s >= 0.0 ? "after" : "before");
+  return text;
+}
+
+bool IsHeaderLine(const std::string& text) {
+  const std::size_t first = text.find_first_not_of(" \t");
+  return first != std::string::npos && text.compare(first, 12, "timestamp_us") == 0 &&
+         (text.size() == first + 12 || text[first + 12] == ',' || text[first + 12] == ' ' || text[first + 12] == '\t');
+}
+}  // namespace
+
+bool LineStream::AcceptHeader(const std::string& text) {
+  try {  // a header alone is no recording; check it with one dummy row of zeros
+    const std::size_t cells = static_cast<std::size_t>(std::count(text.begin(), text.end(), ','));
+    std::string row = "0";
+    for (std::size_t c = 0; c < cells; ++c) row += ",0";
+    if (text.size() >= 8 && text.compare(text.size() - 8, 8, ",gesture") == 0) row.pop_back();
+    (void)ParseRecording(name_, text + "\n" + row + "\n", StreamFormat::kBeckonCsv);
+    header_ = text;
+    return true;
+  } catch (const std::exception& e) {
+    Report(std::string("not a beckon-CSV header (docs/formats.md): ") + e.what());
+    return false;
+  }
+}
+
+void LineStream::Take(TimedFrame frame, StreamFrames* out) {
+  out->frames.push_back(std::move(frame));
+  ++frames_;
+}
+
+StreamFrames LineStream::Finish() {
+  StreamFrames out;
+  if (!held_) return out;
+  const std::int64_t held_t = held_->t_us;
+  const std::int64_t clock_t = clock_.last().value_or(held_t);
+  if (clock_.Flush()) {  // ahead: nothing came to refute it
+    Take(std::move(*held_), &out);
+    clock_line_ = held_line_;
+  } else {
+    ++off_clock_;
+    Report(held_line_, "timestamp " + std::to_string(held_t) + " us lies " + HowFar(held_t, clock_t) +
+                           " the stream's clock (line " + std::to_string(clock_line_) +
+                           ") and the stream ended before a frame followed it: dropped");
+  }
+  held_.reset();
+  return out;
+}
+
+StreamFrames LineStream::Feed(const std::string& line) {
+  StreamFrames out;
   ++line_;
   if (line.size() > kMaxLineBytes) {
     Report("line of " + std::to_string(line.size()) + " bytes refused (at most " + std::to_string(kMaxLineBytes) + ")");
-    return std::nullopt;
+    return out;
   }
   std::string text = line;
   if (!text.empty() && text.back() == '\r') text.pop_back();
-  if (text.find_first_not_of(" \t") == std::string::npos) return std::nullopt;  // blank
+  if (text.find_first_not_of(" \t") == std::string::npos) return out;  // blank
   if (header_.empty()) {
-    try {  // a header alone is no recording; check it with one dummy row of zeros
-      const std::size_t cells = static_cast<std::size_t>(std::count(text.begin(), text.end(), ','));
-      std::string row = "0";
-      for (std::size_t c = 0; c < cells; ++c) row += ",0";
-      if (text.size() >= 8 && text.compare(text.size() - 8, 8, ",gesture") == 0) row.pop_back();
-      (void)ParseRecording(name_, text + "\n" + row + "\n", StreamFormat::kBeckonCsv);
-      header_ = text;
-    } catch (const std::exception& e) {
-      Report(std::string("not a beckon-CSV header (docs/formats.md): ") + e.what());
-    }
-    return std::nullopt;
+    (void)AcceptHeader(text);
+    return out;
+  }
+  if (IsHeaderLine(text)) {  // a header again: a new segment (beckon play sends one per file)
+    if (!AcceptHeader(text)) return out;  // reported; the rows go on under the old header
+    out = Finish();
+    clock_.Reset();
+    ++segments_;
+    out.new_segment_at = out.frames.size();
+    out.note = "line " + std::to_string(line_) + ": a header again: a new segment (the spotter starts again)";
+    return out;
   }
   try {
     const Recording rec = ParseRecording(name_, header_ + "\n" + text + "\n", StreamFormat::kBeckonCsv);
     const std::int64_t t = rec.timestamps_us.front();
-    if (last_t_us_ && t <= *last_t_us_) {
-      Report("timestamp " + std::to_string(t) + " us does not increase (previous " + std::to_string(*last_t_us_) + ")");
-      return std::nullopt;
-    }
     std::vector<TimedFrame> frames = LiveFrames(rec, hand_);
-    last_t_us_ = t;
-    ++frames_;
-    return frames.front();
+    const std::optional<std::int64_t> clock_t = clock_.last();
+    const StreamClock::Step step = clock_.Push(t);
+    if (step.drop_held) {  // the frame held back was off the clock: it alone is lost
+      ++off_clock_;
+      Report(held_line_, "timestamp " + std::to_string(held_->t_us) + " us lies " + HowFar(held_->t_us, *clock_t) +
+                             " the stream's clock (line " + std::to_string(clock_line_) +
+                             ") and the next frame did not follow it: dropped");
+      held_.reset();
+    }
+    if (step.pass_held) {  // the stream's clock moved there: follow it
+      if (step.went_back) out.new_segment_at = 0;
+      out.note = "line " + std::to_string(held_line_) + ": the stream's clock moved " + HowFar(held_->t_us, *clock_t) +
+                 " the previous frame (line " + std::to_string(clock_line_) + ") and the next frame followed it" +
+                 (step.went_back ? ": a new segment (the spotter starts again)" : "");
+      if (step.went_back) ++segments_;
+      Take(std::move(*held_), &out);
+      held_.reset();
+    }
+    if (step.drop) {
+      ++off_clock_;
+      Report("timestamp " + std::to_string(t) + " us does not increase (previous " + std::to_string(*clock_t) + " us, line " +
+             std::to_string(clock_line_) + ")");
+    } else if (step.hold) {
+      held_ = std::move(frames.front());
+      held_line_ = line_;
+    } else {
+      Take(std::move(frames.front()), &out);
+      clock_line_ = line_;
+    }
   } catch (const ReadError& e) {
     Report(e.reason());
   } catch (const std::exception& e) {
     Report(e.what());
   }
-  return std::nullopt;
+  return out;
 }
 
 LiveSpotting::LiveSpotting(GngEngine& engine, const SpotterConfig& config, bool reject)
@@ -229,20 +306,77 @@ float RejectionThresholdFor(const GngEngine& engine, const Dataset& data, const 
   return threshold;
 }
 
+namespace {
+// The errors of a stream on stderr: the first kPrintedErrors as they come, then only counted;
+// the count of those not shown is said at every stall, disconnect and at the end.
+class ErrorLines {
+ public:
+  static constexpr std::size_t kPrintedErrors = 20;
+  void Print(const LineStream& lines) {
+    const std::size_t fresh = lines.malformed() - seen_;
+    const std::vector<std::string>& kept = lines.errors();
+    for (std::size_t i = fresh > kept.size() ? fresh - kept.size() : 0; i < fresh; ++i) {
+      if (printed_ < kPrintedErrors) {
+        std::fprintf(stderr, "malformed: %s\n", kept[kept.size() - fresh + i].c_str());
+        ++printed_;
+      }
+    }
+    seen_ = lines.malformed();
+  }
+  /// "...and 256 more errors (276 in all; the last: ...)", when there are new ones not shown.
+  void Summarise(const LineStream& lines) {
+    Print(lines);
+    const std::size_t hidden = seen_ - printed_;
+    if (hidden == said_) return;
+    said_ = hidden;
+    std::fprintf(stderr, "malformed: ...and %zu more error%s not shown (%zu in all; the last: %s)\n", hidden,
+                 hidden == 1 ? "" : "s", seen_, lines.errors().empty() ? "?" : lines.errors().back().c_str());
+  }
+
+ private:
+  std::size_t seen_ = 0;
+  std::size_t printed_ = 0;
+  std::size_t said_ = 0;
+};
+}  // namespace
+
 void RunStream(LineSource& source, bool tcp, int stall_ms, int connections, LineStream& lines, Resampler30& resampler,
                const StreamHooks& hooks) {
   std::string line;
   std::vector<TimedFrame> grid;
-  std::size_t reported = 0;
+  ErrorLines errors;
   std::size_t disconnects = 0;
+  // Frames on, a new segment where the stream starts one.
+  const auto give = [&](const StreamFrames& fed) {
+    if (!fed.note.empty()) std::fprintf(stderr, "stream: %s\n", fed.note.c_str());
+    for (std::size_t i = 0; i <= fed.frames.size(); ++i) {
+      if (fed.new_segment_at == i) {
+        resampler.Restart();
+        if (hooks.connected) hooks.connected();
+      }
+      if (i == fed.frames.size()) break;
+      if (!resampler.Push(fed.frames[i], &grid)) grid.clear();
+      if (hooks.frame) hooks.frame(fed.frames[i], grid);
+    }
+  };
+  // A peer gone (or stdin's end): its partial line counted, a frame still held decided.
+  const auto gone = [&]() {
+    if (source.partial_bytes() > 0) {
+      lines.SkipLine(source.partial_too_long()
+                         ? "line longer than " + std::to_string(LineStream::kMaxLineBytes) +
+                               " bytes refused, cut off by the end of the stream (" +
+                               std::to_string(source.partial_bytes()) + " bytes dropped)"
+                         : "stream closed mid-line (" + std::to_string(source.partial_bytes()) + " bytes dropped)");
+    }
+    give(lines.Finish());
+    ++disconnects;
+    return !tcp || (connections > 0 && disconnects >= static_cast<std::size_t>(connections));
+  };
   for (bool done = false; !done;) {
     std::string what;
     switch (source.Next(&line)) {
       case LineSource::Event::kLine:
-        if (auto f = lines.Feed(line)) {
-          if (!resampler.Push(*f, &grid)) grid.clear();
-          if (hooks.frame) hooks.frame(*f, grid);
-        }
+        give(lines.Feed(line));
         break;
       case LineSource::Event::kTooLong:
         what = "line longer than " + std::to_string(LineStream::kMaxLineBytes) + " bytes refused";
@@ -252,35 +386,38 @@ void RunStream(LineSource& source, bool tcp, int stall_ms, int connections, Line
         what = "nothing for " + std::to_string(stall_ms) + " ms (stalled; still waiting)";
         break;
       case LineSource::Event::kDisconnected:
-        if (source.partial_bytes() > 0) {
-          lines.SkipLine(source.partial_too_long()
-                             ? "line longer than " + std::to_string(LineStream::kMaxLineBytes) +
-                                   " bytes refused, cut off by the end of the stream (" +
-                                   std::to_string(source.partial_bytes()) + " bytes dropped)"
-                             : "stream closed mid-line (" + std::to_string(source.partial_bytes()) + " bytes dropped)");
-        }
+        done = gone();
         what = tcp ? "disconnected; waiting for a reconnect" : "disconnected";
-        ++disconnects;
-        done = !tcp || (connections > 0 && disconnects >= static_cast<std::size_t>(connections));
         break;
+      case LineSource::Event::kIdle: {
+        done = gone();
+        char idle[32];
+        std::snprintf(idle, sizeof idle, "%g", static_cast<double>(source.idle().count()) / 1e3);
+        what = std::string("no line for ") + idle + " s (--idle-s): disconnected, the slot is free; waiting for the next peer";
+        break;
+      }
       case LineSource::Event::kConnected:
         what = "connected";
         lines.Restart();  // a new peer sends a new header
-        resampler = Resampler30();
+        resampler.Restart();
         if (hooks.connected) hooks.connected();
         break;
       case LineSource::Event::kEnd:
+        give(lines.Finish());
         what = "ended";
         done = true;
         break;
     }
     if (!what.empty()) std::fprintf(stderr, "stream: %s\n", what.c_str());
-    for (; reported < lines.errors().size() && reported < 20; ++reported) {
-      std::fprintf(stderr, "malformed: %s\n", lines.errors()[reported].c_str());
+    if (what.empty() || what == "connected") {
+      errors.Print(lines);
+    } else {
+      errors.Summarise(lines);
     }
     if (hooks.status) hooks.status(what, lines, resampler);
     if (hooks.stop && hooks.stop()) done = true;
   }
+  errors.Summarise(lines);
 }
 
 std::optional<std::size_t> TagForSpot(const std::vector<EvalTag>& tags, const std::string& file,

@@ -57,8 +57,9 @@ sockaddr_in Address(const Endpoint& e) {
 }
 }  // namespace
 
-LineSource::LineSource(const Endpoint& endpoint, std::size_t max_line, std::chrono::milliseconds stall)
-    : max_line_(max_line), stall_(stall) {
+LineSource::LineSource(const Endpoint& endpoint, std::size_t max_line, std::chrono::milliseconds stall,
+                       std::chrono::milliseconds idle)
+    : max_line_(max_line), stall_(stall), idle_(idle) {
   if (endpoint.kind == Endpoint::Kind::kStdio) {
     fd_ = STDIN_FILENO;
     return;
@@ -93,7 +94,26 @@ bool LineSource::Fill() {
   return true;
 }
 
+LineSource::Event LineSource::Drop(Event why, std::string* line) {
+  // A partial line is not a frame, but it is counted (partial_bytes).
+  *line = skipping_ ? std::string() : buf_;
+  const bool partial = !buf_.empty() || skipping_;
+  partial_bytes_ = skipped_bytes_ + buf_.size();
+  partial_too_long_ = skipping_;
+  buf_.clear();
+  skipping_ = false;
+  skipped_bytes_ = 0;
+  if (!tcp_) {
+    ended_ = true;
+    return partial ? Event::kDisconnected : Event::kEnd;
+  }
+  ::close(fd_);
+  fd_ = -1;
+  return why;
+}
+
 LineSource::Event LineSource::Next(std::string* line) {
+  using Clock = std::chrono::steady_clock;
   line->clear();
   for (;;) {
     if (ended_) return Event::kEnd;
@@ -105,6 +125,7 @@ LineSource::Event LineSource::Next(std::string* line) {
       buf_.erase(0, nl + 1);
       skipping_ = false;
       skipped_bytes_ = 0;
+      active_at_ = Clock::now();
       if (skipped) return Event::kTooLong;
       if (!line->empty() && line->back() == '\r') line->pop_back();
       return Event::kLine;
@@ -127,29 +148,30 @@ LineSource::Event LineSource::Next(std::string* line) {
       }
       fd_ = ::accept4(listen_fd_, nullptr, nullptr, SOCK_CLOEXEC);
       if (fd_ < 0) continue;
+      active_at_ = Clock::now();
       return Event::kConnected;
     }
+    // A TCP peer's idle time runs from its connection or its last line; the stall report
+    // comes every stall time meanwhile.
+    auto wait = stall_;
+    bool idle_first = false;
+    if (tcp_ && idle_.count() > 0) {
+      const auto left = std::chrono::ceil<std::chrono::milliseconds>(active_at_ + idle_ - Clock::now());
+      if (left.count() <= 0) return Drop(Event::kIdle, line);
+      if (left < wait) {
+        wait = left;
+        idle_first = true;
+      }
+    }
     pollfd p{fd_, POLLIN, 0};
-    const int r = ::poll(&p, 1, static_cast<int>(stall_.count()));
-    if (r == 0) return Event::kStall;
+    const int r = ::poll(&p, 1, static_cast<int>(wait.count()));
+    if (r == 0) {
+      if (idle_first) continue;  // the idle time is up: dropped above
+      return Event::kStall;
+    }
     if (r < 0 && errno == EINTR) continue;
     if (r > 0 && Fill()) continue;
-    // End of this stream: a partial line is not a frame, but it is counted (partial_bytes).
-    *line = skipping_ ? std::string() : buf_;
-    const bool partial = !buf_.empty() || skipping_;
-    partial_bytes_ = skipped_bytes_ + buf_.size();
-    partial_too_long_ = skipping_;
-    buf_.clear();
-    skipping_ = false;
-    skipped_bytes_ = 0;
-    if (!tcp_) {
-      ended_ = true;
-      if (partial) return Event::kDisconnected;
-      return Event::kEnd;
-    }
-    ::close(fd_);
-    fd_ = -1;
-    return Event::kDisconnected;
+    return Drop(Event::kDisconnected, line);
   }
 }
 

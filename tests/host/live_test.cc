@@ -79,13 +79,16 @@ std::vector<std::string> WireLines(const Recording& rec, const test::TempDir& di
 
 TEST_CASE("LineStream: every hostile line is counted and reported, and none is a frame") {
   LineStream s("test", Joint::kHandRight);
-  CHECK(!s.Feed("garbage, not a header"));
+  CHECK(s.Feed("garbage, not a header").frames.empty());
   CHECK(!s.has_header());
-  CHECK(!s.Feed("timestamp_us,HIP_CENTER.x,HIP_CENTER.y,HIP_CENTER.z,SHOULDER_CENTER.x,SHOULDER_CENTER.y,"
-                "SHOULDER_CENTER.z,HAND_RIGHT.x,HAND_RIGHT.y,HAND_RIGHT.z,gesture"));
+  CHECK(s.Feed("timestamp_us,HIP_CENTER.x,HIP_CENTER.y,HIP_CENTER.z,SHOULDER_CENTER.x,SHOULDER_CENTER.y,"
+               "SHOULDER_CENTER.z,HAND_RIGHT.x,HAND_RIGHT.y,HAND_RIGHT.z,gesture")
+            .frames.empty());
   REQUIRE(s.has_header());
-  CHECK(s.Feed("1000,0,0,2.5,0,0.5,2.5,0.3,0.2,2.3,"));
-  CHECK(s.Feed("34333,0,0,2.5,0,0.5,2.5,0.3,0.2,2.3,G3 Push right")->tag->msrc_gesture_id == 3);
+  CHECK(s.Feed("1000,0,0,2.5,0,0.5,2.5,0.3,0.2,2.3,").frames.size() == 1U);
+  const StreamFrames tagged = s.Feed("34333,0,0,2.5,0,0.5,2.5,0.3,0.2,2.3,G3 Push right");
+  REQUIRE(tagged.frames.size() == 1U);
+  CHECK(tagged.frames.front().tag->msrc_gesture_id == 3);
   const std::vector<std::string> hostile = {
       "nonsense",
       "67666,0,0,2.5,0,0.5,2.5,nan,0.2,2.3,",
@@ -97,13 +100,13 @@ TEST_CASE("LineStream: every hostile line is counted and reported, and none is a
       "67666,0,0,2.5,0,0.5,2.5,0.3,0.2,2.3\x01,",
       std::string(LineStream::kMaxLineBytes + 1, '7'),
   };
-  for (const std::string& line : hostile) CHECK(!s.Feed(line));
+  for (const std::string& line : hostile) CHECK(s.Feed(line).frames.empty());
   CHECK(s.malformed() == hostile.size() + 1U);  // and the bad header
   CHECK(s.frames() == 2U);
   REQUIRE(!s.errors().empty());
   CHECK(s.errors().back().rfind("test:13: ", 0) == 0);  // the stream's own line number
   CHECK(s.errors()[2].find("not finite") != std::string::npos);
-  CHECK(s.Feed("67666,0,0,2.5,0,0.5,2.5,0.3,0.2,2.3,"));  // and it goes on
+  CHECK(s.Feed("67666,0,0,2.5,0,0.5,2.5,0.3,0.2,2.3,").frames.size() == 1U);  // and it goes on
 }
 
 TEST_CASE("live stream: an over-long or cut-off line is reported with its own number, a cut-off over-long last line too (issue 24)") {
@@ -194,16 +197,20 @@ std::vector<SpotEvent> RunLines(GngEngine& engine, const std::vector<std::string
   Resampler30 resampler;
   std::vector<TimedFrame> grid;
   std::vector<SpotEvent> events;
-  for (const std::string& line : lines) {
-    const std::optional<TimedFrame> f = s->Feed(line);
-    if (!f || !resampler.Push(*f, &grid)) continue;
-    for (const TimedFrame& g : grid) {
-      if (auto e = live.Push(g)) {
-        events.push_back(*e);
-        if (e->accepted) REQUIRE(engine.Reward(Reward::kGood) == Status::kOk);
+  auto give = [&](const StreamFrames& fed) {
+    REQUIRE(!fed.new_segment_at);  // one segment: these streams hold no header again
+    for (const TimedFrame& f : fed.frames) {
+      if (!resampler.Push(f, &grid)) continue;
+      for (const TimedFrame& g : grid) {
+        if (auto e = live.Push(g)) {
+          events.push_back(*e);
+          if (e->accepted) REQUIRE(engine.Reward(Reward::kGood) == Status::kOk);
+        }
       }
     }
-  }
+  };
+  for (const std::string& line : lines) give(s->Feed(line));
+  give(s->Finish());
   return events;
 }
 
@@ -289,10 +296,11 @@ TEST_CASE("live: spotting a recording and its wire lines gives the same spots") 
   Resampler30 rb;
   std::vector<SpotEvent> from_wire;
   for (const std::string& line : WireLines(rec, dir)) {
-    const std::optional<TimedFrame> f = s.Feed(line);
-    if (!f || !rb.Push(*f, &grid)) continue;
-    for (const TimedFrame& g : grid) {
-      if (auto e = live_b.Push(g)) from_wire.push_back(*e);
+    for (const TimedFrame& f : s.Feed(line).frames) {
+      if (!rb.Push(f, &grid)) continue;
+      for (const TimedFrame& g : grid) {
+        if (auto e = live_b.Push(g)) from_wire.push_back(*e);
+      }
     }
   }
   REQUIRE(from_file.size() == from_wire.size());

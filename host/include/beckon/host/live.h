@@ -4,7 +4,8 @@
 // -> the engine's decision. The same path serves `beckon spot FILE` and `--stream`, so a file
 // and the same file played into a socket are spotted identically.
 //
-//   LineStream (beckon-CSV text, line by line, malformed lines counted)
+//   LineStream (beckon-CSV text, line by line, malformed lines counted; StreamClock: a frame
+//               off the stream's own clock is dropped alone, a header again starts a segment)
 //     -> TimedFrame (timestamp, hand, hip centre, shoulder centre, tag)
 //     -> Resampler30 (onto t0 + round(k * 1e6 / 30), linear across gaps up to kMaxGapFrames)
 //     -> LiveSpotting (PushLive; a due spot is described, rejected or decided)
@@ -22,6 +23,7 @@
 #include "beckon/engine.h"
 #include "beckon/host/dataset.h"
 #include "beckon/host/live_io.h"
+#include "beckon/host/stream_clock.h"
 #include "beckon/host/streams.h"
 #include "beckon/spotter.h"
 
@@ -50,6 +52,12 @@ class Resampler30 {
   /// Appends the grid frames `in` completes to *out (cleared first). Frames at or before the
   /// previous one are ignored (returns false); so are unusable ones (counted).
   bool Push(const TimedFrame& in, std::vector<TimedFrame>* out);
+  /// A new segment (a new peer, a header again, a clock that went back): the grid starts at
+  /// the next frame; the counts go on.
+  void Restart() {
+    last_.reset();
+    pending_tag_.reset();
+  }
   std::size_t gaps() const { return gaps_; }
   /// Frames with an untracked, non-finite or out-of-range joint.
   std::size_t unusable() const { return unusable_; }
@@ -64,25 +72,54 @@ class Resampler30 {
   std::size_t gaps_ = 0;
 };
 
+/// What a line of a stream (or its end) gives on: frames in stream order, and where a new
+/// segment starts among them (the resampler and the spotter start again there).
+struct StreamFrames {
+  std::vector<TimedFrame> frames;
+  /// A new segment starts before frames[i] (i == frames.size(): after all of them).
+  std::optional<std::size_t> new_segment_at;
+  /// What happened to the stream's clock or segment, in words ("" if nothing): a clock that
+  /// moved, a header again.
+  std::string note;
+};
+
 /// A beckon-CSV stream read line by line: the first non-blank line is the header; every
 /// other line is one frame or a counted, reported error. Nothing a line holds can throw
-/// out of Feed.
+/// out of Feed. The frames follow the stream's own clock (StreamClock): a frame far ahead or
+/// far behind it is dropped alone, a repeated or earlier timestamp too, and a clock that
+/// really moved is followed from the next frame on. A header line again inside the stream
+/// (`beckon play` sends one before each file) starts a new segment.
 class LineStream {
  public:
   explicit LineStream(std::string name, Joint hand) : name_(std::move(name)), hand_(hand) {}
-  /// One line without its line end. Returns the frame it held, if any.
-  std::optional<TimedFrame> Feed(const std::string& line);
+  /// One line without its line end. Returns the frames it lets through: none, the frame it
+  /// held, or (when it confirms a frame held back as off the clock) that one and its own.
+  StreamFrames Feed(const std::string& line);
+  /// The end of the stream or of a peer's connection: a frame still held back is passed on
+  /// if it lies ahead of the clock, dropped (and counted) otherwise.
+  StreamFrames Finish();
   /// A line longer than this is refused unread (kMaxLineBytes), and counted.
   static constexpr std::size_t kMaxLineBytes = 64 * 1024;
 
   bool has_header() const { return !header_.empty(); }
   std::size_t lines() const { return line_; }
+  /// Frames passed on.
   std::size_t frames() const { return frames_; }
+  /// Every error: lines that held no frame, and frames dropped for their timestamp.
   std::size_t malformed() const { return malformed_; }
-  /// The last few errors, "NAME:LINE: reason".
+  /// Of the errors, the frames dropped for their timestamp (off the stream's clock).
+  std::size_t off_clock() const { return off_clock_; }
+  /// Times the stream's clock moved (ahead or back) and was followed.
+  std::uint64_t clock_jumps() const { return clock_.jumps(); }
+  /// New segments inside a connection: a header again, or a clock that went back.
+  std::size_t segments() const { return segments_; }
+  /// The last kKeptErrors errors, "NAME:LINE: reason" (malformed() counts them all).
   const std::vector<std::string>& errors() const { return errors_; }
+  static constexpr std::size_t kKeptErrors = 20;
   /// Records an error not tied to a line's content, with the number of the last line fed.
-  void Report(const std::string& reason);
+  void Report(const std::string& reason) { Report(line_, reason); }
+  /// Records an error of line `line`.
+  void Report(std::size_t line, const std::string& reason);
   /// A line that was not fed (too long, or cut off by the end of the stream) counts as a line:
   /// the error carries its own number, and the lines after it keep theirs.
   void SkipLine(const std::string& reason) {
@@ -92,17 +129,26 @@ class LineStream {
   /// A new peer: it sends a header again. The counts go on.
   void Restart() {
     header_.clear();
-    last_t_us_.reset();
+    clock_.Reset();
+    held_.reset();
   }
 
  private:
+  bool AcceptHeader(const std::string& text);
+  void Take(TimedFrame frame, StreamFrames* out);
+
   std::string name_;
   Joint hand_;
   std::string header_;
   std::size_t line_ = 0;
   std::size_t frames_ = 0;
   std::size_t malformed_ = 0;
-  std::optional<std::int64_t> last_t_us_;
+  std::size_t off_clock_ = 0;
+  std::size_t segments_ = 0;
+  StreamClock clock_;
+  std::size_t clock_line_ = 0;      ///< the line of the last frame passed on
+  std::optional<TimedFrame> held_;  ///< the frame the clock holds back
+  std::size_t held_line_ = 0;
   std::vector<std::string> errors_;
 };
 
@@ -173,7 +219,8 @@ float EnsureRejectionThreshold(GngEngine& engine, const Dataset& data, const Rej
 struct StreamHooks {
   /// A frame as read (`read`: tags, the trail) and the 30 Hz frames it completed.
   std::function<void(const TimedFrame& read, const std::vector<TimedFrame>& grid)> frame;
-  /// A (new) peer connected: the spotter forgets (LiveSpotting::Reset).
+  /// A (new) peer connected, or a new segment began inside the stream (a header again, a clock
+  /// that went back): the spotter forgets (LiveSpotting::Reset).
   std::function<void()> connected;
   /// After every event: what happened in words ("" for an ordinary line), with the counts.
   std::function<void(const std::string& what, const LineStream& lines, const Resampler30& resampler)> status;
@@ -181,10 +228,13 @@ struct StreamHooks {
   std::function<bool()> stop;
 };
 
-/// The read loop of a live stream: lines -> frames -> 30 Hz frames, malformed lines, stalls
-/// and disconnects counted and reported on stderr (the first 20 errors). A TCP source waits
-/// for the next peer after a disconnect, until `connections` peers have gone (0: forever);
-/// stdin ends the loop at its end. `lines` and `resampler` hold the counts afterwards.
+/// The read loop of a live stream: lines -> frames (on the stream's clock) -> 30 Hz frames,
+/// malformed lines, stalls and disconnects counted and reported on stderr: the first 20 errors
+/// as they come, then at every stall, disconnect and at the end how many more there were
+/// ("...and 256 more errors not shown (276 in all; the last: ...)"). A TCP source waits for the
+/// next peer after a disconnect (an idle peer let go counts as one), until `connections` peers
+/// have gone (0: forever); stdin ends the loop at its end. `lines` and `resampler` hold the
+/// counts afterwards.
 void RunStream(LineSource& source, bool tcp, int stall_ms, int connections, LineStream& lines, Resampler30& resampler,
                const StreamHooks& hooks);
 

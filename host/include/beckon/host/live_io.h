@@ -33,9 +33,13 @@ class LineSource {
     kDisconnected,  ///< the peer closed or reset mid-stream (a partial line is dropped, *line holds it)
     kConnected,     ///< a (new) peer connected (TCP)
     kEnd,           ///< stdin ended, or stop() was called
+    kIdle,          ///< a TCP peer sent no line for the idle time: it was disconnected (as kDisconnected)
   };
   /// Listens on the endpoint (TCP) or wraps stdin. Throws std::runtime_error if it cannot.
-  LineSource(const Endpoint& endpoint, std::size_t max_line, std::chrono::milliseconds stall);
+  /// `idle` > 0: a TCP peer that sends no complete line for this long (from its connection or
+  /// its last line) is disconnected, so that the next peer (the real sensor) gets the slot.
+  LineSource(const Endpoint& endpoint, std::size_t max_line, std::chrono::milliseconds stall,
+             std::chrono::milliseconds idle = std::chrono::milliseconds(0));
   ~LineSource();
   LineSource(const LineSource&) = delete;
   LineSource& operator=(const LineSource&) = delete;
@@ -43,6 +47,8 @@ class LineSource {
   Event Next(std::string* line);
   /// The port actually listened on (for port 0).
   int port() const { return port_; }
+  /// The idle time of a TCP peer (0: none).
+  std::chrono::milliseconds idle() const { return idle_; }
   /// After kDisconnected: the bytes of the partial line that was dropped (0: none), and
   /// whether it was already longer than max_line (its bytes were skipped, not kept).
   std::size_t partial_bytes() const { return partial_bytes_; }
@@ -50,6 +56,7 @@ class LineSource {
 
  private:
   bool Fill();  // reads more bytes into buf_; false on EOF/error
+  Event Drop(Event why, std::string* line);  // the peer's end: its partial line kept for partial_bytes()
   int listen_fd_ = -1;
   int fd_ = -1;
   int port_ = 0;
@@ -61,6 +68,8 @@ class LineSource {
   bool partial_too_long_ = false;
   std::size_t max_line_;
   std::chrono::milliseconds stall_;
+  std::chrono::milliseconds idle_;
+  std::chrono::steady_clock::time_point active_at_;  ///< the peer's connection or last line
   std::string buf_;
 };
 
