@@ -393,7 +393,7 @@ void RunStream(LineSource& source, bool tcp, int stall_ms, int connections, Line
         done = gone();
         char idle[32];
         std::snprintf(idle, sizeof idle, "%g", static_cast<double>(source.idle().count()) / 1e3);
-        what = std::string("no line for ") + idle + " s (--idle-s): disconnected, the slot is free; waiting for the next peer";
+        what = std::string("disconnected: no line for ") + idle + " s (--idle-s); the slot is free, waiting for the next peer";
         break;
       }
       case LineSource::Event::kConnected:

@@ -129,6 +129,10 @@ TEST_CASE("cli: one frame 10 s ahead costs that frame alone (before: 292 good fr
   const std::size_t at = 300;  // line 301
   const std::size_t comma = faulty[at].find(',');
   faulty[at] = std::to_string(std::stoll(faulty[at].substr(0, comma)) + 10000000) + faulty[at].substr(comma);
+  // The reference: the take without that frame (the 30 Hz grid interpolates across it).
+  std::vector<std::string> without = clean;
+  without.erase(without.begin() + static_cast<std::ptrdiff_t>(at));
+  const Spots want = SpotWire(dir, without, &err);
   const Spots got = SpotWire(dir, faulty, &err);
   INFO(err);
   const nlohmann::json report = StreamReport(err);
@@ -138,7 +142,8 @@ TEST_CASE("cli: one frame 10 s ahead costs that frame alone (before: 292 good fr
   CHECK(err.find("malformed: stdin:301: timestamp ") != std::string::npos);
   CHECK(got.summary["tags"] == base.summary["tags"]);
   CHECK(got.summary["f1"] == base.summary["f1"]);
-  CheckSameSpots(got, base);
+  CHECK(got.spots.size() == base.spots.size());
+  CheckSameSpots(got, want);
   CHECK(got.summary["stream"]["malformed"] == 1U);
 }
 
@@ -214,13 +219,13 @@ TEST_CASE("cli: a TCP peer that connects and sends nothing is let go after --idl
   const std::string err = Read(log);
   INFO(err);
   REQUIRE(status == 0);
-  CHECK(err.find("stream: no line for 0.5 s (--idle-s): disconnected, the slot is free") != std::string::npos);
+  CHECK(err.find("stream: disconnected: no line for 0.5 s (--idle-s); the slot is free") != std::string::npos);
   CHECK(Count(err, "stream: connected") == 2U);
   CheckSameSpots(Parse(Read(dir.Path("tcp.out"))), offline);
   // --help says what it does and its default.
   const beckon::test::CliResult help = RunCli("spot --help", dir);
-  CHECK(help.out.find("--idle-s") != std::string::npos);
-  CHECK(help.out.find("=10") != std::string::npos);
+  CHECK(help.out.find("--idle-s FLOAT:FLOAT in [0 - 86400]=10\n") != std::string::npos);
+  CHECK(help.out.find("a peer that sends no line for this many seconds is disconnected") != std::string::npos);
 }
 
 TEST_CASE("cli: --robot-out - beside the spot lines is refused; --reject-scale with an existing model is said unused") {

@@ -333,7 +333,7 @@ TEST_CASE("live: a TCP peer that sends nothing is let go after the idle time, an
   const auto last_line = Clock::now();
   REQUIRE(second.Next(&line) == LineSource::Event::kIdle);
   CHECK(Clock::now() - last_line >= idle);
-  CHECK(second.partial_bytes() == 7U);
+  CHECK(second.partial_bytes() == 9U);  // "1000,0,0,"
   ::close(quiet);
 }
 
