@@ -168,7 +168,7 @@ TEST_CASE("cli: every error is counted, and those not printed are said with the 
   CHECK(got.summary["stream"]["frames"] == 639U);
 }
 
-TEST_CASE("cli: spotting is identical offline, piped and over TCP; play's files are segments, nothing spotted at the seam") {
+TEST_CASE("cli: spotting is identical offline, piped and over TCP, and play's files are segments, nothing spotted at the seam") {
   const TempDir dir;
   int status = -1;
   const Spots offline = Parse(Sh(dir, kCli + " spot --json" + kTrain + " " + kPush + " " + kBeat + " 2>/dev/null", &status));
@@ -228,7 +228,7 @@ TEST_CASE("cli: a TCP peer that connects and sends nothing is let go after --idl
   CHECK(help.out.find("a peer that sends no line for this many seconds is disconnected") != std::string::npos);
 }
 
-TEST_CASE("cli: --robot-out - beside the spot lines is refused; --reject-scale with an existing model is said unused") {
+TEST_CASE("cli: --robot-out - beside the spot lines is refused, and --reject-scale with an existing model is said unused") {
   const TempDir dir;
   beckon::test::CliResult r = RunCli("spot" + kTrain + " --robot-out - " + kPush, dir);
   CHECK(r.status == 1);

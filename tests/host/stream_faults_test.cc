@@ -53,7 +53,7 @@ TEST_CASE("StreamClock: a frame far ahead or far behind is dropped alone, the cl
   }
 }
 
-TEST_CASE("StreamClock: a repeated or slightly earlier timestamp is dropped at once; two outliers in a row each alone") {
+TEST_CASE("StreamClock: a repeated or slightly earlier timestamp is dropped at once, and two outliers in a row each alone") {
   StreamClock c;
   CHECK(c.Push(Grid(0)).pass());
   CHECK(c.Push(Grid(1)).pass());
@@ -70,7 +70,7 @@ TEST_CASE("StreamClock: a repeated or slightly earlier timestamp is dropped at o
   CHECK(c.last() == Grid(3));
 }
 
-TEST_CASE("StreamClock: a clock that moved is followed after one frame, ahead or back; a pause at 1 Hz is no fault") {
+TEST_CASE("StreamClock: a clock that moved is followed after one frame, ahead or back, and a pause at 1 Hz is no fault") {
   StreamClock c;
   for (std::int64_t k = 0; k < 5; ++k) CHECK(c.Push(Grid(k)).pass());
   CHECK(c.Push(Grid(4) + 10000000).hold);  // the sensor paused 10 s
@@ -337,7 +337,7 @@ TEST_CASE("live: a TCP peer that sends nothing is let go after the idle time, an
   ::close(quiet);
 }
 
-TEST_CASE("live: RunStream lets a silent peer go and spots the sensor behind it; the idle peer is counted as gone") {
+TEST_CASE("live: RunStream lets a silent peer go and spots the sensor behind it, and the idle peer is counted as gone") {
   const Recording rec = ReadRecording(kPush);
   std::string wire;
   for (const std::string& line : Wire(rec)) wire += line + "\n";
