@@ -15,11 +15,11 @@
 #include <thread>
 #include <vector>
 
-#include "beckon/host/dataset.h"
-#include "beckon/host/live.h"
-#include "beckon/host/live_io.h"
-#include "beckon/host/stream_clock.h"
-#include "beckon/host/streams.h"
+#include "datasets/dataset.h"
+#include "formats/live_io.h"
+#include "formats/streams.h"
+#include "live/live.h"
+#include "live/stream_clock.h"
 
 namespace beckon::host {
 namespace {
