@@ -27,6 +27,16 @@ if(BECKON_NODE AND BECKON_CHROMIUM)
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(teach_web_visible PROPERTIES TIMEOUT 600 LABELS "browser;teach"
     ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}" SKIP_REGULAR_EXPRESSION "SKIPPED: ")
+  # One MSRC-12 subject at the page (teach --person p06, pretrained on the other nine): taught
+  # in fewer than 100 presses, then 9 in 10 of the next 10 performances of each gesture right.
+  # SKIPPED where ../shared/data is missing.
+  add_test(NAME teach_web_visible_msrc12
+    COMMAND ${BECKON_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/teach_visible.test.mjs
+            --beckon $<TARGET_FILE:beckon> --artifacts ${CMAKE_BINARY_DIR}/artifacts
+            --data ${PROJECT_SOURCE_DIR}/../shared/data/msrc12 --person p06 --after 10
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(teach_web_visible_msrc12 PROPERTIES TIMEOUT 600 LABELS "browser;teach"
+    ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}" SKIP_REGULAR_EXPRESSION "SKIPPED: ")
   # Issue 10: beckon play -> teach --stream over loopback TCP, spotted and rewarded on the page.
   add_test(NAME teach_web_stream
     COMMAND ${BECKON_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/teach_stream.test.mjs
@@ -49,7 +59,7 @@ if(BECKON_NODE AND BECKON_CHROMIUM)
   set_tests_properties(teach_web_status PROPERTIES TIMEOUT 600 LABELS "teach;browser"
     ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}" SKIP_REGULAR_EXPRESSION "SKIPPED: ")
 else()
-  foreach(name IN ITEMS teach_web teach_web_visible teach_web_stream teach_web_layout teach_web_status)
+  foreach(name IN ITEMS teach_web teach_web_visible teach_web_visible_msrc12 teach_web_stream teach_web_layout teach_web_status)
     beckon_skipped_test(${name} "needs node and chromium (and npm ci in tests/web)")
     set_tests_properties(${name} PROPERTIES LABELS browser)
   endforeach()

@@ -116,5 +116,5 @@ export async function setup(name, url) {
     console.log(`SKIPPED: ${name}: playwright-core is not installed: run \`npm ci\` in ${dir}`);
     process.exit(0);
   }
-  return { dir, beckon, artifacts, chromium, chromiumPath };
+  return { dir, beckon, artifacts, chromium, chromiumPath, arg };
 }

@@ -1,11 +1,16 @@
 // A person teaches all three gestures through the page, with `beckon teach`'s defaults, the way
-// beyond-the-paper.md's `visible` teacher would: from what the page shows only (where the turtle
-// ends, and the goal markers), good when it ended visibly closer (by more than a pixel, 0.022
-// units, as the simulated teacher's --margin) to the goal than the previous time that gesture
-// was performed, bad otherwise, done within 0.5 units; a gesture is taught when
-// three performances in a row end within 0.5. Issue 9 asks for fewer than 100 presses in total.
+// the simulated `visible` teacher would (people/simulated_teacher.h): from what the page shows
+// only (where the turtle ends, and the goal markers), good when it ended visibly closer (by more
+// than a pixel, 0.022 units, as the simulated teacher's --margin) to the goal than the previous
+// time that gesture was performed, bad otherwise, done within 0.5 units; a gesture is taught
+// when three performances in a row end within 0.5. Fewer than 100 presses in total.
+// With --after N the person then performs each gesture N times more, answering the same way,
+// and at least 9 in 10 of those must end within 0.5: taught stays taught.
 //
 //   node teach_visible.test.mjs --beckon build/host/bin/beckon [--artifacts DIR]
+//        [--data DIR --person ID] [--after N]
+//   --data ../shared/data/msrc12 --person p06 --after 10: one MSRC-12 subject at the page, the
+//   GNG pretrained on the other nine (teach --person); skipped where DIR is missing.
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
@@ -13,8 +18,16 @@ import process from 'node:process';
 
 import { checker, freePort, launchBrowser, pageUrl, requireFiles, settled, setup, startBeckon } from './harness.mjs';
 
-const { beckon, artifacts, chromium, chromiumPath } = await setup('teach_visible.test', import.meta.url);
+const { beckon, artifacts, chromium, chromiumPath, arg } = await setup('teach_visible.test', import.meta.url);
 requireFiles([['beckon', beckon], ['chromium', chromiumPath]], 'teach_visible.test');
+const data = arg('--data', 'ideal');
+const person = arg('--person', '');
+const afterCount = Number(arg('--after', '0'));
+if (data !== 'ideal' && !fs.existsSync(data)) {
+  console.log(`SKIPPED: teach_visible.test: needs ${data} (the recorded data beside the repository)`);
+  process.exit(0);
+}
+const name = person ? `${path.basename(data)}-${person}` : path.basename(data);
 
 const result = checker();
 const { check } = result;
@@ -23,14 +36,15 @@ const kMargin = 0.022;  // one pixel of turtlesim's 500 px window
 const kMaxPresses = 100;
 const work = fs.mkdtempSync(path.join(os.tmpdir(), 'beckon-teach-visible-'));
 const port = await freePort();
-const server = startBeckon(beckon, port, ['--data', 'ideal', '--seed', '1']);  // teach's defaults otherwise
+// teach's defaults otherwise
+const server = startBeckon(beckon, port, ['--data', data, ...(person ? ['--person', person] : []), '--seed', '1']);
 let context = null;
 try {
   await server.ready;
   context = await launchBrowser(chromium, chromiumPath, path.join(work, 'profile'));
   const page = context.pages()[0] || await context.newPage();
   await page.goto(pageUrl(port));
-  await page.waitForFunction(() => document.getElementById('s-dataset').textContent.startsWith('ideal'));
+  await page.waitForFunction((d) => document.getElementById('s-dataset').textContent.startsWith(d), data);
   const learner = await page.textContent('#s-learner');
   check(learner.includes('few-rewards') && learner.includes('monotone'), `the page shows the preset and its rule (“${learner}”)`);
   // The goal markers the page draws (world coordinates).
@@ -39,37 +53,47 @@ try {
 
   let presses = 0;
   let seq = 0;
-  const taught = {};
-  for (const [key, gesture] of [['1', 'come_closer'], ['2', 'go_away'], ['3', 'stop']]) {
+  const gestures = [['1', 'come_closer'], ['2', 'go_away'], ['3', 'stop']];
+  const previous = {};
+  for (const [, gesture] of gestures) previous[gesture] = spawn;
+  // One performance and the person's answer to what the page shows: 'd', 'g' or 'b'.
+  const perform = async (key, gesture) => {
     const goal = { x: goals[gesture].abs_x, y: goals[gesture].abs_y };
-    let previous = spawn;
+    // As a person: press once the page takes gestures again (the last reward has landed).
+    await page.waitForFunction((g) => !document.getElementById(`g-${g}`).disabled, gesture);
+    await page.keyboard.press(key);
+    seq += 1;
+    const p = await settled(page, seq);
+    const now = Math.hypot(p.x - goal.x, p.y - goal.y);
+    const before = Math.hypot(previous[gesture].x - goal.x, previous[gesture].y - goal.y);
+    const answer = now <= kTolerance ? 'd' : now < before - kMargin ? 'g' : 'b';
+    previous[gesture] = { x: p.x, y: p.y };
+    await page.waitForFunction(() => !document.getElementById('r-good').disabled);
+    await page.keyboard.press(answer);
+    presses += 1;
+    await page.waitForFunction((n) => document.querySelectorAll('#history li').length >= Math.min(n, 30), presses);
+    return answer;
+  };
+  for (const [key, gesture] of gestures) {
     let streak = 0;
     let own = 0;
     while (streak < 3 && presses < kMaxPresses) {
-      // As a person: press once the page takes gestures again (the last reward has landed).
-      await page.waitForFunction((g) => !document.getElementById(`g-${g}`).disabled, gesture);
-      await page.keyboard.press(key);
-      seq += 1;
-      const p = await settled(page, seq);
-      const now = Math.hypot(p.x - goal.x, p.y - goal.y);
-      const before = Math.hypot(previous.x - goal.x, previous.y - goal.y);
-      const answer = now <= kTolerance ? 'd' : now < before - kMargin ? 'g' : 'b';
-      previous = { x: p.x, y: p.y };
-      streak = answer === 'd' ? streak + 1 : 0;
-      await page.waitForFunction(() => !document.getElementById('r-good').disabled);
-      await page.keyboard.press(answer);
-      presses += 1;
+      streak = (await perform(key, gesture)) === 'd' ? streak + 1 : 0;
       own += 1;
-      await page.waitForFunction((n) => document.querySelectorAll('#history li').length >= Math.min(n, 30), presses);
     }
-    taught[gesture] = own;
     check(streak === 3, `“${gesture}” is taught: three performances in a row end within ${kTolerance} (${own} presses)`);
   }
   check(presses < kMaxPresses, `all three gestures taught through the page in ${presses} presses (< ${kMaxPresses})`);
   const state = await page.evaluate(async () => (await fetch('/api/state')).json());
   check(state.gestures.every((g) => g.trained), 'the page\'s table shows every gesture trained');
   fs.mkdirSync(artifacts, { recursive: true });
-  await page.screenshot({ path: path.join(artifacts, 'teach-visible.png'), fullPage: true });
+  await page.screenshot({ path: path.join(artifacts, `teach-visible-${name}.png`), fullPage: true });
+  // Taught stays taught: the next performances of each gesture, answered the same way.
+  for (const [key, gesture] of afterCount > 0 ? gestures : []) {
+    let within = 0;
+    for (let i = 0; i < afterCount; ++i) within += (await perform(key, gesture)) === 'd' ? 1 : 0;
+    check(within * 10 >= afterCount * 9, `afterwards ${within} of the next ${afterCount} performances of “${gesture}” end within ${kTolerance} (at least 9 in 10)`);
+  }
 
   // Undo, as a person who pressed the wrong key: take back a "done", the node is untrained
   // again and the same decision waits for a reward.
