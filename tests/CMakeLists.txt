@@ -2,6 +2,25 @@
 # only for the host; target-only checks live in tests/target. tests/trace builds the example
 # learning loop for both and compares their decisions; tests/consumer is a separate project
 # built against the installed package.
+
+# beckon_unity_groups(<target> <folder> "<a b c>" "<d e>" ...): the target's <folder>/<name>_test.cc
+# files compiled one unit per group (doctest and the headers parsed once per unit, not per file:
+# about half the build time). Files whose file-local helpers share a name (two Person(), two
+# kTake) go in different groups; a file in no group is compiled on its own.
+function(beckon_unity_groups target folder)
+  set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+  foreach(group IN LISTS ARGN)
+    string(REPLACE " " ";" names "${group}")
+    list(GET names 0 first)
+    foreach(name IN LISTS names)
+      set_source_files_properties(${folder}/${name}_test.cc TARGET_DIRECTORY ${target} PROPERTIES UNITY_GROUP ${first})
+    endforeach()
+  endforeach()
+endfunction()
+# The core suites' groups, on the host (tests/core) and on the targets (tests/target).
+set(BECKON_CORE_TEST_GROUPS "bad_input descriptor engine few_rewards gng learner spotter"
+                            "model_image learning model_store models statistics")
+
 if(BECKON_BARE_METAL)
   add_subdirectory(target)
   add_subdirectory(trace)

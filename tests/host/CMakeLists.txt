@@ -3,21 +3,13 @@ file(GLOB BECKON_HOST_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 list(APPEND BECKON_HOST_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cc
   ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_entries.cc)  # fuzz_regression_test.cc replays through these
 add_executable(host_tests ${BECKON_HOST_TEST_SOURCES})
-# Compiled in four units of five files (doctest, nlohmann-json and the harness headers once per
-# unit: the suite builds in about half the time). Files whose file-local helpers share a name
-# (kTake, IdealData, MsrcRow) are in different units; a file in no unit is compiled alone.
-set_target_properties(host_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
-foreach(group IN ITEMS
-    "cli_model teach dataset experiment streams"
-    "cli_words simulated_teacher live plot streams_limits"
-    "harden_cli tolerance turtlesim model_store_host fuzz_regression"
-    "cli_live teach_server cli_simulate")
-  string(REPLACE " " ";" names "${group}")
-  list(GET names 0 first)
-  foreach(name IN LISTS names)
-    set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/${name}_test.cc PROPERTIES UNITY_GROUP ${first})
-  endforeach()
-endforeach()
+# Four units of about five files (tests/CMakeLists.txt, beckon_unity_groups): same-named
+# file-local helpers (kTake, IdealData, MsrcRow) are in different groups.
+beckon_unity_groups(host_tests ${CMAKE_CURRENT_SOURCE_DIR}
+  "cli_model teach dataset experiment streams"
+  "cli_words simulated_teacher live plot streams_limits"
+  "harden_cli tolerance turtlesim model_store_host fuzz_regression"
+  "cli_live teach_server cli_simulate")
 target_link_libraries(host_tests PRIVATE beckon_host doctest::doctest beckon_warnings beckon_sanitizers)
 target_compile_definitions(host_tests PRIVATE
   BECKON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -13,6 +13,7 @@ configure_file(${BECKON_DOCTEST_HEADER} ${CMAKE_CURRENT_BINARY_DIR}/doctest_incl
 
 file(GLOB BECKON_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/core/*_test.cc)
 add_executable(core_tests_target target_main.cc ${BECKON_CORE_TEST_SOURCES})
+beckon_unity_groups(core_tests_target ${PROJECT_SOURCE_DIR}/tests/core ${BECKON_CORE_TEST_GROUPS})
 beckon_target_image(core_tests_target HOSTED)
 target_include_directories(core_tests_target SYSTEM PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/doctest_include)
 target_include_directories(core_tests_target PRIVATE ${PROJECT_SOURCE_DIR}/tests/core)
