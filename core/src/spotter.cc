@@ -12,6 +12,16 @@ Status SpotterConfig::Validate() const {
   if (smooth_frames < 1U || smooth_frames > kSpotMaxSmooth) return Status::kInvalidConfig;
   if (max_frames > kWindowFrames || min_frames < 8U || min_frames > max_frames) return Status::kInvalidConfig;
   if (centre != SpotCentre::kPeak && centre != SpotCentre::kMidpoint) return Status::kInvalidConfig;
+  if (mode != SpotMode::kExtension && mode != SpotMode::kFollow) return Status::kInvalidConfig;
+  if (!(rise_min > 0.0F && rise_min <= 10.0F)) return Status::kInvalidConfig;
+  if (!(rise_share >= 0.0F && rise_share <= 1.0F)) return Status::kInvalidConfig;
+  if (!(end_share > 0.0F && end_share <= 1.0F)) return Status::kInvalidConfig;
+  if (!(stop_share >= 0.0F && stop_share <= 1.0F)) return Status::kInvalidConfig;
+  if (!(still_speed > 0.0F && still_speed <= 100.0F)) return Status::kInvalidConfig;
+  if (!(range_start > 0.0F && range_start <= 10.0F)) return Status::kInvalidConfig;
+  if (still_frames < 1U || still_frames > kWindowFrames) return Status::kInvalidConfig;
+  if (hold_frames < 1U || hold_frames > kWindowFrames) return Status::kInvalidConfig;
+  if (lead_frames > kWindowFrames) return Status::kInvalidConfig;
   if (reserved != 0U) return Status::kInvalidConfig;
   return Status::kOk;
 }
@@ -29,6 +39,16 @@ void Spotter::Reset() {
   peak_ = mean_ = 0.0F;
   torso_count_ = torso_head_ = extension_count_ = extension_head_ = pending_head_ = pending_count_ = 0;
   open_ = false;
+  for (Hand& h : hands_) {
+    h.position = Vec3::Zero();
+    h.velocity = Vec3::Zero();
+    h.rest = 0.0F;
+    h.seen = false;
+  }
+  valley_ = base_ = 0.0F;
+  range_ = config().range_start;
+  still_ = 0;
+  have_valley_ = false;
 }
 
 namespace {
@@ -47,7 +67,16 @@ Status CheckJoint(const Vec3& p, float bound) {
 Status Spotter::Check(const SpotterFrame& frame) const {
   const SpotterConfig& c = config();
   const float bound = c.max_abs_coordinate_m;
-  BECKON_TRY(CheckJoint(frame.hand, bound));
+  if (c.mode == SpotMode::kFollow) {
+    // Either hand may be untracked, not both; a tracked one must be plausible.
+    const Status right = CheckJoint(frame.hand_right, bound);
+    const Status left = CheckJoint(frame.hand_left, bound);
+    if (right != Status::kOk && right != Status::kUntrackedFrame) return right;
+    if (left != Status::kOk && left != Status::kUntrackedFrame) return left;
+    if (right != Status::kOk && left != Status::kOk) return Status::kUntrackedFrame;
+  } else {
+    BECKON_TRY(CheckJoint(frame.hand, bound));
+  }
   BECKON_TRY(CheckJoint(frame.hip_centre, bound));
   BECKON_TRY(CheckJoint(frame.shoulder_centre, bound));
   if (!((frame.shoulder_centre - frame.hip_centre).norm() >= c.min_torso_m)) return Status::kInputOutOfRange;
@@ -105,12 +134,105 @@ void Spotter::Close(std::uint32_t last, std::uint32_t now) {
   ++pending_count_;
 }
 
+// kFollow's constants: how fast the rest extension follows (per frame, towards the current
+// one): down at once-ish, up quickly while the hand is still outside a segment (a hand held
+// out becomes the new rest pose), otherwise slowly (about ten seconds); the smoothing of
+// positions and velocities; and the person's range, adapted at every segment's end.
+namespace {
+constexpr float kRestDown = 0.3F;
+constexpr float kRestStill = 0.05F;
+constexpr float kRestDrift = 1.0F / 300.0F;
+constexpr float kPositionSmooth = 0.2F;
+constexpr float kVelocitySmooth = 0.3F;
+constexpr float kRangeAdapt = 0.2F;
+constexpr float kRangeMin = 0.2F;
+constexpr float kRangeMax = 1.5F;
+constexpr std::uint32_t kFollowWarmup = 9;  // frames before segments may open
+}  // namespace
+
+// One kFollow frame (already counted: frames_ is now + 1). Returns true with *due set when a
+// segment ended with this frame.
+bool Spotter::FollowFrame(const SpotterFrame& frame, float torso, Spot* due) {
+  const SpotterConfig& c = config();
+  const std::uint32_t now = frames_ - 1U;
+  float activation = -1e30F;
+  float speed = 0.0F;
+  bool any = false;
+  const Vec3* joints[2] = {&frame.hand_right, &frame.hand_left};
+  for (std::size_t i = 0; i < 2; ++i) {
+    const Vec3& p = *joints[i];
+    if (p[0] == 0.0F && p[1] == 0.0F && p[2] == 0.0F) continue;  // untracked: this hand waits
+    Hand& h = hands_[i];
+    const Vec3 q = (p - frame.hip_centre) / torso;
+    if (!h.seen) {
+      h.position = q;
+      h.velocity = Vec3::Zero();
+      h.rest = q.norm();
+      h.seen = true;
+      continue;
+    }
+    const Vec3 before = h.position;
+    h.position += kPositionSmooth * (q - h.position);
+    h.velocity += kVelocitySmooth * ((h.position - before) * kFrameRateHz - h.velocity);
+    const float e = h.position.norm();
+    const float v = h.velocity.norm();
+    const float rate = e < h.rest ? kRestDown : (!open_ && v < c.still_speed) ? kRestStill : kRestDrift;
+    h.rest += rate * (e - h.rest);
+    if (e - h.rest > activation) activation = e - h.rest;
+    if (v > speed) speed = v;
+    any = true;
+  }
+  if (!any || now < kFollowWarmup) return false;
+  mean_ = activation;
+  if (!open_) {
+    if (!have_valley_ || activation < valley_) valley_ = activation;
+    have_valley_ = true;
+    const float share = c.rise_share * range_;
+    if (activation > valley_ + (share > c.rise_min ? share : c.rise_min)) {
+      open_ = true;
+      first_ = peak_frame_ = now;
+      peak_ = activation;
+      base_ = valley_;
+      still_ = 0;
+    }
+    return false;
+  }
+  if (activation > peak_) {
+    peak_ = activation;
+    peak_frame_ = now;
+  }
+  const float rise = peak_ - base_;
+  const float fell = rise > 0.0F ? (peak_ - activation) / rise : 0.0F;
+  still_ = speed < c.still_speed ? static_cast<std::uint16_t>(still_ + (still_ < 0xFFFFU ? 1U : 0U)) : 0U;
+  const bool ended = fell >= c.end_share || (still_ >= c.still_frames && fell > c.stop_share) || still_ >= c.hold_frames ||
+                     now - first_ + 1U >= c.max_frames;
+  if (!ended) return false;
+  open_ = false;
+  valley_ = activation;
+  if (now - first_ + 1U < c.min_frames) return false;
+  range_ += kRangeAdapt * (rise - range_);
+  if (range_ < kRangeMin) range_ = kRangeMin;
+  if (range_ > kRangeMax) range_ = kRangeMax;
+  Spot s;
+  s.first = first_ > c.lead_frames ? first_ - c.lead_frames : 0U;
+  s.last = now;
+  s.centre = peak_frame_;
+  s.due = now;
+  s.peak = peak_;
+  *due = s;
+  return true;
+}
+
 Status Spotter::Push(const SpotterFrame& frame, Spot* due, bool* is_due) {
   BECKON_TRY(Check(frame));
   const SpotterConfig& c = config();
   const std::uint32_t now = frames_;
   ++frames_;
   const float torso = TorsoMedian((frame.shoulder_centre - frame.hip_centre).norm());
+  if (c.mode == SpotMode::kFollow) {
+    *is_due = FollowFrame(frame, torso, due);
+    return Status::kOk;
+  }
   extension_[extension_head_] = (frame.hand - frame.hip_centre).norm() / torso;
   extension_head_ = static_cast<std::uint16_t>((extension_head_ + 1U) % c.smooth_frames);
   if (extension_count_ < c.smooth_frames) ++extension_count_;

@@ -11,7 +11,14 @@ namespace beckon::cli {
 
 void AddLiveOptions(CLI::App& app, LiveOptions& o) {
   const char* g = "Spotting (beyond-the-paper §3)";
-  app.add_option("--open", o.open, "a movement starts when the hand is this many torso lengths from the hip centre")
+  app.add_option("--spotter", o.spotter,
+                 "follow: either hand against the person's own rest pose and range, decided when the movement ends "
+                 "(the segment is described); extension: one hand's extension against --open / --close, the window "
+                 "centred on the peak, decided when that window is complete (issue 10's)")
+      ->check(CLI::IsMember({"follow", "extension"}))->capture_default_str()->group(g);
+  app.add_option("--lead-frames", o.lead_frames, "follow: frames before a movement's start that its description includes")
+      ->check(CLI::Range(0, 150))->capture_default_str()->group(g);
+  app.add_option("--open", o.open, "extension: a movement starts when the hand is this many torso lengths from the hip centre")
       ->check(CLI::Range(0.01, 10.0))->capture_default_str()->group(g);
   app.add_option("--close", o.close, "... and ends below this many (hysteresis; <= --open)")
       ->check(CLI::Range(0.01, 10.0))->capture_default_str()->group(g);
@@ -52,6 +59,8 @@ SpotterConfig MakeSpotterConfig(const LiveOptions& o) {
   c.min_frames = static_cast<std::uint16_t>(o.min_frames);
   c.max_frames = static_cast<std::uint16_t>(o.max_frames);
   c.centre = o.centre == "midpoint" ? SpotCentre::kMidpoint : SpotCentre::kPeak;
+  c.mode = o.spotter == "extension" ? SpotMode::kExtension : SpotMode::kFollow;
+  c.lead_frames = static_cast<std::uint16_t>(o.lead_frames);
   if (c.Validate() != Status::kOk) throw std::invalid_argument("spotter settings: need --close <= --open and --min-frames <= --max-frames");
   return c;
 }

@@ -22,6 +22,8 @@ struct LiveOptions {
   int min_frames = 12;
   int max_frames = 150;
   std::string centre = "peak";
+  std::string spotter = "follow";
+  int lead_frames = 30;
   double reject_quantile = 1.0;
   double reject_scale = 1.0;
   bool no_reject = false;

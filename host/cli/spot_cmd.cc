@@ -38,23 +38,25 @@ struct Printer {
   bool json = false;
   double origin_s = 0.0;
   void Header() const {
-    if (!json) std::printf("%-24s %9s %9s %5s %8s  %-8s %-12s %s\n", "file", "start_s", "decide_s", "node", "distance", "verdict", "gesture", "reward");
+    if (!json) std::printf("%-24s %9s %9s %5s %8s  %-8s %-12s %s\n", "file", "start_s", "decide_s", "node", "distance", "decision", "tag", "reward");
   }
-  void Spot(const std::string& file, const host::SpotEvent& e, const std::string& gesture, const std::string& reward) const {
+  // `tag`: the recording's label of the repetition the spot's window holds (what the person
+  // did, known to the evaluation only); the decision is node, action and accepted.
+  void Spot(const std::string& file, const host::SpotEvent& e, const std::string& tag, const std::string& reward) const {
     if (json) {
       nlohmann::json j = {{"file", file}, {"start_s", e.start_s - origin_s}, {"centre_s", e.centre_s - origin_s},
                           {"decision_s", e.decision_s - origin_s},
                           {"distance", e.distance}, {"accepted", e.accepted}};
       j["node"] = e.accepted ? nlohmann::json(e.node) : nlohmann::json(nullptr);
       if (e.accepted) j["action"] = {{"x", e.decision.action.x}, {"y", e.decision.action.y}, {"theta", e.decision.action.theta}};
-      if (!gesture.empty()) j["gesture"] = gesture;
+      if (!tag.empty()) j["tag"] = tag;
       if (!reward.empty()) j["reward"] = std::stoi(reward);
       if (e.status != Status::kOk) j["status"] = StatusName(e.status);
       std::printf("%s\n", j.dump().c_str());
     } else {
       std::printf("%-24s %9.3f %9.3f %5s %8.3f  %-8s %-12s %s\n", file.c_str(), e.start_s - origin_s, e.decision_s - origin_s,
                   e.accepted ? std::to_string(e.node).c_str() : "-", e.distance, e.accepted ? "accepted" : "unknown",
-                  gesture.empty() ? "-" : gesture.c_str(), reward.empty() ? "-" : reward.c_str());
+                  tag.empty() ? "-" : tag.c_str(), reward.empty() ? "-" : reward.c_str());
     }
     std::fflush(stdout);
   }
@@ -117,6 +119,7 @@ void AddSpot(CLI::App& app) {
     std::vector<std::string> files;
     std::string stream;
     bool json = false;
+    bool per_file = false;
     bool learn = true;
     std::uint64_t seed = 1;
     int pretrain_epochs = 50;
@@ -131,15 +134,18 @@ void AddSpot(CLI::App& app) {
       "spot",
       "Find gestures in continuous recordings (each FILE is one stream) or in a live stream of beckon-CSV\n"
       "lines, and reject movements that are none of the taught gestures. The GNG is pretrained on the\n"
-      "tagged windows of the recordings in --train; the rejection threshold is a quantile of those\n"
-      "windows' nearest-node distances. A spotter follows the hand's extension from the body (in torso\n"
-      "lengths) and centres a 150-frame window on each movement; the decision comes when that window is\n"
-      "complete, about 2.5 s after the movement's peak. One line (--json: one object) per spotted gesture:\n"
-      "file, start and decision time, node, nearest distance, accepted or unknown. Accepted spots of a\n"
-      "tagged stream are rewarded by the goal teacher (learned); unknown ones never move the robot and are\n"
-      "never learned. With tags, a last line {\"summary\": {...}}: precision, recall, F1, latency\n"
-      "(beyond-the-paper §3: a tag is detected when a spot's decision comes within 3 s after it and its\n"
-      "window contains it).\n\n"
+      "movements the spotter finds around the tags of the recordings in --train; the rejection threshold is a\n"
+      "quantile of their nearest-node distances. The spotter (--spotter follow) follows either hand against\n"
+      "the person's own rest pose and range, adapted as the stream goes, and decides when the movement ends:\n"
+      "the segment is described (--descriptor statistics: both hands in a body frame). --spotter extension\n"
+      "--descriptor instants is issue 10's spotter with the paper's descriptor (a 150-frame window centred on\n"
+      "the peak, decided when it is complete). One line (--json: one object) per spotted movement: file,\n"
+      "start and decision time, the decision (node, action, accepted or unknown), the nearest distance, and\n"
+      "the recording's tag of that repetition. Accepted spots of a tagged stream are rewarded by the goal\n"
+      "teacher (learned); unknown ones never move the robot and are never learned. With tags, a last line\n"
+      "{\"summary\": {...}}: precision, recall, F1 (detection), accepted_f1 (what moves the robot: a vocabulary\n"
+      "tag counts only when its spot is accepted), latency median and p90 (beyond-the-paper §3: a tag is\n"
+      "detected when a spot's decision comes within 3 s after it and its segment contains it).\n\n"
       "--model FILE keeps the pretrained model and its rejection threshold: pretrained on --train and saved\n"
       "when FILE does not exist yet, loaded (no --train needed) when it does, saved back at the end.\n\n"
       "Example:  beckon spot --train ../shared/data/msrc12 --train-subjects p01,p02,p03,p04,p05 \\\n"
@@ -170,13 +176,10 @@ void AddSpot(CLI::App& app) {
       ->check(CLI::IsMember({"spotted", "tags"}))->capture_default_str();
   AddLiveOptions(*cmd, args->live);
   AddEngineOptions(*cmd, args->engine);
-  AddDataOptions(*cmd, args->data_options);
+  AddDataOptions(*cmd, args->data_options, "statistics");  // issue 21: spot defaults to the best descriptor
+  cmd->add_flag("--per-file", args->per_file, "with tags: the summary's figures for each file too (\"files\")");
   cmd->callback([args, cmd] {
     if (args->files.empty() == args->stream.empty()) throw std::invalid_argument("give recordings to spot in, or --stream, not both");
-    if (args->data_options.descriptor == "statistics") {
-      throw std::invalid_argument("--descriptor statistics cannot spot yet: a live frame carries the followed hand, the hip "
-                                  "and the shoulder centre only; use --descriptor instants");
-    }
     host::DatasetOptions dopt = MakeDatasetOptions(args->data_options);
     const host::Joint hand = LiveHand(dopt);
     dopt.joint = host::JointChoice::Named(hand);
@@ -297,15 +300,31 @@ void AddSpot(CLI::App& app) {
       std::fprintf(stderr, "%s\n", report.dump().c_str());
     }
     if (!tags.empty()) {
-      const host::SpotScore s = host::Evaluate(tags, spots);
-      const nlohmann::json j = {{"summary",
-                                 {{"tags", s.tags}, {"in_vocabulary_tags", s.in_vocabulary},
-                                  {"out_of_vocabulary_tags", s.out_of_vocabulary}, {"spotted", s.spotted},
-                                  {"precision", s.precision}, {"recall", s.recall}, {"f1", s.f1},
-                                  {"latency_median_s", s.latency_median_s},
-                                  {"accepted_in_vocabulary", s.accepted_in_vocabulary},
-                                  {"rejected_out_of_vocabulary", s.rejected_out_of_vocabulary}}}};
-      std::printf("%s\n", j.dump().c_str());
+      auto figures = [](const host::SpotScore& s) {
+        return nlohmann::json{{"tags", s.tags}, {"in_vocabulary_tags", s.in_vocabulary},
+                              {"out_of_vocabulary_tags", s.out_of_vocabulary}, {"spotted", s.spotted},
+                              {"matched", s.matched}, {"precision", s.precision}, {"recall", s.recall}, {"f1", s.f1},
+                              {"latency_median_s", s.latency_median_s}, {"latency_p90_s", s.latency_p90_s},
+                              {"accepted", s.accepted}, {"accepted_precision", s.accepted_precision},
+                              {"accepted_recall", s.accepted_recall}, {"accepted_f1", s.accepted_f1},
+                              {"accepted_in_vocabulary", s.accepted_in_vocabulary},
+                              {"rejected_out_of_vocabulary", s.rejected_out_of_vocabulary}};
+      };
+      nlohmann::json summary = figures(host::Evaluate(tags, spots));
+      if (args->per_file) {
+        std::vector<std::string> names;
+        for (const host::EvalTag& t : tags) {
+          if (std::find(names.begin(), names.end(), t.file) == names.end()) names.push_back(t.file);
+        }
+        nlohmann::json files = nlohmann::json::array();
+        for (const std::string& n : names) {
+          nlohmann::json f = figures(host::EvaluateFile(tags, spots, n));
+          f["file"] = n;
+          files.push_back(f);
+        }
+        summary["files"] = files;
+      }
+      std::printf("%s\n", nlohmann::json{{"summary", summary}}.dump().c_str());
     }
     if (!args->model.empty() && !args->no_save) {
       host::FileModelStore(args->model).Save(*engine);

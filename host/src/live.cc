@@ -32,6 +32,17 @@ bool Usable(const SpotterFrame& f, float bound) {
 }
 
 Vec3 Lerp(const Vec3& a, const Vec3& b, float t) { return (1.0F - t) * a + t * b; }  // exact at t = 0 and 1
+bool Untracked(const Vec3& p) { return p[0] == 0.0F && p[1] == 0.0F && p[2] == 0.0F; }
+// An optional joint: interpolated where both ends track it, else untracked (zero).
+Vec3 LerpJoint(const Vec3& a, const Vec3& b, float t) { return Untracked(a) || Untracked(b) ? Vec3::Zero() : Lerp(a, b, t); }
+// An optional joint must be plausible where tracked (an absurd value must not reach the
+// interpolation either); untracked, it is zero.
+Vec3 Plausible(const Vec3& p, float bound) {
+  for (int i = 0; i < 3; ++i) {
+    if (!(std::fabs(p[i]) <= bound)) return Vec3::Zero();
+  }
+  return p;
+}
 
 std::int64_t GridTime(std::int64_t t0, std::int64_t k) {
   return t0 + (k * 2000000 + kResampleRateHz) / (2 * kResampleRateHz);  // as Track::TimeOfFrame
@@ -47,10 +58,23 @@ std::vector<TimedFrame> LiveFrames(const Recording& recording, Joint hand) {
     throw std::invalid_argument(recording.path + ": spotting needs " + std::string(JointName(hand)) +
                                 ", HIP_CENTER and SHOULDER_CENTER (or SPINE_SHOULDER)");
   }
+  // Both hands and both shoulders when the recording has them (the person spotter and the
+  // statistics descriptor read them); absent, they stay untracked.
+  const std::optional<std::size_t> hl = recording.JointIndex(Joint::kHandLeft);
+  const std::optional<std::size_t> hr = recording.JointIndex(Joint::kHandRight);
+  const std::optional<std::size_t> sl = recording.JointIndex(Joint::kShoulderLeft);
+  const std::optional<std::size_t> sr = recording.JointIndex(Joint::kShoulderRight);
   std::vector<TimedFrame> frames(recording.frame_count());
   for (std::size_t k = 0; k < frames.size(); ++k) {
     frames[k].t_us = recording.timestamps_us[k];
-    frames[k].joints = {JointAt(recording, k, h), JointAt(recording, k, hip), JointAt(recording, k, shoulder)};
+    SpotterFrame& f = frames[k].joints;
+    f.hand = JointAt(recording, k, h);
+    f.hip_centre = JointAt(recording, k, hip);
+    f.shoulder_centre = JointAt(recording, k, shoulder);
+    f.hand_left = JointAt(recording, k, hl);
+    f.hand_right = JointAt(recording, k, hr);
+    f.shoulder_left = JointAt(recording, k, sl);
+    f.shoulder_right = JointAt(recording, k, sr);
   }
   for (const Tag& tag : recording.tags) {  // on the nearest frame, like a beckon-CSV cell
     auto it = std::lower_bound(recording.timestamps_us.begin(), recording.timestamps_us.end(), tag.timestamp_us);
@@ -64,11 +88,15 @@ std::vector<TimedFrame> LiveFrames(const Recording& recording, Joint hand) {
   return frames;
 }
 
-bool Resampler30::Push(const TimedFrame& in, std::vector<TimedFrame>* out) {
+bool Resampler30::Push(const TimedFrame& in_frame, std::vector<TimedFrame>* out) {
   out->clear();
-  if (!Usable(in.joints, max_abs_m_)) {
+  if (!Usable(in_frame.joints, max_abs_m_)) {
     ++unusable_;
     return false;
+  }
+  TimedFrame in = in_frame;
+  for (Vec3* j : {&in.joints.hand_left, &in.joints.hand_right, &in.joints.shoulder_left, &in.joints.shoulder_right}) {
+    *j = Plausible(*j, max_abs_m_);
   }
   if (last_ && in.t_us <= last_->t_us) return false;
   if (!last_) {
@@ -94,9 +122,15 @@ bool Resampler30::Push(const TimedFrame& in, std::vector<TimedFrame>* out) {
     const float a = static_cast<float>(static_cast<double>(t - last_->t_us) / static_cast<double>(in.t_us - last_->t_us));
     TimedFrame f;
     f.t_us = t;
-    f.joints.hand = Lerp(last_->joints.hand, in.joints.hand, a);
-    f.joints.hip_centre = Lerp(last_->joints.hip_centre, in.joints.hip_centre, a);
-    f.joints.shoulder_centre = Lerp(last_->joints.shoulder_centre, in.joints.shoulder_centre, a);
+    const SpotterFrame& p = last_->joints;
+    const SpotterFrame& q = in.joints;
+    f.joints.hand = Lerp(p.hand, q.hand, a);
+    f.joints.hip_centre = Lerp(p.hip_centre, q.hip_centre, a);
+    f.joints.shoulder_centre = Lerp(p.shoulder_centre, q.shoulder_centre, a);
+    f.joints.hand_left = LerpJoint(p.hand_left, q.hand_left, a);
+    f.joints.hand_right = LerpJoint(p.hand_right, q.hand_right, a);
+    f.joints.shoulder_left = LerpJoint(p.shoulder_left, q.shoulder_left, a);
+    f.joints.shoulder_right = LerpJoint(p.shoulder_right, q.shoulder_right, a);
     out->push_back(f);
   }
   // A tag rides on the next grid frame (evaluation uses the tag's own time).
@@ -177,12 +211,14 @@ std::optional<SpotEvent> LiveSpotting::Push(const TimedFrame& frame) {
   if (!due) return std::nullopt;
   SpotEvent e;
   e.spot = spot;
+  const bool follow = spotter_.config().mode == SpotMode::kFollow;
   e.start_s = static_cast<double>(times_[spot.first]) / 1e6;
   e.centre_s = static_cast<double>(times_[spot.centre]) / 1e6;
   e.decision_s = static_cast<double>(frame.t_us) / 1e6;
-  e.window_first_s = static_cast<double>(times_[spot.due + 1U - kWindowFrames]) / 1e6;
+  // What the decision describes: the segment (kFollow), or the window centred on its peak.
+  e.window_first_s = static_cast<double>(times_[follow ? spot.first : spot.due + 1U - kWindowFrames]) / 1e6;
   Descriptor xi;
-  e.status = engine_.Describe(&xi);
+  e.status = follow ? engine_.DescribeLast(SpotFrames(spot), &xi) : engine_.Describe(&xi);
   if (e.status != Status::kOk) return e;
   const float d_sq = NearestDistanceSq(engine_.model(), xi);
   e.distance = d_sq < 0.0F ? -1.0 : std::sqrt(static_cast<double>(d_sq));
@@ -301,9 +337,9 @@ Dataset SpottedDataset(const std::string& name, const std::vector<std::string>& 
   d.descriptor = options.descriptor;
   auto engine = std::make_unique<GngEngine>();  // only its window: the spotter's frames
   EngineConfig window_config;
-  window_config.descriptor.frame = options.descriptor.frame;  // what PushLive puts in the window
-  DescriptorScratch scratch{};
-  ScalingAccumulator acc;
+  window_config.descriptor = options.descriptor;  // what PushLive puts in the window, and how it is described
+  for (float& scale : window_config.descriptor.features.scale) scale = 1.0F;  // raw descriptors only
+  const bool follow = spotter_config.mode == SpotMode::kFollow;
   // Why nothing was usable, said in the error (issue 24: it named no reason).
   std::size_t unreadable = 0;
   std::string first_unreadable;
@@ -342,19 +378,32 @@ Dataset SpottedDataset(const std::string& name, const std::vector<std::string>& 
         if (PushLive(*engine, spotter, g.joints, &spot, &due) != Status::kOk) continue;
         times.push_back(g.t_us);
         if (!due) continue;
-        const std::optional<std::size_t> tag =
-            TagForSpot(tags, file, times[spot.due + 1U - kWindowFrames], times[spot.centre], g.t_us);
+        const std::optional<std::size_t> tag = TagForSpot(
+            tags, file, times[follow ? spot.first : spot.due + 1U - kWindowFrames], times[spot.centre], g.t_us);
         Sample s;
-        if (!tag || ExtractInstants(engine->window(), options.descriptor, scratch, &s.raw) != Status::kOk) continue;
+        if (!tag) continue;
+        const Status described =
+            follow ? engine->DescribeLastUnscaled(SpotFrames(spot), &s.raw) : engine->DescribeUnscaled(&s.raw);
+        if (described != Status::kOk) continue;
         s.type = gesture[*tag];
         s.origin = file + " spot at " + std::to_string(static_cast<double>(g.t_us - rec.timestamps_us.front()) / 1e6) + " s";
-        acc.Add(s.raw);
         d.samples.push_back(std::move(s));
       }
     }
     usable_frames += frames.size() - resampler.unusable();
   }
-  if (d.samples.empty() || acc.Ranges(options.scaling, &d.descriptor.ranges) != Status::kOk) {
+  bool scaled = false;
+  if (!d.samples.empty()) {
+    std::vector<const Descriptor*> raws;
+    for (const Sample& s : d.samples) raws.push_back(&s.raw);
+    try {
+      FitScaling(raws, options.scaling, name, &d.descriptor);
+      scaled = true;
+    } catch (const std::runtime_error&) {
+      scaled = false;
+    }
+  }
+  if (!scaled) {
     const std::size_t readable = files.size() - unreadable;
     std::string why;
     if (readable == 0) {
@@ -414,10 +463,30 @@ SpotScore Evaluate(const std::vector<EvalTag>& tags, const std::vector<EvalSpot>
     std::sort(latencies.begin(), latencies.end());
     const std::size_t n = latencies.size();
     s.latency_median_s = n % 2 == 1 ? latencies[n / 2] : 0.5 * (latencies[n / 2 - 1] + latencies[n / 2]);
+    const std::size_t rank = (9 * n + 9) / 10;  // ceil(0.9 n), at least 1
+    s.latency_p90_s = latencies[std::min(n, std::max<std::size_t>(rank, 1)) - 1];
   }
   s.accepted_in_vocabulary = share(accepted_in, s.in_vocabulary);
   s.rejected_out_of_vocabulary = share(rejected_out, s.out_of_vocabulary);
+  for (const EvalSpot& p : spots) s.accepted += p.accepted ? 1U : 0U;
+  s.accepted_precision = share(accepted_in, s.accepted);
+  s.accepted_recall = s.accepted_in_vocabulary;
+  s.accepted_f1 = s.accepted_precision + s.accepted_recall > 0.0
+                      ? 2.0 * s.accepted_precision * s.accepted_recall / (s.accepted_precision + s.accepted_recall)
+                      : 0.0;
   return s;
+}
+
+SpotScore EvaluateFile(const std::vector<EvalTag>& tags, const std::vector<EvalSpot>& spots, const std::string& file) {
+  std::vector<EvalTag> t;
+  std::vector<EvalSpot> p;
+  for (const EvalTag& x : tags) {
+    if (x.file == file) t.push_back(x);
+  }
+  for (const EvalSpot& x : spots) {
+    if (x.file == file) p.push_back(x);
+  }
+  return Evaluate(t, p);
 }
 
 }  // namespace beckon::host

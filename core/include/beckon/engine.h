@@ -118,6 +118,28 @@ class Engine {
     return ExtractInstants(window_, config_.descriptor, scratch_, out);
   }
 
+  /// The scaled descriptor of the last `frames` frames (a spotted segment, SpotFrames): the
+  /// statistics descriptor describes exactly those (at most the frames its window holds, at
+  /// least kMinStatisticsFrames, else kWindowNotFull); the paper's descriptor always describes
+  /// its whole, full window. Same scratch use as Describe; writes *out only on success.
+  Status DescribeLast(std::size_t frames, Descriptor* out) {
+    Descriptor raw;
+    BECKON_TRY(DescribeLastUnscaled(frames, &raw));
+    *out = ScaleDescriptor(raw, config_.descriptor);
+    return Status::kOk;
+  }
+  /// DescribeLast before scaling.
+  Status DescribeLastUnscaled(std::size_t frames, Descriptor* out) {
+#if BECKON_WITH_STATISTICS
+    if (config_.descriptor.kind == DescriptorKind::kStatistics) {
+      const std::size_t n = frames < body_.size() ? frames : body_.size();
+      return ExtractStatistics(body_, n, stats_scratch_, out);
+    }
+#endif
+    (void)frames;
+    return DescribeUnscaled(out);
+  }
+
   /// Decides on an already scaled descriptor (the harness path: datasets are descriptors).
   Status DecideOn(const Descriptor& xi, Decision* out) {
     BECKON_TRY(CheckVector(xi, config_.max_abs_descriptor));

@@ -37,6 +37,20 @@ inline constexpr std::size_t kSpotTorsoFrames = 63;  ///< torso lengths the medi
 /// and one waits at most kWindowFrames / 2 frames, so at most 75 / 8 + 1 = 10 wait at once.
 inline constexpr std::size_t kSpotMaxPending = 12;
 
+/// How segments are found.
+enum class SpotMode : std::uint8_t {
+  /// Issue 10's spotter: one hand's extension from the hip against fixed thresholds in torso
+  /// lengths, the window centred on the movement's peak, due when that window is complete.
+  kExtension,
+  /// Issue 22's: follows the person. Both hands (whichever moves; one may be untracked), each
+  /// relative to its own rest pose, which adapts online; a segment opens when the activation
+  /// rises by a share of the person's own range above the last valley, and ends when the hands
+  /// stop (after a fall from the peak, or held still at it) or fall back most of the way, so no
+  /// return to rest is needed between repetitions. Due at the segment's end: the decision
+  /// describes the segment (first - lead_frames .. due).
+  kFollow,
+};
+
 /// Which frame of a segment the window is centred on.
 enum class SpotCentre : std::uint8_t {
   kPeak,      ///< default: the frame of the largest mean extension (a tag marks the action point)
@@ -61,23 +75,53 @@ struct SpotterConfig {
   /// Segments longer than this many frames are split. min_frames..kWindowFrames.
   std::uint16_t max_frames = static_cast<std::uint16_t>(kWindowFrames);
   SpotCentre centre = SpotCentre::kPeak;
-  std::uint8_t reserved = 0;  ///< explicit padding
+  SpotMode mode = SpotMode::kExtension;
+
+  // kFollow only (activations are in torso lengths above the hand's own rest extension).
+  /// A segment opens when the activation rises this much above the last valley ... (0, 10]
+  float rise_min = 0.15F;
+  /// ... or this share of the person's range (the mean prominence of their segments), if more. [0, 1]
+  float rise_share = 0.4F;
+  /// A segment ends once the activation fell back this share of its rise ... (0, 1]
+  float end_share = 0.9F;
+  /// ... or the hands were still for still_frames after falling this share ... [0, 1]
+  float stop_share = 0.3F;
+  /// A hand is still below this speed (torso lengths per second, smoothed). (0, 100]
+  float still_speed = 0.3F;
+  /// The range a new stream starts with (torso lengths). (0, 10]
+  float range_start = 0.6F;
+  /// Frames of stillness that end a segment after a fall. 1..kWindowFrames
+  std::uint16_t still_frames = 4;
+  /// Frames of stillness that end a segment without a fall (held at the peak). 1..kWindowFrames
+  std::uint16_t hold_frames = 12;
+  /// Frames before the segment's opening that its description includes. 0..kWindowFrames
+  std::uint16_t lead_frames = 30;
+  std::uint16_t reserved = 0;  ///< explicit padding
 
   Status Validate() const;
 };
-static_assert(sizeof(SpotterConfig) == 24, "SpotterConfig has no implicit padding");
+static_assert(sizeof(SpotterConfig) == 56, "SpotterConfig has no implicit padding");
 
-/// One frame of the stream: the joint the descriptor follows and the two the spotter scales
-/// by. Metres, sensor space; an all-zero joint is untracked.
+/// One frame of the stream: the joint the paper's descriptor follows (`hand`), the two the
+/// spotter scales by, and what kFollow and the statistics descriptor read (both hands, both
+/// shoulders). Metres, sensor space; an all-zero joint is untracked. kExtension reads hand,
+/// hip and shoulder centre; kFollow hip and shoulder centre and whichever hands are tracked
+/// (at least one).
 struct SpotterFrame {
   Vec3 hand = Vec3::Zero();
   Vec3 hip_centre = Vec3::Zero();
   Vec3 shoulder_centre = Vec3::Zero();
+  Vec3 hand_left = Vec3::Zero();
+  Vec3 hand_right = Vec3::Zero();
+  Vec3 shoulder_left = Vec3::Zero();
+  Vec3 shoulder_right = Vec3::Zero();
 };
 
-/// A spotted movement whose window is complete.
+/// A spotted movement whose window is complete (kExtension), or that ended (kFollow).
 struct Spot {
-  std::uint32_t first = 0;   ///< first frame of the segment
+  /// First frame of the segment (kFollow: of its description, lead_frames before it opened,
+  /// never before frame 0); the description is first..due.
+  std::uint32_t first = 0;
   std::uint32_t last = 0;    ///< last frame of the segment
   std::uint32_t centre = 0;  ///< the window's centre frame
   /// The frame at which it became due: the last frame of its window. centre + kWindowFrames/2
@@ -120,6 +164,16 @@ class Spotter {
  private:
   float TorsoMedian(float torso);
   void Close(std::uint32_t last, std::uint32_t now);
+  bool FollowFrame(const SpotterFrame& frame, float torso, Spot* due);
+
+  // kFollow: per hand (0 right, 1 left) a smoothed position (relative to the hip centre, torso
+  // lengths), a smoothed velocity (torso lengths per second) and the rest extension.
+  struct Hand {
+    Vec3 position;
+    Vec3 velocity;
+    float rest;
+    bool seen;
+  };
 
   // Every member starts all zero, so that a static Spotter lives in .bss rather than carrying a
   // 984-byte initial image in flash (.data); until Init, config() is the default config.
@@ -129,6 +183,9 @@ class Spotter {
     c.open_ratio = c.close_ratio = c.max_abs_coordinate_m = c.min_torso_m = 0.0F;
     c.smooth_frames = c.min_frames = c.max_frames = 0U;
     c.centre = static_cast<SpotCentre>(0);
+    c.mode = static_cast<SpotMode>(0);
+    c.rise_min = c.rise_share = c.end_share = c.stop_share = c.still_speed = c.range_start = 0.0F;
+    c.still_frames = c.hold_frames = c.lead_frames = 0U;
     return c;
   }
   SpotterConfig config_ = Zeroed();
@@ -150,6 +207,13 @@ class Spotter {
   std::uint16_t pending_head_ = 0;
   std::uint16_t pending_count_ = 0;
   bool open_ = false;
+  // kFollow
+  Hand hands_[2];  // set by Reset (zero bytes in static storage before Init)
+  float valley_ = 0.0F;
+  float base_ = 0.0F;
+  float range_ = 0.0F;
+  std::uint16_t still_ = 0;
+  bool have_valley_ = false;
 };
 
 /// The hand relative to the hip centre in torso lengths (DescriptorFrame::kBody). The frame
@@ -158,16 +222,44 @@ inline Vec3 BodyRelative(const SpotterFrame& frame) {
   return (frame.hand - frame.hip_centre) / (frame.shoulder_centre - frame.hip_centre).norm();
 }
 
-/// Feeds one frame to the spotter and its hand to the engine's window, both or neither, so
-/// the window always holds the frames the spotter counted. The engine's own bounds apply too
-/// (to the body-relative position with DescriptorFrame::kBody: a hand more than
-/// max_abs_coordinate_m torso lengths from the hip is refused, one on the hip is untracked).
+#if BECKON_WITH_STATISTICS
+/// The joints of a SpotterFrame the statistics descriptor reads.
+inline BodyFrame ToBodyFrame(const SpotterFrame& f) {
+  BodyFrame b;
+  b.hand_left = f.hand_left;
+  b.hand_right = f.hand_right;
+  b.shoulder_left = f.shoulder_left;
+  b.shoulder_right = f.shoulder_right;
+  b.shoulder_centre = f.shoulder_centre;
+  b.hip_centre = f.hip_centre;
+  return b;
+}
+#endif
+
+/// Feeds one frame to the spotter and to the engine's window, both or neither, so the window
+/// always holds the frames the spotter counted: the followed hand (the paper's descriptor), or
+/// the body joints (DescriptorKind::kStatistics, Engine::PushBody; then every one of them
+/// must be tracked). The engine's own bounds apply too (to the body-relative position with
+/// DescriptorFrame::kBody: a hand more than max_abs_coordinate_m torso lengths from the hip is
+/// refused, one on the hip is untracked).
 template <class Model>
 Status PushLive(Engine<Model>& engine, Spotter& spotter, const SpotterFrame& frame, Spot* due, bool* is_due) {
   BECKON_TRY(spotter.Check(frame));
+#if BECKON_WITH_STATISTICS
+  if (engine.config().descriptor.kind == DescriptorKind::kStatistics) {
+    BECKON_TRY(engine.PushBody(ToBodyFrame(frame)));
+    return spotter.Push(frame, due, is_due);
+  }
+#endif
   const bool body = engine.config().descriptor.frame == DescriptorFrame::kBody;
   BECKON_TRY(engine.PushFrame(body ? BodyRelative(frame) : frame.hand));
   return spotter.Push(frame, due, is_due);
+}
+
+/// The frames a spot's decision describes: first..due, at most kWindowFrames.
+inline std::size_t SpotFrames(const Spot& s) {
+  const std::uint32_t n = s.due - s.first + 1U;
+  return n > kWindowFrames ? kWindowFrames : static_cast<std::size_t>(n);
 }
 
 // ---------------------------------------------------------------------------------------------

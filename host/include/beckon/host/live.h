@@ -221,13 +221,21 @@ struct EvalSpot {
 struct SpotScore {
   std::size_t tags = 0, in_vocabulary = 0, out_of_vocabulary = 0, spotted = 0, matched = 0;
   double precision = 0.0, recall = 0.0, f1 = 0.0, latency_median_s = 0.0;
+  double latency_p90_s = 0.0;               ///< nearest-rank 90th percentile of the same latencies
   double accepted_in_vocabulary = 0.0;      ///< share of vocabulary tags matched by an accepted spot
   double rejected_out_of_vocabulary = 0.0;  ///< share of other tags no accepted spot matches
+  /// What moves the robot: F1 of the accepted spots against the vocabulary tags (a vocabulary
+  /// tag counts only when its spot is accepted; every other accepted spot, whether it matched
+  /// an out-of-vocabulary tag or none, is a false alarm).
+  std::size_t accepted = 0;  ///< accepted spots
+  double accepted_precision = 0.0, accepted_recall = 0.0, accepted_f1 = 0.0;
 };
 
 /// Matches spots to tags (per file, each tag in time order takes the earliest free spot that
 /// qualifies) and scores them. Precision and recall count every tag (the spotter does not
 /// know the vocabulary); latency is decision time minus tag time over matched tags.
 SpotScore Evaluate(const std::vector<EvalTag>& tags, const std::vector<EvalSpot>& spots);
+/// Evaluate over one file's tags and spots.
+SpotScore EvaluateFile(const std::vector<EvalTag>& tags, const std::vector<EvalSpot>& spots, const std::string& file);
 
 }  // namespace beckon::host
