@@ -31,6 +31,11 @@ void AddLiveOptions(CLI::App& app, LiveOptions& o) {
   app.add_option("--reject-quantile", o.reject_quantile,
                  "threshold = this quantile of the training windows' nearest-node distances ...")
       ->check(CLI::Range(0.01, 1.0))->capture_default_str()->group(r);
+  app.add_option("--reject-from", o.reject_from,
+                 "the distances the threshold is taken from: new-people (each training person's windows against a GNG "
+                 "pretrained on the others: how far a person the network never saw sits) or training (against the GNG "
+                 "itself, issue 10's)")
+      ->check(CLI::IsMember({"new-people", "training"}))->capture_default_str()->group(r);
   app.add_option("--reject-scale", o.reject_scale, "... times this")->check(CLI::Range(0.01, 100.0))->capture_default_str()->group(r);
   app.add_flag("--no-reject", o.no_reject, "accept every spotted movement (the faithful engine has no rejection)")->group(r);
   const char* s = "Live stream";
@@ -70,6 +75,7 @@ host::RejectOptions MakeRejectOptions(const LiveOptions& o) {
   r.enabled = !o.no_reject;
   r.quantile = o.reject_quantile;
   r.scale = o.reject_scale;
+  r.leave_one_out = o.reject_from == "new-people";
   return r;
 }
 

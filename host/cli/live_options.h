@@ -24,7 +24,8 @@ struct LiveOptions {
   std::string centre = "peak";
   std::string spotter = "follow";
   int lead_frames = 30;
-  double reject_quantile = 1.0;
+  double reject_quantile = 0.95;
+  std::string reject_from = "new-people";
   double reject_scale = 1.0;
   bool no_reject = false;
   int stall_ms = 2000;

@@ -229,10 +229,14 @@ std::optional<SpotEvent> LiveSpotting::Push(const TimedFrame& frame) {
   return e;
 }
 
-float PretrainForSpotting(GngEngine& engine, const Dataset& data, int epochs, std::uint64_t seed,
-                          const RejectOptions& reject) {
-  std::vector<std::size_t> order(data.samples.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+namespace {
+// Pretrains on the samples whose index `keep` accepts, `epochs` shuffled passes.
+template <class Keep>
+void PretrainOn(GngEngine& engine, const Dataset& data, int epochs, std::uint64_t seed, Keep keep) {
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < data.samples.size(); ++i) {
+    if (keep(i)) order.push_back(i);
+  }
   Rng data_rng(seed, 0x59A7);
   for (int e = 0; e < epochs; ++e) {
     Shuffle(order, data_rng);
@@ -242,7 +246,50 @@ float PretrainForSpotting(GngEngine& engine, const Dataset& data, int epochs, st
       }
     }
   }
-  const float threshold = RejectionThresholdFor(engine, data, reject);
+}
+
+// "P1_1_3_p06.csv spot at 3.2 s" -> "p06"; "" when the name carries no person.
+std::string PersonOfOrigin(const std::string& origin) {
+  const std::string file = origin.substr(0, origin.find(' '));
+  std::string stem = file.substr(file.find_last_of('/') + 1);
+  stem = stem.substr(0, stem.rfind('.'));
+  const std::size_t at = stem.rfind("_p");
+  return at == std::string::npos ? std::string() : stem.substr(at + 1);
+}
+}  // namespace
+
+std::optional<float> LeaveOneOutThreshold(const GngEngine& engine, const Dataset& data, int epochs, std::uint64_t seed,
+                                          const RejectOptions& reject) {
+  std::vector<std::string> person(data.samples.size());
+  std::vector<std::string> people;
+  for (std::size_t i = 0; i < data.samples.size(); ++i) {
+    person[i] = PersonOfOrigin(data.samples[i].origin);
+    if (std::find(people.begin(), people.end(), person[i]) == people.end()) people.push_back(person[i]);
+  }
+  if (people.size() < 2) return std::nullopt;
+  std::vector<float> d_sq;
+  auto held = std::make_unique<GngEngine>();
+  for (const std::string& p : people) {
+    if (held->Init(engine.config(), seed) != Status::kOk) throw std::runtime_error("invalid engine configuration");
+    PretrainOn(*held, data, epochs, seed, [&](std::size_t i) { return person[i] != p; });
+    for (std::size_t i = 0; i < data.samples.size(); ++i) {
+      if (person[i] == p) d_sq.push_back(std::max(0.0F, NearestDistanceSq(held->model(), data.samples[i].scaled)));
+    }
+  }
+  float threshold = 0.0F;
+  if (RejectionThreshold(d_sq.data(), d_sq.size(), static_cast<float>(reject.quantile), static_cast<float>(reject.scale),
+                         &threshold) != Status::kOk) {
+    throw std::invalid_argument("cannot derive a rejection threshold (quantile in (0, 1], scale in (0, 100])");
+  }
+  return threshold;
+}
+
+float PretrainForSpotting(GngEngine& engine, const Dataset& data, int epochs, std::uint64_t seed,
+                          const RejectOptions& reject) {
+  std::optional<float> loo;
+  if (reject.leave_one_out) loo = LeaveOneOutThreshold(engine, data, epochs, seed, reject);  // before: engine is fresh
+  PretrainOn(engine, data, epochs, seed, [](std::size_t) { return true; });
+  const float threshold = loo ? *loo : RejectionThresholdFor(engine, data, reject);
   if (engine.SetRejectionThreshold(threshold) != Status::kOk) throw std::runtime_error("the rejection threshold is out of range");
   return threshold;
 }

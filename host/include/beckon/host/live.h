@@ -108,6 +108,11 @@ class LineStream {
 
 struct RejectOptions {
   bool enabled = true;
+  /// How the pretraining distances are measured: leave-one-person-out (each training person's
+  /// windows against a GNG pretrained on the other people's, so the threshold measures how far
+  /// a person the network never saw sits; needs two people or more in the data, else
+  /// `training`), or `training` (the windows against the GNG pretrained on all of them, issue 10).
+  bool leave_one_out = true;
   /// Threshold = this quantile of the pretraining windows' nearest-node distances ...
   double quantile = 1.0;
   /// ... times this.
@@ -156,9 +161,16 @@ class LiveSpotting {
 
 /// Pretrains `engine` (already Init'ed) on the dataset's samples, `epochs` shuffled passes,
 /// then sets the engine's rejection threshold from their nearest-node distances
-/// (RejectionThresholdFor) and returns it.
+/// (RejectionThresholdFor; with reject.leave_one_out, LeaveOneOutThreshold) and returns it.
 float PretrainForSpotting(GngEngine& engine, const Dataset& data, int epochs, std::uint64_t seed,
                           const RejectOptions& reject);
+
+/// The threshold from leave-one-person-out distances: for each person of `data` (MSRC-12's
+/// _pNN of the sample's file), an engine like `engine` (its config and seed) pretrained on the
+/// others' samples; reject.quantile of all held-out distances, times reject.scale. nullopt
+/// when the data holds fewer than two people.
+std::optional<float> LeaveOneOutThreshold(const GngEngine& engine, const Dataset& data, int epochs, std::uint64_t seed,
+                                          const RejectOptions& reject);
 
 /// The rejection threshold for `engine` as it is now: reject.quantile of the dataset's
 /// nearest-node distances, times reject.scale. Throws std::invalid_argument if it cannot.
