@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <utility>
 
 #include "beckon/engine.h"
 #include "beckon/spotter.h"
@@ -372,6 +373,158 @@ TEST_CASE("IsUnknown: far from every node is unknown, near a node is not, an emp
   CHECK(!IsUnknown(*model, near, 0.2F));
   CHECK(IsUnknown(*model, near, 0.05F));
   CHECK(IsUnknown(*model, Descriptor::Constant(0.5F), 0.2F));  // 0.3 * sqrt(20) from both
+}
+
+// --- SpotMode::kFollow (issue 22) -------------------------------------------------------------
+
+SpotterConfig FollowConfig() {
+  SpotterConfig c;
+  c.mode = SpotMode::kFollow;
+  return c;
+}
+
+// Both hands: the right one at `right` torso lengths from the hip, the left at `left`; `mirror`
+// swaps the hands and negates x (a mirror image of the person).
+SpotterFrame Body(float right, float left, bool mirror = false) {
+  SpotterFrame f;
+  f.hip_centre = Vec3(0.0F, 0.0F, 2.5F);
+  f.shoulder_centre = Vec3(0.0F, 0.5F, 2.5F);
+  Vec3 r = f.hip_centre + Vec3(0.6F, 0.8F, 0.0F) * (0.5F * right);
+  Vec3 l = f.hip_centre + Vec3(-0.6F, 0.8F, 0.0F) * (0.5F * left);
+  if (mirror) {
+    r[0] = -r[0];
+    l[0] = -l[0];
+    std::swap(r, l);
+  }
+  f.hand_right = r;
+  f.hand_left = l;
+  f.hand = r;
+  return f;
+}
+
+TEST_CASE("follow spotter: one movement of either hand, one spot, due when it has ended, describing it") {
+  for (int hand = 0; hand < 2; ++hand) {
+    CAPTURE(hand);
+    Spotter s;
+    REQUIRE(s.Init(FollowConfig()) == Status::kOk);
+    Due d[4];
+    auto bump = [hand](std::uint32_t k) {
+      const float e = Profile(k, 100, 45, 1.6F);
+      return hand == 0 ? Body(e, 0.8F) : Body(0.8F, e);
+    };
+    const int n = Run(s, 400, bump, d, 4);
+    REQUIRE(n == 1);
+    const Spot& spot = d[0].spot;
+    CHECK(spot.due == d[0].at);             // decided at once, at the movement's end ...
+    CHECK(spot.due >= 100U + 45U / 2U);     // ... after its peak ...
+    CHECK(spot.due <= 100U + 45U + 12U);    // ... within a few frames of its end
+    CHECK(spot.centre >= 100U + 15U);
+    CHECK(spot.centre <= 100U + 35U);
+    CHECK(spot.first <= 100U);              // the description starts before the movement
+    CHECK(SpotFrames(spot) == spot.due - spot.first + 1U);
+  }
+}
+
+TEST_CASE("follow spotter: thresholds follow the person: a small movement from a raised rest is spotted") {
+  // Rest at 1.1 torso lengths (a person who keeps the hand forward), movements to 1.45 only: the
+  // extension spotter's fixed 1.2 / 1.08 never closes (it only splits the stream at max_frames);
+  // the follow spotter spots each of the three.
+  auto small = [](std::uint32_t k) {
+    float e = 1.1F;
+    for (std::uint32_t start : {100U, 200U, 300U}) {
+      if (k >= start && k < start + 45U) e = 1.1F + (Profile(k, start, 45, 1.15F) - 0.8F);
+    }
+    return Body(e, 0.8F);
+  };
+  Spotter follow;
+  REQUIRE(follow.Init(FollowConfig()) == Status::kOk);
+  Due d[8];
+  CHECK(Run(follow, 420, small, d, 8) == 3);
+  Spotter extension;
+  REQUIRE(extension.Init(SpotterConfig{}) == Status::kOk);
+  CHECK(Run(extension, 420, small, d, 8) < 3);
+}
+
+TEST_CASE("follow spotter: repetitions back to back, the arm held out between them, are each spotted") {
+  // Out to 1.7, back only to 1.25 (held there, still), out again: no return to rest at 0.8.
+  auto held = [](std::uint32_t k) {
+    if (k < 100U) return Body(0.8F, 0.8F);
+    const std::uint32_t r = (k - 100U) % 90U;  // 40 frames of movement, 50 held
+    const float phase = r < 40U ? static_cast<float>(r) / 39.0F : 1.0F;
+    const float from = k < 190U ? 0.8F : 1.25F;
+    const float e = r < 20U ? from + (1.7F - from) * 0.5F * (1.0F - std::cos(3.14159265F * phase * 2.0F))
+                            : 1.25F + (1.7F - 1.25F) * 0.5F * (1.0F - std::cos(3.14159265F * phase * 2.0F));
+    return Body(e, 0.8F);
+  };
+  Spotter s;
+  REQUIRE(s.Init(FollowConfig()) == Status::kOk);
+  Due d[8];
+  CHECK(Run(s, 100 + 4 * 90, held, d, 8) == 4);
+}
+
+TEST_CASE("follow spotter: a mirrored person gives the same spots, bit for bit") {
+  Spotter a;
+  Spotter b;
+  REQUIRE(a.Init(FollowConfig()) == Status::kOk);
+  REQUIRE(b.Init(FollowConfig()) == Status::kOk);
+  int spots = 0;
+  for (std::uint32_t k = 0; k < 600; ++k) {
+    const float r = Profile(k, 100, 45, 1.6F) + Profile(k, 400, 60, 1.3F) - 0.8F;
+    const float l = Profile(k, 250, 50, 1.5F);
+    Spot sa;
+    Spot sb;
+    bool da = false;
+    bool db = false;
+    REQUIRE(a.Push(Body(r, l), &sa, &da) == Status::kOk);
+    REQUIRE(b.Push(Body(r, l, true), &sb, &db) == Status::kOk);
+    REQUIRE(da == db);
+    CHECK(a.extension() == b.extension());
+    if (!da) continue;
+    ++spots;
+    CHECK(sa.first == sb.first);
+    CHECK(sa.due == sb.due);
+    CHECK(sa.centre == sb.centre);
+    CHECK(sa.peak == sb.peak);
+  }
+  CHECK(spots == 3);
+}
+
+TEST_CASE("follow spotter: one hand may be untracked, not both; bad frames change nothing; config checked") {
+  Spotter s;
+  REQUIRE(s.Init(FollowConfig()) == Status::kOk);
+  SpotterFrame f = Body(0.8F, 0.8F);
+  Spot spot;
+  bool due = false;
+  SpotterFrame one = f;
+  one.hand_left = Vec3::Zero();
+  CHECK(s.Push(one, &spot, &due) == Status::kOk);
+  SpotterFrame none = one;
+  none.hand_right = Vec3::Zero();
+  CHECK(s.Push(none, &spot, &due) == Status::kUntrackedFrame);
+  SpotterFrame far = f;
+  far.hand_left = Vec3(100.0F, 0.0F, 0.0F);
+  CHECK(s.Push(far, &spot, &due) == Status::kInputOutOfRange);
+  SpotterFrame nan = f;
+  nan.hand_right[1] = std::numeric_limits<float>::quiet_NaN();
+  CHECK(s.Push(nan, &spot, &due) == Status::kNonFiniteInput);
+  CHECK(s.frames() == 1U);
+  auto bad = [](auto change) {
+    SpotterConfig c = FollowConfig();
+    change(c);
+    Spotter t;
+    CHECK(t.Init(c) == Status::kInvalidConfig);
+  };
+  bad([](SpotterConfig& c) { c.mode = static_cast<SpotMode>(9); });
+  bad([](SpotterConfig& c) { c.rise_min = 0.0F; });
+  bad([](SpotterConfig& c) { c.rise_share = 1.5F; });
+  bad([](SpotterConfig& c) { c.end_share = 0.0F; });
+  bad([](SpotterConfig& c) { c.stop_share = -0.1F; });
+  bad([](SpotterConfig& c) { c.still_speed = std::numeric_limits<float>::infinity(); });
+  bad([](SpotterConfig& c) { c.range_start = 0.0F; });
+  bad([](SpotterConfig& c) { c.still_frames = 0; });
+  bad([](SpotterConfig& c) { c.hold_frames = kWindowFrames + 1U; });
+  bad([](SpotterConfig& c) { c.lead_frames = kWindowFrames + 1U; });
+  bad([](SpotterConfig& c) { c.reserved = 2; });
 }
 
 }  // namespace
