@@ -210,12 +210,13 @@ TEST_CASE("cli: spot --model keeps the pretrained model and its rejection thresh
 
 TEST_CASE("cli: spot --descriptor-frame body is kept by the model, describes otherwise, with spotted or tag windows") {
   BECKON_NEEDS_SHARED("msrc12");
+  // The frame is an option of the paper's descriptor (statistics works in its own body frame).
   const TempDir dir;
   const std::string model = dir.Path("body.bkmi");
   int status = -1;
-  const Spots sensor = Parse(Sh(dir, kCli + " spot --json --no-learn" + kTrain + " " + kTake + " 2>/dev/null", &status));
+  const Spots sensor = Parse(Sh(dir, kCli + " spot --descriptor instants --json --no-learn" + kTrain + " " + kTake + " 2>/dev/null", &status));
   REQUIRE(status == 0);
-  const Spots body = Parse(Sh(dir, kCli + " spot --json --no-learn --descriptor-frame body" + kTrain + " --model " + model +
+  const Spots body = Parse(Sh(dir, kCli + " spot --descriptor instants --json --no-learn --descriptor-frame body" + kTrain + " --model " + model +
                                        " " + kTake + " 2>/dev/null", &status));
   REQUIRE(status == 0);
   // The spotter is the same (its extension is body-relative already); the descriptors are not.
@@ -229,12 +230,12 @@ TEST_CASE("cli: spot --descriptor-frame body is kept by the model, describes oth
   CHECK(same_distance == 0);
   CHECK(body.summary["f1"] == sensor.summary["f1"]);
   // The model keeps its frame: asking for the sensor frame explicitly contradicts it.
-  (void)Sh(dir, kCli + " spot --no-save --descriptor-frame sensor --model " + model + " " + kTake + " 2>" + dir.Path("err.txt"),
+  (void)Sh(dir, kCli + " spot --descriptor instants --no-save --descriptor-frame sensor --model " + model + " " + kTake + " 2>" + dir.Path("err.txt"),
            &status);
   CHECK(status != 0);
   CHECK(Read(dir.Path("err.txt")).find("--descriptor-frame body (model) vs sensor (options)") != std::string::npos);
   // Tag-centred training windows are cut body-relative too: the same spots, other distances.
-  const Spots tags = Parse(Sh(dir, kCli + " spot --json --no-learn --descriptor-frame body --train-windows tags" + kTrain +
+  const Spots tags = Parse(Sh(dir, kCli + " spot --descriptor instants --json --no-learn --descriptor-frame body --train-windows tags" + kTrain +
                                        " " + kTake + " 2>/dev/null", &status));
   REQUIRE(status == 0);
   REQUIRE(tags.spots.size() == body.spots.size());
