@@ -23,8 +23,8 @@ struct LiveOptions {
   int max_frames = 150;
   std::string centre = "peak";
   std::string spotter = "follow";
-  int lead_frames = 30;
-  double reject_quantile = 0.95;
+  int lead_frames = 10;
+  double reject_quantile = 0.85;
   std::string reject_from = "new-people";
   double reject_scale = 1.0;
   bool no_reject = false;

@@ -304,6 +304,7 @@ void AddSpot(CLI::App& app) {
         return nlohmann::json{{"tags", s.tags}, {"in_vocabulary_tags", s.in_vocabulary},
                               {"out_of_vocabulary_tags", s.out_of_vocabulary}, {"spotted", s.spotted},
                               {"matched", s.matched}, {"precision", s.precision}, {"recall", s.recall}, {"f1", s.f1},
+                              {"recall_in_vocabulary", s.recall_in_vocabulary},
                               {"latency_median_s", s.latency_median_s}, {"latency_p90_s", s.latency_p90_s},
                               {"accepted", s.accepted}, {"accepted_precision", s.accepted_precision},
                               {"accepted_recall", s.accepted_recall}, {"accepted_f1", s.accepted_f1},

@@ -478,6 +478,7 @@ SpotScore Evaluate(const std::vector<EvalTag>& tags, const std::vector<EvalSpot>
   std::vector<bool> used(spots.size(), false);
   std::vector<double> latencies;
   std::size_t accepted_in = 0;
+  std::size_t matched_in = 0;
   std::size_t rejected_out = 0;
   std::vector<std::size_t> order(tags.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
@@ -500,6 +501,7 @@ SpotScore Evaluate(const std::vector<EvalTag>& tags, const std::vector<EvalSpot>
       latencies.push_back(static_cast<double>(spots[*best].decision_us - tag.t_us) / 1e6);
     }
     if (tag.in_vocabulary && accepted) ++accepted_in;
+    if (tag.in_vocabulary && best) ++matched_in;
     if (!tag.in_vocabulary && !accepted) ++rejected_out;
   }
   auto share = [](std::size_t n, std::size_t of) { return of == 0 ? 0.0 : static_cast<double>(n) / static_cast<double>(of); };
@@ -514,6 +516,7 @@ SpotScore Evaluate(const std::vector<EvalTag>& tags, const std::vector<EvalSpot>
     s.latency_p90_s = latencies[std::min(n, std::max<std::size_t>(rank, 1)) - 1];
   }
   s.accepted_in_vocabulary = share(accepted_in, s.in_vocabulary);
+  s.recall_in_vocabulary = share(matched_in, s.in_vocabulary);
   s.rejected_out_of_vocabulary = share(rejected_out, s.out_of_vocabulary);
   for (const EvalSpot& p : spots) s.accepted += p.accepted ? 1U : 0U;
   s.accepted_precision = share(accepted_in, s.accepted);

@@ -95,7 +95,7 @@ struct SpotterConfig {
   /// Frames of stillness that end a segment without a fall (held at the peak). 1..kWindowFrames
   std::uint16_t hold_frames = 12;
   /// Frames before the segment's opening that its description includes. 0..kWindowFrames
-  std::uint16_t lead_frames = 30;
+  std::uint16_t lead_frames = 10;
   std::uint16_t reserved = 0;  ///< explicit padding
 
   Status Validate() const;

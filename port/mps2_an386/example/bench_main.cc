@@ -151,6 +151,38 @@ int main() {
   live_json.Text("{\"bench\":\"live_frame\",\"instructions_mean\":").Unsigned(frame.sum * per_kilo_tick / frames / 1000U);
   live_json.Text(",\"instructions_max\":").Unsigned(frame.max * per_kilo_tick / 1000U).Text("}");
   Print(live_json);
+  // The person spotter (SpotMode::kFollow): both hands. The recording carries the right hand
+  // only; the left is its mirror image through the body's sagittal plane (x about the hip
+  // centre), a plausible second hand whose cost is what matters here.
+  SpotterConfig follow_config;
+  follow_config.mode = SpotMode::kFollow;
+  if (!Ok(spotter.Init(follow_config))) return 2;
+  Stat follow;
+  frames = 0;
+  dues = 0;
+  for (std::size_t k = 0; k < example::kLiveFrames; ++k) {
+    SpotterFrame f = example::LiveFrame(k);
+    f.hand_right = f.hand;
+    f.hand_left = Vec3(2.0F * f.hip_centre[0] - f.hand[0], f.hand[1], f.hand[2]);
+    Spot spot;
+    bool due = false;
+    const std::uint64_t a = beckon_board_ticks();
+    const Status s = PushLive(engine, spotter, f, &spot, &due);
+    const std::uint64_t b = beckon_board_ticks();
+    if (!Ok(s)) continue;
+    follow.Add(b - a - overhead);
+    ++frames;
+    dues += due ? 1U : 0U;
+  }
+  TextLine fl;
+  fl.Text("bench: push one live frame (follow spotter, both hands + window) mean ").Unsigned(follow.sum * per_kilo_tick / frames / 1000U);
+  fl.Text(" max ").Unsigned(follow.max * per_kilo_tick / 1000U).Text(" instructions over ").Unsigned(frames);
+  fl.Text(" frames, ").Unsigned(dues).Text(" spots due");
+  Print(fl);
+  TextLine fl_json;
+  fl_json.Text("{\"bench\":\"live_frame_follow\",\"instructions_mean\":").Unsigned(follow.sum * per_kilo_tick / frames / 1000U);
+  fl_json.Text(",\"instructions_max\":").Unsigned(follow.max * per_kilo_tick / 1000U).Text("}");
+  Print(fl_json);
   if (BECKON_BENCH_MAX_CYCLE_INSTRUCTIONS > 0 && mean_cycle > BECKON_BENCH_MAX_CYCLE_INSTRUCTIONS) {
     TextLine over;
     over.Text("bench: OVER the goal of ").Unsigned(BECKON_BENCH_MAX_CYCLE_INSTRUCTIONS).Text(" instructions per cycle");

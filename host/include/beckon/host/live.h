@@ -234,6 +234,7 @@ struct SpotScore {
   std::size_t tags = 0, in_vocabulary = 0, out_of_vocabulary = 0, spotted = 0, matched = 0;
   double precision = 0.0, recall = 0.0, f1 = 0.0, latency_median_s = 0.0;
   double latency_p90_s = 0.0;               ///< nearest-rank 90th percentile of the same latencies
+  double recall_in_vocabulary = 0.0;        ///< share of vocabulary tags matched by any spot
   double accepted_in_vocabulary = 0.0;      ///< share of vocabulary tags matched by an accepted spot
   double rejected_out_of_vocabulary = 0.0;  ///< share of other tags no accepted spot matches
   /// What moves the robot: F1 of the accepted spots against the vocabulary tags (a vocabulary
