@@ -420,7 +420,9 @@ TEST_CASE("follow spotter: one movement of either hand, one spot, due when it ha
     CHECK(spot.due <= 100U + 45U + 12U);    // ... within a few frames of its end
     CHECK(spot.centre >= 100U + 15U);
     CHECK(spot.centre <= 100U + 35U);
-    CHECK(spot.first <= 100U);              // the description starts before the movement
+    // The description starts lead_frames before the segment opened, early in the rise.
+    CHECK(spot.first + FollowConfig().lead_frames <= 100U + 15U);
+    CHECK(spot.first + FollowConfig().lead_frames >= 100U);
     CHECK(SpotFrames(spot) == spot.due - spot.first + 1U);
   }
 }
