@@ -50,9 +50,18 @@ if(BECKON_WITH_STATISTICS)
 else()
   set(BECKON_WITH_STATISTICS_VALUE 0)
 endif()
+# The person spotter (SpotMode::kFollow, issue 22): compiled in with the statistics descriptor
+# by default (the two make the teaching image; the paper's image has no room for its 1.4 KB of
+# flash). Without it a kFollow config is refused (kInvalidConfig).
+option(BECKON_WITH_FOLLOW "compile the person spotter (SpotMode::kFollow) into the core" ${BECKON_WITH_STATISTICS})
+if(BECKON_WITH_FOLLOW)
+  set(BECKON_WITH_FOLLOW_VALUE 1)
+else()
+  set(BECKON_WITH_FOLLOW_VALUE 0)
+endif()
 target_compile_definitions(beckon_core PUBLIC
   BECKON_MAX_NODES=${BECKON_MAX_NODES} BECKON_KNN_CAPACITY=${BECKON_KNN_CAPACITY}
-  BECKON_WITH_STATISTICS=${BECKON_WITH_STATISTICS_VALUE})
+  BECKON_WITH_STATISTICS=${BECKON_WITH_STATISTICS_VALUE} BECKON_WITH_FOLLOW=${BECKON_WITH_FOLLOW_VALUE})
 # Precondition checks (port.h BECKON_DCHECK): off in every shipped build, on in host-dcheck.
 if(BECKON_DCHECK)
   target_compile_definitions(beckon_core PUBLIC BECKON_ENABLE_DCHECK=1)

@@ -4,26 +4,28 @@
 
 namespace beckon {
 
+namespace {
+// lo < v <= hi (lo <= v <= hi with `closed`); false for NaN. One call per field keeps the
+// check small on a Cortex-M (flash is the budget there).
+bool InRange(float v, float lo, float hi, bool closed = false) { return (closed ? v >= lo : v > lo) && v <= hi; }
+bool InFrames(std::size_t v, std::size_t lo, std::size_t hi) { return v >= lo && v <= hi; }
+}  // namespace
+
 Status SpotterConfig::Validate() const {
-  if (!(open_ratio > 0.0F && open_ratio <= 10.0F)) return Status::kInvalidConfig;
-  if (!(close_ratio > 0.0F && close_ratio <= open_ratio)) return Status::kInvalidConfig;
-  if (!(max_abs_coordinate_m > 0.0F && max_abs_coordinate_m <= 1e6F)) return Status::kInvalidConfig;
-  if (!(min_torso_m > 0.0F && min_torso_m <= 10.0F)) return Status::kInvalidConfig;
-  if (smooth_frames < 1U || smooth_frames > kSpotMaxSmooth) return Status::kInvalidConfig;
-  if (max_frames > kWindowFrames || min_frames < 8U || min_frames > max_frames) return Status::kInvalidConfig;
-  if (centre != SpotCentre::kPeak && centre != SpotCentre::kMidpoint) return Status::kInvalidConfig;
-  if (mode != SpotMode::kExtension && mode != SpotMode::kFollow) return Status::kInvalidConfig;
-  if (!(rise_min > 0.0F && rise_min <= 10.0F)) return Status::kInvalidConfig;
-  if (!(rise_share >= 0.0F && rise_share <= 1.0F)) return Status::kInvalidConfig;
-  if (!(end_share > 0.0F && end_share <= 1.0F)) return Status::kInvalidConfig;
-  if (!(stop_share >= 0.0F && stop_share <= 1.0F)) return Status::kInvalidConfig;
-  if (!(still_speed > 0.0F && still_speed <= 100.0F)) return Status::kInvalidConfig;
-  if (!(range_start > 0.0F && range_start <= 10.0F)) return Status::kInvalidConfig;
-  if (still_frames < 1U || still_frames > kWindowFrames) return Status::kInvalidConfig;
-  if (hold_frames < 1U || hold_frames > kWindowFrames) return Status::kInvalidConfig;
-  if (lead_frames > kWindowFrames) return Status::kInvalidConfig;
-  if (reserved != 0U) return Status::kInvalidConfig;
-  return Status::kOk;
+  const bool ok = InRange(open_ratio, 0.0F, 10.0F) && InRange(close_ratio, 0.0F, open_ratio) &&
+                  InRange(max_abs_coordinate_m, 0.0F, 1e6F) && InRange(min_torso_m, 0.0F, 10.0F) &&
+                  InFrames(smooth_frames, 1U, kSpotMaxSmooth) && InFrames(max_frames, 0U, kWindowFrames) &&
+                  InFrames(min_frames, 8U, max_frames) && static_cast<std::uint8_t>(centre) <= 1U;
+#if BECKON_WITH_FOLLOW
+  const bool follow = static_cast<std::uint8_t>(mode) <= 1U && InRange(rise_min, 0.0F, 10.0F) &&
+                      InRange(rise_share, 0.0F, 1.0F, true) && InRange(end_share, 0.0F, 1.0F) &&
+                      InRange(stop_share, 0.0F, 1.0F, true) && InRange(still_speed, 0.0F, 100.0F) &&
+                      InRange(range_start, 0.0F, 10.0F) && InFrames(still_frames, 1U, kWindowFrames) &&
+                      InFrames(hold_frames, 1U, kWindowFrames) && lead_frames <= kWindowFrames && reserved == 0U;
+#else
+  const bool follow = mode == SpotMode::kExtension;  // kFollow is not compiled in; its fields are unread
+#endif
+  return ok && follow ? Status::kOk : Status::kInvalidConfig;
 }
 
 Status Spotter::Init(const SpotterConfig& config) {
@@ -39,16 +41,13 @@ void Spotter::Reset() {
   peak_ = mean_ = 0.0F;
   torso_count_ = torso_head_ = extension_count_ = extension_head_ = pending_head_ = pending_count_ = 0;
   open_ = false;
-  for (Hand& h : hands_) {
-    h.position = Vec3::Zero();
-    h.velocity = Vec3::Zero();
-    h.rest = 0.0F;
-    h.seen = false;
-  }
+#if BECKON_WITH_FOLLOW
+  for (Hand& h : hands_) h = Hand{};
   valley_ = base_ = 0.0F;
   range_ = config().range_start;
   still_ = 0;
   have_valley_ = false;
+#endif
 }
 
 namespace {
@@ -67,6 +66,7 @@ Status CheckJoint(const Vec3& p, float bound) {
 Status Spotter::Check(const SpotterFrame& frame) const {
   const SpotterConfig& c = config();
   const float bound = c.max_abs_coordinate_m;
+#if BECKON_WITH_FOLLOW
   if (c.mode == SpotMode::kFollow) {
     // Either hand may be untracked, not both; a tracked one must be plausible.
     const Status right = CheckJoint(frame.hand_right, bound);
@@ -74,7 +74,9 @@ Status Spotter::Check(const SpotterFrame& frame) const {
     if (right != Status::kOk && right != Status::kUntrackedFrame) return right;
     if (left != Status::kOk && left != Status::kUntrackedFrame) return left;
     if (right != Status::kOk && left != Status::kOk) return Status::kUntrackedFrame;
-  } else {
+  } else
+#endif
+  {
     BECKON_TRY(CheckJoint(frame.hand, bound));
   }
   BECKON_TRY(CheckJoint(frame.hip_centre, bound));
@@ -134,6 +136,7 @@ void Spotter::Close(std::uint32_t last, std::uint32_t now) {
   ++pending_count_;
 }
 
+#if BECKON_WITH_FOLLOW
 // kFollow's constants: how fast the rest extension follows (per frame, towards the current
 // one): down at once-ish, up quickly while the hand is still outside a segment (a hand held
 // out becomes the new rest pose), otherwise slowly (about ten seconds); the smoothing of
@@ -148,6 +151,7 @@ constexpr float kRangeAdapt = 0.2F;
 constexpr float kRangeMin = 0.2F;
 constexpr float kRangeMax = 1.5F;
 constexpr std::uint32_t kFollowWarmup = 9;  // frames before segments may open
+float Norm3(const float* v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 }  // namespace
 
 // One kFollow frame (already counted: frames_ is now + 1). Returns true with *due set when a
@@ -163,19 +167,21 @@ bool Spotter::FollowFrame(const SpotterFrame& frame, float torso, Spot* due) {
     const Vec3& p = *joints[i];
     if (p[0] == 0.0F && p[1] == 0.0F && p[2] == 0.0F) continue;  // untracked: this hand waits
     Hand& h = hands_[i];
-    const Vec3 q = (p - frame.hip_centre) / torso;
+    float q[3];
+    for (int a = 0; a < 3; ++a) q[a] = (p[a] - frame.hip_centre[a]) / torso;
     if (!h.seen) {
-      h.position = q;
-      h.velocity = Vec3::Zero();
-      h.rest = q.norm();
+      for (int a = 0; a < 3; ++a) h.position[a] = q[a];
+      h.rest = Norm3(q);
       h.seen = true;
       continue;
     }
-    const Vec3 before = h.position;
-    h.position += kPositionSmooth * (q - h.position);
-    h.velocity += kVelocitySmooth * ((h.position - before) * kFrameRateHz - h.velocity);
-    const float e = h.position.norm();
-    const float v = h.velocity.norm();
+    for (int a = 0; a < 3; ++a) {
+      const float step = kPositionSmooth * (q[a] - h.position[a]);
+      h.position[a] += step;
+      h.velocity[a] += kVelocitySmooth * (step * kFrameRateHz - h.velocity[a]);
+    }
+    const float e = Norm3(h.position);
+    const float v = Norm3(h.velocity);
     const float rate = e < h.rest ? kRestDown : (!open_ && v < c.still_speed) ? kRestStill : kRestDrift;
     h.rest += rate * (e - h.rest);
     if (e - h.rest > activation) activation = e - h.rest;
@@ -223,16 +229,20 @@ bool Spotter::FollowFrame(const SpotterFrame& frame, float torso, Spot* due) {
   return true;
 }
 
+#endif  // BECKON_WITH_FOLLOW
+
 Status Spotter::Push(const SpotterFrame& frame, Spot* due, bool* is_due) {
   BECKON_TRY(Check(frame));
   const SpotterConfig& c = config();
   const std::uint32_t now = frames_;
   ++frames_;
   const float torso = TorsoMedian((frame.shoulder_centre - frame.hip_centre).norm());
+#if BECKON_WITH_FOLLOW
   if (c.mode == SpotMode::kFollow) {
     *is_due = FollowFrame(frame, torso, due);
     return Status::kOk;
   }
+#endif
   extension_[extension_head_] = (frame.hand - frame.hip_centre).norm() / torso;
   extension_head_ = static_cast<std::uint16_t>((extension_head_ + 1U) % c.smooth_frames);
   if (extension_count_ < c.smooth_frames) ++extension_count_;

@@ -100,7 +100,10 @@ TEST_CASE("spotter config: every field is checked, a bad config changes nothing"
   bad([](SpotterConfig& c) { c.min_frames = 40, c.max_frames = 30; });
   bad([](SpotterConfig& c) { c.max_frames = kWindowFrames + 1U; });
   bad([](SpotterConfig& c) { c.centre = static_cast<SpotCentre>(7); });
+  bad([](SpotterConfig& c) { c.mode = static_cast<SpotMode>(7); });
+#if BECKON_WITH_FOLLOW
   bad([](SpotterConfig& c) { c.reserved = 1; });
+#endif
 }
 
 TEST_CASE("spotter: one movement, one spot, due when its centred window is complete") {
@@ -375,6 +378,7 @@ TEST_CASE("IsUnknown: far from every node is unknown, near a node is not, an emp
   CHECK(IsUnknown(*model, Descriptor::Constant(0.5F), 0.2F));  // 0.3 * sqrt(20) from both
 }
 
+#if BECKON_WITH_FOLLOW
 // --- SpotMode::kFollow (issue 22) -------------------------------------------------------------
 
 SpotterConfig FollowConfig() {
@@ -528,6 +532,15 @@ TEST_CASE("follow spotter: one hand may be untracked, not both; bad frames chang
   bad([](SpotterConfig& c) { c.lead_frames = kWindowFrames + 1U; });
   bad([](SpotterConfig& c) { c.reserved = 2; });
 }
+
+#else
+TEST_CASE("follow spotter: not compiled in (BECKON_WITH_FOLLOW=0), a kFollow config is refused") {
+  SpotterConfig c;
+  c.mode = SpotMode::kFollow;
+  Spotter s;
+  CHECK(s.Init(c) == Status::kInvalidConfig);
+}
+#endif  // BECKON_WITH_FOLLOW
 
 }  // namespace
 }  // namespace beckon

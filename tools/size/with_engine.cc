@@ -103,15 +103,35 @@ __attribute__((noinline)) int beckon_entry_teacher() {
 }
 
 #if BECKON_SIZE_WITH_SPOTTER
-__attribute__((noinline)) int beckon_entry_spotter_init() { return static_cast<int>(spotter.Init(beckon::SpotterConfig{})); }
+__attribute__((noinline)) int beckon_entry_spotter_init() {
+  beckon::SpotterConfig config;
+#if BECKON_WITH_FOLLOW  // the person spotter, where it is compiled in (issue 22)
+  if (input_gesture == 0U) config.mode = beckon::SpotMode::kFollow;
+#endif
+  return static_cast<int>(spotter.Init(config));
+}
 
 __attribute__((noinline)) int beckon_entry_push_live() {
   beckon::SpotterFrame f;
   f.hand = VolatileFrame();
   f.hip_centre = VolatileFrame() * 0.5F;
   f.shoulder_centre = VolatileFrame() * 0.75F;
+#if BECKON_WITH_FOLLOW || BECKON_WITH_STATISTICS
+  f.hand_right = f.hand;
+  f.hand_left = VolatileFrame() * 0.9F;
+  f.shoulder_left = VolatileFrame() * 0.7F;
+  f.shoulder_right = VolatileFrame() * 0.8F;
+#endif
   return static_cast<int>(beckon::PushLive(engine, spotter, f, &spot, &spot_due));
 }
+
+#if BECKON_WITH_STATISTICS
+// The segment descriptor: the statistics of the last frames of a spot (Engine::DescribeLast).
+__attribute__((noinline)) int beckon_entry_describe_segment() {
+  beckon::Descriptor xi;
+  return static_cast<int>(engine.DescribeLast(beckon::SpotFrames(spot), &xi)) + static_cast<int>(xi[0] > 0.0F);
+}
+#endif
 
 __attribute__((noinline)) int beckon_entry_reject() {
   beckon::Descriptor xi;
@@ -156,6 +176,9 @@ int main() {
   status |= static_cast<std::uint32_t>(beckon_entry_spotter_init());
   status |= static_cast<std::uint32_t>(beckon_entry_push_live());
   status |= static_cast<std::uint32_t>(beckon_entry_reject());
+#if BECKON_WITH_STATISTICS
+  status |= static_cast<std::uint32_t>(beckon_entry_describe_segment());
+#endif
   status |= static_cast<std::uint32_t>(beckon_entry_threshold());
 #endif
   status |= static_cast<std::uint32_t>(beckon_entry_decide());

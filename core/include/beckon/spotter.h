@@ -76,7 +76,7 @@ struct SpotterConfig {
   std::uint16_t max_frames = static_cast<std::uint16_t>(kWindowFrames);
   SpotCentre centre = SpotCentre::kPeak;
   SpotMode mode = SpotMode::kExtension;
-
+#if BECKON_WITH_FOLLOW
   // kFollow only (activations are in torso lengths above the hand's own rest extension).
   /// A segment opens when the activation rises this much above the last valley ... (0, 10]
   float rise_min = 0.15F;
@@ -97,10 +97,11 @@ struct SpotterConfig {
   /// Frames before the segment's opening that its description includes. 0..kWindowFrames
   std::uint16_t lead_frames = 10;
   std::uint16_t reserved = 0;  ///< explicit padding
+#endif  // (without kFollow, mode takes the byte that was padding)
 
   Status Validate() const;
 };
-static_assert(sizeof(SpotterConfig) == 56, "SpotterConfig has no implicit padding");
+static_assert(sizeof(SpotterConfig) == (BECKON_WITH_FOLLOW ? 56 : 24), "SpotterConfig has no implicit padding");
 
 /// One frame of the stream: the joint the paper's descriptor follows (`hand`), the two the
 /// spotter scales by, and what kFollow and the statistics descriptor read (both hands, both
@@ -111,10 +112,12 @@ struct SpotterFrame {
   Vec3 hand = Vec3::Zero();
   Vec3 hip_centre = Vec3::Zero();
   Vec3 shoulder_centre = Vec3::Zero();
+#if BECKON_WITH_FOLLOW || BECKON_WITH_STATISTICS  // (the paper's image carries neither)
   Vec3 hand_left = Vec3::Zero();
   Vec3 hand_right = Vec3::Zero();
   Vec3 shoulder_left = Vec3::Zero();
   Vec3 shoulder_right = Vec3::Zero();
+#endif
 };
 
 /// A spotted movement whose window is complete (kExtension), or that ended (kFollow).
@@ -164,13 +167,15 @@ class Spotter {
  private:
   float TorsoMedian(float torso);
   void Close(std::uint32_t last, std::uint32_t now);
+#if BECKON_WITH_FOLLOW
   bool FollowFrame(const SpotterFrame& frame, float torso, Spot* due);
+#endif
 
   // kFollow: per hand (0 right, 1 left) a smoothed position (relative to the hip centre, torso
   // lengths), a smoothed velocity (torso lengths per second) and the rest extension.
   struct Hand {
-    Vec3 position;
-    Vec3 velocity;
+    float position[3];
+    float velocity[3];
     float rest;
     bool seen;
   };
@@ -184,8 +189,10 @@ class Spotter {
     c.smooth_frames = c.min_frames = c.max_frames = 0U;
     c.centre = static_cast<SpotCentre>(0);
     c.mode = static_cast<SpotMode>(0);
+#if BECKON_WITH_FOLLOW
     c.rise_min = c.rise_share = c.end_share = c.stop_share = c.still_speed = c.range_start = 0.0F;
     c.still_frames = c.hold_frames = c.lead_frames = 0U;
+#endif
     return c;
   }
   SpotterConfig config_ = Zeroed();
@@ -207,13 +214,14 @@ class Spotter {
   std::uint16_t pending_head_ = 0;
   std::uint16_t pending_count_ = 0;
   bool open_ = false;
-  // kFollow
-  Hand hands_[2];  // set by Reset (zero bytes in static storage before Init)
-  float valley_ = 0.0F;
-  float base_ = 0.0F;
-  float range_ = 0.0F;
-  std::uint16_t still_ = 0;
+#if BECKON_WITH_FOLLOW
+  Hand hands_[2] = {};
+  float valley_ = 0.0F;  // the lowest activation since the last segment
+  float base_ = 0.0F;    // the open segment's valley
+  float range_ = 0.0F;   // the person's range: mean rise of their segments
+  std::uint16_t still_ = 0;  // frames the hands have been still in the open segment
   bool have_valley_ = false;
+#endif
 };
 
 /// The hand relative to the hip centre in torso lengths (DescriptorFrame::kBody). The frame

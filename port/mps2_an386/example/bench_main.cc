@@ -151,6 +151,7 @@ int main() {
   live_json.Text("{\"bench\":\"live_frame\",\"instructions_mean\":").Unsigned(frame.sum * per_kilo_tick / frames / 1000U);
   live_json.Text(",\"instructions_max\":").Unsigned(frame.max * per_kilo_tick / 1000U).Text("}");
   Print(live_json);
+#if BECKON_WITH_FOLLOW
   // The person spotter (SpotMode::kFollow): both hands. The recording carries the right hand
   // only; the left is its mirror image through the body's sagittal plane (x about the hip
   // centre), a plausible second hand whose cost is what matters here.
@@ -183,6 +184,7 @@ int main() {
   fl_json.Text("{\"bench\":\"live_frame_follow\",\"instructions_mean\":").Unsigned(follow.sum * per_kilo_tick / frames / 1000U);
   fl_json.Text(",\"instructions_max\":").Unsigned(follow.max * per_kilo_tick / 1000U).Text("}");
   Print(fl_json);
+#endif
   if (BECKON_BENCH_MAX_CYCLE_INSTRUCTIONS > 0 && mean_cycle > BECKON_BENCH_MAX_CYCLE_INSTRUCTIONS) {
     TextLine over;
     over.Text("bench: OVER the goal of ").Unsigned(BECKON_BENCH_MAX_CYCLE_INSTRUCTIONS).Text(" instructions per cycle");
