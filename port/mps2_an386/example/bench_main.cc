@@ -26,6 +26,9 @@ using beckon::example::TextLine;
 
 beckon::GngEngine engine;
 beckon::Spotter spotter;
+#if BECKON_WITH_STATISTICS
+beckon::GngEngine stats_engine;  // the teaching image's: the statistics descriptor's window
+#endif
 volatile float sink;  // keeps the separately measured descriptor live
 
 constexpr std::uint32_t kCycles = 300;  // 100 per gesture
@@ -184,6 +187,52 @@ int main() {
   fl_json.Text("{\"bench\":\"live_frame_follow\",\"instructions_mean\":").Unsigned(follow.sum * per_kilo_tick / frames / 1000U);
   fl_json.Text(",\"instructions_max\":").Unsigned(follow.max * per_kilo_tick / 1000U).Text("}");
   Print(fl_json);
+#if BECKON_WITH_STATISTICS
+  // The teaching image's continuous mode: the follow spotter feeding the statistics
+  // descriptor's body window, and the segment descriptor (Engine::DescribeLast) at each spot.
+  // The recording has no shoulders: they stand 0.18 m either side of the shoulder centre.
+  EngineConfig stats_config = example::ExampleEngineConfig();
+  stats_config.descriptor.kind = DescriptorKind::kStatistics;
+  for (float& scale : stats_config.descriptor.features.scale) scale = 1.0F;
+  if (!Ok(stats_engine.Init(stats_config, 1U)) || !Ok(spotter.Init(follow_config))) return 2;
+  Stat body;
+  Stat segment;
+  std::uint32_t segments = 0;
+  frames = 0;
+  for (std::size_t k = 0; k < example::kLiveFrames; ++k) {
+    SpotterFrame f = example::LiveFrame(k);
+    f.hand_right = f.hand;
+    f.hand_left = Vec3(2.0F * f.hip_centre[0] - f.hand[0], f.hand[1], f.hand[2]);
+    f.shoulder_left = f.shoulder_centre - Vec3(0.18F, 0.0F, 0.0F);
+    f.shoulder_right = f.shoulder_centre + Vec3(0.18F, 0.0F, 0.0F);
+    Spot spot;
+    bool due = false;
+    const std::uint64_t a = beckon_board_ticks();
+    const Status s = PushLive(stats_engine, spotter, f, &spot, &due);
+    const std::uint64_t b = beckon_board_ticks();
+    if (!Ok(s)) continue;
+    body.Add(b - a - overhead);
+    ++frames;
+    if (!due) continue;
+    Descriptor xi;
+    const std::uint64_t c = beckon_board_ticks();
+    const Status d = stats_engine.DescribeLast(SpotFrames(spot), &xi);
+    const std::uint64_t e = beckon_board_ticks();
+    if (!Ok(d)) continue;
+    sink = xi[0];
+    segment.Add(e - c - overhead);
+    ++segments;
+  }
+  TextLine sl;
+  sl.Text("bench: push one live frame (follow spotter + body window) mean ").Unsigned(body.sum * per_kilo_tick / frames / 1000U);
+  sl.Text(" max ").Unsigned(body.max * per_kilo_tick / 1000U).Text(" instructions over ").Unsigned(frames).Text(" frames");
+  Print(sl);
+  TextLine sd;
+  sd.Text("bench: segment descriptor (statistics, DescribeLast) mean ");
+  sd.Unsigned(segments == 0U ? 0U : segment.sum * per_kilo_tick / segments / 1000U);
+  sd.Text(" max ").Unsigned(segment.max * per_kilo_tick / 1000U).Text(" instructions over ").Unsigned(segments).Text(" spots");
+  Print(sd);
+#endif
 #endif
   if (BECKON_BENCH_MAX_CYCLE_INSTRUCTIONS > 0 && mean_cycle > BECKON_BENCH_MAX_CYCLE_INSTRUCTIONS) {
     TextLine over;
