@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "beckon/host/live.h"
-#include "beckon/host/streams.h"
+#include "live/live.h"
+#include "formats/streams.h"
 #include "beckon/spotter.h"
 
 namespace beckon::host {
