@@ -177,8 +177,10 @@ TEST_CASE("cli: spot --model keeps the pretrained model and its rejection thresh
   const std::string model = dir.Path("spot.bkmi");
   const std::string other = kData + "-more/P3_2_10_p02.csv";  // out-of-vocabulary movements
   int status = -1;
-  // A tight threshold, so that some spots are unknown: the loaded model must judge them alike.
-  const std::string first = Sh(dir, kCli + " spot --json --no-learn --reject-scale 0.8" + kTrain + " --model " + model + " " +
+  // A threshold that makes some spots unknown, not all: the loaded model must judge them alike.
+  // (One training person: the threshold comes from the training distances; a new person sits
+  // farther, so the scale is above 1.)
+  const std::string first = Sh(dir, kCli + " spot --json --no-learn --reject-scale 1.5" + kTrain + " --model " + model + " " +
                                         kTake + " " + other + " 2>" + dir.Path("err1.txt"), &status);
   REQUIRE(status == 0);
   CHECK(Read(dir.Path("err1.txt")).find("saved model") != std::string::npos);
