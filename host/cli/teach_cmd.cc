@@ -456,6 +456,11 @@ void AddTeach(CLI::App& app) {
                   "spot gestures in a live stream of beckon-CSV lines, '-' (stdin) or tcp://127.0.0.1:PORT (listens; "
                   "reconnects): accepted ones are performed and wait for a reward, unknown ones are only shown")
       ->group("Live stream");
+  // teach --stream pretrains on tag-centred windows (the page's), so it keeps issue 10's spotter
+  // and threshold, whose windows are aligned alike; spot's defaults are the person spotter's.
+  args->live.spotter = "extension";
+  args->live.reject_quantile = 1.0;
+  args->live.reject_from = "training";
   AddLiveOptions(*cmd, args->live);
   AddEngineOptions(*cmd, args->engine, kPresetFewRewards);
   AddDataOptions(*cmd, args->data_options, "statistics");
