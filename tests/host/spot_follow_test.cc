@@ -5,12 +5,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
-#include "live/live.h"
-#include "formats/streams.h"
 #include "beckon/spotter.h"
+#include "datasets/dataset.h"
+#include "formats/streams.h"
+#include "live/live.h"
+#include "shared_data.h"
 
 namespace beckon::host {
 namespace {
@@ -196,6 +199,41 @@ TEST_CASE("Evaluate: accepted_f1 counts a vocabulary tag only when its spot is a
   const SpotScore none = EvaluateFile(tags, spots, "other");
   CHECK(none.tags == 0U);
   CHECK(none.accepted_f1 == 0.0);
+}
+
+TEST_CASE("rejection from new people: the threshold measures how far a person the GNG never saw sits") {
+  BECKON_NEEDS_SHARED("msrc12");
+  // Two people's spotted segments, the statistics descriptor: each person against a GNG of the
+  // other sits farther than the windows from the GNG fitted to both, so the threshold is larger.
+  std::vector<std::string> files;
+  for (const std::string& f : RecordingFiles(beckon::test::SharedDataDir() + "/msrc12")) {
+    if (f.find("_p01.") != std::string::npos || f.find("_p02.") != std::string::npos) files.push_back(f);
+  }
+  REQUIRE(files.size() >= 8U);
+  DatasetOptions options;
+  options.joint = JointChoice::Named(Joint::kHandRight);
+  options.descriptor.kind = DescriptorKind::kStatistics;
+  const Dataset data = SpottedDataset("msrc12", files, options, Follow(), Joint::kHandRight);
+  REQUIRE(data.samples.size() >= 50U);
+  EngineConfig config;
+  config.descriptor = data.descriptor;
+  RejectOptions reject;
+  reject.quantile = 0.85;
+  auto engine = std::make_unique<GngEngine>();
+  REQUIRE(engine->Init(config, 1) == Status::kOk);
+  const std::optional<float> loo = LeaveOneOutThreshold(*engine, data, 10, 1, reject);
+  REQUIRE(loo.has_value());
+  reject.leave_one_out = false;
+  const float training = PretrainForSpotting(*engine, data, 10, 1, reject);
+  CHECK(*loo > 1.2F * training);
+  // One person: nobody to leave out.
+  Dataset one = data;
+  one.samples.erase(std::remove_if(one.samples.begin(), one.samples.end(),
+                                   [](const Sample& s) { return s.origin.find("_p02.") != std::string::npos; }),
+                    one.samples.end());
+  REQUIRE(!one.samples.empty());
+  REQUIRE(engine->Init(config, 1) == Status::kOk);
+  CHECK(!LeaveOneOutThreshold(*engine, one, 10, 1, reject).has_value());
 }
 
 }  // namespace
