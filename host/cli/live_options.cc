@@ -101,7 +101,13 @@ std::optional<host::Endpoint> RobotOutEndpoint(const std::string& robot_out, boo
 
 host::Joint LiveHand(const host::DatasetOptions& dopt) {
   if (!dopt.joint) return host::Joint::kHandRight;
-  if (dopt.joint->is_active_hand()) throw std::invalid_argument("--joint active-hand cannot be followed live; name a joint");
+  if (dopt.joint->is_active_hand()) {
+    // The statistics descriptor reads both hands, and the person spotter follows whichever
+    // moves: the active hand needs no choice; HAND_RIGHT is only the joint every frame must have.
+    if (dopt.descriptor.kind == DescriptorKind::kStatistics) return host::Joint::kHandRight;
+    throw std::invalid_argument("--joint active-hand cannot be followed live by --descriptor instants (the paper's "
+                                "descriptor follows one named joint); name a joint, or use --descriptor statistics");
+  }
   return dopt.joint->joint();
 }
 

@@ -48,8 +48,10 @@ std::optional<host::Endpoint> RobotOutEndpoint(const std::string& robot_out, boo
 inline std::optional<host::Endpoint> RobotOutEndpoint(const LiveOptions& o, const std::string& own_lines) {
   return RobotOutEndpoint(o.robot_out, o.allow_remote, own_lines);
 }
-/// The hand a live stream follows: the named joint of --joint, HAND_RIGHT by default (a live
-/// stream cannot pick the active hand of a window it has not seen yet).
+/// The hand a live stream follows: the named joint of --joint, HAND_RIGHT by default. active-hand
+/// is HAND_RIGHT with the statistics descriptor (it reads both hands, and the person spotter
+/// follows either); the paper's descriptor cannot pick the active hand of a window it has not
+/// seen yet, so there it is refused.
 host::Joint LiveHand(const host::DatasetOptions& dopt);
 
 /// Every performed action as turtlesim velocity commands, JSON lines

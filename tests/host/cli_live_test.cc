@@ -245,3 +245,21 @@ TEST_CASE("cli: spot --descriptor-frame body is kept by the model, describes oth
   for (std::size_t i = 0; i < tags.spots.size(); ++i) tags_same += tags.spots[i]["distance"] == body.spots[i]["distance"] ? 1 : 0;
   CHECK(tags_same < static_cast<int>(tags.spots.size()));
 }
+
+TEST_CASE("cli: spot --joint active-hand: with the statistics descriptor the same spots as the default, refused with the paper's") {
+  BECKON_NEEDS_SHARED("msrc12");
+  const TempDir dir;
+  int status = -1;
+  const Spots plain = Parse(Sh(dir, kCli + " spot --json --no-learn" + kTrain + " " + kTake + " 2>/dev/null", &status));
+  REQUIRE(status == 0);
+  const Spots active =
+      Parse(Sh(dir, kCli + " spot --json --no-learn --joint active-hand" + kTrain + " " + kTake + " 2>/dev/null", &status));
+  REQUIRE(status == 0);
+  REQUIRE(!plain.spots.empty());
+  REQUIRE(active.spots.size() == plain.spots.size());
+  for (std::size_t i = 0; i < plain.spots.size(); ++i) CHECK(active.spots[i]["decision_s"] == plain.spots[i]["decision_s"]);
+  (void)Sh(dir, kCli + " spot --json --descriptor instants --joint active-hand" + kTrain + " " + kTake + " 2>" + dir.Path("err.txt"),
+           &status);
+  CHECK(status != 0);
+  CHECK(Read(dir.Path("err.txt")).find("active-hand cannot be followed live by --descriptor instants") != std::string::npos);
+}
