@@ -3,8 +3,9 @@
 # core library with exactly the features it names (beckon_core_variant, core/CMakeLists.txt):
 #   size_paper   the paper's learner, the GNG and the paper's descriptor (no feature at all)
 #   size_teach   teach's default learner (FewRewardsLearner: monotone, taught, walk, region,
-#                shown), the statistics descriptor beside the paper's, and the spotter (the person
-#                spotter too: FOLLOW)
+#                shown), the statistics descriptor beside the paper's, and the spotter (issue 10's;
+#                the person spotter, FOLLOW, is not in it: 1,564 B more flash, measured with it,
+#                docs/results.md)
 # and the same again with model save / load through the two-slot store (*_store: engine +
 # model image + store). tools/size_report reads them (arm-none-eabi-size -A), the .su / .ci
 # files of their core and of with_engine.cc, and prints flash, static RAM and worst-case stack
@@ -14,7 +15,7 @@ beckon_target_image(size_base)
 target_link_libraries(size_base PRIVATE beckon_warnings)
 
 beckon_core_variant(beckon_core_paper)
-beckon_core_variant(beckon_core_teach FEATURES STATISTICS MONOTONE REGION SHOWN WALK TAUGHT FOLLOW)
+beckon_core_variant(beckon_core_teach FEATURES STATISTICS MONOTONE REGION SHOWN WALK TAUGHT)
 
 foreach(image paper teach)
   string(TOUPPER ${image} upper)

@@ -165,7 +165,7 @@ __attribute__((noinline)) int beckon_entry_push_live() {
 #if BECKON_WITH_STATISTICS
 // The segment descriptor: the statistics of the last frames of a spot (Engine::DescribeLast).
 __attribute__((noinline)) int beckon_entry_describe_segment() {
-  beckon::Descriptor xi;
+  beckon::Descriptor xi = beckon::Descriptor::Zero();
   return static_cast<int>(engine.DescribeLast(beckon::SpotFrames(spot), &xi)) + static_cast<int>(xi[0] > 0.0F);
 }
 #endif

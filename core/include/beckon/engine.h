@@ -147,9 +147,9 @@ class Engine {
   /// DescribeLast before scaling.
   Status DescribeLastUnscaled(std::size_t frames, Descriptor* out) {
 #if BECKON_WITH_STATISTICS
-    if (config_.descriptor.kind == DescriptorKind::kStatistics) {
-      const std::size_t n = frames < body_.size() ? frames : body_.size();
-      return ExtractStatistics(body_, n, stats_scratch_, out);
+    if (statistics()) {
+      const std::size_t n = frames < frames_.body.size() ? frames : frames_.body.size();
+      return ExtractStatistics(frames_.body, n, scratch_.statistics, out);
     }
 #endif
     (void)frames;
