@@ -10,11 +10,13 @@
 #include "beckon/engine.h"
 #include "beckon/features.h"
 #include "beckon/model_image.h"
+#include "beckon/spotter.h"
 
 namespace beckon {
 namespace {
 
 static_assert(kCompiledFeatures == 0U, "this suite is built without any feature");
+static_assert(BECKON_WITH_FOLLOW == 0, "nor the person spotter");
 
 TEST_CASE("paper build: the paper's config is fine, every feature's config is unsupported") {
   CHECK(LearnerConfig{}.Validate() == Status::kOk);
@@ -109,6 +111,15 @@ TEST_CASE("paper build: an image that needs a feature is refused with kUnsupport
   // The paper's state only: the unit fields of a slot are written as their neutral values.
   std::memcpy(image, before, n);
   CHECK(LoadModelImage(engine, image, n) == Status::kOk);
+}
+
+TEST_CASE("paper build: the person spotter is not compiled in, its config is refused, issue 10's spotter works") {
+  SpotterConfig c;
+  Spotter s;
+  CHECK(s.Init(c) == Status::kOk);
+  c.mode = SpotMode::kFollow;
+  CHECK(s.Init(c) == Status::kInvalidConfig);
+  CHECK(s.config().mode == SpotMode::kExtension);  // the refused config changed nothing
 }
 
 }  // namespace
