@@ -4,16 +4,28 @@
 
 namespace beckon {
 
+namespace {
+// lo < v <= hi (lo <= v <= hi with `closed`); false for NaN. One call per field keeps the
+// check small on a Cortex-M (flash is the budget there).
+bool InRange(float v, float lo, float hi, bool closed = false) { return (closed ? v >= lo : v > lo) && v <= hi; }
+bool InFrames(std::size_t v, std::size_t lo, std::size_t hi) { return v >= lo && v <= hi; }
+}  // namespace
+
 Status SpotterConfig::Validate() const {
-  if (!(open_ratio > 0.0F && open_ratio <= 10.0F)) return Status::kInvalidConfig;
-  if (!(close_ratio > 0.0F && close_ratio <= open_ratio)) return Status::kInvalidConfig;
-  if (!(max_abs_coordinate_m > 0.0F && max_abs_coordinate_m <= 1e6F)) return Status::kInvalidConfig;
-  if (!(min_torso_m > 0.0F && min_torso_m <= 10.0F)) return Status::kInvalidConfig;
-  if (smooth_frames < 1U || smooth_frames > kSpotMaxSmooth) return Status::kInvalidConfig;
-  if (max_frames > kWindowFrames || min_frames < 8U || min_frames > max_frames) return Status::kInvalidConfig;
-  if (centre != SpotCentre::kPeak && centre != SpotCentre::kMidpoint) return Status::kInvalidConfig;
-  if (reserved != 0U) return Status::kInvalidConfig;
-  return Status::kOk;
+  const bool ok = InRange(open_ratio, 0.0F, 10.0F) && InRange(close_ratio, 0.0F, open_ratio) &&
+                  InRange(max_abs_coordinate_m, 0.0F, 1e6F) && InRange(min_torso_m, 0.0F, 10.0F) &&
+                  InFrames(smooth_frames, 1U, kSpotMaxSmooth) && InFrames(max_frames, 0U, kWindowFrames) &&
+                  InFrames(min_frames, 8U, max_frames) && static_cast<std::uint8_t>(centre) <= 1U;
+#if BECKON_WITH_FOLLOW
+  const bool follow = static_cast<std::uint8_t>(mode) <= 1U && InRange(rise_min, 0.0F, 10.0F) &&
+                      InRange(rise_share, 0.0F, 1.0F, true) && InRange(end_share, 0.0F, 1.0F) &&
+                      InRange(stop_share, 0.0F, 1.0F, true) && InRange(still_speed, 0.0F, 100.0F) &&
+                      InRange(range_start, 0.0F, 10.0F) && InFrames(still_frames, 1U, kWindowFrames) &&
+                      InFrames(hold_frames, 1U, kWindowFrames) && lead_frames <= kWindowFrames && reserved == 0U;
+#else
+  const bool follow = mode == SpotMode::kExtension;  // kFollow is not compiled in; its fields are unread
+#endif
+  return ok && follow ? Status::kOk : Status::kInvalidConfig;
 }
 
 Status Spotter::Init(const SpotterConfig& config) {
@@ -29,6 +41,13 @@ void Spotter::Reset() {
   peak_ = mean_ = 0.0F;
   torso_count_ = torso_head_ = extension_count_ = extension_head_ = pending_head_ = pending_count_ = 0;
   open_ = false;
+#if BECKON_WITH_FOLLOW
+  for (Hand& h : hands_) h = Hand{};
+  valley_ = base_ = 0.0F;
+  range_ = config().range_start;
+  still_ = 0;
+  have_valley_ = false;
+#endif
 }
 
 namespace {
@@ -47,7 +66,19 @@ Status CheckJoint(const Vec3& p, float bound) {
 Status Spotter::Check(const SpotterFrame& frame) const {
   const SpotterConfig& c = config();
   const float bound = c.max_abs_coordinate_m;
-  BECKON_TRY(CheckJoint(frame.hand, bound));
+#if BECKON_WITH_FOLLOW
+  if (c.mode == SpotMode::kFollow) {
+    // Either hand may be untracked, not both; a tracked one must be plausible.
+    const Status right = CheckJoint(frame.hand_right, bound);
+    const Status left = CheckJoint(frame.hand_left, bound);
+    if (right != Status::kOk && right != Status::kUntrackedFrame) return right;
+    if (left != Status::kOk && left != Status::kUntrackedFrame) return left;
+    if (right != Status::kOk && left != Status::kOk) return Status::kUntrackedFrame;
+  } else
+#endif
+  {
+    BECKON_TRY(CheckJoint(frame.hand, bound));
+  }
   BECKON_TRY(CheckJoint(frame.hip_centre, bound));
   BECKON_TRY(CheckJoint(frame.shoulder_centre, bound));
   if (!((frame.shoulder_centre - frame.hip_centre).norm() >= c.min_torso_m)) return Status::kInputOutOfRange;
@@ -105,12 +136,113 @@ void Spotter::Close(std::uint32_t last, std::uint32_t now) {
   ++pending_count_;
 }
 
+#if BECKON_WITH_FOLLOW
+// kFollow's constants: how fast the rest extension follows (per frame, towards the current
+// one): down at once-ish, up quickly while the hand is still outside a segment (a hand held
+// out becomes the new rest pose), otherwise slowly (about ten seconds); the smoothing of
+// positions and velocities; and the person's range, adapted at every segment's end.
+namespace {
+constexpr float kRestDown = 0.3F;
+constexpr float kRestStill = 0.05F;
+constexpr float kRestDrift = 1.0F / 300.0F;
+constexpr float kPositionSmooth = 0.2F;
+constexpr float kVelocitySmooth = 0.3F;
+constexpr float kRangeAdapt = 0.2F;
+constexpr float kRangeMin = 0.2F;
+constexpr float kRangeMax = 1.5F;
+constexpr std::uint32_t kFollowWarmup = 9;  // frames before segments may open
+float Norm3(const float* v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+}  // namespace
+
+// One kFollow frame (already counted: frames_ is now + 1). Returns true with *due set when a
+// segment ended with this frame.
+bool Spotter::FollowFrame(const SpotterFrame& frame, float torso, Spot* due) {
+  const SpotterConfig& c = config();
+  const std::uint32_t now = frames_ - 1U;
+  float activation = -1e30F;
+  float speed = 0.0F;
+  bool any = false;
+  const Vec3* joints[2] = {&frame.hand_right, &frame.hand_left};
+  for (std::size_t i = 0; i < 2; ++i) {
+    const Vec3& p = *joints[i];
+    if (p[0] == 0.0F && p[1] == 0.0F && p[2] == 0.0F) continue;  // untracked: this hand waits
+    Hand& h = hands_[i];
+    float q[3];
+    for (int a = 0; a < 3; ++a) q[a] = (p[a] - frame.hip_centre[a]) / torso;
+    if (!h.seen) {
+      for (int a = 0; a < 3; ++a) h.position[a] = q[a];
+      h.rest = Norm3(q);
+      h.seen = true;
+      continue;
+    }
+    for (int a = 0; a < 3; ++a) {
+      const float step = kPositionSmooth * (q[a] - h.position[a]);
+      h.position[a] += step;
+      h.velocity[a] += kVelocitySmooth * (step * kFrameRateHz - h.velocity[a]);
+    }
+    const float e = Norm3(h.position);
+    const float v = Norm3(h.velocity);
+    const float rate = e < h.rest ? kRestDown : (!open_ && v < c.still_speed) ? kRestStill : kRestDrift;
+    h.rest += rate * (e - h.rest);
+    if (e - h.rest > activation) activation = e - h.rest;
+    if (v > speed) speed = v;
+    any = true;
+  }
+  if (!any || now < kFollowWarmup) return false;
+  mean_ = activation;
+  if (!open_) {
+    if (!have_valley_ || activation < valley_) valley_ = activation;
+    have_valley_ = true;
+    const float share = c.rise_share * range_;
+    if (activation > valley_ + (share > c.rise_min ? share : c.rise_min)) {
+      open_ = true;
+      first_ = peak_frame_ = now;
+      peak_ = activation;
+      base_ = valley_;
+      still_ = 0;
+    }
+    return false;
+  }
+  if (activation > peak_) {
+    peak_ = activation;
+    peak_frame_ = now;
+  }
+  const float rise = peak_ - base_;
+  const float fell = rise > 0.0F ? (peak_ - activation) / rise : 0.0F;
+  still_ = speed < c.still_speed ? static_cast<std::uint16_t>(still_ + (still_ < 0xFFFFU ? 1U : 0U)) : 0U;
+  const bool ended = fell >= c.end_share || (still_ >= c.still_frames && fell > c.stop_share) || still_ >= c.hold_frames ||
+                     now - first_ + 1U >= c.max_frames;
+  if (!ended) return false;
+  open_ = false;
+  valley_ = activation;
+  if (now - first_ + 1U < c.min_frames) return false;
+  range_ += kRangeAdapt * (rise - range_);
+  if (range_ < kRangeMin) range_ = kRangeMin;
+  if (range_ > kRangeMax) range_ = kRangeMax;
+  Spot s;
+  s.first = first_ > c.lead_frames ? first_ - c.lead_frames : 0U;
+  s.last = now;
+  s.centre = peak_frame_;
+  s.due = now;
+  s.peak = peak_;
+  *due = s;
+  return true;
+}
+
+#endif  // BECKON_WITH_FOLLOW
+
 Status Spotter::Push(const SpotterFrame& frame, Spot* due, bool* is_due) {
   BECKON_TRY(Check(frame));
   const SpotterConfig& c = config();
   const std::uint32_t now = frames_;
   ++frames_;
   const float torso = TorsoMedian((frame.shoulder_centre - frame.hip_centre).norm());
+#if BECKON_WITH_FOLLOW
+  if (c.mode == SpotMode::kFollow) {
+    *is_due = FollowFrame(frame, torso, due);
+    return Status::kOk;
+  }
+#endif
   extension_[extension_head_] = (frame.hand - frame.hip_centre).norm() / torso;
   extension_head_ = static_cast<std::uint16_t>((extension_head_ + 1U) % c.smooth_frames);
   if (extension_count_ < c.smooth_frames) ++extension_count_;

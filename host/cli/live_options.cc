@@ -11,7 +11,14 @@ namespace beckon::cli {
 
 void AddLiveOptions(CLI::App& app, LiveOptions& o) {
   const char* g = "Spotting (beyond-the-paper §3)";
-  app.add_option("--open", o.open, "a movement starts when the hand is this many torso lengths from the hip centre")
+  app.add_option("--spotter", o.spotter,
+                 "follow: either hand against the person's own rest pose and range, decided when the movement ends "
+                 "(the segment is described); extension: one hand's extension against --open / --close, the window "
+                 "centred on the peak, decided when that window is complete (issue 10's)")
+      ->check(CLI::IsMember({"follow", "extension"}))->capture_default_str()->group(g);
+  app.add_option("--lead-frames", o.lead_frames, "follow: frames before a movement's start that its description includes")
+      ->check(CLI::Range(0, 150))->capture_default_str()->group(g);
+  app.add_option("--open", o.open, "extension: a movement starts when the hand is this many torso lengths from the hip centre")
       ->check(CLI::Range(0.01, 10.0))->capture_default_str()->group(g);
   app.add_option("--close", o.close, "... and ends below this many (hysteresis; <= --open)")
       ->check(CLI::Range(0.01, 10.0))->capture_default_str()->group(g);
@@ -24,6 +31,11 @@ void AddLiveOptions(CLI::App& app, LiveOptions& o) {
   app.add_option("--reject-quantile", o.reject_quantile,
                  "threshold = this quantile of the training windows' nearest-node distances ...")
       ->check(CLI::Range(0.01, 1.0))->capture_default_str()->group(r);
+  app.add_option("--reject-from", o.reject_from,
+                 "the distances the threshold is taken from: new-people (each training person's windows against a GNG "
+                 "pretrained on the others: how far a person the network never saw sits) or training (against the GNG "
+                 "itself, issue 10's)")
+      ->check(CLI::IsMember({"new-people", "training"}))->capture_default_str()->group(r);
   app.add_option("--reject-scale", o.reject_scale, "... times this")->check(CLI::Range(0.01, 100.0))->capture_default_str()->group(r);
   app.add_flag("--no-reject", o.no_reject, "accept every spotted movement (the faithful engine has no rejection)")->group(r);
   const char* s = "Live stream";
@@ -56,6 +68,8 @@ SpotterConfig MakeSpotterConfig(const LiveOptions& o) {
   c.min_frames = static_cast<std::uint16_t>(o.min_frames);
   c.max_frames = static_cast<std::uint16_t>(o.max_frames);
   c.centre = o.centre == "midpoint" ? SpotCentre::kMidpoint : SpotCentre::kPeak;
+  c.mode = o.spotter == "extension" ? SpotMode::kExtension : SpotMode::kFollow;
+  c.lead_frames = static_cast<std::uint16_t>(o.lead_frames);
   if (c.Validate() != Status::kOk) throw std::invalid_argument("spotter settings: need --close <= --open and --min-frames <= --max-frames");
   return c;
 }
@@ -70,6 +84,7 @@ host::RejectOptions MakeRejectOptions(const LiveOptions& o) {
   r.enabled = !o.no_reject;
   r.quantile = o.reject_quantile;
   r.scale = o.reject_scale;
+  r.leave_one_out = o.reject_from == "new-people";
   return r;
 }
 
@@ -86,7 +101,13 @@ std::optional<host::Endpoint> RobotOutEndpoint(const std::string& robot_out, boo
 
 host::Joint LiveHand(const host::DatasetOptions& dopt) {
   if (!dopt.joint) return host::Joint::kHandRight;
-  if (dopt.joint->is_active_hand()) throw std::invalid_argument("--joint active-hand cannot be followed live; name a joint");
+  if (dopt.joint->is_active_hand()) {
+    // The statistics descriptor reads both hands, and the person spotter follows whichever
+    // moves: the active hand needs no choice; HAND_RIGHT is only the joint every frame must have.
+    if (dopt.descriptor.kind == DescriptorKind::kStatistics) return host::Joint::kHandRight;
+    throw std::invalid_argument("--joint active-hand cannot be followed live by --descriptor instants (the paper's "
+                                "descriptor follows one named joint); name a joint, or use --descriptor statistics");
+  }
   return dopt.joint->joint();
 }
 

@@ -154,6 +154,11 @@ class LineStream {
 
 struct RejectOptions {
   bool enabled = true;
+  /// How the pretraining distances are measured: leave-one-person-out (each training person's
+  /// windows against a GNG pretrained on the other people's, so the threshold measures how far
+  /// a person the network never saw sits; needs two people or more in the data, else
+  /// `training`), or `training` (the windows against the GNG pretrained on all of them, issue 10).
+  bool leave_one_out = true;
   /// Threshold = this quantile of the pretraining windows' nearest-node distances ...
   double quantile = 1.0;
   /// ... times this.
@@ -202,9 +207,16 @@ class LiveSpotting {
 
 /// Pretrains `engine` (already Init'ed) on the dataset's samples, `epochs` shuffled passes,
 /// then sets the engine's rejection threshold from their nearest-node distances
-/// (RejectionThresholdFor) and returns it.
+/// (RejectionThresholdFor; with reject.leave_one_out, LeaveOneOutThreshold) and returns it.
 float PretrainForSpotting(GngEngine& engine, const Dataset& data, int epochs, std::uint64_t seed,
                           const RejectOptions& reject);
+
+/// The threshold from leave-one-person-out distances: for each person of `data` (MSRC-12's
+/// _pNN of the sample's file), an engine like `engine` (its config and seed) pretrained on the
+/// others' samples; reject.quantile of all held-out distances, times reject.scale. nullopt
+/// when the data holds fewer than two people.
+std::optional<float> LeaveOneOutThreshold(const GngEngine& engine, const Dataset& data, int epochs, std::uint64_t seed,
+                                          const RejectOptions& reject);
 
 /// The rejection threshold for `engine` as it is now: reject.quantile of the dataset's
 /// nearest-node distances, times reject.scale. Throws std::invalid_argument if it cannot.
@@ -271,13 +283,22 @@ struct EvalSpot {
 struct SpotScore {
   std::size_t tags = 0, in_vocabulary = 0, out_of_vocabulary = 0, spotted = 0, matched = 0;
   double precision = 0.0, recall = 0.0, f1 = 0.0, latency_median_s = 0.0;
+  double latency_p90_s = 0.0;               ///< nearest-rank 90th percentile of the same latencies
+  double recall_in_vocabulary = 0.0;        ///< share of vocabulary tags matched by any spot
   double accepted_in_vocabulary = 0.0;      ///< share of vocabulary tags matched by an accepted spot
   double rejected_out_of_vocabulary = 0.0;  ///< share of other tags no accepted spot matches
+  /// What moves the robot: F1 of the accepted spots against the vocabulary tags (a vocabulary
+  /// tag counts only when its spot is accepted; every other accepted spot, whether it matched
+  /// an out-of-vocabulary tag or none, is a false alarm).
+  std::size_t accepted = 0;  ///< accepted spots
+  double accepted_precision = 0.0, accepted_recall = 0.0, accepted_f1 = 0.0;
 };
 
 /// Matches spots to tags (per file, each tag in time order takes the earliest free spot that
 /// qualifies) and scores them. Precision and recall count every tag (the spotter does not
 /// know the vocabulary); latency is decision time minus tag time over matched tags.
 SpotScore Evaluate(const std::vector<EvalTag>& tags, const std::vector<EvalSpot>& spots);
+/// Evaluate over one file's tags and spots.
+SpotScore EvaluateFile(const std::vector<EvalTag>& tags, const std::vector<EvalSpot>& spots, const std::string& file);
 
 }  // namespace beckon::host

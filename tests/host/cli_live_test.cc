@@ -177,8 +177,10 @@ TEST_CASE("cli: spot --model keeps the pretrained model and its rejection thresh
   const std::string model = dir.Path("spot.bkmi");
   const std::string other = kData + "-more/P3_2_10_p02.csv";  // out-of-vocabulary movements
   int status = -1;
-  // A tight threshold, so that some spots are unknown: the loaded model must judge them alike.
-  const std::string first = Sh(dir, kCli + " spot --json --no-learn --reject-scale 0.8" + kTrain + " --model " + model + " " +
+  // A threshold that makes some spots unknown, not all: the loaded model must judge them alike.
+  // (One training person: the threshold comes from the training distances; a new person sits
+  // farther, so the scale is above 1.)
+  const std::string first = Sh(dir, kCli + " spot --json --no-learn --reject-scale 1.5" + kTrain + " --model " + model + " " +
                                         kTake + " " + other + " 2>" + dir.Path("err1.txt"), &status);
   REQUIRE(status == 0);
   CHECK(Read(dir.Path("err1.txt")).find("saved model") != std::string::npos);
@@ -210,12 +212,13 @@ TEST_CASE("cli: spot --model keeps the pretrained model and its rejection thresh
 
 TEST_CASE("cli: spot --descriptor-frame body is kept by the model, describes otherwise, with spotted or tag windows") {
   BECKON_NEEDS_SHARED("msrc12");
+  // The frame is an option of the paper's descriptor (statistics works in its own body frame).
   const TempDir dir;
   const std::string model = dir.Path("body.bkmi");
   int status = -1;
-  const Spots sensor = Parse(Sh(dir, kCli + " spot --json --no-learn" + kTrain + " " + kTake + " 2>/dev/null", &status));
+  const Spots sensor = Parse(Sh(dir, kCli + " spot --descriptor instants --json --no-learn" + kTrain + " " + kTake + " 2>/dev/null", &status));
   REQUIRE(status == 0);
-  const Spots body = Parse(Sh(dir, kCli + " spot --json --no-learn --descriptor-frame body" + kTrain + " --model " + model +
+  const Spots body = Parse(Sh(dir, kCli + " spot --descriptor instants --json --no-learn --descriptor-frame body" + kTrain + " --model " + model +
                                        " " + kTake + " 2>/dev/null", &status));
   REQUIRE(status == 0);
   // The spotter is the same (its extension is body-relative already); the descriptors are not.
@@ -229,16 +232,34 @@ TEST_CASE("cli: spot --descriptor-frame body is kept by the model, describes oth
   CHECK(same_distance == 0);
   CHECK(body.summary["f1"] == sensor.summary["f1"]);
   // The model keeps its frame: asking for the sensor frame explicitly contradicts it.
-  (void)Sh(dir, kCli + " spot --no-save --descriptor-frame sensor --model " + model + " " + kTake + " 2>" + dir.Path("err.txt"),
+  (void)Sh(dir, kCli + " spot --descriptor instants --no-save --descriptor-frame sensor --model " + model + " " + kTake + " 2>" + dir.Path("err.txt"),
            &status);
   CHECK(status != 0);
   CHECK(Read(dir.Path("err.txt")).find("--descriptor-frame body (model) vs sensor (options)") != std::string::npos);
   // Tag-centred training windows are cut body-relative too: the same spots, other distances.
-  const Spots tags = Parse(Sh(dir, kCli + " spot --json --no-learn --descriptor-frame body --train-windows tags" + kTrain +
+  const Spots tags = Parse(Sh(dir, kCli + " spot --descriptor instants --json --no-learn --descriptor-frame body --train-windows tags" + kTrain +
                                        " " + kTake + " 2>/dev/null", &status));
   REQUIRE(status == 0);
   REQUIRE(tags.spots.size() == body.spots.size());
   int tags_same = 0;
   for (std::size_t i = 0; i < tags.spots.size(); ++i) tags_same += tags.spots[i]["distance"] == body.spots[i]["distance"] ? 1 : 0;
   CHECK(tags_same < static_cast<int>(tags.spots.size()));
+}
+
+TEST_CASE("cli: spot --joint active-hand: with the statistics descriptor the same spots as the default, refused with the paper's") {
+  BECKON_NEEDS_SHARED("msrc12");
+  const TempDir dir;
+  int status = -1;
+  const Spots plain = Parse(Sh(dir, kCli + " spot --json --no-learn" + kTrain + " " + kTake + " 2>/dev/null", &status));
+  REQUIRE(status == 0);
+  const Spots active =
+      Parse(Sh(dir, kCli + " spot --json --no-learn --joint active-hand" + kTrain + " " + kTake + " 2>/dev/null", &status));
+  REQUIRE(status == 0);
+  REQUIRE(!plain.spots.empty());
+  REQUIRE(active.spots.size() == plain.spots.size());
+  for (std::size_t i = 0; i < plain.spots.size(); ++i) CHECK(active.spots[i]["decision_s"] == plain.spots[i]["decision_s"]);
+  (void)Sh(dir, kCli + " spot --json --descriptor instants --joint active-hand" + kTrain + " " + kTake + " 2>" + dir.Path("err.txt"),
+           &status);
+  CHECK(status != 0);
+  CHECK(Read(dir.Path("err.txt")).find("active-hand cannot be followed live by --descriptor instants") != std::string::npos);
 }

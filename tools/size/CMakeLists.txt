@@ -3,7 +3,9 @@
 # core library with exactly the features it names (beckon_core_variant, core/CMakeLists.txt):
 #   size_paper   the paper's learner, the GNG and the paper's descriptor (no feature at all)
 #   size_teach   teach's default learner (FewRewardsLearner: monotone, taught, walk, region,
-#                shown), the statistics descriptor beside the paper's, and the spotter
+#                shown), the statistics descriptor beside the paper's, and the spotter (issue 10's;
+#                the person spotter, FOLLOW, is not in it: 1,564 B more flash, measured with it,
+#                docs/results.md)
 # and the same again with model save / load through the two-slot store (*_store: engine +
 # model image + store). tools/size_report reads them (arm-none-eabi-size -A), the .su / .ci
 # files of their core and of with_engine.cc, and prints flash, static RAM and worst-case stack

@@ -53,6 +53,9 @@
 #ifndef BECKON_WITH_PERONA_MALIK
 #define BECKON_WITH_PERONA_MALIK 1  // the Perona-Malik evolution of the paper's descriptor (Evolution::kPeronaMalik)
 #endif
+#ifndef BECKON_WITH_FOLLOW
+#define BECKON_WITH_FOLLOW 1  // the person spotter (SpotMode::kFollow, spotter.h): a spotter setting, in no model image
+#endif
 #ifndef BECKON_WITH_NEAREST
 #define BECKON_WITH_NEAREST (BECKON_WITH_STATISTICS && BECKON_WITH_TAUGHT)  // Spread::kNearest
 #endif

@@ -134,6 +134,28 @@ class Engine {
     return ExtractInstants(frames_.instants, config_.descriptor, scratch_.instants, out);
   }
 
+  /// The scaled descriptor of the last `frames` frames (a spotted segment, SpotFrames): the
+  /// statistics descriptor describes exactly those (at most the frames its window holds, at
+  /// least kMinStatisticsFrames, else kWindowNotFull); the paper's descriptor always describes
+  /// its whole, full window. Same scratch use as Describe; writes *out only on success.
+  Status DescribeLast(std::size_t frames, Descriptor* out) {
+    Descriptor raw;
+    BECKON_TRY(DescribeLastUnscaled(frames, &raw));
+    *out = ScaleDescriptor(raw, config_.descriptor);
+    return Status::kOk;
+  }
+  /// DescribeLast before scaling.
+  Status DescribeLastUnscaled(std::size_t frames, Descriptor* out) {
+#if BECKON_WITH_STATISTICS
+    if (statistics()) {
+      const std::size_t n = frames < frames_.body.size() ? frames : frames_.body.size();
+      return ExtractStatistics(frames_.body, n, scratch_.statistics, out);
+    }
+#endif
+    (void)frames;
+    return DescribeUnscaled(out);
+  }
+
   /// Decides on an already scaled descriptor (the harness path: datasets are descriptors).
   Status DecideOn(const Descriptor& xi, Decision* out) {
     BECKON_TRY(CheckVector(xi, config_.max_abs_descriptor));
