@@ -161,6 +161,15 @@ StoreFixture<kCap>& GetStore() {
   return f;
 }
 
+// The fixture of capacity 4 prepared, and `store` booted on the erased default region.
+StoreFixture<4>& PreparedOnErasedRegion(ModelStore* store) {
+  auto& f = GetStore<4>();
+  f.Prepare();
+  EraseRegion(Region());
+  REQUIRE(store->Init(&Region()) == Status::kOk);
+  return f;
+}
+
 TEST_CASE("model store: the default region holds two production images, bad geometry is refused") {
   ModelStore store;
   CHECK(store.slot_capacity() == 0);
@@ -186,12 +195,8 @@ TEST_CASE("model store: the default region holds two production images, bad geom
 }
 
 TEST_CASE("model store: saves alternate slots, load takes the newest, engines round-trip") {
-  auto& f = GetStore<4>();
-  f.Prepare();
-  port::StorageDevice& d = Region();
-  EraseRegion(d);
   ModelStore store;
-  REQUIRE(store.Init(&d) == Status::kOk);
+  auto& f = PreparedOnErasedRegion(&store);
   Status s = Status::kOk;
   CHECK(f.Reboot(&s) == '-');
   CHECK(s == Status::kNoStoredModel);
@@ -229,12 +234,9 @@ TEST_CASE("model store: saves alternate slots, load takes the newest, engines ro
 }
 
 TEST_CASE("model store: the newest slot damaged or refused falls back to the other, none leaves the engine as is") {
-  auto& f = GetStore<4>();
-  f.Prepare();
-  port::StorageDevice& d = Region();
-  EraseRegion(d);
   ModelStore store;
-  REQUIRE(store.Init(&d) == Status::kOk);
+  auto& f = PreparedOnErasedRegion(&store);
+  port::StorageDevice& d = Region();
   const std::uint32_t slot1 = d.page_count / 2U * d.page_size;
   Status s = Status::kOk;
   // Damage at every program unit of the newest slot (header and payload): a is found.

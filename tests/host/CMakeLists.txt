@@ -50,3 +50,4 @@ endif()
 # tool, not a test (beckon_host brings httplib and nlohmann-json).
 add_executable(teach_load ${PROJECT_SOURCE_DIR}/tests/load/teach_load.cc)
 target_link_libraries(teach_load PRIVATE beckon_host beckon_warnings)
+target_include_directories(teach_load PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # loopback.h

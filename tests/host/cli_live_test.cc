@@ -3,23 +3,19 @@
 // exactly as the file.
 #include <doctest/doctest.h>
 
-#include <stdlib.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdio>
-#include <fstream>
+#include <cstddef>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
-#include <vector>
 
-#include "temp_dir.h"
+#include "run_cli.h"
 #include "shared_data.h"
+#include "spots.h"
+#include "temp_dir.h"
 
+namespace beckon::test {
 namespace {
-
-using beckon::test::TempDir;
 
 const std::string kCli = BECKON_CLI;
 const std::string kData = std::string(BECKON_SHARED_DATA_DIR) + "/msrc12";
@@ -27,67 +23,13 @@ const std::string kData = std::string(BECKON_SHARED_DATA_DIR) + "/msrc12";
 const std::string kTrain = " --train " + kData + " --train-subjects p01 --pretrain-epochs 5";
 const std::string kTake = kData + "/P3_2_3_p02.csv";
 
-// Runs a bash script (written to a file: no quoting games) and returns its stdout.
-std::string Sh(const TempDir& dir, const std::string& script, int* status) {
-  const std::string path = dir.Path("script.sh");
-  std::ofstream(path) << "set -o pipefail\n" << script << "\n";
-  FILE* pipe = ::popen(("bash " + path).c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  std::string out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, pipe) != nullptr) out += buf;
-  const int s = ::pclose(pipe);
-  *status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-  return out;
-}
-
-std::string Read(const std::string& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-// The spot lines (without the summary) and the summary object.
-struct Spots {
-  std::vector<nlohmann::json> spots;
-  nlohmann::json summary;
-};
-Spots Parse(const std::string& out) {
-  Spots s;
-  std::istringstream in(out);
-  for (std::string line; std::getline(in, line);) {
-    const nlohmann::json j = nlohmann::json::parse(line);
-    if (j.contains("summary")) {
-      s.summary = j["summary"];
-    } else {
-      s.spots.push_back(j);
-    }
-  }
-  return s;
-}
-
-nlohmann::json StreamReport(const std::string& err) {
-  const std::size_t at = err.rfind("{\"stream\":");
-  REQUIRE(at != std::string::npos);
-  return nlohmann::json::parse(err.substr(at, err.find('\n', at) - at))["stream"];
-}
-
 // The take spotted from its file: what a stream of it must spot too (at least five spots).
 Spots SpotTakeFile(const TempDir& dir) {
   int status = -1;
-  Spots file = Parse(Sh(dir, kCli + " spot --json" + kTrain + " " + kTake + " 2>/dev/null", &status));
+  Spots file = ParseSpots(RunBash(dir, kCli + " spot --json" + kTrain + " " + kTake + " 2>/dev/null", &status));
   REQUIRE(status == 0);
   REQUIRE(file.spots.size() >= 5U);
   return file;
-}
-
-// The same spots, one by one: node and nearest distance.
-void CheckSameSpots(const Spots& stream, const Spots& file) {
-  REQUIRE(stream.spots.size() == file.spots.size());
-  for (std::size_t i = 0; i < file.spots.size(); ++i) {
-    CHECK(stream.spots[i]["accepted"] == file.spots[i]["accepted"]);
-    CHECK(stream.spots[i]["distance"] == file.spots[i]["distance"]);
-    CHECK(stream.spots[i]["node"] == file.spots[i]["node"]);
-  }
 }
 
 TEST_CASE("cli: play | spot --stream - spots what spot FILE spots, and counts the hostile lines") {
@@ -98,18 +40,18 @@ TEST_CASE("cli: play | spot --stream - spots what spot FILE spots, and counts th
   // The same take played as fast as possible, with hostile lines after every 100th frame.
   const std::string hostile = "awk '{print} NR % 100 == 0 {print \"garbage\"; print \"1,nan,2\"; printf \"%0100000d\\n\", 7}'";
   const std::string err = dir.Path("err.txt");
-  const Spots stream = Parse(Sh(dir, kCli + " play --speed 0 --to - " + kTake + " 2>/dev/null | " + hostile + " | " + kCli +
-                                    " spot --json --stream -" + kTrain + " 2>" + err,
-                                &status));
-  INFO(Read(err));
+  const std::string pipeline = kCli + " play --speed 0 --to - " + kTake + " 2>/dev/null | " + hostile + " | " + kCli +
+                               " spot --json --stream -" + kTrain + " 2>" + err;
+  const Spots stream = ParseSpots(RunBash(dir, pipeline, &status));
+  INFO(ReadText(err));
   REQUIRE(status == 0);
   CheckSameSpots(stream, file);
   CHECK(stream.summary["tags"] == file.summary["tags"]);
   CHECK(stream.summary["f1"] == file.summary["f1"]);
-  const nlohmann::json report = StreamReport(Read(err));
+  const nlohmann::json report = StreamReport(ReadText(err));
   const std::size_t frames = report["frames"];
   CHECK(report["malformed"] == 3U * (frames / 100U));
-  CHECK(Read(err).find("malformed: stdin:") != std::string::npos);
+  CHECK(ReadText(err).find("malformed: stdin:") != std::string::npos);
 }
 
 TEST_CASE("cli: spot --stream - reports a stall, keeps waiting, and spots the stream as if it had not stalled") {
@@ -118,14 +60,14 @@ TEST_CASE("cli: spot --stream - reports a stall, keeps waiting, and spots the st
   const Spots file = SpotTakeFile(dir);
   int status = -1;
   const std::string wire = dir.Path("take.csv");
-  (void)Sh(dir, kCli + " play --speed 0 --to - " + kTake + " > " + wire + " 2>/dev/null", &status);
+  (void)RunBash(dir, kCli + " play --speed 0 --to - " + kTake + " > " + wire + " 2>/dev/null", &status);
   REQUIRE(status == 0);
   // The sensor goes quiet for a second in the middle of the take, then sends the rest.
   const std::string err = dir.Path("err.txt");
-  const Spots stream = Parse(Sh(dir, "(head -n 1500 " + wire + "; sleep 1; tail -n +1501 " + wire + ") | " + kCli +
-                                         " spot --json --stall-ms 200 --stream -" + kTrain + " 2>" + err,
-                                     &status));
-  const std::string log = Read(err);
+  const std::string pipeline = "(head -n 1500 " + wire + "; sleep 1; tail -n +1501 " + wire + ") | " + kCli +
+                               " spot --json --stall-ms 200 --stream -" + kTrain + " 2>" + err;
+  const Spots stream = ParseSpots(RunBash(dir, pipeline, &status));
+  const std::string log = ReadText(err);
   INFO(log);
   REQUIRE(status == 0);
   CHECK(log.find("nothing for 200 ms (stalled; still waiting)") != std::string::npos);
@@ -148,19 +90,19 @@ TEST_CASE("cli: spot --stream tcp:// takes a player, reports a disconnect mid-li
       "for i in $(seq 300); do printf 'timestamp_us,HIP_CENTER.x,HIP_CENTER.y,HIP_CENTER.z\\n33333,0.1' 2>/dev/null "
       "> /dev/tcp/127.0.0.1/" + std::to_string(port) + " && break; sleep 0.2; done\n" +
       kCli + " play --speed 0 --to " + url + " " + kTake + " 2>/dev/null\nwait $spot";
-  (void)Sh(dir, script, &status);
-  const std::string log = Read(err);
+  (void)RunBash(dir, script, &status);
+  const std::string log = ReadText(err);
   INFO(log);
   CHECK(log.find("stream: connected") != std::string::npos);
   CHECK(log.find("stream closed mid-line (9 bytes dropped)") != std::string::npos);
   CHECK(StreamReport(log)["malformed"] == 1U);  // the cut row; the played take is clean
   CHECK(status == 0);
-  const Spots s = Parse(Read(dir.Path("out.txt")));
+  const Spots s = ParseSpots(ReadText(dir.Path("out.txt")));
   CHECK(s.spots.size() >= 5U);
   // Each accepted spot's velocity commands; none for the unknown ones.
   std::size_t accepted = 0;
   for (const nlohmann::json& j : s.spots) accepted += j["accepted"].get<bool>() ? 1U : 0U;
-  const std::string commands = Read(robot);
+  const std::string commands = ReadText(robot);
   if (accepted > 0) {
     CHECK(commands.find("\"linear_x\"") != std::string::npos);
   } else {
@@ -178,20 +120,20 @@ TEST_CASE("cli: spot --model keeps the pretrained model and its rejection thresh
   const std::string other = kData + "-more/P3_2_10_p02.csv";  // out-of-vocabulary movements
   int status = -1;
   // A tight threshold, so that some spots are unknown: the loaded model must judge them alike.
-  const std::string first = Sh(dir, kCli + " spot --json --no-learn --reject-scale 0.8" + kTrain + " --model " + model + " " +
+  const std::string first = RunBash(dir, kCli + " spot --json --no-learn --reject-scale 0.8" + kTrain + " --model " + model + " " +
                                         kTake + " " + other + " 2>" + dir.Path("err1.txt"), &status);
   REQUIRE(status == 0);
-  CHECK(Read(dir.Path("err1.txt")).find("saved model") != std::string::npos);
+  CHECK(ReadText(dir.Path("err1.txt")).find("saved model") != std::string::npos);
   // No --train: the model is loaded, its threshold with it (not the default scale 1 one).
   const std::string second =
-      Sh(dir, kCli + " spot --json --no-learn --no-save --model " + model + " " + kTake + " " + other + " 2>" + dir.Path("err2.txt"),
+      RunBash(dir, kCli + " spot --json --no-learn --no-save --model " + model + " " + kTake + " " + other + " 2>" + dir.Path("err2.txt"),
          &status);
   REQUIRE(status == 0);
-  const std::string err2 = Read(dir.Path("err2.txt"));
+  const std::string err2 = ReadText(dir.Path("err2.txt"));
   CHECK(err2.find("loaded model") != std::string::npos);
   CHECK(err2.find("pretraining") == std::string::npos);
-  const Spots a = Parse(first);
-  const Spots b = Parse(second);
+  const Spots a = ParseSpots(first);
+  const Spots b = ParseSpots(second);
   REQUIRE(a.spots.size() >= 5U);
   REQUIRE(a.spots.size() == b.spots.size());
   std::size_t unknown = 0;
@@ -203,9 +145,9 @@ TEST_CASE("cli: spot --model keeps the pretrained model and its rejection thresh
   CHECK(unknown > 0U);
   CHECK(unknown < a.spots.size());
   // Without --train and without a model file there is nothing to spot with.
-  (void)Sh(dir, kCli + " spot --model " + dir.Path("none.bkmi") + " " + kTake + " 2>" + dir.Path("err3.txt"), &status);
+  (void)RunBash(dir, kCli + " spot --model " + dir.Path("none.bkmi") + " " + kTake + " 2>" + dir.Path("err3.txt"), &status);
   CHECK(status != 0);
-  CHECK(Read(dir.Path("err3.txt")).find("--train is needed") != std::string::npos);
+  CHECK(ReadText(dir.Path("err3.txt")).find("--train is needed") != std::string::npos);
 }
 
 TEST_CASE("cli: spot --descriptor-frame body is kept by the model, describes otherwise, with spotted or tag windows") {
@@ -213,10 +155,11 @@ TEST_CASE("cli: spot --descriptor-frame body is kept by the model, describes oth
   const TempDir dir;
   const std::string model = dir.Path("body.bkmi");
   int status = -1;
-  const Spots sensor = Parse(Sh(dir, kCli + " spot --json --no-learn" + kTrain + " " + kTake + " 2>/dev/null", &status));
+  const Spots sensor = ParseSpots(RunBash(dir, kCli + " spot --json --no-learn" + kTrain + " " + kTake + " 2>/dev/null", &status));
   REQUIRE(status == 0);
-  const Spots body = Parse(Sh(dir, kCli + " spot --json --no-learn --descriptor-frame body" + kTrain + " --model " + model +
-                                       " " + kTake + " 2>/dev/null", &status));
+  const Spots body = ParseSpots(RunBash(
+      dir, kCli + " spot --json --no-learn --descriptor-frame body" + kTrain + " --model " + model + " " + kTake + " 2>/dev/null",
+      &status));
   REQUIRE(status == 0);
   // The spotter is the same (its extension is body-relative already); the descriptors are not.
   REQUIRE(body.spots.size() == sensor.spots.size());
@@ -229,16 +172,19 @@ TEST_CASE("cli: spot --descriptor-frame body is kept by the model, describes oth
   CHECK(same_distance == 0);
   CHECK(body.summary["f1"] == sensor.summary["f1"]);
   // The model keeps its frame: asking for the sensor frame explicitly contradicts it.
-  (void)Sh(dir, kCli + " spot --no-save --descriptor-frame sensor --model " + model + " " + kTake + " 2>" + dir.Path("err.txt"),
+  (void)RunBash(dir, kCli + " spot --no-save --descriptor-frame sensor --model " + model + " " + kTake + " 2>" + dir.Path("err.txt"),
            &status);
   CHECK(status != 0);
-  CHECK(Read(dir.Path("err.txt")).find("--descriptor-frame body (model) vs sensor (options)") != std::string::npos);
+  CHECK(ReadText(dir.Path("err.txt")).find("--descriptor-frame body (model) vs sensor (options)") != std::string::npos);
   // Tag-centred training windows are cut body-relative too: the same spots, other distances.
-  const Spots tags = Parse(Sh(dir, kCli + " spot --json --no-learn --descriptor-frame body --train-windows tags" + kTrain +
-                                       " " + kTake + " 2>/dev/null", &status));
+  const Spots tags = ParseSpots(RunBash(
+      dir, kCli + " spot --json --no-learn --descriptor-frame body --train-windows tags" + kTrain + " " + kTake + " 2>/dev/null",
+      &status));
   REQUIRE(status == 0);
   REQUIRE(tags.spots.size() == body.spots.size());
   int tags_same = 0;
   for (std::size_t i = 0; i < tags.spots.size(); ++i) tags_same += tags.spots[i]["distance"] == body.spots[i]["distance"] ? 1 : 0;
   CHECK(tags_same < static_cast<int>(tags.spots.size()));
 }
+
+}  // namespace beckon::test

@@ -5,34 +5,24 @@
 // unknown option, an unreadable file. On the fixtures of tests/data/streams (no shared data).
 #include <doctest/doctest.h>
 
-#include <sys/wait.h>
-
-#include <cstdio>
-#include <fstream>
-#include <iterator>
+#include <cstddef>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "run_cli.h"
+#include "spots.h"
 #include "temp_dir.h"
 
+namespace beckon::test {
 namespace {
-
-using beckon::test::RunCli;
-using beckon::test::TempDir;
 
 const std::string kCli = BECKON_CLI;
 const std::string kFixtures = std::string(BECKON_SOURCE_DIR) + "/tests/data/streams";
 const std::string kPush = kFixtures + "/P2_2_3_p05.csv";
 const std::string kBeat = kFixtures + "/P2_2_11_p05.csv";
 const std::string kTrain = " --train " + kFixtures + " --pretrain-epochs 5";
-
-std::string Read(const std::string& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
 
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;
@@ -47,51 +37,10 @@ std::string Join(const std::vector<std::string>& lines) {
   return out;
 }
 
-// A bash script (written to a file) with its stdout; stderr where the script sends it.
-std::string Sh(const TempDir& dir, const std::string& script, int* status) {
-  const std::string path = dir.Path("script.sh");
-  std::ofstream(path) << "set -o pipefail\n" << script << "\n";
-  FILE* pipe = ::popen(("bash " + path).c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  std::string out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, pipe) != nullptr) out += buf;
-  const int s = ::pclose(pipe);
-  *status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-  return out;
-}
-
-struct Spots {
-  std::vector<nlohmann::json> spots;
-  nlohmann::json summary;
-};
-Spots Parse(const std::string& out) {
-  Spots s;
-  for (const std::string& line : Lines(out)) {
-    const nlohmann::json j = nlohmann::json::parse(line);
-    if (j.contains("summary")) {
-      s.summary = j["summary"];
-    } else {
-      s.spots.push_back(j);
-    }
-  }
-  return s;
-}
-
-// The spots one by one: accepted, nearest distance and node (times may lie on another clock).
-void CheckSameSpots(const Spots& got, const Spots& want) {
-  REQUIRE(got.spots.size() == want.spots.size());
-  for (std::size_t i = 0; i < want.spots.size(); ++i) {
-    CHECK(got.spots[i]["accepted"] == want.spots[i]["accepted"]);
-    CHECK(got.spots[i]["distance"] == want.spots[i]["distance"]);
-    CHECK(got.spots[i]["node"] == want.spots[i]["node"]);
-  }
-}
-
 // What `beckon play --speed 0 --to -` sends for the files.
 std::vector<std::string> Played(const TempDir& dir, const std::string& files) {
   int status = -1;
-  const std::string wire = Sh(dir, kCli + " play --speed 0 --to - " + files + " 2>/dev/null", &status);
+  const std::string wire = RunBash(dir, kCli + " play --speed 0 --to - " + files + " 2>/dev/null", &status);
   REQUIRE(status == 0);
   return Lines(wire);
 }
@@ -99,17 +48,11 @@ std::vector<std::string> Played(const TempDir& dir, const std::string& files) {
 // `spot --json --stream -` over these lines; its stderr in *err.
 Spots SpotWire(const TempDir& dir, const std::vector<std::string>& wire, std::string* err, const std::string& options = "") {
   const std::string in = dir.Write("wire.csv", Join(wire));
-  const beckon::test::CliResult r = RunCli("spot --json --stream -" + kTrain + options + " < " + in, dir);
+  const CliResult r = RunCli("spot --json --stream -" + kTrain + options + " < " + in, dir);
   *err = r.err;
   INFO(r.err);
   REQUIRE(r.status == 0);
-  return Parse(r.out);
-}
-
-nlohmann::json StreamReport(const std::string& err) {
-  const std::size_t at = err.rfind("{\"stream\":");
-  REQUIRE(at != std::string::npos);
-  return nlohmann::json::parse(err.substr(at, err.find('\n', at) - at))["stream"];
+  return ParseSpots(r.out);
 }
 
 std::size_t Count(const std::string& text, const std::string& what) {
@@ -171,7 +114,7 @@ TEST_CASE("cli: every error is counted, and those not printed are said with the 
 TEST_CASE("cli: spotting is identical offline, piped and over TCP, and play's files are segments, nothing spotted at the seam") {
   const TempDir dir;
   int status = -1;
-  const Spots offline = Parse(Sh(dir, kCli + " spot --json" + kTrain + " " + kPush + " " + kBeat + " 2>/dev/null", &status));
+  const Spots offline = ParseSpots(RunBash(dir, kCli + " spot --json" + kTrain + " " + kPush + " " + kBeat + " 2>/dev/null", &status));
   REQUIRE(status == 0);
   REQUIRE(offline.spots.size() >= 10U);
   // Piped: the two files as one stream, a header before each (before: one more spot, at the seam).
@@ -191,10 +134,10 @@ TEST_CASE("cli: spotting is identical offline, piped and over TCP, and play's fi
       "for i in $(seq 600); do port=$(sed -n 's/^listening on tcp:\\/\\/127.0.0.1://p' " + log +
       "); [ -n \"$port\" ] && break; sleep 0.05; done\n" + kCli + " play --speed 0 --to tcp://127.0.0.1:$port " + kPush + " " +
       kBeat + " 2>/dev/null\nwait $spot";
-  (void)Sh(dir, script, &status);
-  INFO(Read(log));
+  (void)RunBash(dir, script, &status);
+  INFO(ReadText(log));
   REQUIRE(status == 0);
-  const Spots tcp = Parse(Read(dir.Path("tcp.out")));
+  const Spots tcp = ParseSpots(ReadText(dir.Path("tcp.out")));
   CheckSameSpots(tcp, offline);
   CHECK(tcp.summary["f1"] == offline.summary["f1"]);
 }
@@ -202,7 +145,7 @@ TEST_CASE("cli: spotting is identical offline, piped and over TCP, and play's fi
 TEST_CASE("cli: a TCP peer that connects and sends nothing is let go after --idle-s, and the sensor behind it is spotted") {
   const TempDir dir;
   int status = -1;
-  const Spots offline = Parse(Sh(dir, kCli + " spot --json" + kTrain + " " + kPush + " 2>/dev/null", &status));
+  const Spots offline = ParseSpots(RunBash(dir, kCli + " spot --json" + kTrain + " " + kPush + " 2>/dev/null", &status));
   REQUIRE(status == 0);
   const std::string log = dir.Path("tcp.err");
   // The silent peer connects first and holds its connection open until the end; play
@@ -215,22 +158,22 @@ TEST_CASE("cli: a TCP peer that connects and sends nothing is let go after --idl
       "); [ -n \"$port\" ] && break; sleep 0.05; done\n"
       "exec 3<>/dev/tcp/127.0.0.1/$port\n" +
       kCli + " play --speed 0 --to tcp://127.0.0.1:$port " + kPush + " 2>/dev/null\nwait $spot; rc=$?; exec 3<&-; exit $rc";
-  (void)Sh(dir, script, &status);
-  const std::string err = Read(log);
+  (void)RunBash(dir, script, &status);
+  const std::string err = ReadText(log);
   INFO(err);
   REQUIRE(status == 0);
   CHECK(err.find("stream: disconnected: no line for 0.5 s (--idle-s); the slot is free") != std::string::npos);
   CHECK(Count(err, "stream: connected") == 2U);
-  CheckSameSpots(Parse(Read(dir.Path("tcp.out"))), offline);
+  CheckSameSpots(ParseSpots(ReadText(dir.Path("tcp.out"))), offline);
   // --help says what it does and its default.
-  const beckon::test::CliResult help = RunCli("spot --help", dir);
+  const CliResult help = RunCli("spot --help", dir);
   CHECK(help.out.find("--idle-s FLOAT:FLOAT in [0 - 86400]=10\n") != std::string::npos);
   CHECK(help.out.find("a peer that sends no line for this many seconds is disconnected") != std::string::npos);
 }
 
 TEST_CASE("cli: --robot-out - beside the spot lines is refused, and --reject-scale with an existing model is said unused") {
   const TempDir dir;
-  beckon::test::CliResult r = RunCli("spot" + kTrain + " --robot-out - " + kPush, dir);
+  CliResult r = RunCli("spot" + kTrain + " --robot-out - " + kPush, dir);
   CHECK(r.status == 1);
   CHECK(r.err.find("--robot-out -: stdout carries the spot lines already") != std::string::npos);
   CHECK(r.out.find("linear_x") == std::string::npos);
@@ -241,13 +184,13 @@ TEST_CASE("cli: --robot-out - beside the spot lines is refused, and --reject-sca
   const std::string model = dir.Path("spot.bkmi");
   r = RunCli("spot --json --no-learn" + kTrain + " --model " + model + " " + kPush, dir);
   REQUIRE(r.status == 0);
-  const Spots first = Parse(r.out);
+  const Spots first = ParseSpots(r.out);
   r = RunCli("spot --json --no-learn --no-save --reject-scale 0.5 --model " + model + " " + kPush, dir);
   REQUIRE(r.status == 0);
   CHECK(r.err.find("note: " + model + " exists, so nothing is pretrained and these options are not used: --reject-scale 0.5") !=
         std::string::npos);
   CHECK(r.err.find("the model keeps its rejection threshold") != std::string::npos);
-  CheckSameSpots(Parse(r.out), first);
+  CheckSameSpots(ParseSpots(r.out), first);
   // Without the option, no note.
   r = RunCli("spot --json --no-learn --no-save --model " + model + " " + kPush, dir);
   CHECK(r.err.find("not used") == std::string::npos);
@@ -255,38 +198,39 @@ TEST_CASE("cli: --robot-out - beside the spot lines is refused, and --reject-sca
 
 TEST_CASE("cli: an unknown option is named (before: spot --threads 2 x.csv said 'File does not exist: 2')") {
   const TempDir dir;
-  const beckon::test::CliResult r = RunCli("spot --threads 2 " + kPush, dir);
+  const CliResult r = RunCli("spot --threads 2 " + kPush, dir);
   CHECK(r.status == 2);
   CHECK(r.err.find("spot has no option --threads") != std::string::npos);
   CHECK(r.err.find("File does not exist") == std::string::npos);
   // A typo still gets its hint.
-  const beckon::test::CliResult typo = RunCli("spot --idle 2 " + kPush, dir);
+  const CliResult typo = RunCli("spot --idle 2 " + kPush, dir);
   CHECK(typo.status == 2);
   CHECK(typo.err.find("spot has no option --idle (did you mean --idle-s?)") != std::string::npos);
 }
 
 TEST_CASE("cli: spot skips an unreadable file, says so, and still spots the others and prints the summary") {
   const TempDir dir;
-  std::vector<std::string> rows = Lines(Read(kPush));
+  std::vector<std::string> rows = Lines(ReadText(kPush));
   REQUIRE(rows.size() > 300U);
   rows[299] = rows[299].substr(0, rows[299].find(' ')) + " nan" + rows[299].substr(rows[299].find(' ', rows[299].find(' ') + 1));
   const std::string bad = dir.Write("P2_2_3_p99.csv", Join(rows));
   int status = -1;
-  const Spots alone = Parse(Sh(dir, kCli + " spot --json" + kTrain + " " + kBeat + " 2>/dev/null", &status));
+  const Spots alone = ParseSpots(RunBash(dir, kCli + " spot --json" + kTrain + " " + kBeat + " 2>/dev/null", &status));
   REQUIRE(status == 0);
-  const beckon::test::CliResult r = RunCli("spot --json" + kTrain + " " + bad + " " + kBeat, dir);
+  const CliResult r = RunCli("spot --json" + kTrain + " " + bad + " " + kBeat, dir);
   INFO(r.err);
   REQUIRE(r.status == 0);
   CHECK(r.err.find("skipped: " + bad + ":300: field 2 (HIP_CENTER.x) is not finite: 'nan' (file skipped)") != std::string::npos);
   CHECK(r.err.find("1 of 2 file(s) skipped") != std::string::npos);
-  const Spots got = Parse(r.out);
+  const Spots got = ParseSpots(r.out);
   CheckSameSpots(got, alone);
   CHECK(got.summary["skipped_files"] == 1U);
   CHECK(got.summary["tags"] == alone.summary["tags"]);
   // Nothing readable at all: an error that says so.
-  const beckon::test::CliResult none = RunCli("spot" + kTrain + " " + bad, dir);
+  const CliResult none = RunCli("spot" + kTrain + " " + bad, dir);
   CHECK(none.status == 1);
   CHECK(none.err.find("nothing was spotted") != std::string::npos);
 }
 
 }  // namespace
+}  // namespace beckon::test

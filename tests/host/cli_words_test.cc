@@ -3,8 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <cstddef>
-#include <fstream>
-#include <iterator>
+#include <initializer_list>
 #include <string>
 
 #include "run_cli.h"
@@ -20,6 +19,16 @@ const std::string kTake = std::string(BECKON_SOURCE_DIR) + "/host/data/kinect2-l
 
 bool Has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
+/// `beckon ARGS` is a usage error (exit status 2) whose stderr says each of `says`.
+CliResult UsageError(const std::string& args, const TempDir& dir, std::initializer_list<std::string> says) {
+  const CliResult r = RunCli(args, dir);
+  CAPTURE(args);
+  CAPTURE(r.err);
+  CHECK(r.status == 2);
+  for (const std::string& part : says) CHECK(Has(r.err, part));
+  return r;
+}
+
 /// Every "robot.bkm" in `text` is followed by an "i" (the one model file extension).
 bool ModelNamesEndInBkmi(const std::string& text, std::size_t* count) {
   *count = 0;
@@ -34,34 +43,25 @@ bool ModelNamesEndInBkmi(const std::string& text, std::size_t* count) {
 
 TEST_CASE("cli words: a word where a number goes is 'not a number', not 'not in range'") {
   const TempDir dir;
-  const CliResult r = RunCli("demo --runs two --out " + dir.Path("o"), dir);
+  const CliResult r = UsageError("demo --runs two --out " + dir.Path("o"), dir, {"--runs: two is not a number"});
   CAPTURE(r.err);
-  CHECK(r.status == 2);
-  CHECK(Has(r.err, "--runs: two is not a number"));
   CHECK_FALSE(Has(r.err, "range"));
   CHECK(r.out.empty());
-  const CliResult half = RunCli("experiment --epochs 1.5 --out " + dir.Path("o"), dir);
-  CAPTURE(half.err);
-  CHECK(half.status == 2);
-  CHECK(Has(half.err, "--epochs: 1.5 is not a whole number"));
+  (void)UsageError("experiment --epochs 1.5 --out " + dir.Path("o"), dir, {"--epochs: 1.5 is not a whole number"});
 }
 
 TEST_CASE("cli words: a seed below 0 or beyond 64 bits is refused, not wrapped, and the largest one is taken") {
   const TempDir dir;
   for (const char* seed : {"-1", "99999999999999999999", "18446744073709551616"}) {
     CAPTURE(seed);
-    const CliResult r = RunCli(std::string("demo --runs 1 --epochs 1 --seed ") + seed + " --out " + dir.Path("o"), dir);
-    CAPTURE(r.err);
-    CHECK(r.status == 2);
-    CHECK(Has(r.err, std::string("--seed: ") + seed + " is " + (seed[0] == '-' ? "negative" : "too large")));
+    const CliResult r = UsageError(std::string("demo --runs 1 --epochs 1 --seed ") + seed + " --out " + dir.Path("o"), dir,
+                                   {std::string("--seed: ") + seed + " is " + (seed[0] == '-' ? "negative" : "too large")});
     CHECK(r.out.empty());
   }
   const CliResult r = RunCli("demo --runs 1 --epochs 1 --seed 18446744073709551615 --out " + dir.Path("o"), dir);
   CAPTURE(r.err);
   REQUIRE(r.status == 0);
-  std::ifstream in(dir.Path("o/summary.json"));
-  const std::string summary((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  CHECK(Has(summary, "\"seed\": 18446744073709551615"));
+  CHECK(Has(beckon::test::ReadText(dir.Path("o/summary.json")), "\"seed\": 18446744073709551615"));
 }
 
 TEST_CASE("cli words: a leading zero is decimal, not octal") {
@@ -85,10 +85,8 @@ TEST_CASE("cli words: nan and inf are usage errors naming the option") {
                           Case{"teach --simulate perfect --runs 1 --rate " + std::string(value), "--rate"},
                           Case{"play " + kTake + " --to - --speed " + std::string(value), "--speed"}}) {
       CAPTURE(c.args);
-      const CliResult r = RunCli(c.args, dir);
+      const CliResult r = UsageError(c.args, dir, {std::string(c.option) + ": " + value + " is not a finite number"});
       CAPTURE(r.err);
-      CHECK(r.status == 2);
-      CHECK(Has(r.err, std::string(c.option) + ": " + value + " is not a finite number"));
       CHECK_FALSE(Has(r.err, "--step-min"));  // not blamed on another option
       CHECK(r.out.empty());                   // nothing ran, nothing played
     }
@@ -97,15 +95,8 @@ TEST_CASE("cli words: nan and inf are usage errors naming the option") {
 
 TEST_CASE("cli words: unexpected arguments are listed in the order given") {
   const TempDir dir;
-  const CliResult r = RunCli("demo 2 --run", dir);
-  CAPTURE(r.err);
-  CHECK(r.status == 2);
-  CHECK(Has(r.err, "not expected: 2 --run"));
-  CHECK(Has(r.err, "did you mean --runs"));
-  const CliResult three = RunCli("experiment a b c", dir);
-  CAPTURE(three.err);
-  CHECK(three.status == 2);
-  CHECK(Has(three.err, "not expected: a b c"));
+  (void)UsageError("demo 2 --run", dir, {"not expected: 2 --run", "did you mean --runs"});
+  (void)UsageError("experiment a b c", dir, {"not expected: a b c"});
 }
 
 TEST_CASE("cli words: the usage line names beckon, not the path it was started by") {

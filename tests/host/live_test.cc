@@ -1,10 +1,8 @@
 // Live input (live.h): resampling, the beckon-CSV line stream under hostile input, spotting a
-// stream exactly as the file it came from, and the scoring of beyond-the-paper §3.
+// stream exactly as the file it came from, and the scoring of docs/results.md, "Spotting and
+// rejection".
 #include <doctest/doctest.h>
 
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -22,6 +20,7 @@
 #include "formats/model_file.h"
 #include "teach/teach.h"
 #include "beckon/model_image.h"
+#include "loopback.h"
 #include "shared_data.h"
 #include "temp_dir.h"
 
@@ -121,19 +120,11 @@ TEST_CASE("live stream: an over-long or cut-off line is reported with its own nu
   const std::string wire = header + "\n1000,0,0,2.5,0,0.5,2.5,0.3,0.2,2.3\n" + too_long +
                            "\n34333,0,0,2.5,0,0.5,2.5,0.3,0.2,2.3\n" + too_long;
   std::thread peer([port = source.port(), &wire] {
-    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(static_cast<std::uint16_t>(port));
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0) {
-      for (std::size_t done = 0; done < wire.size();) {
-        const ssize_t n = ::send(fd, wire.data() + done, wire.size() - done, MSG_NOSIGNAL);
-        if (n <= 0) break;
-        done += static_cast<std::size_t>(n);
-      }
+    const int fd = test::ConnectLoopback(port);
+    if (fd >= 0) {
+      (void)test::SendAllBytes(fd, wire);
+      ::close(fd);
     }
-    ::close(fd);
   });
   LineStream lines("tcp", Joint::kHandRight);
   Resampler30 resampler;
@@ -150,13 +141,11 @@ TEST_CASE("live stream: an over-long or cut-off line is reported with its own nu
   LineSource again(ParseEndpoint("tcp://127.0.0.1:0", false, false), LineStream::kMaxLineBytes, std::chrono::milliseconds(5000));
   const std::string cut = header + "\n1000,0,0,2.5,0,0.5,2.5,0.3,0.2,2.3\n34333,0,0,2.5";
   std::thread second([port = again.port(), &cut] {
-    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(static_cast<std::uint16_t>(port));
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0) (void)::send(fd, cut.data(), cut.size(), MSG_NOSIGNAL);
-    ::close(fd);
+    const int fd = test::ConnectLoopback(port);
+    if (fd >= 0) {
+      (void)test::SendAllBytes(fd, cut);
+      ::close(fd);
+    }
   });
   LineStream cut_lines("tcp", Joint::kHandRight);
   RunStream(again, true, 5000, 1, cut_lines, resampler, StreamHooks{});

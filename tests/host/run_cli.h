@@ -1,5 +1,6 @@
 #pragma once
-// Runs the real `beckon` binary (BECKON_CLI) with arguments; its exit status, stdout and stderr.
+// Runs the real `beckon` binary (BECKON_CLI) with arguments (its exit status, stdout and
+// stderr), or a bash script of several commands; reads what they wrote to a file.
 #include <doctest/doctest.h>
 #include <sys/wait.h>
 
@@ -32,6 +33,27 @@ inline CliResult RunCli(const std::string& args, const TempDir& dir) {
   std::ifstream in(err_path);
   r.err.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   return r;
+}
+
+/// A bash script (written to a file in `dir`: no quoting games) run with pipefail: its stdout,
+/// and its exit status in *status; stderr goes where the script sends it.
+inline std::string RunBash(const TempDir& dir, const std::string& script, int* status) {
+  const std::string path = dir.Path("script.sh");
+  std::ofstream(path) << "set -o pipefail\n" << script << "\n";
+  FILE* pipe = ::popen(("bash " + path).c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  std::string out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, pipe) != nullptr) out += buf;
+  const int s = ::pclose(pipe);
+  *status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+  return out;
+}
+
+/// The whole file ("" if it cannot be read).
+inline std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 }  // namespace beckon::test

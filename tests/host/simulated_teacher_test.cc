@@ -1,11 +1,12 @@
 // Simulated teachers and teaching sessions (issue 9): each teacher does what its definition in
-// beyond-the-paper.md §2 says, and the few-rewards preset teaches with fewer presses.
+// docs/teach.md ("Simulated people") says, and the few-rewards preset teaches with fewer presses.
 #include "people/simulated_teacher.h"
 
 #include <doctest/doctest.h>
 
 #include <cmath>
 
+#include "ideal_teach_data.h"
 #include "robot/turtlesim.h"
 #include "shared_data.h"
 
@@ -31,10 +32,7 @@ bh::TeacherConfig Teacher(bh::TeacherKind kind, double silence = 0.3) {
   return c;
 }
 
-const bh::TeachData& IdealData() {
-  static const bh::TeachData data = bh::LoadTeachData("ideal", bh::DatasetOptions{}, 1);
-  return data;
-}
+using beckon::test::IdealTeachData;
 
 }  // namespace
 
@@ -58,9 +56,9 @@ TEST_CASE("simulated teachers: perfect is the goal teacher, visible judges the p
   const double gy = static_cast<double>(goal.y);
   CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(goal.x + 0.05F, goal.y, 0.0F, 0.0F), {gx + 0.05, gy}) == beckon::Reward::kDone);
   CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(goal.x + 0.3F, goal.y, 0.0F, 0.0F), {gx + 0.3, gy}) == beckon::Reward::kGood);  // 0.1 tolerance
-  // "Done" where the robot ends: an action 0.095 from the goal that turtlesim ends 0.103 from
-  // it is not done (the simulated session counts "taught" on the reached pose too), but closer
-  // than its base; good and bad compare the actions, as spec §3's teacher does.
+  // "Done" where the robot ends: an action 0.095 from the goal that turtlesim ends 0.103 from it is
+  // not done (the simulated session counts "taught" on the reached pose too), but closer than its
+  // base; good and bad compare the actions, as the goal teacher of docs/algorithm.md §3 does.
   const bh::Reached short_of = bh::ReachedPose(beckon::Pose{3.883F, 3.883F, 0.0F});
   CHECK(std::hypot(short_of.x - gx, short_of.y - gy) > 0.1);
   CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(3.883F, 3.883F, 0.0F, 0.0F), short_of) == beckon::Reward::kGood);
@@ -136,9 +134,9 @@ TEST_CASE("teaching sessions: seeded, and the few-rewards learner needs fewer pr
   paper.teacher.tolerance = 0.1;  // both judged alike (the default is each learner's own)
   bh::SessionConfig few = paper;
   few.engine.learner = beckon::FewRewardsLearner();
-  const bh::SessionResult a = bh::RunTeachingSession(IdealData(), few, 3);
-  const bh::SessionResult b = bh::RunTeachingSession(IdealData(), few, 3);
-  const bh::SessionResult p = bh::RunTeachingSession(IdealData(), paper, 3);
+  const bh::SessionResult a = bh::RunTeachingSession(IdealTeachData(), few, 3);
+  const bh::SessionResult b = bh::RunTeachingSession(IdealTeachData(), few, 3);
+  const bh::SessionResult p = bh::RunTeachingSession(IdealTeachData(), paper, 3);
   for (std::size_t g = 0; g < beckon::kGestureCount; ++g) {
     CAPTURE(g);
     CHECK(a.gestures[g].presses == b.gestures[g].presses);  // same seed, same session
@@ -146,7 +144,7 @@ TEST_CASE("teaching sessions: seeded, and the few-rewards learner needs fewer pr
     CHECK(a.gestures[g].presses >= 3);  // at least the three performances in a row, each "done"
     CHECK(a.gestures[g].presses < p.gestures[g].presses);
   }
-  const auto summary = bh::RunTeachingSessions(IdealData(), few, 4, 3, 2);
+  const auto summary = bh::RunTeachingSessions(IdealTeachData(), few, 4, 3, 2);
   CHECK(summary[0].presses.size() == 4);
   CHECK(summary[0].taught == 1.0);
 }

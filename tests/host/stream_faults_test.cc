@@ -4,9 +4,6 @@
 // MSRC-12 fixtures of tests/data/streams (no ../shared/data needed).
 #include <doctest/doctest.h>
 
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -20,6 +17,7 @@
 #include "formats/streams.h"
 #include "live/live.h"
 #include "live/stream_clock.h"
+#include "loopback.h"
 
 namespace beckon::host {
 namespace {
@@ -284,22 +282,12 @@ TEST_CASE("live: a header again starts a new segment: two takes in one stream sp
 // --- a silent TCP peer ---------------------------------------------------------------------
 
 int Connect(int port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<std::uint16_t>(port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  REQUIRE(::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0);
+  const int fd = test::ConnectLoopback(port);
+  REQUIRE(fd >= 0);
   return fd;
 }
 
-void SendAll(int fd, const std::string& text) {
-  for (std::size_t done = 0; done < text.size();) {
-    const ssize_t n = ::send(fd, text.data() + done, text.size() - done, MSG_NOSIGNAL);
-    REQUIRE(n > 0);
-    done += static_cast<std::size_t>(n);
-  }
-}
+void SendAll(int fd, const std::string& text) { REQUIRE(test::SendAllBytes(fd, text)); }
 
 TEST_CASE("live: a TCP peer that sends nothing is let go after the idle time, and the waiting sensor is read") {
   using Clock = std::chrono::steady_clock;

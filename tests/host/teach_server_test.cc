@@ -26,16 +26,15 @@
 #include <vector>
 
 #include "datasets/dataset.h"
+#include "ideal_teach_data.h"
+#include "loopback.h"
 #include "temp_dir.h"
 
 namespace bh = beckon::host;
 
 namespace {
 
-const bh::TeachData& Data() {
-  static const bh::TeachData data = bh::LoadTeachData("ideal", bh::DatasetOptions{}, 1);
-  return data;
-}
+using beckon::test::IdealTeachData;
 
 bh::TeachConfig Config(const std::string& model_path = "") {
   bh::TeachConfig c;
@@ -47,7 +46,7 @@ bh::TeachConfig Config(const std::string& model_path = "") {
 
 struct Server {
   explicit Server(const bh::TeachServer::Limits& limits = bh::TeachServer::Limits(), const std::string& model = "")
-      : session(std::make_unique<bh::TeachSession>(Data(), Config(model))), server(*session, limits) {
+      : session(std::make_unique<bh::TeachSession>(IdealTeachData(), Config(model))), server(*session, limits) {
     port = server.Bind("127.0.0.1", 0);
     server.Start();
   }
@@ -87,15 +86,7 @@ class Socket {
   Socket& operator=(const Socket&) = delete;
 
   /// False once the server closed the connection (or refused more bytes).
-  bool Send(const std::string& bytes) {
-    std::size_t done = 0;
-    while (done < bytes.size()) {
-      const ssize_t n = ::send(fd_, bytes.data() + done, bytes.size() - done, MSG_NOSIGNAL);
-      if (n <= 0) return false;
-      done += static_cast<std::size_t>(n);
-    }
-    return true;
-  }
+  bool Send(const std::string& bytes) { return beckon::test::SendAllBytes(fd_, bytes); }
 
   /// One response: status line, headers and a Content-Length body ("" if the connection
   /// ended first).
@@ -209,7 +200,7 @@ TEST_CASE("teach server: the DNS-rebinding guard answers only the exact loopback
 }
 
 TEST_CASE("teach server: bound to a non-loopback address it says what it exposes") {
-  bh::TeachSession session(Data(), Config());
+  bh::TeachSession session(IdealTeachData(), Config());
   bh::TeachServer server(session);
   (void)server.Bind("0.0.0.0", 0);
   const std::string warning = server.ExposureWarning();
@@ -219,7 +210,7 @@ TEST_CASE("teach server: bound to a non-loopback address it says what it exposes
 
 TEST_CASE("teach server: a second server on a port in use does not start") {
   Server first;
-  bh::TeachSession session(Data(), Config());
+  bh::TeachSession session(IdealTeachData(), Config());
   bh::TeachServer second(session);
   CHECK_THROWS_WITH_AS((void)second.Bind("127.0.0.1", first.port), doctest::Contains("in use"), std::runtime_error);
   CHECK(Ask(first.port, Request("GET", "/api/state", "127.0.0.1:" + std::to_string(first.port))) == 200);
@@ -371,11 +362,11 @@ TEST_CASE("teach: a save that fails says so (500 write-failed), and --model must
   CHECK(answer.find("write-protected") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(path + ".tmp"));
 
-  CHECK_THROWS_WITH_AS(bh::TeachSession(Data(), Config("/dev/zero")), doctest::Contains("is a device"),
+  CHECK_THROWS_WITH_AS(bh::TeachSession(IdealTeachData(), Config("/dev/zero")), doctest::Contains("is a device"),
                        std::runtime_error);
   const std::string fifo = dir.Path("fifo.bkmi");
   REQUIRE(::mkfifo(fifo.c_str(), 0644) == 0);
-  CHECK_THROWS_WITH_AS(bh::TeachSession(Data(), Config(fifo)), doctest::Contains("is a FIFO"), std::runtime_error);
+  CHECK_THROWS_WITH_AS(bh::TeachSession(IdealTeachData(), Config(fifo)), doctest::Contains("is a FIFO"), std::runtime_error);
 }
 
 // --- issue 24 -------------------------------------------------------------------------------
@@ -416,7 +407,7 @@ TEST_CASE("teach server: the rebinding guard is decided from the bound socket, f
   for (const std::string& name : LoopbackNamesFromHosts()) spellings.push_back(name);
   for (const std::string& spelling : spellings) {
     CAPTURE(spelling);
-    bh::TeachSession session(Data(), Config());
+    bh::TeachSession session(IdealTeachData(), Config());
     bh::TeachServer server(session);
     const int port = server.Bind(spelling, 0);
     server.Start();
@@ -473,7 +464,7 @@ TEST_CASE("teach: a model path that becomes a symbolic link is never written thr
   CHECK(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()) == "my notes\n");
   CHECK(std::filesystem::is_symlink(path));
   // A model path that is a link from the start is refused before serving.
-  CHECK_THROWS_WITH_AS(bh::TeachSession(Data(), Config(path)), doctest::Contains("symbolic link"), std::runtime_error);
+  CHECK_THROWS_WITH_AS(bh::TeachSession(IdealTeachData(), Config(path)), doctest::Contains("symbolic link"), std::runtime_error);
 }
 
 TEST_CASE("teach server: 400 idle and half-sent connections do not delay a normal request (issue 24)") {

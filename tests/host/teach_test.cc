@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "datasets/dataset.h"
+#include "ideal_teach_data.h"
 #include "temp_dir.h"
 
 // After every Eigen header: glibc's <resolv.h> (included by httplib.h) defines a macro `_res`.
@@ -28,10 +29,7 @@ using nlohmann::json;
 
 namespace {
 
-const bh::TeachData& IdealData() {
-  static const bh::TeachData data = bh::LoadTeachData("ideal", bh::DatasetOptions{}, 1);
-  return data;
-}
+using beckon::test::IdealTeachData;
 
 bh::TeachConfig QuickConfig(const std::string& model_path = "") {
   bh::TeachConfig c;
@@ -44,7 +42,7 @@ bh::TeachConfig QuickConfig(const std::string& model_path = "") {
 /// A session and its server on a free loopback port, with a client.
 struct Served {
   explicit Served(const bh::TeachConfig& config = QuickConfig())
-      : session(std::make_unique<bh::TeachSession>(IdealData(), config)), server(*session) {
+      : session(std::make_unique<bh::TeachSession>(IdealTeachData(), config)), server(*session) {
     port = server.Bind("127.0.0.1", 0);
     server.Start();
     client = std::make_unique<httplib::Client>("127.0.0.1", port);
@@ -92,7 +90,7 @@ std::string ReadFile(const std::string& path) {
 }  // namespace
 
 TEST_CASE("teach: the data has one recorded window per gesture for the ideal dataset") {
-  const bh::TeachData& d = IdealData();
+  const bh::TeachData& d = IdealTeachData();
   CHECK(d.dataset.samples.size() == 750);
   REQUIRE(d.windows.size() == 3);
   for (const bh::GestureWindow& w : d.windows) CHECK(w.frames.size() == beckon::kWindowFrames);
@@ -340,7 +338,7 @@ TEST_CASE("teach: save, load and the model file at start") {
   }
   {
     // A new session with that file starts from it (no pretraining).
-    bh::TeachSession again(IdealData(), QuickConfig(path));
+    bh::TeachSession again(IdealTeachData(), QuickConfig(path));
     CHECK(again.start_note().find("loaded the model") == 0);
     CHECK(again.State()["gestures"][1]["trained"] == true);
   }
@@ -351,7 +349,7 @@ TEST_CASE("teach: save, load and the model file at start") {
     std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
     std::string what;
     try {
-      bh::TeachSession broken(IdealData(), QuickConfig(path));
+      bh::TeachSession broken(IdealTeachData(), QuickConfig(path));
     } catch (const std::runtime_error& e) {
       what = e.what();
     }
@@ -360,7 +358,7 @@ TEST_CASE("teach: save, load and the model file at start") {
 }
 
 TEST_CASE("teach: the terminal view shows the pose and the status") {
-  bh::TeachSession s(IdealData(), QuickConfig());
+  bh::TeachSession s(IdealTeachData(), QuickConfig());
   std::string text = bh::RenderTty(s.State(), 140, "hello");
   CHECK(text.find("turtle   x   5.544   y   5.544   theta    0.0 deg") != std::string::npos);
   CHECK(text.find("> hello") != std::string::npos);
@@ -380,7 +378,7 @@ TEST_CASE("teach: the terminal view shows the pose and the status") {
 }
 
 TEST_CASE("teach: the terminal view fits any width, cuts nothing, and says who pressed") {
-  bh::TeachSession s(IdealData(), QuickConfig());
+  bh::TeachSession s(IdealTeachData(), QuickConfig());
   (void)s.Perform(beckon::Gesture::kStop);
   const json state = s.State();
   // Every word the view writes at a width wide enough for every line, in order...
@@ -425,7 +423,7 @@ TEST_CASE("teach: undo takes back a reward, a done too, and leaves the engine by
   bh::TeachConfig config = QuickConfig();
   config.engine.learner.rule = beckon::UpdateRule::kMonotone;
   config.engine.learner.retrain_on_miss = true;
-  bh::TeachSession s(IdealData(), config);
+  bh::TeachSession s(IdealTeachData(), config);
   CHECK_THROWS_AS(s.Undo(), bh::TeachError);  // nothing to take back yet
   json out = s.Perform(beckon::Gesture::kComeCloser).Json();
   const std::vector<unsigned char> before = s.EngineBytes();
@@ -463,7 +461,7 @@ TEST_CASE("teach: undo takes back a reward, a done too, and leaves the engine by
 TEST_CASE("teach: undo past the history limit brings back the entry the reward pushed out") {
   bh::TeachConfig config = QuickConfig();
   config.history_limit = 3;
-  bh::TeachSession s(IdealData(), config);
+  bh::TeachSession s(IdealTeachData(), config);
   for (int i = 0; i < 4; ++i) {
     (void)s.Perform(beckon::Gesture::kGoAway);
     (void)s.Reward(1);
@@ -528,7 +526,7 @@ TEST_CASE("teach: after done the buttons say what they will do, and the state sh
   config.engine.learner.rule = beckon::UpdateRule::kMonotone;
   config.engine.learner.retrain_on_miss = true;
   config.preset = "few-rewards";
-  bh::TeachSession s(IdealData(), config);
+  bh::TeachSession s(IdealTeachData(), config);
   json st = s.Perform(beckon::Gesture::kStop).Json()["state"];
   CHECK(st["session"]["rule"] == "monotone");
   CHECK(st["session"]["preset"] == "few-rewards");
@@ -547,7 +545,7 @@ TEST_CASE("teach: the paper's rule stores an action beyond the wall, and the sta
   bh::TeachConfig config = QuickConfig();
   config.engine.learner.step_len = 4.0F;  // two good steps leave the world
   config.engine.learner.step_max = 10.0F;
-  bh::TeachSession s(IdealData(), config);
+  bh::TeachSession s(IdealTeachData(), config);
   for (int i = 0; i < 2; ++i) {
     (void)s.Perform(beckon::Gesture::kComeCloser);
     (void)s.Reward(1);
@@ -564,7 +562,7 @@ TEST_CASE("teach: the paper's rule stores an action beyond the wall, and the sta
 TEST_CASE("teach: no stored/reached warning before the reward, and the note's reason is the true one") {
   bh::TeachConfig config = QuickConfig();
   config.engine.learner = beckon::FewRewardsLearner();
-  bh::TeachSession s(IdealData(), config);
+  bh::TeachSession s(IdealTeachData(), config);
   const json st = s.Perform(beckon::Gesture::kComeCloser).Json()["state"];
   // The fresh node stores the start pose, the robot ended a step away: only the unrewarded trial.
   const double gap = std::hypot(st["reference"]["stored"]["x"].get<double>() - st["reference"]["reached"]["x"].get<double>(),

@@ -13,6 +13,7 @@
 #include "people/simulated_teacher.h"
 #include "teach/teach.h"
 #include "beckon/teacher.h"
+#include "ideal_teach_data.h"
 #include "run_cli.h"
 #include "temp_dir.h"
 
@@ -21,10 +22,7 @@ using nlohmann::json;
 
 namespace {
 
-const bh::TeachData& IdealData() {
-  static const bh::TeachData data = bh::LoadTeachData("ideal", bh::DatasetOptions{}, 1);
-  return data;
-}
+using beckon::test::IdealTeachData;
 
 struct Learner {
   const char* preset;
@@ -58,7 +56,7 @@ TEST_CASE("one tolerance: the page's state, the automatic teacher and goal_teach
     config.seed = 1;
     config.pretrain_epochs = 5;
     config.engine.learner = l.config;
-    bh::TeachSession session(IdealData(), config);
+    bh::TeachSession session(IdealTeachData(), config);
     const json answer = session.Perform(beckon::Gesture::kComeCloser).Json();
     const json& state = answer["state"];
     const double tolerance = beckon::DoneTolerance(l.config);

@@ -20,6 +20,19 @@ bh::TurtlePose PoseOf(const bh::TurtleSim& sim, const std::string& name = "turtl
   return *pose;
 }
 
+// turtle1 alone, at the spawn pose, standing still: as a simulator starts and after Reset.
+void CheckOnlyTurtle1AtSpawn(const bh::TurtleSim& sim) {
+  const std::vector<std::string> names = sim.TurtleNames();
+  REQUIRE(names.size() == 1);
+  CHECK(names[0] == "turtle1");
+  const bh::TurtlePose p = PoseOf(sim);
+  CHECK(p.x == 5.544445);
+  CHECK(p.y == 5.544445);
+  CHECK(p.theta == 0.0);
+  CHECK(p.linear_velocity == 0.0);
+  CHECK(p.angular_velocity == 0.0);
+}
+
 // Distance from (px, py) to the infinite line through a and b.
 double LineDistance(double px, double py, double ax, double ay, double bx, double by) {
   const double dx = bx - ax;
@@ -32,15 +45,7 @@ double LineDistance(double px, double py, double ax, double ay, double bx, doubl
 TEST_CASE("turtlesim: world constants and spawn pose") {
   CHECK(bh::kWorldSize == doctest::Approx(11.088889).epsilon(1e-6));
   bh::TurtleSim sim;
-  const std::vector<std::string> names = sim.TurtleNames();
-  REQUIRE(names.size() == 1);
-  CHECK(names[0] == "turtle1");
-  const bh::TurtlePose p = PoseOf(sim);
-  CHECK(p.x == 5.544445);
-  CHECK(p.y == 5.544445);
-  CHECK(p.theta == 0.0);
-  CHECK(p.linear_velocity == 0.0);
-  CHECK(p.angular_velocity == 0.0);
+  CheckOnlyTurtle1AtSpawn(sim);
   const bh::Pen pen = *sim.GetPen("turtle1");
   CHECK(pen.color == bh::Rgb{179, 184, 255});
   CHECK(pen.width_px == 3);
@@ -321,14 +326,7 @@ TEST_CASE("turtlesim: reset respawns turtle1 at the centre and clears") {
   const double t = sim.time_s();
 
   sim.Reset();
-  const std::vector<std::string> names = sim.TurtleNames();
-  REQUIRE(names.size() == 1);
-  CHECK(names[0] == "turtle1");
-  const bh::TurtlePose p = PoseOf(sim);
-  CHECK(p.x == 5.544445);
-  CHECK(p.y == 5.544445);
-  CHECK(p.theta == 0.0);
-  CHECK(p.linear_velocity == 0.0);
+  CheckOnlyTurtle1AtSpawn(sim);
   CHECK(sim.trails().empty());
   CHECK(sim.GetPen("turtle1")->color == bh::kDefaultPenColor);
   // The old command does not survive the reset.

@@ -11,8 +11,6 @@
 //     SLOW sockets send a request one byte every 2 s; a probe (a fresh connection, GET
 //     /api/state, 5 s timeout) every 0.5 s. Prints probes answered, their latency, then sends
 //     SIGTERM to PID and prints how long the process took to exit.
-#include <arpa/inet.h>
-#include <netinet/in.h>
 #include <signal.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -31,6 +29,8 @@
 
 #include <httplib.h>
 #include <nlohmann/json.hpp>
+
+#include "loopback.h"  // tests/host
 
 namespace {
 
@@ -152,19 +152,6 @@ int Load(int port, int pid, int clients, int seconds) {
   return failures == 0 && backwards == 0 && unreadable == 0 && episodes == gestures.load() && good == rewards.load() ? 0 : 1;
 }
 
-int Connect(int port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<std::uint16_t>(port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof(a)) != 0) {
-    ::close(fd);
-    return -1;
-  }
-  return fd;
-}
-
 int Slow(int port, int pid, int slow, int seconds) {
   const std::string req = "GET /api/state HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) + "\r\n\r\n";
   std::atomic<bool> done{false};
@@ -173,7 +160,7 @@ int Slow(int port, int pid, int slow, int seconds) {
     std::vector<int> fds;
     std::vector<std::size_t> at;
     for (int i = 0; i < slow; ++i) {
-      fds.push_back(Connect(port));
+      fds.push_back(beckon::test::ConnectLoopback(port));
       at.push_back(0);
     }
     while (!done) {
@@ -182,7 +169,7 @@ int Slow(int port, int pid, int slow, int seconds) {
         if (::send(fds[i], &req[at[i] % (req.size() - 2)], 1, MSG_NOSIGNAL) != 1) {
           ++cut;  // the server closed it
           ::close(fds[i]);
-          fds[i] = Connect(port);  // and the attacker comes back
+          fds[i] = beckon::test::ConnectLoopback(port);  // and the attacker comes back
         }
         ++at[i];
       }

@@ -13,41 +13,28 @@ find_program(BECKON_CHROMIUM chromium)
 find_program(BECKON_TMUX tmux)
 find_program(BECKON_BASH bash)
 
+# beckon_browser_test(NAME SCRIPT [LABEL...]): `node SCRIPT` against the built beckon, labelled
+# browser and teach (and LABELs); a line "SKIPPED: " (no playwright-core) reports it skipped.
+function(beckon_browser_test name script)
+  add_test(NAME ${name}
+    COMMAND ${BECKON_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/${script}
+            --beckon $<TARGET_FILE:beckon> --artifacts ${CMAKE_BINARY_DIR}/artifacts
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set(labels browser teach ${ARGN})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 600 LABELS "${labels}"
+    ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}" SKIP_REGULAR_EXPRESSION "SKIPPED: ")
+endfunction()
+
 if(BECKON_NODE AND BECKON_CHROMIUM)
-  add_test(NAME teach_web
-    COMMAND ${BECKON_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/teach.test.mjs
-            --beckon $<TARGET_FILE:beckon> --artifacts ${CMAKE_BINARY_DIR}/artifacts
-    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  set_tests_properties(teach_web PROPERTIES TIMEOUT 600 LABELS "browser;teach"
-    ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}" SKIP_REGULAR_EXPRESSION "SKIPPED: ")
+  beckon_browser_test(teach_web teach.test.mjs)
   # Issue 9: all three gestures taught through the page as the `visible` teacher would.
-  add_test(NAME teach_web_visible
-    COMMAND ${BECKON_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/teach_visible.test.mjs
-            --beckon $<TARGET_FILE:beckon> --artifacts ${CMAKE_BINARY_DIR}/artifacts
-    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  set_tests_properties(teach_web_visible PROPERTIES TIMEOUT 600 LABELS "browser;teach"
-    ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}" SKIP_REGULAR_EXPRESSION "SKIPPED: ")
+  beckon_browser_test(teach_web_visible teach_visible.test.mjs)
   # Issue 10: beckon play -> teach --stream over loopback TCP, spotted and rewarded on the page.
-  add_test(NAME teach_web_stream
-    COMMAND ${BECKON_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/teach_stream.test.mjs
-            --beckon $<TARGET_FILE:beckon> --artifacts ${CMAKE_BINARY_DIR}/artifacts
-    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  set_tests_properties(teach_web_stream PROPERTIES TIMEOUT 600 LABELS "browser;teach;live"
-    ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}" SKIP_REGULAR_EXPRESSION "SKIPPED: ")
+  beckon_browser_test(teach_web_stream teach_stream.test.mjs live)
   # Issue 23: the page at seven viewports (no overflow, no overlap, whole buttons, axe-core, the
   # goal labels' contrast), and its statuses at every moment.
-  add_test(NAME teach_web_layout
-    COMMAND ${BECKON_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/teach_layout.test.mjs
-            --beckon $<TARGET_FILE:beckon> --artifacts ${CMAKE_BINARY_DIR}/artifacts
-    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  set_tests_properties(teach_web_layout PROPERTIES TIMEOUT 600 LABELS "teach;browser"
-    ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}" SKIP_REGULAR_EXPRESSION "SKIPPED: ")
-  add_test(NAME teach_web_status
-    COMMAND ${BECKON_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/teach_status.test.mjs
-            --beckon $<TARGET_FILE:beckon> --artifacts ${CMAKE_BINARY_DIR}/artifacts
-    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  set_tests_properties(teach_web_status PROPERTIES TIMEOUT 600 LABELS "teach;browser"
-    ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}" SKIP_REGULAR_EXPRESSION "SKIPPED: ")
+  beckon_browser_test(teach_web_layout teach_layout.test.mjs)
+  beckon_browser_test(teach_web_status teach_status.test.mjs)
 else()
   foreach(name IN ITEMS teach_web teach_web_visible teach_web_stream teach_web_layout teach_web_status)
     beckon_skipped_test(${name} "needs node and chromium (and npm ci in tests/web)")

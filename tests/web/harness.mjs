@@ -58,6 +58,18 @@ export async function launchBrowser(chromium, chromiumPath, profile) {
   });
 }
 
+/// The page a context from launchBrowser opened (or a new one).
+export async function firstPage(context) {
+  return context.pages()[0] || context.newPage();
+}
+
+/// The context's page, gone to `url`.
+export async function openPage(context, url) {
+  const page = await firstPage(context);
+  await page.goto(url);
+  return page;
+}
+
 /// The turtle as the page shows it (#pose).
 export async function poseOf(page) {
   return page.$eval('#pose', (p) => ({

@@ -10,7 +10,7 @@ import os from 'node:os';
 import path from 'node:path';
 import process from 'node:process';
 
-import { freePort, launchBrowser, pageUrl, poseOf, requireFiles, settled, setup, startBeckon as start } from './harness.mjs';
+import { firstPage, freePort, launchBrowser, pageUrl, poseOf, requireFiles, settled, setup, startBeckon as start } from './harness.mjs';
 
 const { beckon, artifacts, chromium, chromiumPath } = await setup('teach.test', import.meta.url);
 requireFiles([['beckon', beckon], ['chromium', chromiumPath]], 'teach.test');
@@ -41,7 +41,7 @@ try {
   fs.mkdirSync(artifacts, { recursive: true });
 
   context = await launchBrowser(chromium, chromiumPath, path.join(work, 'profile'));
-  const page = context.pages()[0] || await context.newPage();
+  const page = await firstPage(context);
   const problems = [];
   page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
   page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));

@@ -12,7 +12,7 @@ import path from 'node:path';
 import process from 'node:process';
 import { createRequire } from 'node:module';
 
-import { checker, freePort, launchBrowser, requireFiles, settled, setup, startBeckon } from './harness.mjs';
+import { checker, freePort, launchBrowser, openPage, requireFiles, settled, setup, startBeckon } from './harness.mjs';
 
 const { beckon, artifacts, chromium, chromiumPath } = await setup('teach_layout.test', import.meta.url);
 requireFiles([['beckon', beckon], ['chromium', chromiumPath]], 'teach_layout.test');
@@ -122,8 +122,7 @@ try {
   const url = `http://127.0.0.1:${port}/`;
   fs.mkdirSync(artifacts, { recursive: true });
   context = await launchBrowser(chromium, chromiumPath, path.join(work, 'profile'));
-  const page = context.pages()[0] || await context.newPage();
-  await page.goto(url);
+  const page = await openPage(context, url);
   await page.waitForFunction(() => document.getElementById('s-dataset').textContent.startsWith('ideal'));
   // A gesture, so every card shows what it shows while teaching (decision, neighbourhood, path).
   const performed = await page.evaluate(async () => (await (await fetch('/api/gesture', {

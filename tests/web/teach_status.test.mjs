@@ -9,7 +9,7 @@ import os from 'node:os';
 import path from 'node:path';
 import process from 'node:process';
 
-import { checker, freePort, launchBrowser, requireFiles, settled, setup, startBeckon } from './harness.mjs';
+import { checker, freePort, launchBrowser, openPage, requireFiles, settled, setup, startBeckon } from './harness.mjs';
 
 const { beckon, chromium, chromiumPath } = await setup('teach_status.test', import.meta.url);
 requireFiles([['beckon', beckon], ['chromium', chromiumPath]], 'teach_status.test');
@@ -47,8 +47,7 @@ try {
   await server.ready;
   const url = `http://127.0.0.1:${port}/`;
   context = await launchBrowser(chromium, chromiumPath, path.join(work, 'profile'));
-  const page = context.pages()[0] || await context.newPage();
-  await page.goto(url);
+  const page = await openPage(context, url);
   await page.waitForFunction(() => document.getElementById('s-dataset').textContent.startsWith('ideal'));
 
   // 1. The reward buttons wait for the answer.

@@ -11,7 +11,7 @@ import os from 'node:os';
 import path from 'node:path';
 import process from 'node:process';
 
-import { checker, freePort, launchBrowser, pageUrl, poseOf, requireFiles, setup, startBeckon } from './harness.mjs';
+import { checker, freePort, launchBrowser, openPage, pageUrl, poseOf, requireFiles, setup, startBeckon } from './harness.mjs';
 
 const { dir, beckon, artifacts, chromium, chromiumPath } = await setup('teach_stream.test', import.meta.url);
 const streams = path.join(dir, '../data/streams');
@@ -32,8 +32,7 @@ let context = null;
 try {
   await server.ready;
   context = await launchBrowser(chromium, chromiumPath, path.join(work, 'profile'));
-  const page = context.pages()[0] || await context.newPage();
-  await page.goto(pageUrl(port));
+  const page = await openPage(context, pageUrl(port));
   await page.waitForSelector('#live:not([hidden])', { timeout: 20000 });
   check((await page.textContent('#live-source')).includes(String(streamPort)), 'the page names the stream it listens on');
 

@@ -1,9 +1,9 @@
 // A person teaches all three gestures through the page, with `beckon teach`'s defaults, the way
-// beyond-the-paper.md's `visible` teacher would: from what the page shows only (where the turtle
-// ends, and the goal markers), good when it ended visibly closer (by more than a pixel, 0.022
-// units, as the simulated teacher's --margin) to the goal than the previous time that gesture
-// was performed, bad otherwise, done within 0.5 units; a gesture is taught when
-// three performances in a row end within 0.5. Issue 9 asks for fewer than 100 presses in total.
+// docs/teach.md's simulated `visible` teacher would: from what the page shows only (where the
+// turtle ends, and the goal markers), good when it ended visibly closer (by more than a pixel,
+// 0.022 units, as the simulated teacher's --margin) to the goal than the previous time that gesture
+// was performed, bad otherwise, done within 0.5 units; a gesture is taught when three performances
+// in a row end within 0.5. Issue 9 asks for fewer than 100 presses in total.
 //
 //   node teach_visible.test.mjs --beckon build/host/bin/beckon [--artifacts DIR]
 import fs from 'node:fs';
@@ -11,7 +11,7 @@ import os from 'node:os';
 import path from 'node:path';
 import process from 'node:process';
 
-import { checker, freePort, launchBrowser, pageUrl, requireFiles, settled, setup, startBeckon } from './harness.mjs';
+import { checker, freePort, launchBrowser, openPage, pageUrl, requireFiles, settled, setup, startBeckon } from './harness.mjs';
 
 const { beckon, artifacts, chromium, chromiumPath } = await setup('teach_visible.test', import.meta.url);
 requireFiles([['beckon', beckon], ['chromium', chromiumPath]], 'teach_visible.test');
@@ -28,8 +28,7 @@ let context = null;
 try {
   await server.ready;
   context = await launchBrowser(chromium, chromiumPath, path.join(work, 'profile'));
-  const page = context.pages()[0] || await context.newPage();
-  await page.goto(pageUrl(port));
+  const page = await openPage(context, pageUrl(port));
   await page.waitForFunction(() => document.getElementById('s-dataset').textContent.startsWith('ideal'));
   const learner = await page.textContent('#s-learner');
   check(learner.includes('few-rewards') && learner.includes('monotone'), `the page shows the preset and its rule (“${learner}”)`);

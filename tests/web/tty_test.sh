@@ -31,7 +31,30 @@ wait_for() {
   done
   fail "the pane never showed /$pattern/ within ${limit}s"
 }
+# press KEY REGEX...: send the key, then wait for each REGEX in turn.
+press() {
+  tm send-keys -t "$session" "$1"
+  shift
+  local pattern
+  for pattern in "$@"; do wait_for "$pattern"; done
+}
+# step KEY WHAT REGEX...: press, then "ok   WHAT".
+step() {
+  local key="$1" what="$2"
+  shift 2
+  press "$key" "$@"
+  echo "ok   $what"
+}
 turtle_line() { pane | grep -Eo 'turtle   x +[-0-9.]+   y +[-0-9.]+   theta +[-0-9.]+ deg' | head -1; }
+# turtle_moved VAR FROM UNMOVED WHAT: VAR := the turtle's line, which must differ from FROM (else
+# fail: UNMOVED); then "ok   WHAT: <the line>".
+turtle_moved() {
+  local now
+  now="$(turtle_line)"
+  [[ "$now" != "$2" ]] || fail "$3"
+  printf -v "$1" '%s' "$now"
+  echo "ok   $4: $now"
+}
 
 tm -f /dev/null new-session -d -s "$session" -x 150 -y 45 \
   "'$beckon' teach --tty --data ideal --seed 1 --model '$model'; echo \"exit status \$?\"; sleep 30" ||
@@ -42,41 +65,21 @@ wait_for 'turtle   x   5\.544   y   5\.544   theta    0\.0 deg'
 start="$(turtle_line)"
 echo "ok   the terminal view starts at the spawn pose: $start"
 
-tm send-keys -t "$session" 1
-wait_for 'last     #1 come closer \(you\)'
-wait_for 'pending  yes'
-moved="$(turtle_line)"
-[[ "$moved" != "$start" ]] || fail "the pose did not change after performing come closer"
-echo "ok   key 1 performs come closer and the turtle moves: $moved"
+press 1 'last     #1 come closer \(you\)' 'pending  yes'
+turtle_moved moved "$start" "the pose did not change after performing come closer" \
+  "key 1 performs come closer and the turtle moves"
+step g "key g rewards good" 'rewards  good 1  bad 0  done 0' 'history  \+1 \(newest last\)'
 
-tm send-keys -t "$session" g
-wait_for 'rewards  good 1  bad 0  done 0'
-wait_for 'history  \+1 \(newest last\)'
-echo "ok   key g rewards good"
+press 1 'last     #2 come closer'
+turtle_moved further "$moved" "the second performance did not go further" "the next performance shows what was learned"
+step d "key d trains the node (the table says yes)" 'rewards  good 1  bad 0  done 1' '^.*1 come closer .* yes *$'
 
-tm send-keys -t "$session" 1
-wait_for 'last     #2 come closer'
-further="$(turtle_line)"
-[[ "$further" != "$moved" ]] || fail "the second performance did not go further"
-echo "ok   the next performance shows what was learned: $further"
-
-tm send-keys -t "$session" d
-wait_for 'rewards  good 1  bad 0  done 1'
-wait_for '^.*1 come closer .* yes *$'
-echo "ok   key d trains the node (the table says yes)"
-
-tm send-keys -t "$session" 2
-wait_for 'last     #3 go away'
-tm send-keys -t "$session" b
-wait_for 'rewards  good 1  bad 1  done 1'
-echo "ok   key 2 performs go away, b rewards bad"
+press 2 'last     #3 go away'
+step b "key 2 performs go away, b rewards bad" 'rewards  good 1  bad 1  done 1'
 
 wait_for 'u undo - a auto - s save - q quit'
-tm send-keys -t "$session" u
-wait_for '> took back bad for node [0-9]+: reward it again'
-wait_for 'rewards  good 1  bad 0  done 1'
-wait_for 'pending  yes'
-echo "ok   key u takes the bad back (the keys line names it)"
+step u "key u takes the bad back (the keys line names it)" \
+  '> took back bad for node [0-9]+: reward it again' 'rewards  good 1  bad 0  done 1' 'pending  yes'
 
 # Any width: at 120 and at 70 columns every line is whole (folded, not cut).
 for cols in 120 70; do
@@ -92,20 +95,14 @@ for cols in 120 70; do
 done
 tm resize-window -t "$session" -x 150 -y 45
 
-tm send-keys -t "$session" a
-wait_for 'auto     ON'
-wait_for 'auto     ON .*, [1-9][0-9]* episodes'
-tm send-keys -t "$session" a
-wait_for 'auto     off'
-echo "ok   key a toggles the automatic teacher, which performs by itself"
+press a 'auto     ON' 'auto     ON .*, [1-9][0-9]* episodes'
+step a "key a toggles the automatic teacher, which performs by itself" 'auto     off'
 
-tm send-keys -t "$session" s
-wait_for '> saved [0-9]+ bytes to '
+press s '> saved [0-9]+ bytes to '
 [[ -s "$model" ]] || fail "s did not write $model"
 echo "ok   key s saves the model"
 
-tm send-keys -t "$session" q
-wait_for 'exit status 0' 30
+press q 'exit status 0'
 pane | grep -q 'beckon teach: saved the model to' || fail "quitting did not save the model"
 echo "ok   key q quits cleanly and saves"
 echo "tty_test: all passed"
