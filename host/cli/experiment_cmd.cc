@@ -1,4 +1,4 @@
-// beckon demo and beckon experiment: the paper's protocol (spec §6) with plots.
+// beckon demo and beckon experiment: the paper's protocol (docs/algorithm.md §6) with plots.
 #include <unistd.h>
 
 #include <algorithm>
@@ -127,7 +127,7 @@ void AddExperiment(CLI::App& app) {
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
       "experiment",
-      "The paper's protocol (algorithm spec §6) on a dataset: per run a stratified 40/60 split,\n"
+      "The paper's protocol (docs/algorithm.md §6) on a dataset: per run a stratified 40/60 split,\n"
       "GNG pretraining epochs, then action-learning epochs with the goal teacher, for GNG with the\n"
       "small, medium and large neighbourhoods and kNN with k = 1, 3, 5. Writes summary.json,\n"
       "curves.csv (per epoch, per gesture type), learning_curves.png/.svg (Fig. 9) and\n"
@@ -149,7 +149,7 @@ void AddExperiment(CLI::App& app) {
       ->check(CLI::Range(0, 256))->capture_default_str();
   cmd->add_option("--tolerance", args->tolerance, "goal teacher: done within this distance (default: the step length, the paper's 0.1)")
       ->check(CLI::Range(0.001, 5.0));
-  cmd->add_option("--knn-memory", args->knn_memory, "what the kNN baseline remembers (spec §5): the pretraining samples (A) "
+  cmd->add_option("--knn-memory", args->knn_memory, "what the kNN baseline remembers (docs/algorithm.md §5): the pretraining samples (A) "
                   "or the learning samples themselves (B: each is its own nearest)")
       ->check(CLI::IsMember({"pretraining", "learning"}))->capture_default_str();
   cmd->add_flag("--verbose", args->verbose, "list every skipped window");

@@ -10,7 +10,7 @@
 namespace beckon::cli {
 
 void AddLiveOptions(CLI::App& app, LiveOptions& o) {
-  const char* g = "Spotting (beyond-the-paper §3)";
+  const char* g = "Spotting (docs/algorithm.md, \"Extension: spotting gestures in a stream\")";
   app.add_option("--open", o.open, "a movement starts when the hand is this many torso lengths from the hip centre")
       ->check(CLI::Range(0.01, 10.0))->capture_default_str()->group(g);
   app.add_option("--close", o.close, "... and ends below this many (hysteresis; <= --open)")

@@ -25,9 +25,9 @@ std::vector<std::string> Names(const E (&all)[kN], const char* (*name)(E)) {
 
 void AddEngineOptions(CLI::App& app, EngineOptions& o, const std::string& preset) {
   o.preset = preset;
-  const char* g = "Learner (spec §3-§4; beyond the paper: docs/algorithm.md)";
+  const char* g = "Learner (docs/algorithm.md §3-§4 and its extensions)";
   app.add_option("--preset", o.preset,
-                 "learner preset: paper (the spec) or few-rewards (monotone rule, spread of what was taught, "
+                 "learner preset: paper (the paper's learner) or few-rewards (monotone rule, spread of what was taught, "
                  "region search inside the world, retrain on a miss; with --search alternate: steps from 1 unit "
                  "x1.5 / x0.5 and a 90 deg heading search instead); the options below override it")
       ->check(CLI::IsMember({kPresetPaper, kPresetFewRewards}))->capture_default_str()->group(g);
@@ -37,7 +37,7 @@ void AddEngineOptions(CLI::App& app, EngineOptions& o, const std::string& preset
       ->check(CLI::Range(0.001, 10.0))->capture_default_str()->group(g);
   o.strict_option = app.add_flag("--strict-q", o.strict_q, "a positive candidate must also have Q >= the reference's Q")->group(g);
   o.retrain_option = app.add_flag("--retrain-on-miss,!--no-retrain-on-miss", o.retrain_on_miss, "a trained node that misses resumes learning")->group(g);
-  app.add_option("--rule", o.rule, "reward rule: paper (spec §3) or monotone (judged against the node's own pose; a rejected attempt is never stored)")
+  app.add_option("--rule", o.rule, "reward rule: paper (docs/algorithm.md §3) or monotone (judged against the node's own pose; a rejected attempt is never stored)")
       ->check(CLI::IsMember({"paper", "monotone"}))->group(g);
   app.add_option("--spread", o.spread, "what a node tries before it walks: none (the paper), neighbours or component (a trained node's action "
                  "from its GNG cluster, once), taught (every taught action, nearest first, once per world cell), nearest "
@@ -61,10 +61,10 @@ void AddEngineOptions(CLI::App& app, EngineOptions& o, const std::string& preset
       ->check(CLI::IsMember({"none", "turtlesim"}))->group(g);
   app.add_option("--init-heading", o.init_heading, "heading of a fresh node's first step")
       ->check(CLI::IsMember({"zero", "random"}))->capture_default_str()->group(g);
-  app.add_option("--medium", o.medium, "the GNG's medium radius (spec §4): linked neighbours within their mean distance (linked-mean), "
+  app.add_option("--medium", o.medium, "the GNG's medium radius (docs/algorithm.md §4): linked neighbours within their mean distance (linked-mean), "
                  "within the network's mean edge length (edge-mean), or every node within that mean, linked or not (all-within)")
       ->check(CLI::IsMember(Names(kMediumRules, MediumRuleName)))->capture_default_str()->group(g);
-  const char* n = "GNG (spec §2; defaults are the paper's)";
+  const char* n = "GNG (docs/algorithm.md §2; defaults are the paper's)";
   app.add_option("--eps-b", o.eps_b, "winner learning rate")->capture_default_str()->group(n);
   app.add_option("--eps-n", o.eps_n, "neighbour learning rate")->capture_default_str()->group(n);
   app.add_option("--lambda", o.lambda, "insert a node every lambda inputs")->check(CLI::Range(1, 1000000))->capture_default_str()->group(n);
@@ -73,12 +73,12 @@ void AddEngineOptions(CLI::App& app, EngineOptions& o, const std::string& preset
   app.add_option("--max-age", o.max_age, "edges older than this are removed")->check(CLI::Range(1, 253))->capture_default_str()->group(n);
   app.add_option("--error-decay", o.error_decay, "every-step (Fritzke, DemoGNG) or insertion (the paper's listing)")
       ->check(CLI::IsMember({"every-step", "insertion"}))->capture_default_str()->group(n);
-  app.add_option("--removal", o.removal, "isolated nodes: one-per-step (DemoGNG, the spec) or all at once (Fritzke, Algorithm 1 line 12)")
+  app.add_option("--removal", o.removal, "isolated nodes: one-per-step (DemoGNG's order) or all at once (Fritzke, Algorithm 1 line 12)")
       ->check(CLI::IsMember({"all", "one-per-step"}))->capture_default_str()->group(n);
 }
 
 void AddDataOptions(CLI::App& app, DataOptions& o, const std::string& descriptor) {
-  const char* g = "Data (spec §1, §9)";
+  const char* g = "Data (docs/algorithm.md §1, §9)";
   o.descriptor = descriptor;
   app.add_option("--descriptor", o.descriptor,
                  "what a window is described by: instants (the paper: five dynamic instants of one joint) or statistics "
@@ -95,7 +95,7 @@ void AddDataOptions(CLI::App& app, DataOptions& o, const std::string& descriptor
       ->check(CLI::IsMember({"linear", "pm"}))->capture_default_str()->group(g);
   app.add_option("--evolution-steps", o.evolution_steps, "evolution steps after the first smoothing pass")
       ->check(CLI::Range(0, 64))->capture_default_str()->group(g);
-  app.add_option("--ideal-scaling", o.ideal_scaling, "ranges of an ideal dataset: the source's (spec §1, §9) or source-and-copies")
+  app.add_option("--ideal-scaling", o.ideal_scaling, "ranges of an ideal dataset: the source's (docs/algorithm.md §9) or source-and-copies")
       ->check(CLI::IsMember({"source", "source-and-copies"}))->capture_default_str()->group(g);
   app.add_option("--descriptor-frame", o.descriptor_frame,
                  "describe the hand in sensor space (the paper) or body-relative: from the hip centre, in torso lengths, "

@@ -1,6 +1,7 @@
 #pragma once
 // Options shared by the subcommands: the engine's tunables and the dataset settings, each
-// with the paper's (or the spec's INTERPRETED) default.
+// with the paper's default (or, where the paper leaves it open, the INTERPRETED reading of
+// docs/algorithm.md).
 #include <CLI/CLI.hpp>
 
 #include <string>
@@ -11,7 +12,8 @@
 
 namespace beckon::cli {
 
-/// The learner presets (beyond-the-paper.md §2): `paper` is the spec's learner; `few-rewards`
+/// The learner presets (docs/algorithm.md, "Extension: the monotone rule and few-reward
+/// teaching"): `paper` is the paper's learner as docs/algorithm.md §3 reads it; `few-rewards`
 /// combines the options that teach with the fewest presses (docs/results.md). Options given on
 /// the command line override the preset's values.
 inline constexpr const char* kPresetPaper = "paper";

@@ -390,16 +390,16 @@ void AddTeach(CLI::App& app) {
       "The human teacher: a local web page with the turtle, one button per gesture (come closer, go\n"
       "away, stop), good / bad / done, the GNG and an automatic teacher to watch. Each button performs a\n"
       "recorded window of that gesture from the dataset, where a live sensor would deliver one. The GNG\n"
-      "is pretrained on the dataset first (spec §6: --pretrain-epochs over 40 % of the samples, no\n"
-      "actions), so gestures land on distinct nodes from the first performance. Everything is served by\n"
-      "beckon itself (no network); the JSON API is in docs/teach.md. --tty runs the same loop in the\n"
-      "terminal instead.\n\n"
+      "is pretrained on the dataset first (as in the paper's protocol, docs/algorithm.md §6:\n"
+      "--pretrain-epochs over 40 % of the samples, no actions), so gestures land on distinct nodes from\n"
+      "the first performance. Everything is served by beckon itself (no network); the JSON API is in\n"
+      "docs/teach.md. --tty runs the same loop in the terminal instead.\n\n"
       "Examples:\n"
       "  beckon teach                            # then open http://127.0.0.1:8765/\n"
       "  beckon teach --model robot.bkmi         # keeps what it learned in robot.bkmi\n"
       "  beckon teach --tty                      # keys 1 2 3, g b d, a, s, q\n"
       "  beckon teach --simulate noisy --data ../shared/data/msrc12   # 100 sessions with a simulated person\n\n"
-      "The learner defaults to the few-rewards preset (--preset paper: the spec's learner).");
+      "The learner defaults to the few-rewards preset (--preset paper: the paper's learner).");
   cmd->add_option("--data", args->data, "ideal | ideal:DIR | DIR (a folder of recordings) | FILE")->capture_default_str();
   cmd->add_option("--model", args->model,
                   "model image file: loaded at start if it exists (the model's own settings are used), saved on "

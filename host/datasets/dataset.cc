@@ -312,7 +312,7 @@ Dataset MakeIdeal(const Dataset& source, const DatasetOptions& options, std::uin
       d.samples.push_back(std::move(s));
     }
   }
-  // Spec §1 / §9: the real data's scaling; copies beyond its ranges stay unclamped.
+  // docs/algorithm.md §1 / §9: the real data's scaling; copies beyond its ranges stay unclamped.
   std::vector<const Descriptor*> raws = RawsOf(source);
   if (options.ideal_scaling == IdealScaling::kSourceAndCopies) {
     for (const Descriptor* r : RawsOf(d)) raws.push_back(r);

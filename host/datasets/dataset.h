@@ -1,6 +1,6 @@
 #pragma once
-// Datasets of descriptors (spec §9): recorded folders cut into windows, the ideal dataset
-// synthesised from one exemplar per gesture type, the gesture -> goal mapping, and the
+// Datasets of descriptors (docs/algorithm.md §9): recorded folders cut into windows, the ideal
+// dataset synthesised from one exemplar per gesture type, the gesture -> goal mapping, and the
 // per-run stratified split.
 
 #include <array>
@@ -30,8 +30,8 @@ std::optional<Gesture> ParseGesture(const std::string& key);
 /// label ("Push right"), a take's file stem ("Ges04_comehere") or a gesture key itself.
 class GestureMap {
  public:
-  /// The §9 defaults: G11 "Beat both" -> come closer, G3 "Push right" -> go away,
-  /// G6 "Shoot" -> stop; Ges04_comehere -> come closer, Ges01_wavehand -> go away,
+  /// The defaults of docs/algorithm.md §9: G11 "Beat both" -> come closer, G3 "Push right" -> go
+  /// away, G6 "Shoot" -> stop; Ges04_comehere -> come closer, Ges01_wavehand -> go away,
   /// Ges05_demopoint -> stop; and the gesture keys themselves.
   static GestureMap Defaults();
   /// Defaults overridden by a JSON file {"gestures": {"<label>": "<gesture key>", ...}}.
@@ -70,19 +70,20 @@ struct Dataset {
 
 /// The ranges that scale an ideal dataset (MakeIdeal).
 enum class IdealScaling : std::uint8_t {
-  kSource,           ///< default, spec §1 / §9: the real (source) dataset's ranges
+  kSource,           ///< default, docs/algorithm.md §1 / §9: the real (source) dataset's ranges
   kSourceAndCopies,  ///< option: ranges over the source and the noisy copies together
 };
 
 struct DatasetOptions {
-  /// The joint followed. Unset: HAND_RIGHT for MSRC-12 (spec §9), active hand otherwise.
+  /// The joint followed. Unset: HAND_RIGHT for MSRC-12 (docs/algorithm.md §9), active hand
+  /// otherwise.
   std::optional<JointChoice> joint;
   StreamFormat format = StreamFormat::kAuto;
   Scaling scaling = Scaling::kPooled;
   DescriptorConfig descriptor;  ///< evolution settings; its ranges are computed here
   GestureMap gestures = GestureMap::Defaults();
-  std::size_t ideal_per_type = 250;  ///< spec §1: 250 copies per type
-  float ideal_noise = 0.05F;         ///< spec §1: u ~ U[-0.05, +0.05]
+  std::size_t ideal_per_type = 250;  ///< docs/algorithm.md §1: 250 copies per type
+  float ideal_noise = 0.05F;         ///< docs/algorithm.md §1: u ~ U[-0.05, +0.05]
   IdealScaling ideal_scaling = IdealScaling::kSource;
 };
 
@@ -90,8 +91,8 @@ struct DatasetOptions {
 /// std::runtime_error if the path does not exist.
 std::vector<std::string> RecordingFiles(const std::string& path);
 
-/// The joint to follow in `recording`: `chosen` if set, else spec §9's default for its format
-/// (HAND_RIGHT for MSRC-12, the active hand for everything else).
+/// The joint to follow in `recording`: `chosen` if set, else the default of docs/algorithm.md §9
+/// for its format (HAND_RIGHT for MSRC-12, the active hand for everything else).
 JointChoice JointFor(const Recording& recording, const std::optional<JointChoice>& chosen);
 
 /// ReadRecording for a dataset of many files: one that cannot be read is listed in *skipped
@@ -141,10 +142,10 @@ void Rescale(Dataset& d, Scaling mode, const std::vector<std::size_t>& fit);
 /// Medoid (in raw descriptor space) of the samples of type g; throws if there are none.
 Descriptor Medoid(const Dataset& d, Gesture g);
 
-/// The ideal dataset (spec §1, §9): per type, ideal_per_type copies of the exemplar with each
-/// raw field multiplied by (1 + u), u ~ U[-noise, +noise], then scaled with the source
-/// dataset's ranges (options.ideal_scaling: or ranges over the source and the copies; values
-/// beyond the ranges are not clamped). Exemplar = the medoid of each type.
+/// The ideal dataset (docs/algorithm.md §1, §9; the paper's §IV-A): per type, ideal_per_type copies
+/// of the exemplar with each raw field multiplied by (1 + u), u ~ U[-noise, +noise], then scaled
+/// with the source dataset's ranges (options.ideal_scaling: or ranges over the source and the
+/// copies; values beyond the ranges are not clamped). Exemplar = the medoid of each type.
 Dataset MakeIdeal(const Dataset& source, const DatasetOptions& options, std::uint64_t seed);
 
 /// Where beckon's data (the bundled takes, kinect2-laban/) is, and why that folder.

@@ -1,4 +1,4 @@
-// Resampling to 30 Hz and cutting kWindowFrames windows (algorithm spec §9).
+// Resampling to 30 Hz and cutting kWindowFrames windows (docs/algorithm.md §9).
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 #pragma once
-// The paper's protocol (spec §6): for every learner (GNG with the small, medium and large
-// neighbourhoods; kNN with k = 1, 3, 5), N independent runs of
+// The paper's protocol (docs/algorithm.md §6): for every learner (GNG with the small, medium and
+// large neighbourhoods; kNN with k = 1, 3, 5), N independent runs of
 //   stratified 40 / 60 split -> pretraining (GNG: epochs of the 300; kNN: memory fill)
 //   -> E action-learning epochs with the goal teacher,
 // recording the per-epoch, per-type mean error (Fig. 9) and the cumulative error (Table II).
@@ -31,7 +31,7 @@ struct LearnerSpec {
   const char* KnnK() const;   // kNN: "1", "3", "5" for small, medium, large
 };
 
-/// What the kNN baseline remembers (spec §5).
+/// What the kNN baseline remembers (docs/algorithm.md §5).
 enum class KnnMemory : std::uint8_t {
   kPretraining,  ///< default, memory A: the pretraining samples
   kLearning,     ///< option, memory B: the learning samples themselves (each its own nearest)
@@ -39,15 +39,15 @@ enum class KnnMemory : std::uint8_t {
 
 struct ExperimentOptions {
   int runs = 100;
-  int pretrain_epochs = 50;  ///< GNG pretraining epochs (spec §2, INTERPRETED default)
+  int pretrain_epochs = 50;  ///< GNG pretraining epochs (INTERPRETED default: docs/algorithm.md §2)
   int epochs = 250;          ///< action-learning epochs
   std::uint64_t seed = 1;
   std::vector<LearnerSpec> learners;  ///< empty: all six
   double pretrain_fraction = 0.4;     ///< 300 of 750 in the paper
   EngineConfig engine;                ///< GNG and learner settings (ranges come from the data)
   KnnMemory knn_memory = KnnMemory::kPretraining;
-  /// The goal teacher's done tolerance, turtlesim units; 0: the step length (spec §3, the
-  /// paper's 0.1). Set it when the steps adapt (--preset few-rewards starts at 1 unit).
+  /// The goal teacher's done tolerance, turtlesim units; 0: the step length (docs/algorithm.md §3,
+  /// the paper's 0.1). Set it when the steps adapt (--preset few-rewards starts at 1 unit).
   double tolerance = 0.0;
   int threads = 0;                    ///< 0: every hardware thread
   std::vector<int> snapshot_epochs{5, 25, 100};  ///< Fig. 10 trails (run 0)

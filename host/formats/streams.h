@@ -1,5 +1,5 @@
 #pragma once
-// Recorded joint streams for the host harness (issue 3 §1, algorithm spec §9):
+// Recorded joint streams for the host harness (issue 3 §1, docs/algorithm.md §9):
 //
 //   file ─▶ Recording      (every frame, every joint, timestamps in µs, tags)
 //        ─▶ Track          (one joint resampled to a uniform 30 Hz, gaps marked)
@@ -70,7 +70,7 @@ std::string_view JointName(Joint joint);
 /// "HandLeft" and "handleft" are all kHandLeft. nullopt if no joint has that name.
 std::optional<Joint> ParseJoint(std::string_view name);
 
-/// Which joint a window follows (spec §9 "Which joint": one setting for the whole system).
+/// Which joint a window follows (docs/algorithm.md §9: one setting for the whole system).
 class JointChoice {
  public:
   /// The hand (HAND_LEFT or HAND_RIGHT) whose smoothed path in the window is longer.
@@ -220,7 +220,7 @@ void WriteBeckonCsv(const Recording& recording, const std::string& path);
 std::string BeckonCsvText(const Recording& recording, const std::string& name);
 
 // ---------------------------------------------------------------------------------------------
-// Resampling (spec §9)
+// Resampling (docs/algorithm.md §9)
 // ---------------------------------------------------------------------------------------------
 
 inline constexpr int kResampleRateHz = 30;
@@ -269,7 +269,7 @@ Track Resample(const Recording& recording, Joint joint);
 Track BodyRelativeTrack(const Recording& recording, const Track& joint);
 
 // ---------------------------------------------------------------------------------------------
-// Windowing (spec §9)
+// Windowing (docs/algorithm.md §9)
 // ---------------------------------------------------------------------------------------------
 
 enum class WindowStatus : std::uint8_t {

@@ -52,7 +52,7 @@ double GoalDistance(const Reached& r, const Goal& goal) {
 std::optional<Reward> SimulatedTeacher::Judge(Gesture g, const Decision& d, const Reached& reached) {
   const Goal& goal = kTableIGoals[static_cast<std::size_t>(g)];
   const double tolerance = config_.Tolerance();
-  if (config_.kind == TeacherKind::kPerfect) {  // spec §3's goal teacher; "done" where the robot ends
+  if (config_.kind == TeacherKind::kPerfect) {  // docs/algorithm.md §3's goal teacher; "done" where the robot ends
     if (GoalDistance(reached, goal) <= tolerance) return Reward::kDone;
     return GoalError(d.action, goal) < GoalError(d.base, goal) ? Reward::kGood : Reward::kBad;
   }

@@ -1,12 +1,12 @@
 #pragma once
-// Simulated people (issue 9, beyond-the-paper.md §2): what a teacher says about one
+// Simulated people (issue 9; docs/teach.md, "Simulated people"): what a teacher says about one
 // performance, and whole teaching sessions with such a teacher instead of the page.
 //
-//   perfect  the goal teacher of spec §3 (GoalReward: the action against its base), except
-//            that it says "done" when the robot *ends* within the tolerance: "taught" counts
-//            where the robot ends, and turtlesim's turtle ends a little short of an action
-//            (0.15 % at 5.5 units), so an action 0.095 from the goal can end 0.103 from it,
-//            and a teacher who called that done would call it done for ever;
+//   perfect  the goal teacher of docs/algorithm.md §3 (GoalReward: the action against its base),
+//            except that it says "done" when the robot *ends* within the tolerance: "taught" counts
+//            where the robot ends, and turtlesim's turtle ends a little short of an action (0.15 %
+//            at 5.5 units), so an action 0.095 from the goal can end 0.103 from it, and a teacher
+//            who called that done would call it done for ever;
 //   visible  judges only what a person sees: the pose the robot really reached (walls clamp
 //            it) against the pose it reached the previous time the same gesture was performed
 //            (the spawn before the first), done within 0.5 units (a person cannot see 0.1);
@@ -90,8 +90,8 @@ class SimulatedTeacher {
   std::array<Reached, kGestureCount> previous_{};  ///< the spawn before the first performance
 };
 
-/// Pretrains a fresh engine as `beckon teach` starts (spec §6: `fraction` of the samples,
-/// stratified, `epochs` epochs in a fresh order each; no action learning).
+/// Pretrains a fresh engine as `beckon teach` starts (docs/algorithm.md §6: `fraction` of the
+/// samples, stratified, `epochs` epochs in a fresh order each; no action learning).
 void PretrainForTeaching(GngEngine& engine, const Dataset& dataset, int epochs, double fraction, std::uint64_t seed);
 
 /// The fewest pretraining windows of one gesture with which a GNG separates it from the others

@@ -93,8 +93,8 @@ TeachData AsPerson(TeachData data, const std::string& person);
 struct TeachConfig {
   EngineConfig engine;  ///< learner and GNG settings; the descriptor ranges come from the data
   std::uint64_t seed = 1;
-  int pretrain_epochs = 50;         ///< GNG pretraining epochs (spec §2, §6); 0 = start empty
-  double pretrain_fraction = 0.4;   ///< spec §6: 40 % of the samples, stratified
+  int pretrain_epochs = 50;         ///< GNG pretraining epochs (docs/algorithm.md §2, §6); 0 = start empty
+  double pretrain_fraction = 0.4;   ///< docs/algorithm.md §6: 40 % of the samples, stratified
   std::string model_path;           ///< --model FILE ("" = none)
   std::string preset = "paper";     ///< the learner preset's name, shown on the page
   double auto_rate_hz = 4.0;        ///< automatic teacher: episodes per second

@@ -79,8 +79,9 @@ TeachData LoadTeachData(const std::string& spec, const DatasetOptions& options, 
   }
   if (t.windows.empty()) throw std::runtime_error(t.recordings + ": no recorded window of a known gesture to perform");
   if (spec == "ideal" || spec.rfind("ideal:", 0) == 0) {
-    // The ideal dataset is one exemplar per gesture (the medoid of its windows, spec §9) with
-    // noise: its buttons perform that exemplar's window, the performance the GNG was shown.
+    // The ideal dataset is one exemplar per gesture (the medoid of its windows, docs/algorithm.md
+    // §9) with noise: its buttons perform that exemplar's window, the performance the GNG was
+    // shown.
     std::vector<GestureWindow> exemplars;
     for (std::size_t g = 0; g < kGestureCount; ++g) {
       if (const GestureWindow* best = MedoidWindow(t.windows, static_cast<Gesture>(g))) exemplars.push_back(*best);

@@ -1,4 +1,4 @@
-// Spec §1: smoothing, acceleration peaks, fill rule, scaling.
+// docs/algorithm.md §1: smoothing, acceleration peaks, fill rule, scaling.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -223,9 +223,9 @@ TEST_CASE("perona-malik: K is the median |gradient| of the values") {
   CHECK(MedianAbsGradient(one, 1, 1, buf) == 0.0F);
 }
 
-// Spec §1 steps 1-7 written out from the building blocks tested above, one axis at a time
-// (stride 1, not the extractor's rows): the expected raw descriptor of a window.
-Descriptor SpecDescriptor(const Window& w, const DescriptorConfig& c) {
+// The steps of docs/algorithm.md §1 written out from the building blocks tested above, one axis
+// at a time (stride 1, not the extractor's rows): the expected raw descriptor of a window.
+Descriptor WrittenOutDescriptor(const Window& w, const DescriptorConfig& c) {
   constexpr std::size_t n = kWindowFrames;
   static float axis[3][n];  // static: the target test's stack is small
   static float accel[n];
@@ -257,7 +257,7 @@ Descriptor SpecDescriptor(const Window& w, const DescriptorConfig& c) {
   return d;
 }
 
-TEST_CASE("descriptor: evolution_steps and Perona-Malik reach the extractor as the spec's pipeline") {
+TEST_CASE("descriptor: evolution_steps and Perona-Malik reach the extractor as the written-out pipeline") {
   const Leg legs[] = {{15, 0}, {35, 120}, {55, 10}, {75, 90}, {95, 150}, {115, 45}};
   static Window w;
   BuildTrajectory(w, legs, 6, 135, 0.01F);
@@ -280,7 +280,7 @@ TEST_CASE("descriptor: evolution_steps and Perona-Malik reach the extractor as t
   for (const DescriptorConfig& c : {linear0, linear1, linear7, pm, pm_half}) {
     CAPTURE(static_cast<int>(c.evolution));
     CAPTURE(static_cast<int>(c.evolution_steps));
-    CHECK(same(extract(c), SpecDescriptor(w, c)));
+    CHECK(same(extract(c), WrittenOutDescriptor(w, c)));
   }
   // ...and each setting matters: more passes smooth more, Perona-Malik is not the linear pass.
   CHECK_FALSE(same(extract(linear0), extract(linear1)));

@@ -1,4 +1,4 @@
-// Spec §2: GNG invariants, growth, insertion and removal, at capacity 4 and 100.
+// docs/algorithm.md §2: GNG invariants, growth, insertion and removal, at capacity 4 and 100.
 #include <doctest/doctest.h>
 
 #include <cstddef>

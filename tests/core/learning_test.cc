@@ -1,7 +1,7 @@
-// Spec §6 end to end on a synthetic ideal dataset: three random exemplars, +-5 % uniform
-// multiplicative noise, 250 samples per type split 100 / 150 (pretraining / learning),
-// 50 GNG pretraining epochs, 250 action-learning epochs, large neighbourhood.
-// Host only: about 130,000 engine steps per run take minutes under QEMU.
+// docs/algorithm.md §6 end to end on a synthetic ideal dataset: three random exemplars, +-5 %
+// uniform multiplicative noise, 250 samples per type split 100 / 150 (pretraining / learning), 50
+// GNG pretraining epochs, 250 action-learning epochs, large neighbourhood. Host only: about 130,000
+// engine steps per run take minutes under QEMU.
 #include <doctest/doctest.h>
 
 #if BECKON_TEST_HOST

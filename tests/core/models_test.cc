@@ -1,5 +1,6 @@
-// Spec §2 (action phase): what the GNG-Q model does to the GNG and the action table when a
-// reward comes in. Expected values are worked out by hand from the spec's step list.
+// docs/algorithm.md §2 (action phase): what the GNG-Q model does to the GNG and the action
+// table when a reward comes in. Expected values are worked out by hand from §2's step order
+// and §3's turtle-step rule.
 #include <doctest/doctest.h>
 
 #include <cstddef>

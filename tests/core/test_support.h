@@ -24,7 +24,8 @@ inline Descriptor ClusteredDescriptor(Rng& rng, const Descriptor* exemplars, std
   return NoisyCopy(exemplars[c], 0.05F, rng);
 }
 
-/// Every GNG invariant of spec §2; returns the number of violations found (0 = all hold).
+/// Every GNG invariant of docs/algorithm.md §2; returns the number of violations found (0 = all
+/// hold).
 template <std::size_t kCap>
 int GngViolations(const Gng<kCap>& g) {
   int bad = 0;
@@ -83,7 +84,7 @@ inline EngineConfig UnitEngineConfig() {
   return c;
 }
 
-/// One automatically taught sample (spec §6): decide, goal reward, commit; returns e.
+/// One automatically taught sample (docs/algorithm.md §6): decide, goal reward, commit; returns e.
 template <class E>
 float TeachOnce(E& engine, const Descriptor& xi, const Goal& goal) {
   Decision d;

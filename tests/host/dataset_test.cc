@@ -1,5 +1,5 @@
-// Datasets (spec §9): gesture mapping, recorded windows -> descriptors, the ideal dataset,
-// the stratified split.
+// Datasets (docs/algorithm.md §9): gesture mapping, recorded windows -> descriptors, the ideal
+// dataset, the stratified split.
 #include <doctest/doctest.h>
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// The protocol (spec §6): a smoke run with every output file and the summary schema, a
+// The protocol (docs/algorithm.md §6): a smoke run with every output file and the summary schema, a
 // learning check on ideal data, and the CLI's error handling.
 #include <doctest/doctest.h>
 
