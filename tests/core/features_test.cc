@@ -8,6 +8,8 @@
 #include "beckon/features.h"
 #include "beckon/model_image.h"
 
+#include "model_image_patch.h"
+
 namespace beckon {
 namespace {
 
@@ -104,10 +106,7 @@ void PatchConfigFloat(std::uint8_t* image, std::size_t size, std::size_t config_
   std::uint32_t u = 0;
   std::memcpy(&u, &v, sizeof u);
   for (unsigned k = 0; k < 4; ++k) image[kModelImageHeaderBytes + config_offset + k] = static_cast<std::uint8_t>(u >> (8U * k));
-  const std::uint32_t hash = Crc32(image + kModelImageHeaderBytes, kModelImageConfigBytes);
-  for (unsigned k = 0; k < 4; ++k) image[16 + k] = static_cast<std::uint8_t>(hash >> (8U * k));
-  const std::uint32_t crc = Crc32(image, size - 4U);
-  for (unsigned k = 0; k < 4; ++k) image[size - 4U + k] = static_cast<std::uint8_t>(crc >> (8U * k));
+  test::ResealPatchedConfig(image, size);
 }
 
 TEST_CASE("features: a region image saved with the walk's fields (before the seam) loads, the model the same") {

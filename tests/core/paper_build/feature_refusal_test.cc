@@ -11,6 +11,8 @@
 #include "beckon/features.h"
 #include "beckon/model_image.h"
 
+#include "../model_image_patch.h"
+
 namespace beckon {
 namespace {
 
@@ -67,10 +69,7 @@ TEST_CASE("paper build: Engine::Init with a feature it lacks changes nothing") {
 // a build with the feature would have written.
 void PatchConfigByte(std::uint8_t* image, std::size_t size, std::size_t config_offset, std::uint8_t v) {
   image[kModelImageHeaderBytes + config_offset] = v;
-  const std::uint32_t hash = Crc32(image + kModelImageHeaderBytes, kModelImageConfigBytes);
-  for (unsigned k = 0; k < 4; ++k) image[16 + k] = static_cast<std::uint8_t>(hash >> (8U * k));
-  const std::uint32_t crc = Crc32(image, size - 4U);
-  for (unsigned k = 0; k < 4; ++k) image[size - 4U + k] = static_cast<std::uint8_t>(crc >> (8U * k));
+  test::ResealPatchedConfig(image, size);
 }
 
 TEST_CASE("paper build: an image that needs a feature is refused with kUnsupportedFeature, the engine unchanged") {
