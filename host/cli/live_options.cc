@@ -10,7 +10,7 @@
 namespace beckon::cli {
 
 void AddLiveOptions(CLI::App& app, LiveOptions& o) {
-  const char* g = "Spotting (beyond-the-paper §3)";
+  const char* g = "Spotting (docs/algorithm.md, \"Extension: spotting gestures in a stream\")";
   app.add_option("--spotter", o.spotter,
                  "follow: either hand against the person's own rest pose and range, decided when the movement ends "
                  "(the segment is described); extension: one hand's extension against --open / --close, the window "

@@ -4,7 +4,7 @@ list(APPEND BECKON_HOST_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cc
   ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_entries.cc)  # fuzz_regression_test.cc replays through these
 add_executable(host_tests ${BECKON_HOST_TEST_SOURCES})
 # Four units of about five files (tests/CMakeLists.txt, beckon_unity_groups): same-named
-# file-local helpers (kTake, IdealData, MsrcRow) are in different groups.
+# file-local helpers (kTake, MsrcRow) are in different groups.
 beckon_unity_groups(host_tests ${CMAKE_CURRENT_SOURCE_DIR}
   "cli_model teach dataset experiment streams"
   "cli_words simulated_teacher live plot streams_limits"
@@ -42,3 +42,4 @@ endif()
 # tool, not a test (beckon_host brings httplib and nlohmann-json).
 add_executable(teach_load ${PROJECT_SOURCE_DIR}/tests/load/teach_load.cc)
 target_link_libraries(teach_load PRIVATE beckon_host beckon_warnings)
+target_include_directories(teach_load PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # loopback.h

@@ -13,51 +13,35 @@ find_program(BECKON_CHROMIUM chromium)
 find_program(BECKON_TMUX tmux)
 find_program(BECKON_BASH bash)
 
+# beckon_browser_test(NAME SCRIPT [LABELS L...] [ARGS A...]): `node SCRIPT` against the built
+# beckon (and ARGS), labelled browser and teach (and Ls); a line "SKIPPED: " (no playwright-core,
+# no data) reports it skipped.
+function(beckon_browser_test name script)
+  cmake_parse_arguments(PARSE_ARGV 2 arg "" "" "LABELS;ARGS")
+  add_test(NAME ${name}
+    COMMAND ${BECKON_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/${script}
+            --beckon $<TARGET_FILE:beckon> --artifacts ${CMAKE_BINARY_DIR}/artifacts ${arg_ARGS}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set(labels browser teach ${arg_LABELS})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 600 LABELS "${labels}"
+    ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}" SKIP_REGULAR_EXPRESSION "SKIPPED: ")
+endfunction()
+
 if(BECKON_NODE AND BECKON_CHROMIUM)
-  add_test(NAME teach_web
-    COMMAND ${BECKON_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/teach.test.mjs
-            --beckon $<TARGET_FILE:beckon> --artifacts ${CMAKE_BINARY_DIR}/artifacts
-    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  set_tests_properties(teach_web PROPERTIES TIMEOUT 600 LABELS "browser;teach"
-    ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}" SKIP_REGULAR_EXPRESSION "SKIPPED: ")
+  beckon_browser_test(teach_web teach.test.mjs)
   # Issue 9: all three gestures taught through the page as the `visible` teacher would.
-  add_test(NAME teach_web_visible
-    COMMAND ${BECKON_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/teach_visible.test.mjs
-            --beckon $<TARGET_FILE:beckon> --artifacts ${CMAKE_BINARY_DIR}/artifacts
-    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  set_tests_properties(teach_web_visible PROPERTIES TIMEOUT 600 LABELS "browser;teach"
-    ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}" SKIP_REGULAR_EXPRESSION "SKIPPED: ")
+  beckon_browser_test(teach_web_visible teach_visible.test.mjs)
   # One MSRC-12 subject at the page (teach --person p06, pretrained on the other nine): taught
   # in fewer than 100 presses, then 9 in 10 of the next 10 performances of each gesture right.
   # SKIPPED where ../shared/data is missing.
-  add_test(NAME teach_web_visible_msrc12
-    COMMAND ${BECKON_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/teach_visible.test.mjs
-            --beckon $<TARGET_FILE:beckon> --artifacts ${CMAKE_BINARY_DIR}/artifacts
-            --data ${PROJECT_SOURCE_DIR}/../shared/data/msrc12 --person p06 --after 10
-    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  set_tests_properties(teach_web_visible_msrc12 PROPERTIES TIMEOUT 600 LABELS "browser;teach"
-    ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}" SKIP_REGULAR_EXPRESSION "SKIPPED: ")
+  beckon_browser_test(teach_web_visible_msrc12 teach_visible.test.mjs
+    ARGS --data ${PROJECT_SOURCE_DIR}/../shared/data/msrc12 --person p06 --after 10)
   # Issue 10: beckon play -> teach --stream over loopback TCP, spotted and rewarded on the page.
-  add_test(NAME teach_web_stream
-    COMMAND ${BECKON_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/teach_stream.test.mjs
-            --beckon $<TARGET_FILE:beckon> --artifacts ${CMAKE_BINARY_DIR}/artifacts
-    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  set_tests_properties(teach_web_stream PROPERTIES TIMEOUT 600 LABELS "browser;teach;live"
-    ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}" SKIP_REGULAR_EXPRESSION "SKIPPED: ")
+  beckon_browser_test(teach_web_stream teach_stream.test.mjs LABELS live)
   # Issue 23: the page at seven viewports (no overflow, no overlap, whole buttons, axe-core, the
   # goal labels' contrast), and its statuses at every moment.
-  add_test(NAME teach_web_layout
-    COMMAND ${BECKON_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/teach_layout.test.mjs
-            --beckon $<TARGET_FILE:beckon> --artifacts ${CMAKE_BINARY_DIR}/artifacts
-    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  set_tests_properties(teach_web_layout PROPERTIES TIMEOUT 600 LABELS "teach;browser"
-    ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}" SKIP_REGULAR_EXPRESSION "SKIPPED: ")
-  add_test(NAME teach_web_status
-    COMMAND ${BECKON_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/teach_status.test.mjs
-            --beckon $<TARGET_FILE:beckon> --artifacts ${CMAKE_BINARY_DIR}/artifacts
-    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  set_tests_properties(teach_web_status PROPERTIES TIMEOUT 600 LABELS "teach;browser"
-    ENVIRONMENT "CHROMIUM=${BECKON_CHROMIUM}" SKIP_REGULAR_EXPRESSION "SKIPPED: ")
+  beckon_browser_test(teach_web_layout teach_layout.test.mjs)
+  beckon_browser_test(teach_web_status teach_status.test.mjs)
 else()
   foreach(name IN ITEMS teach_web teach_web_visible teach_web_visible_msrc12 teach_web_stream teach_web_layout teach_web_status)
     beckon_skipped_test(${name} "needs node and chromium (and npm ci in tests/web)")

@@ -16,7 +16,7 @@ import os from 'node:os';
 import path from 'node:path';
 import process from 'node:process';
 
-import { checker, freePort, launchBrowser, pageUrl, requireFiles, settled, setup, startBeckon } from './harness.mjs';
+import { checker, freePort, launchBrowser, openPage, pageUrl, requireFiles, settled, setup, startBeckon } from './harness.mjs';
 
 const { beckon, artifacts, chromium, chromiumPath, arg } = await setup('teach_visible.test', import.meta.url);
 requireFiles([['beckon', beckon], ['chromium', chromiumPath]], 'teach_visible.test');
@@ -42,8 +42,7 @@ let context = null;
 try {
   await server.ready;
   context = await launchBrowser(chromium, chromiumPath, path.join(work, 'profile'));
-  const page = context.pages()[0] || await context.newPage();
-  await page.goto(pageUrl(port));
+  const page = await openPage(context, pageUrl(port));
   await page.waitForFunction((d) => document.getElementById('s-dataset').textContent.startsWith(d), data);
   const learner = await page.textContent('#s-learner');
   check(learner.includes('few-rewards') && learner.includes('monotone'), `the page shows the preset and its rule (“${learner}”)`);
