@@ -27,6 +27,7 @@
 #include "experiments/progress.h"
 #include "formats/streams.h"
 #include "run_cli.h"
+#include "shared_data.h"
 #include "temp_dir.h"
 
 namespace fs = std::filesystem;
@@ -379,6 +380,7 @@ TEST_CASE("replay refuses /dev/zero, /dev/urandom and a FIFO at once, in little 
 }
 
 TEST_CASE("bad recordings are named with the reason: all untracked, skipped training files, untagged (issue 24)") {
+  BECKON_NEEDS_SHARED("msrc12");  // a real take's frames and tags
   const TempDir dir;
   const std::string msrc = std::string(BECKON_SHARED_DATA_DIR) + "/msrc12/P1_1_11_p06";
   const std::string tags = Slurp(msrc + ".tagstream");
