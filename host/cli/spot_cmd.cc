@@ -169,7 +169,7 @@ void AddSpot(CLI::App& app) {
       "the recording's tag of that repetition. Accepted spots of a tagged stream are rewarded by the goal\n"
       "teacher (learned); unknown ones never move the robot and are never learned. With tags, a last line\n"
       "{\"summary\": {...}}: precision, recall, F1 (detection), accepted_f1 (what moves the robot: a vocabulary\n"
-      "tag counts only when its spot is accepted), latency median and p90 (beyond-the-paper §3: a tag is\n"
+      "tag counts only when its spot is accepted), latency median and p90 (docs/algorithm.md §3: a tag is\n"
       "detected when a spot's decision comes within 3 s after it and its segment contains it).\n\n"
       "--model FILE keeps the pretrained model and its rejection threshold: pretrained on --train and saved\n"
       "when FILE does not exist yet, loaded (no --train needed) when it does, saved back at the end.\n\n"

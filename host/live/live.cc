@@ -9,7 +9,7 @@
 namespace beckon::host {
 
 namespace {
-constexpr std::int64_t kMatchWindowUs = 3000000;  // beyond-the-paper §3: within 3 s after the tag
+constexpr std::int64_t kMatchWindowUs = 3000000;  // algorithm.md §3, spotting: within 3 s after the tag
 constexpr std::size_t kKeptErrors = 20;
 
 Vec3 JointAt(const Recording& rec, std::size_t frame, const std::optional<std::size_t>& column) {

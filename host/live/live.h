@@ -10,7 +10,7 @@
 //     -> Resampler30 (onto t0 + round(k * 1e6 / 30), linear across gaps up to kMaxGapFrames)
 //     -> LiveSpotting (PushLive; a due spot is described, rejected or decided)
 //
-// Evaluation (beyond-the-paper §3): a tag is detected when a spotted gesture's decision comes
+// Evaluation (algorithm.md §3, spotting): a tag is detected when a spotted gesture's decision comes
 // within 3 s after it and its window contains it; each spot matches at most one tag.
 
 #include <cstddef>

@@ -1,4 +1,4 @@
-// Beyond the paper (beyond-the-paper.md §1-§2): the monotone rule and the few-reward options,
+// Beyond the paper (algorithm.md §3, extension): the monotone rule and the few-reward options,
 // each on a small network, with expected values worked out by hand from the definitions.
 // Runs on the host and on the target.
 #include <doctest/doctest.h>

@@ -55,26 +55,26 @@ enum class Radius : std::uint8_t {
 };
 inline constexpr std::size_t kRadiusCount = 3;
 
-/// What the medium GNG radius adds to {s} (spec §4 and its alternatives; d = distance from s).
+/// What the medium GNG radius adds to {s} (algorithm.md §4 and its alternatives; d = distance from s).
 enum class MediumRule : std::uint8_t {
   kLinkedMean,  ///< default (INTERPRETED): linked neighbours with d <= their mean d
   kEdgeMean,    ///< option: linked neighbours with d <= the network's mean edge length
   kAllWithin,   ///< option: every node, linked or not, with d <= the linked neighbours' mean d
 };
 
-/// Heading of a fresh entry's first step (spec §3, INTERPRETED).
+/// Heading of a fresh entry's first step (algorithm.md §3, INTERPRETED).
 enum class InitHeading : std::uint8_t {
   kZero,    ///< default: theta0 = 0 (Algorithm 2)
   kRandom,  ///< option: theta0 ~ U(-pi, pi] per entry, drawn when the entry is created
 };
 
-/// How a reward is judged and recorded (beyond-the-paper.md §1).
+/// How a reward is judged and recorded (algorithm.md §3, the monotone rule).
 enum class UpdateRule : std::uint8_t {
-  kPaper,     ///< default: spec §3, a borrowed step is judged against the borrowed base
+  kPaper,     ///< default: algorithm.md §3, a borrowed step is judged against the borrowed base
   kMonotone,  ///< option: judged against the node's own pose; a -1 never moves the pose
 };
 
-/// Where a fresh node looks for a trained action to adopt (beyond-the-paper.md §2).
+/// Where a fresh node looks for a trained action to adopt (algorithm.md §3, few-reward teaching).
 enum class Spread : std::uint8_t {
   kNone,        ///< default: the paper (a trained node is no candidate for anyone)
   kNeighbours,  ///< its GNG neighbours (kNN: its k nearest)
@@ -105,7 +105,7 @@ inline constexpr float kDefaultRegionSettle = 0.2F;
 inline constexpr float kDefaultRegionWiden = 16.0F;
 
 struct LearnerConfig {
-  // --- the paper's learner (spec §3-§4) ---------------------------------------------------
+  // --- the paper's learner (algorithm.md §3-§4) ---------------------------------------------------
   /// Length of a fresh entry's first step in turtlesim units; with step_growth and
   /// step_shrink 1 the length of every step (paper: 0.1). (0, 10].
   float step_len = 0.1F;

@@ -13,7 +13,7 @@
 #endif
 
 #ifndef BECKON_KNN_CAPACITY
-#define BECKON_KNN_CAPACITY 512  // kNN memory entries (spec §5 memory A holds 300 vectors)
+#define BECKON_KNN_CAPACITY 512  // kNN memory entries (algorithm.md §5 memory A holds 300 vectors)
 #endif
 
 // Features beyond the paper, each compiled in with its switch (1) or left out (0), littlefs
@@ -22,7 +22,7 @@
 // one and chooses at run time with the config; firmware compiles what it uses. A config or a
 // model image that needs a feature the build lacks is refused with Status::kUnsupportedFeature
 // (beckon/features.h names them). With every switch 0 the engine is the paper's: Q-Kohon on
-// the GNG neighbourhood (spec §3-§4) on the dynamic-instants descriptor (spec §1).
+// the GNG neighbourhood (algorithm.md §3-§4) on the dynamic-instants descriptor (algorithm.md §1).
 #ifndef BECKON_WITH_STATISTICS
 #define BECKON_WITH_STATISTICS 1  // the statistics descriptor (DescriptorKind::kStatistics)
 #endif

@@ -53,7 +53,7 @@
 #define BECKON_CONFIG_FIELDS_V3(X)                       \
   X(descriptor.frame, DescriptorFrame::kBody)
 
-/// The fields version 4 added (spec §4's alternative medium rules).
+/// The fields version 4 added (algorithm.md §4's alternative medium rules).
 #define BECKON_CONFIG_FIELDS_V4(X)                       \
   X(learner.medium, MediumRule::kAllWithin)
 

@@ -21,19 +21,19 @@
 
 namespace beckon {
 
-/// How the "evolution time of seven time steps" is read (spec §1 step 2, INTERPRETED).
+/// How the "evolution time of seven time steps" is read (algorithm.md §1 step 2, INTERPRETED).
 enum class Evolution : std::uint8_t {
   kLinear,       ///< default: the Gaussian pass repeated evolution_steps more times
   kPeronaMalik,  ///< option: evolution_steps Perona-Malik iterations after the first pass
 };
 
-/// How coordinate scaling ranges are computed from a dataset (spec §1 step 8, INTERPRETED).
+/// How coordinate scaling ranges are computed from a dataset (algorithm.md §1 step 8, INTERPRETED).
 enum class Scaling : std::uint8_t {
   kPooled,   ///< default: one min/max over x, y and z (keeps the 3-D geometry)
   kPerAxis,  ///< option: one min/max per axis
 };
 
-/// The space the followed joint's positions are described in (issue 10, beyond-the-paper §3).
+/// The space the followed joint's positions are described in (algorithm.md §3, spotting).
 enum class DescriptorFrame : std::uint8_t {
   kSensor,  ///< default (the paper): metres in sensor space, as the sensor reports the joint
   kBody,    ///< option: (joint - hip centre) / |shoulder centre - hip centre|, in torso lengths,
@@ -43,7 +43,7 @@ enum class DescriptorFrame : std::uint8_t {
 
 /// What a window is described by (`--descriptor`).
 enum class DescriptorKind : std::uint8_t {
-  kDynamicInstants,  ///< default (the paper, spec §1): five dynamic instants of one joint
+  kDynamicInstants,  ///< default (the paper, algorithm.md §1): five dynamic instants of one joint
   kStatistics,  ///< option (beyond the paper): window statistics of both hands (statistics.h)
 };
 
@@ -95,7 +95,7 @@ struct InstantFrames {
 void GaussianSmoothInPlace(float* values, std::size_t count, std::size_t stride);
 
 #if BECKON_WITH_PERONA_MALIK
-/// One Perona-Malik iteration in place (spec §1 option), conductance exp(-(g/K)^2),
+/// One Perona-Malik iteration in place (algorithm.md §1 option), conductance exp(-(g/K)^2),
 /// replicate ends. K <= 0 means no diffusion.
 void PeronaMalikInPlace(float* values, std::size_t count, std::size_t stride, float lambda, float k);
 #endif
@@ -107,7 +107,7 @@ void PeronaMalikInPlace(float* values, std::size_t count, std::size_t stride, fl
 float MedianAbsGradient(const float* values, std::size_t count, std::size_t stride, float* buf);
 #endif
 
-/// Picks the five DIs from A[0..count) (spec §1 steps 5-6): strict local maxima
+/// Picks the five DIs from A[0..count) (algorithm.md §1 steps 5-6): strict local maxima
 /// A[t] > A[t-1] and A[t] >= A[t+1] for t in [2, count-3], the five largest (ties: earlier
 /// frame); if fewer than five, the largest remaining frames not adjacent to a chosen one;
 /// if still short, the last chosen repeated. Output is chronological.
@@ -123,7 +123,7 @@ Status ExtractInstants(const Window& window, const DescriptorConfig& config, Des
 /// ranges scale outside [0, 1]; they are not clamped), kStatistics by its feature scaling.
 Descriptor ScaleDescriptor(const Descriptor& raw, const DescriptorConfig& config);
 
-/// The ideal dataset's copy of an exemplar (spec §1): every raw field times (1 + u),
+/// The ideal dataset's copy of an exemplar (algorithm.md §1): every raw field times (1 + u),
 /// u ~ U[-margin, margin) drawn independently, component by component. The one noise rule
 /// of the harness's ideal dataset, the firmware example's pretraining and the test data.
 Descriptor NoisyCopy(const Descriptor& exemplar, float margin, Rng& rng);

@@ -70,7 +70,7 @@ class Engine {
   }
 
   /// Appends one joint position (metres). kNonFiniteInput / kInputOutOfRange change nothing.
-  /// An all-zero frame (0, 0, 0) is how the sensors report a joint they lost (spec §9:
+  /// An all-zero frame (0, 0, 0) is how the sensors report a joint they lost (algorithm.md §9:
   /// untracked frames are gaps): kUntrackedFrame, nothing changes. The engine does not bridge
   /// gaps (it has no clock); the caller decides: the harness resamples and interpolates gaps
   /// of up to 5 frames before pushing, firmware may repeat the last frame or clear the window.
@@ -119,7 +119,7 @@ class Engine {
   }
 
   /// The current window's descriptor before scaling (metres and frames): what the ideal
-  /// dataset adds its noise to (spec §1) before ScaleDescriptor. Firmware computes the
+  /// dataset adds its noise to (algorithm.md §1) before ScaleDescriptor. Firmware computes the
   /// descriptors of recorded takes with it, through the engine's own window and scratch
   /// (PushFrame x 150, then this). kWindowNotFull changes nothing; writes *out only on
   /// success; uses the scratch as Describe does.

@@ -24,7 +24,7 @@ enum class Feature : std::uint16_t {
   kAdopt = 1U << 7,       ///< Spread::kNeighbours, kComponent
   kTaught = 1U << 8,      ///< Spread::kTaught (and kNearest)
   kNearest = 1U << 9,     ///< Spread::kNearest
-  kPeronaMalik = 1U << 10,  ///< Evolution::kPeronaMalik (the descriptor's other reading of spec §1)
+  kPeronaMalik = 1U << 10,  ///< Evolution::kPeronaMalik (the descriptor's other reading of algorithm.md §1)
 };
 inline constexpr unsigned kFeatureCount = 11;
 

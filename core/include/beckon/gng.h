@@ -18,16 +18,16 @@
 
 namespace beckon {
 
-/// Error decay (spec §2 step 8; residual risk 4).
+/// Error decay (algorithm.md §2 step 8; residual risk 4).
 enum class ErrorDecay : std::uint8_t {
   kEveryStep,       ///< default: Fritzke step 10, DemoGNG forgetFactor
   kInsertionSteps,  ///< option: the paper's listing (decay inside the insertion `if`)
 };
 
-/// Which nodes left without edges are removed (spec §2 step 6).
+/// Which nodes left without edges are removed (algorithm.md §2 step 6).
 enum class IsolatedRemoval : std::uint8_t {
   kAll,         ///< option: Fritzke / paper Algorithm 1 line 12, all of them
-  kOnePerStep,  ///< default (spec §2 step 6): DemoGNG, at most one per step, only while more than 2 nodes
+  kOnePerStep,  ///< default (algorithm.md §2 step 6): DemoGNG, at most one per step, only while more than 2 nodes
 };
 
 struct GngConfig {
@@ -94,7 +94,7 @@ class Gng {
     return gng::FindNearest(view(), xi, scratch);
   }
 
-  /// One adaptation step (spec §2 steps 2-8) with s1 and s2 from FindNearest(xi) on the
+  /// One adaptation step (algorithm.md §2 steps 2-8) with s1 and s2 from FindNearest(xi) on the
   /// unchanged network. Precondition: size() >= 2 and nearest.s2 != kNoNode.
   GngStepResult Step(const Descriptor& xi, const Nearest& nearest) { return gng::Step(view(), xi, nearest); }
 

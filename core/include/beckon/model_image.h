@@ -38,7 +38,7 @@
 //   end-8   4     f32 rejection threshold, scaled descriptor units (all bits 0 when none)
 //   end-4   4     CRC-32 (IEEE 802.3) of every byte before it
 //
-// Version 1 (before the learner options of beyond-the-paper.md) still loads: its config is
+// Version 1 (before the learner options beyond the paper) still loads: its config is
 // 84 bytes (no rule, spread, search, step factors, bounds or world), it has no clock and its
 // slots have no step, search and stamp; it loads into an engine whose new learner fields are the defaults (the paper's
 // rule), with every step = step_len, the search state derived from the last reward and
@@ -49,7 +49,7 @@
 // engine it loads into has no threshold (rejection off, as the model was saved without one;
 // a host that still has the pretraining data derives the default again, docs/model-image.md).
 // Version 1 images load the same way.
-// Version 3 (before the medium rules of spec §4) still loads: its config is 108 bytes (no
+// Version 3 (before the medium rules of algorithm.md §4) still loads: its config is 108 bytes (no
 // medium rule: it loads into an engine with the default, kLinkedMean); the rest is as now.
 // Versions 1 and 2 have no medium rule either.
 // Version 4 (before the region search) still loads: its config is 109 bytes (no region_settle

@@ -7,10 +7,10 @@
 //   void   Commit(const Descriptor& xi, const Decision&, Reward, const LearnerConfig&, Rng&);
 //
 // GngModel: the paper's GNG-Q. The GNG keeps adapting during action learning: after the
-// reward, one full GNG step runs with the s1 and s2 of the decision (spec §2, INTERPRETED
+// reward, one full GNG step runs with the s1 and s2 of the decision (algorithm.md §2, INTERPRETED
 // per-sample order). Nodes the GNG creates start with a fresh action; removed nodes lose
 // theirs.
-// KnnModel: the kNN baseline (spec §5, memory A): a fixed memory of pretraining vectors,
+// KnnModel: the kNN baseline (algorithm.md §5, memory A): a fixed memory of pretraining vectors,
 // the k nearest as the neighbourhood, no adaptation.
 
 #include <cstddef>
@@ -32,7 +32,7 @@ struct Access;  // internal/model_access.h: saves and restores the private state
 }  // namespace image
 
 namespace models {
-/// Medium / large / small neighbourhood of s in a GNG (spec §4). Writes s first.
+/// Medium / large / small neighbourhood of s in a GNG (algorithm.md §4). Writes s first.
 std::size_t GngNeighbourhood(const ConstGngView& g, NodeIndex s, Radius radius, MediumRule medium, NodeIndex* out);
 /// The k nearest of xi among memory[0..count), nearest first (ties: lower index).
 std::size_t KNearest(const Descriptor* memory, std::size_t count, const Descriptor& xi, std::size_t k,

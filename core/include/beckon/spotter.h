@@ -1,5 +1,5 @@
 #pragma once
-// Spotting gestures in a continuous stream (beyond-the-paper §3), and rejecting the ones the
+// Spotting gestures in a continuous stream (algorithm.md §3, spotting), and rejecting the ones the
 // model does not know.
 //
 //   frame (hand, hip centre, shoulder centre)

@@ -22,7 +22,7 @@ enum class [[nodiscard]] Status : std::uint8_t {
   kBadChecksum,         ///< model image: CRC-32 mismatch
   kConfigMismatch,      ///< model image: learned with a different config
   kCorruptImage,        ///< model image: a field fails validation (flags, reserved, bounds)
-  kUntrackedFrame,      ///< an all-zero frame: the sensor lost the joint (a gap, spec §9)
+  kUntrackedFrame,      ///< an all-zero frame: the sensor lost the joint (a gap, algorithm.md §9)
   kTruncatedImage,      ///< model image: shorter than its header says
   kWrongModelKind,      ///< model image: a GNG image for a kNN engine or the reverse
   kCapacityMismatch,    ///< model image: saved by a model of another capacity

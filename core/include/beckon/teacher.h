@@ -41,10 +41,10 @@ inline constexpr Goal kTableIGoals[kGestureCount] = {
 /// teachers and `beckon experiment` all use it unless a --tolerance says otherwise.
 constexpr float DoneTolerance(const LearnerConfig& learner) { return learner.step_len; }
 
-/// Distance in (x, y) from a pose to a goal (spec §6 per-sample error).
+/// Distance in (x, y) from a pose to a goal (algorithm.md §6 per-sample error).
 float GoalError(const Pose& p, const Goal& goal);
 
-/// The automatic reward (spec §3): 0 if the action is within tolerance of the goal, +1 if it
+/// The automatic reward (algorithm.md §3): 0 if the action is within tolerance of the goal, +1 if it
 /// is closer to the goal than its base, else -1. A trained decision (no move) that misses
 /// is therefore -1.
 Reward GoalReward(const Decision& d, const Goal& goal, float tolerance);

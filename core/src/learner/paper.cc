@@ -1,4 +1,4 @@
-// The paper's learner: Q-Kohon on the GNG neighbourhood (spec §3-§4, Algorithm 2, eq. 3).
+// The paper's learner: Q-Kohon on the GNG neighbourhood (algorithm.md §3-§4, Algorithm 2, eq. 3).
 //
 // Every entry carries an action pose (x, y, theta) relative to the start pose and its last
 // reward; Q = |(x, y)|. A performed action is a base pose advanced by one step along a heading:

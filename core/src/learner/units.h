@@ -2,7 +2,7 @@
 // Internal to core/src: the learner's units, each in its own source file, and the points where
 // they enter the paper's learner. actions.cc composes them into Propose and Commit.
 //
-//   paper.cc      the paper's learner (spec §3-§4): eq. (3), the negative branch, the record
+//   paper.cc      the paper's learner (algorithm.md §3-§4): eq. (3), the negative branch, the record
 //   monotone      (inline below) judged against the node's own pose; a -1 keeps the pose
 //   steps.cc      step adaptation: the step grows after a +1, shrinks after a -1
 //   alternate.cc  the alternating heading search: +d, -d, +2d, ... after rejections in a row

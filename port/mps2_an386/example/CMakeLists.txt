@@ -18,7 +18,7 @@ set_tests_properties(firmware_learns_three_gestures PROPERTIES TIMEOUT 300 LABEL
 
 # Continuous mode: a 112 s recording (live_stream.h, tools/gen_live_stream) spotted, rejected
 # or decided, and learned on the target. Exit 0 only when the spots match the recording's
-# tags (recall and precision >= 0.8, beyond-the-paper §3) and some were accepted and learned.
+# tags (recall and precision >= 0.8, algorithm.md §3, spotting) and some were accepted and learned.
 add_executable(beckon_firmware_live live_main.cc)
 beckon_target_image(beckon_firmware_live)
 target_link_libraries(beckon_firmware_live PRIVATE beckon_example_loop beckon_warnings)

@@ -3,7 +3,7 @@
 // into the firmware (port/mps2_an386/example) and into a host program (tests/trace), and the
 // two must print identical traces for the same config (tests/trace compares them).
 //
-//   pretrain the GNG on the ideal dataset of the three takes (spec §1: +-5 % noisy copies of
+//   pretrain the GNG on the ideal dataset of the three takes (algorithm.md §1: +-5 % noisy copies of
 //   each take's raw descriptor) -> per step: stream one take frame by frame into the engine's
 //   window, Decide, goal teacher (GoalReward, Table I), Reward -> one text line per decision.
 //
@@ -28,7 +28,7 @@ struct LineSink {
 struct LoopConfig {
   std::uint64_t engine_seed;     ///< Engine::Init seed
   std::uint64_t stream_seed;     ///< the loop's own PRNG: pretraining noise, frame noise
-  std::uint32_t pretrain_inputs;  ///< GNG pretraining inputs (spec §2: 50 epochs x 300 = 15000)
+  std::uint32_t pretrain_inputs;  ///< GNG pretraining inputs (algorithm.md §2: 50 epochs x 300 = 15000)
   std::uint32_t max_steps;       ///< decisions at most
   bool stop_when_learned;        ///< stop once each gesture earned reward 0, then verify
   float frame_noise_m;           ///< +- uniform noise added to every coordinate (0 = as recorded)

@@ -7,7 +7,7 @@ namespace beckon::example {
 namespace {
 
 constexpr std::uint32_t kHalf = static_cast<std::uint32_t>(kWindowFrames / 2U);
-constexpr std::uint32_t kMatchFrames = 90;  // beyond-the-paper §3: within 3 s (30 Hz) after the tag
+constexpr std::uint32_t kMatchFrames = 90;  // algorithm.md §3, spotting: within 3 s (30 Hz) after the tag
 
 // Static: 3.2 KiB of descriptors are too much for a firmware stack. The windows they are
 // described from are the engine's own (PushFrame, DescribeUnscaled): no second window or scratch.
@@ -106,7 +106,7 @@ LiveResult RunLiveLoop(GngEngine& engine, Spotter& spotter, const LiveLoopConfig
   }
   for (std::size_t t = 0; t < kLiveTagCount; ++t) tag_xi[t] = ScaleDescriptor(tag_raw[t], engine_config.descriptor);
   // Pretraining inputs: a tag window's raw fields times (1 + u), u ~ U[-0.05, 0.05], as the
-  // ideal dataset is made (spec §1), so that nodes do not sit on the 20 windows themselves
+  // ideal dataset is made (algorithm.md §1), so that nodes do not sit on the 20 windows themselves
   // and the rejection threshold measures a spread, not zero.
   Rng rng(config.stream_seed);
   for (std::uint32_t i = 0; i < config.pretrain_inputs; ++i) {

@@ -6,7 +6,7 @@
 //   continuous recording (live_stream.h) -> rejection threshold from their nearest-node
 //   distances -> the whole recording frame by frame through PushLive; every due spot is
 //   described, rejected as unknown or decided, the goal teacher rewards an accepted spot by
-//   the tag in its window -> one line per spot, then a summary scored as beyond-the-paper §3.
+//   the tag in its window -> one line per spot, then a summary scored as algorithm.md §3 (spotting) scores it.
 
 #include <cstddef>
 #include <cstdint>
