@@ -749,12 +749,20 @@ EngineConfig V2Config() {
   return c;
 }
 
+// An old fixture's header and config: its version byte, and the config read back hashes as the
+// one it was written with.
+EngineConfig ReadOldConfig(const std::uint8_t* image, std::size_t n, std::uint8_t version, const EngineConfig& written) {
+  CHECK(image[4] == version);
+  EngineConfig read;
+  REQUIRE(ReadModelImageConfig(image, n, &read) == Status::kOk);
+  CHECK(ConfigHash(read) == ConfigHash(written));
+  return read;
+}
+
 TEST_CASE("model image: a version 2 image (before the rejection section) loads with rejection off") {
   static Engine<GngModel<8>> e;
   const std::size_t n = sizeof test::kModelImageV2;
-  EngineConfig read;
-  REQUIRE(ReadModelImageConfig(test::kModelImageV2, n, &read) == Status::kOk);
-  CHECK(ConfigHash(read) == ConfigHash(V2Config()));
+  const EngineConfig read = ReadOldConfig(test::kModelImageV2, n, 2, V2Config());
   REQUIRE(e.Init(V2Config(), 1) == Status::kOk);
   REQUIRE(e.SetRejectionThreshold(0.4F) == Status::kOk);
   static std::uint8_t work[sizeof test::kModelImageV2];
@@ -897,10 +905,7 @@ EngineConfig V3Config() {
 TEST_CASE("model image: a version 3 image (before the medium rules) loads with the default medium rule") {
   static Engine<GngModel<8>> e;
   const std::size_t n = sizeof test::kModelImageV3;
-  CHECK(test::kModelImageV3[4] == 3);
-  EngineConfig read;
-  REQUIRE(ReadModelImageConfig(test::kModelImageV3, n, &read) == Status::kOk);
-  CHECK(ConfigHash(read) == ConfigHash(V3Config()));
+  const EngineConfig read = ReadOldConfig(test::kModelImageV3, n, 3, V3Config());
   CHECK(read.learner.medium == MediumRule::kLinkedMean);
   // Another medium rule is not the engine it was learned with.
   EngineConfig edge = V3Config();
@@ -924,10 +929,7 @@ EngineConfig V4Config() {
 TEST_CASE("model image: a version 4 image (before the region search) loads with the whole world as every region") {
   static Engine<GngModel<8>> e;
   const std::size_t n = sizeof test::kModelImageV4;
-  CHECK(test::kModelImageV4[4] == 4);
-  EngineConfig read;
-  REQUIRE(ReadModelImageConfig(test::kModelImageV4, n, &read) == Status::kOk);
-  CHECK(ConfigHash(read) == ConfigHash(V4Config()));
+  const EngineConfig read = ReadOldConfig(test::kModelImageV4, n, 4, V4Config());
   CHECK(read.learner.region_settle == LearnerConfig{}.region_settle);
   CHECK(read.learner.region_widen == LearnerConfig{}.region_widen);
   // Region settings of their own without the region search mean nothing: no engine holds them.

@@ -46,27 +46,21 @@ add_test(NAME bench_instructions_per_gesture
 set_tests_properties(bench_instructions_per_gesture PROPERTIES TIMEOUT 300 LABELS qemu)
 
 # --- the generated tables are what the generators make today ---------------------------------
-if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/data/msrc12)
-  add_test(NAME live_stream_table_up_to_date
-    COMMAND ${CMAKE_COMMAND}
-      -DGENERATOR=${PROJECT_SOURCE_DIR}/tools/gen_live_stream
-      -DDATA=${PROJECT_SOURCE_DIR}/../shared/data/msrc12
-      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/live_stream.h
-      -DCOMMITTED=${CMAKE_CURRENT_SOURCE_DIR}/live_stream.h
-      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_gesture_table.cmake)
-else()
-  beckon_skipped_test(live_stream_table_up_to_date "needs ../shared/data/msrc12")
-endif()
-set_tests_properties(live_stream_table_up_to_date PROPERTIES LABELS unit)
-if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/data/kinect2-laban)
-  add_test(NAME gesture_table_up_to_date
-    COMMAND ${CMAKE_COMMAND}
-      -DGENERATOR=${PROJECT_SOURCE_DIR}/tools/gen_gesture_table
-      -DDATA=${PROJECT_SOURCE_DIR}/../shared/data/kinect2-laban
-      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/gesture_takes.h
-      -DCOMMITTED=${CMAKE_CURRENT_SOURCE_DIR}/gesture_takes.h
-      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_gesture_table.cmake)
-else()
-  beckon_skipped_test(gesture_table_up_to_date "needs ../shared/data/kinect2-laban")
-endif()
-set_tests_properties(gesture_table_up_to_date PROPERTIES LABELS unit)
+# beckon_table_check(NAME GENERATOR DATA TABLE): the table the generator makes from
+# ../shared/data/DATA equals the committed TABLE (skipped without the data).
+function(beckon_table_check name generator data table)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/data/${data})
+    add_test(NAME ${name}
+      COMMAND ${CMAKE_COMMAND}
+        -DGENERATOR=${PROJECT_SOURCE_DIR}/tools/${generator}
+        -DDATA=${PROJECT_SOURCE_DIR}/../shared/data/${data}
+        -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${table}
+        -DCOMMITTED=${CMAKE_CURRENT_SOURCE_DIR}/${table}
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/check_gesture_table.cmake)
+  else()
+    beckon_skipped_test(${name} "needs ../shared/data/${data}")
+  endif()
+  set_tests_properties(${name} PROPERTIES LABELS unit)
+endfunction()
+beckon_table_check(live_stream_table_up_to_date gen_live_stream msrc12 live_stream.h)
+beckon_table_check(gesture_table_up_to_date gen_gesture_table kinect2-laban gesture_takes.h)

@@ -71,6 +71,67 @@ void PrintStat(const char* name, const Stat& s, std::uint64_t per_kilo_tick) {
   Print(line);
 }
 
+
+// What the live benches feed: the recording as it is, or with the person spotter's second hand
+// (the recording carries the right hand only; the left is its mirror image through the body's
+// sagittal plane, x about the hip centre: a plausible hand whose cost is what matters here) and,
+// for the statistics descriptor's body window, shoulders 0.18 m either side of the centre.
+enum class Hands { kRecorded, kMirrored, kMirroredWithShoulders };
+
+struct LiveStat {
+  Stat frame;                ///< PushLive's instructions per frame
+  std::uint32_t frames = 0;  ///< frames PushLive took
+  std::uint32_t dues = 0;    ///< spots due
+};
+
+// One PushLive per frame of the compiled-in recording, into `spotter`; `on_due(spot)` runs for
+// each spot due (outside the measured interval).
+template <typename OnDue>
+LiveStat BenchLive(beckon::GngEngine& e, Hands hands, std::uint64_t overhead, OnDue on_due) {
+  using namespace beckon;
+  LiveStat stat;
+  for (std::size_t k = 0; k < example::kLiveFrames; ++k) {
+    SpotterFrame f = example::LiveFrame(k);
+    if (hands != Hands::kRecorded) {
+      f.hand_right = f.hand;
+      f.hand_left = Vec3(2.0F * f.hip_centre[0] - f.hand[0], f.hand[1], f.hand[2]);
+    }
+    if (hands == Hands::kMirroredWithShoulders) {
+      f.shoulder_left = f.shoulder_centre - Vec3(0.18F, 0.0F, 0.0F);
+      f.shoulder_right = f.shoulder_centre + Vec3(0.18F, 0.0F, 0.0F);
+    }
+    Spot spot;
+    bool due = false;
+    const std::uint64_t a = beckon_board_ticks();
+    const Status s = PushLive(e, spotter, f, &spot, &due);
+    const std::uint64_t b = beckon_board_ticks();
+    if (!Ok(s)) continue;
+    stat.frame.Add(b - a - overhead);
+    ++stat.frames;
+    if (!due) continue;
+    ++stat.dues;
+    on_due(spot);
+  }
+  return stat;
+}
+
+// "bench: push one live frame (<what>) mean M max X instructions over N frames[, D spots due]",
+// and with a `json` name the JSON line the size report reads.
+void PrintLive(const char* what, const char* json, const LiveStat& s, std::uint64_t per_kilo_tick) {
+  const std::uint64_t mean = s.frames == 0U ? 0U : s.frame.sum * per_kilo_tick / s.frames / 1000U;
+  TextLine line;
+  line.Text("bench: push one live frame (").Text(what).Text(") mean ").Unsigned(mean);
+  line.Text(" max ").Unsigned(s.frame.max * per_kilo_tick / 1000U).Text(" instructions over ").Unsigned(s.frames);
+  line.Text(" frames");
+  if (json != nullptr) line.Text(", ").Unsigned(s.dues).Text(" spots due");
+  Print(line);
+  if (json == nullptr) return;
+  TextLine j;
+  j.Text("{\"bench\":\"").Text(json).Text("\",\"instructions_mean\":").Unsigned(mean);
+  j.Text(",\"instructions_max\":").Unsigned(s.frame.max * per_kilo_tick / 1000U).Text("}");
+  Print(j);
+}
+
 }  // namespace
 
 int main() {
@@ -130,103 +191,35 @@ int main() {
   // Continuous mode: one PushLive per frame of the compiled-in recording (spotter + the
   // engine's window), excluding the decision on a due spot. Measured over the whole stream.
   if (!Ok(spotter.Init(SpotterConfig{}))) return 2;
-  Stat frame;
-  std::uint32_t frames = 0;
-  std::uint32_t dues = 0;
-  for (std::size_t k = 0; k < example::kLiveFrames; ++k) {
-    const SpotterFrame f = example::LiveFrame(k);
-    Spot spot;
-    bool due = false;
-    const std::uint64_t a = beckon_board_ticks();
-    const Status s = PushLive(engine, spotter, f, &spot, &due);
-    const std::uint64_t b = beckon_board_ticks();
-    if (!Ok(s)) continue;
-    frame.Add(b - a - overhead);
-    ++frames;
-    dues += due ? 1U : 0U;
-  }
-  TextLine live;
-  live.Text("bench: push one live frame (spotter + window) mean ").Unsigned(frame.sum * per_kilo_tick / frames / 1000U);
-  live.Text(" max ").Unsigned(frame.max * per_kilo_tick / 1000U).Text(" instructions over ").Unsigned(frames);
-  live.Text(" frames, ").Unsigned(dues).Text(" spots due");
-  Print(live);
-  TextLine live_json;
-  live_json.Text("{\"bench\":\"live_frame\",\"instructions_mean\":").Unsigned(frame.sum * per_kilo_tick / frames / 1000U);
-  live_json.Text(",\"instructions_max\":").Unsigned(frame.max * per_kilo_tick / 1000U).Text("}");
-  Print(live_json);
+  const LiveStat plain = BenchLive(engine, Hands::kRecorded, overhead, [](const Spot&) {});
+  PrintLive("spotter + window", "live_frame", plain, per_kilo_tick);
 #if BECKON_WITH_FOLLOW
-  // The person spotter (SpotMode::kFollow): both hands. The recording carries the right hand
-  // only; the left is its mirror image through the body's sagittal plane (x about the hip
-  // centre), a plausible second hand whose cost is what matters here.
+  // The person spotter (SpotMode::kFollow): both hands.
   SpotterConfig follow_config;
   follow_config.mode = SpotMode::kFollow;
   if (!Ok(spotter.Init(follow_config))) return 2;
-  Stat follow;
-  frames = 0;
-  dues = 0;
-  for (std::size_t k = 0; k < example::kLiveFrames; ++k) {
-    SpotterFrame f = example::LiveFrame(k);
-    f.hand_right = f.hand;
-    f.hand_left = Vec3(2.0F * f.hip_centre[0] - f.hand[0], f.hand[1], f.hand[2]);
-    Spot spot;
-    bool due = false;
-    const std::uint64_t a = beckon_board_ticks();
-    const Status s = PushLive(engine, spotter, f, &spot, &due);
-    const std::uint64_t b = beckon_board_ticks();
-    if (!Ok(s)) continue;
-    follow.Add(b - a - overhead);
-    ++frames;
-    dues += due ? 1U : 0U;
-  }
-  TextLine fl;
-  fl.Text("bench: push one live frame (follow spotter, both hands + window) mean ").Unsigned(follow.sum * per_kilo_tick / frames / 1000U);
-  fl.Text(" max ").Unsigned(follow.max * per_kilo_tick / 1000U).Text(" instructions over ").Unsigned(frames);
-  fl.Text(" frames, ").Unsigned(dues).Text(" spots due");
-  Print(fl);
-  TextLine fl_json;
-  fl_json.Text("{\"bench\":\"live_frame_follow\",\"instructions_mean\":").Unsigned(follow.sum * per_kilo_tick / frames / 1000U);
-  fl_json.Text(",\"instructions_max\":").Unsigned(follow.max * per_kilo_tick / 1000U).Text("}");
-  Print(fl_json);
+  const LiveStat follow = BenchLive(engine, Hands::kMirrored, overhead, [](const Spot&) {});
+  PrintLive("follow spotter, both hands + window", "live_frame_follow", follow, per_kilo_tick);
 #if BECKON_WITH_STATISTICS
   // The teaching image's continuous mode: the follow spotter feeding the statistics
   // descriptor's body window, and the segment descriptor (Engine::DescribeLast) at each spot.
-  // The recording has no shoulders: they stand 0.18 m either side of the shoulder centre.
   EngineConfig stats_config = example::ExampleEngineConfig();
   stats_config.descriptor.kind = DescriptorKind::kStatistics;
   for (float& scale : stats_config.descriptor.features.scale) scale = 1.0F;
   if (!Ok(stats_engine.Init(stats_config, 1U)) || !Ok(spotter.Init(follow_config))) return 2;
-  Stat body;
   Stat segment;
   std::uint32_t segments = 0;
-  frames = 0;
-  for (std::size_t k = 0; k < example::kLiveFrames; ++k) {
-    SpotterFrame f = example::LiveFrame(k);
-    f.hand_right = f.hand;
-    f.hand_left = Vec3(2.0F * f.hip_centre[0] - f.hand[0], f.hand[1], f.hand[2]);
-    f.shoulder_left = f.shoulder_centre - Vec3(0.18F, 0.0F, 0.0F);
-    f.shoulder_right = f.shoulder_centre + Vec3(0.18F, 0.0F, 0.0F);
-    Spot spot;
-    bool due = false;
-    const std::uint64_t a = beckon_board_ticks();
-    const Status s = PushLive(stats_engine, spotter, f, &spot, &due);
-    const std::uint64_t b = beckon_board_ticks();
-    if (!Ok(s)) continue;
-    body.Add(b - a - overhead);
-    ++frames;
-    if (!due) continue;
+  const LiveStat body = BenchLive(stats_engine, Hands::kMirroredWithShoulders, overhead, [&](const Spot& spot) {
     Descriptor xi;
     const std::uint64_t c = beckon_board_ticks();
     const Status d = stats_engine.DescribeLast(SpotFrames(spot), &xi);
     const std::uint64_t e = beckon_board_ticks();
-    if (!Ok(d)) continue;
+    if (!Ok(d)) return;
     sink = xi[0];
     segment.Add(e - c - overhead);
     ++segments;
-  }
-  TextLine sl;
-  sl.Text("bench: push one live frame (follow spotter + body window) mean ").Unsigned(body.sum * per_kilo_tick / frames / 1000U);
-  sl.Text(" max ").Unsigned(body.max * per_kilo_tick / 1000U).Text(" instructions over ").Unsigned(frames).Text(" frames");
-  Print(sl);
+  });
+  PrintLive("follow spotter + body window", nullptr, body, per_kilo_tick);
   TextLine sd;
   sd.Text("bench: segment descriptor (statistics, DescribeLast) mean ");
   sd.Unsigned(segments == 0U ? 0U : segment.sum * per_kilo_tick / segments / 1000U);

@@ -8,12 +8,6 @@
 namespace beckon::example {
 namespace {
 
-void Emit(const LineSink& sink, TextLine& line) {
-  std::size_t length = 0;
-  const char* text = line.Finish(&length);
-  sink.write(sink.context, text, length);
-}
-
 class Fnv1a {
  public:
   void Add(std::uint32_t word) {

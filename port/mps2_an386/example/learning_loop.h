@@ -16,6 +16,7 @@
 #include "beckon/engine.h"
 #include "beckon/teacher.h"
 #include "gesture_takes.h"
+#include "text_line.h"
 
 namespace beckon::example {
 
@@ -24,6 +25,13 @@ struct LineSink {
   void* context;
   void (*write)(void* context, const char* text, std::size_t length);
 };
+
+/// Writes the line to the sink.
+inline void Emit(const LineSink& sink, TextLine& line) {
+  std::size_t length = 0;
+  const char* text = line.Finish(&length);
+  sink.write(sink.context, text, length);
+}
 
 struct LoopConfig {
   std::uint64_t engine_seed;     ///< Engine::Init seed

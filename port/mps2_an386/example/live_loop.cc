@@ -15,19 +15,6 @@ Descriptor tag_raw[kLiveTagCount];
 Descriptor tag_xi[kLiveTagCount];
 float tag_d_sq[kLiveTagCount];
 
-void Emit(const LineSink& sink, TextLine& line) {
-  std::size_t length = 0;
-  const char* text = line.Finish(&length);
-  sink.write(sink.context, text, length);
-}
-
-// First frame of the window centred on tag t, shifted inward at the recording's ends.
-std::uint32_t TagWindowStart(std::size_t t) {
-  const std::uint32_t c = kLiveTags[t].frame;
-  std::uint32_t first = c > kHalf ? c - kHalf : 0U;
-  if (first + kWindowFrames > kLiveFrames) first = static_cast<std::uint32_t>(kLiveFrames - kWindowFrames);
-  return first;
-}
 
 // The raw descriptor of the window centred on tag t, through the engine's window: the
 // kWindowFrames pushes replace all it held. An untracked frame (all zero) or one out of range
@@ -56,6 +43,13 @@ std::size_t TagOf(std::uint32_t centre, std::uint32_t due, std::uint32_t offset)
 }
 
 }  // namespace
+
+std::uint32_t TagWindowStart(std::size_t t) {
+  const std::uint32_t c = kLiveTags[t].frame;
+  std::uint32_t first = c > kHalf ? c - kHalf : 0U;
+  if (first + kWindowFrames > kLiveFrames) first = static_cast<std::uint32_t>(kLiveFrames - kWindowFrames);
+  return first;
+}
 
 SpotterFrame LiveFrame(std::size_t i) {
   const float* f = kLiveStream[i];

@@ -35,6 +35,9 @@ struct LiveResult {
 
 LiveResult RunLiveLoop(GngEngine& engine, Spotter& spotter, const LiveLoopConfig& config, const LineSink& sink);
 
+/// First frame of the window centred on tag t, shifted inward at the recording's ends.
+std::uint32_t TagWindowStart(std::size_t t);
+
 /// Frame i of the recording as the spotter takes it.
 SpotterFrame LiveFrame(std::size_t i);
 

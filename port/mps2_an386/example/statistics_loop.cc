@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "live_loop.h"
 #include "live_stream.h"
 #include "text_line.h"
 
@@ -12,22 +13,9 @@
 namespace beckon::example {
 namespace {
 
-void Emit(const LineSink& sink, TextLine& line) {
-  std::size_t length = 0;
-  const char* text = line.Finish(&length);
-  sink.write(sink.context, text, length);
-}
-
-// The first frame of tag k's window: centred on the tag, inside the recording.
-std::size_t WindowStart(std::size_t k) {
-  const std::size_t centre = kLiveTags[k].frame;
-  const std::size_t start = centre >= kWindowFrames / 2U ? centre - kWindowFrames / 2U : 0U;
-  return start + kWindowFrames <= kLiveFrames ? start : kLiveFrames - kWindowFrames;
-}
-
 // Tag k's window into the engine's body window, each hand coordinate plus U[-noise_m, noise_m].
 Status FeedWindow(GngEngine& engine, std::size_t k, float noise_m, Rng& rng) {
-  const std::size_t start = WindowStart(k);
+  const std::size_t start = TagWindowStart(k);
   for (std::size_t i = 0; i < kWindowFrames; ++i) {
     BodyFrame f = StatisticsFrame(start + i);
     if (noise_m > 0.0F) {
