@@ -45,6 +45,17 @@ if(BECKON_BARE_METAL)
   # Per-function stack use (.su) and call graphs (.ci) beside every object: tools/size_report
   # sums them along the deepest path from the engine entry points.
   add_compile_options($<$<COMPILE_LANGUAGE:C,CXX>:-fstack-usage> $<$<COMPILE_LANGUAGE:C,CXX>:-fcallgraph-info=su>)
+  # Link-time optimisation of every firmware image (the size images, the bench and the QEMU
+  # test and trace images alike, so what is measured is what the trace tests check): about
+  # 2 KiB less flash in the paper image (docs/results.md). The code is generated at link
+  # time, in one partition, so each image gets one <image>.elf.ltrans0.ltrans.su / .ci beside
+  # it, which tools/size_report reads. The core's floating-point flags go to the link too:
+  # the code generated there must round exactly as the host's (the trace tests check it).
+  option(BECKON_LTO "link-time optimisation of the firmware images" ON)
+  if(BECKON_LTO)
+    add_compile_options($<$<COMPILE_LANGUAGE:C,CXX>:-flto>)
+    add_link_options(-flto -flto-partition=one -fstack-usage -fcallgraph-info=su -ffp-contract=off -fno-math-errno)
+  endif()
 endif()
 
 # Before any subdirectory: port/<board>/example registers its QEMU tests too.
