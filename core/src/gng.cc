@@ -24,29 +24,39 @@ namespace {
 
 std::uint8_t& Age(const GngView& v, std::size_t a, std::size_t b) { return v.age[EdgeIndex(a, b)]; }
 
-std::uint32_t* Row(const GngView& v, std::size_t i) { return v.adjacency + i * AdjacencyWords(v.capacity); }
+LinkWord* Row(const GngView& v, std::size_t i) { return v.links + i * LinkWords(v.capacity); }
 
-void SetBit(std::uint32_t* row, std::size_t j) { row[j / 32U] |= 1U << (j % 32U); }
-void ClearBit(std::uint32_t* row, std::size_t j) { row[j / 32U] &= ~(1U << (j % 32U)); }
-
-// Every edge change goes through these two, so ages and adjacency bits always agree.
+// Every edge change goes through these two, so ages and adjacency bits (or edge counts)
+// always agree.
 void Link(const GngView& v, std::size_t a, std::size_t b, std::uint8_t age) {
-  Age(v, a, b) = age;
-  SetBit(Row(v, a), b);
-  SetBit(Row(v, b), a);
+  std::uint8_t& slot = Age(v, a, b);
+  if constexpr (kAdjacencyBits) {
+    Row(v, a)[b / 32U] |= 1U << (b % 32U);
+    Row(v, b)[a / 32U] |= 1U << (a % 32U);
+  } else if (slot == kNoEdge) {  // a new edge (Step refreshes an existing one)
+    ++*Row(v, a);
+    ++*Row(v, b);
+  }
+  slot = age;
 }
 
 void Unlink(const GngView& v, std::size_t a, std::size_t b) {
-  Age(v, a, b) = kNoEdge;
-  ClearBit(Row(v, a), b);
-  ClearBit(Row(v, b), a);
+  std::uint8_t& slot = Age(v, a, b);
+  if constexpr (kAdjacencyBits) {
+    Row(v, a)[b / 32U] &= ~(1U << (b % 32U));
+    Row(v, b)[a / 32U] &= ~(1U << (a % 32U));
+  } else if (slot != kNoEdge) {
+    --*Row(v, a);
+    --*Row(v, b);
+  }
+  slot = kNoEdge;
   *v.isolation_pending = 1U;  // a or b may have lost its last edge
 }
 
 bool Isolated(const GngView& v, std::size_t i) {
-  const std::uint32_t* row = Row(v, i);
-  std::uint32_t any = 0U;
-  for (std::size_t w = 0; w < AdjacencyWords(v.capacity); ++w) any |= row[w];
+  const LinkWord* row = Row(v, i);
+  LinkWord any = 0U;
+  for (std::size_t w = 0; w < LinkWords(v.capacity); ++w) any |= row[w];
   return any == 0U;
 }
 
@@ -158,6 +168,7 @@ const Kernels& Kernel() {
 void MoveWinnerAndNeighbours(const GngView& v, std::size_t s1, const Descriptor& xi) {
   const GngConfig& c = *v.config;
 #if defined(__x86_64__) && !defined(BECKON_SCALAR_DISTANCE)
+  static_assert(kAdjacencyBits, "the move kernel walks the winner's adjacency row");
   Kernel().move(v.weight, xi.data(), Row(v, s1), v.stride, s1, c.eps_b, c.eps_n);
 #else
   MoveToward(v, s1, xi, c.eps_b);
@@ -187,10 +198,13 @@ void SetWeight(const GngView& v, std::size_t i, const Descriptor& w) {
 
 void RebuildAdjacency(const GngView& v) {
   *v.isolation_pending = 1U;  // loaded edges: nothing is known about isolated nodes
-  for (std::size_t k = 0; k < v.capacity * AdjacencyWords(v.capacity); ++k) v.adjacency[k] = 0U;
+  for (std::size_t k = 0; k < v.capacity * LinkWords(v.capacity); ++k) v.links[k] = 0U;
   for (std::size_t hi = 1; hi < v.capacity; ++hi) {
     for (std::size_t lo = 0; lo < hi; ++lo) {
-      if (Age(v, lo, hi) != kNoEdge) Link(v, lo, hi, Age(v, lo, hi));
+      const std::uint8_t age = Age(v, lo, hi);
+      if (age == kNoEdge) continue;
+      Age(v, lo, hi) = kNoEdge;  // Link counts an edge it creates
+      Link(v, lo, hi, age);
     }
   }
 }
@@ -200,7 +214,7 @@ void Clear(const GngView& v) {
   for (std::size_t i = 0; i < v.stride; ++i) v.alive[i] = 0U;
   for (std::size_t i = 0; i < v.capacity; ++i) v.error[i] = 0.0F;
   for (std::size_t k = 0; k < EdgeSlots(v.capacity); ++k) v.age[k] = kNoEdge;
-  for (std::size_t k = 0; k < v.capacity * AdjacencyWords(v.capacity); ++k) v.adjacency[k] = 0U;
+  for (std::size_t k = 0; k < v.capacity * LinkWords(v.capacity); ++k) v.links[k] = 0U;
   *v.count = 0;
   *v.num_inputs = 0;
   *v.isolation_pending = 1U;
@@ -289,12 +303,12 @@ GngStepResult Step(const GngView& v, const Descriptor& xi, const Nearest& neares
   // stays true until one of them: the scan is skipped then, with the same result.
   if (c.removal == IsolatedRemoval::kOnePerStep && *v.count > 2U && *v.isolation_pending != 0U) {
     bool found = false;
-    const std::size_t words = AdjacencyWords(v.capacity);
-    const std::uint32_t* row = v.adjacency;
+    const std::size_t words = LinkWords(v.capacity);
+    const LinkWord* row = v.links;
     const std::uint8_t* alive = v.alive;
     for (std::size_t j = 0; j < v.capacity; ++j, row += words) {
       if (alive[j] == 0U) continue;
-      std::uint32_t any = row[0];
+      LinkWord any = row[0];
       for (std::size_t w = 1; w < words; ++w) any |= row[w];
       if (any == 0U) {
         Remove(v, j);

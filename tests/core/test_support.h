@@ -45,12 +45,25 @@ int GngViolations(const Gng<kCap>& g) {
       if (g.age(i, j) > g.config().max_age) ++bad;  // ages bounded
     }
   }
-  // The adjacency bit matrix says exactly what the ages say, in every slot, alive or not.
+  // The adjacency bit matrix (or the edge counts, gng_view.h: kAdjacencyBits) says exactly
+  // what the ages say, in every slot, alive or not; the neighbour walk lists exactly the
+  // connected nodes, ascending.
   for (std::size_t i = 0; i < kCap; ++i) {
     if (g.adjacent(i, i)) ++bad;
+    std::size_t edges = 0;
     for (std::size_t j = 0; j < kCap; ++j) {
       if (j != i && g.adjacent(i, j) != g.connected(i, j)) ++bad;
+      if (g.connected(i, j)) ++edges;
     }
+    if (g.degree(i) != edges) ++bad;
+    std::size_t walked = 0;
+    std::size_t last = kCap;
+    g.ForEachNeighbour(i, [&](std::size_t j) {
+      if (!g.connected(i, j) || (last != kCap && j <= last)) ++bad;
+      last = j;
+      ++walked;
+    });
+    if (walked != edges) ++bad;
   }
   if (alive != g.size()) ++bad;
   if (g.size() > kCap) ++bad;

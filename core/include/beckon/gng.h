@@ -4,8 +4,9 @@
 // Gng<kCapacity> holds everything by value: node weights (node-parallel: one row per
 // component), errors, an alive flag per slot, the edge ages as a strict triangular byte
 // matrix (capacity*(capacity-1)/2 bytes; 0xFF = no edge), so edges are symmetric by
-// construction and edge storage can never overflow, and an adjacency bit matrix kept equal to
-// "age != 0xFF" that lists a node's neighbours in O(degree). Node slots are stable: a removed
+// construction and edge storage can never overflow, and beside them either an adjacency bit
+// matrix kept equal to "age != 0xFF" that lists a node's neighbours in O(degree) (the host's
+// node-parallel kernels need it) or, one node at a time (Cortex-M), each node's edge count. Node slots are stable: a removed
 // node frees its slot, an inserted node takes the lowest free slot. The logic is compiled once (gng.cc) over a capacity-erased view.
 
 #include <cstddef>
@@ -70,7 +71,7 @@ class Gng {
   static_assert(kCapacity >= 2, "a GNG needs at least two nodes");
   static_assert(kCapacity < kNoNode, "node indices are 16 bits");
   static constexpr std::size_t kStride = NodeStride(kCapacity);
-  static constexpr std::size_t kWords = AdjacencyWords(kCapacity);
+  static constexpr std::size_t kWords = LinkWords(kCapacity);
 
  public:
   static constexpr std::size_t capacity() { return kCapacity; }
@@ -107,8 +108,26 @@ class Gng {
   /// Age of edge (a, b), or kNoEdge. a != b.
   std::uint8_t age(std::size_t a, std::size_t b) const { return age_[gng::EdgeIndex(a, b)]; }
   bool connected(std::size_t a, std::size_t b) const { return a != b && age(a, b) != kNoEdge; }
-  /// The adjacency bit of (a, b): kept equal to connected(a, b) (tests check it).
-  bool adjacent(std::size_t a, std::size_t b) const { return ((adjacency_[a * kWords + b / 32U] >> (b % 32U)) & 1U) != 0U; }
+  /// The adjacency bit of (a, b), kept equal to connected(a, b) (tests check it); without
+  /// the bits (kAdjacencyBits false) connected(a, b) itself.
+  bool adjacent(std::size_t a, std::size_t b) const {
+    if constexpr (kAdjacencyBits) {
+      return ((links_[a * kWords + b / 32U] >> (b % 32U)) & 1U) != 0U;
+    } else {
+      return connected(a, b);
+    }
+  }
+  /// The number of edges at node i: kept equal to the ages' (tests check it). O(capacity / 32)
+  /// with the adjacency bits, O(1) with the edge counts (gng_view.h: kAdjacencyBits).
+  std::size_t degree(std::size_t i) const {
+    if constexpr (kAdjacencyBits) {
+      std::size_t n = 0;
+      for (std::size_t w = 0; w < kWords; ++w) n += static_cast<std::size_t>(__builtin_popcount(links_[i * kWords + w]));
+      return n;
+    } else {
+      return links_[i];
+    }
+  }
 
   /// Calls f(j) for every neighbour j of node i, in ascending slot order.
   template <class F>
@@ -118,10 +137,10 @@ class Gng {
 
   /// The capacity-erased view the core algorithms work on (gng.cc, models.h).
   GngView view() {
-    return {weight_, error_, alive_, age_, adjacency_, kCapacity, kStride, &count_, &num_inputs_, &isolation_pending_, &config_};
+    return {weight_, error_, alive_, age_, links_, kCapacity, kStride, &count_, &num_inputs_, &isolation_pending_, &config_};
   }
   ConstGngView view() const {
-    return {weight_, error_, alive_, age_, adjacency_, kCapacity, kStride, &count_, &num_inputs_, &isolation_pending_, &config_};
+    return {weight_, error_, alive_, age_, links_, kCapacity, kStride, &count_, &num_inputs_, &isolation_pending_, &config_};
   }
 
   std::size_t edge_count() const {
@@ -137,7 +156,7 @@ class Gng {
   float error_[kCapacity] = {};
   std::uint8_t alive_[kStride] = {};
   std::uint8_t age_[EdgeSlots(kCapacity)] = {};
-  std::uint32_t adjacency_[kCapacity * kWords] = {};
+  LinkWord links_[kCapacity * kWords] = {};  // adjacency rows, or edge counts (gng_view.h)
   std::uint32_t num_inputs_ = 0;
   std::uint16_t count_ = 0;
   std::uint8_t isolation_pending_ = 1;  ///< see GngView::isolation_pending
