@@ -28,6 +28,10 @@ add_library(beckon_mps2_an386_runtime OBJECT
   src/board.c
   src/port_mps2_an386.cc)
 target_sources(beckon_mps2_an386_runtime PRIVATE flash_storage.cc)  # DefaultStorage(): model-image region
+# The handlers' assembly branches to its C continuation with a 16-bit `b` (ARMv6-M: +-2 KiB):
+# compiled on its own (not with BECKON_LTO), the startup code stays one block, so the branch
+# reaches it wherever the link places the rest.
+set_source_files_properties(src/startup.c PROPERTIES COMPILE_OPTIONS -fno-lto)
 # The hooks' text-length loop stays a loop: GCC otherwise turns it into a call to newlib's
 # strlen, 220 B of flash in every image that logs (port::Log: the model store's failures).
 set_source_files_properties(src/port_mps2_an386.cc PROPERTIES COMPILE_OPTIONS -fno-tree-loop-distribute-patterns)
