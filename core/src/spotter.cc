@@ -21,7 +21,8 @@ Status SpotterConfig::Validate() const {
                       InRange(rise_share, 0.0F, 1.0F, true) && InRange(end_share, 0.0F, 1.0F) &&
                       InRange(stop_share, 0.0F, 1.0F, true) && InRange(still_speed, 0.0F, 100.0F) &&
                       InRange(range_start, 0.0F, 10.0F) && InFrames(still_frames, 1U, kWindowFrames) &&
-                      InFrames(hold_frames, 1U, kWindowFrames) && lead_frames <= kWindowFrames && reserved == 0U;
+                      InFrames(hold_frames, 1U, kWindowFrames) && lead_frames <= kWindowFrames && reserved == 0U &&
+                      InRange(split_share, 0.0F, 1.0F, true) && settle_frames <= kWindowFrames && reserved2 == 0U;
 #else
   const bool follow = mode == SpotMode::kExtension;  // kFollow is not compiled in; its fields are unread
 #endif
@@ -43,9 +44,10 @@ void Spotter::Reset() {
   open_ = false;
 #if BECKON_WITH_FOLLOW
   for (Hand& h : hands_) h = Hand{};
-  valley_ = base_ = 0.0F;
+  valley_ = base_ = low_ = 0.0F;
+  low_frame_ = 0;
   range_ = config().range_start;
-  still_ = 0;
+  still_ = settling_ = 0;
   have_valley_ = false;
 #endif
 }
@@ -196,23 +198,38 @@ bool Spotter::FollowFrame(const SpotterFrame& frame, float torso, Spot* due) {
     const float share = c.rise_share * range_;
     if (activation > valley_ + (share > c.rise_min ? share : c.rise_min)) {
       open_ = true;
-      first_ = peak_frame_ = now;
-      peak_ = activation;
+      first_ = peak_frame_ = low_frame_ = now;
+      peak_ = low_ = activation;
       base_ = valley_;
-      still_ = 0;
+      still_ = settling_ = 0;
     }
     return false;
   }
   if (activation > peak_) {
-    peak_ = activation;
-    peak_frame_ = now;
+    peak_ = low_ = activation;
+    peak_frame_ = low_frame_ = now;
+  } else if (activation < low_) {
+    low_ = activation;
+    low_frame_ = now;
   }
   const float rise = peak_ - base_;
   const float fell = rise > 0.0F ? (peak_ - activation) / rise : 0.0F;
   still_ = speed < c.still_speed ? static_cast<std::uint16_t>(still_ + (still_ < 0xFFFFU ? 1U : 0U)) : 0U;
-  const bool ended = fell >= c.end_share || (still_ >= c.still_frames && fell > c.stop_share) || still_ >= c.hold_frames ||
-                     now - first_ + 1U >= c.max_frames;
-  if (!ended) return false;
+  const bool fallen = fell >= c.end_share || (still_ >= c.still_frames && fell > c.stop_share);
+  bool ended = fallen || still_ >= c.hold_frames || now - first_ + 1U >= c.max_frames;
+  if (settling_ > 0U) {  // it fell back settle_frames ago or less: due when the wait is over
+    ended = --settling_ == 0U || now - first_ + 1U >= c.max_frames;
+    if (!ended) return false;
+  } else if (fallen && c.settle_frames > 0U && now - first_ + 1U < c.max_frames) {
+    settling_ = c.settle_frames;
+    return false;
+  }
+  // A repetition wound straight into the next: the valley between them was deep enough and
+  // the activation rose out of it again (only once the segment is long enough to be one).
+  const float dip = c.split_share * rise;
+  const bool split = !ended && c.split_share > 0.0F && rise > 0.0F && peak_ - low_ >= dip && activation - low_ >= dip &&
+                     now - first_ + 1U >= c.min_frames;
+  if (!ended && !split) return false;
   open_ = false;
   valley_ = activation;
   if (now - first_ + 1U < c.min_frames) return false;
@@ -221,11 +238,19 @@ bool Spotter::FollowFrame(const SpotterFrame& frame, float torso, Spot* due) {
   if (range_ > kRangeMax) range_ = kRangeMax;
   Spot s;
   s.first = first_ > c.lead_frames ? first_ - c.lead_frames : 0U;
-  s.last = now;
+  s.last = split ? low_frame_ : now;
   s.centre = peak_frame_;
   s.due = now;
   s.peak = peak_;
   *due = s;
+  if (split) {  // the next repetition started at the valley and is under way
+    open_ = true;
+    first_ = low_frame_;
+    base_ = low_;
+    peak_ = low_ = activation;
+    peak_frame_ = low_frame_ = now;
+    still_ = 0;
+  }
   return true;
 }
 

@@ -18,6 +18,21 @@ void AddLiveOptions(CLI::App& app, LiveOptions& o) {
       ->check(CLI::IsMember({"follow", "extension"}))->capture_default_str()->group(g);
   app.add_option("--lead-frames", o.lead_frames, "follow: frames before a movement's start that its description includes")
       ->check(CLI::Range(0, 150))->capture_default_str()->group(g);
+  app.add_option("--hold-frames", o.hold_frames, "follow: a movement held still this many frames at its peak has ended")
+      ->check(CLI::Range(1, 150))->capture_default_str()->group(g);
+  app.add_option("--still-frames", o.still_frames, "follow: ... or still this many frames after a fall from its peak")
+      ->check(CLI::Range(1, 150))->capture_default_str()->group(g);
+  app.add_option("--still-speed", o.still_speed, "follow: a hand is still below this speed (torso lengths per second)")
+      ->check(CLI::Range(0.01, 100.0))->capture_default_str()->group(g);
+  app.add_option("--end-share", o.end_share, "follow: ... or once it fell back this share of its rise")
+      ->check(CLI::Range(0.01, 1.0))->capture_default_str()->group(g);
+  app.add_option("--split-share", o.split_share,
+                 "follow: back-to-back repetitions: a fall of this share of the rise and a rise as large again split "
+                 "the movement there (0: never)")
+      ->check(CLI::Range(0.0, 1.0))->capture_default_str()->group(g);
+  app.add_option("--settle-frames", o.settle_frames,
+                 "follow: a movement that ended by falling back is decided this many frames later (0: at once)")
+      ->check(CLI::Range(0, 150))->capture_default_str()->group(g);
   app.add_option("--open", o.open, "extension: a movement starts when the hand is this many torso lengths from the hip centre")
       ->check(CLI::Range(0.01, 10.0))->capture_default_str()->group(g);
   app.add_option("--close", o.close, "... and ends below this many (hysteresis; <= --open)")
@@ -70,6 +85,12 @@ SpotterConfig MakeSpotterConfig(const LiveOptions& o) {
   c.centre = o.centre == "midpoint" ? SpotCentre::kMidpoint : SpotCentre::kPeak;
   c.mode = o.spotter == "extension" ? SpotMode::kExtension : SpotMode::kFollow;
   c.lead_frames = static_cast<std::uint16_t>(o.lead_frames);
+  c.hold_frames = static_cast<std::uint16_t>(o.hold_frames);
+  c.still_frames = static_cast<std::uint16_t>(o.still_frames);
+  c.still_speed = static_cast<float>(o.still_speed);
+  c.end_share = static_cast<float>(o.end_share);
+  c.split_share = static_cast<float>(o.split_share);
+  c.settle_frames = static_cast<std::uint16_t>(o.settle_frames);
   if (c.Validate() != Status::kOk) throw std::invalid_argument("spotter settings: need --close <= --open and --min-frames <= --max-frames");
   return c;
 }

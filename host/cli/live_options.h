@@ -24,6 +24,13 @@ struct LiveOptions {
   std::string centre = "peak";
   std::string spotter = "follow";
   int lead_frames = 10;
+  // follow: when a movement ends (SpotterConfig's defaults)
+  int hold_frames = 12;
+  int still_frames = 4;
+  double still_speed = 0.3;
+  double end_share = 0.9;
+  double split_share = 0.0;
+  int settle_frames = 0;
   double reject_quantile = 0.85;
   std::string reject_from = "new-people";
   double reject_scale = 1.0;

@@ -468,6 +468,85 @@ TEST_CASE("follow spotter: repetitions back to back, the arm held out between th
   CHECK(Run(s, 100 + 4 * 90, held, d, 8) == 4);
 }
 
+TEST_CASE("follow spotter: a movement wound on without a fall is split at its valleys with split_share") {
+  // Up to 1.7 torso lengths, then five circles between 1.7 and 1.25 (valleys at frames 130,
+  // 160, 190, 220) without a fall back to rest (0.8), then down; the hand turns about the hip
+  // all the while (wind it up), so it never stops and never falls back most of the way:
+  // without split_share it is one movement.
+  auto wound = [](std::uint32_t k) {
+    float e = 0.8F;
+    if (k >= 100U && k < 115U) e = 0.8F + 0.45F * (1.0F - std::cos(3.14159265F * static_cast<float>(k - 100U) / 15.0F));
+    if (k >= 115U && k < 235U) e = 1.475F + 0.225F * std::cos(2.0F * 3.14159265F * static_cast<float>(k - 115U) / 30.0F);
+    if (k >= 235U && k < 250U) e = 1.25F + 0.45F * std::cos(3.14159265F * static_cast<float>(k - 235U) / 15.0F);
+    SpotterFrame f = Body(e, 0.8F);
+    const float turn = k >= 100U && k < 250U ? 0.2F * static_cast<float>(k - 100U) : 0.0F;
+    f.hand_right = f.hip_centre + Vec3(0.6F, 0.8F * std::cos(turn), 0.8F * std::sin(turn)) * (0.5F * e);
+    f.hand = f.hand_right;
+    return f;
+  };
+  Spotter whole;
+  REQUIRE(whole.Init(FollowConfig()) == Status::kOk);
+  Due d[8];
+  CHECK(Run(whole, 400, wound, d, 8) == 1);
+  SpotterConfig c = FollowConfig();
+  c.split_share = 0.3F;
+  Spotter split;
+  REQUIRE(split.Init(c) == Status::kOk);
+  REQUIRE(Run(split, 400, wound, d, 8) == 5);
+  for (std::uint32_t i = 0; i < 4U; ++i) {
+    CAPTURE(i);
+    const std::uint32_t valley = 130U + 30U * i;
+    // One spot per circle, decided within half a circle of its valley: the first when the
+    // next circle rose out of the valley (the split), the later ones measured from their own
+    // valley, so they end when they fall back to the next one.
+    CHECK(d[i].at == d[i].spot.due);
+    CHECK(d[i].spot.due + 15U > valley);
+    CHECK(d[i].spot.due < valley + 15U);
+    CHECK(d[i].spot.last <= d[i].spot.due);
+    // The next repetition opens at this valley (its description starts lead_frames before).
+    const std::uint32_t opened = d[i + 1U].spot.first + c.lead_frames;
+    CHECK(opened + 15U > valley);
+    CHECK(opened < valley + 15U);
+  }
+  CHECK(d[0].spot.last < d[0].spot.due);  // the split: that segment ended at the valley, earlier
+  CHECK(d[4].spot.due >= 235U);          // the last one ends with the fall
+  // A shallower winding than the share asks for is not split.
+  c.split_share = 0.6F;
+  REQUIRE(split.Init(c) == Status::kOk);
+  CHECK(Run(split, 400, wound, d, 8) == 1);
+}
+
+TEST_CASE("follow spotter: settle_frames delays a movement that fell back, not one held at its peak") {
+  auto bump = [](std::uint32_t k) { return Body(Profile(k, 100, 45, 1.6F), 0.8F); };
+  // Out to 1.6 in 20 frames and held there, still (push right's hold), back down at 200.
+  auto hold = [](std::uint32_t k) {
+    float e = 0.8F;
+    if (k >= 100U && k < 120U) e = 0.8F + 0.4F * (1.0F - std::cos(3.14159265F * static_cast<float>(k - 100U) / 20.0F));
+    if (k >= 120U && k < 200U) e = 1.6F;
+    return Body(e, 0.8F);
+  };
+  SpotterConfig c = FollowConfig();
+  Spotter now;
+  REQUIRE(now.Init(c) == Status::kOk);
+  c.settle_frames = 6;
+  Spotter later;
+  REQUIRE(later.Init(c) == Status::kOk);
+  Due a[4];
+  Due b[4];
+  REQUIRE(Run(now, 400, bump, a, 4) == 1);
+  REQUIRE(Run(later, 400, bump, b, 4) == 1);
+  CHECK(b[0].spot.due == a[0].spot.due + 6U);  // the same segment, decided 6 frames later
+  CHECK(b[0].at == b[0].spot.due);
+  CHECK(b[0].spot.first == a[0].spot.first);
+  CHECK(b[0].spot.centre == a[0].spot.centre);
+  REQUIRE(now.Init(FollowConfig()) == Status::kOk);
+  REQUIRE(later.Init(c) == Status::kOk);
+  REQUIRE(Run(now, 400, hold, a, 4) >= 1);
+  REQUIRE(Run(later, 400, hold, b, 4) >= 1);
+  CHECK(a[0].spot.due < 200U);  // ended by the hold, before the arm came down ...
+  CHECK(b[0].spot.due == a[0].spot.due);  // ... which does not wait
+}
+
 TEST_CASE("follow spotter: a mirrored person gives the same spots, bit for bit") {
   Spotter a;
   Spotter b;
@@ -531,6 +610,11 @@ TEST_CASE("follow spotter: one hand may be untracked, not both; bad frames chang
   bad([](SpotterConfig& c) { c.hold_frames = kWindowFrames + 1U; });
   bad([](SpotterConfig& c) { c.lead_frames = kWindowFrames + 1U; });
   bad([](SpotterConfig& c) { c.reserved = 2; });
+  bad([](SpotterConfig& c) { c.split_share = 1.5F; });
+  bad([](SpotterConfig& c) { c.split_share = -0.1F; });
+  bad([](SpotterConfig& c) { c.split_share = std::numeric_limits<float>::quiet_NaN(); });
+  bad([](SpotterConfig& c) { c.settle_frames = kWindowFrames + 1U; });
+  bad([](SpotterConfig& c) { c.reserved2 = 1; });
 }
 
 #else

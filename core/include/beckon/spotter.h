@@ -97,11 +97,19 @@ struct SpotterConfig {
   /// Frames before the segment's opening that its description includes. 0..kWindowFrames
   std::uint16_t lead_frames = 10;
   std::uint16_t reserved = 0;  ///< explicit padding
+  /// Back-to-back repetitions (a movement wound on without a fall): once the activation fell
+  /// this share of the segment's rise below its peak and rose as much again, the segment ends
+  /// there (due now) and the next one opens at that valley. 0: off (one segment). [0, 1]
+  float split_share = 0.0F;
+  /// Frames a segment that ended by falling back waits before it is due (a tag at the end of
+  /// the return comes a little after the fall; a hold at the peak does not wait). 0..kWindowFrames
+  std::uint16_t settle_frames = 0;
+  std::uint16_t reserved2 = 0;  ///< explicit padding
 #endif  // (without kFollow, mode takes the byte that was padding)
 
   Status Validate() const;
 };
-static_assert(sizeof(SpotterConfig) == (BECKON_WITH_FOLLOW ? 56 : 24), "SpotterConfig has no implicit padding");
+static_assert(sizeof(SpotterConfig) == (BECKON_WITH_FOLLOW ? 64 : 24), "SpotterConfig has no implicit padding");
 
 /// One frame of the stream: the joint the paper's descriptor follows (`hand`), the two the
 /// spotter scales by, and what kFollow and the statistics descriptor read (both hands, both
@@ -192,6 +200,8 @@ class Spotter {
 #if BECKON_WITH_FOLLOW
     c.rise_min = c.rise_share = c.end_share = c.stop_share = c.still_speed = c.range_start = 0.0F;
     c.still_frames = c.hold_frames = c.lead_frames = 0U;
+    c.split_share = 0.0F;
+    c.settle_frames = 0U;
 #endif
     return c;
   }
@@ -219,7 +229,10 @@ class Spotter {
   float valley_ = 0.0F;  // the lowest activation since the last segment
   float base_ = 0.0F;    // the open segment's valley
   float range_ = 0.0F;   // the person's range: mean rise of their segments
+  float low_ = 0.0F;     // the open segment's lowest activation since its peak (split_share)
+  std::uint32_t low_frame_ = 0;
   std::uint16_t still_ = 0;  // frames the hands have been still in the open segment
+  std::uint16_t settling_ = 0;  // frames the open segment, ended by a fall, still waits (settle_frames)
   bool have_valley_ = false;
 #endif
 };
