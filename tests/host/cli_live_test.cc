@@ -205,4 +205,45 @@ TEST_CASE("cli: spot --joint active-hand: with the statistics descriptor the sam
   CHECK(status != 0);
   CHECK(ReadText(dir.Path("err.txt")).find("active-hand cannot be followed live by --descriptor instants") != std::string::npos);
 }
+TEST_CASE("cli: spot --settle-frames decides a fallen movement later, --split-share splits; a stream spots alike; ranges checked") {
+  BECKON_NEEDS_SHARED("msrc12");
+  const TempDir dir;
+  int status = -1;
+  const std::string run = kCli + " spot --json --no-learn" + kTrain;
+  const Spots plain = ParseSpots(RunBash(dir, run + " " + kTake + " 2>/dev/null", &status));
+  REQUIRE(status == 0);
+  const Spots settled = ParseSpots(RunBash(dir, run + " --settle-frames 6 " + kTake + " 2>/dev/null", &status));
+  REQUIRE(status == 0);
+  // The same movements; those that ended by falling back decided 6 frames (0.2 s) later, those
+  // held at the peak (push right's hold) at once, as before.
+  REQUIRE(!plain.spots.empty());
+  REQUIRE(settled.spots.size() == plain.spots.size());
+  int later = 0;
+  int same = 0;
+  for (std::size_t i = 0; i < plain.spots.size(); ++i) {
+    const double delay = settled.spots[i]["decision_s"].get<double>() - plain.spots[i]["decision_s"].get<double>();
+    CAPTURE(i);
+    CHECK(settled.spots[i]["start_s"] == plain.spots[i]["start_s"]);
+    const bool six = delay > 0.2 - 1e-3 && delay < 0.2 + 1e-3;
+    CHECK((six || delay == 0.0));
+    later += six ? 1 : 0;
+    same += delay == 0.0 ? 1 : 0;
+  }
+  CHECK(later > 0);
+  CHECK(same > 0);
+  const std::string both = " --settle-frames 6 --split-share 0.5";
+  const Spots split = ParseSpots(RunBash(dir, run + both + " " + kTake + " 2>/dev/null", &status));
+  REQUIRE(status == 0);
+  CHECK(split.spots.size() > plain.spots.size());  // the dips inside a repetition split it
+  // Piped, the new settings spot exactly what the file does.
+  const Spots stream = ParseSpots(RunBash(
+      dir, kCli + " play --speed 0 --to - " + kTake + " 2>/dev/null | " + run + both + " --stream - 2>/dev/null", &status));
+  REQUIRE(status == 0);
+  CheckSameSpots(stream, split);
+  for (const char* bad : {" --split-share 1.5", " --split-share -0.1", " --settle-frames 151"}) {
+    CAPTURE(bad);
+    (void)RunBash(dir, run + bad + " " + kTake + " 2>/dev/null", &status);
+    CHECK(status != 0);
+  }
+}
 }  // namespace beckon::test
