@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "beckon/math.h"
+#include "beckon/options.h"
 #include "learner/units.h"
 
 namespace beckon {
@@ -35,15 +36,18 @@ LearnerConfig WithoutUnusedFields(LearnerConfig l) {
 }
 
 Status LearnerConfig::Validate() const {
+  using namespace options;  // the values and the bounds the CLI shares (beckon/options.h)
   bool ok = step_len > 0.0F && Within(step_len, 0.0F, 10.0F) && Within(delta_max_rad, 0.0F, kPi);
-  ok = ok && AtMost(radius, Radius::kLarge) && AtMost(init_heading, InitHeading::kRandom);
+  ok = ok && AtMost(radius, kLastOf<kRadius>) && AtMost(init_heading, kLastOf<kInitHeading>);
   for (std::uint8_t k : knn_k) ok = ok && k >= 1U && k <= kMaxK;
-  ok = ok && AtMost(rule, UpdateRule::kMonotone) && AtMost(spread, Spread::kNearest) &&
-       AtMost(search, HeadingSearch::kRegion) && AtMost(medium, MediumRule::kAllWithin);
-  ok = ok && Within(step_growth, 1.0F, 4.0F) && Within(step_shrink, 0.05F, 1.0F);
+  ok = ok && AtMost(rule, kLastOf<kRule>) && AtMost(spread, kLastOf<kSpread>) && AtMost(search, kLastOf<kSearch>) &&
+       AtMost(medium, kLastOf<kMedium>);
+  ok = ok && Within(step_growth, Float(kStepGrowthBounds.lo), Float(kStepGrowthBounds.hi)) &&
+       Within(step_shrink, Float(kStepShrinkBounds.lo), Float(kStepShrinkBounds.hi));
   ok = ok && step_min > 0.0F && step_min <= step_len && Within(step_max, step_len, 10.0F);
-  ok = ok && Within(world_half_extent, 0.0F, 1000.0F) && Within(region_settle, 0.01F, 10.0F) &&
-       Within(region_widen, 1.0F, 64.0F);
+  ok = ok && Within(world_half_extent, 0.0F, 1000.0F) &&
+       Within(region_settle, Float(kRegionSettleBounds.lo), Float(kRegionSettleBounds.hi)) &&
+       Within(region_widen, Float(kRegionWidenBounds.lo), Float(kRegionWidenBounds.hi));
   ok = ok && (search != HeadingSearch::kRegion || world_half_extent > 0.0F);  // a box needs a world
   if (!ok) return Status::kInvalidConfig;
   // Units combined meaninglessly: the region search has no heading, no step factors and no use
@@ -72,34 +76,9 @@ const char* BranchName(Branch b) {
   return "?";
 }
 
-const char* SpreadName(Spread s) {
-  switch (s) {
-    case Spread::kNone: return "none";
-    case Spread::kNeighbours: return "neighbours";
-    case Spread::kComponent: return "component";
-    case Spread::kTaught: return "taught";
-    case Spread::kNearest: return "nearest";
-  }
-  return "?";
-}
-
-const char* HeadingSearchName(HeadingSearch s) {
-  switch (s) {
-    case HeadingSearch::kRandom: return "random";
-    case HeadingSearch::kAlternate: return "alternate";
-    case HeadingSearch::kRegion: return "region";
-  }
-  return "?";
-}
-
-const char* MediumRuleName(MediumRule m) {
-  switch (m) {
-    case MediumRule::kLinkedMean: return "linked-mean";
-    case MediumRule::kEdgeMean: return "edge-mean";
-    case MediumRule::kAllWithin: return "all-within";
-  }
-  return "?";
-}
+const char* SpreadName(Spread s) { return options::Spell(options::kSpread, s); }
+const char* HeadingSearchName(HeadingSearch s) { return options::Spell(options::kSearch, s); }
+const char* MediumRuleName(MediumRule m) { return options::Spell(options::kMedium, m); }
 
 const char* FeatureName(Feature f) {
   switch (f) {

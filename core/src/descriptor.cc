@@ -1,5 +1,7 @@
 #include "beckon/descriptor.h"
 
+#include "beckon/options.h"
+
 #include <cmath>
 
 namespace beckon {
@@ -33,11 +35,13 @@ float MedianAbsGradient(const float* values, std::size_t count, std::size_t stri
 #endif  // BECKON_WITH_PERONA_MALIK
 
 Status DescriptorConfig::Validate() const {
-  if (evolution != Evolution::kLinear && evolution != Evolution::kPeronaMalik) return Status::kInvalidConfig;
+  using namespace options;  // the values and the bounds the CLI shares (beckon/options.h)
+  constexpr auto kMaxSteps = static_cast<std::uint8_t>(kEvolutionStepsBounds.hi);
+  if (static_cast<unsigned>(evolution) > static_cast<unsigned>(kLastOf<kEvolution>)) return Status::kInvalidConfig;
   if (!BECKON_WITH_PERONA_MALIK && evolution == Evolution::kPeronaMalik) return Status::kUnsupportedFeature;
-  if (evolution_steps > 64) return Status::kInvalidConfig;
-  if (frame != DescriptorFrame::kSensor && frame != DescriptorFrame::kBody) return Status::kInvalidConfig;
-  if (kind != DescriptorKind::kDynamicInstants && kind != DescriptorKind::kStatistics) return Status::kInvalidConfig;
+  if (evolution_steps > kMaxSteps) return Status::kInvalidConfig;
+  if (static_cast<unsigned>(frame) > static_cast<unsigned>(kLastOf<kDescriptorFrame>)) return Status::kInvalidConfig;
+  if (static_cast<unsigned>(kind) > static_cast<unsigned>(kLastOf<kDescriptor>)) return Status::kInvalidConfig;
   if (!(pm_lambda > 0.0F && pm_lambda <= 0.25F)) return Status::kInvalidConfig;
   if (kind == DescriptorKind::kStatistics) {
 #if BECKON_WITH_STATISTICS

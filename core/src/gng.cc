@@ -1,6 +1,7 @@
 #include "beckon/gng.h"
 
 #include "beckon/distance.h"
+#include "beckon/options.h"
 #include "beckon/port/port.h"
 #include "gng_lanes.h"
 
@@ -11,11 +12,13 @@
 namespace beckon {
 
 Status GngConfig::Validate() const {
+  using namespace options;  // the values and the bounds the CLI shares (beckon/options.h)
+  constexpr auto kAgeLo = static_cast<std::uint8_t>(kMaxAgeBounds.lo);
+  constexpr auto kAgeHi = static_cast<std::uint8_t>(kMaxAgeBounds.hi);
   const bool ok = eps_b > 0.0F && eps_b <= 1.0F && eps_n >= 0.0F && eps_n <= 1.0F && lambda >= 1U &&
-                  alpha >= 0.0F && alpha <= 1.0F && beta >= 0.0F && beta < 1.0F && max_age >= 1U &&
-                  max_age <= 253U &&
-                  (decay == ErrorDecay::kEveryStep || decay == ErrorDecay::kInsertionSteps) &&
-                  (removal == IsolatedRemoval::kAll || removal == IsolatedRemoval::kOnePerStep);
+                  alpha >= 0.0F && alpha <= 1.0F && beta >= 0.0F && beta < 1.0F && max_age >= kAgeLo &&
+                  max_age <= kAgeHi && static_cast<unsigned>(decay) <= static_cast<unsigned>(kLastOf<kErrorDecay>) &&
+                  static_cast<unsigned>(removal) <= static_cast<unsigned>(kLastOf<kRemoval>);
   return ok ? Status::kOk : Status::kInvalidConfig;
 }
 

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "beckon/options.h"
+
 namespace beckon {
 
 namespace {
@@ -12,12 +14,17 @@ bool InFrames(std::size_t v, std::size_t lo, std::size_t hi) { return v >= lo &&
 }  // namespace
 
 Status SpotterConfig::Validate() const {
+  using namespace options;  // the values and the bounds the CLI shares (beckon/options.h)
+  constexpr auto kSmoothLo = static_cast<std::size_t>(kSmoothBounds.lo);
+  constexpr auto kSegmentLo = static_cast<std::size_t>(kSegmentFramesBounds.lo);
   const bool ok = InRange(open_ratio, 0.0F, 10.0F) && InRange(close_ratio, 0.0F, open_ratio) &&
                   InRange(max_abs_coordinate_m, 0.0F, 1e6F) && InRange(min_torso_m, 0.0F, 10.0F) &&
-                  InFrames(smooth_frames, 1U, kSpotMaxSmooth) && InFrames(max_frames, 0U, kWindowFrames) &&
-                  InFrames(min_frames, 8U, max_frames) && static_cast<std::uint8_t>(centre) <= 1U;
+                  InFrames(smooth_frames, kSmoothLo, kSpotMaxSmooth) && InFrames(max_frames, 0U, kWindowFrames) &&
+                  InFrames(min_frames, kSegmentLo, max_frames) &&
+                  static_cast<unsigned>(centre) <= static_cast<unsigned>(kLastOf<kCentre>);
 #if BECKON_WITH_FOLLOW
-  const bool follow = static_cast<std::uint8_t>(mode) <= 1U && InRange(rise_min, 0.0F, 10.0F) &&
+  const bool follow = static_cast<unsigned>(mode) <= static_cast<unsigned>(kLastOf<kSpotter>) &&
+                      InRange(rise_min, 0.0F, 10.0F) &&
                       InRange(rise_share, 0.0F, 1.0F, true) && InRange(end_share, 0.0F, 1.0F) &&
                       InRange(stop_share, 0.0F, 1.0F, true) && InRange(still_speed, 0.0F, 100.0F) &&
                       InRange(range_start, 0.0F, 10.0F) && InFrames(still_frames, 1U, kWindowFrames) &&

@@ -4,6 +4,7 @@
 #include <functional>
 #include <stdexcept>
 
+#include "beckon/options.h"
 #include "options.h"
 
 namespace beckon::cli {
@@ -19,7 +20,6 @@ std::string Number(double v) {
 
 const char* OnOff(bool b) { return b ? "on" : "off"; }
 
-const char* RadiusText(Radius r) { return r == Radius::kSmall ? "small" : r == Radius::kMedium ? "medium" : "large"; }
 
 /// One option: how to show the setting it controls, and how to make `to` agree with `from`.
 struct Setting {
@@ -36,18 +36,17 @@ struct Setting {
 
 const std::vector<Setting>& Settings() {
   static const std::vector<Setting> settings = {
-      BECKON_SETTING("--radius", learner.radius, RadiusText(c.learner.radius)),
-      BECKON_SETTING("--medium", learner.medium, MediumRuleName(c.learner.medium)),
+      BECKON_SETTING("--radius", learner.radius, options::Spell(options::kRadius, c.learner.radius)),
+      BECKON_SETTING("--medium", learner.medium, options::Spell(options::kMedium, c.learner.medium)),
       BECKON_SETTING("--delta-max-deg", learner.delta_max_rad,
                      Number(static_cast<double>(c.learner.delta_max_rad) * kDegreesPerRadian)),
       BECKON_SETTING("--step-len", learner.step_len, Number(static_cast<double>(c.learner.step_len))),
       BECKON_SETTING("--strict-q", learner.strict_q, OnOff(c.learner.strict_q)),
       BECKON_SETTING("--retrain-on-miss", learner.retrain_on_miss, OnOff(c.learner.retrain_on_miss)),
-      BECKON_SETTING("--init-heading", learner.init_heading,
-                     c.learner.init_heading == InitHeading::kRandom ? "random" : "zero"),
-      BECKON_SETTING("--rule", learner.rule, RuleName(c.learner.rule)),
-      BECKON_SETTING("--spread", learner.spread, SpreadName(c.learner.spread)),
-      BECKON_SETTING("--search", learner.search, HeadingSearchName(c.learner.search)),
+      BECKON_SETTING("--init-heading", learner.init_heading, options::Spell(options::kInitHeading, c.learner.init_heading)),
+      BECKON_SETTING("--rule", learner.rule, options::Spell(options::kRule, c.learner.rule)),
+      BECKON_SETTING("--spread", learner.spread, options::Spell(options::kSpread, c.learner.spread)),
+      BECKON_SETTING("--search", learner.search, options::Spell(options::kSearch, c.learner.search)),
       BECKON_SETTING("--region-settle", learner.region_settle, Number(static_cast<double>(c.learner.region_settle))),
       BECKON_SETTING("--region-widen", learner.region_widen, Number(static_cast<double>(c.learner.region_widen))),
       BECKON_SETTING("--step-growth", learner.step_growth, Number(static_cast<double>(c.learner.step_growth))),
@@ -61,14 +60,12 @@ const std::vector<Setting>& Settings() {
       BECKON_SETTING("--alpha", gng.alpha, Number(static_cast<double>(c.gng.alpha))),
       BECKON_SETTING("--beta", gng.beta, Number(static_cast<double>(c.gng.beta))),
       BECKON_SETTING("--max-age", gng.max_age, Number(c.gng.max_age)),
-      BECKON_SETTING("--error-decay", gng.decay, c.gng.decay == ErrorDecay::kInsertionSteps ? "insertion" : "every-step"),
-      BECKON_SETTING("--removal", gng.removal, c.gng.removal == IsolatedRemoval::kOnePerStep ? "one-per-step" : "all"),
-      BECKON_SETTING("--evolution", descriptor.evolution,
-                     c.descriptor.evolution == Evolution::kPeronaMalik ? "pm" : "linear"),
+      BECKON_SETTING("--error-decay", gng.decay, options::Spell(options::kErrorDecay, c.gng.decay)),
+      BECKON_SETTING("--removal", gng.removal, options::Spell(options::kRemoval, c.gng.removal)),
+      BECKON_SETTING("--evolution", descriptor.evolution, options::Spell(options::kEvolution, c.descriptor.evolution)),
       BECKON_SETTING("--evolution-steps", descriptor.evolution_steps, Number(c.descriptor.evolution_steps)),
-      BECKON_SETTING("--descriptor-frame", descriptor.frame, c.descriptor.frame == DescriptorFrame::kBody ? "body" : "sensor"),
-      BECKON_SETTING("--descriptor", descriptor.kind,
-                     c.descriptor.kind == DescriptorKind::kStatistics ? "statistics" : "instants"),
+      BECKON_SETTING("--descriptor-frame", descriptor.frame, options::Spell(options::kDescriptorFrame, c.descriptor.frame)),
+      BECKON_SETTING("--descriptor", descriptor.kind, options::Spell(options::kDescriptor, c.descriptor.kind)),
   };
   return settings;
 }

@@ -4,29 +4,27 @@
 
 #include <chrono>
 #include <stdexcept>
+#include <utility>
 
+#include "options.h"
 #include "robot/turtlesim.h"
 
 namespace beckon::cli {
 
 void AddLiveOptions(CLI::App& app, LiveOptions& o) {
   const char* g = "Spotting (docs/algorithm.md, \"Extension: spotting gestures in a stream\")";
-  app.add_option("--spotter", o.spotter,
-                 "follow: either hand against the person's own rest pose and range, decided when the movement ends "
-                 "(the segment is described); extension: one hand's extension against --open / --close, the window "
-                 "centred on the peak, decided when that window is complete (issue 10's)")
-      ->check(CLI::IsMember({"follow", "extension"}))->capture_default_str()->group(g);
-  app.add_option("--lead-frames", o.lead_frames, "follow: frames before a movement's start that its description includes")
-      ->check(CLI::Range(0, 150))->capture_default_str()->group(g);
-  app.add_option("--open", o.open, "extension: a movement starts when the hand is this many torso lengths from the hip centre")
-      ->check(CLI::Range(0.01, 10.0))->capture_default_str()->group(g);
-  app.add_option("--close", o.close, "... and ends below this many (hysteresis; <= --open)")
-      ->check(CLI::Range(0.01, 10.0))->capture_default_str()->group(g);
-  app.add_option("--smooth", o.smooth, "frames the extension is averaged over")->check(CLI::Range(1, 32))->capture_default_str()->group(g);
-  app.add_option("--min-frames", o.min_frames, "movements shorter than this are ignored")->check(CLI::Range(8, 150))->capture_default_str()->group(g);
-  app.add_option("--max-frames", o.max_frames, "movements longer than this are split")->check(CLI::Range(8, 150))->capture_default_str()->group(g);
-  app.add_option("--centre", o.centre, "window centre: the movement's peak or its midpoint")
-      ->check(CLI::IsMember({"peak", "midpoint"}))->capture_default_str()->group(g);
+  AddChoice(app, options::kSpotterOption, o.spotter)->capture_default_str()->group(g);
+  AddNumber(app, options::kLeadFrames, o.lead_frames)->capture_default_str()->group(g);
+  using Ratio = std::pair<const options::Number*, double*>;
+  for (const Ratio& row : {Ratio{&options::kOpen, &o.open}, Ratio{&options::kClose, &o.close}}) {
+    AddNumber(app, *row.first, *row.second)->capture_default_str()->group(g);
+  }
+  using Frames = std::pair<const options::Number*, int*>;
+  for (const Frames& row : {Frames{&options::kSmooth, &o.smooth}, Frames{&options::kMinFrames, &o.min_frames},
+                            Frames{&options::kMaxFrames, &o.max_frames}}) {
+    AddNumber(app, *row.first, *row.second)->capture_default_str()->group(g);
+  }
+  AddChoice(app, options::kCentreOption, o.centre)->capture_default_str()->group(g);
   const char* r = "Rejection";
   app.add_option("--reject-quantile", o.reject_quantile,
                  "threshold = this quantile of the training windows' nearest-node distances ...")
@@ -67,8 +65,8 @@ SpotterConfig MakeSpotterConfig(const LiveOptions& o) {
   c.smooth_frames = static_cast<std::uint16_t>(o.smooth);
   c.min_frames = static_cast<std::uint16_t>(o.min_frames);
   c.max_frames = static_cast<std::uint16_t>(o.max_frames);
-  c.centre = o.centre == "midpoint" ? SpotCentre::kMidpoint : SpotCentre::kPeak;
-  c.mode = o.spotter == "extension" ? SpotMode::kExtension : SpotMode::kFollow;
+  c.centre = ParseChoice(options::kCentre, o.centre);
+  c.mode = ParseChoice(options::kSpotter, o.spotter);
   c.lead_frames = static_cast<std::uint16_t>(o.lead_frames);
   if (c.Validate() != Status::kOk) throw std::invalid_argument("spotter settings: need --close <= --open and --min-frames <= --max-frames");
   return c;

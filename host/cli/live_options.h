@@ -8,6 +8,7 @@
 #include <string>
 
 #include "beckon/actions.h"
+#include "beckon/options.h"
 #include "datasets/dataset.h"
 #include "live/live.h"
 #include "formats/live_io.h"
@@ -15,15 +16,17 @@
 
 namespace beckon::cli {
 
+// The spotter's defaults are SpotterConfig's (spotter.h), through the registry (beckon/options.h);
+// but the live commands spot with kFollow, the person spotter.
 struct LiveOptions {
-  double open = 1.2;
-  double close = 1.08;
-  int smooth = 9;
-  int min_frames = 12;
-  int max_frames = 150;
-  std::string centre = "peak";
-  std::string spotter = "follow";
-  int lead_frames = 10;
+  double open = options::kOpen.fallback;
+  double close = options::kClose.fallback;
+  int smooth = static_cast<int>(options::kSmooth.fallback);
+  int min_frames = static_cast<int>(options::kMinFrames.fallback);
+  int max_frames = static_cast<int>(options::kMaxFrames.fallback);
+  std::string centre = options::Spell(options::kCentre, SpotterConfig{}.centre);
+  std::string spotter = options::Spell(options::kSpotter, SpotMode::kFollow);
+  int lead_frames = static_cast<int>(options::kLeadFrames.fallback);
   double reject_quantile = 0.85;
   std::string reject_from = "new-people";
   double reject_scale = 1.0;

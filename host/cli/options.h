@@ -4,9 +4,13 @@
 // docs/algorithm.md).
 #include <CLI/CLI.hpp>
 
+#include <cstddef>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "beckon/engine.h"
+#include "beckon/options.h"
 #include "datasets/dataset.h"
 #include "experiments/experiment.h"
 
@@ -22,23 +26,55 @@ inline constexpr const char* kPresetFewRewards = "few-rewards";
 /// The learner settings of a preset (radius and knn_k are left as LearnerConfig's defaults).
 LearnerConfig PresetLearner(const std::string& preset);
 
+// --- options from the registry (beckon/options.h): its name, help, bounds and choices ----------
+
+/// The spellings of a table, in its order (CLI::IsMember's list).
+template <class E, std::size_t kN>
+std::vector<std::string> Texts(const options::Spelling<E> (&table)[kN]) {
+  std::vector<std::string> texts;
+  for (const options::Spelling<E>& s : table) texts.emplace_back(s.text);
+  return texts;
+}
+/// The value `text` spells in the table; std::invalid_argument for anything else (the CLI's
+/// IsMember check has refused it before).
+template <class E, std::size_t kN>
+E ParseChoice(const options::Spelling<E> (&table)[kN], const std::string& text) {
+  E value{};
+  if (!options::Parse(table, text.c_str(), &value)) throw std::invalid_argument("unknown value " + text);
+  return value;
+}
+/// An enum option: its name, help and choices.
+template <class E, std::size_t kN>
+CLI::Option* AddChoice(CLI::App& app, const options::Choice<E, kN>& c, std::string& value) {
+  return app.add_option(c.name, value, c.help)->check(CLI::IsMember(Texts(c.values)));
+}
+/// A number option: its name, help and (where it has them) bounds, checked as T.
+template <class T>
+CLI::Option* AddNumber(CLI::App& app, const options::Number& n, T& value) {
+  CLI::Option* o = app.add_option(n.name, value, n.help);
+  if (n.bounds != nullptr) o->check(CLI::Range(static_cast<T>(n.bounds->lo), static_cast<T>(n.bounds->hi)));
+  return o;
+}
+inline CLI::Option* AddFlag(CLI::App& app, const options::Flag& f, bool& value) { return app.add_flag(f.name, value, f.help); }
+
+// The defaults are the config structs' (gng.h, actions.h, descriptor.h), through the registry.
 struct EngineOptions {
   std::string preset = kPresetPaper;  ///< teach: few-rewards
-  double delta_max_deg = 40.0;
-  double step_len = 0.1;
-  bool strict_q = false;
-  bool retrain_on_miss = false;
-  std::string init_heading = "zero";
-  std::string medium = "linked-mean";
-  std::string error_decay = "every-step";
-  std::string removal = "one-per-step";
-  double eps_b = 0.05;
-  double eps_n = 0.0006;
-  int lambda = 100;
-  double alpha = 0.5;
-  double beta = 0.0005;
-  int max_age = 88;
-  // Beyond the paper: unset ("" / NaN) means the preset's value.
+  double delta_max_deg = options::kDeltaMaxDeg.fallback;
+  double step_len = options::kStepLen.fallback;
+  bool strict_q = LearnerConfig{}.strict_q;
+  bool retrain_on_miss = LearnerConfig{}.retrain_on_miss;
+  std::string init_heading = options::Spell(options::kInitHeading, LearnerConfig{}.init_heading);
+  std::string medium = options::Spell(options::kMedium, LearnerConfig{}.medium);
+  std::string error_decay = options::Spell(options::kErrorDecay, GngConfig{}.decay);
+  std::string removal = options::Spell(options::kRemoval, GngConfig{}.removal);
+  double eps_b = options::kEpsB.fallback;
+  double eps_n = options::kEpsN.fallback;
+  int lambda = static_cast<int>(options::kLambda.fallback);
+  double alpha = options::kAlpha.fallback;
+  double beta = options::kBeta.fallback;
+  int max_age = static_cast<int>(options::kMaxAge.fallback);
+  // Beyond the paper: unset ("" / 0) means the preset's value.
   std::string rule;
   std::string spread;
   std::string search;
@@ -59,12 +95,12 @@ struct EngineOptions {
 struct DataOptions {
   std::string joint;  // empty: HAND_RIGHT for MSRC-12, active hand otherwise
   std::string format = "auto";
-  std::string scaling = "pooled";
-  std::string evolution = "linear";
-  int evolution_steps = 7;
+  std::string scaling = options::Spell(options::kScaling, host::DatasetOptions{}.scaling);
+  std::string evolution = options::Spell(options::kEvolution, DescriptorConfig{}.evolution);
+  int evolution_steps = static_cast<int>(options::kEvolutionSteps.fallback);
   std::string ideal_scaling = "source";
-  std::string descriptor_frame = "sensor";
-  std::string descriptor = "instants";  ///< the command's default: AddDataOptions
+  std::string descriptor_frame = options::Spell(options::kDescriptorFrame, DescriptorConfig{}.frame);
+  std::string descriptor = options::Spell(options::kDescriptor, DescriptorConfig{}.kind);  ///< the command's: AddDataOptions
   std::string gestures_json;
 };
 
@@ -72,11 +108,11 @@ struct DataOptions {
 void AddEngineOptions(CLI::App& app, EngineOptions& o, const std::string& preset = kPresetPaper);
 /// Adds the data options; `descriptor` is the command's default --descriptor (the paper's
 /// "instants" for experiment and replay, "statistics" for teach and spot).
-void AddDataOptions(CLI::App& app, DataOptions& o, const std::string& descriptor = "instants");
+void AddDataOptions(CLI::App& app, DataOptions& o, const std::string& descriptor = options::Spell(options::kDescriptor, DescriptorKind::kDynamicInstants));
 /// The preset's config with every option given on the command line applied on top.
 EngineConfig MakeEngineConfig(const EngineOptions& o);
-/// "paper" / "monotone", as --rule spells them.
-const char* RuleName(UpdateRule r);
+/// "paper" / "monotone", as --rule spells them (options::kRule).
+inline const char* RuleName(UpdateRule r) { return options::Spell(options::kRule, r); }
 host::DatasetOptions MakeDatasetOptions(const DataOptions& o);
 
 /// `ideal` (the bundled Laban takes), `ideal:DIR` (medoids of a recorded folder) or a

@@ -35,7 +35,7 @@ void AddReplay(CLI::App& app) {
     std::vector<std::string> files;
     std::uint64_t seed = 1;
     int hop = 30;
-    std::string radius = "large";
+    std::string radius = options::Spell(options::kRadius, LearnerConfig{}.radius);
     std::string model;
     std::string robot_out;
     bool no_save = false;
@@ -56,7 +56,7 @@ void AddReplay(CLI::App& app) {
   cmd->add_option("files", args->files, "recordings (MSRC-12 .csv, Kinect v2 CSV, beckon CSV)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--seed", args->seed, "engine seed")->capture_default_str();
   cmd->add_option("--hop", args->hop, "frames between decisions on unlabelled recordings")->check(CLI::Range(1, 1000))->capture_default_str();
-  cmd->add_option("--radius", args->radius, "neighbourhood")->check(CLI::IsMember({"small", "medium", "large"}))->capture_default_str();
+  AddChoice(*cmd, options::kRadiusOption, args->radius)->capture_default_str();
   cmd->add_option("--model", args->model,
                   "model image file: if it exists, load it before replaying (its scaling ranges replace the ones of "
                   "the files; the engine options must match the ones it was learned with), and save the model to it "
@@ -98,7 +98,7 @@ void AddReplay(CLI::App& app) {
     }
     EngineConfig config = MakeEngineConfig(args->engine);
     config.descriptor = dopt.descriptor;
-    config.learner.radius = args->radius == "small" ? Radius::kSmall : args->radius == "medium" ? Radius::kMedium : Radius::kLarge;
+    config.learner.radius = ParseChoice(options::kRadius, args->radius);
     // A model to continue from: its scaling ranges are part of what it learned.
     if (recordings.empty()) throw std::runtime_error("none of the " + std::to_string(args->files.size()) + " file(s) could be read");
     std::optional<std::vector<std::uint8_t>> model;

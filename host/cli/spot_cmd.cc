@@ -148,7 +148,7 @@ void AddSpot(CLI::App& app) {
     bool learn = true;
     std::uint64_t seed = 1;
     int pretrain_epochs = 50;
-    std::string radius = "large";
+    std::string radius = options::Spell(options::kRadius, LearnerConfig{}.radius);
     std::string train_windows = "spotted";
     LiveOptions live;
     EngineOptions engine;
@@ -194,14 +194,14 @@ void AddSpot(CLI::App& app) {
   cmd->add_option("--seed", args->seed, "engine seed")->capture_default_str();
   cmd->add_option("--pretrain-epochs", args->pretrain_epochs, "GNG pretraining epochs over the training windows")
       ->check(CLI::Range(1, 10000))->capture_default_str();
-  cmd->add_option("--radius", args->radius, "neighbourhood")->check(CLI::IsMember({"small", "medium", "large"}))->capture_default_str();
+  AddChoice(*cmd, options::kRadiusOption, args->radius)->capture_default_str();
   cmd->add_option("--train-windows", args->train_windows,
                   "pretrain on the windows the spotter cuts around each training tag's movement (spotted), or on "
                   "tag-centred windows as the datasets are (tags); rejection needs the windows aligned alike")
       ->check(CLI::IsMember({"spotted", "tags"}))->capture_default_str();
   AddLiveOptions(*cmd, args->live);
   AddEngineOptions(*cmd, args->engine);
-  AddDataOptions(*cmd, args->data_options, "statistics");  // issue 21: spot defaults to the best descriptor
+  AddDataOptions(*cmd, args->data_options, options::Spell(options::kDescriptor, DescriptorKind::kStatistics));  // issue 21: spot defaults to the best descriptor
   cmd->add_flag("--per-file", args->per_file, "with tags: the summary's figures for each file too (\"files\")");
   cmd->callback([args, cmd] {
     if (args->files.empty() == args->stream.empty()) throw std::invalid_argument("give recordings to spot in, or --stream, not both");
@@ -217,7 +217,7 @@ void AddSpot(CLI::App& app) {
     }
     EngineConfig asked = MakeEngineConfig(args->engine);
     asked.descriptor = dopt.descriptor;  // --evolution, --evolution-steps; the ranges come from the data
-    asked.learner.radius = args->radius == "small" ? Radius::kSmall : args->radius == "medium" ? Radius::kMedium : Radius::kLarge;
+    asked.learner.radius = ParseChoice(options::kRadius, args->radius);
     auto engine = std::make_unique<GngEngine>();
     if (image) {
       LoadSpotModel(*cmd, args->model, *image, asked, args->seed, *engine);

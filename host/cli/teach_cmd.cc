@@ -331,7 +331,7 @@ void RunSimulation(const host::TeachData& data, const host::SessionConfig& confi
                         {"tolerance", config.teacher.Tolerance()},
                         {"people", host::PeopleName(config.people)},
                         {"order", host::OrderName(config.order)},
-                        {"descriptor", data.dataset.descriptor.kind == DescriptorKind::kStatistics ? "statistics" : "instants"},
+                        {"descriptor", options::Spell(options::kDescriptor, data.dataset.descriptor.kind)},
                         {"max_presses", config.max_presses},
                         {"plots", written}};
     if (!trace.empty()) j["trace"] = trace;
@@ -372,7 +372,7 @@ void AddTeach(CLI::App& app) {
     std::string host = "127.0.0.1";
     std::vector<std::string> allow_hosts;
     std::uint64_t seed = 1;
-    std::string radius = "large";
+    std::string radius = options::Spell(options::kRadius, LearnerConfig{}.radius);
     bool tty = false;
     int pretrain_epochs = 50;
     double rate = 4.0;
@@ -411,7 +411,7 @@ void AddTeach(CLI::App& app) {
                   "another name the page may be opened under (a name of this machine in /etc/hosts); by default "
                   "only 127.0.0.1, localhost and [::1] with the port are answered, against DNS rebinding");
   cmd->add_option("--seed", args->seed, "seed of the dataset, pretraining and engine")->capture_default_str();
-  cmd->add_option("--radius", args->radius, "neighbourhood")->check(CLI::IsMember({"small", "medium", "large"}))->capture_default_str();
+  AddChoice(*cmd, options::kRadiusOption, args->radius)->capture_default_str();
   cmd->add_flag("--tty", args->tty, "teach in the terminal instead of a web page");
   cmd->add_option("--pretrain-epochs", args->pretrain_epochs, "GNG pretraining epochs (0: start with an empty GNG)")
       ->check(CLI::Range(0, 1000))->capture_default_str();
@@ -458,12 +458,12 @@ void AddTeach(CLI::App& app) {
       ->group("Live stream");
   // teach --stream pretrains on tag-centred windows (the page's), so it keeps issue 10's spotter
   // and threshold, whose windows are aligned alike; spot's defaults are the person spotter's.
-  args->live.spotter = "extension";
+  args->live.spotter = options::Spell(options::kSpotter, SpotMode::kExtension);
   args->live.reject_quantile = 1.0;
   args->live.reject_from = "training";
   AddLiveOptions(*cmd, args->live);
   AddEngineOptions(*cmd, args->engine, kPresetFewRewards);
-  AddDataOptions(*cmd, args->data_options, "statistics");
+  AddDataOptions(*cmd, args->data_options, options::Spell(options::kDescriptor, DescriptorKind::kStatistics));
   cmd->callback([args, cmd] {
     if (!args->model.empty()) {
       const std::filesystem::path parent = std::filesystem::absolute(args->model).parent_path();
@@ -477,15 +477,15 @@ void AddTeach(CLI::App& app) {
       EngineConfig stored;
       const auto image = host::ReadFileBytes(args->model);
       if (image && ReadModelImageConfig(image->data(), image->size(), &stored) == Status::kOk) {
-        args->data_options.descriptor = stored.descriptor.kind == DescriptorKind::kStatistics ? "statistics" : "instants";
+        args->data_options.descriptor = options::Spell(options::kDescriptor, stored.descriptor.kind);
       }
     }
-    if (!args->stream.empty() && args->data_options.descriptor == "statistics") {
+    if (!args->stream.empty() && ParseChoice(options::kDescriptor, args->data_options.descriptor) == DescriptorKind::kStatistics) {
       // A live frame carries the followed hand, the hip and the shoulder centre only.
       if (cmd->count("--descriptor") > 0) {
         throw std::invalid_argument("--stream spots with the paper's descriptor: leave out --descriptor statistics");
       }
-      args->data_options.descriptor = "instants";
+      args->data_options.descriptor = options::Spell(options::kDescriptor, DescriptorKind::kDynamicInstants);
     }
     const host::DatasetOptions dopt = MakeDatasetOptions(args->data_options);
     host::TeachData data = host::LoadTeachData(args->data, dopt, args->seed);
@@ -498,9 +498,7 @@ void AddTeach(CLI::App& app) {
     }
     host::TeachConfig config;
     config.engine = MakeEngineConfig(args->engine);
-    config.engine.learner.radius = args->radius == "small"    ? Radius::kSmall
-                                   : args->radius == "medium" ? Radius::kMedium
-                                                              : Radius::kLarge;
+    config.engine.learner.radius = ParseChoice(options::kRadius, args->radius);
     // A model keeps its own settings (as in replay); an option given that contradicts it is an error.
     if (!args->model.empty()) {
       if (const auto image = host::ReadFileBytes(args->model)) {
@@ -512,9 +510,8 @@ void AddTeach(CLI::App& app) {
                                      " windows: add --descriptor-frame " + (body ? "body" : "sensor"));
           }
           if (stored.descriptor.kind != dopt.descriptor.kind) {  // the buttons perform windows described by dopt
-            const bool statistics = stored.descriptor.kind == DescriptorKind::kStatistics;
-            throw std::runtime_error(args->model + ": describes windows by " + (statistics ? "statistics" : "instants") +
-                                     ": add --descriptor " + (statistics ? "statistics" : "instants"));
+            const char* kind = options::Spell(options::kDescriptor, stored.descriptor.kind);
+            throw std::runtime_error(args->model + ": describes windows by " + kind + ": add --descriptor " + kind);
           }
           EngineConfig asked = config.engine;
           asked.descriptor = dopt.descriptor;  // --evolution and --evolution-steps

@@ -21,20 +21,14 @@
 #include "experiments/plot.h"
 #include "robot/turtlesim.h"
 #include "beckon/model_image.h"
+#include "beckon/options.h"
 
 namespace beckon::host {
 namespace fs = std::filesystem;
 
 const char* LearnerName(LearnerKind k) { return k == LearnerKind::kGng ? "gng" : "knn"; }
 
-const char* RadiusName(Radius r) {
-  switch (r) {
-    case Radius::kSmall: return "small";
-    case Radius::kMedium: return "medium";
-    case Radius::kLarge: return "large";
-  }
-  return "?";
-}
+const char* RadiusName(Radius r) { return options::Spell(options::kRadius, r); }
 
 std::string LearnerSpec::Label() const {
   if (kind == LearnerKind::kGng) return std::string("GNG ") + RadiusName(radius);
@@ -333,12 +327,12 @@ nlohmann::json SummaryJson(const ExperimentResult& r) {
                          {"delta_max_deg", lc.delta_max_rad * 180.0F / 3.14159265F},
                          {"strict_q", lc.strict_q},
                          {"retrain_on_miss", lc.retrain_on_miss},
-                         {"init_heading", lc.init_heading == InitHeading::kZero ? "zero" : "random"},
-                         {"rule", lc.rule == UpdateRule::kMonotone ? "monotone" : "paper"},
-                         {"spread", SpreadName(lc.spread)},
-                         {"medium", MediumRuleName(lc.medium)},
+                         {"init_heading", options::Spell(options::kInitHeading, lc.init_heading)},
+                         {"rule", options::Spell(options::kRule, lc.rule)},
+                         {"spread", options::Spell(options::kSpread, lc.spread)},
+                         {"medium", options::Spell(options::kMedium, lc.medium)},
                          {"knn_memory", r.options.knn_memory == KnnMemory::kLearning ? "learning" : "pretraining"},
-                         {"search", HeadingSearchName(lc.search)},
+                         {"search", options::Spell(options::kSearch, lc.search)},
                          {"step_growth", lc.step_growth},
                          {"step_shrink", lc.step_shrink},
                          {"world_half_extent", lc.world_half_extent},

@@ -21,7 +21,7 @@ namespace beckon::host {
 
 enum class LearnerKind : std::uint8_t { kGng, kKnn };
 const char* LearnerName(LearnerKind k);  // "gng", "knn"
-const char* RadiusName(Radius r);        // "small", "medium", "large"
+const char* RadiusName(Radius r);        // options::kRadius: "small", "medium", "large"
 
 struct LearnerSpec {
   LearnerKind kind = LearnerKind::kGng;

@@ -309,6 +309,13 @@ class TeachServer {
   std::unique_ptr<Impl> impl_;
 };
 
+/// The world the page draws: its size, pixels, spawn, colours and the goals (state "world"
+/// without the session's tolerance).
+nlohmann::json WorldJson();
+/// What never changes while a server runs (GET /api/constants): {"world": WorldJson(),
+/// "gestures": [{"key", "title"}, ...] in key order 1, 2, 3, "person": {"margin", "streak"}}.
+nlohmann::json TeachConstants();
+
 /// The terminal view of a session's state (the --tty loop): the world as text, the pose and the
 /// status. `width` columns; the world map is left out below 100 columns.
 std::string RenderTty(const nlohmann::json& state, int width, const std::string& message);

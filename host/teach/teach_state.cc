@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "beckon/options.h"
 #include "experiments/experiment.h"
 #include "teach/teach.h"
 #include "teach/teach_internal.h"
@@ -95,6 +96,36 @@ void TeachSession::AppendLastLocked(std::string& out) const {
   }
 }
 
+nlohmann::json WorldJson() {
+  nlohmann::json goals = nlohmann::json::object();
+  for (std::size_t g = 0; g < kGestureCount; ++g) {
+    const Goal& goal = kTableIGoals[g];
+    goals[GestureKey(static_cast<Gesture>(g))] = {
+        {"x", R4(goal.x)}, {"y", R4(goal.y)}, {"theta", R4(goal.theta)}, {"abs_x", R4(kSpawnX + static_cast<double>(goal.x))},
+        {"abs_y", R4(kSpawnY + static_cast<double>(goal.y))}};
+  }
+  return {{"size", R4(kWorldSize)},
+          {"pixels", kWorldPixels},
+          {"pixels_per_unit", kPixelsPerUnit},
+          {"spawn", {{"x", kSpawnX}, {"y", kSpawnY}, {"theta", 0.0}}},
+          {"background", {kBackground.r, kBackground.g, kBackground.b}},
+          {"pen", {kDefaultPenColor.r, kDefaultPenColor.g, kDefaultPenColor.b}},
+          {"pen_width", kDefaultPenWidth_px},
+          {"goals", goals}};
+}
+
+nlohmann::json TeachConstants() {
+  nlohmann::json gestures = nlohmann::json::array();
+  for (std::size_t g = 0; g < kGestureCount; ++g) {
+    gestures.push_back({{"key", GestureKey(static_cast<Gesture>(g))}, {"title", GestureTitle(static_cast<Gesture>(g))}});
+  }
+  // The simulated visible person's eye (people/simulated_teacher.h): how much closer is closer,
+  // and how many ends in a row within the tolerance make a gesture taught.
+  return {{"world", WorldJson()},
+          {"gestures", gestures},
+          {"person", {{"margin", TeacherConfig{}.margin}, {"streak", SessionConfig{}.taught_streak}}}};
+}
+
 nlohmann::json TeachSession::StateLocked() const {
   const auto& model = engine_->model();
   const auto& actions = model.actions();
@@ -113,7 +144,7 @@ nlohmann::json TeachSession::StateLocked() const {
       {"windows", wcount},
       {"seed", config_.seed},
       {"radius", RadiusName(cfg.learner.radius)},
-      {"rule", cfg.learner.rule == UpdateRule::kMonotone ? "monotone" : "paper"},
+      {"rule", options::Spell(options::kRule, cfg.learner.rule)},
       {"preset", config_.preset},
       {"step_len", R4(cfg.learner.step_len)},
       {"delta_max_deg", R4(static_cast<double>(cfg.learner.delta_max_rad) * 180.0 / kPi)},
@@ -122,22 +153,8 @@ nlohmann::json TeachSession::StateLocked() const {
       {"note", model_note_},
   };
 
-  nlohmann::json goals = nlohmann::json::object();
-  for (std::size_t g = 0; g < kGestureCount; ++g) {
-    const Goal& goal = kTableIGoals[g];
-    goals[GestureKey(static_cast<Gesture>(g))] = {
-        {"x", R4(goal.x)}, {"y", R4(goal.y)}, {"theta", R4(goal.theta)}, {"abs_x", R4(kSpawnX + static_cast<double>(goal.x))},
-        {"abs_y", R4(kSpawnY + static_cast<double>(goal.y))}};
-  }
-  state["world"] = {{"size", R4(kWorldSize)},
-                    {"pixels", kWorldPixels},
-                    {"pixels_per_unit", kPixelsPerUnit},
-                    {"spawn", {{"x", kSpawnX}, {"y", kSpawnY}, {"theta", 0.0}}},
-                    {"background", {kBackground.r, kBackground.g, kBackground.b}},
-                    {"pen", {kDefaultPenColor.r, kDefaultPenColor.g, kDefaultPenColor.b}},
-                    {"pen_width", kDefaultPenWidth_px},
-                    {"tolerance", R4(DoneTolerance(cfg.learner))},
-                    {"goals", goals}};
+  state["world"] = WorldJson();
+  state["world"]["tolerance"] = R4(DoneTolerance(cfg.learner));
 
   const std::optional<host::TurtlePose> pose = sim_.GetPose(kDefaultTurtle);
   state["robot"] = {{"pose", pose ? PoseJson(*pose) : PoseJson(host::TurtlePose{kSpawnX, kSpawnY, 0.0, 0.0, 0.0})}};
@@ -224,7 +241,7 @@ nlohmann::json TeachSession::StateLocked() const {
     const auto gesture = static_cast<Gesture>(g);
     nlohmann::json row = {{"key", GestureKey(gesture)}, {"title", GestureTitle(gesture)}, {"shortcut", std::to_string(g + 1)},
                           {"windows", windows[g]}, {"performed", c[0]}, {"good", c[1]}, {"bad", c[2]}, {"done", c[3]},
-                          {"goal", goals[GestureKey(gesture)]}};
+                          {"goal", state["world"]["goals"][GestureKey(gesture)]}};
     if (has_probe_[g]) {
       const NodeIndex n = model.Reference(ScaleDescriptor(probe_raw_[g], cfg.descriptor));
       if (n != kNoNode) {

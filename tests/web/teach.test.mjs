@@ -56,6 +56,15 @@ try {
   const start = await poseOf(page);
   check(Math.abs(start.x - 5.5444) < 1e-3 && Math.abs(start.y - 5.5444) < 1e-3, `the turtle starts at the spawn pose (${start.x}, ${start.y})`);
   check(await page.isDisabled('#r-good'), 'Good is disabled before any gesture');
+  // The page's fixed facts are the server's (GET /api/constants), not copies of its own.
+  const constants = await page.evaluate(async () => (await fetch('/api/constants')).json());
+  check(Math.abs(start.x - constants.world.spawn.x) < 1e-4 && Math.abs(start.y - constants.world.spawn.y) < 1e-4,
+    `the page's start pose is the server's spawn (${constants.world.spawn.x}, ${constants.world.spawn.y})`);
+  const labels = await page.$$eval('.gestures .gesture', (bs) => bs.map((b) => [b.dataset.gesture, b.querySelector('.label').textContent]));
+  check(JSON.stringify(labels) === JSON.stringify(constants.gestures.map((g) => [g.key, g.title])),
+    `the gesture buttons are the server's gestures, in key order (${labels.map((l) => l[1]).join(', ')})`);
+  check((await page.textContent('#spawn')) === `${constants.world.spawn.x.toFixed(3)}, ${constants.world.spawn.y.toFixed(3)}, 0`,
+    'the page names the server\'s start pose');
   const background = await page.$eval('#world', (c) => Array.from(c.getContext('2d').getImageData(3, 3, 1, 1).data).slice(0, 3));
   check(background.join(',') === '69,86,255', `the world's background is turtlesim blue (${background})`);
   await page.screenshot({ path: path.join(artifacts, 'teach-initial.png'), fullPage: true });

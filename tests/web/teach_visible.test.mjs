@@ -1,9 +1,11 @@
 // A person teaches all three gestures through the page, with `beckon teach`'s defaults, the way
 // the simulated `visible` teacher would (people/simulated_teacher.h): from what the page shows
 // only (where the turtle ends, and the goal markers), good when it ended visibly closer (by more
-// than a pixel, 0.022 units, as the simulated teacher's --margin) to the goal than the previous
-// time that gesture was performed, bad otherwise, done within 0.5 units; a gesture is taught
-// when three performances in a row end within 0.5. Fewer than 100 presses in total.
+// than the simulated teacher's margin, one pixel: GET /api/constants person.margin) to the goal
+// than the previous time that gesture was performed, bad otherwise, done within 0.5 units (a
+// stricter eye than the learner's tolerance of 1); a gesture is taught when as many performances
+// in a row as the simulated teacher's streak (person.streak) end within 0.5. Fewer than 100
+// presses in total.
 // With --after N the person then performs each gesture N times more, answering the same way,
 // and at least 9 in 10 of those must end within 0.5: taught stays taught.
 //
@@ -32,7 +34,6 @@ const name = person ? `${path.basename(data)}-${person}` : path.basename(data);
 const result = checker();
 const { check } = result;
 const kTolerance = 0.5;
-const kMargin = 0.022;  // one pixel of turtlesim's 500 px window
 const kMaxPresses = 100;
 const work = fs.mkdtempSync(path.join(os.tmpdir(), 'beckon-teach-visible-'));
 const port = await freePort();
@@ -48,11 +49,16 @@ try {
   check(learner.includes('few-rewards') && learner.includes('monotone'), `the page shows the preset and its rule (“${learner}”)`);
   // The goal markers the page draws (world coordinates).
   const goals = await page.evaluate(async () => (await (await fetch('/api/state')).json()).world.goals);
-  const spawn = { x: 5.544445, y: 5.544445 };
+  // The world's spawn and the simulated person's eye: the server's (GET /api/constants).
+  const constants = await page.evaluate(async () => (await fetch('/api/constants')).json());
+  const spawn = { x: constants.world.spawn.x, y: constants.world.spawn.y };
+  const kMargin = constants.person.margin;
+  const kStreak = constants.person.streak;
+  check(kMargin > 0 && kStreak >= 1, `the person's eye: closer by more than ${kMargin}, taught after ${kStreak} in a row`);
 
   let presses = 0;
   let seq = 0;
-  const gestures = [['1', 'come_closer'], ['2', 'go_away'], ['3', 'stop']];
+  const gestures = constants.gestures.map((g, i) => [String(i + 1), g.key]);
   const previous = {};
   for (const [, gesture] of gestures) previous[gesture] = spawn;
   // One performance and the person's answer to what the page shows: 'd', 'g' or 'b'.
@@ -76,11 +82,11 @@ try {
   for (const [key, gesture] of gestures) {
     let streak = 0;
     let own = 0;
-    while (streak < 3 && presses < kMaxPresses) {
+    while (streak < kStreak && presses < kMaxPresses) {
       streak = (await perform(key, gesture)) === 'd' ? streak + 1 : 0;
       own += 1;
     }
-    check(streak === 3, `“${gesture}” is taught: three performances in a row end within ${kTolerance} (${own} presses)`);
+    check(streak === kStreak, `“${gesture}” is taught: ${kStreak} performances in a row end within ${kTolerance} (${own} presses)`);
   }
   check(presses < kMaxPresses, `all three gestures taught through the page in ${presses} presses (< ${kMaxPresses})`);
   const state = await page.evaluate(async () => (await fetch('/api/state')).json());

@@ -86,7 +86,9 @@ enum class Spread : std::uint8_t {
   kNearest,
 };
 /// kNearest: how many of the nodes nearest to the input may carry the walk a decision follows.
-inline constexpr std::size_t kFollowNearest = 16;
+/// (A macro too, so that --spread's help in beckon/options.h spells the number it uses.)
+#define BECKON_FOLLOW_NEAREST 16
+inline constexpr std::size_t kFollowNearest = BECKON_FOLLOW_NEAREST;
 /// Whether spread s adopts taught actions, each cell once (kTaught and kNearest).
 constexpr bool AdoptsTaught(Spread s) { return s == Spread::kTaught || (BECKON_WITH_NEAREST && s == Spread::kNearest); }
 
@@ -239,16 +241,11 @@ static_assert(sizeof(Decision) == 36, "Decision has no implicit padding");
 
 /// "trained", "extend", "correct", "adopt".
 const char* BranchName(Branch b);
-/// "none", "neighbours", "component", "taught", "nearest" (the names `--spread` takes).
+/// The spellings of beckon/options.h (kSpread, kSearch, kMedium): the names `--spread`,
+/// `--search` and `--medium` take.
 const char* SpreadName(Spread s);
-inline constexpr Spread kSpreads[] = {Spread::kNone, Spread::kNeighbours, Spread::kComponent, Spread::kTaught,
-                                      Spread::kNearest};
-/// "random", "alternate", "region" (the names `--search` takes).
 const char* HeadingSearchName(HeadingSearch s);
-inline constexpr HeadingSearch kHeadingSearches[] = {HeadingSearch::kRandom, HeadingSearch::kAlternate, HeadingSearch::kRegion};
-/// "linked-mean", "edge-mean", "all-within" (the names `--medium` takes).
 const char* MediumRuleName(MediumRule m);
-inline constexpr MediumRule kMediumRules[] = {MediumRule::kLinkedMean, MediumRule::kEdgeMean, MediumRule::kAllWithin};
 
 /// [region] The box of the world an entry's goal can still lie in, in units of
 /// world_half_extent / kRegionUnits (so the whole world is -kRegionUnits..kRegionUnits on

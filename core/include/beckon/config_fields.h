@@ -1,13 +1,16 @@
 #pragma once
 // Every field of EngineConfig (engine.h) once, in the model image's order, as X(path, last):
-// `last` is the last valid enumerator of an enum field and 0 for any other. The model image
-// encodes and decodes the config with these lists (model_image.cc: the wire type follows the
-// field's type) and the CLI names the fields a model and the options disagree on
-// (host/cli/options.cc). A new field goes into the list of the image version that adds it.
+// `last` is the last valid enumerator of an enum field, from the option registry's spelling
+// table (beckon/options.h), and 0 for any other. The model image encodes and decodes the config
+// with these lists (model_image.cc: the wire type follows the field's type) and the CLI names
+// the fields a model and the options disagree on (host/cli/options.cc). A new field goes into
+// the list of the image version that adds it.
+
+#include "beckon/options.h"
 
 /// The fields of a version 1 image.
 #define BECKON_CONFIG_FIELDS_V1(X)                       \
-  X(descriptor.evolution, Evolution::kPeronaMalik)       \
+  X(descriptor.evolution, options::kLastOf<options::kEvolution>)\
   X(descriptor.evolution_steps, 0)                       \
   X(descriptor.pm_lambda, 0)                             \
   X(descriptor.ranges.coord_min[0], 0)                   \
@@ -24,14 +27,14 @@
   X(gng.alpha, 0)                                        \
   X(gng.beta, 0)                                         \
   X(gng.max_age, 0)                                      \
-  X(gng.decay, ErrorDecay::kInsertionSteps)              \
-  X(gng.removal, IsolatedRemoval::kOnePerStep)           \
+  X(gng.decay, options::kLastOf<options::kErrorDecay>)   \
+  X(gng.removal, options::kLastOf<options::kRemoval>)    \
   X(learner.step_len, 0)                                 \
   X(learner.delta_max_rad, 0)                            \
-  X(learner.radius, Radius::kLarge)                      \
+  X(learner.radius, options::kLastOf<options::kRadius>)  \
   X(learner.strict_q, 0)                                 \
   X(learner.retrain_on_miss, 0)                          \
-  X(learner.init_heading, InitHeading::kRandom)          \
+  X(learner.init_heading, options::kLastOf<options::kInitHeading>)\
   X(learner.knn_k[0], 0)                                 \
   X(learner.knn_k[1], 0)                                 \
   X(learner.knn_k[2], 0)                                 \
@@ -40,9 +43,9 @@
 
 /// The fields version 2 added (image::Layout::has_step).
 #define BECKON_CONFIG_FIELDS_V2(X)                       \
-  X(learner.rule, UpdateRule::kMonotone)                 \
-  X(learner.spread, Spread::kNearest)                    \
-  X(learner.search, HeadingSearch::kRegion)              \
+  X(learner.rule, options::kLastOf<options::kRule>)      \
+  X(learner.spread, options::kLastOf<options::kSpread>)  \
+  X(learner.search, options::kLastOf<options::kSearch>)  \
   X(learner.step_growth, 0)                              \
   X(learner.step_shrink, 0)                              \
   X(learner.step_min, 0)                                 \
@@ -51,11 +54,11 @@
 
 /// The fields version 3 added (issue 10: the descriptor frame).
 #define BECKON_CONFIG_FIELDS_V3(X)                       \
-  X(descriptor.frame, DescriptorFrame::kBody)
+  X(descriptor.frame, options::kLastOf<options::kDescriptorFrame>)
 
 /// The fields version 4 added (spec §4's alternative medium rules).
 #define BECKON_CONFIG_FIELDS_V4(X)                       \
-  X(learner.medium, MediumRule::kAllWithin)
+  X(learner.medium, options::kLastOf<options::kMedium>)
 
 /// The fields version 5 added (the region search, HeadingSearch::kRegion).
 #define BECKON_CONFIG_FIELDS_V5(X)                       \
@@ -64,7 +67,7 @@
 
 /// The fields version 6 added (the statistics descriptor, DescriptorKind::kStatistics).
 #define BECKON_CONFIG_FIELDS_V6(X)                       \
-  X(descriptor.kind, DescriptorKind::kStatistics)        \
+  X(descriptor.kind, options::kLastOf<options::kDescriptor>)\
   BECKON_CONFIG_FIELDS_FEATURES(X, offset)               \
   BECKON_CONFIG_FIELDS_FEATURES(X, scale)
 

@@ -5,8 +5,11 @@
 
 (() => {
   const el = (id) => document.getElementById(id);
-  const GESTURES = ['come_closer', 'go_away', 'stop'];
-  const TITLES = { come_closer: 'come closer', go_away: 'go away', stop: 'stop' };
+  // The fixed facts come from the server (GET /api/constants) before anything is drawn: the
+  // world's size, spawn and colours, the gestures' keys (keys 1, 2, 3) and titles.
+  let world = null;          // constants.world; a state's world once there is one
+  let GESTURES = [];         // gesture keys, in key order
+  let TITLES = {};           // key -> title
   const PLAYBACK = 1.6;      // motion plays this many times faster than turtlesim's real time
   const FAST = 4;            // "fast motion": four times that
   // ?playback=N plays it N times faster instead (the browser tests: the same motion, shorter).
@@ -22,7 +25,7 @@
   let trails = [];
   let autoWasOn = false;     // the automatic teacher was on at the last state (its end changes the status)
   let anim = null;           // {start, duration}
-  let pose = { x: 5.544445, y: 5.544445, theta: 0 };
+  let pose = null;           // the spawn until the first state
   let gngScreen = [];        // [{id, x, y, node}] for hovering
   let pollTimer = null;
 
@@ -93,7 +96,8 @@
   const handCtx = setupCanvas(el('hand'), 120, 96);
   const wheelCtx = setupCanvas(el('wheel'), 64, 64);
 
-  const worldSize = () => (state ? state.world.size : 11.0889);
+  const worldNow = () => (state ? state.world : world);
+  const worldSize = () => worldNow().size;
   const PX = 500;
   const toPx = (x) => x * (PX - 1) / worldSize();
   const toPy = (y) => (worldSize() - y) * (PX - 1) / worldSize();
@@ -175,9 +179,10 @@
   }
 
   function drawWorld() {
+    if (!worldNow()) return;  // before GET /api/constants
     const ctx = worldCtx;
-    const bg = state ? state.world.background : [69, 86, 255];
-    const pen = state ? state.world.pen : [179, 184, 255];
+    const bg = worldNow().background;
+    const pen = worldNow().pen;
     ctx.fillStyle = rgb(bg);
     ctx.fillRect(0, 0, PX, PX);
     const labels = [];
@@ -254,6 +259,7 @@
   }
 
   function showPose(animating) {
+    if (!pose) return;  // before GET /api/constants
     const p = el('pose');
     p.dataset.x = pose.x.toFixed(4);
     p.dataset.y = pose.y.toFixed(4);
@@ -886,7 +892,7 @@
     const t = e.target;
     if (t && ((t.tagName === 'INPUT' && !['checkbox', 'range', 'button'].includes(t.type)) || t.tagName === 'SELECT' || t.tagName === 'TEXTAREA' || t.isContentEditable)) return;
     const k = e.key.toLowerCase();
-    if (k >= '1' && k <= '3') {
+    if (k >= '1' && k <= String(GESTURES.length)) {
       const b = el(`g-${GESTURES[Number(k) - 1]}`);
       if (!b.disabled) perform(b.dataset.gesture);
     } else if (k === 'g' || k === 'b' || k === 'd') {
@@ -921,8 +927,29 @@
     }
   }
 
-  drawWheel();
-  drawWorld();
-  showPose(false);
-  poll();
+  async function start() {
+    let constants = null;
+    while (!constants) {
+      try {
+        constants = await api('GET', '/api/constants');
+      } catch (e) {
+        status(`Lost the server (${e.message}); retrying…`, true);
+        await new Promise((resolve) => setTimeout(resolve, 2000));
+      }
+    }
+    world = constants.world;
+    GESTURES = constants.gestures.map((g) => g.key);
+    TITLES = Object.fromEntries(constants.gestures.map((g) => [g.key, g.title]));
+    for (const g of constants.gestures) {
+      const label = document.querySelector(`#g-${g.key} .label`);
+      if (label) label.textContent = g.title;
+    }
+    pose = { ...world.spawn };
+    el('spawn').textContent = `${world.spawn.x.toFixed(3)}, ${world.spawn.y.toFixed(3)}, ${world.spawn.theta}`;
+    drawWheel();
+    drawWorld();
+    showPose(false);
+    poll();
+  }
+  start();
 })();

@@ -351,6 +351,8 @@ TeachServer::TeachServer(TeachSession& session, const Limits& limits)
   add("GET", "/api", Body::kNone, "this list of routes", [impl](const Request&, Response&) -> json {
     return {{"routes", impl->route_list}, {"docs", "docs/teach.md"}};
   });
+  add("GET", "/api/constants", Body::kNone, "the world, the gestures and the person's eye: fixed while serving",
+      [](const Request&, Response&) -> json { return TeachConstants(); });
   add("GET", "/api/state", Body::kNone, "everything the page shows", [sp](const Request&, Response& res) -> json {
     // Polling pages ask far more often than the state changes: the session keeps the text.
     SendBody(res, 200, *sp->StateText());
