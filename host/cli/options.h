@@ -79,12 +79,8 @@ struct EngineOptions {
   std::string spread;
   std::string search;
   std::string world;
-  double step_growth = 0.0;
-  double step_shrink = 0.0;
-  double step_min = 0.0;
-  double step_max = 0.0;
-  double region_settle = 0.0;
-  double region_widen = 0.0;
+  double step_growth = 0.0, step_shrink = 0.0, step_min = 0.0, step_max = 0.0;  // the walk's steps
+  double region_settle = 0.0, region_widen = 0.0;                              // the region search
   /// The options AddEngineOptions registered, to tell given ones from the preset's.
   CLI::Option* step_len_option = nullptr;
   CLI::Option* delta_option = nullptr;

@@ -9,7 +9,7 @@ beckon_unity_groups(host_tests ${CMAKE_CURRENT_SOURCE_DIR}
   "cli_model teach dataset experiment streams"
   "cli_words simulated_teacher live plot streams_limits"
   "harden_cli tolerance turtlesim model_store_host fuzz_regression"
-  "cli_live teach_server cli_simulate")
+  "cli_live teach_server cli_simulate cli_options")
 target_link_libraries(host_tests PRIVATE beckon_host doctest::doctest beckon_warnings beckon_sanitizers)
 target_compile_definitions(host_tests PRIVATE
   BECKON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -25,7 +25,10 @@
 #include <thread>
 #include <vector>
 
+#include "beckon/teacher.h"
 #include "datasets/dataset.h"
+#include "people/simulated_teacher.h"
+#include "robot/turtlesim.h"
 #include "ideal_teach_data.h"
 #include "loopback.h"
 #include "temp_dir.h"
@@ -622,4 +625,31 @@ TEST_CASE("teach server: two different Content-Lengths are 400, and a 400 closes
   REQUIRE(c.Send("POST /api/reset HTTP/1.1\r\nHost: " + host +
                  "\r\nContent-Type: application/json\r\nContent-Length: 2\r\nContent-Length: 2\r\n\r\n{}"));
   CHECK(StatusOf(c.Response()) == 200);
+}
+
+TEST_CASE("teach server: GET /api/constants gives the page the world, the gestures and the person's eye") {
+  Server s;
+  const std::string host = "127.0.0.1:" + std::to_string(s.port);
+  Socket c(s.port);
+  REQUIRE(c.Send(Request("GET", "/api/constants", host)));
+  const std::string answer = c.Response();
+  REQUIRE(StatusOf(answer) == 200);
+  const std::size_t body = answer.find("\r\n\r\n");
+  REQUIRE(body != std::string::npos);
+  const nlohmann::json constants = nlohmann::json::parse(answer.substr(body + 4));
+  CHECK(constants == bh::TeachConstants());
+  // The facts themselves, from their homes: turtlesim's world, the core's gestures, the
+  // simulated person's margin and streak; the state's world is the same world.
+  CHECK(constants["world"]["spawn"]["x"].get<double>() == bh::kSpawnX);
+  CHECK(constants["world"]["size"].get<double>() == doctest::Approx(bh::kWorldSize).epsilon(1e-5));
+  REQUIRE(constants["gestures"].size() == beckon::kGestureCount);
+  for (std::size_t g = 0; g < beckon::kGestureCount; ++g) {
+    CHECK(constants["gestures"][g]["key"] == beckon::GestureKey(static_cast<beckon::Gesture>(g)));
+    CHECK(constants["gestures"][g]["title"] == beckon::GestureTitle(static_cast<beckon::Gesture>(g)));
+  }
+  CHECK(constants["person"]["margin"].get<double>() == bh::TeacherConfig{}.margin);
+  CHECK(constants["person"]["streak"].get<int>() == bh::SessionConfig{}.taught_streak);
+  nlohmann::json world = s.session->State()["world"];
+  world.erase("tolerance");
+  CHECK(world == constants["world"]);
 }
