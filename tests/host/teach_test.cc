@@ -113,7 +113,7 @@ TEST_CASE("teach API: the page, its assets and the route list are served") {
   const json routes = Body(s.Get("/api"));
   // The route list is the API's contract (docs/teach.md): exactly these, each with a summary,
   // and every GET among them is served.
-  const std::set<std::string> api = {"GET /api",         "GET /api/state",  "GET /api/model",  "POST /api/gesture",
+  const std::set<std::string> api = {"GET /api",         "GET /api/constants", "GET /api/state",  "GET /api/model",  "POST /api/gesture",
                                      "POST /api/upload", "POST /api/reward", "POST /api/undo",  "POST /api/auto",
                                      "POST /api/save",   "POST /api/load",  "POST /api/reset"};
   std::set<std::string> listed;
