@@ -4,44 +4,35 @@
 
 #include <chrono>
 #include <stdexcept>
+#include <utility>
 
+#include "options.h"
 #include "robot/turtlesim.h"
 
 namespace beckon::cli {
 
 void AddLiveOptions(CLI::App& app, LiveOptions& o) {
   const char* g = "Spotting (docs/algorithm.md, \"Extension: spotting gestures in a stream\")";
-  app.add_option("--spotter", o.spotter,
-                 "follow: either hand against the person's own rest pose and range, decided when the movement ends "
-                 "(the segment is described); extension: one hand's extension against --open / --close, the window "
-                 "centred on the peak, decided when that window is complete (issue 10's)")
-      ->check(CLI::IsMember({"follow", "extension"}))->capture_default_str()->group(g);
-  app.add_option("--lead-frames", o.lead_frames, "follow: frames before a movement's start that its description includes")
-      ->check(CLI::Range(0, 150))->capture_default_str()->group(g);
-  app.add_option("--hold-frames", o.hold_frames, "follow: a movement held still this many frames at its peak has ended")
-      ->check(CLI::Range(1, 150))->capture_default_str()->group(g);
-  app.add_option("--still-frames", o.still_frames, "follow: ... or still this many frames after a fall from its peak")
-      ->check(CLI::Range(1, 150))->capture_default_str()->group(g);
-  app.add_option("--still-speed", o.still_speed, "follow: a hand is still below this speed (torso lengths per second)")
-      ->check(CLI::Range(0.01, 100.0))->capture_default_str()->group(g);
-  app.add_option("--end-share", o.end_share, "follow: ... or once it fell back this share of its rise")
-      ->check(CLI::Range(0.01, 1.0))->capture_default_str()->group(g);
-  app.add_option("--split-share", o.split_share,
-                 "follow: back-to-back repetitions: a fall of this share of the rise and a rise as large again split "
-                 "the movement there (0: never)")
-      ->check(CLI::Range(0.0, 1.0))->capture_default_str()->group(g);
-  app.add_option("--settle-frames", o.settle_frames,
-                 "follow: a movement that ended by falling back is decided this many frames later (0: at once)")
-      ->check(CLI::Range(0, 150))->capture_default_str()->group(g);
-  app.add_option("--open", o.open, "extension: a movement starts when the hand is this many torso lengths from the hip centre")
-      ->check(CLI::Range(0.01, 10.0))->capture_default_str()->group(g);
-  app.add_option("--close", o.close, "... and ends below this many (hysteresis; <= --open)")
-      ->check(CLI::Range(0.01, 10.0))->capture_default_str()->group(g);
-  app.add_option("--smooth", o.smooth, "frames the extension is averaged over")->check(CLI::Range(1, 32))->capture_default_str()->group(g);
-  app.add_option("--min-frames", o.min_frames, "movements shorter than this are ignored")->check(CLI::Range(8, 150))->capture_default_str()->group(g);
-  app.add_option("--max-frames", o.max_frames, "movements longer than this are split")->check(CLI::Range(8, 150))->capture_default_str()->group(g);
-  app.add_option("--centre", o.centre, "window centre: the movement's peak or its midpoint")
-      ->check(CLI::IsMember({"peak", "midpoint"}))->capture_default_str()->group(g);
+  AddChoice(app, options::kSpotterOption, o.spotter)->capture_default_str()->group(g);
+  using Frames = std::pair<const options::Number*, int*>;
+  using Real = std::pair<const options::Number*, double*>;
+  for (const Frames& row : {Frames{&options::kLeadFrames, &o.lead_frames}, Frames{&options::kHoldFrames, &o.hold_frames},
+                            Frames{&options::kStillFrames, &o.still_frames}}) {
+    AddNumber(app, *row.first, *row.second)->capture_default_str()->group(g);
+  }
+  for (const Real& row : {Real{&options::kStillSpeed, &o.still_speed}, Real{&options::kEndShare, &o.end_share},
+                          Real{&options::kSplitShare, &o.split_share}}) {
+    AddNumber(app, *row.first, *row.second)->capture_default_str()->group(g);
+  }
+  AddNumber(app, options::kSettleFrames, o.settle_frames)->capture_default_str()->group(g);
+  for (const Real& row : {Real{&options::kOpen, &o.open}, Real{&options::kClose, &o.close}}) {
+    AddNumber(app, *row.first, *row.second)->capture_default_str()->group(g);
+  }
+  for (const Frames& row : {Frames{&options::kSmooth, &o.smooth}, Frames{&options::kMinFrames, &o.min_frames},
+                            Frames{&options::kMaxFrames, &o.max_frames}}) {
+    AddNumber(app, *row.first, *row.second)->capture_default_str()->group(g);
+  }
+  AddChoice(app, options::kCentreOption, o.centre)->capture_default_str()->group(g);
   const char* r = "Rejection";
   app.add_option("--reject-quantile", o.reject_quantile,
                  "threshold = this quantile of the training windows' nearest-node distances ...")
@@ -82,8 +73,8 @@ SpotterConfig MakeSpotterConfig(const LiveOptions& o) {
   c.smooth_frames = static_cast<std::uint16_t>(o.smooth);
   c.min_frames = static_cast<std::uint16_t>(o.min_frames);
   c.max_frames = static_cast<std::uint16_t>(o.max_frames);
-  c.centre = o.centre == "midpoint" ? SpotCentre::kMidpoint : SpotCentre::kPeak;
-  c.mode = o.spotter == "extension" ? SpotMode::kExtension : SpotMode::kFollow;
+  c.centre = ParseChoice(options::kCentre, o.centre);
+  c.mode = ParseChoice(options::kSpotter, o.spotter);
   c.lead_frames = static_cast<std::uint16_t>(o.lead_frames);
   c.hold_frames = static_cast<std::uint16_t>(o.hold_frames);
   c.still_frames = static_cast<std::uint16_t>(o.still_frames);
