@@ -13,6 +13,7 @@ set(BECKON_CORE_SOURCES
   src/learner/region.cc
   src/learner/walk.cc
   src/learner/spread.cc
+  src/learner/share.cc
   src/models.cc
   src/teacher.cc
   src/engine.cc
@@ -41,7 +42,7 @@ endif()
 # engine is the paper's. A config or model image needing a feature left out is refused
 # (Status::kUnsupportedFeature). beckon_core_variant() below builds further libraries with
 # their own feature sets in the same build (tools/size: the "paper" and "teach" images).
-set(BECKON_FEATURES STATISTICS MONOTONE STEPS ALTERNATE REGION SHOWN WALK ADOPT TAUGHT NEAREST PERONA_MALIK FOLLOW
+set(BECKON_FEATURES STATISTICS MONOTONE STEPS ALTERNATE REGION SHOWN WALK ADOPT TAUGHT NEAREST PERONA_MALIK FOLLOW SHARE
   CACHE INTERNAL "the features beyond the paper, each a BECKON_WITH_<FEATURE> switch")
 set(BECKON_FEATURE_HELP_STATISTICS "the statistics descriptor (--descriptor statistics)")
 set(BECKON_FEATURE_HELP_MONOTONE "the monotone rule (--rule monotone)")
@@ -54,6 +55,7 @@ set(BECKON_FEATURE_HELP_ADOPT "spread from the GNG cluster (--spread neighbours,
 set(BECKON_FEATURE_HELP_TAUGHT "spread of what was taught (--spread taught)")
 set(BECKON_FEATURE_HELP_NEAREST "--spread nearest (needs STATISTICS and TAUGHT)")
 set(BECKON_FEATURE_HELP_PERONA_MALIK "the Perona-Malik evolution of the paper's descriptor (--evolution pm)")
+set(BECKON_FEATURE_HELP_SHARE "--spread shared (needs NEAREST)")
 set(BECKON_FEATURE_HELP_FOLLOW "the person spotter (SpotMode::kFollow, spot --spotter follow; a spotter setting, in no model image)")
 foreach(feature IN LISTS BECKON_FEATURES)
   option(BECKON_WITH_${feature} "compile in ${BECKON_FEATURE_HELP_${feature}}" ON)

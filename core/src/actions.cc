@@ -38,7 +38,7 @@ Status LearnerConfig::Validate() const {
   bool ok = step_len > 0.0F && Within(step_len, 0.0F, 10.0F) && Within(delta_max_rad, 0.0F, kPi);
   ok = ok && AtMost(radius, Radius::kLarge) && AtMost(init_heading, InitHeading::kRandom);
   for (std::uint8_t k : knn_k) ok = ok && k >= 1U && k <= kMaxK;
-  ok = ok && AtMost(rule, UpdateRule::kMonotone) && AtMost(spread, Spread::kNearest) &&
+  ok = ok && AtMost(rule, UpdateRule::kMonotone) && AtMost(spread, Spread::kShared) &&
        AtMost(search, HeadingSearch::kRegion) && AtMost(medium, MediumRule::kAllWithin);
   ok = ok && Within(step_growth, 1.0F, 4.0F) && Within(step_shrink, 0.05F, 1.0F);
   ok = ok && step_min > 0.0F && step_min <= step_len && Within(step_max, step_len, 10.0F);
@@ -79,6 +79,7 @@ const char* SpreadName(Spread s) {
     case Spread::kComponent: return "component";
     case Spread::kTaught: return "taught";
     case Spread::kNearest: return "nearest";
+    case Spread::kShared: return "shared";
   }
   return "?";
 }
@@ -114,6 +115,7 @@ const char* FeatureName(Feature f) {
     case Feature::kTaught: return "taught";
     case Feature::kNearest: return "nearest";
     case Feature::kPeronaMalik: return "perona-malik";
+    case Feature::kShare: return "share";
   }
   return "?";
 }

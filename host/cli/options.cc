@@ -43,7 +43,8 @@ void AddEngineOptions(CLI::App& app, EngineOptions& o, const std::string& preset
                  "from its GNG cluster, once), taught (every taught action, nearest first, once per world cell), nearest "
                  "(taught's adoption, and a decision continues the newest search among the 8 nodes nearest to the "
                  "performance rather than among the GNG neighbours: under --descriptor statistics a gesture's nodes "
-                 "search as one)")
+                 "search as one), shared (nearest's walk with taught's adoption, and a refused adoption is refused for "
+                 "the 16 nodes nearest to the performance too)")
       ->check(CLI::IsMember(Names(kSpreads, SpreadName)))->group(g);
   app.add_option("--search", o.search, "how a node searches for its action: after a bad answer turn the heading by random "
                  "(theta + U(-d, d)) or alternate (+d, -d, +2d, -2d, ...); or region: every answer cuts the box of the world "

@@ -33,6 +33,9 @@ TEST_CASE("features: the paper's config needs none; each unit's config names its
   l.spread = Spread::kNearest;
   CHECK(RequiredFeatures(l) ==
         (B(Feature::kWalk) | B(Feature::kTaught) | B(Feature::kNearest) | B(Feature::kStatistics)));
+  l.spread = Spread::kShared;
+  CHECK(RequiredFeatures(l) ==
+        (B(Feature::kWalk) | B(Feature::kTaught) | B(Feature::kNearest) | B(Feature::kStatistics) | B(Feature::kShare)));
   l = LearnerConfig{};
   l.step_shrink = 0.5F;  // one factor is enough
   CHECK(RequiredFeatures(l) == B(Feature::kSteps));

@@ -326,6 +326,81 @@ TEST_CASE("taught: the GNG offers the trained node nearest to the input, anywher
   CHECK(d.branch != Branch::kAdopt);
 }
 
+#if BECKON_WITH_SHARE
+TEST_CASE("shared: a refused adoption is refused for the given nearest nodes too, not for a done one") {
+  LearnerConfig c = FewRewardsLearner();
+  c.spread = Spread::kShared;
+  Rng rng(1);
+  ActionTable<4> t = WithNodeOneTrained(c, rng);
+  const std::uint16_t cell = static_cast<std::uint16_t>(1U << actions::TaughtCell(t.pose(1), c));
+  actions::ClusterHint hint;
+  hint.adopt = 1;
+  const Decision d = ProposeAlone(t, 0, c, rng, hint);
+  REQUIRE(d.branch == Branch::kAdopt);
+  const NodeIndex near[] = {0, 2, 1};  // entry 3 is not among the nearest
+  // Only a "bad" to an adoption under kShared is shared: a "good", or kTaught, leaves the others.
+  actions::ShareRefusal(t.view(), d, Reward::kGood, near, 3, c);
+  LearnerConfig taught = c;
+  taught.spread = Spread::kTaught;
+  actions::ShareRefusal(t.view(), d, Reward::kBad, near, 3, taught);
+  Decision walked = d;
+  walked.branch = Branch::kExtend;
+  actions::ShareRefusal(t.view(), walked, Reward::kBad, near, 3, c);
+  for (std::size_t i = 0; i < 4; ++i) CHECK(t.tried(i) == 0U);
+  actions::ShareRefusal(t.view(), d, Reward::kBad, near, 3, c);
+  actions::Commit(t.view(), d, Reward::kBad, c);
+  CHECK(t.tried(0) == cell);
+  CHECK(t.tried(2) == cell);
+  CHECK(t.tried(1) == 0U);  // done: nothing to refuse
+  CHECK(t.tried(3) == 0U);  // not among the nearest
+  CHECK(t.pose(2).x == 0.0F);  // the rest of entry 2 is untouched
+  CHECK(t.reward(2) == Reward::kUnset);
+}
+
+TEST_CASE("shared: in the GNG, a node near the one that refused is not offered that action; under taught it is") {
+  for (const Spread spread : {Spread::kShared, Spread::kTaught}) {
+    CAPTURE(SpreadName(spread));
+    GngModel<8> m;
+    LearnerConfig c = FewRewardsLearner();
+    c.spread = spread;
+    GngConfig g;
+    g.lambda = 2;  // one insertion in pretraining: three nodes
+    Rng rng(3);
+    REQUIRE(m.Init(g, c, rng) == Status::kOk);
+    Descriptor a = Descriptor::Zero();
+    Descriptor b = Descriptor::Zero();
+    b[0] = 1.0F;
+    for (const Descriptor* x : {&a, &b, &a, &b}) REQUIRE(m.Pretrain(*x, c, rng) == Status::kOk);
+    REQUIRE(m.size() == 3);
+    NodeIndex nodes[3];
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < 8; ++i) {
+      if (m.alive(i)) nodes[n++] = static_cast<NodeIndex>(i);
+    }
+    // Teach the first node by hand, at its own weight.
+    const Descriptor x0 = m.gng().weight(nodes[0]);
+    Decision d;
+    REQUIRE(m.Propose(x0, c, rng, &d) == Status::kOk);
+    REQUIRE(d.node == nodes[0]);
+    d.action = Pose{3.0F, 4.0F, 0.9F};
+    m.Commit(x0, d, Reward::kDone, c, rng);
+    REQUIRE(m.actions().trained(nodes[0]));
+    // The second node is offered the first one's action (both spreads) and refuses it.
+    const Descriptor x1 = m.gng().weight(nodes[1]);
+    REQUIRE(m.Propose(x1, c, rng, &d) == Status::kOk);
+    REQUIRE(d.node == nodes[1]);
+    CHECK(d.branch == Branch::kAdopt);
+    CHECK(d.source == nodes[0]);
+    m.Commit(x1, d, Reward::kBad, c, rng);
+    // The third: among the 16 nearest of the refusal's input, so kShared does not offer it again.
+    const Descriptor x2 = m.gng().weight(nodes[2]);
+    REQUIRE(m.Propose(x2, c, rng, &d) == Status::kOk);
+    REQUIRE(d.node == nodes[2]);
+    CHECK((d.branch == Branch::kAdopt) == (spread == Spread::kTaught));
+  }
+}
+#endif
+
 LearnerConfig RegionSearch() {
   LearnerConfig c = FewRewardsLearner();
   c.search = HeadingSearch::kRegion;

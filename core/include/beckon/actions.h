@@ -84,11 +84,20 @@ enum class Spread : std::uint8_t {
   /// nearest to the input in descriptor space, not among the GNG neighbours of s: under a
   /// descriptor that separates gestures, one gesture's nodes then search as one.
   kNearest,
+  /// kNearest's walk (the newest among the kFollowNearest nodes nearest to the input) with
+  /// kTaught's adoption (every taught node, nearest to the input first), and a refused
+  /// adoption is shared: the untrained among those nearest nodes never try that cell either
+  /// (learner/share.cc). One gesture's nodes then search, and refuse, as one.
+  kShared,
 };
 /// kNearest: how many of the nodes nearest to the input may carry the walk a decision follows.
 inline constexpr std::size_t kFollowNearest = 16;
-/// Whether spread s adopts taught actions, each cell once (kTaught and kNearest).
-constexpr bool AdoptsTaught(Spread s) { return s == Spread::kTaught || (BECKON_WITH_NEAREST && s == Spread::kNearest); }
+/// Whether spread s adopts taught actions, each cell once (kTaught, kNearest and kShared).
+constexpr bool AdoptsTaught(Spread s) {
+  return s == Spread::kTaught || (BECKON_WITH_NEAREST && s == Spread::kNearest) || (BECKON_WITH_SHARE && s == Spread::kShared);
+}
+/// Whether spread s follows the walk of the nodes nearest to the input (kNearest, kShared).
+constexpr bool FollowsNearest(Spread s) { return s == Spread::kNearest || s == Spread::kShared; }
 
 /// The heading of the negative branch.
 enum class HeadingSearch : std::uint8_t {
@@ -167,8 +176,9 @@ constexpr FeatureSet RequiredFeatures(const LearnerConfig& l) {
   if (l.search == HeadingSearch::kRegion) f |= Bit(Feature::kRegion);
   if (l.spread != Spread::kNone) f |= Bit(Feature::kWalk);
   if (l.spread == Spread::kNeighbours || l.spread == Spread::kComponent) f |= Bit(Feature::kAdopt);
-  if (l.spread == Spread::kTaught || l.spread == Spread::kNearest) f |= Bit(Feature::kTaught);
-  if (l.spread == Spread::kNearest) f |= Bit(Feature::kNearest) | Bit(Feature::kStatistics);
+  if (l.spread == Spread::kTaught || FollowsNearest(l.spread)) f |= Bit(Feature::kTaught);
+  if (FollowsNearest(l.spread)) f |= Bit(Feature::kNearest) | Bit(Feature::kStatistics);
+  if (l.spread == Spread::kShared) f |= Bit(Feature::kShare);
   if (l.search == HeadingSearch::kRegion && l.spread != Spread::kNone) f |= Bit(Feature::kShown);
   return static_cast<FeatureSet>(f);
 }
@@ -239,10 +249,10 @@ static_assert(sizeof(Decision) == 36, "Decision has no implicit padding");
 
 /// "trained", "extend", "correct", "adopt".
 const char* BranchName(Branch b);
-/// "none", "neighbours", "component", "taught", "nearest" (the names `--spread` takes).
+/// "none", "neighbours", "component", "taught", "nearest", "shared" (the names `--spread` takes).
 const char* SpreadName(Spread s);
 inline constexpr Spread kSpreads[] = {Spread::kNone, Spread::kNeighbours, Spread::kComponent, Spread::kTaught,
-                                      Spread::kNearest};
+                                      Spread::kNearest, Spread::kShared};
 /// "random", "alternate", "region" (the names `--search` takes).
 const char* HeadingSearchName(HeadingSearch s);
 inline constexpr HeadingSearch kHeadingSearches[] = {HeadingSearch::kRandom, HeadingSearch::kAlternate, HeadingSearch::kRegion};

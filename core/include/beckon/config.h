@@ -60,6 +60,10 @@
 #define BECKON_WITH_NEAREST (BECKON_WITH_STATISTICS && BECKON_WITH_TAUGHT)  // Spread::kNearest
 #endif
 
+#ifndef BECKON_WITH_SHARE
+#define BECKON_WITH_SHARE BECKON_WITH_NEAREST  // Spread::kShared
+#endif
+
 namespace beckon {
 
 inline constexpr std::size_t kMaxNodes = BECKON_MAX_NODES;
@@ -78,6 +82,8 @@ static_assert(!(BECKON_WITH_ADOPT || BECKON_WITH_TAUGHT) || BECKON_WITH_WALK,
               "every spread continues its cluster's walk: BECKON_WITH_ADOPT and BECKON_WITH_TAUGHT need BECKON_WITH_WALK");
 static_assert(!BECKON_WITH_NEAREST || (BECKON_WITH_TAUGHT && BECKON_WITH_STATISTICS),
               "Spread::kNearest adopts as kTaught does, in the statistics descriptor's space: it needs both");
+static_assert(!BECKON_WITH_SHARE || BECKON_WITH_NEAREST,
+              "Spread::kShared follows the walk of the nodes nearest to the input as kNearest does: it needs it");
 static_assert(kWindowFrames >= 8, "the window must hold the smoothing kernel and peak margins");
 
 }  // namespace beckon

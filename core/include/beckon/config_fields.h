@@ -41,7 +41,7 @@
 /// The fields version 2 added (image::Layout::has_step).
 #define BECKON_CONFIG_FIELDS_V2(X)                       \
   X(learner.rule, UpdateRule::kMonotone)                 \
-  X(learner.spread, Spread::kNearest)                    \
+  X(learner.spread, Spread::kShared)                     \
   X(learner.search, HeadingSearch::kRegion)              \
   X(learner.step_growth, 0)                              \
   X(learner.step_shrink, 0)                              \

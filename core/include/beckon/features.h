@@ -25,8 +25,9 @@ enum class Feature : std::uint16_t {
   kTaught = 1U << 8,      ///< Spread::kTaught (and kNearest)
   kNearest = 1U << 9,     ///< Spread::kNearest
   kPeronaMalik = 1U << 10,  ///< Evolution::kPeronaMalik (the descriptor's other reading of spec §1)
+  kShare = 1U << 11,        ///< Spread::kShared (learner/share.cc)
 };
-inline constexpr unsigned kFeatureCount = 11;
+inline constexpr unsigned kFeatureCount = 12;
 
 /// A set of features, one bit each.
 using FeatureSet = std::uint16_t;
@@ -39,10 +40,10 @@ inline constexpr FeatureSet kCompiledFeatures = static_cast<FeatureSet>(
     (BECKON_WITH_REGION ? Bit(Feature::kRegion) : 0U) | (BECKON_WITH_SHOWN ? Bit(Feature::kShown) : 0U) |
     (BECKON_WITH_WALK ? Bit(Feature::kWalk) : 0U) | (BECKON_WITH_ADOPT ? Bit(Feature::kAdopt) : 0U) |
     (BECKON_WITH_TAUGHT ? Bit(Feature::kTaught) : 0U) | (BECKON_WITH_NEAREST ? Bit(Feature::kNearest) : 0U) |
-    (BECKON_WITH_PERONA_MALIK ? Bit(Feature::kPeronaMalik) : 0U));
+    (BECKON_WITH_PERONA_MALIK ? Bit(Feature::kPeronaMalik) : 0U) | (BECKON_WITH_SHARE ? Bit(Feature::kShare) : 0U));
 
 /// "statistics", "monotone", "steps", "alternate", "region", "shown", "walk", "adopt",
-/// "taught", "nearest", "perona-malik" (the CMake option of each is BECKON_WITH_ and the name
+/// "taught", "nearest", "perona-malik", "share" (the CMake option of each is BECKON_WITH_ and the name
 /// in capitals, '-' as '_').
 const char* FeatureName(Feature f);
 

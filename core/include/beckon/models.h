@@ -81,6 +81,13 @@ class GngModel {
 #if BECKON_WITH_NEAREST
     if (learner.spread == Spread::kNearest) return Near(xi, s, learner);  // no walk over the edges
 #endif
+#if BECKON_WITH_SHARE
+    if (learner.spread == Spread::kShared) {  // kNearest's walk, kTaught's adoption
+      actions::ClusterHint hint = Near(xi, s, learner);
+      hint.adopt = NearestTaught(xi, s, learner);
+      return hint;
+    }
+#endif
     actions::ClusterHint hint = Cluster(s, learner.spread == Spread::kComponent ? kCapacity : 1U);
 #if BECKON_WITH_TAUGHT
     if (AdoptsTaught(learner.spread)) hint.adopt = NearestTaught(xi, s, learner);
@@ -136,11 +143,9 @@ class GngModel {
 #endif  // BECKON_WITH_WALK
 
 #if BECKON_WITH_NEAREST
-  // kNearest: of the kFollowNearest alive nodes nearest to xi (ties: the lower slot), the
-  // nearest trained one whose action's cell s has not tried, and the untrained one with the
-  // newest stamp (none if no such node was ever answered).
-  actions::ClusterHint Near(const Descriptor& xi, NodeIndex s, const LearnerConfig& learner) const {
-    NodeIndex near[kFollowNearest];
+  // The kFollowNearest alive nodes nearest to xi into near, nearest first (ties: the lower
+  // slot); how many (fewer when fewer are alive).
+  std::size_t NearestNodes(const Descriptor& xi, NodeIndex* near) const {
     float near_d[kFollowNearest];
     std::size_t n = 0;
     for (std::size_t j = 0; j < kCapacity; ++j) {
@@ -155,6 +160,15 @@ class GngModel {
       near[k] = static_cast<NodeIndex>(j);
       near_d[k] = d;
     }
+    return n;
+  }
+
+  // kNearest: of the kFollowNearest alive nodes nearest to xi (ties: the lower slot), the
+  // nearest trained one whose action's cell s has not tried, and the untrained one with the
+  // newest stamp (none if no such node was ever answered).
+  actions::ClusterHint Near(const Descriptor& xi, NodeIndex s, const LearnerConfig& learner) const {
+    NodeIndex near[kFollowNearest];
+    const std::size_t n = NearestNodes(xi, near);
     actions::ClusterHint hint;
     for (std::size_t k = 0; k < n; ++k) {
       const NodeIndex j = near[k];
@@ -191,6 +205,12 @@ class GngModel {
 
  public:
   void Commit(const Descriptor& xi, const Decision& d, Reward r, const LearnerConfig& learner, Rng& rng) {
+#if BECKON_WITH_SHARE
+    if (learner.spread == Spread::kShared) {  // on the network the decision was made on
+      NodeIndex near[kFollowNearest];
+      actions::ShareRefusal(actions_.view(), d, r, near, NearestNodes(xi, near), learner);
+    }
+#endif
     actions::Commit(actions_.view(), d, r, learner);
     if (nearest_.s2 != kNoNode) Adapt(xi, nearest_, learner, rng);
     nearest_ = Nearest{};

@@ -131,7 +131,7 @@ inline void Remember(const ActionView& v, const Decision& d, Reward r) {
 namespace walk {
 /// Whether s continues the walk of `follow` (spread on; follow answered, untrained, newer than s).
 bool Follows(const ActionView& v, NodeIndex s, NodeIndex follow, const LearnerConfig& config);
-/// Stamps the node whose walk a reward moved on (an improvement; under kNearest any answer).
+/// Stamps the node whose walk a reward moved on (an improvement; under kNearest and kShared any answer).
 void Stamp(const ActionView& v, NodeIndex node, Reward r, const LearnerConfig& config);
 }  // namespace walk
 #endif

@@ -16,11 +16,11 @@ bool Follows(const ActionView& v, NodeIndex s, NodeIndex follow, const LearnerCo
          v.reward[follow] != Reward::kUnset && v.stamp[follow] != 0U && v.stamp[follow] > v.stamp[s];
 }
 
-// A stamp marks the walk a cluster follows: an improvement, and under kNearest any answer (a
+// A stamp marks the walk a cluster follows: an improvement, and under kNearest and kShared any answer (a
 // "bad" cuts the region too; the next performance of the gesture goes on from it).
 void Stamp(const ActionView& v, NodeIndex node, Reward r, const LearnerConfig& config) {
 #if BECKON_WITH_NEAREST
-  const bool stamps = r != Reward::kBad || config.spread == Spread::kNearest;
+  const bool stamps = r != Reward::kBad || FollowsNearest(config.spread);
 #else
   (void)config;
   const bool stamps = r != Reward::kBad;

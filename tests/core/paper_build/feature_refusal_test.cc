@@ -37,7 +37,7 @@ TEST_CASE("paper build: the paper's config is fine, every feature's config is un
   l.search = HeadingSearch::kRegion;
   l.world_half_extent = kTurtlesimHalfExtent;
   CHECK(unsupported(l));
-  for (Spread s : {Spread::kNeighbours, Spread::kComponent, Spread::kTaught, Spread::kNearest}) {
+  for (Spread s : {Spread::kNeighbours, Spread::kComponent, Spread::kTaught, Spread::kNearest, Spread::kShared}) {
     l = LearnerConfig{};
     l.spread = s;
     CHECK(unsupported(l));

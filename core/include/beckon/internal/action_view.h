@@ -92,6 +92,13 @@ namespace actions {
 unsigned TaughtCell(const Pose& action, const LearnerConfig& config);
 #endif
 
+#if BECKON_WITH_SHARE
+/// [share] After the answer r to decision d: a refused adoption under Spread::kShared marks its
+/// cell tried for every entry of near[0..count) not done (share.cc); else nothing.
+void ShareRefusal(const ActionView& v, const Decision& d, Reward r, const NodeIndex* near, std::size_t count,
+                  const LearnerConfig& config);
+#endif
+
 /// Resets entry i to the Algorithm 2 start: (0, 0, theta0), reward unset.
 void ResetEntry(const ActionView& v, std::size_t i, const LearnerConfig& config, Rng& rng);
 
