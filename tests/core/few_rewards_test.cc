@@ -488,7 +488,8 @@ TEST_CASE("region: with the goal teacher the goal never leaves the box, every go
 
 TEST_CASE("region: a settled box whose centre is not done grows around it, contradicting answers give the world back") {
   ActionTable<4> t;
-  const LearnerConfig c = RegionSearch();
+  LearnerConfig c = RegionSearch();
+  c.region_widen = kDefaultRegionWiden;  // a box smaller than the world (the preset's is wider)
   Rng rng(3);
   actions::ResetEntry(t.view(), 0, c, rng);
   const Goal goal{2.0F, -1.0F, 0.0F};
@@ -523,6 +524,48 @@ TEST_CASE("region: a settled box whose centre is not done grows around it, contr
   actions::Commit(u.view(), back, Reward::kGood, c);  // ... and at x >= 2.5
   CHECK(u.region(0).x_lo == kWholeWorld.x_lo);
   CHECK(u.region(0).x_hi == kWholeWorld.x_hi);
+}
+
+TEST_CASE("region: under the few-rewards preset a box settled away from the goal gives the whole world back") {
+  const LearnerConfig c = FewRewardsLearner();
+  ActionTable<4> t;
+  Rng rng(3);
+  actions::ResetEntry(t.view(), 0, c, rng);
+  // Every answer as if the goal were at (-3, -3): the box settles there, and the goal at (4, 4.5)
+  // is cut off (a person who got one answer wrong, many times over).
+  const Goal wrong{-3.0F, -3.0F, 0.0F};
+  const Goal goal{4.0F, 4.5F, 0.0F};
+  Decision d;
+  bool settled = false;
+  for (int k = 0; k < 60 && !settled; ++k) {
+    d = ProposeAlone(t, 0, c, rng);
+    const Box before = BoxOf(t, 0, c);
+    settled = before.x_hi - before.x_lo <= c.region_settle && before.y_hi - before.y_lo <= c.region_settle;
+    actions::Commit(t.view(), d, GoalReward(d, wrong, 1e-6F), c);  // the centre is never "done"
+  }
+  REQUIRE(settled);
+  // The box is the whole world again: the true goal and every corner lie in it.
+  const Box widened = BoxOf(t, 0, c);
+  const float h = c.world_half_extent;
+  CHECK(Holds(widened, goal.x, goal.y));
+  CHECK(Holds(widened, -h, -h));
+  CHECK(Holds(widened, h, h));
+  CHECK(Holds(widened, -h, h));
+  CHECK(Holds(widened, h, -h));
+  // The default widening keeps a box of 3.2 units around the settled centre: the goal stays out.
+  LearnerConfig narrow = c;
+  narrow.region_widen = kDefaultRegionWiden;
+  ActionTable<4> u;
+  actions::ResetEntry(u.view(), 0, narrow, rng);
+  settled = false;
+  for (int k = 0; k < 60 && !settled; ++k) {
+    d = ProposeAlone(u, 0, narrow, rng);
+    const Box before = BoxOf(u, 0, narrow);
+    settled = before.x_hi - before.x_lo <= narrow.region_settle && before.y_hi - before.y_lo <= narrow.region_settle;
+    actions::Commit(u.view(), d, GoalReward(d, wrong, 1e-6F), narrow);
+  }
+  REQUIRE(settled);
+  CHECK_FALSE(Holds(BoxOf(u, 0, narrow), goal.x, goal.y));
 }
 
 TEST_CASE("region: any answers keep the box inside the world and the actions finite, it needs a world") {

@@ -86,7 +86,8 @@ enum class Spread : std::uint8_t {
   kNearest,
   /// kNearest's walk (the newest among the kFollowNearest nodes nearest to the input) with
   /// kTaught's adoption (every taught node, nearest to the input first), and a refused
-  /// adoption is shared: the untrained among those nearest nodes never try that cell either
+  /// adoption is shared: the untrained among those nearest nodes that lie nearer to the input
+  /// than to the refused node never try that cell either
   /// (learner/share.cc). One gesture's nodes then search, and refuse, as one.
   kShared,
 };
@@ -112,6 +113,10 @@ inline constexpr float kDefaultDeltaMaxRad = 0.6981317F;  ///< 40 degrees
 inline constexpr float kDefaultStepMax = 10.0F;
 inline constexpr float kDefaultRegionSettle = 0.2F;
 inline constexpr float kDefaultRegionWiden = 16.0F;
+/// The few-rewards preset's region_widen: 64 x 0.2 units is wider than turtlesim's world, so a
+/// settled box whose centre is not done gives the whole world back (a wrong answer that cut the
+/// goal off costs a new search, not a slow climb out of a box of 3.2 units; docs/results.md).
+inline constexpr float kFewRewardsRegionWiden = 64.0F;
 
 struct LearnerConfig {
   // --- the paper's learner (spec §3-§4) ---------------------------------------------------
@@ -193,8 +198,9 @@ inline constexpr float kTurtlesimHalfExtent = 5.544445F;
 
 /// The few-rewards preset (`beckon teach`'s default; docs/results.md measures it): the monotone
 /// rule, spread of what was taught (kTaught) and of the walks of GNG neighbours, the region
-/// search (kRegion, first moves of half a 1-unit step, none shorter than 2 x 0.05) inside
-/// turtlesim's world, and a trained node that misses learns again. Radius and knn_k are the
+/// search (kRegion, first moves of half a 1-unit step, none shorter than 2 x 0.05; a settled box
+/// not done widens to the whole world) inside turtlesim's world, and a trained node that misses
+/// learns again. Radius and knn_k are the
 /// defaults. Features: monotone, taught, walk, region, shown.
 constexpr LearnerConfig FewRewardsLearner() {
   LearnerConfig l;
@@ -204,6 +210,7 @@ constexpr LearnerConfig FewRewardsLearner() {
   l.step_len = 1.0F;
   l.step_min = 0.05F;
   l.world_half_extent = kTurtlesimHalfExtent;
+  l.region_widen = kFewRewardsRegionWiden;
   l.retrain_on_miss = true;
   return l;
 }
@@ -211,7 +218,8 @@ constexpr LearnerConfig FewRewardsLearner() {
 /// The walk the few-rewards preset's region search replaced, for a heading search (`--preset
 /// few-rewards --search alternate`: the alternating search in 90 degree turns): steps from 1
 /// unit x1.5 after a +1 and x0.5 after a -1 within [0.05, 4], delta_max 90 degrees. Sets the
-/// walk's fields, not the search. Features: steps besides l's.
+/// walk's fields, not the search, and the region search's widening back to its default (a walk
+/// has no box). Features: steps besides l's.
 constexpr LearnerConfig WithFewRewardsWalk(LearnerConfig l) {
   l.delta_max_rad = 1.5707964F;
   l.step_len = 1.0F;
@@ -219,6 +227,7 @@ constexpr LearnerConfig WithFewRewardsWalk(LearnerConfig l) {
   l.step_shrink = 0.5F;
   l.step_min = 0.05F;
   l.step_max = 4.0F;
+  l.region_widen = kDefaultRegionWiden;
   return l;
 }
 

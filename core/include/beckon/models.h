@@ -163,6 +163,19 @@ class GngModel {
     return n;
   }
 
+  // Keeps of near[0..n) the nodes nearer to xi than to node `from` (in order; how many): a refusal
+  // says the input is not `from`'s gesture, and a node on `from`'s side is likely of it.
+  std::size_t OnInputSide(const Descriptor& xi, NodeIndex from, NodeIndex* near, std::size_t n) const {
+    if (from >= kCapacity) return n;
+    const Descriptor wf = gng_.weight(from);
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const Descriptor w = gng_.weight(near[k]);
+      if ((w - xi).squaredNorm() < (w - wf).squaredNorm()) near[kept++] = near[k];
+    }
+    return kept;
+  }
+
   // kNearest: of the kFollowNearest alive nodes nearest to xi (ties: the lower slot), the
   // nearest trained one whose action's cell s has not tried, and the untrained one with the
   // newest stamp (none if no such node was ever answered).
@@ -208,7 +221,8 @@ class GngModel {
 #if BECKON_WITH_SHARE
     if (learner.spread == Spread::kShared) {  // on the network the decision was made on
       NodeIndex near[kFollowNearest];
-      actions::ShareRefusal(actions_.view(), d, r, near, NearestNodes(xi, near), learner);
+      const std::size_t n = OnInputSide(xi, d.source, near, NearestNodes(xi, near));
+      actions::ShareRefusal(actions_.view(), d, r, near, n, learner);
     }
 #endif
     actions::Commit(actions_.view(), d, r, learner);
