@@ -372,12 +372,20 @@ TEST_CASE("shared: in the GNG, a node near the one that refused is not offered t
     b[0] = 1.0F;
     for (const Descriptor* x : {&a, &b, &a, &b}) REQUIRE(m.Pretrain(*x, c, rng) == Status::kOk);
     REQUIRE(m.size() == 3);
+    // The three nodes along the line from a to b, by their first component: ends and middle.
     NodeIndex nodes[3];
     std::size_t n = 0;
     for (std::size_t i = 0; i < 8; ++i) {
       if (m.alive(i)) nodes[n++] = static_cast<NodeIndex>(i);
     }
-    // Teach the first node by hand, at its own weight.
+    for (std::size_t i = 1; i < 3; ++i) {
+      for (std::size_t k = i; k > 0 && m.gng().weight(nodes[k])[0] < m.gng().weight(nodes[k - 1])[0]; --k) {
+        const NodeIndex t = nodes[k];
+        nodes[k] = nodes[k - 1];
+        nodes[k - 1] = t;
+      }
+    }
+    // Teach the end at a by hand, at its own weight.
     const Descriptor x0 = m.gng().weight(nodes[0]);
     Decision d;
     REQUIRE(m.Propose(x0, c, rng, &d) == Status::kOk);
@@ -385,14 +393,15 @@ TEST_CASE("shared: in the GNG, a node near the one that refused is not offered t
     d.action = Pose{3.0F, 4.0F, 0.9F};
     m.Commit(x0, d, Reward::kDone, c, rng);
     REQUIRE(m.actions().trained(nodes[0]));
-    // The second node is offered the first one's action (both spreads) and refuses it.
+    // The middle node is offered that action (both spreads) and refuses it.
     const Descriptor x1 = m.gng().weight(nodes[1]);
     REQUIRE(m.Propose(x1, c, rng, &d) == Status::kOk);
     REQUIRE(d.node == nodes[1]);
     CHECK(d.branch == Branch::kAdopt);
     CHECK(d.source == nodes[0]);
     m.Commit(x1, d, Reward::kBad, c, rng);
-    // The third: among the 16 nearest of the refusal's input, so kShared does not offer it again.
+    // The end at b: among the 16 nearest of the refusal's input and nearer to it than to the
+    // refused node, so kShared does not offer that action again.
     const Descriptor x2 = m.gng().weight(nodes[2]);
     REQUIRE(m.Propose(x2, c, rng, &d) == Status::kOk);
     REQUIRE(d.node == nodes[2]);
@@ -526,15 +535,15 @@ TEST_CASE("region: a settled box whose centre is not done grows around it, contr
   CHECK(u.region(0).x_hi == kWholeWorld.x_hi);
 }
 
-TEST_CASE("region: under the few-rewards preset a box settled away from the goal gives the whole world back") {
+TEST_CASE("region: under the few-rewards preset a box settled away from the goal grows to take it back") {
   const LearnerConfig c = FewRewardsLearner();
   ActionTable<4> t;
   Rng rng(3);
   actions::ResetEntry(t.view(), 0, c, rng);
-  // Every answer as if the goal were at (-3, -3): the box settles there, and the goal at (4, 4.5)
+  // Every answer as if the goal were at (-3, -3): the box settles there, and the goal at (2.5, 3)
   // is cut off (a person who got one answer wrong, many times over).
   const Goal wrong{-3.0F, -3.0F, 0.0F};
-  const Goal goal{4.0F, 4.5F, 0.0F};
+  const Goal goal{2.5F, 3.0F, 0.0F};
   Decision d;
   bool settled = false;
   for (int k = 0; k < 60 && !settled; ++k) {
@@ -544,14 +553,14 @@ TEST_CASE("region: under the few-rewards preset a box settled away from the goal
     actions::Commit(t.view(), d, GoalReward(d, wrong, 1e-6F), c);  // the centre is never "done"
   }
   REQUIRE(settled);
-  // The box is the whole world again: the true goal and every corner lie in it.
+  // The box reaches 6.4 units from the missed centre (to the wall on the near side): the goal
+  // lies in it again.
   const Box widened = BoxOf(t, 0, c);
   const float h = c.world_half_extent;
   CHECK(Holds(widened, goal.x, goal.y));
   CHECK(Holds(widened, -h, -h));
-  CHECK(Holds(widened, h, h));
-  CHECK(Holds(widened, -h, h));
-  CHECK(Holds(widened, h, -h));
+  CHECK(widened.x_hi >= d.action.x + 6.3F);
+  CHECK(widened.y_hi >= d.action.y + 6.3F);
   // The default widening keeps a box of 3.2 units around the settled centre: the goal stays out.
   LearnerConfig narrow = c;
   narrow.region_widen = kDefaultRegionWiden;

@@ -113,9 +113,10 @@ inline constexpr float kDefaultDeltaMaxRad = 0.6981317F;  ///< 40 degrees
 inline constexpr float kDefaultStepMax = 10.0F;
 inline constexpr float kDefaultRegionSettle = 0.2F;
 inline constexpr float kDefaultRegionWiden = 16.0F;
-/// The few-rewards preset's region_widen: 64 x 0.2 units is wider than turtlesim's world, so a
-/// settled box whose centre is not done gives the whole world back (a wrong answer that cut the
-/// goal off costs a new search, not a slow climb out of a box of 3.2 units; docs/results.md).
+/// The few-rewards preset's region_widen: a settled box whose centre is not done grows to 12.8
+/// units around it (clamped to the world: most of turtlesim's 11.09), so a goal a wrong answer
+/// cut off is back in the box after one miss, not after a slow climb out of boxes of 3.2 units
+/// (docs/results.md).
 inline constexpr float kFewRewardsRegionWiden = 64.0F;
 
 struct LearnerConfig {
@@ -199,7 +200,7 @@ inline constexpr float kTurtlesimHalfExtent = 5.544445F;
 /// The few-rewards preset (`beckon teach`'s default; docs/results.md measures it): the monotone
 /// rule, spread of what was taught (kTaught) and of the walks of GNG neighbours, the region
 /// search (kRegion, first moves of half a 1-unit step, none shorter than 2 x 0.05; a settled box
-/// not done widens to the whole world) inside turtlesim's world, and a trained node that misses
+/// not done grows to 12.8 units) inside turtlesim's world, and a trained node that misses
 /// learns again. Radius and knn_k are the
 /// defaults. Features: monotone, taught, walk, region, shown.
 constexpr LearnerConfig FewRewardsLearner() {
