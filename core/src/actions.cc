@@ -93,6 +93,7 @@ const char* FeatureName(Feature f) {
     case Feature::kTaught: return "taught";
     case Feature::kNearest: return "nearest";
     case Feature::kPeronaMalik: return "perona-malik";
+    case Feature::kShare: return "share";
   }
   return "?";
 }

@@ -326,6 +326,90 @@ TEST_CASE("taught: the GNG offers the trained node nearest to the input, anywher
   CHECK(d.branch != Branch::kAdopt);
 }
 
+#if BECKON_WITH_SHARE
+TEST_CASE("shared: a refused adoption is refused for the given nearest nodes too, not for a done one") {
+  LearnerConfig c = FewRewardsLearner();
+  c.spread = Spread::kShared;
+  Rng rng(1);
+  ActionTable<4> t = WithNodeOneTrained(c, rng);
+  const std::uint16_t cell = static_cast<std::uint16_t>(1U << actions::TaughtCell(t.pose(1), c));
+  actions::ClusterHint hint;
+  hint.adopt = 1;
+  const Decision d = ProposeAlone(t, 0, c, rng, hint);
+  REQUIRE(d.branch == Branch::kAdopt);
+  const NodeIndex near[] = {0, 2, 1};  // entry 3 is not among the nearest
+  // Only a "bad" to an adoption under kShared is shared: a "good", or kTaught, leaves the others.
+  actions::ShareRefusal(t.view(), d, Reward::kGood, near, 3, c);
+  LearnerConfig taught = c;
+  taught.spread = Spread::kTaught;
+  actions::ShareRefusal(t.view(), d, Reward::kBad, near, 3, taught);
+  Decision walked = d;
+  walked.branch = Branch::kExtend;
+  actions::ShareRefusal(t.view(), walked, Reward::kBad, near, 3, c);
+  for (std::size_t i = 0; i < 4; ++i) CHECK(t.tried(i) == 0U);
+  actions::ShareRefusal(t.view(), d, Reward::kBad, near, 3, c);
+  actions::Commit(t.view(), d, Reward::kBad, c);
+  CHECK(t.tried(0) == cell);
+  CHECK(t.tried(2) == cell);
+  CHECK(t.tried(1) == 0U);  // done: nothing to refuse
+  CHECK(t.tried(3) == 0U);  // not among the nearest
+  CHECK(t.pose(2).x == 0.0F);  // the rest of entry 2 is untouched
+  CHECK(t.reward(2) == Reward::kUnset);
+}
+
+TEST_CASE("shared: in the GNG, a node near the one that refused is not offered that action; under taught it is") {
+  for (const Spread spread : {Spread::kShared, Spread::kTaught}) {
+    CAPTURE(SpreadName(spread));
+    GngModel<8> m;
+    LearnerConfig c = FewRewardsLearner();
+    c.spread = spread;
+    GngConfig g;
+    g.lambda = 2;  // one insertion in pretraining: three nodes
+    Rng rng(3);
+    REQUIRE(m.Init(g, c, rng) == Status::kOk);
+    Descriptor a = Descriptor::Zero();
+    Descriptor b = Descriptor::Zero();
+    b[0] = 1.0F;
+    for (const Descriptor* x : {&a, &b, &a, &b}) REQUIRE(m.Pretrain(*x, c, rng) == Status::kOk);
+    REQUIRE(m.size() == 3);
+    // The three nodes along the line from a to b, by their first component: ends and middle.
+    NodeIndex nodes[3];
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < 8; ++i) {
+      if (m.alive(i)) nodes[n++] = static_cast<NodeIndex>(i);
+    }
+    for (std::size_t i = 1; i < 3; ++i) {
+      for (std::size_t k = i; k > 0 && m.gng().weight(nodes[k])[0] < m.gng().weight(nodes[k - 1])[0]; --k) {
+        const NodeIndex t = nodes[k];
+        nodes[k] = nodes[k - 1];
+        nodes[k - 1] = t;
+      }
+    }
+    // Teach the end at a by hand, at its own weight.
+    const Descriptor x0 = m.gng().weight(nodes[0]);
+    Decision d;
+    REQUIRE(m.Propose(x0, c, rng, &d) == Status::kOk);
+    REQUIRE(d.node == nodes[0]);
+    d.action = Pose{3.0F, 4.0F, 0.9F};
+    m.Commit(x0, d, Reward::kDone, c, rng);
+    REQUIRE(m.actions().trained(nodes[0]));
+    // The middle node is offered that action (both spreads) and refuses it.
+    const Descriptor x1 = m.gng().weight(nodes[1]);
+    REQUIRE(m.Propose(x1, c, rng, &d) == Status::kOk);
+    REQUIRE(d.node == nodes[1]);
+    CHECK(d.branch == Branch::kAdopt);
+    CHECK(d.source == nodes[0]);
+    m.Commit(x1, d, Reward::kBad, c, rng);
+    // The end at b: among the 16 nearest of the refusal's input and nearer to it than to the
+    // refused node, so kShared does not offer that action again.
+    const Descriptor x2 = m.gng().weight(nodes[2]);
+    REQUIRE(m.Propose(x2, c, rng, &d) == Status::kOk);
+    REQUIRE(d.node == nodes[2]);
+    CHECK((d.branch == Branch::kAdopt) == (spread == Spread::kTaught));
+  }
+}
+#endif
+
 LearnerConfig RegionSearch() {
   LearnerConfig c = FewRewardsLearner();
   c.search = HeadingSearch::kRegion;
@@ -413,7 +497,8 @@ TEST_CASE("region: with the goal teacher the goal never leaves the box, every go
 
 TEST_CASE("region: a settled box whose centre is not done grows around it, contradicting answers give the world back") {
   ActionTable<4> t;
-  const LearnerConfig c = RegionSearch();
+  LearnerConfig c = RegionSearch();
+  c.region_widen = kDefaultRegionWiden;  // a box smaller than the world (the preset's is wider)
   Rng rng(3);
   actions::ResetEntry(t.view(), 0, c, rng);
   const Goal goal{2.0F, -1.0F, 0.0F};
@@ -448,6 +533,48 @@ TEST_CASE("region: a settled box whose centre is not done grows around it, contr
   actions::Commit(u.view(), back, Reward::kGood, c);  // ... and at x >= 2.5
   CHECK(u.region(0).x_lo == kWholeWorld.x_lo);
   CHECK(u.region(0).x_hi == kWholeWorld.x_hi);
+}
+
+TEST_CASE("region: under the few-rewards preset a box settled away from the goal grows to take it back") {
+  const LearnerConfig c = FewRewardsLearner();
+  ActionTable<4> t;
+  Rng rng(3);
+  actions::ResetEntry(t.view(), 0, c, rng);
+  // Every answer as if the goal were at (-3, -3): the box settles there, and the goal at (2.5, 3)
+  // is cut off (a person who got one answer wrong, many times over).
+  const Goal wrong{-3.0F, -3.0F, 0.0F};
+  const Goal goal{2.5F, 3.0F, 0.0F};
+  Decision d;
+  bool settled = false;
+  for (int k = 0; k < 60 && !settled; ++k) {
+    d = ProposeAlone(t, 0, c, rng);
+    const Box before = BoxOf(t, 0, c);
+    settled = before.x_hi - before.x_lo <= c.region_settle && before.y_hi - before.y_lo <= c.region_settle;
+    actions::Commit(t.view(), d, GoalReward(d, wrong, 1e-6F), c);  // the centre is never "done"
+  }
+  REQUIRE(settled);
+  // The box reaches 6.4 units from the missed centre (to the wall on the near side): the goal
+  // lies in it again.
+  const Box widened = BoxOf(t, 0, c);
+  const float h = c.world_half_extent;
+  CHECK(Holds(widened, goal.x, goal.y));
+  CHECK(Holds(widened, -h, -h));
+  CHECK(widened.x_hi >= d.action.x + 6.3F);
+  CHECK(widened.y_hi >= d.action.y + 6.3F);
+  // The default widening keeps a box of 3.2 units around the settled centre: the goal stays out.
+  LearnerConfig narrow = c;
+  narrow.region_widen = kDefaultRegionWiden;
+  ActionTable<4> u;
+  actions::ResetEntry(u.view(), 0, narrow, rng);
+  settled = false;
+  for (int k = 0; k < 60 && !settled; ++k) {
+    d = ProposeAlone(u, 0, narrow, rng);
+    const Box before = BoxOf(u, 0, narrow);
+    settled = before.x_hi - before.x_lo <= narrow.region_settle && before.y_hi - before.y_lo <= narrow.region_settle;
+    actions::Commit(u.view(), d, GoalReward(d, wrong, 1e-6F), narrow);
+  }
+  REQUIRE(settled);
+  CHECK_FALSE(Holds(BoxOf(u, 0, narrow), goal.x, goal.y));
 }
 
 TEST_CASE("region: any answers keep the box inside the world and the actions finite, it needs a world") {

@@ -84,13 +84,23 @@ enum class Spread : std::uint8_t {
   /// nearest to the input in descriptor space, not among the GNG neighbours of s: under a
   /// descriptor that separates gestures, one gesture's nodes then search as one.
   kNearest,
+  /// kNearest's walk (the newest among the kFollowNearest nodes nearest to the input) with
+  /// kTaught's adoption (every taught node, nearest to the input first), and a refused
+  /// adoption is shared: the untrained among those nearest nodes that lie nearer to the input
+  /// than to the refused node never try that cell either
+  /// (learner/share.cc). One gesture's nodes then search, and refuse, as one.
+  kShared,
 };
 /// kNearest: how many of the nodes nearest to the input may carry the walk a decision follows.
 /// (A macro too, so that --spread's help in beckon/options.h spells the number it uses.)
 #define BECKON_FOLLOW_NEAREST 16
 inline constexpr std::size_t kFollowNearest = BECKON_FOLLOW_NEAREST;
-/// Whether spread s adopts taught actions, each cell once (kTaught and kNearest).
-constexpr bool AdoptsTaught(Spread s) { return s == Spread::kTaught || (BECKON_WITH_NEAREST && s == Spread::kNearest); }
+/// Whether spread s adopts taught actions, each cell once (kTaught, kNearest and kShared).
+constexpr bool AdoptsTaught(Spread s) {
+  return s == Spread::kTaught || (BECKON_WITH_NEAREST && s == Spread::kNearest) || (BECKON_WITH_SHARE && s == Spread::kShared);
+}
+/// Whether spread s follows the walk of the nodes nearest to the input (kNearest, kShared).
+constexpr bool FollowsNearest(Spread s) { return s == Spread::kNearest || s == Spread::kShared; }
 
 /// The heading of the negative branch.
 enum class HeadingSearch : std::uint8_t {
@@ -105,6 +115,11 @@ inline constexpr float kDefaultDeltaMaxRad = 0.6981317F;  ///< 40 degrees
 inline constexpr float kDefaultStepMax = 10.0F;
 inline constexpr float kDefaultRegionSettle = 0.2F;
 inline constexpr float kDefaultRegionWiden = 16.0F;
+/// The few-rewards preset's region_widen: a settled box whose centre is not done grows to 12.8
+/// units around it (clamped to the world: most of turtlesim's 11.09), so a goal a wrong answer
+/// cut off is back in the box after one miss, not after a slow climb out of boxes of 3.2 units
+/// (docs/results.md).
+inline constexpr float kFewRewardsRegionWiden = 64.0F;
 
 struct LearnerConfig {
   // --- the paper's learner (algorithm.md §3-§4) ---------------------------------------------------
@@ -169,8 +184,9 @@ constexpr FeatureSet RequiredFeatures(const LearnerConfig& l) {
   if (l.search == HeadingSearch::kRegion) f |= Bit(Feature::kRegion);
   if (l.spread != Spread::kNone) f |= Bit(Feature::kWalk);
   if (l.spread == Spread::kNeighbours || l.spread == Spread::kComponent) f |= Bit(Feature::kAdopt);
-  if (l.spread == Spread::kTaught || l.spread == Spread::kNearest) f |= Bit(Feature::kTaught);
-  if (l.spread == Spread::kNearest) f |= Bit(Feature::kNearest) | Bit(Feature::kStatistics);
+  if (l.spread == Spread::kTaught || FollowsNearest(l.spread)) f |= Bit(Feature::kTaught);
+  if (FollowsNearest(l.spread)) f |= Bit(Feature::kNearest) | Bit(Feature::kStatistics);
+  if (l.spread == Spread::kShared) f |= Bit(Feature::kShare);
   if (l.search == HeadingSearch::kRegion && l.spread != Spread::kNone) f |= Bit(Feature::kShown);
   return static_cast<FeatureSet>(f);
 }
@@ -185,8 +201,9 @@ inline constexpr float kTurtlesimHalfExtent = 5.544445F;
 
 /// The few-rewards preset (`beckon teach`'s default; docs/results.md measures it): the monotone
 /// rule, spread of what was taught (kTaught) and of the walks of GNG neighbours, the region
-/// search (kRegion, first moves of half a 1-unit step, none shorter than 2 x 0.05) inside
-/// turtlesim's world, and a trained node that misses learns again. Radius and knn_k are the
+/// search (kRegion, first moves of half a 1-unit step, none shorter than 2 x 0.05; a settled box
+/// not done grows to 12.8 units) inside turtlesim's world, and a trained node that misses
+/// learns again. Radius and knn_k are the
 /// defaults. Features: monotone, taught, walk, region, shown.
 constexpr LearnerConfig FewRewardsLearner() {
   LearnerConfig l;
@@ -196,6 +213,7 @@ constexpr LearnerConfig FewRewardsLearner() {
   l.step_len = 1.0F;
   l.step_min = 0.05F;
   l.world_half_extent = kTurtlesimHalfExtent;
+  l.region_widen = kFewRewardsRegionWiden;
   l.retrain_on_miss = true;
   return l;
 }
@@ -203,7 +221,8 @@ constexpr LearnerConfig FewRewardsLearner() {
 /// The walk the few-rewards preset's region search replaced, for a heading search (`--preset
 /// few-rewards --search alternate`: the alternating search in 90 degree turns): steps from 1
 /// unit x1.5 after a +1 and x0.5 after a -1 within [0.05, 4], delta_max 90 degrees. Sets the
-/// walk's fields, not the search. Features: steps besides l's.
+/// walk's fields, not the search, and the region search's widening back to its default (a walk
+/// has no box). Features: steps besides l's.
 constexpr LearnerConfig WithFewRewardsWalk(LearnerConfig l) {
   l.delta_max_rad = 1.5707964F;
   l.step_len = 1.0F;
@@ -211,6 +230,7 @@ constexpr LearnerConfig WithFewRewardsWalk(LearnerConfig l) {
   l.step_shrink = 0.5F;
   l.step_min = 0.05F;
   l.step_max = 4.0F;
+  l.region_widen = kDefaultRegionWiden;
   return l;
 }
 

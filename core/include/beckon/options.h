@@ -43,7 +43,8 @@ inline constexpr Spelling<Spread> kSpread[] = {{Spread::kNone, "none"},
                                                {Spread::kNeighbours, "neighbours"},
                                                {Spread::kComponent, "component"},
                                                {Spread::kTaught, "taught"},
-                                               {Spread::kNearest, "nearest"}};
+                                               {Spread::kNearest, "nearest"},
+                                               {Spread::kShared, "shared"}};
 inline constexpr Spelling<HeadingSearch> kSearch[] = {
     {HeadingSearch::kRandom, "random"}, {HeadingSearch::kAlternate, "alternate"}, {HeadingSearch::kRegion, "region"}};
 inline constexpr Spelling<ErrorDecay> kErrorDecay[] = {{ErrorDecay::kEveryStep, "every-step"},
@@ -215,7 +216,9 @@ inline constexpr auto kSpreadOption = MakeChoice(
     "from its GNG cluster, once), taught (every taught action, nearest first, once per world cell), nearest "
     "(taught's adoption, and a decision continues the newest search among the " BECKON_OPTIONS_STR(BECKON_FOLLOW_NEAREST)
     " nodes nearest to the performance rather than among the GNG neighbours: under --descriptor statistics a "
-    "gesture's nodes search as one)");
+    "gesture's nodes search as one), shared (nearest's walk with taught's adoption, and a refused adoption is "
+    "refused for the untrained among those " BECKON_OPTIONS_STR(BECKON_FOLLOW_NEAREST) " nodes that lie nearer to "
+    "the performance than to the refusing node)");
 inline constexpr auto kSearchOption = MakeChoice(
     "--search", kSearch,
     "how a node searches for its action: after a bad answer turn the heading by random "
