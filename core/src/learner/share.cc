@@ -3,7 +3,8 @@
 // gesture, the same answer again and again. kShared passes a refused adoption on to the
 // untrained among the nodes nearest to the input (the ones whose walk it follows; under a
 // descriptor that separates gestures, mostly the same gesture's nodes) that lie nearer to the
-// input than to the refused node (GngModel::OnInputSide): none of them offers that cell again. A node that was done is left alone (its cells reset when it is done anyway).
+// input than to the refused node (GngModel::OnInputSide): none of them offers that cell again.
+// A node that was done is left alone (its cells reset when it is done anyway).
 // No per-entry state of its own: it writes taught's (ActionTable's tried).
 #include "beckon/actions.h"
 #include "units.h"
