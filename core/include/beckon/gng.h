@@ -6,8 +6,9 @@
 // matrix (capacity*(capacity-1)/2 bytes; 0xFF = no edge), so edges are symmetric by
 // construction and edge storage can never overflow, and beside them either an adjacency bit
 // matrix kept equal to "age != 0xFF" that lists a node's neighbours in O(degree) (the host's
-// node-parallel kernels need it) or, one node at a time (Cortex-M), each node's edge count. Node slots are stable: a removed
-// node frees its slot, an inserted node takes the lowest free slot. The logic is compiled once (gng.cc) over a capacity-erased view.
+// node-parallel kernels need it) or, one node at a time (Cortex-M), each node's edge count.
+// Node slots are stable: a removed node frees its slot, an inserted node takes the lowest free
+// slot. The logic is compiled once (gng.cc) over a capacity-erased view.
 
 #include <cstddef>
 #include <cstdint>
