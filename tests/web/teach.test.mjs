@@ -151,9 +151,9 @@ try {
     return m && Number(m[1]) >= 10;
   }, null, { timeout: 60000 });
   await page.keyboard.press('a');
-  // The toggle lands once the running episode's reward does: on a loaded machine that can take
-  // longer than the default 30 s wait.
-  await page.waitForFunction(() => !document.getElementById('auto').checked, null, { timeout: 60000 });
+  // The box must follow the server: it once stayed checked after the server had stopped (the
+  // handler put it back whenever the answer was "off"), unless a later poll happened to redraw it.
+  await page.waitForFunction(() => !document.getElementById('auto').checked);
   state = await stateOf(page);
   check(state.auto.on === false && state.auto.episodes >= 10, `the automatic teacher ran (${state.auto.episodes} episodes)`);
   await settled(page, state.last.seq);

@@ -840,8 +840,10 @@
   async function setAuto(on) {
     const rate = Number(el('rate').value);
     const out = await act(() => api('POST', '/api/auto', { on, rate_hz: rate }));
-    if (out && on) status('The automatic teacher is on.');  // "off" and "finished": renderAuto
-    else el('auto').checked = !on;
+    // Refused (or busy): the box shows what the server has again. Accepted: applyState has set
+    // it; "off" and "finished" are renderAuto's to say.
+    if (!out) el('auto').checked = state ? state.auto.on : false;
+    else if (on) status('The automatic teacher is on.');
   }
 
   document.querySelectorAll('.gesture').forEach((b) => b.addEventListener('click', () => perform(b.dataset.gesture)));
