@@ -471,7 +471,14 @@ TEST_CASE("teach: a model path that becomes a symbolic link is never written thr
 }
 
 TEST_CASE("teach server: 400 idle and half-sent connections do not delay a normal request (issue 24)") {
-  Server s;  // the default limits: 64 workers, idle 2 s, head 10 s
+  // The default 64 workers; the idle and head limits long enough that no connection times out
+  // while the test runs, however loaded the machine: this test is about the workers not being
+  // held (the limits themselves are the slow-clients test's).
+  bh::TeachServer::Limits limits;
+  limits.idle = std::chrono::minutes(10);
+  limits.head = std::chrono::minutes(10);
+  limits.request = std::chrono::minutes(10);
+  Server s(limits);
   const std::string host = "127.0.0.1:" + std::to_string(s.port);
   std::vector<std::unique_ptr<Socket>> held;
   for (int i = 0; i < 100; ++i) {  // keep-alive connections between requests
@@ -496,7 +503,7 @@ TEST_CASE("teach server: 400 idle and half-sent connections do not delay a norma
   // The held ones are still served as before: a half-sent head, completed, is answered.
   REQUIRE(held.back()->Send("pe: application/json\r\nContent-Length: 2\r\n\r\n{}"));
   CHECK(StatusOf(held.back()->Response()) == 200);
-  REQUIRE(held.front()->Send(Request("GET", "/api/state", host)));  // keep-alive, within 2 s idle
+  REQUIRE(held.front()->Send(Request("GET", "/api/state", host)));  // keep-alive, within its idle limit
   CHECK(StatusOf(held.front()->Response()) == 200);
 }
 
