@@ -40,6 +40,10 @@ else()
     file(WRITE ${include} "if(EXISTS \"${labels}\")\n  include(\"${labels}\")\nendif()\n")
     set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${include})
   endfunction()
+  # One doctest runner (its implementation, about 10 s of compiling) for the host's three
+  # test programs, compiled once instead of once each.
+  add_library(beckon_doctest_main OBJECT core/host_main.cc)
+  target_link_libraries(beckon_doctest_main PRIVATE doctest::doctest beckon_warnings beckon_sanitizers)
   add_subdirectory(core)
   add_subdirectory(trace)
   # A separate project builds against the installed package and as a subdirectory.

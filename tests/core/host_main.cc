@@ -1,4 +1,5 @@
-// doctest runner for the core suites on the host (the target has its own main).
+// doctest runner for the host's test programs (core_tests, core_paper_build_tests, host_tests;
+// tests/CMakeLists.txt: beckon_doctest_main). The target has its own main.
 #define DOCTEST_CONFIG_IMPLEMENT
 #include <doctest/doctest.h>
 

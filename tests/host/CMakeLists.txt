@@ -1,6 +1,6 @@
 # Host harness suites: readers, dataset, robot, experiment, CLI.
 file(GLOB BECKON_HOST_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
-list(APPEND BECKON_HOST_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cc
+list(APPEND BECKON_HOST_TEST_SOURCES
   ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_entries.cc)  # fuzz_regression_test.cc replays through these
 add_executable(host_tests ${BECKON_HOST_TEST_SOURCES})
 # Four units of about five files (tests/CMakeLists.txt, beckon_unity_groups): same-named
@@ -10,7 +10,7 @@ beckon_unity_groups(host_tests ${CMAKE_CURRENT_SOURCE_DIR}
   "cli_words simulated_teacher live plot streams_limits"
   "harden_cli tolerance turtlesim model_store_host fuzz_regression"
   "cli_live teach_server cli_simulate cli_options")
-target_link_libraries(host_tests PRIVATE beckon_host doctest::doctest beckon_warnings beckon_sanitizers)
+target_link_libraries(host_tests PRIVATE beckon_doctest_main beckon_host doctest::doctest beckon_warnings beckon_sanitizers)
 target_compile_definitions(host_tests PRIVATE
   BECKON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   BECKON_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
@@ -40,6 +40,7 @@ else()
 endif()
 # The loopback load and slow-client figures of beckon teach (docs/results.md): a measuring
 # tool, not a test (beckon_host brings httplib and nlohmann-json).
-add_executable(teach_load ${PROJECT_SOURCE_DIR}/tests/load/teach_load.cc)
+# Built on request only (cmake --build <dir> --target teach_load): no test runs it.
+add_executable(teach_load EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/tests/load/teach_load.cc)
 target_link_libraries(teach_load PRIVATE beckon_host beckon_warnings)
 target_include_directories(teach_load PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # loopback.h
