@@ -81,6 +81,12 @@ function(beckon_core_settings target)
   target_compile_options(${target}
     PUBLIC -ffp-contract=off -fno-math-errno
     PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti>)
+  # Eigen's headers, parsed once per library instead of once per source: on the Arm toolchain
+  # they are about three quarters of each core source's compile time (the code itself is
+  # generated at link time, LTO).
+  if(BECKON_BARE_METAL)
+    target_precompile_headers(${target} PRIVATE <Eigen/Core>)
+  endif()
 endfunction()
 
 # beckon_core_variant(<target> [FEATURES <feature>...]): a core library with exactly these
