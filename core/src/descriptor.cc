@@ -136,28 +136,49 @@ void PeronaMalikInPlace(float* values, std::size_t count, std::size_t stride, fl
 }
 #endif  // BECKON_WITH_PERONA_MALIK
 
-InstantFrames SelectInstants(const float* accel, std::size_t count) {
+namespace {
+
+// SelectInstants over A(t) given by accel(t), a pure function of t: the extractor computes A
+// from the smoothed positions as it goes instead of keeping 150 floats of it (600 B of RAM).
+// Each A(t) the main pass compares is computed once (the sliding before / here / after and
+// the values of the chosen frames are kept), so the result and the comparisons are those of
+// the array version, in the same order. Out of line: its frame stays off the decision's
+// deepest stack path (DecideOn's), which the caller's frame is part of.
+template <class Accel>
+__attribute__((noinline)) InstantFrames SelectBy(const Accel& accel, std::size_t count) {
   std::size_t chosen[kInstants] = {};
+  float value[kInstants] = {};  // value[i] = accel(chosen[i])
   std::size_t n = 0;
   const std::size_t first = kMargin;
   const std::size_t last = count > 2 * kMargin ? count - 1 - kMargin : 0;  // inclusive
 
   // Step 5: the five largest strict local maxima, kept sorted by rank.
-  for (std::size_t t = first; t <= last && count > 2 * kMargin; ++t) {
-    if (!(accel[t] > accel[t - 1] && accel[t] >= accel[t + 1])) continue;
-    if (n == kInstants && !RanksAbove(accel[t], t, accel[chosen[n - 1]], chosen[n - 1])) continue;
-    std::size_t j = (n < kInstants) ? n++ : n - 1;
-    while (j > 0 && RanksAbove(accel[t], t, accel[chosen[j - 1]], chosen[j - 1])) {
-      chosen[j] = chosen[j - 1];
-      --j;
+  if (count > 2 * kMargin) {
+    float before = accel(first - 1);
+    float here = accel(first);
+    for (std::size_t t = first; t <= last; ++t) {
+      const float after = accel(t + 1);
+      const float a = here;
+      if (a > before && a >= after && (n < kInstants || RanksAbove(a, t, value[n - 1], chosen[n - 1]))) {
+        std::size_t j = (n < kInstants) ? n++ : n - 1;
+        while (j > 0 && RanksAbove(a, t, value[j - 1], chosen[j - 1])) {
+          chosen[j] = chosen[j - 1];
+          value[j] = value[j - 1];
+          --j;
+        }
+        chosen[j] = t;
+        value[j] = a;
+      }
+      before = here;
+      here = after;
     }
-    chosen[j] = t;
   }
 
   // Step 6: fill with the largest frames that are neither chosen nor adjacent to a chosen one.
   while (n < kInstants) {
     bool found = false;
     std::size_t best = 0;
+    float best_value = 0.0F;
     for (std::size_t t = first; t <= last && count > 2 * kMargin; ++t) {
       bool blocked = false;
       for (std::size_t c = 0; c < n; ++c) {
@@ -165,13 +186,17 @@ InstantFrames SelectInstants(const float* accel, std::size_t count) {
         blocked = blocked || d <= 1;
       }
       if (blocked) continue;
-      if (!found || RanksAbove(accel[t], t, accel[best], best)) {
+      const float a = accel(t);
+      if (!found || RanksAbove(a, t, best_value, best)) {
         best = t;
+        best_value = a;
         found = true;
       }
     }
     if (!found) break;
-    chosen[n++] = best;
+    chosen[n] = best;
+    value[n] = best_value;
+    ++n;
   }
   // Still short (tiny windows only): repeat the last chosen DI, or frame 0 if none.
   for (; n < kInstants; ++n) chosen[n] = n > 0 ? chosen[n - 1] : 0;
@@ -191,6 +216,12 @@ InstantFrames SelectInstants(const float* accel, std::size_t count) {
   return out;
 }
 
+}  // namespace
+
+InstantFrames SelectInstants(const float* accel, std::size_t count) {
+  return SelectBy([accel](std::size_t t) { return accel[t]; }, count);
+}
+
 Status ExtractInstants(const Window& window, const DescriptorConfig& config, DescriptorScratch& scratch,
                        Descriptor* raw, InstantFrames* frames) {
   if (!window.full()) return Status::kWindowNotFull;
@@ -207,22 +238,22 @@ Status ExtractInstants(const Window& window, const DescriptorConfig& config, Des
     } else {
 #if BECKON_WITH_PERONA_MALIK
       // INTERPRETED: K is the median |gradient| of this axis after the first pass.
-      const float k_edge = MedianAbsGradient(axis, n, 3, scratch.accel);
+      const float k_edge = MedianAbsGradient(axis, n, 3, scratch.gradient);
       for (std::size_t k = 0; k < config.evolution_steps; ++k) PeronaMalikInPlace(axis, n, 3, config.pm_lambda, k_edge);
 #endif  // (without it, Validate refuses kPeronaMalik)
     }
   }
-  scratch.accel[0] = 0.0F;
-  scratch.accel[n - 1] = 0.0F;
-  for (std::size_t t = 1; t + 1 < n; ++t) {
+  // Steps 3-4, A[t] = |a[t]| (0 at both ends), computed where step 5 compares it.
+  const auto accel = [&scratch](std::size_t t) {
+    if (t == 0 || t + 1 >= n) return 0.0F;
     float sum = 0.0F;
     for (std::size_t a = 0; a < 3; ++a) {
       const float acc = scratch.position[t + 1][a] - 2.0F * scratch.position[t][a] + scratch.position[t - 1][a];
       sum += acc * acc;
     }
-    scratch.accel[t] = std::sqrt(sum);
-  }
-  const InstantFrames chosen = SelectInstants(scratch.accel, n);
+    return std::sqrt(sum);
+  };
+  const InstantFrames chosen = SelectBy(accel, n);
   for (std::size_t i = 0; i < kInstants; ++i) {
     const std::size_t f = chosen.frame[i];
     for (std::size_t a = 0; a < 3; ++a) (*raw)[static_cast<Eigen::Index>(4 * i + a)] = scratch.position[f][a];

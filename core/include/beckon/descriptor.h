@@ -78,10 +78,13 @@ struct DescriptorConfig {
 static_assert(sizeof(DescriptorConfig) == (BECKON_WITH_STATISTICS ? 200 : 40), "DescriptorConfig has no implicit padding");
 
 /// Working memory of one extraction. It lives in the engine (static RAM), not on the stack:
-/// the stack budget of an engine call is 2 KiB.
+/// the stack budget of an engine call is 2 KiB. A[t] = |a[t]| is computed from the positions
+/// where it is compared, not kept (600 B less).
 struct DescriptorScratch {
   float position[kWindowFrames][3];  ///< smoothed positions, chronological
-  float accel[kWindowFrames];        ///< A[t] = |a[t]|
+#if BECKON_WITH_PERONA_MALIK
+  float gradient[kWindowFrames - 1];  ///< MedianAbsGradient's work space (the option only)
+#endif
 };
 
 /// Frames of the five chosen DIs, chronological.
