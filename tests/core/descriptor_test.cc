@@ -157,6 +157,48 @@ TEST_CASE("peaks: frames touched by padding are never chosen, and ties go to the
   for (std::size_t i = 0; i < kInstants; ++i) CHECK(f.frame[i] == expected[i]);
 }
 
+TEST_CASE("peaks: the extractor chooses what SelectInstants chooses from the A[t] of its smoothed positions") {
+  // The extractor computes A[t] where it compares it (no array); the array version of steps
+  // 3-4 here, from the positions it leaves in the scratch, must give the same frames, the
+  // main pass and the fill rule alike (a straight leg and a still window have fewer than
+  // five strict maxima).
+  const Leg many[] = {{15, 0}, {35, 120}, {55, 10}, {75, 90}, {95, 150}, {115, 45}};
+  const Leg few[] = {{40, 0}};
+  static Window w;
+  static DescriptorScratch scratch{};
+  bool fill_seen = false;
+  for (int shape = 0; shape < 3; ++shape) {
+    if (shape == 0) BuildTrajectory(w, many, 6, 135, 0.01F);
+    if (shape == 1) BuildTrajectory(w, few, 1, 100, 0.01F);
+    if (shape == 2) {
+      w.Clear();
+      for (std::size_t t = 0; t < kWindowFrames; ++t) w.Push(Vec3(0.3F, -0.2F, 2.1F));
+    }
+    REQUIRE(w.full());
+    Descriptor raw = Descriptor::Zero();
+    InstantFrames frames{};
+    REQUIRE(ExtractInstants(w, DescriptorConfig{}, scratch, &raw, &frames) == Status::kOk);
+    float accel[kWindowFrames] = {};
+    for (std::size_t t = 1; t + 1 < kWindowFrames; ++t) {
+      float sum = 0.0F;
+      for (std::size_t a = 0; a < 3; ++a) {
+        const float acc = scratch.position[t + 1][a] - 2.0F * scratch.position[t][a] + scratch.position[t - 1][a];
+        sum += acc * acc;
+      }
+      accel[t] = std::sqrt(sum);
+    }
+    std::size_t maxima = 0;
+    for (std::size_t t = 2; t + 2 < kWindowFrames; ++t) maxima += (accel[t] > accel[t - 1] && accel[t] >= accel[t + 1]) ? 1U : 0U;
+    fill_seen = fill_seen || maxima < kInstants;
+    const InstantFrames expected = SelectInstants(accel, kWindowFrames);
+    for (std::size_t i = 0; i < kInstants; ++i) {
+      CHECK(frames.frame[i] == expected.frame[i]);
+      CHECK(raw[static_cast<Eigen::Index>(4 * i + 1)] == scratch.position[expected.frame[i]][1]);
+    }
+  }
+  CHECK(fill_seen);
+}
+
 TEST_CASE("descriptor: a window that is not full is refused") {
   Window w;
   for (int t = 0; t < 149; ++t) w.Push(Vec3(0.0F, 0.0F, static_cast<float>(t)));
