@@ -76,13 +76,13 @@ beckon::Descriptor VolatileDescriptor() {
 // The RAM budget at compile time (tools/size_report measures the linked image): a capacity
 // (BECKON_MAX_NODES) or a member that outgrows it fails here, before any report runs. The
 // paper image is known to be over its budget (tools/size/known_over_budget.txt: 100 nodes, the
-// paper's actions, the window and the descriptor scratch take 19,154 B), so it is held to the
-// size it has (the gate's 3 % over the engine's 19,464 B) until that line goes.
+// paper's actions, the window and the descriptor scratch take 18,554 B), so it is held to the
+// size it has (the gate's 3 % over the engine's 18,864 B) until that line goes.
 #if BECKON_SIZE_IMAGE_TEACH
 static_assert(sizeof(beckon::GngEngine) + sizeof(beckon::Spotter) <= BECKON_SIZE_RAM_BUDGET,
               "engine + spotter exceed the teach image's RAM budget (tools/size/budgets.h)");
 #else
-static_assert(sizeof(beckon::GngEngine) <= 19464U * 103U / 100U,
+static_assert(sizeof(beckon::GngEngine) <= 18864U * 103U / 100U,
               "one GngEngine outgrew the paper image's known size (tools/size/known_over_budget.txt)");
 #endif
 
