@@ -71,7 +71,8 @@ function(beckon_core_settings target)
     PRIVATE beckon_warnings beckon_sanitizers)
   target_compile_features(${target} PUBLIC cxx_std_17)
   target_compile_definitions(${target} PUBLIC
-    BECKON_MAX_NODES=${BECKON_MAX_NODES} BECKON_KNN_CAPACITY=${BECKON_KNN_CAPACITY})
+    BECKON_MAX_NODES=${BECKON_MAX_NODES} BECKON_KNN_CAPACITY=${BECKON_KNN_CAPACITY}
+    BECKON_MAX_GESTURES=${BECKON_MAX_GESTURES})
   if(BECKON_DCHECK)
     target_compile_definitions(${target} PUBLIC BECKON_ENABLE_DCHECK=1)
   endif()
@@ -110,6 +111,7 @@ endfunction()
 
 set(BECKON_MAX_NODES 100 CACHE STRING "GNG pool size of the production engine (2..1000)")
 set(BECKON_KNN_CAPACITY 512 CACHE STRING "kNN memory entries of the production engine (1..65535)")
+set(BECKON_MAX_GESTURES 8 CACHE STRING "gestures a vocabulary holds (3..255; teacher.h)")
 beckon_core_settings(beckon_core)
 foreach(feature IN LISTS BECKON_FEATURES)
   if(BECKON_WITH_${feature})

@@ -217,6 +217,8 @@ struct Header {
   std::uint32_t capacity;
   std::uint32_t size;  // declared image size
   const image::Layout* layout;
+  std::size_t vocabulary_at = 0;  // version 7: where the vocabulary section starts
+  std::size_t gestures = 0;       // version 7: its gesture count
   std::size_t rng_at() const { return kOffsetConfig + layout->config_bytes; }
   std::size_t model_at() const { return layout->preamble(); }
 };
@@ -235,6 +237,7 @@ Status CheckHeader(const std::uint8_t* b, std::size_t size, Header* h) {
                                : version == 3U ? image::kLayoutV3
                                : version == 4U ? image::kLayoutV4
                                : version == 5U ? image::kLayoutV5
+                               : version == 6U ? image::kLayoutV6
                                                : image::kLayout;
   const std::uint32_t declared = Load32(b + kOffsetSize);
   if (declared < layout.knn_bytes(0)) return Status::kCorruptImage;
@@ -435,27 +438,109 @@ void WriteRejection(Writer& w, float threshold) {
   w.F32(set ? threshold : 0.0F);
 }
 
+// --- the vocabulary section (version 7) ------------------------------------------------
+
+// Where the model section of h's kind and capacity (kNN: knn_count entries) ends and, from
+// version 7, the vocabulary's count there; checks the declared size against both.
+Status LocateVocabulary(const std::uint8_t* b, Header* header, std::size_t knn_count) {
+  Header& h = *header;
+  const image::Layout& l = *h.layout;
+  const bool gng = h.kind == ModelKind::kGng;
+  const std::size_t end = gng ? l.gng_model_end(h.capacity) : l.knn_model_end(knn_count);
+  const std::size_t none = gng ? l.gng_bytes(h.capacity) : l.knn_bytes(knn_count);  // 0 gestures
+  h.vocabulary_at = end;
+  h.gestures = 0;
+  if (!l.has_vocabulary) return h.size == none ? Status::kOk : Status::kCorruptImage;
+  if (h.size < none) return Status::kCorruptImage;
+  h.gestures = b[end];
+  return h.size == (gng ? l.gng_bytes(h.capacity, h.gestures) : l.knn_bytes(knn_count, h.gestures))
+             ? Status::kOk
+             : Status::kCorruptImage;
+}
+
+// A key or title field: NUL-terminated inside its bytes and NUL after it (one encoding per
+// vocabulary, so a loaded image saves back identically).
+bool CanonicalText(const std::uint8_t* p, std::size_t bytes) {
+  std::size_t n = 0;
+  while (n < bytes && p[n] != 0U) ++n;
+  if (n == bytes) return false;
+  for (std::size_t k = n; k < bytes; ++k) {
+    if (p[k] != 0U) return false;
+  }
+  return true;
+}
+
+void ReadGesture(const std::uint8_t* b, std::size_t at, GestureInfo* g) {
+  std::memcpy(g->key, b + at, kGestureKeyBytes);
+  std::memcpy(g->title, b + at + kGestureKeyBytes, kGestureTitleBytes);
+  Reader r(b, at + kGestureKeyBytes + kGestureTitleBytes);
+  g->goal.x = r.F32();
+  g->goal.y = r.F32();
+  g->goal.theta = r.F32();
+}
+
+// Every gesture as Vocabulary::Add accepts it (against turtlesim's world), keys distinct.
+Status ValidateVocabulary(const std::uint8_t* b, const Header& h) {
+  const std::size_t first = h.vocabulary_at + 1U;
+  for (std::size_t i = 0; i < h.gestures; ++i) {
+    const std::size_t at = first + i * image::kGestureBytes;
+    if (!CanonicalText(b + at, kGestureKeyBytes) || !CanonicalText(b + at + kGestureKeyBytes, kGestureTitleBytes)) {
+      return Status::kCorruptImage;
+    }
+    GestureInfo g;
+    ReadGesture(b, at, &g);
+    if (!std::isfinite(g.goal.x) || !std::isfinite(g.goal.y) || !std::isfinite(g.goal.theta)) {
+      return Status::kImageNonFinite;
+    }
+    if (vocabulary::Check(nullptr, 0, 1, g.key, g.title, g.goal, kTurtlesimHalfExtent) != Status::kOk) {
+      return Status::kCorruptImage;
+    }
+    for (std::size_t j = 0; j < i; ++j) {  // padding is canonical: equal keys are equal bytes
+      if (std::memcmp(b + first + j * image::kGestureBytes, b + at, kGestureKeyBytes) == 0) return Status::kCorruptImage;
+    }
+  }
+  return Status::kOk;
+}
+
+// After ValidateVocabulary: the image's gestures, or the paper's three before version 7.
+void ApplyVocabulary(const std::uint8_t* b, const Header& h, const VocabularyView& out) {
+  *out.count = 0;
+  if (!h.layout->has_vocabulary) {
+    for (std::size_t g = 0; g < kPaperGestures; ++g) {
+      const auto gesture = static_cast<Gesture>(g);
+      const Status s = vocabulary::Add(out, GestureKey(gesture), GestureTitle(gesture), kTableIGoals[g], kTurtlesimHalfExtent);
+      BECKON_DCHECK(s == Status::kOk);  // every vocabulary holds three
+      (void)s;
+    }
+    return;
+  }
+  for (std::size_t i = 0; i < h.gestures; ++i) ReadGesture(b, h.vocabulary_at + 1U + i * image::kGestureBytes, &out.entries[i]);
+  *out.count = static_cast<std::uint8_t>(h.gestures);
+}
+
 Status Validate(const image::ConstModelView& v, const std::uint8_t* b, std::size_t size, Header* header,
-                std::size_t* knn_count) {
+                std::size_t* knn_count, const VocabularyView* vocabulary) {
   Header& h = *header;
   BECKON_TRY(CheckHeader(b, size, &h));
   if (h.kind != v.kind) return Status::kWrongModelKind;
   if (h.capacity != v.capacity) return Status::kCapacityMismatch;
   std::size_t count = 0;
-  if (v.kind == ModelKind::kGng) {
-    if (h.size != h.layout->gng_bytes(v.capacity)) return Status::kCorruptImage;
-  } else {
+  if (v.kind == ModelKind::kKnn) {
     count = Reader(b, h.model_at()).U16();  // inside: h.size >= the layout's smallest image
     if (count > v.capacity) return Status::kImageBadCount;
-    if (h.size != h.layout->knn_bytes(count)) return Status::kCorruptImage;
   }
+  BECKON_TRY(LocateVocabulary(b, &h, count));
   BECKON_TRY(CheckConfig(*v.config, b, h));
   Reader rng(b, h.rng_at());
   (void)rng.U64();
   if ((rng.U64() & 1U) == 0U) return Status::kCorruptImage;  // a PCG increment is odd
   *knn_count = count;
   BECKON_TRY(v.kind == ModelKind::kGng ? ValidateGng(v, b, h) : ValidateKnn(v, b, h, count));
-  return ValidateRejection(b, h);
+  BECKON_TRY(ValidateVocabulary(b, h));
+  BECKON_TRY(ValidateRejection(b, h));
+  // Last, so that a well-formed image with too many gestures for this build has its own status.
+  if (vocabulary != nullptr && h.gestures > vocabulary->capacity) return Status::kVocabularyFull;
+  return Status::kOk;
 }
 
 // --- apply (after Validate) ----------------------------------------------------------------
@@ -672,16 +757,37 @@ Status ReadModelImageConfig(const std::uint8_t* buffer, std::size_t size, Engine
   return Status::kOk;
 }
 
+Status ReadModelImageVocabulary(const std::uint8_t* buffer, std::size_t size, const VocabularyView& out) {
+  Header h{};
+  BECKON_TRY(CheckHeader(buffer, size, &h));
+  std::size_t knn_count = 0;
+  if (h.kind == ModelKind::kGng) {
+    if (h.capacity < 2U || h.capacity > 1000U) return Status::kCorruptImage;  // config.h's GNG bounds
+  } else {
+    knn_count = Reader(buffer, h.model_at()).U16();
+  }
+  BECKON_TRY(LocateVocabulary(buffer, &h, knn_count));
+  BECKON_TRY(ValidateVocabulary(buffer, h));
+  if (h.gestures > out.capacity) return Status::kVocabularyFull;
+  ApplyVocabulary(buffer, h, out);
+  return Status::kOk;
+}
+
 namespace image {
 
-Status Save(const ConstModelView& v, std::uint8_t* buffer, std::size_t capacity, std::size_t* size) {
+Status Save(const ConstModelView& v, const GestureInfo* gestures, std::size_t gesture_count, std::uint8_t* buffer,
+            std::size_t capacity, std::size_t* size) {
   const ConstActionView& a = v.actions;
   const std::size_t count = v.kind == ModelKind::kGng ? *v.gng.count : *v.knn_count;
-  const std::size_t bytes = v.kind == ModelKind::kGng ? GngImageBytes(v.capacity) : KnnImageBytes(count);
+  const bool with_vocabulary = gestures != nullptr;
+  if (gesture_count > 255U) return Status::kVocabularyFull;  // a u8 count
+  const Layout& layout = with_vocabulary ? kLayout : kLayoutV6;
+  const std::size_t bytes = v.kind == ModelKind::kGng ? layout.gng_bytes(v.capacity, gesture_count)
+                                                      : layout.knn_bytes(count, gesture_count);
   if (buffer == nullptr || capacity < bytes) return Status::kBufferTooSmall;
   Writer w(buffer);
   w.U32(kModelImageMagic);
-  w.U16(kModelImageVersion);
+  w.U16(with_vocabulary ? kModelImageVersion : kModelImagePaperVocabularyVersion);
   w.U8(static_cast<std::uint8_t>(v.kind));
   w.U8(static_cast<std::uint8_t>(kDescriptorDim));
   w.U32(static_cast<std::uint32_t>(v.capacity));
@@ -716,6 +822,17 @@ Status Save(const ConstModelView& v, std::uint8_t* buffer, std::size_t capacity,
       WriteStep(w, v, i);
     }
   }
+  if (with_vocabulary) {
+    w.U8(static_cast<std::uint8_t>(gesture_count));
+    for (std::size_t i = 0; i < gesture_count; ++i) {
+      const GestureInfo& g = gestures[i];  // from a BasicVocabulary: checked and NUL-padded
+      for (std::size_t k = 0; k < kGestureKeyBytes; ++k) w.U8(static_cast<std::uint8_t>(g.key[k]));
+      for (std::size_t k = 0; k < kGestureTitleBytes; ++k) w.U8(static_cast<std::uint8_t>(g.title[k]));
+      w.F32(g.goal.x);
+      w.F32(g.goal.y);
+      w.F32(g.goal.theta);
+    }
+  }
   WriteRejection(w, *v.rejection);
   w.U32(Crc32(buffer, w.pos()));
   BECKON_DCHECK(w.pos() == bytes);
@@ -723,11 +840,12 @@ Status Save(const ConstModelView& v, std::uint8_t* buffer, std::size_t capacity,
   return Status::kOk;
 }
 
-Status Load(const ModelView& v, const std::uint8_t* buffer, std::size_t size) {
+Status Load(const ModelView& v, const std::uint8_t* buffer, std::size_t size, const VocabularyView* vocabulary) {
   Header h{};
   std::size_t knn_count = 0;
-  BECKON_TRY(Validate(v, buffer, size, &h, &knn_count));
+  BECKON_TRY(Validate(v, buffer, size, &h, &knn_count, vocabulary));
   Apply(v, buffer, h, knn_count);
+  if (vocabulary != nullptr) ApplyVocabulary(buffer, h, *vocabulary);
   return Status::kOk;
 }
 

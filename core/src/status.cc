@@ -31,6 +31,10 @@ const char* StatusName(Status status) {
     case Status::kNoStoredModel: return "no-stored-model";
     case Status::kUnsupportedFeature: return "unsupported-feature";
     case Status::kWrongDescriptor: return "wrong-descriptor";
+    case Status::kVocabularyFull: return "vocabulary-full";
+    case Status::kDuplicateGesture: return "duplicate-gesture";
+    case Status::kGoalOutsideWorld: return "goal-outside-world";
+    case Status::kBadGestureName: return "bad-gesture-name";
   }
   return "unknown-status";
 }

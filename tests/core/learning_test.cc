@@ -16,7 +16,7 @@ namespace {
 
 constexpr std::size_t kPerType = 250;
 constexpr std::size_t kPretrainPerType = 100;
-constexpr std::size_t kSamples = kPerType * kGestureCount;
+constexpr std::size_t kSamples = kPerType * kPaperGestures;
 
 struct Sample {
   Descriptor xi;
@@ -24,16 +24,16 @@ struct Sample {
 };
 
 // Returns the last epoch's mean error per type.
-void RunIdeal(std::uint64_t seed, Radius radius, float final_error[kGestureCount], float* cumulative) {
-  static Sample pretrain[kPretrainPerType * kGestureCount];
-  static Sample learn[(kPerType - kPretrainPerType) * kGestureCount];
+void RunIdeal(std::uint64_t seed, Radius radius, float final_error[kPaperGestures], float* cumulative) {
+  static Sample pretrain[kPretrainPerType * kPaperGestures];
+  static Sample learn[(kPerType - kPretrainPerType) * kPaperGestures];
   static GngEngine engine;
   Rng rng(seed);
-  Descriptor exemplars[kGestureCount];
+  Descriptor exemplars[kPaperGestures];
   for (auto& e : exemplars) e = test::UniformDescriptor(rng);
   std::size_t np = 0;
   std::size_t nl = 0;
-  for (std::size_t g = 0; g < kGestureCount; ++g) {
+  for (std::size_t g = 0; g < kPaperGestures; ++g) {
     for (std::size_t i = 0; i < kPerType; ++i) {
       const Sample s{test::ClusteredDescriptor(rng, exemplars, g), g};
       if (i < kPretrainPerType) pretrain[np++] = s; else learn[nl++] = s;
@@ -52,12 +52,12 @@ void RunIdeal(std::uint64_t seed, Radius radius, float final_error[kGestureCount
   for (int epoch = 0; epoch < 250; ++epoch) {
     for (std::size_t i = 0; i < nl; ++i) order[i] = i;
     Shuffle(order, nl, rng);
-    float sum[kGestureCount] = {};
+    float sum[kPaperGestures] = {};
     for (std::size_t i = 0; i < nl; ++i) {
       const Sample& s = learn[order[i]];
       sum[s.type] += test::TeachOnce(engine, s.xi, kTableIGoals[s.type]);
     }
-    for (std::size_t g = 0; g < kGestureCount; ++g) {
+    for (std::size_t g = 0; g < kPaperGestures; ++g) {
       const float mean = sum[g] / static_cast<float>(kPerType - kPretrainPerType);
       *cumulative += mean;
       final_error[g] = mean;
@@ -69,7 +69,7 @@ TEST_CASE("learning: ideal data, large neighbourhood - every type within 0.2 in 
           doctest::test_suite("slow")) {
   int good_runs = 0;
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    float final_error[kGestureCount];
+    float final_error[kPaperGestures];
     float ce = 0.0F;
     RunIdeal(seed, Radius::kLarge, final_error, &ce);
     std::printf("  ideal/large seed %llu: final %.3f %.3f %.3f, cumulative %.1f\n",

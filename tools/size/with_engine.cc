@@ -134,7 +134,7 @@ __attribute__((noinline)) int beckon_entry_reward() {
 }
 
 __attribute__((noinline)) int beckon_entry_teacher() {
-  const auto g = static_cast<std::size_t>(input_gesture % beckon::kGestureCount);
+  const auto g = static_cast<std::size_t>(input_gesture % beckon::kPaperGestures);
   const beckon::Reward r = beckon::GoalReward(decision, beckon::kTableIGoals[g], engine.config().learner.step_len);
   return static_cast<int>(r);
 }

@@ -1,6 +1,7 @@
 #pragma once
 // Compile-time capacities of the production engine. The CMake target beckon::core exports
-// them as compile definitions (cache variables BECKON_MAX_NODES, BECKON_KNN_CAPACITY), so
+// them as compile definitions (cache variables BECKON_MAX_NODES, BECKON_KNN_CAPACITY,
+// BECKON_MAX_GESTURES), so
 // everything that links it agrees; the defaults below are for builds without CMake. Every
 // value is checked below. Runtime tunables live in the config structs
 // of the module they tune (descriptor.h, gng.h, actions.h).
@@ -10,6 +11,10 @@
 
 #ifndef BECKON_MAX_NODES
 #define BECKON_MAX_NODES 100  // GNG pool size (paper §III-D: "maximum limit of 100 nodes")
+#endif
+
+#ifndef BECKON_MAX_GESTURES
+#define BECKON_MAX_GESTURES 8  // gestures a vocabulary holds (teacher.h; the paper has 3)
 #endif
 
 #ifndef BECKON_KNN_CAPACITY
@@ -68,12 +73,14 @@ namespace beckon {
 
 inline constexpr std::size_t kMaxNodes = BECKON_MAX_NODES;
 inline constexpr std::size_t kKnnCapacity = BECKON_KNN_CAPACITY;
+inline constexpr std::size_t kMaxGestures = BECKON_MAX_GESTURES;
 inline constexpr std::size_t kInstants = 5;                    // dynamic instants per sample
 inline constexpr std::size_t kDescriptorDim = kInstants * 4;  // (x, y, z, frame) per instant
 inline constexpr std::size_t kWindowFrames = 150;              // 5 s at 30 Hz
 inline constexpr float kFrameRateHz = 30.0F;
 
 static_assert(kMaxNodes >= 2 && kMaxNodes <= 1000, "GNG needs 2..1000 nodes (uint16 indices, uint8 triangular ages)");
+static_assert(kMaxGestures >= 3 && kMaxGestures <= 255, "a vocabulary holds the paper's 3 gestures, at most 255 (u8 indices)");
 static_assert(kKnnCapacity >= 1 && kKnnCapacity <= 65535, "kNN memory indices are uint16");
 static_assert(kDescriptorDim == 20, "the paper's descriptor is 20-D");
 // What a feature builds on.

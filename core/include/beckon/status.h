@@ -38,6 +38,12 @@ enum class [[nodiscard]] Status : std::uint8_t {
   /// frames of the other descriptor: PushFrame on an engine of the statistics descriptor,
   /// PushBody on one of the paper's
   kWrongDescriptor,
+  /// vocabulary: more gestures than its capacity (an Add, or a model image's vocabulary
+  /// beyond the build's BECKON_MAX_GESTURES)
+  kVocabularyFull,
+  kDuplicateGesture,  ///< vocabulary: a gesture of that key is there already
+  kGoalOutsideWorld,  ///< vocabulary: a goal beyond the world, a heading outside [-pi, pi], or not finite
+  kBadGestureName,    ///< vocabulary: a key or title empty, too long, or with a character not allowed
 };
 
 /// A short, stable name for a status ("ok", "window-not-full", ...). Never null.

@@ -138,9 +138,9 @@ LoopResult RunLearningLoop(GngEngine& engine, const LoopConfig& config, const Li
       line.Text("learned gesture=").Text(GestureKey(kTakes[t].gesture)).Text(" step=").Unsigned(step);
       Emit(sink, line);
     }
-    if (config.stop_when_learned && learned == kGestureCount) break;
+    if (config.stop_when_learned && learned == kPaperGestures) break;
   }
-  result.all_learned = learned == kGestureCount;
+  result.all_learned = learned == kPaperGestures;
 
   // Verification round: each gesture once more; a learned mapping answers with reward 0.
   if (Ok(result.status) && config.stop_when_learned && result.all_learned) {
@@ -155,8 +155,8 @@ LoopResult RunLearningLoop(GngEngine& engine, const LoopConfig& config, const Li
   result.digest = EngineDigest(engine);
   TextLine line;
   line.Text("summary steps=").Unsigned(result.steps).Text(" learned=").Unsigned(static_cast<std::uint32_t>(learned));
-  line.Text("/").Unsigned(static_cast<std::uint32_t>(kGestureCount));
-  for (std::size_t g = 0; g < kGestureCount; ++g) {
+  line.Text("/").Unsigned(static_cast<std::uint32_t>(kPaperGestures));
+  for (std::size_t g = 0; g < kPaperGestures; ++g) {
     line.Text(" ").Text(GestureKey(static_cast<Gesture>(g))).Text("@").Unsigned(result.learned_step[g]);
   }
   line.Text(" rewards(-1/0/+1)=").Unsigned(result.rewards[0]).Text("/").Unsigned(result.rewards[1]);

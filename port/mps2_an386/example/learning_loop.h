@@ -59,7 +59,7 @@ inline constexpr float kGoalTolerance = 0.1F;
 struct LoopResult {
   Status status = Status::kOk;  ///< first engine error (the loop stops there)
   std::uint32_t steps = 0;
-  std::uint32_t learned_step[kGestureCount] = {};  ///< first step with reward 0; 0 = never
+  std::uint32_t learned_step[kPaperGestures] = {};  ///< first step with reward 0; 0 = never
   std::uint32_t rewards[3] = {};  ///< count of -1, 0, +1
   bool all_learned = false;
   bool verified = false;  ///< (stop_when_learned) one more round gave reward 0 for all three

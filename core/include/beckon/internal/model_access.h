@@ -13,6 +13,7 @@
 #include "beckon/internal/gng_view.h"
 #include "beckon/models.h"
 #include "beckon/status.h"
+#include "beckon/teacher.h"
 
 namespace beckon {
 namespace image {
@@ -47,8 +48,14 @@ struct BasicModelView {
 using ModelView = BasicModelView<false>;
 using ConstModelView = BasicModelView<true>;
 
-Status Save(const ConstModelView& v, std::uint8_t* buffer, std::size_t capacity, std::size_t* size);
-Status Load(const ModelView& v, const std::uint8_t* buffer, std::size_t size);
+/// gestures == nullptr: a version 6 image (no vocabulary section, the paper's three implied);
+/// otherwise version 7 with gestures[0, count).
+Status Save(const ConstModelView& v, const GestureInfo* gestures, std::size_t count, std::uint8_t* buffer,
+            std::size_t capacity, std::size_t* size);
+/// vocabulary == nullptr: the image's vocabulary is checked and dropped; otherwise it
+/// receives it (the paper's three from an image before version 7), kVocabularyFull when it
+/// has more gestures than vocabulary->capacity.
+Status Load(const ModelView& v, const std::uint8_t* buffer, std::size_t size, const VocabularyView* vocabulary);
 
 /// Reaches the private state of Engine, GngModel and KnnModel (they befriend it). Internal.
 struct Access {
