@@ -43,9 +43,12 @@ void CheckOutputFolder(const std::string& out) {
 }
 
 void RunAndReport(const host::Dataset& data, host::ExperimentOptions opt, const std::string& out_dir) {
-  std::printf("dataset %s: %zu samples (come closer %zu, go away %zu, stop %zu)\n", data.name.c_str(),
-              data.samples.size(), data.CountOf(Gesture::kComeCloser), data.CountOf(Gesture::kGoAway),
-              data.CountOf(Gesture::kStop));
+  std::string per_gesture;  // "come closer 250, go away 250, stop 250"
+  for (std::size_t g = 0; g < data.vocabulary.size(); ++g) {
+    const auto gesture = static_cast<Gesture>(g);
+    per_gesture += std::string(g > 0 ? ", " : "") + data.vocabulary.Title(gesture) + " " + std::to_string(data.CountOf(gesture));
+  }
+  std::printf("dataset %s: %zu samples (%s)\n", data.name.c_str(), data.samples.size(), per_gesture.c_str());
   std::fflush(stdout);
   for (const std::string& w : host::ExperimentWarnings(data, opt)) std::fprintf(stderr, "warning: %s\n", w.c_str());
   const std::string estimate = host::WorkEstimate(data, opt);

@@ -69,8 +69,16 @@ void AddDataOptions(CLI::App& app, DataOptions& o, const std::string& descriptor
   app.add_option("--ideal-scaling", o.ideal_scaling, "ranges of an ideal dataset: the source's (docs/algorithm.md §9) or source-and-copies")
       ->check(CLI::IsMember({"source", "source-and-copies"}))->capture_default_str()->group(g);
   AddChoice(app, r::kDescriptorFrameOption, o.descriptor_frame)->capture_default_str()->group(g);
-  app.add_option("--gestures", o.gestures_json, "JSON file mapping recorded labels to gestures: {\"gestures\": {\"G3\": \"go_away\"}}")
-      ->check(CLI::ExistingFile)->group(g);
+  CLI::Option* gestures =
+      app.add_option("--gestures", o.gestures_json,
+                     "JSON file mapping recorded labels to the paper's three gestures: {\"gestures\": {\"G3\": \"go_away\"}}")
+          ->check(CLI::ExistingFile)->group(g);
+  app.add_option("--vocabulary", o.vocabulary_json,
+                 "JSON file of the gestures themselves (up to " + std::to_string(kMaxGestures) +
+                     "), replacing the paper's three and --gestures: {\"gestures\": [{\"key\": \"come_closer\", \"title\": "
+                     "\"come closer\", \"labels\": [\"G11\"], \"goal\": {\"x\": 3.95, \"y\": 3.95, \"theta_deg\": 45}}, ...]} "
+                     "(host/data/vocabularies/msrc12-seven.json: seven MSRC-12 gestures)")
+      ->check(CLI::ExistingFile)->excludes(gestures)->group(g);
 }
 
 EngineConfig MakeEngineConfig(const EngineOptions& o) {
@@ -135,6 +143,7 @@ host::DatasetOptions MakeDatasetOptions(const DataOptions& o) {
   d.descriptor.kind = ParseChoice(options::kDescriptor, o.descriptor);
   d.ideal_scaling = o.ideal_scaling == "source-and-copies" ? host::IdealScaling::kSourceAndCopies : host::IdealScaling::kSource;
   if (!o.gestures_json.empty()) d.gestures = host::GestureMap::FromJsonFile(o.gestures_json);
+  if (!o.vocabulary_json.empty()) d.gestures = host::GestureMap::FromVocabularyFile(o.vocabulary_json);
   return d;
 }
 

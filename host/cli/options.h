@@ -98,6 +98,7 @@ struct DataOptions {
   std::string descriptor_frame = options::Spell(options::kDescriptorFrame, DescriptorConfig{}.frame);
   std::string descriptor = options::Spell(options::kDescriptor, DescriptorConfig{}.kind);  ///< the command's: AddDataOptions
   std::string gestures_json;
+  std::string vocabulary_json;  ///< --vocabulary FILE: the gestures as data (replaces --gestures)
 };
 
 /// Adds the engine options; `preset` is the command's default preset.

@@ -189,11 +189,11 @@ void AddReplay(CLI::App& app) {
         const std::optional<Gesture> g = dopt.gestures.Classify(w);
         std::string reward = "-";
         if (g) {
-          const Reward r = GoalReward(d, kTableIGoals[static_cast<std::size_t>(*g)], config.learner.step_len);
+          const Reward r = GoalReward(d, dopt.gestures.GoalOf(*g), config.learner.step_len);
           if (engine->Reward(r) != Status::kOk) throw std::runtime_error("reward refused");
           reward = r == Reward::kGood ? "+1" : r == Reward::kBad ? "-1" : "0";
         }
-        print(name, w.centre_s, d, g ? host::GestureKey(*g) : "-", reward.c_str());
+        print(name, w.centre_s, d, g ? dopt.gestures.Key(*g) : "-", reward.c_str());
         ++decisions;
       }
       if (decisions == before && !windows.empty()) {

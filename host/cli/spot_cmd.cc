@@ -253,7 +253,7 @@ void AddSpot(CLI::App& app) {
       if (e.accepted) {
         const std::optional<Gesture> g = nearest ? dopt.gestures.Lookup(nearest->label) : std::nullopt;
         if (g && args->learn) {
-          const Reward r = GoalReward(e.decision, kTableIGoals[static_cast<std::size_t>(*g)], config.learner.step_len);
+          const Reward r = GoalReward(e.decision, dopt.gestures.GoalOf(*g), config.learner.step_len);
           if (engine->Reward(r) != Status::kOk) throw std::runtime_error("reward refused");
           reward = r == Reward::kGood ? "1" : r == Reward::kBad ? "-1" : "0";
         }

@@ -129,7 +129,16 @@ void RunTty(host::TeachSession& session) {
         case '1':
         case '2':
         case '3':
-          message = Describe(session.Perform(static_cast<Gesture>(key - '1')).Json()["performance"]);
+        case '4':
+        case '5':
+        case '6':
+        case '7':
+        case '8':
+        case '9':
+          // A key past the vocabulary's gestures is no gesture: nothing happens.
+          if (static_cast<std::size_t>(key - '1') < session.vocabulary().size()) {
+            message = Describe(session.Perform(static_cast<Gesture>(key - '1')).Json()["performance"]);
+          }
           break;
         case 'g':
         case 'b':
@@ -272,14 +281,15 @@ void RunSimulation(const host::TeachData& data, const host::SessionConfig& confi
   // flat in between, held to the widest count shown.
   std::vector<host::Series> series;
   int widest = 0;
-  for (std::size_t g = 0; g < kGestureCount; ++g) {
+  const Vocabulary& vocabulary = data.dataset.vocabulary;
+  for (std::size_t g = 0; g < summary.size(); ++g) {
     for (int p : summary[g].presses) {
       if (p < config.max_presses) widest = std::max(widest, p);
     }
   }
-  for (std::size_t g = 0; g < kGestureCount; ++g) {
+  for (std::size_t g = 0; g < summary.size(); ++g) {
     host::Series s;
-    s.label = host::GestureTitle(static_cast<Gesture>(g));
+    s.label = vocabulary.Title(static_cast<Gesture>(g));
     s.color = host::SeriesColor(g);
     const std::vector<int>& p = summary[g].presses;  // sorted
     double share = 0.0;
@@ -313,7 +323,7 @@ void RunSimulation(const host::TeachData& data, const host::SessionConfig& confi
   if (config.trace) {
     trace = stem + ".csv";
     std::ofstream csv(trace, std::ios::binary | std::ios::trunc);
-    host::WriteTeachingTrace(csv, sessions, seed);
+    host::WriteTeachingTrace(csv, sessions, seed, vocabulary);
     csv.flush();
     if (!csv) throw std::runtime_error(trace + ": cannot write the trace");
   } else if (std::filesystem::remove(stem + ".csv")) {  // an earlier run's trace would pass for this one's
@@ -335,8 +345,8 @@ void RunSimulation(const host::TeachData& data, const host::SessionConfig& confi
                         {"max_presses", config.max_presses},
                         {"plots", written}};
     if (!trace.empty()) j["trace"] = trace;
-    for (std::size_t g = 0; g < kGestureCount; ++g) {
-      j["gestures"][host::GestureKey(static_cast<Gesture>(g))] = {
+    for (std::size_t g = 0; g < summary.size(); ++g) {
+      j["gestures"][vocabulary.Key(static_cast<Gesture>(g))] = {
           {"median", summary[g].median}, {"p90", summary[g].p90}, {"taught", summary[g].taught},
           {"after", summary[g].after ? nlohmann::json(*summary[g].after) : nlohmann::json(nullptr)}};
     }
@@ -347,10 +357,10 @@ void RunSimulation(const host::TeachData& data, const host::SessionConfig& confi
               host::TeacherName(config.teacher.kind), data_name.c_str(), sim.runs, host::PeopleName(config.people),
               host::OrderName(config.order), RuleName(l.rule), preset.c_str(), config.teacher.Tolerance());
   std::printf("  %-12s %8s %8s %8s %8s\n", "gesture", "median", "p90", "taught", "after");
-  for (std::size_t g = 0; g < kGestureCount; ++g) {
+  for (std::size_t g = 0; g < summary.size(); ++g) {
     char after[16] = "       -";
     if (summary[g].after) std::snprintf(after, sizeof after, "%8.2f", *summary[g].after);
-    std::printf("  %-12s %8.1f %8.1f %8.2f %s\n", host::GestureKey(static_cast<Gesture>(g)), summary[g].median,
+    std::printf("  %-12s %8.1f %8.1f %8.2f %s\n", vocabulary.Key(static_cast<Gesture>(g)), summary[g].median,
                 summary[g].p90, summary[g].taught, after);
   }
   std::printf("presses until taught (good + bad + done; a gesture not taught within %d presses counts as %d); after: the\n"

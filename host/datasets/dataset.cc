@@ -10,6 +10,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -19,12 +20,10 @@
 namespace beckon::host {
 namespace fs = std::filesystem;
 
-std::optional<Gesture> ParseGesture(const std::string& key) {
-  for (std::size_t g = 0; g < kGestureCount; ++g) {
-    const auto gesture = static_cast<Gesture>(g);
-    if (key == GestureKey(gesture)) return gesture;
-  }
-  return std::nullopt;
+std::optional<Gesture> ParseGesture(const std::string& key, const Vocabulary& v) {
+  Gesture g{};
+  if (key.size() >= kGestureKeyBytes || !v.Find(key.c_str(), &g)) return std::nullopt;
+  return g;
 }
 
 namespace {
@@ -58,7 +57,127 @@ GestureMap GestureMap::Defaults() {
   m.Set("Ges04_comehere", Gesture::kComeCloser);
   m.Set("Ges01_wavehand", Gesture::kGoAway);
   m.Set("Ges05_demopoint", Gesture::kStop);
-  for (std::size_t g = 0; g < kGestureCount; ++g) m.Set(GestureKey(static_cast<Gesture>(g)), static_cast<Gesture>(g));
+  for (std::size_t g = 0; g < kPaperGestures; ++g) m.Set(GestureKey(static_cast<Gesture>(g)), static_cast<Gesture>(g));
+  return m;
+}
+
+namespace {
+
+// The reason a vocabulary entry was refused, in words.
+const char* VocabularyReason(Status s) {
+  switch (s) {
+    case Status::kDuplicateGesture: return "a gesture of this key is there already (duplicate key)";
+    case Status::kVocabularyFull: return "more gestures than the capacity";
+    case Status::kGoalOutsideWorld: return "the goal is outside the world";
+    case Status::kBadGestureName: return "a key or title must be 1 - 23 / 1 - 39 bytes, a key without spaces";
+    default: return StatusName(s);
+  }
+}
+
+}  // namespace
+
+GestureMap GestureMap::FromVocabularyFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open the vocabulary");
+  std::stringstream text;
+  text << in.rdbuf();
+  return FromVocabularyJson(text.str(), path);
+}
+
+GestureMap GestureMap::FromVocabularyJson(const std::string& text, const std::string& name) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::runtime_error(name + ": not valid JSON: " + e.what());
+  }
+  auto fail = [&name](const std::string& where, const std::string& why) {
+    throw std::runtime_error(name + ": " + where + ": " + why);
+  };
+  const char* shape =
+      "expected {\"gestures\": [{\"key\": \"come_closer\", \"title\": \"come closer\", \"labels\": [\"G11\"], "
+      "\"goal\": {\"x\": 3.95, \"y\": 3.95, \"theta_deg\": 45}}, ...]}";
+  if (!j.is_object()) fail("the top level", shape);
+  for (const auto& [field, value] : j.items()) {
+    (void)value;
+    if (field != "gestures") fail(field, "unknown field (a vocabulary has \"gestures\" only)");
+  }
+  if (!j.contains("gestures") || !j["gestures"].is_array()) fail("gestures", std::string("missing or not an array: ") + shape);
+  const nlohmann::json& list = j["gestures"];
+  if (list.empty()) fail("gestures", "no gestures");
+  if (list.size() > kMaxGestures) {
+    fail("gestures", std::to_string(list.size()) + " gestures, more than the capacity of " + std::to_string(kMaxGestures));
+  }
+  GestureMap m;
+  m.vocabulary_ = Vocabulary{};
+  std::map<std::string, std::string> label_of;  // normalised label -> where it was given
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string at = "gestures[" + std::to_string(i) + "]";
+    const nlohmann::json& e = list[i];
+    if (!e.is_object()) fail(at, "not an object");
+    for (const auto& [field, value] : e.items()) {
+      (void)value;
+      if (field != "key" && field != "title" && field != "labels" && field != "goal") {
+        fail(at + "." + field, "unknown field (a gesture has key, title, labels and goal)");
+      }
+    }
+    for (const char* field : {"key", "title"}) {
+      if (!e.contains(field) || !e[field].is_string()) fail(at + "." + field, "missing or not a string");
+    }
+    if (!e.contains("labels") || !e["labels"].is_array()) fail(at + ".labels", "missing or not an array of strings");
+    if (!e.contains("goal") || !e["goal"].is_object()) fail(at + ".goal", "missing or not an object {\"x\", \"y\", \"theta_deg\"}");
+    const nlohmann::json& goal = e["goal"];
+    for (const auto& [field, value] : goal.items()) {
+      (void)value;
+      if (field != "x" && field != "y" && field != "theta_deg") fail(at + ".goal." + field, "unknown field (a goal has x, y and theta_deg)");
+    }
+    double xyz[3] = {};
+    const char* fields[3] = {"x", "y", "theta_deg"};
+    for (int k = 0; k < 3; ++k) {
+      if (!goal.contains(fields[k]) || !goal[fields[k]].is_number()) fail(at + ".goal." + fields[k], "missing or not a number");
+      xyz[k] = goal[fields[k]].get<double>();
+    }
+    // Degrees in the file; a heading of 180 or -180 is the same one: wrap into [-180, 180].
+    double deg = std::fmod(xyz[2], 360.0);
+    if (deg > 180.0) deg -= 360.0;
+    if (deg < -180.0) deg += 360.0;
+    const Goal g{static_cast<float>(xyz[0]), static_cast<float>(xyz[1]),
+                 static_cast<float>(deg * 3.14159265358979323846 / 180.0)};
+    const std::string key = e["key"].get<std::string>();
+    const std::string title = e["title"].get<std::string>();
+    if (key.find('\0') != std::string::npos || title.find('\0') != std::string::npos) fail(at, "a NUL in the key or title");
+    const Status added = m.vocabulary_.Add(key.c_str(), title.c_str(), g);
+    if (added != Status::kOk) {
+      const std::string where = added == Status::kGoalOutsideWorld ? at + ".goal"
+                                : added == Status::kVocabularyFull ? std::string("gestures")
+                                                                   : at + ".key";
+      std::string why = VocabularyReason(added);
+      if (added == Status::kGoalOutsideWorld) {
+        why += " (|x|, |y| <= " + std::to_string(kTurtlesimHalfExtent).substr(0, 6) + ", turtlesim's world from the spawn pose)";
+      }
+      if (added == Status::kDuplicateGesture) why += ": \"" + key + "\"";
+      fail(where, why);
+    }
+    const auto gesture = static_cast<Gesture>(i);
+    const nlohmann::json& labels = e["labels"];
+    for (std::size_t k = 0; k < labels.size(); ++k) {
+      const std::string lat = at + ".labels[" + std::to_string(k) + "]";
+      if (!labels[k].is_string() || labels[k].get<std::string>().empty()) fail(lat, "not a non-empty string");
+      const std::string label = labels[k].get<std::string>();
+      const std::string norm = NormaliseLabel(label);
+      if (const auto it = label_of.find(norm); it != label_of.end()) {
+        fail(lat, "the label \"" + label + "\" is in two gestures (" + it->second + " too)");
+      }
+      label_of[norm] = lat;
+      m.Set(label, gesture);
+    }
+    const std::string knorm = NormaliseLabel(key);
+    if (const auto it = label_of.find(knorm); it != label_of.end() && it->second.rfind(at, 0) != 0) {
+      fail(at + ".key", "the key \"" + key + "\" is a label of another gesture (" + it->second + ")");
+    }
+    label_of.emplace(knorm, at + ".key");
+    m.Set(key, gesture);
+  }
   return m;
 }
 
@@ -157,6 +276,19 @@ std::string PersonOf(const std::string& path) {
 
 std::vector<std::string> RecordingFiles(const std::string& path) {
   std::vector<std::string> files;
+  // "a,b": one dataset from several folders, each folder's files in order (a path that exists
+  // with its comma is taken as it is).
+  if (path.find(',') != std::string::npos && !fs::exists(path)) {
+    std::size_t from = 0;
+    while (from <= path.size()) {
+      const std::size_t comma = std::min(path.find(',', from), path.size());
+      const std::string part = path.substr(from, comma - from);
+      if (part.empty()) throw std::runtime_error(path + ": an empty folder name in the comma-separated list");
+      for (std::string& f : RecordingFiles(part)) files.push_back(std::move(f));
+      from = comma + 1;
+    }
+    return files;
+  }
   if (fs::is_directory(path)) {
     for (const auto& entry : fs::directory_iterator(path)) {
       if (!entry.is_regular_file()) continue;
@@ -196,6 +328,7 @@ Dataset LoadRecorded(const std::string& path, const std::vector<std::string>& fi
   Dataset d;
   d.name = path;
   d.descriptor = options.descriptor;
+  d.vocabulary = options.gestures.vocabulary();
   // Why nothing was usable, in the user's terms: the first unreadable file and rejected window,
   // and the labels the gesture map does not know.
   std::size_t unreadable = 0;
@@ -219,7 +352,7 @@ Dataset LoadRecorded(const std::string& path, const std::vector<std::string>& fi
       }
       const std::optional<Gesture> g = options.gestures.Classify(w);
       if (!g) {
-        d.skipped.push_back(w.Describe() + " (no gesture mapping for it; see --gestures)");
+        d.skipped.push_back(w.Describe() + " (no gesture mapping for it; see --gestures, --vocabulary)");
         ++unknown[w.tag ? w.tag->gesture : fs::path(w.file).stem().string()];
         continue;
       }
@@ -282,7 +415,7 @@ Descriptor Medoid(const Dataset& d, Gesture g) {
   for (const Sample& s : d.samples) {
     if (s.type == g) of.push_back(&s);
   }
-  if (of.empty()) throw std::runtime_error(d.name + ": no samples of " + GestureTitle(g) + " for an exemplar");
+  if (of.empty()) throw std::runtime_error(d.name + ": no samples of " + d.vocabulary.Title(g) + " for an exemplar");
   double best = std::numeric_limits<double>::infinity();
   const Sample* medoid = of.front();
   for (const Sample* a : of) {
@@ -300,15 +433,16 @@ Dataset MakeIdeal(const Dataset& source, const DatasetOptions& options, std::uin
   Dataset d;
   d.name = "ideal:" + source.name;
   d.descriptor = options.descriptor;
+  d.vocabulary = source.vocabulary;
   Rng rng(seed, 0x1DEA1);
-  for (std::size_t g = 0; g < kGestureCount; ++g) {
+  for (std::size_t g = 0; g < d.vocabulary.size(); ++g) {
     const auto gesture = static_cast<Gesture>(g);
     const Descriptor exemplar = Medoid(source, gesture);
     for (std::size_t i = 0; i < options.ideal_per_type; ++i) {
       Sample s;
       s.raw = NoisyCopy(exemplar, options.ideal_noise, rng);
       s.type = gesture;
-      s.origin = "ideal #" + std::to_string(i) + " of " + GestureTitle(gesture);
+      s.origin = "ideal #" + std::to_string(i) + " of " + d.vocabulary.Title(gesture);
       d.samples.push_back(std::move(s));
     }
   }
@@ -347,7 +481,7 @@ std::string BundledLabanDir() {
 
 Split StratifiedSplit(const Dataset& d, double fraction, Rng& rng) {
   Split split;
-  for (std::size_t g = 0; g < kGestureCount; ++g) {
+  for (std::size_t g = 0; g < d.vocabulary.size(); ++g) {
     std::vector<std::size_t> of;
     for (std::size_t i = 0; i < d.samples.size(); ++i) {
       if (d.samples[i].type == static_cast<Gesture>(g)) of.push_back(i);

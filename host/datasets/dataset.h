@@ -19,13 +19,11 @@
 
 namespace beckon::host {
 
-// The core's spellings (beckon/teacher.h), also as host::GestureKey / host::GestureTitle.
-using beckon::GestureKey;
-using beckon::GestureTitle;
-/// The gesture whose GestureKey is key.
-std::optional<Gesture> ParseGesture(const std::string& key);
+/// The gesture of vocabulary v whose key is key.
+std::optional<Gesture> ParseGesture(const std::string& key, const Vocabulary& v = PaperVocabulary());
 
-/// Which recorded label means which gesture (and so which goal). Keys are matched
+/// Which recorded label means which gesture (and so which goal), and the vocabulary those
+/// gestures index (the paper's three unless --vocabulary). Keys are matched
 /// case-insensitively with runs of spaces and underscores folded: an MSRC-12 id ("G3"), a
 /// label ("Push right"), a take's file stem ("Ges04_comehere") or a gesture key itself.
 class GestureMap {
@@ -37,6 +35,21 @@ class GestureMap {
   /// Defaults overridden by a JSON file {"gestures": {"<label>": "<gesture key>", ...}}.
   /// Throws std::runtime_error naming the file and the bad entry.
   static GestureMap FromJsonFile(const std::string& path);
+  /// A vocabulary file (issue 26): {"gestures": [{"key": .., "title": .., "labels": [..],
+  /// "goal": {"x": .., "y": .., "theta_deg": ..}}, ..]}. It replaces the defaults: the map
+  /// knows the file's labels and keys only. Throws std::runtime_error naming the file, the
+  /// JSON path (gestures[3].labels[0]) and the reason: a duplicate key, a label in two
+  /// gestures, more than kMaxGestures gestures, a goal outside turtlesim's world, an unknown
+  /// or missing field, a value of the wrong type.
+  static GestureMap FromVocabularyFile(const std::string& path);
+  /// The same from JSON text; `name` names it in errors.
+  static GestureMap FromVocabularyJson(const std::string& text, const std::string& name);
+  const Vocabulary& vocabulary() const { return vocabulary_; }
+  std::size_t size() const { return vocabulary_.size(); }
+  /// The vocabulary's spellings of g: its key ("come_closer") and title ("come closer").
+  const char* Key(Gesture g) const { return vocabulary_.Key(g); }
+  const char* Title(Gesture g) const { return vocabulary_.Title(g); }
+  const Goal& GoalOf(Gesture g) const { return vocabulary_.GoalOf(g); }
   void Set(const std::string& label, Gesture g);
   std::optional<Gesture> Lookup(const std::string& label) const;
   /// The gesture of a window: its tag (id first, then label), else the file stem.
@@ -46,6 +59,7 @@ class GestureMap {
 
  private:
   std::map<std::string, Gesture> map_;
+  Vocabulary vocabulary_ = PaperVocabulary();
 };
 
 struct Sample {
@@ -65,6 +79,7 @@ struct Dataset {
   std::vector<Sample> samples;
   DescriptorConfig descriptor;     ///< its ranges scale the samples
   std::vector<std::string> skipped;  ///< every rejected window or file, with the reason
+  Vocabulary vocabulary = PaperVocabulary();  ///< what a sample's type indexes
   std::size_t CountOf(Gesture g) const;
 };
 
@@ -101,7 +116,8 @@ JointChoice JointFor(const Recording& recording, const std::optional<JointChoice
 std::optional<Recording> ReadOrSkip(const std::string& file, StreamFormat format, std::vector<std::string>* skipped,
                                     std::string* reason = nullptr);
 
-/// Reads every recording under `path` (a folder, or one file), cuts windows, computes the
+/// Reads every recording under `path` (a folder, one file, or a comma-separated list of
+/// them: one dataset from several folders), cuts windows, computes the
 /// raw descriptors, the scaling ranges over all of them, and the scaled descriptors.
 /// Windows without a known gesture, rejected windows and unreadable files are listed in
 /// `skipped`. Throws std::runtime_error if nothing usable remains.

@@ -73,7 +73,7 @@ struct TypeTag {  // a type passed to a generic lambda
 };
 
 struct RunOutput {
-  std::vector<std::array<double, kGestureCount>> curve;  // E_g(t)
+  std::vector<std::array<double, kMaxGestures>> curve;  // E_g(t)
   double cumulative = 0.0;
   std::vector<Snapshot> snapshots;
   std::size_t nodes = 0;
@@ -117,7 +117,7 @@ Pretrained<EngineT> PretrainOne(const Dataset& data, const ExperimentOptions& op
 
 template <class EngineT>
 RunOutput LearnOne(const Dataset& data, const ExperimentOptions& opt, const LearnerSpec& spec, int run,
-                   const Pretrained<EngineT>& pretrained, const std::array<Descriptor, kGestureCount>& exemplars,
+                   const Pretrained<EngineT>& pretrained, const std::array<Descriptor, kMaxGestures>& exemplars,
                    bool want_snapshots) {
   const Split& split = pretrained.split;
   Rng data_rng = pretrained.data_rng;
@@ -127,7 +127,7 @@ RunOutput LearnOne(const Dataset& data, const ExperimentOptions& opt, const Lear
 
   RunOutput out;
   out.curve.resize(static_cast<std::size_t>(opt.epochs));
-  std::array<std::size_t, kGestureCount> count{};
+  std::array<std::size_t, kMaxGestures> count{};
   for (std::size_t i : split.learn) ++count[static_cast<std::size_t>(data.samples[i].type)];
   std::vector<std::size_t> order = split.learn;
   const float tolerance = opt.tolerance > 0.0 ? static_cast<float>(opt.tolerance) : DoneTolerance(learner);
@@ -139,10 +139,10 @@ RunOutput LearnOne(const Dataset& data, const ExperimentOptions& opt, const Lear
   std::vector<std::uint8_t> neighbour_count(neighbours.size(), 0);
   for (int epoch = 1; epoch <= opt.epochs; ++epoch) {
     Shuffle(order, data_rng);
-    std::array<double, kGestureCount> sum{};
+    std::array<double, kMaxGestures> sum{};
     for (std::size_t i : order) {
       const Sample& s = data.samples[i];
-      const Goal& goal = kTableIGoals[static_cast<std::size_t>(s.type)];
+      const Goal& goal = data.vocabulary.GoalOf(s.type);
       Decision d;
       Status decided = Status::kOk;
       if constexpr (kKnn) {
@@ -160,7 +160,7 @@ RunOutput LearnOne(const Dataset& data, const ExperimentOptions& opt, const Lear
       sum[static_cast<std::size_t>(s.type)] += static_cast<double>(GoalError(d.action, goal));
     }
     auto& row = out.curve[static_cast<std::size_t>(epoch - 1)];
-    for (std::size_t g = 0; g < kGestureCount; ++g) {
+    for (std::size_t g = 0; g < data.vocabulary.size(); ++g) {
       row[g] = count[g] > 0 ? sum[g] / static_cast<double>(count[g]) : 0.0;
       out.cumulative += row[g];
     }
@@ -168,7 +168,7 @@ RunOutput LearnOne(const Dataset& data, const ExperimentOptions& opt, const Lear
         std::find(opt.snapshot_epochs.begin(), opt.snapshot_epochs.end(), epoch) != opt.snapshot_epochs.end()) {
       Snapshot snap;
       snap.epoch = epoch;
-      for (std::size_t g = 0; g < kGestureCount; ++g) {
+      for (std::size_t g = 0; g < data.vocabulary.size(); ++g) {
         const NodeIndex n = engine->model().Reference(exemplars[g]);
         if (n != kNoNode) snap.action[g] = engine->model().actions().pose(n);
       }
@@ -197,22 +197,23 @@ ExperimentResult RunExperiment(const Dataset& data, const ExperimentOptions& opt
   if (!(options.pretrain_fraction > 0.0 && options.pretrain_fraction < 1.0)) {
     throw std::invalid_argument("the pretraining fraction must lie strictly between 0 and 1");
   }
-  for (std::size_t g = 0; g < kGestureCount; ++g) {
+  for (std::size_t g = 0; g < data.vocabulary.size(); ++g) {
     if (data.CountOf(static_cast<Gesture>(g)) < 2) {
-      throw std::invalid_argument(data.name + ": needs at least two samples of " + GestureTitle(static_cast<Gesture>(g)));
+      throw std::invalid_argument(data.name + ": needs at least two samples of " + data.vocabulary.Title(static_cast<Gesture>(g)));
     }
   }
   ExperimentResult result;
   result.dataset = data.name;
   result.samples = data.samples.size();
-  for (std::size_t g = 0; g < kGestureCount; ++g) result.per_type[g] = data.CountOf(static_cast<Gesture>(g));
+  result.vocabulary = data.vocabulary;
+  for (std::size_t g = 0; g < data.vocabulary.size(); ++g) result.per_type[g] = data.CountOf(static_cast<Gesture>(g));
   result.options = options;
   result.options.progress = nullptr;
   result.options.run0_model = nullptr;
   const std::vector<LearnerSpec> learners = options.learners.empty() ? AllLearners() : options.learners;
 
-  std::array<Descriptor, kGestureCount> exemplars;
-  for (std::size_t g = 0; g < kGestureCount; ++g) {
+  std::array<Descriptor, kMaxGestures> exemplars;
+  for (std::size_t g = 0; g < data.vocabulary.size(); ++g) {
     exemplars[g] = ScaleDescriptor(Medoid(data, static_cast<Gesture>(g)), data.descriptor);
   }
 
@@ -281,13 +282,13 @@ ExperimentResult RunExperiment(const Dataset& data, const ExperimentOptions& opt
       const RunOutput& o = outputs[l * runs + r];
       lr.cumulative.push_back(o.cumulative);
       for (std::size_t e = 0; e < epochs; ++e) {
-        for (std::size_t g = 0; g < kGestureCount; ++g) lr.curve_mean[e][g] += o.curve[e][g] / static_cast<double>(runs);
+        for (std::size_t g = 0; g < data.vocabulary.size(); ++g) lr.curve_mean[e][g] += o.curve[e][g] / static_cast<double>(runs);
       }
     }
     for (std::size_t r = 0; r < runs; ++r) {
       const RunOutput& o = outputs[l * runs + r];
       for (std::size_t e = 0; e < epochs; ++e) {
-        for (std::size_t g = 0; g < kGestureCount; ++g) {
+        for (std::size_t g = 0; g < data.vocabulary.size(); ++g) {
           const double d = o.curve[e][g] - lr.curve_mean[e][g];
           lr.curve_std[e][g] += d * d / static_cast<double>(runs);
         }
@@ -316,7 +317,7 @@ nlohmann::json SummaryJson(const ExperimentResult& r) {
   nlohmann::json j;
   j["dataset"] = r.dataset;
   j["samples"] = r.samples;
-  j["samples_per_type"] = {{"come_closer", r.per_type[0]}, {"go_away", r.per_type[1]}, {"stop", r.per_type[2]}};
+  for (std::size_t g = 0; g < r.vocabulary.size(); ++g) j["samples_per_type"][r.vocabulary.Key(static_cast<Gesture>(g))] = r.per_type[g];
   j["runs"] = r.options.runs;
   j["epochs"] = r.options.epochs;
   j["pretrain_epochs"] = r.options.pretrain_epochs;
@@ -346,7 +347,9 @@ nlohmann::json SummaryJson(const ExperimentResult& r) {
     e["radius"] = RadiusName(lr.spec.radius);
     if (lr.spec.kind == LearnerKind::kKnn) e["k"] = lr.k;
     e["cumulative_error"] = {{"mean", lr.ce_mean}, {"std", lr.ce_std}};
-    e["final_epoch_error"] = {{"come_closer", lr.final_epoch[0]}, {"go_away", lr.final_epoch[1]}, {"stop", lr.final_epoch[2]}};
+    for (std::size_t g = 0; g < r.vocabulary.size(); ++g) {
+      e["final_epoch_error"][r.vocabulary.Key(static_cast<Gesture>(g))] = lr.final_epoch[g];
+    }
     e["final_size"] = lr.final_nodes;
     results.push_back(e);
   }
@@ -384,9 +387,9 @@ std::vector<std::string> WriteExperiment(const ExperimentResult& r, const std::s
     f << "learner,radius,k,epoch,gesture,mean_error,std_error\n";
     for (const LearnerResult& lr : r.results) {
       for (std::size_t e = 0; e < lr.curve_mean.size(); ++e) {
-        for (std::size_t g = 0; g < kGestureCount; ++g) {
+        for (std::size_t g = 0; g < r.vocabulary.size(); ++g) {
           f << LearnerName(lr.spec.kind) << ',' << RadiusName(lr.spec.radius) << ',' << lr.k << ',' << e + 1 << ','
-            << GestureKey(static_cast<Gesture>(g)) << ',' << lr.curve_mean[e][g] << ',' << lr.curve_std[e][g] << '\n';
+            << r.vocabulary.Key(static_cast<Gesture>(g)) << ',' << lr.curve_mean[e][g] << ',' << lr.curve_std[e][g] << '\n';
         }
       }
     }
@@ -396,7 +399,10 @@ std::vector<std::string> WriteExperiment(const ExperimentResult& r, const std::s
   // Fig. 9: one panel per learner, one curve per gesture type with a +-1 std band, and the
   // error of a robot that never moves (every Table I goal is 5.59 units from the spawn).
   double still = 0.0;
-  for (const Goal& goal : kTableIGoals) still += static_cast<double>(GoalError(beckon::Pose{}, goal)) / static_cast<double>(kGestureCount);
+  for (std::size_t g = 0; g < r.vocabulary.size(); ++g) {
+    still += static_cast<double>(GoalError(beckon::Pose{}, r.vocabulary.GoalOf(static_cast<Gesture>(g)))) /
+             static_cast<double>(r.vocabulary.size());
+  }
   char still_label[48];
   std::snprintf(still_label, sizeof still_label, "no learning (%.2f)", still);
   std::vector<Panel> panels;
@@ -412,9 +418,9 @@ std::vector<std::string> WriteExperiment(const ExperimentResult& r, const std::s
       none.y.assign(lr.curve_mean.size(), still);
       p.series.push_back(std::move(none));
     }
-    for (std::size_t g = 0; g < kGestureCount; ++g) {
+    for (std::size_t g = 0; g < r.vocabulary.size(); ++g) {
       Series s;
-      s.label = GestureTitle(static_cast<Gesture>(g));
+      s.label = r.vocabulary.Title(static_cast<Gesture>(g));
       s.color = TypeColor(g);
       for (std::size_t e = 0; e < lr.curve_mean.size(); ++e) {
         s.y.push_back(lr.curve_mean[e][g]);
@@ -437,13 +443,13 @@ std::vector<std::string> WriteExperiment(const ExperimentResult& r, const std::s
   for (const LearnerResult& lr : r.results) {
     if (lr.snapshots.empty()) continue;
     std::vector<TrajectoryScene> scenes;
-    for (std::size_t g = 0; g < kGestureCount; ++g) {
+    for (std::size_t g = 0; g < r.vocabulary.size(); ++g) {
       TrajectoryScene scene;
-      scene.title = std::string(GestureTitle(static_cast<Gesture>(g))) + " - " + lr.spec.Label() + " (run 0, " +
+      scene.title = std::string(r.vocabulary.Title(static_cast<Gesture>(g))) + " - " + lr.spec.Label() + " (run 0, " +
                     DatasetDisplayName(r.dataset) + ")";
-      const Goal& goal = kTableIGoals[g];
+      const Goal& goal = r.vocabulary.GoalOf(static_cast<Gesture>(g));
       scene.goals.push_back({kSpawnX + static_cast<double>(goal.x), kSpawnY + static_cast<double>(goal.y),
-                             static_cast<double>(goal.theta), GestureTitle(static_cast<Gesture>(g))});
+                             static_cast<double>(goal.theta), r.vocabulary.Title(static_cast<Gesture>(g))});
       for (std::size_t s = 0; s < lr.snapshots.size(); ++s) {
         TurtleSim sim;
         const beckon::Pose& a = lr.snapshots[s].action[g];
@@ -489,7 +495,7 @@ std::vector<std::string> WriteExperiment(const ExperimentResult& r, const std::s
 
 std::vector<std::string> ExperimentWarnings(const Dataset& data, const ExperimentOptions& options) {
   std::size_t memory = 0;  // StratifiedSplit's pretraining share, per gesture
-  for (std::size_t g = 0; g < kGestureCount; ++g) {
+  for (std::size_t g = 0; g < data.vocabulary.size(); ++g) {
     const auto n = static_cast<double>(data.CountOf(static_cast<Gesture>(g)));
     memory += static_cast<std::size_t>(std::lround(options.pretrain_fraction * n));
   }
@@ -541,15 +547,23 @@ std::string FormatTable(const ExperimentResult& r) {
                 r.options.runs, r.options.epochs, static_cast<unsigned long long>(r.options.seed), r.dataset.c_str(),
                 r.samples);
   out << line;
+  // The paper's three keep their short heading; another vocabulary is listed in its order.
+  const bool paper_three = r.vocabulary.SameAs(PaperVocabulary());
   std::snprintf(line, sizeof line, "%-12s %-7s %20s %14s   %-26s\n", "learner", "radius", "cumulative error",
-                ideal ? "paper (ideal)" : "paper (real)", "final epoch: closer/away/stop");
+                ideal ? "paper (ideal)" : "paper (real)",
+                paper_three ? "final epoch: closer/away/stop" : "final epoch, per gesture in vocabulary order");
   out << line;
   for (const LearnerResult& lr : r.results) {
     char ce[48];
     std::snprintf(ce, sizeof ce, "%.1f +- %.1f", lr.ce_mean, lr.ce_std);
-    std::snprintf(line, sizeof line, "%-12s %-7s %20s %14s   %.3f / %.3f / %.3f\n", lr.spec.Label().c_str(),
-                  lr.spec.kind == LearnerKind::kGng ? RadiusName(lr.spec.radius) : "-", ce, paper(lr).c_str(), lr.final_epoch[0], lr.final_epoch[1],
-                  lr.final_epoch[2]);
+    std::string finals;
+    for (std::size_t g = 0; g < r.vocabulary.size(); ++g) {
+      char v[24];
+      std::snprintf(v, sizeof v, "%s%.3f", g > 0 ? " / " : "", lr.final_epoch[g]);
+      finals += v;
+    }
+    std::snprintf(line, sizeof line, "%-12s %-7s %20s %14s   %s\n", lr.spec.Label().c_str(),
+                  lr.spec.kind == LearnerKind::kGng ? RadiusName(lr.spec.radius) : "-", ce, paper(lr).c_str(), finals.c_str());
     out << line;
   }
   return out.str();

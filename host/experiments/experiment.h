@@ -64,7 +64,7 @@ std::vector<LearnerSpec> AllLearners();
 /// The learned action of each gesture type's exemplar after a given epoch of run 0.
 struct Snapshot {
   int epoch = 0;
-  std::array<beckon::Pose, kGestureCount> action{};
+  std::array<beckon::Pose, kMaxGestures> action{};
 };
 
 struct LearnerResult {
@@ -74,9 +74,9 @@ struct LearnerResult {
   double ce_mean = 0.0;
   double ce_std = 0.0;
   /// Per epoch, per type: mean over runs of E_g(t), and its standard deviation.
-  std::vector<std::array<double, kGestureCount>> curve_mean;
-  std::vector<std::array<double, kGestureCount>> curve_std;
-  std::array<double, kGestureCount> final_epoch{};  ///< curve_mean of the last epoch
+  std::vector<std::array<double, kMaxGestures>> curve_mean;
+  std::vector<std::array<double, kMaxGestures>> curve_std;
+  std::array<double, kMaxGestures> final_epoch{};  ///< curve_mean of the last epoch
   std::vector<Snapshot> snapshots;                  ///< run 0
   std::size_t final_nodes = 0;                      ///< run 0: GNG nodes / kNN entries
 };
@@ -84,7 +84,8 @@ struct LearnerResult {
 struct ExperimentResult {
   std::string dataset;
   std::size_t samples = 0;
-  std::array<std::size_t, kGestureCount> per_type{};
+  std::array<std::size_t, kMaxGestures> per_type{};
+  Vocabulary vocabulary = PaperVocabulary();  ///< the data's: what the per-gesture arrays index
   ExperimentOptions options;
   std::vector<LearnerResult> results;
   double wall_s = 0.0;

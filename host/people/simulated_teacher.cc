@@ -49,8 +49,7 @@ double GoalDistance(const Reached& r, const Goal& goal) {
   return std::hypot(r.x - static_cast<double>(goal.x), r.y - static_cast<double>(goal.y));
 }
 
-std::optional<Reward> SimulatedTeacher::Judge(Gesture g, const Decision& d, const Reached& reached) {
-  const Goal& goal = kTableIGoals[static_cast<std::size_t>(g)];
+std::optional<Reward> SimulatedTeacher::Judge(Gesture g, const Goal& goal, const Decision& d, const Reached& reached) {
   const double tolerance = config_.Tolerance();
   if (config_.kind == TeacherKind::kPerfect) {  // docs/algorithm.md §3's goal teacher; "done" where the robot ends
     if (GoalDistance(reached, goal) <= tolerance) return Reward::kDone;
@@ -90,10 +89,10 @@ void PretrainForTeaching(GngEngine& engine, const Dataset& dataset, int epochs, 
 std::string PretrainingWarning(const Dataset& d, double fraction) {
   std::string few;
   std::size_t total = 0;
-  for (std::size_t g = 0; g < kGestureCount; ++g) {
+  for (std::size_t g = 0; g < d.vocabulary.size(); ++g) {
     const auto n = static_cast<std::size_t>(std::lround(fraction * static_cast<double>(d.CountOf(static_cast<Gesture>(g)))));
     total += n;
-    if (n < kMinPretrainPerGesture) few += (few.empty() ? "" : ", ") + std::to_string(n) + " of " + GestureTitle(static_cast<Gesture>(g));
+    if (n < kMinPretrainPerGesture) few += (few.empty() ? "" : ", ") + std::to_string(n) + " of " + d.vocabulary.Title(static_cast<Gesture>(g));
   }
   if (few.empty()) return "";
   return "the GNG is pretrained on " + std::to_string(total) + " window(s) of " + d.name + " (" + few +
@@ -132,12 +131,14 @@ std::vector<std::string> PeopleOf(const TeachData& data) {
 bool PeopleWhoPerformEverything(const TeachData& data) {
   const std::vector<std::string> people = PeopleOf(data);
   if (people.size() < 2) return false;
+  const std::size_t gestures = data.dataset.vocabulary.size();
   for (const std::string& person : people) {
-    std::array<bool, kGestureCount> has{};
+    std::array<bool, kMaxGestures> has{};
     for (const GestureWindow& w : data.windows) {
       if (w.person == person) has[static_cast<std::size_t>(w.gesture)] = true;
     }
-    if (std::find(has.begin(), has.end(), false) != has.end()) return false;
+    const auto end = has.begin() + static_cast<std::ptrdiff_t>(gestures);
+    if (std::find(has.begin(), end, false) != end) return false;
   }
   return true;
 }
@@ -148,7 +149,7 @@ PersonSplit SplitPerson(const TeachData& data, const std::string& person, std::u
     if (data.windows[i].person == person) out.teach[static_cast<std::size_t>(data.windows[i].gesture)].push_back(i);
   }
   Rng split(seed, 0x7EAC6);
-  for (std::size_t g = 0; g < kGestureCount; ++g) {
+  for (std::size_t g = 0; g < data.dataset.vocabulary.size(); ++g) {
     std::vector<std::size_t>& of = out.teach[g];
     Shuffle(of, split);
     const std::size_t n = of.size();
@@ -164,8 +165,10 @@ SessionResult RunTeachingSession(const TeachData& data, const SessionConfig& con
   const bool one = config.people == People::kOne;
   if (one && person.empty()) throw std::invalid_argument("--people one: a session needs a person");
   // The windows (indices into data.windows) performed while teaching, and those held back.
-  std::array<std::vector<std::size_t>, kGestureCount> windows;
-  std::array<std::vector<std::size_t>, kGestureCount> held;
+  const Vocabulary& vocabulary = data.dataset.vocabulary;
+  const std::size_t gestures = vocabulary.size();
+  std::array<std::vector<std::size_t>, kMaxGestures> windows;
+  std::array<std::vector<std::size_t>, kMaxGestures> held;
   if (one) {
     PersonSplit split = SplitPerson(data, person, seed);
     windows = std::move(split.teach);
@@ -192,31 +195,31 @@ SessionResult RunTeachingSession(const TeachData& data, const SessionConfig& con
   const TeacherConfig teacher_config = config.teacher.For(config.engine.learner);
   SimulatedTeacher teacher(teacher_config, seed);
   Rng pick(seed, 0x7EAC4);  // which gesture, which window: as the page's buttons pick
-  std::array<std::size_t, kGestureCount> blocked_order{};
-  for (std::size_t g = 0; g < kGestureCount; ++g) blocked_order[g] = g;
+  std::array<std::size_t, kMaxGestures> blocked_order{};
+  for (std::size_t g = 0; g < gestures; ++g) blocked_order[g] = g;
   if (config.order == Order::kBlocked) {
     Rng order(seed, 0x7EAC7);
-    beckon::Shuffle(blocked_order.data(), blocked_order.size(), order);
+    beckon::Shuffle(blocked_order.data(), gestures, order);
   }
   const double tolerance = teacher_config.Tolerance();
   SessionResult result;
   result.person = person;
   std::vector<bool> performed(data.windows.size(), false);
-  std::array<int, kGestureCount> streak{};
-  std::array<bool, kGestureCount> open{};
-  for (std::size_t g = 0; g < kGestureCount; ++g) open[g] = !windows[g].empty();
+  std::array<int, kMaxGestures> streak{};
+  std::array<bool, kMaxGestures> open{};
+  for (std::size_t g = 0; g < gestures; ++g) open[g] = !windows[g].empty();
   // Silence costs steps but no press: bound the steps too, far above any useful session.
-  const long max_steps = 8L * config.max_presses * static_cast<long>(kGestureCount);
+  const long max_steps = 8L * config.max_presses * static_cast<long>(gestures);
   for (long step = 0; step < max_steps; ++step) {
-    std::size_t candidates[kGestureCount];
+    std::size_t candidates[kMaxGestures];
     std::size_t n = 0;
-    for (std::size_t g = 0; g < kGestureCount; ++g) {
+    for (std::size_t g = 0; g < gestures; ++g) {
       if (open[g]) candidates[n++] = g;
     }
     if (n == 0) break;
     std::size_t g = 0;
     if (config.order == Order::kBlocked) {
-      for (std::size_t k = kGestureCount; k-- > 0;) {
+      for (std::size_t k = gestures; k-- > 0;) {
         if (open[blocked_order[k]]) g = blocked_order[k];
       }
     } else {
@@ -230,10 +233,10 @@ SessionResult RunTeachingSession(const TeachData& data, const SessionConfig& con
     Decision d;
     if (engine->Decide(&d) != Status::kOk) throw std::runtime_error(w.origin + ": the engine cannot decide");
     const Reached reached = ReachedPose(d.action);
-    const Goal& goal = kTableIGoals[g];
+    const Goal& goal = vocabulary.GoalOf(static_cast<Gesture>(g));
     GestureOutcome& out = result.gestures[g];
     ++out.performances;
-    const std::optional<Reward> r = teacher.Judge(static_cast<Gesture>(g), d, reached);
+    const std::optional<Reward> r = teacher.Judge(static_cast<Gesture>(g), goal, d, reached);
     if (r) {
       if (engine->Reward(*r) != Status::kOk) throw std::runtime_error("the engine refused a reward");
       ++out.presses;
@@ -248,11 +251,11 @@ SessionResult RunTeachingSession(const TeachData& data, const SessionConfig& con
     }
     if (config.trace) result.trace.push_back({step, static_cast<Gesture>(g), wi, d, r, reached, distance, out.presses, out.taught});
   }
-  for (GestureOutcome& out : result.gestures) {
-    if (!out.taught) out.presses = config.max_presses;
+  for (std::size_t g = 0; g < gestures; ++g) {
+    if (!result.gestures[g].taught) result.gestures[g].presses = config.max_presses;
   }
   // After: what the robot does on performances the session did not show it, unrewarded.
-  for (std::size_t g = 0; g < kGestureCount; ++g) {
+  for (std::size_t g = 0; g < gestures; ++g) {
     std::vector<std::size_t> later = held[g];
     if (!one) {
       for (std::size_t wi : windows[g]) {
@@ -267,7 +270,7 @@ SessionResult RunTeachingSession(const TeachData& data, const SessionConfig& con
         throw std::runtime_error(w.origin + ": the engine cannot decide");
       }
       ++out.held_back;
-      out.after_right += GoalDistance(ReachedPose(d.action), kTableIGoals[g]) <= tolerance ? 1 : 0;
+      out.after_right += GoalDistance(ReachedPose(d.action), vocabulary.GoalOf(static_cast<Gesture>(g))) <= tolerance ? 1 : 0;
     }
   }
   return result;
@@ -284,7 +287,7 @@ double Quantile(const std::vector<int>& sorted, double q) {
 }
 }  // namespace
 
-std::array<GestureSummary, kGestureCount> RunTeachingSessions(const TeachData& data, const SessionConfig& config,
+std::vector<GestureSummary> RunTeachingSessions(const TeachData& data, const SessionConfig& config,
                                                               int runs, std::uint64_t seed, int threads,
                                                               const std::function<void(int)>& progress,
                                                               std::vector<SessionResult>* sessions) {
@@ -329,8 +332,8 @@ std::array<GestureSummary, kGestureCount> RunTeachingSessions(const TeachData& d
   if (progress && finished.load() > reported) progress(finished.load());
   if (!error.empty()) throw std::runtime_error(error);
 
-  std::array<GestureSummary, kGestureCount> summary;
-  for (std::size_t g = 0; g < kGestureCount; ++g) {
+  std::vector<GestureSummary> summary(data.dataset.vocabulary.size());
+  for (std::size_t g = 0; g < summary.size(); ++g) {
     GestureSummary& s = summary[g];
     int taught = 0;
     long held_back = 0;
@@ -351,14 +354,15 @@ std::array<GestureSummary, kGestureCount> RunTeachingSessions(const TeachData& d
   return summary;
 }
 
-void WriteTeachingTrace(std::ostream& out, const std::vector<SessionResult>& sessions, std::uint64_t seed) {
+void WriteTeachingTrace(std::ostream& out, const std::vector<SessionResult>& sessions, std::uint64_t seed,
+                        const Vocabulary& vocabulary) {
   out << "session_seed,step,gesture,node,source,branch,follows,action_x,action_y,action_theta,base_x,base_y,"
          "reached_x,reached_y,goal_distance,reward,presses,taught\n";
   out << std::setprecision(6);
   for (std::size_t i = 0; i < sessions.size(); ++i) {
     for (const TracedPerformance& p : sessions[i].trace) {
       const Decision& d = p.decision;
-      out << seed + i << ',' << p.step << ',' << GestureKey(p.gesture) << ',' << d.node << ',' << d.source << ','
+      out << seed + i << ',' << p.step << ',' << vocabulary.Key(p.gesture) << ',' << d.node << ',' << d.source << ','
           << BranchName(d.branch) << ',' << (d.follows ? 1 : 0) << ',' << d.action.x << ',' << d.action.y << ','
           << d.action.theta << ',' << d.base.x << ',' << d.base.y << ',' << p.reached.x << ',' << p.reached.y << ','
           << p.goal_distance << ',' << (p.reward ? RewardName(*p.reward) : "silent") << ',' << p.presses << ','

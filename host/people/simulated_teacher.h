@@ -79,15 +79,15 @@ double GoalDistance(const Reached& r, const Goal& goal);
 class SimulatedTeacher {
  public:
   SimulatedTeacher(const TeacherConfig& config, std::uint64_t seed);
-  /// The reward for decision d of gesture g whose robot ended at `reached` (bad, done or
-  /// good), or nullopt when the teacher stays silent.
-  std::optional<Reward> Judge(Gesture g, const Decision& d, const Reached& reached);
+  /// The reward for decision d of gesture g (its goal: `goal`) whose robot ended at `reached`
+  /// (bad, done or good), or nullopt when the teacher stays silent.
+  std::optional<Reward> Judge(Gesture g, const Goal& goal, const Decision& d, const Reached& reached);
   const TeacherConfig& config() const { return config_; }
 
  private:
   TeacherConfig config_;
   Rng rng_;
-  std::array<Reached, kGestureCount> previous_{};  ///< the spawn before the first performance
+  std::array<Reached, kMaxGestures> previous_{};  ///< the spawn before the first performance
 };
 
 /// Pretrains a fresh engine as `beckon teach` starts (docs/algorithm.md §6: `fraction` of the
@@ -163,7 +163,7 @@ struct TracedPerformance {
 };
 
 struct SessionResult {
-  std::array<GestureOutcome, kGestureCount> gestures{};
+  std::array<GestureOutcome, kMaxGestures> gestures{};  ///< the vocabulary's first size() are used
   std::string person;  ///< People::kOne: whose session it was
   std::vector<TracedPerformance> trace;  ///< empty unless SessionConfig::trace
 };
@@ -172,8 +172,8 @@ struct SessionResult {
 /// a third of each gesture's repetitions held back (at least one of two or more), drawn with
 /// the session's seed; the rest are performed while teaching.
 struct PersonSplit {
-  std::array<std::vector<std::size_t>, kGestureCount> teach;
-  std::array<std::vector<std::size_t>, kGestureCount> held;
+  std::array<std::vector<std::size_t>, kMaxGestures> teach;
+  std::array<std::vector<std::size_t>, kMaxGestures> held;
 };
 PersonSplit SplitPerson(const TeachData& data, const std::string& person, std::uint64_t seed);
 
@@ -202,8 +202,9 @@ struct GestureSummary {
 /// `runs` sessions with seeds seed, seed + 1, ... (People::kOne: session i is person
 /// i mod the number of people) on `threads` threads (>= 1); progress(done)
 /// is called after each finished session, from the calling thread. With `sessions`, every
-/// session's result is kept there too, in seed order.
-std::array<GestureSummary, kGestureCount> RunTeachingSessions(const TeachData& data, const SessionConfig& config,
+/// session's result is kept there too, in seed order. One summary per gesture of the data's
+/// vocabulary (data.dataset.vocabulary).
+std::vector<GestureSummary> RunTeachingSessions(const TeachData& data, const SessionConfig& config,
                                                               int runs, std::uint64_t seed, int threads,
                                                               const std::function<void(int)>& progress = {},
                                                               std::vector<SessionResult>* sessions = nullptr);
@@ -211,6 +212,8 @@ std::array<GestureSummary, kGestureCount> RunTeachingSessions(const TeachData& d
 /// The sessions' traces as CSV, one row per performance: session seed, step, gesture, the
 /// decision (node, source, branch, follows, action, base), the reward ("silent" when none),
 /// where the turtle ended, its distance to the goal, the gesture's presses so far and taught.
-void WriteTeachingTrace(std::ostream& out, const std::vector<SessionResult>& sessions, std::uint64_t seed);
+/// Gestures are spelled by `vocabulary`'s keys.
+void WriteTeachingTrace(std::ostream& out, const std::vector<SessionResult>& sessions, std::uint64_t seed,
+                        const Vocabulary& vocabulary = PaperVocabulary());
 
 }  // namespace beckon::host

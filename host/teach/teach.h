@@ -139,6 +139,8 @@ class TeachSession {
   /// Performs a recorded window of gesture g (the sensor's place): 150 frames through PushFrame,
   /// then Decide; drives the turtle; the decision waits for a reward. {performance, state}.
   TeachAnswer Perform(Gesture g);
+  /// The gestures the session teaches (the data's vocabulary: the paper's three by default).
+  const Vocabulary& vocabulary() const { return data_.dataset.vocabulary; }
   /// Performs a recorded stream (the bytes of a file in any format ReadRecording reads): cuts its
   /// windows and decides on window `window` (0: the first accepted). `name` is the file's name
   /// (its stem can name the gesture, as the bundled takes do). {performance, windows, state}.
@@ -222,8 +224,8 @@ class TeachSession {
   TeachData data_;
   TeachConfig config_;
   std::string start_note_;
-  std::array<Descriptor, kGestureCount> probe_raw_{};  ///< each gesture's medoid window
-  std::array<bool, kGestureCount> has_probe_{};
+  std::array<Descriptor, kMaxGestures> probe_raw_{};  ///< each gesture's medoid window
+  std::array<bool, kMaxGestures> has_probe_{};
 
   mutable std::mutex mutex_;
   std::unique_ptr<GngEngine> engine_;
@@ -234,7 +236,7 @@ class TeachSession {
   std::vector<std::string> history_;  ///< rewarded episodes as JSON text, oldest first
   std::vector<Snapshot> undo_;  ///< before each reward, newest last
   std::uint64_t episodes_ = 0;
-  std::array<std::array<std::uint32_t, 4>, kGestureCount + 1> counts_{};  ///< performed, good, bad, done
+  std::array<std::array<std::uint32_t, 4>, kMaxGestures + 1> counts_{};  ///< performed, good, bad, done
   mutable std::vector<double> pca_prev_;  ///< last PCA basis (keeps the picture from flipping)
   // The serialised state of revision state_revision_, and the GNG picture of the GNG and action
   // table whose bytes are gng_model_: a decision changes the state but not the picture.
@@ -311,10 +313,11 @@ class TeachServer {
 
 /// The world the page draws: its size, pixels, spawn, colours and the goals (state "world"
 /// without the session's tolerance).
-nlohmann::json WorldJson();
+nlohmann::json WorldJson(const Vocabulary& vocabulary = PaperVocabulary());
 /// What never changes while a server runs (GET /api/constants): {"world": WorldJson(),
-/// "gestures": [{"key", "title"}, ...] in key order 1, 2, 3, "person": {"margin", "streak"}}.
-nlohmann::json TeachConstants();
+/// "gestures": [{"key", "title"}, ...] in key order 1, 2, 3, ... (the vocabulary's), "person":
+/// {"margin", "streak"}}.
+nlohmann::json TeachConstants(const Vocabulary& vocabulary = PaperVocabulary());
 
 /// The terminal view of a session's state (the --tty loop): the world as text, the pose and the
 /// status. `width` columns; the world map is left out below 100 columns.

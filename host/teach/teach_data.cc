@@ -83,7 +83,7 @@ TeachData LoadTeachData(const std::string& spec, const DatasetOptions& options, 
     // §9) with noise: its buttons perform that exemplar's window, the performance the GNG was
     // shown.
     std::vector<GestureWindow> exemplars;
-    for (std::size_t g = 0; g < kGestureCount; ++g) {
+    for (std::size_t g = 0; g < t.dataset.vocabulary.size(); ++g) {
       if (const GestureWindow* best = MedoidWindow(t.windows, static_cast<Gesture>(g))) exemplars.push_back(*best);
     }
     t.windows = std::move(exemplars);
@@ -95,6 +95,7 @@ Dataset PretrainingWithout(const TeachData& data, const std::string& person) {
   Dataset others;
   others.name = data.dataset.name + " without " + person;
   others.descriptor = data.dataset.descriptor;
+  others.vocabulary = data.dataset.vocabulary;
   for (const Sample& smp : data.dataset.samples) {
     if (smp.person != person) others.samples.push_back(smp);
   }

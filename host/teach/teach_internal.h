@@ -38,12 +38,12 @@ struct TeachSession::Snapshot {
   Episode last;
   Text last_text;
   std::optional<std::string> dropped;  ///< the history's oldest entry, if the reward pushed it out
-  std::array<std::array<std::uint32_t, 4>, kGestureCount + 1> counts{};
+  std::array<std::array<std::uint32_t, 4>, kMaxGestures + 1> counts{};
 };
 
 namespace teach_detail {
 
-constexpr std::size_t kUnlabelled = kGestureCount;  // counts_ row of uploads without a gesture
+constexpr std::size_t kUnlabelled = kMaxGestures;  // counts_ row of uploads without a gesture
 constexpr double kPi = 3.14159265358979323846;
 
 inline double R4(double v) { return std::round(v * 1e4) / 1e4; }

@@ -80,7 +80,7 @@ TeachSession::TeachSession(TeachData data, const TeachConfig& config)
   }
   // Each gesture's probe: the medoid (raw descriptor space) of its recorded windows. The page
   // shows what the engine would do with it now ("the next performance of that gesture").
-  for (std::size_t g = 0; g < kGestureCount; ++g) {
+  for (std::size_t g = 0; g < vocabulary().size(); ++g) {
     if (const GestureWindow* medoid = MedoidWindow(data_.windows, static_cast<Gesture>(g))) {
       probe_raw_[g] = medoid->raw;
       has_probe_[g] = true;
@@ -143,7 +143,7 @@ TeachSession::Text TeachSession::PerformLocked(Gesture g, const std::string& by)
     if (w.gesture == g) of.push_back(&w);
   }
   if (of.empty()) {
-    throw TeachError(422, "no-recording", std::string("the dataset has no recorded window of ") + GestureTitle(g));
+    throw TeachError(422, "no-recording", std::string("the dataset has no recorded window of ") + vocabulary().Title(g));
   }
   const GestureWindow& w = *of[of.size() == 1 ? 0 : pick_rng_.Below(static_cast<std::uint32_t>(of.size()))];
   return DecideWindowLocked(w.frames, w.body, g, w.origin, by);
@@ -213,8 +213,8 @@ TeachSession::Text TeachSession::EpisodeLocked(const Decision& d, const std::vec
 
   nlohmann::json perf = {
       {"seq", ep->seq},
-      {"gesture", g ? nlohmann::json(GestureKey(*g)) : nlohmann::json(nullptr)},
-      {"title", g ? GestureTitle(*g) : "unlabelled recording"},
+      {"gesture", g ? nlohmann::json(vocabulary().Key(*g)) : nlohmann::json(nullptr)},
+      {"title", g ? vocabulary().Title(*g) : "unlabelled recording"},
       {"origin", origin},
       {"by", by},
       {"decision",
@@ -237,7 +237,7 @@ TeachSession::Text TeachSession::EpisodeLocked(const Decision& d, const std::vec
       {"phases", phases},
   };
   if (g) {
-    const Goal& goal = kTableIGoals[static_cast<std::size_t>(*g)];
+    const Goal& goal = vocabulary().GoalOf(*g);
     perf["goal_teacher"] = {{"reward", RewardValue(GoalReward(d, goal, DoneTolerance(engine_->config().learner)))},
                             {"error", R4(GoalError(d.action, goal))}};
   }
@@ -294,7 +294,7 @@ TeachAnswer TeachSession::PerformRecording(const std::string& bytes, const std::
     const std::optional<Gesture> g = data_.options.gestures.Classify(w);
     if (listed.size() < 50) {
       listed.push_back({{"accepted", w.accepted()},
-                        {"gesture", g ? nlohmann::json(GestureKey(*g)) : nlohmann::json(nullptr)},
+                        {"gesture", g ? nlohmann::json(vocabulary().Key(*g)) : nlohmann::json(nullptr)},
                         {"centre_s", R4(w.centre_s)},
                         {"describe", d}});
     }
@@ -345,14 +345,14 @@ nlohmann::json TeachSession::RewardLocked(int r, const std::string& by) {
   const NodeIndex n = last_->decision.node;
   // The model's note says what the model is now (an earlier "took back the last reward" or
   // "saved" is no longer true of it).
-  const std::string what = last_->gesture ? std::string("“") + GestureTitle(*last_->gesture) + "”" : "the recording";
+  const std::string what = last_->gesture ? std::string("“") + vocabulary().Title(*last_->gesture) + "”" : "the recording";
   model_note_ = r == 0 ? "taught " + what + ": node " + std::to_string(n) + " keeps this action"
                        : std::string("learning ") + what + ": " + (r == 1 ? "good" : "bad") + " for node " + std::to_string(n);
   const auto& actions = engine_->model().actions();
   const bool alive = engine_->model().alive(n);
   nlohmann::json entry = {
       {"seq", last_->seq},
-      {"gesture", last_->gesture ? nlohmann::json(GestureKey(*last_->gesture)) : nlohmann::json(nullptr)},
+      {"gesture", last_->gesture ? nlohmann::json(vocabulary().Key(*last_->gesture)) : nlohmann::json(nullptr)},
       {"node", n},
       {"reward", r},
       {"by", by},
@@ -429,8 +429,9 @@ void TeachSession::AutoLoop() {
     // One episode: the next gesture (round robin) whose reference node is not yet trained,
     // performed and rewarded by the goal teacher (Table I goals, tolerance = step length).
     std::optional<Gesture> next;
-    for (std::size_t k = 0; k < kGestureCount && !next; ++k) {
-      const std::size_t g = (auto_next_ + k) % kGestureCount;
+    const std::size_t gestures = vocabulary().size();
+    for (std::size_t k = 0; k < gestures && !next; ++k) {
+      const std::size_t g = (auto_next_ + k) % gestures;
       if (!has_probe_[g]) continue;
       const Descriptor xi = ScaleDescriptor(probe_raw_[g], engine_->config().descriptor);
       const NodeIndex n = engine_->model().Reference(xi);
@@ -446,7 +447,7 @@ void TeachSession::AutoLoop() {
     }
     try {
       (void)PerformLocked(*next, "auto");
-      const Goal& goal = kTableIGoals[static_cast<std::size_t>(*next)];
+      const Goal& goal = vocabulary().GoalOf(*next);
       const beckon::Reward r = GoalReward(last_->decision, goal, static_cast<float>(auto_tolerance_));
       (void)RewardLocked(RewardValue(r), "auto");
       ++auto_episodes_;

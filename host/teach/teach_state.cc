@@ -96,11 +96,11 @@ void TeachSession::AppendLastLocked(std::string& out) const {
   }
 }
 
-nlohmann::json WorldJson() {
+nlohmann::json WorldJson(const Vocabulary& vocabulary) {
   nlohmann::json goals = nlohmann::json::object();
-  for (std::size_t g = 0; g < kGestureCount; ++g) {
-    const Goal& goal = kTableIGoals[g];
-    goals[GestureKey(static_cast<Gesture>(g))] = {
+  for (std::size_t g = 0; g < vocabulary.size(); ++g) {
+    const Goal& goal = vocabulary.GoalOf(static_cast<Gesture>(g));
+    goals[vocabulary.Key(static_cast<Gesture>(g))] = {
         {"x", R4(goal.x)}, {"y", R4(goal.y)}, {"theta", R4(goal.theta)}, {"abs_x", R4(kSpawnX + static_cast<double>(goal.x))},
         {"abs_y", R4(kSpawnY + static_cast<double>(goal.y))}};
   }
@@ -114,14 +114,14 @@ nlohmann::json WorldJson() {
           {"goals", goals}};
 }
 
-nlohmann::json TeachConstants() {
+nlohmann::json TeachConstants(const Vocabulary& vocabulary) {
   nlohmann::json gestures = nlohmann::json::array();
-  for (std::size_t g = 0; g < kGestureCount; ++g) {
-    gestures.push_back({{"key", GestureKey(static_cast<Gesture>(g))}, {"title", GestureTitle(static_cast<Gesture>(g))}});
+  for (std::size_t g = 0; g < vocabulary.size(); ++g) {
+    gestures.push_back({{"key", vocabulary.Key(static_cast<Gesture>(g))}, {"title", vocabulary.Title(static_cast<Gesture>(g))}});
   }
   // The simulated visible person's eye (people/simulated_teacher.h): how much closer is closer,
   // and how many ends in a row within the tolerance make a gesture taught.
-  return {{"world", WorldJson()},
+  return {{"world", WorldJson(vocabulary)},
           {"gestures", gestures},
           {"person", {{"margin", TeacherConfig{}.margin}, {"streak", SessionConfig{}.taught_streak}}}};
 }
@@ -133,10 +133,11 @@ nlohmann::json TeachSession::StateLocked() const {
 
   nlohmann::json state;
 
-  std::array<std::size_t, kGestureCount> windows{};
+  const Vocabulary& vocab = vocabulary();
+  std::array<std::size_t, kMaxGestures> windows{};
   for (const GestureWindow& w : data_.windows) ++windows[static_cast<std::size_t>(w.gesture)];
   nlohmann::json wcount = nlohmann::json::object();
-  for (std::size_t g = 0; g < kGestureCount; ++g) wcount[GestureKey(static_cast<Gesture>(g))] = windows[g];
+  for (std::size_t g = 0; g < vocab.size(); ++g) wcount[vocab.Key(static_cast<Gesture>(g))] = windows[g];
   state["session"] = {
       {"dataset", data_.dataset.name},
       {"samples", data_.dataset.samples.size()},
@@ -153,7 +154,7 @@ nlohmann::json TeachSession::StateLocked() const {
       {"note", model_note_},
   };
 
-  state["world"] = WorldJson();
+  state["world"] = WorldJson(vocabulary());
   state["world"]["tolerance"] = R4(DoneTolerance(cfg.learner));
 
   const std::optional<host::TurtlePose> pose = sim_.GetPose(kDefaultTurtle);
@@ -230,7 +231,8 @@ nlohmann::json TeachSession::StateLocked() const {
   }
 
   nlohmann::json gestures = nlohmann::json::array();
-  for (std::size_t g = 0; g <= kGestureCount; ++g) {
+  for (std::size_t k = 0; k <= vocab.size(); ++k) {
+    const std::size_t g = k == vocab.size() ? kUnlabelled : k;  // the unlabelled row last
     const auto& c = counts_[g];
     if (g == kUnlabelled) {
       if (c[0] == 0) break;
@@ -239,9 +241,9 @@ nlohmann::json TeachSession::StateLocked() const {
       break;
     }
     const auto gesture = static_cast<Gesture>(g);
-    nlohmann::json row = {{"key", GestureKey(gesture)}, {"title", GestureTitle(gesture)}, {"shortcut", std::to_string(g + 1)},
+    nlohmann::json row = {{"key", vocab.Key(gesture)}, {"title", vocab.Title(gesture)}, {"shortcut", std::to_string(g + 1)},
                           {"windows", windows[g]}, {"performed", c[0]}, {"good", c[1]}, {"bad", c[2]}, {"done", c[3]},
-                          {"goal", state["world"]["goals"][GestureKey(gesture)]}};
+                          {"goal", state["world"]["goals"][vocab.Key(gesture)]}};
     if (has_probe_[g]) {
       const NodeIndex n = model.Reference(ScaleDescriptor(probe_raw_[g], cfg.descriptor));
       if (n != kNoNode) {
@@ -250,7 +252,7 @@ nlohmann::json TeachSession::StateLocked() const {
         row["q"] = R4(actions.q(n));
         row["reward"] = RewardName(actions.reward(n));
         row["trained"] = actions.trained(n);
-        row["error"] = R4(GoalError(actions.pose(n), kTableIGoals[g]));
+        row["error"] = R4(GoalError(actions.pose(n), vocab.GoalOf(gesture)));
       }
     }
     gestures.push_back(row);

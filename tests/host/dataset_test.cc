@@ -74,7 +74,7 @@ TEST_CASE("dataset: the ideal dataset is 250 noisy copies of each type's medoid"
   REQUIRE(takes.samples.size() == 3);
   const Dataset ideal = MakeIdeal(takes, DatasetOptions{}, 7);
   CHECK(ideal.samples.size() == 750);
-  for (std::size_t g = 0; g < kGestureCount; ++g) {
+  for (std::size_t g = 0; g < kPaperGestures; ++g) {
     const auto gesture = static_cast<Gesture>(g);
     CHECK(ideal.CountOf(gesture) == 250);
     const Descriptor exemplar = Medoid(takes, gesture);
@@ -126,7 +126,7 @@ TEST_CASE("dataset: the stratified split takes 40 percent of every type, disjoin
   std::set<std::size_t> all(s.pretrain.begin(), s.pretrain.end());
   all.insert(s.learn.begin(), s.learn.end());
   CHECK(all.size() == 750);
-  for (std::size_t g = 0; g < kGestureCount; ++g) {
+  for (std::size_t g = 0; g < kPaperGestures; ++g) {
     const auto n = std::count_if(s.pretrain.begin(), s.pretrain.end(),
                                  [&](std::size_t i) { return ideal.samples[i].type == static_cast<Gesture>(g); });
     CHECK(n == 100);

@@ -137,7 +137,7 @@ TEST_CASE("teaching sessions: seeded, and the few-rewards learner needs fewer pr
   const bh::SessionResult a = bh::RunTeachingSession(IdealTeachData(), few, 3);
   const bh::SessionResult b = bh::RunTeachingSession(IdealTeachData(), few, 3);
   const bh::SessionResult p = bh::RunTeachingSession(IdealTeachData(), paper, 3);
-  for (std::size_t g = 0; g < beckon::kGestureCount; ++g) {
+  for (std::size_t g = 0; g < beckon::kPaperGestures; ++g) {
     CAPTURE(g);
     CHECK(a.gestures[g].presses == b.gestures[g].presses);  // same seed, same session
     CHECK(a.gestures[g].taught);
@@ -181,7 +181,7 @@ TEST_CASE("simulated teacher: --people one holds back a third of the person's re
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     for (const std::string& person : people) {
       const bh::PersonSplit split = bh::SplitPerson(data, person, seed);
-      for (std::size_t g = 0; g < beckon::kGestureCount; ++g) {
+      for (std::size_t g = 0; g < beckon::kPaperGestures; ++g) {
         std::vector<std::size_t> teach = split.teach[g];
         std::vector<std::size_t> held = split.held[g];
         std::sort(teach.begin(), teach.end());
@@ -210,5 +210,5 @@ TEST_CASE("simulated teacher: --people one holds back a third of the person's re
     const auto& teach = split.teach[static_cast<std::size_t>(p.gesture)];
     CHECK(std::find(teach.begin(), teach.end(), p.window) != teach.end());
   }
-  for (std::size_t g = 0; g < beckon::kGestureCount; ++g) CHECK(r.gestures[g].held_back == static_cast<int>(split.held[g].size()));
+  for (std::size_t g = 0; g < beckon::kPaperGestures; ++g) CHECK(r.gestures[g].held_back == static_cast<int>(split.held[g].size()));
 }

@@ -642,8 +642,8 @@ TEST_CASE("teach server: GET /api/constants gives the page the world, the gestur
   // simulated person's margin and streak; the state's world is the same world.
   CHECK(constants["world"]["spawn"]["x"].get<double>() == bh::kSpawnX);
   CHECK(constants["world"]["size"].get<double>() == doctest::Approx(bh::kWorldSize).epsilon(1e-5));
-  REQUIRE(constants["gestures"].size() == beckon::kGestureCount);
-  for (std::size_t g = 0; g < beckon::kGestureCount; ++g) {
+  REQUIRE(constants["gestures"].size() == beckon::kPaperGestures);
+  for (std::size_t g = 0; g < beckon::kPaperGestures; ++g) {
     CHECK(constants["gestures"][g]["key"] == beckon::GestureKey(static_cast<beckon::Gesture>(g)));
     CHECK(constants["gestures"][g]["title"] == beckon::GestureTitle(static_cast<beckon::Gesture>(g)));
   }

@@ -275,9 +275,19 @@ struct TeachServer::Impl {
 
 namespace {
 
-std::optional<Gesture> GestureFromJson(const json& v) {
-  if (v.is_string()) return ParseGesture(v.get<std::string>());
+std::optional<Gesture> GestureFromJson(const json& v, const Vocabulary& vocabulary) {
+  if (v.is_string()) return ParseGesture(v.get<std::string>(), vocabulary);
   return std::nullopt;
+}
+
+// "come_closer, go_away or stop": the vocabulary's keys for a message.
+std::string KeysInWords(const Vocabulary& vocabulary) {
+  std::string out;
+  for (std::size_t g = 0; g < vocabulary.size(); ++g) {
+    if (g > 0) out += g + 1 == vocabulary.size() ? " or " : ", ";
+    out += vocabulary.Key(static_cast<Gesture>(g));
+  }
+  return out;
 }
 
 void ServeAsset(Response& res, const web::Asset& a) {
@@ -352,7 +362,7 @@ TeachServer::TeachServer(TeachSession& session, const Limits& limits)
     return {{"routes", impl->route_list}, {"docs", "docs/teach.md"}};
   });
   add("GET", "/api/constants", Body::kNone, "the world, the gestures and the person's eye: fixed while serving",
-      [](const Request&, Response&) -> json { return TeachConstants(); });
+      [sp](const Request&, Response&) -> json { return TeachConstants(sp->vocabulary()); });
   add("GET", "/api/state", Body::kNone, "everything the page shows", [sp](const Request&, Response& res) -> json {
     // Polling pages ask far more often than the state changes: the session keeps the text.
     SendBody(res, 200, *sp->StateText());
@@ -370,12 +380,12 @@ TeachServer::TeachServer(TeachSession& session, const Limits& limits)
   add("POST", "/api/gesture", Body::kJson, "perform a gesture: {\"gesture\": \"come_closer\" | \"go_away\" | \"stop\"}",
       [sp](const Request& req, Response& res) -> json {
         const json body = ParseJsonBody(req, false);
-        if (!body.contains("gesture")) throw TeachError(400, "bad-request", "missing \"gesture\": come_closer, go_away or stop");
-        const std::optional<Gesture> g = GestureFromJson(body["gesture"]);
+        if (!body.contains("gesture")) throw TeachError(400, "bad-request", "missing \"gesture\": " + KeysInWords(sp->vocabulary()));
+        const std::optional<Gesture> g = GestureFromJson(body["gesture"], sp->vocabulary());
         if (!g) {
           // Not the whole value: an answer never echoes kilobytes of what a client sent.
           throw TeachError(400, "unknown-gesture",
-                           "unknown gesture " + Shown(body["gesture"].dump()) + ": use come_closer, go_away or stop");
+                           "unknown gesture " + Shown(body["gesture"].dump()) + ": use " + KeysInWords(sp->vocabulary()));
         }
         return SendAnswer(res, sp->Perform(*g));
       });
