@@ -465,7 +465,11 @@ void TeachSession::AutoLoop() {
 std::vector<std::uint8_t> TeachSession::ImageLocked() const {
   std::vector<std::uint8_t> image(ModelImageCapacity<GngModel<kMaxNodes>>());
   std::size_t size = 0;
-  const Status st = SaveModelImage(*engine_, image.data(), image.size(), &size);
+  // The paper's three need no vocabulary section (version 6, as before vocabularies); any other
+  // vocabulary is kept with the model (version 7), so a load knows what was taught.
+  const Status st = vocabulary().SameAs(PaperVocabulary())
+                        ? SaveModelImage(*engine_, image.data(), image.size(), &size)
+                        : SaveModelImage(*engine_, vocabulary(), image.data(), image.size(), &size);
   if (st != Status::kOk) throw TeachError(500, "internal", std::string("cannot write the model image: ") + StatusName(st));
   image.resize(size);
   return image;
@@ -531,8 +535,16 @@ nlohmann::json TeachSession::LoadImageLocked(const std::vector<std::uint8_t>& im
   auto engine = std::make_unique<GngEngine>();
   st = engine->Init(config, config_.seed);
   if (st != Status::kOk) throw TeachError(422, "bad-image", std::string("the image's config is unusable: ") + StatusName(st));
-  st = LoadModelImage(*engine, image.data(), image.size());
+  Vocabulary taught;
+  st = LoadModelImage(*engine, image.data(), image.size(), &taught);
   if (st != Status::kOk) throw TeachError(422, "bad-image", std::string("not a usable model image: ") + StatusName(st));
+  if (!taught.SameAs(vocabulary())) {
+    std::string keys;
+    for (std::size_t g = 0; g < taught.size(); ++g) keys += std::string(g > 0 ? ", " : "") + taught.Key(static_cast<Gesture>(g));
+    throw TeachError(422, "other-vocabulary",
+                     "the image was taught other gestures (" + keys + ") than this session teaches: start beckon teach "
+                     "with the --vocabulary it was taught with");
+  }
   engine_ = std::move(engine);
   undo_.clear();  // an undo would bring back the model the load replaced
   if (last_) last_->rewarded = true;  // the old decision is never rewarded into the loaded model

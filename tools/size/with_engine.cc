@@ -45,6 +45,7 @@ beckon::Decision decision;
 beckon::Spotter spotter;  // the continuous mode: spotter + rejection (spotter.h)
 beckon::Spot spot;
 bool spot_due = false;
+beckon::Vocabulary vocabulary;  // BECKON_MAX_GESTURES gestures: 8 unless the firmware sets it
 #endif
 #if BECKON_SIZE_WITH_STORE
 beckon::ModelStore store;
@@ -79,8 +80,8 @@ beckon::Descriptor VolatileDescriptor() {
 // paper's actions, the window and the descriptor scratch take 19,154 B), so it is held to the
 // size it has (the gate's 3 % over the engine's 19,464 B) until that line goes.
 #if BECKON_SIZE_IMAGE_TEACH
-static_assert(sizeof(beckon::GngEngine) + sizeof(beckon::Spotter) <= BECKON_SIZE_RAM_BUDGET,
-              "engine + spotter exceed the teach image's RAM budget (tools/size/budgets.h)");
+static_assert(sizeof(beckon::GngEngine) + sizeof(beckon::Spotter) + sizeof(beckon::Vocabulary) <= BECKON_SIZE_RAM_BUDGET,
+              "engine + spotter + vocabulary exceed the teach image's RAM budget (tools/size/budgets.h)");
 #else
 static_assert(sizeof(beckon::GngEngine) <= 19464U * 103U / 100U,
               "one GngEngine outgrew the paper image's known size (tools/size/known_over_budget.txt)");
@@ -133,11 +134,27 @@ __attribute__((noinline)) int beckon_entry_reward() {
   return static_cast<int>(beckon::Ok(s) ? engine.Reward(r) : s);
 }
 
+#if BECKON_SIZE_IMAGE_TEACH
+// The teaching image's gestures are data (issue 26): a vocabulary of BECKON_MAX_GESTURES, the
+// paper's three and one added at run time, saved and loaded with the model.
+__attribute__((noinline)) int beckon_entry_vocabulary() {
+  vocabulary = beckon::PaperVocabulary();
+  const char key[2] = {static_cast<char>('a' + input_gesture % 26U), '\0'};
+  return static_cast<int>(vocabulary.Add(key, key, beckon::Goal{input[0], input[1], input[2]}));
+}
+
+__attribute__((noinline)) int beckon_entry_teacher() {
+  const auto g = static_cast<beckon::Gesture>(input_gesture % vocabulary.size());
+  const beckon::Reward r = beckon::GoalReward(decision, vocabulary.GoalOf(g), engine.config().learner.step_len);
+  return static_cast<int>(r);
+}
+#else
 __attribute__((noinline)) int beckon_entry_teacher() {
   const auto g = static_cast<std::size_t>(input_gesture % beckon::kPaperGestures);
   const beckon::Reward r = beckon::GoalReward(decision, beckon::kTableIGoals[g], engine.config().learner.step_len);
   return static_cast<int>(r);
 }
+#endif
 
 #if BECKON_SIZE_IMAGE_TEACH
 __attribute__((noinline)) int beckon_entry_spotter_init() {
@@ -196,17 +213,30 @@ __attribute__((noinline)) int beckon_entry_pretrain() {
 #if BECKON_SIZE_WITH_STORE
 __attribute__((noinline)) int beckon_entry_save() {
   beckon::Status s = store.Init(beckon::port::DefaultStorage());
+#if BECKON_SIZE_IMAGE_TEACH
+  if (s == beckon::Status::kOk) s = store.SaveEngine(engine, vocabulary, image, sizeof image);
+#else
   if (s == beckon::Status::kOk) s = store.SaveEngine(engine, image, sizeof image);
+#endif
   return static_cast<int>(s);
 }
 
+#if BECKON_SIZE_IMAGE_TEACH
+__attribute__((noinline)) int beckon_entry_load() {
+  return static_cast<int>(store.LoadEngine(engine, &vocabulary, image, sizeof image));
+}
+#else
 __attribute__((noinline)) int beckon_entry_load() { return static_cast<int>(store.LoadEngine(engine, image, sizeof image)); }
+#endif
 #endif
 
 }  // extern "C"
 
 int main() {
   std::uint32_t status = static_cast<std::uint32_t>(beckon_entry_init());
+#if BECKON_SIZE_IMAGE_TEACH
+  status |= static_cast<std::uint32_t>(beckon_entry_vocabulary());  // before the teacher: its goals
+#endif
   for (std::size_t i = 0; i < beckon::kWindowFrames; ++i) {
     status |= static_cast<std::uint32_t>(beckon_entry_push_frame());
 #if BECKON_SIZE_IMAGE_TEACH

@@ -94,6 +94,31 @@ class ModelStore {
   /// On any error the engine is unchanged.
   template <class Model>
   Status LoadEngine(Engine<Model>& engine, std::uint8_t* buffer, std::size_t capacity) {
+    return LoadEngineWith(engine, static_cast<Vocabulary*>(nullptr), buffer, capacity);
+  }
+
+  /// SaveEngine with the vocabulary the engine was taught (a version 7 image).
+  template <class Model, std::size_t kCap>
+  Status SaveEngine(const Engine<Model>& engine, const BasicVocabulary<kCap>& vocabulary, std::uint8_t* buffer,
+                    std::size_t capacity) {
+    std::size_t size = 0;
+    BECKON_TRY(SaveModelImage(engine, vocabulary, buffer, capacity, &size));
+    return Save(buffer, size);
+  }
+
+  /// LoadEngine that also gives the image's vocabulary (the paper's three from an image
+  /// without one; kVocabularyFull beyond kCap). On any error neither changes.
+  template <class Model, std::size_t kCap>
+  Status LoadEngine(Engine<Model>& engine, BasicVocabulary<kCap>* vocabulary, std::uint8_t* buffer, std::size_t capacity) {
+    return LoadEngineWith(engine, vocabulary, buffer, capacity);
+  }
+
+  /// True if a is valid and newer than b (or b is invalid).
+  static bool Newer(const SlotInfo& a, const SlotInfo& b);
+
+ private:
+  template <class Model, class V>
+  Status LoadEngineWith(Engine<Model>& engine, V* vocabulary, std::uint8_t* buffer, std::size_t capacity) {
     std::size_t order[2] = {0, 1};
     SlotInfo info[2];
     BECKON_TRY(Inspect(0, &info[0]));
@@ -107,17 +132,14 @@ class ModelStore {
       if (!info[slot].valid) continue;
       std::size_t size = 0;
       Status s = ReadSlot(slot, info[slot], buffer, capacity, &size);
-      if (s == Status::kOk) s = LoadModelImage(engine, buffer, size);
+      if (s == Status::kOk) s = vocabulary == nullptr ? LoadModelImage(engine, buffer, size)
+                                                      : LoadModelImage(engine, buffer, size, vocabulary);
       if (s == Status::kOk) return s;
       if (first == Status::kNoStoredModel) first = s;
     }
     return first;
   }
 
-  /// True if a is valid and newer than b (or b is invalid).
-  static bool Newer(const SlotInfo& a, const SlotInfo& b);
-
- private:
   std::uint32_t slot_base(std::size_t slot) const;
   Status ReadSlot(std::size_t slot, const SlotInfo& info, std::uint8_t* buffer, std::size_t capacity,
                   std::size_t* size) const;
