@@ -203,8 +203,8 @@ void LoadImage(const std::uint8_t* data, std::size_t size, bool repair) {
   // saved in the current version, and that loads again), and the engine keeps working.
   std::size_t n = 0;
   FUZZ_CHECK(SaveModelImage(lab.engine, lab.again, sizeof lab.again, &n) == Status::kOk);
-  const bool current = bytes.size() >= 6 && bytes[4] == static_cast<std::uint8_t>(kModelImageVersion & 0xFFU) &&
-                       bytes[5] == static_cast<std::uint8_t>(kModelImageVersion >> 8U);
+  const bool current = bytes.size() >= 6 && bytes[4] == static_cast<std::uint8_t>(kModelImagePaperVocabularyVersion & 0xFFU) &&
+                       bytes[5] == static_cast<std::uint8_t>(kModelImagePaperVocabularyVersion >> 8U);
   if (current) {
     FUZZ_CHECK(n == bytes.size() && std::memcmp(lab.again, bytes.data(), n) == 0);
   } else {

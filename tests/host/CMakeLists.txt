@@ -7,7 +7,7 @@ add_executable(host_tests ${BECKON_HOST_TEST_SOURCES})
 # file-local helpers (kTake, MsrcRow) are in different groups.
 beckon_unity_groups(host_tests ${CMAKE_CURRENT_SOURCE_DIR}
   "cli_model teach dataset experiment streams"
-  "cli_words simulated_teacher live plot streams_limits"
+  "cli_words simulated_teacher live plot streams_limits vocabulary_file"
   "harden_cli tolerance turtlesim model_store_host fuzz_regression"
   "cli_live teach_server cli_simulate cli_options")
 target_link_libraries(host_tests PRIVATE beckon_host doctest::doctest beckon_warnings beckon_sanitizers)

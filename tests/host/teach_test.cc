@@ -579,3 +579,71 @@ TEST_CASE("teach: no stored/reached warning before the reward, and the note's re
   CHECK(note.find("kept its last good action") == std::string::npos);
   CHECK(note.find("wall") == std::string::npos);
 }
+
+namespace {
+
+// The bundled takes as four gestures: the paper's three and "balance" (Ges02_balancinghands).
+const bh::TeachData& FourGestureData() {
+  static const bh::TeachData data = [] {
+    bh::DatasetOptions o;
+    o.gestures = bh::GestureMap::FromVocabularyJson(
+        R"({"gestures": [
+          {"key": "come_closer", "title": "come closer", "labels": ["Ges04_comehere"], "goal": {"x": 3.95, "y": 3.95, "theta_deg": 45}},
+          {"key": "go_away", "title": "go away", "labels": ["Ges01_wavehand"], "goal": {"x": 3.95, "y": -3.95, "theta_deg": 315}},
+          {"key": "stop", "title": "stop", "labels": ["Ges05_demopoint"], "goal": {"x": -3.95, "y": -3.95, "theta_deg": 225}},
+          {"key": "balance", "title": "balancing hands", "labels": ["Ges02_balancinghands"], "goal": {"x": 0, "y": 4.5, "theta_deg": 90}}]})",
+        "four.json");
+    return bh::LoadTeachData("ideal", o, 1);
+  }();
+  return data;
+}
+
+}  // namespace
+
+TEST_CASE("teach: a vocabulary of four gestures is what the session performs, shows and keeps in its model") {
+  bh::TeachSession four(FourGestureData(), QuickConfig());
+  REQUIRE(four.vocabulary().size() == 4);
+  const json constants = bh::TeachConstants(four.vocabulary());
+  REQUIRE(constants["gestures"].size() == 4);
+  CHECK(constants["gestures"][3]["key"] == "balance");
+  CHECK(constants["world"]["goals"]["balance"]["y"] == 4.5);
+  const json performed = four.Perform(static_cast<beckon::Gesture>(3)).Json();
+  CHECK(performed["performance"]["gesture"] == "balance");
+  CHECK(performed["performance"]["title"] == "balancing hands");
+  const json state = four.State();
+  REQUIRE(state["gestures"].size() == 4);
+  CHECK(state["gestures"][3]["key"] == "balance");
+  CHECK(state["gestures"][3]["performed"] == 1);
+  CHECK(state["gestures"][3]["shortcut"] == "4");
+  CHECK(state["session"]["windows"].contains("balance"));
+  // The model keeps the vocabulary (version 7): it loads into a session of the same gestures,
+  // and a session of the paper's three refuses it by name.
+  const std::vector<std::uint8_t> image = four.Image();
+  REQUIRE(image.size() > 6);
+  CHECK(image[4] == 7);
+  beckon::Vocabulary read;
+  REQUIRE(beckon::ReadModelImageVocabulary(image.data(), image.size(), &read) == beckon::Status::kOk);
+  CHECK(read.SameAs(four.vocabulary()));
+  CHECK(four.LoadImage(image, "four.bkmi").Json()["loaded"] == "four.bkmi");
+  bh::TeachSession paper(IdealTeachData(), QuickConfig());
+  std::string code;
+  try {
+    (void)paper.LoadImage(image, "four.bkmi");
+  } catch (const bh::TeachError& e) {
+    code = e.code();
+    CHECK(std::string(e.what()).find("come_closer, go_away, stop, balance") != std::string::npos);
+  }
+  CHECK(code == "other-vocabulary");
+  // The paper's session saves version 6, as before vocabularies; it loads into the paper's
+  // session and is refused by the four-gesture one.
+  const std::vector<std::uint8_t> old = paper.Image();
+  CHECK(old[4] == 6);
+  CHECK(paper.LoadImage(old, "paper.bkmi").Json()["loaded"] == "paper.bkmi");
+  code.clear();
+  try {
+    (void)four.LoadImage(old, "paper.bkmi");
+  } catch (const bh::TeachError& e) {
+    code = e.code();
+  }
+  CHECK(code == "other-vocabulary");
+}

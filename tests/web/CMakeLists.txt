@@ -6,6 +6,7 @@
 #   teach_web_stream  beckon play into teach --stream, the page spotting (issue 10)
 #   teach_web_layout  the page at 360 ... 2560 px: widths, overlaps, buttons, axe-core, contrast (issue 23)
 #   teach_web_status  the page's statuses at every moment (issue 23)
+#   teach_web_vocabulary  the page with the seven-gesture vocabulary: seven buttons and rows (issue 26)
 #   teach_tty  `beckon teach --tty` in a detached tmux session; needs `tmux`.
 # The API's error paths are doctest cases in tests/host/teach_test.cc (host_tests).
 find_program(BECKON_NODE node)
@@ -42,8 +43,11 @@ if(BECKON_NODE AND BECKON_CHROMIUM)
   # goal labels' contrast), and its statuses at every moment.
   beckon_browser_test(teach_web_layout teach_layout.test.mjs)
   beckon_browser_test(teach_web_status teach_status.test.mjs)
+  # Issue 26: the seven-gesture vocabulary's buttons and table (SKIPPED where ../shared/data is missing).
+  beckon_browser_test(teach_web_vocabulary teach_vocabulary.test.mjs)
 else()
-  foreach(name IN ITEMS teach_web teach_web_visible teach_web_visible_msrc12 teach_web_stream teach_web_layout teach_web_status)
+  foreach(name IN ITEMS teach_web teach_web_visible teach_web_visible_msrc12 teach_web_stream teach_web_layout teach_web_status
+                        teach_web_vocabulary)
     beckon_skipped_test(${name} "needs node and chromium (and npm ci in tests/web)")
     set_tests_properties(${name} PROPERTIES LABELS browser)
   endforeach()
