@@ -61,11 +61,14 @@ std::vector<std::string> Map(const json& state) {
     const int row = kMapRows - 1 - std::clamp(static_cast<int>(std::floor(y / size * kMapRows)), 0, kMapRows - 1);
     grid[static_cast<std::size_t>(row)][static_cast<std::size_t>(col)] = c;
   };
+  // Each gesture's goal as its key number, in the vocabulary's order (the state's gesture rows).
   const json& goals = state["world"]["goals"];
-  int label = 1;
-  for (const char* key : {"come_closer", "go_away", "stop"}) {
-    if (goals.contains(key)) put(Num(goals[key], "abs_x"), Num(goals[key], "abs_y"), static_cast<char>('0' + label));
+  int label = 0;
+  for (const json& g : state["gestures"]) {
+    if (!g["key"].is_string()) continue;  // the unlabelled uploads' row
     ++label;
+    const std::string key = g["key"].get<std::string>();
+    if (goals.contains(key) && label <= 9) put(Num(goals[key], "abs_x"), Num(goals[key], "abs_y"), static_cast<char>('0' + label));
   }
   const json& last = state["last"];
   if (last.is_object() && last.contains("robot")) {
@@ -78,7 +81,9 @@ std::vector<std::string> Map(const json& state) {
   out.push_back("+" + std::string(kMapCols, '-') + "+");
   for (const std::string& row : grid) out.push_back("|" + row + "|");
   out.push_back("+" + std::string(kMapCols, '-') + "+");
-  out.push_back(" + spawn  1 2 3 goals  > turtle  . path");
+  std::string numbers;  // "1 2 3" for the paper's three
+  for (int k = 1; k <= std::min(label, 9); ++k) numbers += (k > 1 ? " " : "") + std::to_string(k);
+  out.push_back(" + spawn  " + numbers + " goals  > turtle  . path");
   return out;
 }
 

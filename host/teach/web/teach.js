@@ -757,8 +757,12 @@
     ctx.font = '700 9px system-ui, sans-serif';
     ctx.textAlign = 'center';
     ctx.textBaseline = 'middle';
-    [[45, '1'], [-45, '2'], [-135, '3']].forEach(([a, label]) => {
-      const r = a * Math.PI / 180;
+    // Each gesture's key number at the direction of its goal (the paper's: 1 at 45, 2 at -45, 3 at -135 degrees).
+    GESTURES.forEach((key, i) => {
+      const goal = world.goals[key];
+      if (!goal) return;
+      const label = String(i + 1);
+      const r = Math.atan2(goal.y, goal.x);
       ctx.fillText(label, c + 20 * Math.cos(r), c - 20 * Math.sin(r));
     });
     ctx.fillText('dir', c, c);
@@ -940,10 +944,31 @@
     world = constants.world;
     GESTURES = constants.gestures.map((g) => g.key);
     TITLES = Object.fromEntries(constants.gestures.map((g) => [g.key, g.title]));
-    for (const g of constants.gestures) {
-      const label = document.querySelector(`#g-${g.key} .label`);
-      if (label) label.textContent = g.title;
-    }
+    // The buttons follow the vocabulary: the page ships the paper's three (with their icons); a
+    // gesture of another vocabulary gets a plain button, one the vocabulary lacks is removed.
+    const group = document.querySelector('.gestures');
+    document.querySelectorAll('.gesture').forEach((b) => { if (!GESTURES.includes(b.dataset.gesture)) b.remove(); });
+    constants.gestures.forEach((g, i) => {
+      let b = el(`g-${g.key}`);
+      if (!b) {
+        b = document.createElement('button');
+        b.type = 'button';
+        b.className = 'gesture';
+        b.id = `g-${g.key}`;
+        b.dataset.gesture = g.key;
+        const label = document.createElement('span');
+        label.className = 'label';
+        const kbd = document.createElement('kbd');
+        b.append(label, kbd);
+        b.addEventListener('click', () => perform(b.dataset.gesture));
+      }
+      b.querySelector('.label').textContent = g.title;
+      if (i < 9) {
+        b.querySelector('kbd').textContent = String(i + 1);
+        b.setAttribute('aria-keyshortcuts', String(i + 1));
+      }
+      group.append(b);  // in vocabulary order
+    });
     pose = { ...world.spawn };
     el('spawn').textContent = `${world.spawn.x.toFixed(3)}, ${world.spawn.y.toFixed(3)}, ${world.spawn.theta}`;
     drawWheel();
