@@ -90,7 +90,7 @@ void AddBench(CLI::App& app) {
       ->check(CLI::IsMember({"gng", "descriptor", "engine", "protocol"}))
       ->capture_default_str();
   cmd->add_option("--runs", args->runs, "protocol runs per learner")->check(CLI::Range(1, 100000))->capture_default_str();
-  cmd->add_option("--data", args->data, "datasets for protocol_s (comma separated)")->delimiter(',')->capture_default_str();
+  cmd->add_option("--data", args->data, "datasets for protocol_s, comma separated: each one dataset (experiment's and teach's --data a,b is one dataset from several folders)")->delimiter(',')->capture_default_str();
   cmd->add_option("--seed", args->seed, "seed")->capture_default_str();
   cmd->callback([args] {
     auto want = [&](const char* name) { return std::find(args->only.begin(), args->only.end(), name) != args->only.end(); };

@@ -139,7 +139,7 @@ void AddExperiment(CLI::App& app) {
       "  beckon experiment --data ideal --runs 100 --seed 1\n"
       "  beckon experiment --data ../shared/data/msrc12 --runs 100 --out results/msrc12\n"
       "  beckon experiment --data ideal:../shared/data/msrc12 --learners gng --delta-max-deg 30");
-  cmd->add_option("--data", args->data, "ideal | ideal:DIR | DIR (a folder of recordings) | FILE")->capture_default_str();
+  cmd->add_option("--data", args->data, "ideal | ideal:DIR | DIR (a folder of recordings) | FILE | DIR,DIR,... (one dataset from several folders)")->capture_default_str();
   cmd->add_option("--runs", args->runs, "independent runs per learner")->check(CLI::Range(1, 100000))->capture_default_str();
   cmd->add_option("--epochs", args->epochs, "action-learning epochs per run")->check(CLI::Range(1, 100000))->capture_default_str();
   cmd->add_option("--pretrain-epochs", args->pretrain_epochs, "GNG pretraining epochs (INTERPRETED default 50)")

@@ -410,7 +410,7 @@ void AddTeach(CLI::App& app) {
       "  beckon teach --tty                      # keys 1 2 3, g b d, a, s, q\n"
       "  beckon teach --simulate noisy --data ../shared/data/msrc12   # 100 sessions with a simulated person\n\n"
       "The learner defaults to the few-rewards preset (--preset paper: the paper's learner).");
-  cmd->add_option("--data", args->data, "ideal | ideal:DIR | DIR (a folder of recordings) | FILE")->capture_default_str();
+  cmd->add_option("--data", args->data, "ideal | ideal:DIR | DIR (a folder of recordings) | FILE | DIR,DIR,... (one dataset from several folders)")->capture_default_str();
   cmd->add_option("--model", args->model,
                   "model image file: loaded at start if it exists (the model's own settings are used), saved on "
                   "Save and at exit");
