@@ -199,7 +199,11 @@ std::string RenderTty(const json& state, int width, const std::string& message) 
   text.push_back("model    " + std::to_string(gng["nodes"].size()) + " nodes, " + std::to_string(gng.value("trained", 0)) +
                  " trained - file " + file);
   text.push_back("");
-  text.push_back("keys     1 2 3 perform - g good - b bad - d done - u undo - a auto - s save - q quit");
+  std::string perform_keys;  // "1 2 3" for the paper's three, one key per gesture
+  int keys = 0;
+  for (const json& g : state["gestures"]) keys += g["key"].is_string() && keys < 9 ? 1 : 0;
+  for (int k = 1; k <= keys; ++k) perform_keys += (k > 1 ? " " : "") + std::to_string(k);
+  text.push_back("keys     " + perform_keys + " perform - g good - b bad - d done - u undo - a auto - s save - q quit");
   text.push_back("> " + message);
 
   // The map only where the status fits beside it unfolded (its widest line, the table, is 77

@@ -195,7 +195,7 @@ TEST_CASE("model image: CRC-32 and the config hash") {
 TEST_CASE("model image: the header is little endian, byte by byte") {
   auto& f = GetFixture<GngModel<4>>();
   PrepareTrained(f, false);
-  CHECK(f.size == GngImageBytes(4));  // saved without a vocabulary: version 6
+  CHECK(f.size == image::GngImageBytes(4));  // saved without a vocabulary: version 6
   CHECK(f.size == ModelImageCapacity<GngModel<4>>() - 1 - kMaxGestures * image::kGestureBytes);
   CHECK(f.size == kModelAt + 10 + 4 * kSlotBytes + 6 + 5 + 4);
   const std::uint8_t head[] = {'B', 'K', 'M', 'I', 6, 0, 1, 20, 4, 0, 0, 0};
@@ -657,7 +657,7 @@ TEST_CASE("model image: a version 1 image (before the learner options) loads as 
   std::size_t size = 0;
   REQUIRE(SaveModelImage(e, again, sizeof again, &size) == Status::kOk);
   CHECK(again[4] == 6);
-  CHECK(size == GngImageBytes(8));
+  CHECK(size == image::GngImageBytes(8));
 }
 
 TEST_CASE("engine: the rejection threshold is finite and in range, or nothing changes") {

@@ -92,8 +92,8 @@ Lab& Prepare() {
 
 bool Unchanged(const Lab& lab) { return std::memcmp(lab.snapshot, &lab.b, sizeof lab.b) == 0; }
 
-std::size_t GestureAt(const Lab& lab, std::size_t i) {
-  return GngImageBytes(kMaxNodes) - image::kRejectionBytes - kModelImageCrcBytes + 1 + i * image::kGestureBytes;
+std::size_t GestureAt(std::size_t i) {
+  return image::GngImageBytes(kMaxNodes) - image::kRejectionBytes - kModelImageCrcBytes + 1 + i * image::kGestureBytes;
 }
 
 TEST_CASE("vocabulary: the paper's three with Table I's goals are the default") {
@@ -153,11 +153,11 @@ TEST_CASE("vocabulary: every refusal has its status and changes nothing") {
 
 TEST_CASE("model image: the vocabulary round-trips bit-exact (version 7)") {
   Lab& lab = Prepare();
-  CHECK(lab.size == GngImageBytes(kMaxNodes, 7));
-  CHECK(lab.size == GngImageBytes(kMaxNodes) + 1 + 7 * image::kGestureBytes);
+  CHECK(lab.size == image::GngImageBytes(kMaxNodes, 7));
+  CHECK(lab.size == image::GngImageBytes(kMaxNodes) + 1 + 7 * image::kGestureBytes);
   CHECK(lab.image[4] == 7);
-  CHECK(lab.image[GestureAt(lab, 0) - 1] == 7);  // the count
-  CHECK(std::memcmp(lab.image + GestureAt(lab, 3), "lift_arms\0\0", 11) == 0);
+  CHECK(lab.image[GestureAt(0) - 1] == 7);  // the count
+  CHECK(std::memcmp(lab.image + GestureAt(3), "lift_arms\0\0", 11) == 0);
   REQUIRE(LoadModelImage(lab.b, lab.image, lab.size, &lab.got) == Status::kOk);
   CHECK(lab.got.size() == 7);
   CHECK(lab.got.SameAs(lab.seven));
@@ -169,9 +169,9 @@ TEST_CASE("model image: the vocabulary round-trips bit-exact (version 7)") {
   CHECK(std::memcmp(lab.again, lab.image, n) == 0);
   // Without a vocabulary the same engine saves version 6, the model bytes unchanged.
   REQUIRE(SaveModelImage(lab.b, lab.again, sizeof lab.again, &n) == Status::kOk);
-  CHECK(n == GngImageBytes(kMaxNodes));
+  CHECK(n == image::GngImageBytes(kMaxNodes));
   CHECK(lab.again[4] == 6);
-  CHECK(std::memcmp(lab.again + 20, lab.image + 20, GestureAt(lab, 0) - 1 - 20) == 0);
+  CHECK(std::memcmp(lab.again + 20, lab.image + 20, GestureAt(0) - 1 - 20) == 0);
   // The vocabulary is read without loading the model too.
   static Vocabulary read;
   REQUIRE(ReadModelImageVocabulary(lab.image, lab.size, &read) == Status::kOk);
@@ -220,28 +220,28 @@ TEST_CASE("model image: a corrupt vocabulary section is refused, the engine and 
   };
   // A duplicate key: gesture 4's key spelled as gesture 3's.
   std::memcpy(lab.work, lab.image, lab.size);
-  std::memcpy(lab.work + GestureAt(lab, 4), lab.work + GestureAt(lab, 3), kGestureKeyBytes);
+  std::memcpy(lab.work + GestureAt(4), lab.work + GestureAt(3), kGestureKeyBytes);
   Reseal(lab.work, lab.size);
   CHECK(refused(lab.size) == Status::kCorruptImage);
   // An empty key, a key with a space, a key without its NUL, padding not NUL.
   std::memcpy(lab.work, lab.image, lab.size);
-  lab.work[GestureAt(lab, 5)] = 0;
+  lab.work[GestureAt(5)] = 0;
   Reseal(lab.work, lab.size);
   CHECK(refused(lab.size) == Status::kCorruptImage);
   std::memcpy(lab.work, lab.image, lab.size);
-  lab.work[GestureAt(lab, 5) + 2] = ' ';
+  lab.work[GestureAt(5) + 2] = ' ';
   Reseal(lab.work, lab.size);
   CHECK(refused(lab.size) == Status::kCorruptImage);
   std::memcpy(lab.work, lab.image, lab.size);
-  std::memset(lab.work + GestureAt(lab, 5), 'k', kGestureKeyBytes);
+  std::memset(lab.work + GestureAt(5), 'k', kGestureKeyBytes);
   Reseal(lab.work, lab.size);
   CHECK(refused(lab.size) == Status::kCorruptImage);
   std::memcpy(lab.work, lab.image, lab.size);
-  lab.work[GestureAt(lab, 5) + kGestureKeyBytes - 1] = 'x';  // after the NUL of "throw"
+  lab.work[GestureAt(5) + kGestureKeyBytes - 1] = 'x';  // after the NUL of "throw"
   Reseal(lab.work, lab.size);
   CHECK(refused(lab.size) == Status::kCorruptImage);
   // A goal outside the world, and a NaN goal.
-  const std::size_t goal_at = GestureAt(lab, 6) + kGestureKeyBytes + kGestureTitleBytes;
+  const std::size_t goal_at = GestureAt(6) + kGestureKeyBytes + kGestureTitleBytes;
   std::memcpy(lab.work, lab.image, lab.size);
   const float far = 6.0F;
   std::uint32_t bits = 0;
@@ -256,7 +256,7 @@ TEST_CASE("model image: a corrupt vocabulary section is refused, the engine and 
   CHECK(refused(lab.size) == Status::kImageNonFinite);
   // A count that disagrees with the size.
   std::memcpy(lab.work, lab.image, lab.size);
-  lab.work[GestureAt(lab, 0) - 1] = 6;
+  lab.work[GestureAt(0) - 1] = 6;
   Reseal(lab.work, lab.size);
   CHECK(refused(lab.size) == Status::kCorruptImage);
   // A version 6 header on a version 7 image: the section is trailing bytes then.
@@ -266,7 +266,7 @@ TEST_CASE("model image: a corrupt vocabulary section is refused, the engine and 
   CHECK(refused(lab.size) == Status::kCorruptImage);
   // Unsealed, the CRC refuses every flipped byte of the section.
   int accepted = 0;
-  for (std::size_t at = GestureAt(lab, 0) - 1; at < GestureAt(lab, 7); ++at) {
+  for (std::size_t at = GestureAt(0) - 1; at < GestureAt(7); ++at) {
     std::memcpy(lab.work, lab.image, lab.size);
     lab.work[at] ^= 0x01;
     accepted += LoadModelImage(lab.b, lab.work, lab.size, &lab.got) == Status::kOk ? 1 : 0;

@@ -32,7 +32,7 @@ std::vector<char> Bytes(const std::string& path) {
 }
 
 // The size of a GNG model file: the core's own constant, not a number read off the program.
-constexpr std::size_t kGngImageBytes = beckon::GngImageBytes(beckon::kMaxNodes);  // saved without a vocabulary
+constexpr std::size_t kGngImageBytes = beckon::image::GngImageBytes(beckon::kMaxNodes);  // saved without a vocabulary
 const std::string kTake = std::string(BECKON_SOURCE_DIR) + "/host/data/kinect2-laban/Ges04_comehere.csv";
 
 }  // namespace
