@@ -105,7 +105,7 @@ bool ClearUnit(port::StorageDevice& d, std::uint32_t addr) {
 template <std::size_t kCap>
 struct StoreFixture {
   using E = Engine<GngModel<kCap>>;
-  static constexpr std::size_t kBytes = ModelImageCapacity<GngModel<kCap>>();
+  static constexpr std::size_t kBytes = image::GngImageBytes(kCap);  // saved without a vocabulary (version 6)
   E engine;  // trained step by step: images x, a, b, c
   E loader;
   std::uint8_t x[kBytes];

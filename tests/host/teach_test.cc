@@ -593,7 +593,14 @@ const bh::TeachData& FourGestureData() {
           {"key": "stop", "title": "stop", "labels": ["Ges05_demopoint"], "goal": {"x": -3.95, "y": -3.95, "theta_deg": 225}},
           {"key": "balance", "title": "balancing hands", "labels": ["Ges02_balancinghands"], "goal": {"x": 0, "y": 4.5, "theta_deg": 90}}]})",
         "four.json");
-    return bh::LoadTeachData("ideal", o, 1);
+    // The bundled takes and a copy of one under the fourth gesture's name.
+    static const beckon::test::TempDir dir;
+    std::filesystem::create_directories(dir.Path("takes"));
+    for (const char* t : {"Ges01_wavehand", "Ges04_comehere", "Ges05_demopoint"}) {
+      std::filesystem::copy_file(bh::BundledLabanDir() + "/" + t + ".csv", dir.Path(std::string("takes/") + t + ".csv"));
+    }
+    std::filesystem::copy_file(bh::BundledLabanDir() + "/Ges01_wavehand.csv", dir.Path("takes/Ges02_balancinghands.csv"));
+    return bh::LoadTeachData("ideal:" + dir.Path("takes"), o, 1);
   }();
   return data;
 }

@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -101,12 +102,17 @@ TEST_CASE("vocabulary file: the shipped seven MSRC-12 gestures") {
 
 TEST_CASE("vocabulary file: the commands count and report the vocabulary's gestures") {
   const beckon::test::TempDir dir;
-  // Four gestures of the bundled Laban takes: the ideal dataset has four exemplars then.
+  // The bundled Laban takes and a copy of one under another name: four gestures, four exemplars.
+  std::filesystem::create_directories(dir.Path("takes"));
+  for (const char* t : {"Ges01_wavehand", "Ges04_comehere", "Ges05_demopoint"}) {
+    std::filesystem::copy_file(BundledLabanDir() + "/" + t + ".csv", dir.Path(std::string("takes/") + t + ".csv"));
+  }
+  std::filesystem::copy_file(BundledLabanDir() + "/Ges01_wavehand.csv", dir.Path("takes/Ges02_balancinghands.csv"));
   const std::string four = dir.Write("four.json", R"({"gestures": [)" + G("come_closer", R"("Ges04_comehere")", 3.95, 3.95, 45) +
                                                       ", " + G("go_away", R"("Ges01_wavehand")", 3.95, -3.95, 315) + ", " +
                                                       G("stop", R"("Ges05_demopoint")", -3.95, -3.95, 225) + ", " +
                                                       G("balance", R"("Ges02_balancinghands")", 0, 4.5, 90) + "]}");
-  auto r = beckon::test::RunCli("teach --simulate perfect --data ideal --runs 2 --json --vocabulary " + four + " --out " +
+  auto r = beckon::test::RunCli("teach --simulate perfect --data ideal:" + dir.Path("takes") + " --runs 2 --json --vocabulary " + four + " --out " +
                                     dir.Path("t"),
                                 dir);
   REQUIRE(r.status == 0);
@@ -114,7 +120,7 @@ TEST_CASE("vocabulary file: the commands count and report the vocabulary's gestu
   CHECK(j["gestures"].size() == 4);
   CHECK(j["gestures"].contains("balance"));
   CHECK(j["gestures"]["balance"].contains("median"));
-  r = beckon::test::RunCli("experiment --data ideal --runs 1 --epochs 2 --learners gng --vocabulary " + four + " --out " +
+  r = beckon::test::RunCli("experiment --data ideal:" + dir.Path("takes") + " --runs 1 --epochs 2 --learners gng --vocabulary " + four + " --out " +
                                dir.Path("e"),
                            dir);
   REQUIRE(r.status == 0);
