@@ -43,9 +43,12 @@ void CheckOutputFolder(const std::string& out) {
 }
 
 void RunAndReport(const host::Dataset& data, host::ExperimentOptions opt, const std::string& out_dir) {
-  std::printf("dataset %s: %zu samples (come closer %zu, go away %zu, stop %zu)\n", data.name.c_str(),
-              data.samples.size(), data.CountOf(Gesture::kComeCloser), data.CountOf(Gesture::kGoAway),
-              data.CountOf(Gesture::kStop));
+  std::string per_gesture;  // "come closer 250, go away 250, stop 250"
+  for (std::size_t g = 0; g < data.vocabulary.size(); ++g) {
+    const auto gesture = static_cast<Gesture>(g);
+    per_gesture += std::string(g > 0 ? ", " : "") + data.vocabulary.Title(gesture) + " " + std::to_string(data.CountOf(gesture));
+  }
+  std::printf("dataset %s: %zu samples (%s)\n", data.name.c_str(), data.samples.size(), per_gesture.c_str());
   std::fflush(stdout);
   for (const std::string& w : host::ExperimentWarnings(data, opt)) std::fprintf(stderr, "warning: %s\n", w.c_str());
   const std::string estimate = host::WorkEstimate(data, opt);
@@ -136,7 +139,7 @@ void AddExperiment(CLI::App& app) {
       "  beckon experiment --data ideal --runs 100 --seed 1\n"
       "  beckon experiment --data ../shared/data/msrc12 --runs 100 --out results/msrc12\n"
       "  beckon experiment --data ideal:../shared/data/msrc12 --learners gng --delta-max-deg 30");
-  cmd->add_option("--data", args->data, "ideal | ideal:DIR | DIR (a folder of recordings) | FILE")->capture_default_str();
+  cmd->add_option("--data", args->data, "ideal | ideal:DIR | DIR (a folder of recordings) | FILE | DIR,DIR,... (one dataset from several folders)")->capture_default_str();
   cmd->add_option("--runs", args->runs, "independent runs per learner")->check(CLI::Range(1, 100000))->capture_default_str();
   cmd->add_option("--epochs", args->epochs, "action-learning epochs per run")->check(CLI::Range(1, 100000))->capture_default_str();
   cmd->add_option("--pretrain-epochs", args->pretrain_epochs, "GNG pretraining epochs (INTERPRETED default 50)")
