@@ -19,7 +19,7 @@ function(beckon_unity_groups target folder)
 endfunction()
 # The core suites' groups, on the host (tests/core) and on the targets (tests/target).
 set(BECKON_CORE_TEST_GROUPS "bad_input descriptor engine few_rewards gng learner spotter"
-                            "model_image learning model_store models statistics options")
+                            "model_image learning model_store models statistics options growth")
 
 if(BECKON_BARE_METAL)
   add_subdirectory(target)

@@ -127,6 +127,29 @@ void ResetEntry(const ActionView& v, std::size_t i, const LearnerConfig& config,
 #endif
 }
 
+void CopyEntry(const ActionView& v, std::size_t from, std::size_t to) {
+  v.pose[to] = v.pose[from];
+  v.reward[to] = v.reward[from];
+#if BECKON_WITH_STEPS
+  v.step[to] = v.step[from];
+#endif
+#if BECKON_WITH_ALTERNATE
+  v.rejections[to] = v.rejections[from];
+#endif
+#if BECKON_WITH_ADOPT
+  v.adoption_refused[to] = v.adoption_refused[from];
+#endif
+#if BECKON_WITH_WALK
+  v.stamp[to] = v.stamp[from];
+#endif
+#if BECKON_WITH_TAUGHT
+  v.tried[to] = v.tried[from];
+#endif
+#if BECKON_WITH_REGION
+  v.region[to] = v.region[from];
+#endif
+}
+
 namespace {
 
 // The step of untrained s: the region search's when chosen (from `shown`, the refused end s

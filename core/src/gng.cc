@@ -18,7 +18,8 @@ Status GngConfig::Validate() const {
   const bool ok = eps_b > 0.0F && eps_b <= 1.0F && eps_n >= 0.0F && eps_n <= 1.0F && lambda >= 1U &&
                   alpha >= 0.0F && alpha <= 1.0F && beta >= 0.0F && beta < 1.0F && max_age >= kAgeLo &&
                   max_age <= kAgeHi && static_cast<unsigned>(decay) <= static_cast<unsigned>(kLastOf<kErrorDecay>) &&
-                  static_cast<unsigned>(removal) <= static_cast<unsigned>(kLastOf<kRemoval>);
+                  static_cast<unsigned>(removal) <= static_cast<unsigned>(kLastOf<kRemoval>) &&
+                  static_cast<unsigned>(growth) <= static_cast<unsigned>(kLastOf<kGrowth>);
   return ok ? Status::kOk : Status::kInvalidConfig;
 }
 
@@ -166,15 +167,30 @@ const Kernels& Kernel() {
 }
 #endif
 
-// Step 4: s1 moves by eps_b, its neighbours by eps_n. On the host one block of 16 nodes at a
-// time; on a Cortex-M the neighbour walk of Step moves the neighbours.
-void MoveWinnerAndNeighbours(const GngView& v, std::size_t s1, const Descriptor& xi) {
+bool IsFrozen(const std::uint32_t* frozen, std::size_t i) {
+  return frozen != nullptr && ((frozen[i / 32U] >> (i % 32U)) & 1U) != 0U;
+}
+
+// Step 4: s1 moves by eps_b, its neighbours by eps_n (frozen nodes stay). On the host one block
+// of 16 nodes at a time; on a Cortex-M the neighbour walk of Step moves the neighbours.
+void MoveWinnerAndNeighbours(const GngView& v, std::size_t s1, const Descriptor& xi, const std::uint32_t* frozen) {
   const GngConfig& c = *v.config;
 #if defined(__x86_64__) && !defined(BECKON_SCALAR_DISTANCE)
   static_assert(kAdjacencyBits, "the move kernel walks the winner's adjacency row");
-  Kernel().move(v.weight, xi.data(), Row(v, s1), v.stride, s1, c.eps_b, c.eps_n);
+  if (frozen == nullptr) {
+    Kernel().move(v.weight, xi.data(), Row(v, s1), v.stride, s1, c.eps_b, c.eps_n);
+    return;
+  }
+  // The kernel moves the nodes of a row: give it s1's row without the frozen ones, and a
+  // winner past the last slot (no node) when s1 itself is frozen.
+  constexpr std::size_t kMaxWords = AdjacencyWords(1000);  // config.h: at most 1000 nodes
+  const std::size_t words = LinkWords(v.capacity);
+  LinkWord row[kMaxWords];
+  const LinkWord* full = Row(v, s1);
+  for (std::size_t w = 0; w < words; ++w) row[w] = full[w] & ~frozen[w];
+  Kernel().move(v.weight, xi.data(), row, v.stride, IsFrozen(frozen, s1) ? v.stride : s1, c.eps_b, c.eps_n);
 #else
-  MoveToward(v, s1, xi, c.eps_b);
+  if (!IsFrozen(frozen, s1)) MoveToward(v, s1, xi, c.eps_b);
 #endif
 }
 
@@ -270,7 +286,7 @@ std::size_t NearestLanes() {
 #endif
 }
 
-GngStepResult Step(const GngView& v, const Descriptor& xi, const Nearest& nearest) {
+GngStepResult Step(const GngView& v, const Descriptor& xi, const Nearest& nearest, const std::uint32_t* frozen) {
   const GngConfig& c = *v.config;
   GngStepResult result;
   const std::size_t s1 = nearest.s1;
@@ -289,14 +305,14 @@ GngStepResult Step(const GngView& v, const Descriptor& xi, const Nearest& neares
   // and under kAll remove a node its dropped edge left isolated: only s1's former neighbours
   // can become isolated (there are never isolated nodes otherwise), and whether one is
   // depends on its own edges only, which the rest of this walk does not touch.
-  MoveWinnerAndNeighbours(v, s1, xi);
+  MoveWinnerAndNeighbours(v, s1, xi, frozen);
   ForEachNeighbour(v, s1, [&](std::size_t j) {
-    if (kNodeLanes == 1) MoveToward(v, j, xi, c.eps_n);  // the host moved them all above
+    if (kNodeLanes == 1 && !IsFrozen(frozen, j)) MoveToward(v, j, xi, c.eps_n);  // the host moved them all above
     std::uint8_t& age = Age(v, s1, j);
     age = static_cast<std::uint8_t>(age + 1U);
     if (age <= c.max_age) return;
     Unlink(v, s1, j);
-    if (c.removal == IsolatedRemoval::kAll && Isolated(v, j)) {
+    if (c.removal == IsolatedRemoval::kAll && !IsFrozen(frozen, j) && Isolated(v, j)) {
       Remove(v, j);
       ++result.removed;
     }
@@ -306,6 +322,7 @@ GngStepResult Step(const GngView& v, const Descriptor& xi, const Nearest& neares
   // stays true until one of them: the scan is skipped then, with the same result.
   if (c.removal == IsolatedRemoval::kOnePerStep && *v.count > 2U && *v.isolation_pending != 0U) {
     bool found = false;
+    bool kept = false;  // a frozen isolated node stays, and may be unfrozen later: scan again
     const std::size_t words = LinkWords(v.capacity);
     const LinkWord* row = v.links;
     const std::uint8_t* alive = v.alive;
@@ -313,6 +330,10 @@ GngStepResult Step(const GngView& v, const Descriptor& xi, const Nearest& neares
       if (alive[j] == 0U) continue;
       LinkWord any = row[0];
       for (std::size_t w = 1; w < words; ++w) any |= row[w];
+      if (any == 0U && IsFrozen(frozen, j)) {
+        kept = true;
+        continue;
+      }
       if (any == 0U) {
         Remove(v, j);
         ++result.removed;
@@ -320,7 +341,7 @@ GngStepResult Step(const GngView& v, const Descriptor& xi, const Nearest& neares
         break;
       }
     }
-    if (!found) *v.isolation_pending = 0U;  // a removal may leave another one: scan again next step
+    if (!found && !kept) *v.isolation_pending = 0U;  // a removal may leave another one: scan again next step
   }
 
   // 7. Every lambda inputs, insert a node unless the pool is full.
@@ -338,6 +359,27 @@ GngStepResult Step(const GngView& v, const Descriptor& xi, const Nearest& neares
 #endif
   }
   return result;
+}
+
+NodeIndex InsertAt(const GngView& v, const Descriptor& w, NodeIndex link) {
+  const std::size_t r = FreeSlot(v);
+  if (r == v.capacity) return kNoNode;
+  SetWeight(v, r, w);
+  v.error[r] = 0.0F;
+  v.alive[r] = 1U;
+  ++*v.count;
+  if (link < v.capacity && link != r && v.alive[link] != 0U) {
+    Link(v, r, link, 0U);
+  } else {
+    *v.isolation_pending = 1U;  // r has no edge
+  }
+  return static_cast<NodeIndex>(r);
+}
+
+bool RemoveNode(const GngView& v, std::size_t i) {
+  if (i >= v.capacity || v.alive[i] == 0U) return false;
+  Remove(v, i);
+  return true;
 }
 
 }  // namespace gng

@@ -62,6 +62,7 @@ const std::vector<Setting>& Settings() {
       BECKON_SETTING("--max-age", gng.max_age, Number(c.gng.max_age)),
       BECKON_SETTING("--error-decay", gng.decay, options::Spell(options::kErrorDecay, c.gng.decay)),
       BECKON_SETTING("--removal", gng.removal, options::Spell(options::kRemoval, c.gng.removal)),
+      BECKON_SETTING("--growth", gng.growth, options::Spell(options::kGrowth, c.gng.growth)),
       BECKON_SETTING("--evolution", descriptor.evolution, options::Spell(options::kEvolution, c.descriptor.evolution)),
       BECKON_SETTING("--evolution-steps", descriptor.evolution_steps, Number(c.descriptor.evolution_steps)),
       BECKON_SETTING("--descriptor-frame", descriptor.frame, options::Spell(options::kDescriptorFrame, c.descriptor.frame)),

@@ -53,6 +53,7 @@ void AddEngineOptions(CLI::App& app, EngineOptions& o, const std::string& preset
   AddNumber(app, r::kMaxAge, o.max_age)->capture_default_str()->group(n);
   AddChoice(app, r::kErrorDecayOption, o.error_decay)->capture_default_str()->group(n);
   AddChoice(app, r::kRemovalOption, o.removal)->capture_default_str()->group(n);
+  AddChoice(app, r::kGrowthOption, o.growth)->capture_default_str()->group(n);
 }
 
 void AddDataOptions(CLI::App& app, DataOptions& o, const std::string& descriptor) {
@@ -107,6 +108,7 @@ EngineConfig MakeEngineConfig(const EngineOptions& o) {
   c.gng.max_age = static_cast<std::uint8_t>(o.max_age);
   c.gng.decay = ParseChoice(options::kErrorDecay, o.error_decay);
   c.gng.removal = ParseChoice(options::kRemoval, o.removal);
+  c.gng.growth = ParseChoice(options::kGrowth, o.growth);
   if (c.gng.Validate() != Status::kOk) throw std::invalid_argument("the GNG settings are out of range (see --help)");
   if (c.learner.search == HeadingSearch::kRegion && !(c.learner.world_half_extent > 0.0F)) {
     throw std::invalid_argument("--search region (the few-rewards preset's search) needs a world to search in: add --world turtlesim, or choose --search alternate");

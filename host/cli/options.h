@@ -68,6 +68,7 @@ struct EngineOptions {
   std::string medium = options::Spell(options::kMedium, LearnerConfig{}.medium);
   std::string error_decay = options::Spell(options::kErrorDecay, GngConfig{}.decay);
   std::string removal = options::Spell(options::kRemoval, GngConfig{}.removal);
+  std::string growth = options::Spell(options::kGrowth, GngConfig{}.growth);
   double eps_b = options::kEpsB.fallback;
   double eps_n = options::kEpsN.fallback;
   int lambda = static_cast<int>(options::kLambda.fallback);

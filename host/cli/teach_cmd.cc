@@ -253,6 +253,7 @@ struct SimulateArgs {
   double margin = 0.022;
   std::string people;  ///< "" = one where the data holds two people or more, else all
   std::string order = "interleaved";
+  int add_after = 0;  ///< 0: every gesture from the start
 };
 
 /// beckon teach --simulate: sessions with a simulated person; a table or one JSON object on
@@ -335,10 +336,15 @@ void RunSimulation(const host::TeachData& data, const host::SessionConfig& confi
                         {"max_presses", config.max_presses},
                         {"plots", written}};
     if (!trace.empty()) j["trace"] = trace;
+    if (config.add_after > 0) j["add_after"] = config.add_after;
     for (std::size_t g = 0; g < kGestureCount; ++g) {
-      j["gestures"][host::GestureKey(static_cast<Gesture>(g))] = {
-          {"median", summary[g].median}, {"p90", summary[g].p90}, {"taught", summary[g].taught},
-          {"after", summary[g].after ? nlohmann::json(*summary[g].after) : nlohmann::json(nullptr)}};
+      nlohmann::json& row = j["gestures"][host::GestureKey(static_cast<Gesture>(g))];
+      row = {{"median", summary[g].median}, {"p90", summary[g].p90}, {"taught", summary[g].taught},
+             {"after", summary[g].after ? nlohmann::json(*summary[g].after) : nlohmann::json(nullptr)}};
+      if (g < static_cast<std::size_t>(config.add_after)) {
+        row["after_before_additions"] = summary[g].after_before_additions ? nlohmann::json(*summary[g].after_before_additions)
+                                                                          : nlohmann::json(nullptr);
+      }
     }
     std::printf("%s\n", j.dump().c_str());
     return;
@@ -346,12 +352,24 @@ void RunSimulation(const host::TeachData& data, const host::SessionConfig& confi
   std::printf("teaching with the %s teacher on %s: %d sessions, people %s, order %s, rule %s, preset %s, done within %.2f units\n",
               host::TeacherName(config.teacher.kind), data_name.c_str(), sim.runs, host::PeopleName(config.people),
               host::OrderName(config.order), RuleName(l.rule), preset.c_str(), config.teacher.Tolerance());
-  std::printf("  %-12s %8s %8s %8s %8s\n", "gesture", "median", "p90", "taught", "after");
+  const bool growing = config.add_after > 0;
+  std::printf("  %-12s %8s %8s %8s %8s%s\n", "gesture", "median", "p90", "taught", "after", growing ? "   before" : "");
   for (std::size_t g = 0; g < kGestureCount; ++g) {
     char after[16] = "       -";
     if (summary[g].after) std::snprintf(after, sizeof after, "%8.2f", *summary[g].after);
-    std::printf("  %-12s %8.1f %8.1f %8.2f %s\n", host::GestureKey(static_cast<Gesture>(g)), summary[g].median,
-                summary[g].p90, summary[g].taught, after);
+    char before[24] = "";
+    if (growing) {
+      if (g >= static_cast<std::size_t>(config.add_after)) std::snprintf(before, sizeof before, "   added");
+      else if (summary[g].after_before_additions) std::snprintf(before, sizeof before, " %8.2f", *summary[g].after_before_additions);
+      else std::snprintf(before, sizeof before, "        -");
+    }
+    std::printf("  %-12s %8.1f %8.1f %8.2f %s%s\n", host::GestureKey(static_cast<Gesture>(g)), summary[g].median,
+                summary[g].p90, summary[g].taught, after, before);
+  }
+  if (growing) {
+    std::printf("sessions start with the first %d gesture(s), the GNG pretrained on their recordings only; the others are\n"
+                "added one at a time once those are done (before: 'after' of the first ones just before the first addition)\n",
+                config.add_after);
   }
   std::printf("presses until taught (good + bad + done; a gesture not taught within %d presses counts as %d); after: the\n"
               "share of performances held back from the session (%s) that end within the tolerance once it ends\n"
@@ -449,6 +467,11 @@ void AddTeach(CLI::App& app) {
   cmd->add_option("--order", args->sim.order,
                   "interleaved: a random gesture not yet taught each time; blocked: one gesture until it is taught, then the next")
       ->check(CLI::IsMember({"interleaved", "blocked"}))->capture_default_str()->group(sg);
+  cmd->add_option("--add-after", args->sim.add_after,
+                  "a vocabulary that grows: each session starts with the first N gestures, the GNG pretrained on their "
+                  "recordings only (the others were never seen); once those are taught the others are added one at a time "
+                  "(see --growth)")
+      ->check(CLI::Range(1, static_cast<int>(kGestureCount) - 1))->group(sg);
   cmd->add_option("--margin", args->sim.margin,
                   "visible, noisy: an end counts as closer only when closer by more than this (units; a person "
                   "does not see less)")->check(CLI::Range(0.0, 5.0))->capture_default_str()->group(sg);
@@ -541,6 +564,7 @@ void AddTeach(CLI::App& app) {
       sc.person = args->person;
       sc.max_presses = args->sim.max_presses;
       sc.trace = args->sim.trace;
+      sc.add_after = args->sim.add_after;
       RunSimulation(data, sc, args->sim, args->data, args->engine.preset, args->seed);
       return;
     }

@@ -9,8 +9,11 @@
 #include <ostream>
 #include <stdexcept>
 #include <thread>
+#include <tuple>
+#include <utility>
 
 #include "experiments/experiment.h"
+#include "people/growing_vocabulary.h"
 #include "robot/turtlesim.h"
 
 namespace beckon::host {
@@ -182,6 +185,13 @@ SessionResult RunTeachingSession(const TeachData& data, const SessionConfig& con
     pretrain = &others;
     fraction = 1.0;
   }
+  const auto first = static_cast<std::size_t>(config.add_after);  // 0: every gesture from the start
+  Dataset seen;
+  if (first > 0) {  // the gestures to be added have never been seen
+    CheckAddAfter(config.add_after, kGestureCount);
+    seen = OnlyFirstGestures(*pretrain, first, data.options.scaling);
+    pretrain = &seen;
+  }
 
   EngineConfig engine_config = config.engine;
   engine_config.descriptor = pretrain->descriptor;
@@ -204,7 +214,27 @@ SessionResult RunTeachingSession(const TeachData& data, const SessionConfig& con
   std::vector<bool> performed(data.windows.size(), false);
   std::array<int, kGestureCount> streak{};
   std::array<bool, kGestureCount> open{};
-  for (std::size_t g = 0; g < kGestureCount; ++g) open[g] = !windows[g].empty();
+  for (std::size_t g = 0; g < kGestureCount; ++g) open[g] = !windows[g].empty() && (first == 0 || g < first);
+  std::size_t next_added = first;  // add_after: the next gesture to add
+  // What the robot does on performances the session did not show it, unrewarded: (held back, right).
+  auto after = [&](std::size_t g) {
+    std::vector<std::size_t> later = held[g];
+    if (!one) {
+      for (std::size_t wi : windows[g]) {
+        if (!performed[wi]) later.push_back(wi);
+      }
+    }
+    int right = 0;
+    for (std::size_t wi : later) {
+      const GestureWindow& w = data.windows[wi];
+      Decision d;
+      if (PushWindow(*engine, w.frames, w.body) != Status::kOk || engine->Decide(&d) != Status::kOk) {
+        throw std::runtime_error(w.origin + ": the engine cannot decide");
+      }
+      right += GoalDistance(ReachedPose(d.action), kTableIGoals[g]) <= tolerance ? 1 : 0;
+    }
+    return std::make_pair(static_cast<int>(later.size()), right);
+  };
   // Silence costs steps but no press: bound the steps too, far above any useful session.
   const long max_steps = 8L * config.max_presses * static_cast<long>(kGestureCount);
   for (long step = 0; step < max_steps; ++step) {
@@ -212,6 +242,17 @@ SessionResult RunTeachingSession(const TeachData& data, const SessionConfig& con
     std::size_t n = 0;
     for (std::size_t g = 0; g < kGestureCount; ++g) {
       if (open[g]) candidates[n++] = g;
+    }
+    if (n == 0 && first > 0 && next_added < kGestureCount) {
+      if (next_added == first) {  // the first N are done: what they do before anything is added
+        for (std::size_t g = 0; g < first; ++g) {
+          std::tie(result.gestures[g].held_before, result.gestures[g].before_right) = after(g);
+        }
+      }
+      const std::size_t added = next_added++;
+      open[added] = !windows[added].empty();
+      if (!open[added]) continue;
+      candidates[n++] = added;
     }
     if (n == 0) break;
     std::size_t g = 0;
@@ -253,22 +294,7 @@ SessionResult RunTeachingSession(const TeachData& data, const SessionConfig& con
   }
   // After: what the robot does on performances the session did not show it, unrewarded.
   for (std::size_t g = 0; g < kGestureCount; ++g) {
-    std::vector<std::size_t> later = held[g];
-    if (!one) {
-      for (std::size_t wi : windows[g]) {
-        if (!performed[wi]) later.push_back(wi);
-      }
-    }
-    GestureOutcome& out = result.gestures[g];
-    for (std::size_t wi : later) {
-      const GestureWindow& w = data.windows[wi];
-      Decision d;
-      if (PushWindow(*engine, w.frames, w.body) != Status::kOk || engine->Decide(&d) != Status::kOk) {
-        throw std::runtime_error(w.origin + ": the engine cannot decide");
-      }
-      ++out.held_back;
-      out.after_right += GoalDistance(ReachedPose(d.action), kTableIGoals[g]) <= tolerance ? 1 : 0;
-    }
+    std::tie(result.gestures[g].held_back, result.gestures[g].after_right) = after(g);
   }
   return result;
 }
@@ -335,13 +361,18 @@ std::array<GestureSummary, kGestureCount> RunTeachingSessions(const TeachData& d
     int taught = 0;
     long held_back = 0;
     long right = 0;
+    long held_before = 0;
+    long before_right = 0;
     for (const SessionResult& r : results) {
       s.presses.push_back(r.gestures[g].presses);
       taught += r.gestures[g].taught ? 1 : 0;
       held_back += r.gestures[g].held_back;
       right += r.gestures[g].after_right;
+      held_before += r.gestures[g].held_before;
+      before_right += r.gestures[g].before_right;
     }
     if (held_back > 0) s.after = static_cast<double>(right) / static_cast<double>(held_back);
+    if (held_before > 0) s.after_before_additions = static_cast<double>(before_right) / static_cast<double>(held_before);
     std::sort(s.presses.begin(), s.presses.end());
     s.median = Quantile(s.presses, 0.5);
     s.p90 = Quantile(s.presses, 0.9);

@@ -136,6 +136,10 @@ struct SessionConfig {
   Order order = Order::kInterleaved;
   /// kOne: every session is this person ("" = each person in turn, session i the i-th).
   std::string person;
+  /// 0: every gesture from the start. N: the session starts with the first N gestures, the GNG
+  /// pretrained on their recordings only; once those are done (taught or out of presses), the
+  /// others are added one at a time, each once the one before is done (growing_vocabulary.h).
+  int add_after = 0;
 };
 
 struct GestureOutcome {
@@ -147,6 +151,9 @@ struct GestureOutcome {
   /// of them end within the tolerance when performed once more, unrewarded.
   int held_back = 0;
   int after_right = 0;
+  /// add_after: for the first N gestures, the same just before the first gesture was added.
+  int held_before = 0;
+  int before_right = 0;
 };
 
 /// One performance of a session, as it happened (SessionConfig::trace).
@@ -196,6 +203,8 @@ struct GestureSummary {
   /// Over every session's held-back performances: the share that ends within the tolerance;
   /// nullopt when nothing was held back (the ideal dataset performs its one exemplar window).
   std::optional<double> after;
+  /// add_after: for the first N gestures, `after` just before the first addition.
+  std::optional<double> after_before_additions;
   std::vector<int> presses;  ///< per session, sorted
 };
 

@@ -142,7 +142,6 @@ TEST_CASE("model image: CRC-32 and the config hash") {
   const EngineConfig base = ImageConfig();
   CHECK(ConfigHash(base) == ConfigHash(ImageConfig()));
   EngineConfig c = base;
-  c.gng.reserved = 9;
   c.learner.reserved = 3;
   CHECK(ConfigHash(c) == ConfigHash(base));
   // Every field that shapes learning changes the hash.

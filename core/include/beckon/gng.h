@@ -26,6 +26,19 @@ enum class ErrorDecay : std::uint8_t {
   kInsertionSteps,  ///< option: the paper's listing (decay inside the insertion `if`)
 };
 
+/// What the GNG does while a person teaches (beyond the paper; GngModel, models.h). The
+/// network keeps learning from every rewarded performance either way; the options keep what was
+/// taught where it was taught, so that a gesture added later cannot drag or remove it.
+enum class GngGrowth : std::uint8_t {
+  kNone,     ///< default: the paper's GNG, one full step per reward, trained nodes as any other
+  kProtect,  ///< option: trained nodes are never moved (as winner or neighbour) nor removed
+  /// option: kProtect, and a rewarded performance farther from its nearest node s1 than every
+  /// edge of s1 is long gets a node of its own at the performance (linked to s1; the pool full,
+  /// the untrained node of least error other than s1 makes room): the new node takes s1's
+  /// learner state and the reward, s1 keeps its own.
+  kGrow,
+};
+
 /// Which nodes left without edges are removed (algorithm.md §2 step 6).
 enum class IsolatedRemoval : std::uint8_t {
   kAll,         ///< option: Fritzke / paper Algorithm 1 line 12, all of them
@@ -41,7 +54,8 @@ struct GngConfig {
   std::uint8_t max_age = 88;   ///< edges older than this are removed, 1..253
   ErrorDecay decay = ErrorDecay::kEveryStep;
   IsolatedRemoval removal = IsolatedRemoval::kOnePerStep;
-  std::uint8_t reserved = 0;  ///< explicit padding
+  /// Beyond the paper, teaching only (GngModel::Commit); not in the model image yet.
+  GngGrowth growth = GngGrowth::kNone;
 
   Status Validate() const;
 };
@@ -99,6 +113,17 @@ class Gng {
   /// One adaptation step (algorithm.md §2 steps 2-8) with s1 and s2 from FindNearest(xi) on the
   /// unchanged network. Precondition: size() >= 2 and nearest.s2 != kNoNode.
   GngStepResult Step(const Descriptor& xi, const Nearest& nearest) { return gng::Step(view(), xi, nearest); }
+  /// Step with the nodes whose bit is set in `frozen` (AdjacencyWords(capacity) words) never
+  /// moved nor removed (GngGrowth::kProtect). A null `frozen` is Step.
+  GngStepResult Step(const Descriptor& xi, const Nearest& nearest, const std::uint32_t* frozen) {
+    return gng::Step(view(), xi, nearest, frozen);
+  }
+
+  /// Adds a node at w in the lowest free slot, error 0, linked to `link` (age 0) when that is
+  /// alive. Returns the slot, or kNoNode when the pool is full. Not an input.
+  NodeIndex InsertAt(const Descriptor& w, NodeIndex link) { return gng::InsertAt(view(), w, link); }
+  /// Removes alive node i and its edges (its slot is free again); false when i is not alive.
+  bool RemoveNode(std::size_t i) { return gng::RemoveNode(view(), i); }
 
   std::size_t size() const { return count_; }
   std::uint32_t num_inputs() const { return num_inputs_; }

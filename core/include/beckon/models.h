@@ -225,6 +225,10 @@ class GngModel {
       actions::ShareRefusal(actions_.view(), d, r, near, n, learner);
     }
 #endif
+    if (gng_.config().growth == GngGrowth::kGrow && Grow(xi, d, r, learner, rng)) {
+      nearest_ = Nearest{};
+      return;
+    }
     actions::Commit(actions_.view(), d, r, learner);
     if (nearest_.s2 != kNoNode) Adapt(xi, nearest_, learner, rng);
     nearest_ = Nearest{};
@@ -251,8 +255,64 @@ class GngModel {
     return seeded != kNoNode;
   }
 
+  // GngGrowth::kGrow: whether xi, nearest to s1 at d1, lies farther from s1 than every edge of
+  // s1 is long (a node without edges is never passed). O(degree * dim).
+  bool Novel(NodeIndex s1, float d1_sq) const {
+    bool any = false;
+    float longest = 0.0F;
+    const Descriptor w1 = gng_.weight(s1);
+    gng_.ForEachNeighbour(s1, [&](NodeIndex j) {
+      const float e = (gng_.weight(j) - w1).squaredNorm();
+      longest = any && longest > e ? longest : e;
+      any = true;
+    });
+    return any && d1_sq > longest;
+  }
+
+  // GngGrowth::kGrow at the reward of decision d: a novel xi gets node n at xi, linked to s1,
+  // with s1's learner state, and n takes the reward instead of s1 (whose pose, trained or not,
+  // belongs to the inputs near it). A full pool first frees the untrained node of least error
+  // other than s1. False (nothing changed) when xi is not novel or nothing can make room. The
+  // new node sits on xi: no GNG step this time.
+  bool Grow(const Descriptor& xi, const Decision& d, Reward r, const LearnerConfig& learner, Rng& rng) {
+    const NodeIndex s1 = nearest_.s1;
+    if (s1 == kNoNode || s1 != d.node || !Novel(s1, nearest_.d1_sq)) return false;
+    if (gng_.size() >= kCapacity) {
+      std::size_t victim = kCapacity;
+      for (std::size_t i = 0; i < kCapacity; ++i) {
+        if (i == s1 || i == d.source || !gng_.alive(i) || actions_.trained(i)) continue;
+        if (victim == kCapacity || gng_.error(i) < gng_.error(victim)) victim = i;
+      }
+      if (victim == kCapacity) return false;
+      (void)gng_.RemoveNode(victim);
+      actions::ResetEntry(actions_.view(), victim, learner, rng);
+    }
+    const NodeIndex n = gng_.InsertAt(xi, s1);
+    if (n == kNoNode) return false;
+    actions::CopyEntry(actions_.view(), s1, n);
+    Decision moved = d;
+    moved.node = n;
+    if (moved.source == s1) moved.source = n;
+    actions::Commit(actions_.view(), moved, r, learner);
+    // A taught action the person refused is not the new node's: without retraining a miss,
+    // it starts fresh (retrain_on_miss has already sent it back to learning).
+    if (actions_.trained(n) && r == Reward::kBad && d.branch == Branch::kTrained && !learner.retrain_on_miss) {
+      actions::ResetEntry(actions_.view(), n, learner, rng);
+    }
+    return true;
+  }
+
   void Adapt(const Descriptor& xi, const Nearest& n, const LearnerConfig& learner, Rng& rng) {
-    const GngStepResult result = gng_.Step(xi, n);
+    GngStepResult result;
+    if (gng_.config().growth == GngGrowth::kNone) {
+      result = gng_.Step(xi, n);
+    } else {  // trained nodes stay where they were taught
+      std::uint32_t frozen[AdjacencyWords(kCapacity)] = {};
+      for (std::size_t i = 0; i < kCapacity; ++i) {
+        if (gng_.alive(i) && actions_.trained(i)) frozen[i / 32U] |= 1U << (i % 32U);
+      }
+      result = gng_.Step(xi, n, frozen);
+    }
     if (result.removed != 0U) {
       for (std::size_t i = 0; i < kCapacity; ++i) {
         if (!gng_.alive(i)) actions::ResetEntry(actions_.view(), i, learner, rng);

@@ -51,6 +51,8 @@ inline constexpr Spelling<ErrorDecay> kErrorDecay[] = {{ErrorDecay::kEveryStep, 
                                                        {ErrorDecay::kInsertionSteps, "insertion"}};
 inline constexpr Spelling<IsolatedRemoval> kRemoval[] = {{IsolatedRemoval::kAll, "all"},
                                                          {IsolatedRemoval::kOnePerStep, "one-per-step"}};
+inline constexpr Spelling<GngGrowth> kGrowth[] = {
+    {GngGrowth::kNone, "none"}, {GngGrowth::kProtect, "protect"}, {GngGrowth::kGrow, "grow"}};
 inline constexpr Spelling<Evolution> kEvolution[] = {{Evolution::kLinear, "linear"}, {Evolution::kPeronaMalik, "pm"}};
 inline constexpr Spelling<Scaling> kScaling[] = {{Scaling::kPooled, "pooled"}, {Scaling::kPerAxis, "per-axis"}};
 inline constexpr Spelling<DescriptorFrame> kDescriptorFrame[] = {{DescriptorFrame::kSensor, "sensor"},
@@ -65,7 +67,7 @@ inline constexpr Spelling<SpotCentre> kCentre[] = {{SpotCentre::kPeak, "peak"}, 
 template <class F>
 constexpr void ForEachTable(F&& f) {
   f(kRadius); f(kMedium); f(kInitHeading); f(kRule); f(kSpread); f(kSearch); f(kErrorDecay); f(kRemoval);
-  f(kEvolution); f(kScaling); f(kDescriptorFrame); f(kDescriptor); f(kSpotter); f(kCentre);
+  f(kGrowth); f(kEvolution); f(kScaling); f(kDescriptorFrame); f(kDescriptor); f(kSpotter); f(kCentre);
 }
 
 /// The spelling of v in table t; "?" for a value the table lacks.
@@ -131,7 +133,7 @@ constexpr bool Dense(const Spelling<E> (&t)[kN]) {
   return true;
 }
 static_assert(Dense(kRadius) && Dense(kMedium) && Dense(kInitHeading) && Dense(kRule) && Dense(kSpread) &&
-                  Dense(kSearch) && Dense(kErrorDecay) && Dense(kRemoval) && Dense(kEvolution) && Dense(kScaling) &&
+                  Dense(kSearch) && Dense(kErrorDecay) && Dense(kRemoval) && Dense(kGrowth) && Dense(kEvolution) && Dense(kScaling) &&
                   Dense(kDescriptorFrame) && Dense(kDescriptor) && Dense(kSpotter) && Dense(kCentre),
               "every enum option's table spells each of its values once");
 static_assert(kRadiusCount == sizeof kRadius / sizeof kRadius[0], "a radius for each of knn_k's entries");
@@ -252,6 +254,10 @@ inline constexpr auto kErrorDecayOption =
     MakeChoice("--error-decay", kErrorDecay, "every-step (Fritzke, DemoGNG) or insertion (the paper's listing)");
 inline constexpr auto kRemovalOption = MakeChoice(
     "--removal", kRemoval, "isolated nodes: one-per-step (DemoGNG's order) or all at once (Fritzke, Algorithm 1 line 12)");
+inline constexpr auto kGrowthOption = MakeChoice(
+    "--growth", kGrowth,
+    "the GNG while a person teaches (beyond the paper): none (the paper's step per reward), protect (taught nodes "
+    "are never moved nor removed) or grow (protect, and a performance far from every node gets a node of its own)");
 
 // The descriptor (docs/algorithm.md §1).
 inline constexpr auto kDescriptorOption = MakeChoice(

@@ -102,6 +102,9 @@ void ShareRefusal(const ActionView& v, const Decision& d, Reward r, const NodeIn
 /// Resets entry i to the Algorithm 2 start: (0, 0, theta0), reward unset.
 void ResetEntry(const ActionView& v, std::size_t i, const LearnerConfig& config, Rng& rng);
 
+/// Entry `to` becomes a copy of entry `from` (every unit's state; GngGrowth::kGrow's new node).
+void CopyEntry(const ActionView& v, std::size_t from, std::size_t to);
+
 /// Whether entry s would adopt a trained action now (spread on, s fresh or last rewarded +1,
 /// no adoption refused): the model then looks for one in s's cluster.
 #if BECKON_WITH_ADOPT || BECKON_WITH_TAUGHT

@@ -123,7 +123,11 @@ Nearest FindNearest(const ConstGngView& v, const Descriptor& xi, float* scratch)
 /// One node at a time with the exact early exit (distance.h): the Cortex-M search, and the
 /// reference the node-parallel kernels are tested against. Same result as FindNearest.
 Nearest FindNearestScalar(const ConstGngView& v, const Descriptor& xi);
-GngStepResult Step(const GngView& v, const Descriptor& xi, const Nearest& nearest);
+/// `frozen`: null, or AdjacencyWords(capacity) words whose set bits name nodes never moved nor
+/// removed by this step.
+GngStepResult Step(const GngView& v, const Descriptor& xi, const Nearest& nearest, const std::uint32_t* frozen = nullptr);
+NodeIndex InsertAt(const GngView& v, const Descriptor& w, NodeIndex link);
+bool RemoveNode(const GngView& v, std::size_t i);
 std::size_t EdgeIndex(std::size_t a, std::size_t b);
 Descriptor Weight(const ConstGngView& v, std::size_t i);
 void SetWeight(const GngView& v, std::size_t i, const Descriptor& w);
