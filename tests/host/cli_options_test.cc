@@ -48,6 +48,7 @@ TEST_CASE("cli options: --help shows the registry's options, values and help") {
     CheckChoice(r.out, options::kRuleOption);
     CheckChoice(r.out, options::kErrorDecayOption);
     CheckChoice(r.out, options::kRemovalOption);
+    CheckChoice(r.out, options::kGrowthOption);
     CheckChoice(r.out, options::kDescriptorOption);
     CheckChoice(r.out, options::kDescriptorFrameOption);
     CheckChoice(r.out, options::kEvolutionOption);

@@ -143,3 +143,41 @@ TEST_CASE("teach --simulate: the region search without a world is refused, with 
   CHECK(walk.status == 0);
   CHECK(nlohmann::json::parse(walk.out)["runs"] == 1);
 }
+
+TEST_CASE("teach --simulate --add-after: the first gestures alone, then one added at a time") {
+  const TempDir dir;
+  const std::string out = dir.Path("grow");
+  const auto r = beckon::test::RunCli(
+      "teach --simulate perfect --runs 2 --threads 1 --add-after 1 --growth grow --json --trace --out " + out, dir);
+  REQUIRE(r.status == 0);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  CHECK(j["add_after"] == 1);
+  CHECK(j["gestures"]["come_closer"].contains("after_before_additions"));
+  CHECK_FALSE(j["gestures"]["go_away"].contains("after_before_additions"));
+  CHECK_FALSE(j["gestures"]["stop"].contains("after_before_additions"));
+  // In every session: nothing but come closer until it is taught, then go away alone, then stop.
+  std::ifstream in(j["trace"].get<std::string>());
+  std::string line;
+  REQUIRE(std::getline(in, line));
+  const std::vector<std::string> header = Fields(line);
+  const auto col = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  std::map<std::string, int> stage;  // per session: the gestures done so far
+  const std::vector<std::string> order = {"come_closer", "go_away", "stop"};
+  int rows = 0;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> f = Fields(line);
+    REQUIRE(f.size() == header.size());
+    int& done = stage[f[col("session_seed")]];
+    REQUIRE(done < 3);
+    CHECK(f[col("gesture")] == order[static_cast<std::size_t>(done)]);
+    if (f[col("taught")] == "1") ++done;
+    ++rows;
+  }
+  CHECK(rows > 0);
+  for (const auto& [session, done] : stage) CHECK(done == 3);
+
+  const auto refused = beckon::test::RunCli("teach --simulate perfect --runs 1 --add-after 3 --out " + out, dir);
+  CHECK(refused.status == 2);
+}
