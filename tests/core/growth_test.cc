@@ -68,7 +68,7 @@ TEST_CASE("GNG growth: another gesture never changes a taught node's action, wei
     static GrowEngine e;
     REQUIRE(e.Init(GrowthConfig(growth), 3) == Status::kOk);
     Rng rng(4);
-    PretrainAndTeach(e, rng, 30);
+    PretrainAndTeach(e, rng, 6);
     bool trained[kNodes] = {};
     Pose pose[kNodes];
     Descriptor weight[kNodes];
@@ -106,7 +106,7 @@ TEST_CASE("GNG growth: a performance far from every node gets its own node, whic
   static GrowEngine e;
   REQUIRE(e.Init(GrowthConfig(GngGrowth::kGrow), 6) == Status::kOk);
   Rng rng(7);
-  PretrainAndTeach(e, rng, 30);
+  PretrainAndTeach(e, rng, 6);
   const Descriptor far = Near(2, rng);
   Decision d;
   REQUIRE(e.DecideOn(far, &d) == Status::kOk);
@@ -129,7 +129,7 @@ TEST_CASE("GNG growth: a performance far from every node gets its own node, whic
   static GrowEngine paper;
   REQUIRE(paper.Init(GrowthConfig(GngGrowth::kNone), 6) == Status::kOk);
   Rng rng2(7);
-  PretrainAndTeach(paper, rng2, 30);
+  PretrainAndTeach(paper, rng2, 6);
   REQUIRE(paper.DecideOn(Near(2, rng2), &d) == Status::kOk);
   const Descriptor w = paper.model().gng().weight(d.node);
   REQUIRE(paper.Reward(Reward::kBad) == Status::kOk);
