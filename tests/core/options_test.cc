@@ -40,7 +40,7 @@ TEST_CASE("options: every enum value's spelling parses back to itself") {
     CheckRoundTrip(table);
     ++tables;
   });
-  CHECK(tables == 14);
+  CHECK(tables == 15);
 }
 
 TEST_CASE("options: Parse refuses what no table spells, and leaves the value alone") {
@@ -69,6 +69,9 @@ TEST_CASE("options: an enum field past its table's last value is refused by Vali
   CHECK(l.Validate() == Status::kInvalidConfig);
   GngConfig g;
   g.removal = static_cast<IsolatedRemoval>(static_cast<unsigned>(options::kLastOf<options::kRemoval>) + 1U);
+  CHECK(g.Validate() == Status::kInvalidConfig);
+  g = GngConfig{};
+  g.growth = static_cast<GngGrowth>(static_cast<unsigned>(options::kLastOf<options::kGrowth>) + 1U);
   CHECK(g.Validate() == Status::kInvalidConfig);
   DescriptorConfig d;
   d.kind = static_cast<DescriptorKind>(static_cast<unsigned>(options::kLastOf<options::kDescriptor>) + 1U);
