@@ -576,7 +576,13 @@ void AddTeach(CLI::App& app) {
       sc.max_presses = args->sim.max_presses;
       sc.trace = args->sim.trace;
       sc.add_after = args->sim.add_after;
-      if (sc.add_after > 0) host::CheckAddAfter(sc.add_after, data.dataset.vocabulary.size());
+      if (sc.add_after > 0) {  // a usage error: the vocabulary is known only now
+        try {
+          host::CheckAddAfter(sc.add_after, data.dataset.vocabulary.size());
+        } catch (const std::invalid_argument& e) {
+          throw CLI::ValidationError(e.what());
+        }
+      }
       RunSimulation(data, sc, args->sim, args->data, args->engine.preset, args->seed);
       return;
     }
