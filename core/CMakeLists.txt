@@ -42,7 +42,7 @@ endif()
 # engine is the paper's. A config or model image needing a feature left out is refused
 # (Status::kUnsupportedFeature). beckon_core_variant() below builds further libraries with
 # their own feature sets in the same build (tools/size: the "paper" and "teach" images).
-set(BECKON_FEATURES STATISTICS MONOTONE STEPS ALTERNATE REGION SHOWN WALK ADOPT TAUGHT NEAREST PERONA_MALIK FOLLOW SHARE
+set(BECKON_FEATURES STATISTICS MONOTONE STEPS ALTERNATE REGION SHOWN WALK ADOPT TAUGHT NEAREST PERONA_MALIK FOLLOW SHARE GROWTH
   CACHE INTERNAL "the features beyond the paper, each a BECKON_WITH_<FEATURE> switch")
 set(BECKON_FEATURE_HELP_STATISTICS "the statistics descriptor (--descriptor statistics)")
 set(BECKON_FEATURE_HELP_MONOTONE "the monotone rule (--rule monotone)")
@@ -56,6 +56,7 @@ set(BECKON_FEATURE_HELP_TAUGHT "spread of what was taught (--spread taught)")
 set(BECKON_FEATURE_HELP_NEAREST "--spread nearest (needs STATISTICS and TAUGHT)")
 set(BECKON_FEATURE_HELP_PERONA_MALIK "the Perona-Malik evolution of the paper's descriptor (--evolution pm)")
 set(BECKON_FEATURE_HELP_SHARE "--spread shared (needs NEAREST)")
+set(BECKON_FEATURE_HELP_GROWTH "a GNG that grows while a person teaches (--growth protect, grow; a teaching setting, in no model image)")
 set(BECKON_FEATURE_HELP_FOLLOW "the person spotter (SpotMode::kFollow, spot --spotter follow; a spotter setting, in no model image)")
 foreach(feature IN LISTS BECKON_FEATURES)
   option(BECKON_WITH_${feature} "compile in ${BECKON_FEATURE_HELP_${feature}}" ON)

@@ -20,7 +20,8 @@ Status GngConfig::Validate() const {
                   max_age <= kAgeHi && static_cast<unsigned>(decay) <= static_cast<unsigned>(kLastOf<kErrorDecay>) &&
                   static_cast<unsigned>(removal) <= static_cast<unsigned>(kLastOf<kRemoval>) &&
                   static_cast<unsigned>(growth) <= static_cast<unsigned>(kLastOf<kGrowth>);
-  return ok ? Status::kOk : Status::kInvalidConfig;
+  if (!ok) return Status::kInvalidConfig;
+  return BECKON_WITH_GROWTH || growth == GngGrowth::kNone ? Status::kOk : Status::kUnsupportedFeature;
 }
 
 namespace gng {
@@ -168,6 +169,7 @@ const Kernels& Kernel() {
 #endif
 
 bool IsFrozen(const std::uint32_t* frozen, std::size_t i) {
+  if (!BECKON_WITH_GROWTH) return false;  // compiled out: every frozen branch folds away
   return frozen != nullptr && ((frozen[i / 32U] >> (i % 32U)) & 1U) != 0U;
 }
 

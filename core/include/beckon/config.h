@@ -61,6 +61,9 @@
 #ifndef BECKON_WITH_FOLLOW
 #define BECKON_WITH_FOLLOW 1  // the person spotter (SpotMode::kFollow, spotter.h): a spotter setting, in no model image
 #endif
+#ifndef BECKON_WITH_GROWTH
+#define BECKON_WITH_GROWTH 1  // a GNG that grows while a person teaches (GngGrowth::kProtect, kGrow): in no model image
+#endif
 #ifndef BECKON_WITH_NEAREST
 #define BECKON_WITH_NEAREST (BECKON_WITH_STATISTICS && BECKON_WITH_TAUGHT)  // Spread::kNearest
 #endif

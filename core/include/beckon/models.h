@@ -225,10 +225,12 @@ class GngModel {
       actions::ShareRefusal(actions_.view(), d, r, near, n, learner);
     }
 #endif
+#if BECKON_WITH_GROWTH
     if (gng_.config().growth == GngGrowth::kGrow && Grow(xi, d, r, learner, rng)) {
       nearest_ = Nearest{};
       return;
     }
+#endif
     actions::Commit(actions_.view(), d, r, learner);
     if (nearest_.s2 != kNoNode) Adapt(xi, nearest_, learner, rng);
     nearest_ = Nearest{};
@@ -255,6 +257,7 @@ class GngModel {
     return seeded != kNoNode;
   }
 
+#if BECKON_WITH_GROWTH
   // GngGrowth::kGrow: whether xi, nearest to s1 at d1, lies farther from s1 than every edge of
   // s1 is long (a node without edges is never passed). O(degree * dim).
   bool Novel(NodeIndex s1, float d1_sq) const {
@@ -301,17 +304,21 @@ class GngModel {
     }
     return true;
   }
+#endif
 
   void Adapt(const Descriptor& xi, const Nearest& n, const LearnerConfig& learner, Rng& rng) {
     GngStepResult result;
-    if (gng_.config().growth == GngGrowth::kNone) {
-      result = gng_.Step(xi, n);
-    } else {  // trained nodes stay where they were taught
+#if BECKON_WITH_GROWTH
+    if (gng_.config().growth != GngGrowth::kNone) {  // trained nodes stay where they were taught
       std::uint32_t frozen[AdjacencyWords(kCapacity)] = {};
       for (std::size_t i = 0; i < kCapacity; ++i) {
         if (gng_.alive(i) && actions_.trained(i)) frozen[i / 32U] |= 1U << (i % 32U);
       }
       result = gng_.Step(xi, n, frozen);
+    } else
+#endif
+    {
+      result = gng_.Step(xi, n);
     }
     if (result.removed != 0U) {
       for (std::size_t i = 0; i < kCapacity; ++i) {

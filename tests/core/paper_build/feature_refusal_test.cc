@@ -19,6 +19,7 @@ namespace {
 
 static_assert(kCompiledFeatures == 0U, "this suite is built without any feature");
 static_assert(BECKON_WITH_FOLLOW == 0, "nor the person spotter");
+static_assert(BECKON_WITH_GROWTH == 0, "nor the growing GNG");
 
 TEST_CASE("paper build: the paper's config is fine, every feature's config is unsupported") {
   CHECK(LearnerConfig{}.Validate() == Status::kOk);
@@ -53,6 +54,14 @@ TEST_CASE("paper build: the paper's config is fine, every feature's config is un
   e = EngineConfig{};
   e.descriptor.evolution = Evolution::kPeronaMalik;
   CHECK(e.Validate() == Status::kUnsupportedFeature);
+  for (GngGrowth g : {GngGrowth::kProtect, GngGrowth::kGrow}) {
+    e = EngineConfig{};
+    e.gng.growth = g;
+    CHECK(e.Validate() == Status::kUnsupportedFeature);
+  }
+  e = EngineConfig{};
+  e.gng.growth = static_cast<GngGrowth>(7);  // out of range: invalid, whatever the build has
+  CHECK(e.Validate() == Status::kInvalidConfig);
 }
 
 TEST_CASE("paper build: Engine::Init with a feature it lacks changes nothing") {
