@@ -82,10 +82,6 @@ class SimulatedTeacher {
   /// The reward for decision d of gesture g (its goal: `goal`) whose robot ended at `reached`
   /// (bad, done or good), or nullopt when the teacher stays silent.
   std::optional<Reward> Judge(Gesture g, const Goal& goal, const Decision& d, const Reached& reached);
-  /// Judge for one of the paper's three, by its Table I goal.
-  std::optional<Reward> Judge(Gesture g, const Decision& d, const Reached& reached) {
-    return Judge(g, kTableIGoals[static_cast<std::size_t>(g) % kPaperGestures], d, reached);
-  }
   const TeacherConfig& config() const { return config_; }
 
  private:

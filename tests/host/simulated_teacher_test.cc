@@ -32,6 +32,9 @@ bh::TeacherConfig Teacher(bh::TeacherKind kind, double silence = 0.3) {
   return c;
 }
 
+// The paper's goal of one of its three gestures.
+const beckon::Goal& TableI(beckon::Gesture g) { return beckon::kTableIGoals[static_cast<std::size_t>(g)]; }
+
 using beckon::test::IdealTeachData;
 
 }  // namespace
@@ -50,42 +53,42 @@ TEST_CASE("simulated teachers: the learner's world is the simulator's") {
 TEST_CASE("simulated teachers: perfect is the goal teacher, visible judges the pose it sees") {
   const beckon::Goal& goal = beckon::kTableIGoals[0];  // (3.95, 3.95)
   bh::SimulatedTeacher perfect(Teacher(bh::TeacherKind::kPerfect), 1);
-  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(1.0F, 1.0F, 0.0F, 0.0F), {1.0, 1.0}) == beckon::Reward::kGood);
-  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(0.0F, 0.0F, 1.0F, 1.0F), {0.0, 0.0}) == beckon::Reward::kBad);
+  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, TableI(beckon::Gesture::kComeCloser), At(1.0F, 1.0F, 0.0F, 0.0F), {1.0, 1.0}) == beckon::Reward::kGood);
+  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, TableI(beckon::Gesture::kComeCloser), At(0.0F, 0.0F, 1.0F, 1.0F), {0.0, 0.0}) == beckon::Reward::kBad);
   const double gx = static_cast<double>(goal.x);
   const double gy = static_cast<double>(goal.y);
-  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(goal.x + 0.05F, goal.y, 0.0F, 0.0F), {gx + 0.05, gy}) == beckon::Reward::kDone);
-  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(goal.x + 0.3F, goal.y, 0.0F, 0.0F), {gx + 0.3, gy}) == beckon::Reward::kGood);  // 0.1 tolerance
+  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, TableI(beckon::Gesture::kComeCloser), At(goal.x + 0.05F, goal.y, 0.0F, 0.0F), {gx + 0.05, gy}) == beckon::Reward::kDone);
+  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, TableI(beckon::Gesture::kComeCloser), At(goal.x + 0.3F, goal.y, 0.0F, 0.0F), {gx + 0.3, gy}) == beckon::Reward::kGood);  // 0.1 tolerance
   // "Done" where the robot ends: an action 0.095 from the goal that turtlesim ends 0.103 from it is
   // not done (the simulated session counts "taught" on the reached pose too), but closer than its
   // base; good and bad compare the actions, as the goal teacher of docs/algorithm.md §3 does.
   const bh::Reached short_of = bh::ReachedPose(beckon::Pose{3.883F, 3.883F, 0.0F});
   CHECK(std::hypot(short_of.x - gx, short_of.y - gy) > 0.1);
-  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(3.883F, 3.883F, 0.0F, 0.0F), short_of) == beckon::Reward::kGood);
-  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, At(40.0F, 40.0F, 30.0F, 30.0F), {5.5, 5.5}) == beckon::Reward::kBad);
+  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, TableI(beckon::Gesture::kComeCloser), At(3.883F, 3.883F, 0.0F, 0.0F), short_of) == beckon::Reward::kGood);
+  CHECK(perfect.Judge(beckon::Gesture::kComeCloser, TableI(beckon::Gesture::kComeCloser), At(40.0F, 40.0F, 30.0F, 30.0F), {5.5, 5.5}) == beckon::Reward::kBad);
 
   bh::TeacherConfig visible_config = Teacher(bh::TeacherKind::kVisible);
   visible_config.tolerance = 0.5;
   bh::SimulatedTeacher visible(visible_config, 1);
   // Against the previous performance of the same gesture (the spawn before the first)...
-  CHECK(visible.Judge(beckon::Gesture::kComeCloser, At(2, 2, 0, 0), {2.0, 2.0}) == beckon::Reward::kGood);
-  CHECK(visible.Judge(beckon::Gesture::kComeCloser, At(1, 1, 0, 0), {1.0, 1.0}) == beckon::Reward::kBad);
-  CHECK(visible.Judge(beckon::Gesture::kComeCloser, At(1.5F, 1.5F, 0, 0), {1.5, 1.5}) == beckon::Reward::kGood);  // closer than (1, 1)
+  CHECK(visible.Judge(beckon::Gesture::kComeCloser, TableI(beckon::Gesture::kComeCloser), At(2, 2, 0, 0), {2.0, 2.0}) == beckon::Reward::kGood);
+  CHECK(visible.Judge(beckon::Gesture::kComeCloser, TableI(beckon::Gesture::kComeCloser), At(1, 1, 0, 0), {1.0, 1.0}) == beckon::Reward::kBad);
+  CHECK(visible.Judge(beckon::Gesture::kComeCloser, TableI(beckon::Gesture::kComeCloser), At(1.5F, 1.5F, 0, 0), {1.5, 1.5}) == beckon::Reward::kGood);  // closer than (1, 1)
   // ... what the robot reached, not the action (a wall stopped it short), done within 0.5.
-  CHECK(visible.Judge(beckon::Gesture::kComeCloser, At(40, 3.9F, 0, 0), {3.6, 3.9}) == beckon::Reward::kDone);
+  CHECK(visible.Judge(beckon::Gesture::kComeCloser, TableI(beckon::Gesture::kComeCloser), At(40, 3.9F, 0, 0), {3.6, 3.9}) == beckon::Reward::kDone);
   // Gestures are judged apart.
-  CHECK(visible.Judge(beckon::Gesture::kStop, At(1, 1, 0, 0), {1.0, 1.0}) == beckon::Reward::kBad);  // from the spawn: farther from (-3.95, -3.95)
+  CHECK(visible.Judge(beckon::Gesture::kStop, TableI(beckon::Gesture::kStop), At(1, 1, 0, 0), {1.0, 1.0}) == beckon::Reward::kBad);  // from the spawn: farther from (-3.95, -3.95)
   // An end no visibly closer (within the margin, a pixel by default) is not better: the same
   // end again (a wall held the turtle), and one closer by less than the margin.
-  CHECK(visible.Judge(beckon::Gesture::kGoAway, At(2, -2, 0, 0), {2.0, -2.0}) == beckon::Reward::kGood);
-  CHECK(visible.Judge(beckon::Gesture::kGoAway, At(2, -2, 0, 0), {2.0, -2.0}) == beckon::Reward::kBad);
-  CHECK(visible.Judge(beckon::Gesture::kGoAway, At(2, -2, 0, 0), {2.01, -2.0}) == beckon::Reward::kBad);
-  CHECK(visible.Judge(beckon::Gesture::kGoAway, At(2, -2, 0, 0), {2.2, -2.0}) == beckon::Reward::kGood);
+  CHECK(visible.Judge(beckon::Gesture::kGoAway, TableI(beckon::Gesture::kGoAway), At(2, -2, 0, 0), {2.0, -2.0}) == beckon::Reward::kGood);
+  CHECK(visible.Judge(beckon::Gesture::kGoAway, TableI(beckon::Gesture::kGoAway), At(2, -2, 0, 0), {2.0, -2.0}) == beckon::Reward::kBad);
+  CHECK(visible.Judge(beckon::Gesture::kGoAway, TableI(beckon::Gesture::kGoAway), At(2, -2, 0, 0), {2.01, -2.0}) == beckon::Reward::kBad);
+  CHECK(visible.Judge(beckon::Gesture::kGoAway, TableI(beckon::Gesture::kGoAway), At(2, -2, 0, 0), {2.2, -2.0}) == beckon::Reward::kGood);
   bh::TeacherConfig blunt = Teacher(bh::TeacherKind::kVisible);
   blunt.margin = 0.5;
   bh::SimulatedTeacher coarse(blunt, 1);
-  CHECK(coarse.Judge(beckon::Gesture::kGoAway, At(1, -1, 0, 0), {1.0, -1.0}) == beckon::Reward::kGood);  // 1.41 closer than the spawn
-  CHECK(coarse.Judge(beckon::Gesture::kGoAway, At(1.3F, -1.3F, 0, 0), {1.3, -1.3}) == beckon::Reward::kBad);  // 0.42 closer: not seen
+  CHECK(coarse.Judge(beckon::Gesture::kGoAway, TableI(beckon::Gesture::kGoAway), At(1, -1, 0, 0), {1.0, -1.0}) == beckon::Reward::kGood);  // 1.41 closer than the spawn
+  CHECK(coarse.Judge(beckon::Gesture::kGoAway, TableI(beckon::Gesture::kGoAway), At(1.3F, -1.3F, 0, 0), {1.3, -1.3}) == beckon::Reward::kBad);  // 0.42 closer: not seen
   blunt.margin = -0.1;
   CHECK_THROWS_AS(blunt.Validate(), std::invalid_argument);
 }
@@ -103,7 +106,7 @@ TEST_CASE("simulated teachers: noisy is silent, flips and leans positive at its 
     // Alternate a worse and a better outcome: (1, 1), (2, 2), (1, 1), ...
     const bool better = i % 2 == 1;
     const float p = better ? 2.0F : 1.0F;
-    const std::optional<beckon::Reward> r = noisy.Judge(beckon::Gesture::kComeCloser, At(p, p, 0, 0), {p, p});
+    const std::optional<beckon::Reward> r = noisy.Judge(beckon::Gesture::kComeCloser, TableI(beckon::Gesture::kComeCloser), At(p, p, 0, 0), {p, p});
     if (!r) {
       ++silent;
       continue;
